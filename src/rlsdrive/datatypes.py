@@ -1,0 +1,251 @@
+"""Frozen value types shared by every layer.
+
+Every type validates itself on construction and raises `ValueError` naming the
+offending field and its unit. All quantities are SI (m, s, rad, rad/s, kg).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from rlsdrive.angles import wrap_angle
+
+__all__ = [
+    "X80PRO",
+    "BodyVelocity",
+    "DriveCommand",
+    "KinematicParams",
+    "MotionSample",
+    "Point",
+    "Pose",
+    "RobotGeometry",
+    "WheelSpeeds",
+]
+
+
+def _finite(owner: str, name: str, value: float, unit: str) -> None:
+    if not math.isfinite(value):
+        raise ValueError(f"{owner}.{name} must be finite, got {value!r} {unit}")
+
+
+def _positive(owner: str, name: str, value: float, unit: str) -> None:
+    _finite(owner, name, value, unit)
+    if value <= 0.0:
+        raise ValueError(f"{owner}.{name} must be > 0, got {value!r} {unit}")
+
+
+@dataclass(frozen=True, slots=True)
+class Point:
+    """A position in the world frame.
+
+    Attributes
+    ----------
+    x, y : float
+        Coordinates in m.
+    """
+
+    x: float
+    y: float
+
+    def __post_init__(self) -> None:
+        _finite("Point", "x", self.x, "m")
+        _finite("Point", "y", self.y, "m")
+
+    def distance_to(self, other: Point) -> float:
+        """Euclidean distance to `other`, in m."""
+        return math.hypot(other.x - self.x, other.y - self.y)
+
+    def bearing_to(self, other: Point) -> float:
+        """Heading of the straight line from here to `other`, in rad, in (-pi, pi]."""
+        return wrap_angle(math.atan2(other.y - self.y, other.x - self.x))
+
+
+@dataclass(frozen=True, slots=True)
+class Pose:
+    """A planar pose in the world frame.
+
+    Attributes
+    ----------
+    x, y : float
+        Position in m.
+    theta : float
+        Heading in rad, counter-clockwise from +x; wrapped to (-pi, pi] on construction.
+    """
+
+    x: float
+    y: float
+    theta: float
+
+    def __post_init__(self) -> None:
+        _finite("Pose", "x", self.x, "m")
+        _finite("Pose", "y", self.y, "m")
+        _finite("Pose", "theta", self.theta, "rad")
+        object.__setattr__(self, "theta", wrap_angle(self.theta))
+
+    @property
+    def point(self) -> Point:
+        """The position part of the pose."""
+        return Point(self.x, self.y)
+
+
+@dataclass(frozen=True, slots=True)
+class WheelSpeeds:
+    """Wheel angular speeds; positive drives the robot forward.
+
+    Attributes
+    ----------
+    right, left : float
+        Angular speed of the right (R) and left (L) wheel, in rad/s.
+    """
+
+    right: float
+    left: float
+
+    def __post_init__(self) -> None:
+        _finite("WheelSpeeds", "right", self.right, "rad/s")
+        _finite("WheelSpeeds", "left", self.left, "rad/s")
+
+    @property
+    def largest(self) -> float:
+        """The larger of the two magnitudes, in rad/s."""
+        return max(abs(self.right), abs(self.left))
+
+
+@dataclass(frozen=True, slots=True)
+class BodyVelocity:
+    """The robot's body velocity (the seed's V and thetadot).
+
+    Attributes
+    ----------
+    linear : float
+        Forward speed V, in m/s.
+    angular : float
+        Yaw rate thetadot, in rad/s, counter-clockwise positive.
+    """
+
+    linear: float
+    angular: float
+
+    def __post_init__(self) -> None:
+        _finite("BodyVelocity", "linear", self.linear, "m/s")
+        _finite("BodyVelocity", "angular", self.angular, "rad/s")
+
+
+@dataclass(frozen=True, slots=True)
+class DriveCommand:
+    """Constant wheel speeds held for a duration, then a stop.
+
+    Attributes
+    ----------
+    wheels : WheelSpeeds
+        Commanded wheel speeds, in rad/s.
+    duration : float
+        How long to hold them, in s (> 0).
+    """
+
+    wheels: WheelSpeeds
+    duration: float
+
+    def __post_init__(self) -> None:
+        _positive("DriveCommand", "duration", self.duration, "s")
+
+
+@dataclass(frozen=True, slots=True)
+class RobotGeometry:
+    """Nominal geometry and limits of a differential-drive robot.
+
+    Attributes
+    ----------
+    wheel_radius_right, wheel_radius_left : float
+        Nominal wheel radii r_R, r_L, in m.
+    wheelbase : float
+        Distance b between the wheels' contact points, in m.
+    max_wheel_speed : float
+        Largest wheel angular speed the motors accept, in rad/s.
+    mass : float
+        Robot mass, in kg (used for kinetic energy).
+    """
+
+    wheel_radius_right: float
+    wheel_radius_left: float
+    wheelbase: float
+    max_wheel_speed: float
+    mass: float
+
+    def __post_init__(self) -> None:
+        _positive("RobotGeometry", "wheel_radius_right", self.wheel_radius_right, "m")
+        _positive("RobotGeometry", "wheel_radius_left", self.wheel_radius_left, "m")
+        _positive("RobotGeometry", "wheelbase", self.wheelbase, "m")
+        _positive("RobotGeometry", "max_wheel_speed", self.max_wheel_speed, "rad/s")
+        _positive("RobotGeometry", "mass", self.mass, "kg")
+
+    @property
+    def wheel_radius(self) -> float:
+        """Mean nominal wheel radius, in m."""
+        return 0.5 * (self.wheel_radius_right + self.wheel_radius_left)
+
+    @property
+    def max_linear_speed(self) -> float:
+        """Top forward speed, in m/s, reached with both wheels at the limit."""
+        return self.max_wheel_speed * self.wheel_radius
+
+
+_X80_RADIUS = 0.0825
+X80PRO = RobotGeometry(
+    wheel_radius_right=_X80_RADIUS,
+    wheel_radius_left=_X80_RADIUS,
+    wheelbase=0.28,
+    max_wheel_speed=0.75 / _X80_RADIUS,
+    mass=3.5,
+)
+"""The Dr Robot X80Pro of the seed (SPEC §2): r = 0.0825 m, b = 0.28 m, 0.75 m/s, 3.5 kg."""
+
+
+@dataclass(frozen=True, slots=True)
+class KinematicParams:
+    """The seed's kinematic parameters {alpha, beta, gamma, psi}.
+
+    All equal to 1 is the classic model. alpha and beta scale the right and left
+    wheel in the linear-speed equation, gamma and psi in the yaw-rate equation.
+    """
+
+    alpha: float
+    beta: float
+    gamma: float
+    psi: float
+
+    def __post_init__(self) -> None:
+        for name in ("alpha", "beta", "gamma", "psi"):
+            _finite("KinematicParams", name, getattr(self, name), "(dimensionless)")
+
+    @classmethod
+    def nominal(cls) -> KinematicParams:
+        """The classic model, all four parameters equal to 1."""
+        return cls(1.0, 1.0, 1.0, 1.0)
+
+    def as_tuple(self) -> tuple[float, float, float, float]:
+        """(alpha, beta, gamma, psi)."""
+        return (self.alpha, self.beta, self.gamma, self.psi)
+
+
+@dataclass(frozen=True, slots=True)
+class MotionSample:
+    """One measured segment, the input of a kinematic estimator.
+
+    Attributes
+    ----------
+    wheels : WheelSpeeds
+        Wheel speeds commanded during the segment, in rad/s.
+    duration : float
+        Commanded duration of the segment, in s (> 0).
+    measured : BodyVelocity
+        Body velocity measured over the segment (SPEC §5).
+    """
+
+    wheels: WheelSpeeds
+    duration: float
+    measured: BodyVelocity
+
+    def __post_init__(self) -> None:
+        _positive("MotionSample", "duration", self.duration, "s")

@@ -1,0 +1,172 @@
+"""Forward and inverse kinematics of a differential-drive robot, and pose integration.
+
+The improved model of the seed (SPEC §3, eq. 3.5-3.8), written with separate
+wheel radii so unequal wheels can be described::
+
+    V        = (alpha * r_R * phi_R + beta * r_L * phi_L) / 2
+    thetadot = (gamma * r_R * phi_R - psi  * r_L * phi_L) / b
+
+alpha = beta = gamma = psi = 1 is the classic model (eq. 3.1-3.4).
+"""
+
+from __future__ import annotations
+
+import math
+
+from rlsdrive.angles import wrap_angle
+from rlsdrive.datatypes import BodyVelocity, KinematicParams, Pose, RobotGeometry, WheelSpeeds
+
+__all__ = [
+    "SingularKinematicsError",
+    "body_velocity",
+    "integrate_pose",
+    "saturate",
+    "wheel_speeds",
+]
+
+# Relative size below which alpha*psi + beta*gamma counts as zero.
+SINGULAR_TOLERANCE = 1e-9
+
+# Below this |thetadot * duration| (rad) the arc is integrated with its Taylor expansion.
+_SMALL_TURN = 1e-9
+
+
+class SingularKinematicsError(ValueError):
+    """The inverse kinematics has no unique solution (alpha*psi + beta*gamma ~ 0)."""
+
+
+def body_velocity(
+    wheels: WheelSpeeds,
+    geometry: RobotGeometry,
+    params: KinematicParams | None = None,
+) -> BodyVelocity:
+    """Forward kinematics: body velocity produced by wheel speeds.
+
+    Parameters
+    ----------
+    wheels : WheelSpeeds
+        Wheel angular speeds phi_R, phi_L, in rad/s.
+    geometry : RobotGeometry
+        Nominal radii r_R, r_L (m) and wheelbase b (m).
+    params : KinematicParams, optional
+        {alpha, beta, gamma, psi}; the classic model when omitted.
+
+    Returns
+    -------
+    BodyVelocity
+        V in m/s and thetadot in rad/s.
+    """
+    p = params or KinematicParams.nominal()
+    right = geometry.wheel_radius_right * wheels.right
+    left = geometry.wheel_radius_left * wheels.left
+    # V = r/2 (alpha phi_R + beta phi_L)  (eq. 3.5)
+    linear = 0.5 * (p.alpha * right + p.beta * left)
+    # thetadot = r/b (gamma phi_R - psi phi_L)  (eq. 3.6)
+    angular = (p.gamma * right - p.psi * left) / geometry.wheelbase
+    return BodyVelocity(linear, angular)
+
+
+def wheel_speeds(
+    velocity: BodyVelocity,
+    geometry: RobotGeometry,
+    params: KinematicParams | None = None,
+) -> WheelSpeeds:
+    """Inverse kinematics: the wheel speeds that give a wanted body velocity.
+
+    No saturation is applied here; see `saturate`.
+
+    Parameters
+    ----------
+    velocity : BodyVelocity
+        Wanted V (m/s) and thetadot (rad/s).
+    geometry : RobotGeometry
+        Nominal radii r_R, r_L (m) and wheelbase b (m).
+    params : KinematicParams, optional
+        {alpha, beta, gamma, psi}; the classic model when omitted.
+
+    Returns
+    -------
+    WheelSpeeds
+        phi_R, phi_L in rad/s.
+
+    Raises
+    ------
+    SingularKinematicsError
+        If D = alpha*psi + beta*gamma is zero relative to its terms.
+    """
+    p = params or KinematicParams.nominal()
+    determinant = p.alpha * p.psi + p.beta * p.gamma
+    scale = abs(p.alpha * p.psi) + abs(p.beta * p.gamma)
+    if scale == 0.0 or abs(determinant) <= SINGULAR_TOLERANCE * scale:
+        raise SingularKinematicsError(
+            "inverse kinematics is singular: alpha*psi + beta*gamma = "
+            f"{determinant:.3g} for (alpha, beta, gamma, psi) = {p.as_tuple()}"
+        )
+    b = geometry.wheelbase
+    v, w = velocity.linear, velocity.angular
+    # phi_R = (2 V psi + beta b thetadot) / (r D)  (eq. 3.27)
+    right = (2.0 * v * p.psi + p.beta * b * w) / (geometry.wheel_radius_right * determinant)
+    # phi_L = (2 V gamma - alpha b thetadot) / (r D)  (eq. 3.28)
+    left = (2.0 * v * p.gamma - p.alpha * b * w) / (geometry.wheel_radius_left * determinant)
+    return WheelSpeeds(right, left)
+
+
+def saturate(wheels: WheelSpeeds, max_wheel_speed: float) -> WheelSpeeds:
+    """Scale both wheel speeds down together so neither exceeds the limit.
+
+    Scaling both by the same factor keeps their ratio, hence the path's
+    curvature V/thetadot.
+
+    Parameters
+    ----------
+    wheels : WheelSpeeds
+        Wanted wheel speeds, in rad/s.
+    max_wheel_speed : float
+        Limit on |phi_R| and |phi_L|, in rad/s (> 0).
+
+    Returns
+    -------
+    WheelSpeeds
+        `wheels` itself if within the limit, else the scaled speeds.
+    """
+    if not max_wheel_speed > 0.0:
+        raise ValueError(f"max_wheel_speed must be > 0, got {max_wheel_speed!r} rad/s")
+    largest = wheels.largest
+    if largest <= max_wheel_speed:
+        return wheels
+    factor = max_wheel_speed / largest
+    return WheelSpeeds(wheels.right * factor, wheels.left * factor)
+
+
+def integrate_pose(pose: Pose, velocity: BodyVelocity, duration: float) -> Pose:
+    """Move a pose along the exact arc of a constant body velocity.
+
+    Parameters
+    ----------
+    pose : Pose
+        Start pose (m, m, rad).
+    velocity : BodyVelocity
+        Constant V (m/s) and thetadot (rad/s) over the step.
+    duration : float
+        Step length, in s (>= 0).
+
+    Returns
+    -------
+    Pose
+        The pose after `duration` seconds.
+    """
+    if not (math.isfinite(duration) and duration >= 0.0):
+        raise ValueError(f"duration must be finite and >= 0, got {duration!r} s")
+    turn = velocity.angular * duration
+    distance = velocity.linear * duration
+    if abs(turn) < _SMALL_TURN:
+        # Chord of a vanishing arc: the midpoint-heading formula is exact to O(turn^2).
+        heading = pose.theta + 0.5 * turn
+        dx = distance * math.cos(heading)
+        dy = distance * math.sin(heading)
+    else:
+        # Exact arc of radius V/thetadot.
+        radius = velocity.linear / velocity.angular
+        dx = radius * (math.sin(pose.theta + turn) - math.sin(pose.theta))
+        dy = -radius * (math.cos(pose.theta + turn) - math.cos(pose.theta))
+    return Pose(pose.x + dx, pose.y + dy, wrap_angle(pose.theta + turn))

@@ -1,0 +1,394 @@
+"""Waypoint paths, reference poses S_pos and the rotate-then-translate series C_vit.
+
+Hypothesis 2 of the seed (SPEC §4): the robot moves along straight lines and
+turns in place at the waypoints. The reference pose at waypoint i is the
+waypoint with the heading of the segment that arrives there; the start heading
+is given.
+
+Path files
+----------
+CSV: one waypoint per line, ``x,y`` in metres; an optional header line
+``x,y``; blank lines and lines starting with ``#`` are ignored. A line
+``# start_heading_deg = <value>`` sets the start heading, which otherwise is the
+bearing of the first segment.
+
+TOML::
+
+    name = "square"            # optional, default: the file's stem
+    start_heading_deg = 0.0    # optional, default: bearing of the first segment
+    waypoints = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]   # metres
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import re
+import tomllib
+from collections.abc import Sequence
+from dataclasses import dataclass
+from enum import StrEnum
+from pathlib import Path as FilePath
+
+from rlsdrive.angles import angle_diff
+from rlsdrive.datatypes import BodyVelocity, Point, Pose
+
+__all__ = [
+    "Path",
+    "PathFileError",
+    "SegmentKind",
+    "SpeedCommand",
+    "builtin_paths",
+    "command_series",
+    "get_path",
+    "load_path",
+    "plan_leg",
+    "reference_poses",
+    "thesis_path",
+]
+
+# The seed's experimental speeds (table 4.1).
+THESIS_LINEAR_SPEED = 0.5  # m/s
+THESIS_ANGULAR_SPEED = math.pi  # rad/s
+
+_MIN_SEGMENT = 1e-6  # m: consecutive waypoints closer than this count as repeated
+
+
+class PathFileError(ValueError):
+    """A path file that cannot be read; the message names the file and the line."""
+
+
+@dataclass(frozen=True, slots=True)
+class Path:
+    """A planned path: waypoints p_0..p_n and the start heading theta_0.
+
+    Attributes
+    ----------
+    name : str
+        A short name, used in file names and reports.
+    waypoints : tuple of Point
+        At least two; consecutive waypoints are distinct. Coordinates in m.
+    start_heading : float
+        theta_0, heading of the robot at p_0, in rad.
+    """
+
+    name: str
+    waypoints: tuple[Point, ...]
+    start_heading: float
+
+    def __post_init__(self) -> None:
+        if len(self.waypoints) < 2:
+            raise ValueError(f"Path.waypoints needs at least 2 points, got {len(self.waypoints)}")
+        for i in range(1, len(self.waypoints)):
+            if self.waypoints[i - 1].distance_to(self.waypoints[i]) < _MIN_SEGMENT:
+                raise ValueError(f"Path.waypoints: waypoint {i} repeats waypoint {i - 1}")
+        if not math.isfinite(self.start_heading):
+            raise ValueError(f"Path.start_heading must be finite, got {self.start_heading!r} rad")
+
+    @property
+    def length(self) -> float:
+        """Total length of the polyline, in m."""
+        return sum(a.distance_to(b) for a, b in zip(self.waypoints, self.waypoints[1:], strict=False))
+
+
+class SegmentKind(StrEnum):
+    """The two motions of the turn-and-go scheme."""
+
+    ROTATION = "rotation"
+    TRANSLATION = "translation"
+
+
+@dataclass(frozen=True, slots=True)
+class SpeedCommand:
+    """One element (V_i, thetadot_i, dt_i) of the command series C_vit (eq. 3.10).
+
+    Attributes
+    ----------
+    kind : SegmentKind
+        Rotation in place or straight translation.
+    velocity : BodyVelocity
+        Wanted V (m/s) and thetadot (rad/s).
+    duration : float
+        dt_i in s (>= 0; 0 for a rotation by a zero angle).
+    target : int
+        Index of the waypoint this leg heads to.
+    """
+
+    kind: SegmentKind
+    velocity: BodyVelocity
+    duration: float
+    target: int
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.duration) and self.duration >= 0.0):
+            raise ValueError(f"SpeedCommand.duration must be finite and >= 0, got {self.duration!r} s")
+
+
+def plan_leg(
+    pose: Pose,
+    target: Point,
+    target_index: int,
+    linear_speed: float = THESIS_LINEAR_SPEED,
+    angular_speed: float = THESIS_ANGULAR_SPEED,
+) -> tuple[SpeedCommand, SpeedCommand]:
+    """Rotate in place towards `target`, then translate to it.
+
+    Parameters
+    ----------
+    pose : Pose
+        Where the robot is (or is believed to be).
+    target : Point
+        The next waypoint, in m.
+    target_index : int
+        Its index in the path.
+    linear_speed : float
+        V_ref, in m/s (> 0).
+    angular_speed : float
+        |thetadot_ref|, in rad/s (> 0).
+
+    Returns
+    -------
+    (SpeedCommand, SpeedCommand)
+        The rotation (duration |angle| / thetadot_ref) and the translation
+        (duration distance / V_ref).
+    """
+    if not (linear_speed > 0.0 and math.isfinite(linear_speed)):
+        raise ValueError(f"linear_speed must be > 0, got {linear_speed!r} m/s")
+    if not (angular_speed > 0.0 and math.isfinite(angular_speed)):
+        raise ValueError(f"angular_speed must be > 0, got {angular_speed!r} rad/s")
+    here = pose.point
+    angle = angle_diff(here.bearing_to(target), pose.theta)
+    distance = here.distance_to(target)
+    rotation = SpeedCommand(
+        SegmentKind.ROTATION,
+        BodyVelocity(0.0, math.copysign(angular_speed, angle) if angle != 0.0 else 0.0),
+        abs(angle) / angular_speed,
+        target_index,
+    )
+    translation = SpeedCommand(
+        SegmentKind.TRANSLATION,
+        BodyVelocity(linear_speed, 0.0),
+        distance / linear_speed,
+        target_index,
+    )
+    return rotation, translation
+
+
+def reference_poses(path: Path) -> tuple[Pose, ...]:
+    """The reference pose series S_pos (eq. 3.9).
+
+    Pose 0 is (p_0, theta_0); pose i >= 1 is p_i with the heading of the
+    segment p_{i-1} -> p_i.
+    """
+    first = path.waypoints[0]
+    poses = [Pose(first.x, first.y, path.start_heading)]
+    for previous, current in zip(path.waypoints, path.waypoints[1:], strict=False):
+        poses.append(Pose(current.x, current.y, previous.bearing_to(current)))
+    return tuple(poses)
+
+
+def command_series(
+    path: Path,
+    linear_speed: float = THESIS_LINEAR_SPEED,
+    angular_speed: float = THESIS_ANGULAR_SPEED,
+) -> tuple[SpeedCommand, ...]:
+    """The command series C_vit (eq. 3.10): a rotation and a translation per leg.
+
+    Zero-angle rotations are kept (with duration 0) so the series always has
+    two entries per leg, as in the seed.
+    """
+    poses = reference_poses(path)
+    series: list[SpeedCommand] = []
+    for index in range(1, len(poses)):
+        series.extend(plan_leg(poses[index - 1], path.waypoints[index], index, linear_speed, angular_speed))
+    return tuple(series)
+
+
+def thesis_path() -> Path:
+    """The seed's reference path (4.1.6): 15 waypoints 0.5 m apart, 7 m long.
+
+    From pose ((0, 0), 0) to pose ((0, 3), 180 deg).
+    """
+    coordinates = (
+        [(0.5 * i, 0.0) for i in range(5)]
+        + [(2.0, 0.5 * i) for i in range(1, 7)]
+        + [(2.0 - 0.5 * i, 3.0) for i in range(1, 5)]
+    )
+    return Path("thesis", tuple(Point(x, y) for x, y in coordinates), 0.0)
+
+
+def builtin_paths() -> dict[str, Path]:
+    """The built-in paths, by name."""
+    return {"thesis": thesis_path()}
+
+
+def get_path(spec: str) -> Path:
+    """A built-in path by name, or a path file (``.csv`` or ``.toml``).
+
+    Raises
+    ------
+    PathFileError
+        If `spec` is neither a built-in name nor a readable, valid path file.
+    """
+    builtin = builtin_paths()
+    if spec in builtin:
+        return builtin[spec]
+    file = FilePath(spec)
+    if file.suffix.lower() not in (".csv", ".toml"):
+        raise PathFileError(
+            f"unknown path {spec!r}: built-in paths are {', '.join(sorted(builtin))}, "
+            "or give a .csv or .toml file"
+        )
+    return load_path(file)
+
+
+def load_path(file: str | FilePath) -> Path:
+    """Read a path file (CSV or TOML, see the module docstring).
+
+    Raises
+    ------
+    PathFileError
+        Naming the file and line: unreadable file, syntax error, fewer than two
+        waypoints, repeated consecutive waypoints, non-finite coordinates.
+    """
+    file = FilePath(file)
+    try:
+        text = file.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as error:
+        raise PathFileError(f"{file}: cannot read path file: {error}") from error
+    suffix = file.suffix.lower()
+    if suffix == ".csv":
+        return _parse_csv(file, text)
+    if suffix == ".toml":
+        return _parse_toml(file, text)
+    raise PathFileError(f"{file}: unknown path file type {suffix!r} (use .csv or .toml)")
+
+
+_HEADING_LINE = re.compile(r"#\s*start_heading_deg\s*=\s*(\S+)\s*$")
+
+
+def _parse_csv(file: FilePath, text: str) -> Path:
+    rows: list[tuple[int, float, float]] = []
+    start_heading: float | None = None
+    for line_number, line in enumerate(text.splitlines(), start=1):
+        stripped = line.strip()
+        if not stripped:
+            continue
+        if stripped.startswith("#"):
+            match = _HEADING_LINE.match(stripped)
+            if match:
+                start_heading = math.radians(_number(file, line_number, match.group(1), "heading"))
+            continue
+        fields = next(csv.reader([stripped]))
+        cells = [cell.strip() for cell in fields]
+        if not rows and [c.lower() for c in cells] == ["x", "y"]:
+            continue
+        if len(cells) != 2:
+            raise PathFileError(
+                f"{file}:{line_number}: expected 2 values 'x,y' (m), got {len(cells)}: {stripped!r}"
+            )
+        rows.append(
+            (
+                line_number,
+                _number(file, line_number, cells[0], "x"),
+                _number(file, line_number, cells[1], "y"),
+            )
+        )
+    return _build(file, file.stem, rows, start_heading)
+
+
+def _parse_toml(file: FilePath, text: str) -> Path:
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise PathFileError(f"{file}: invalid TOML: {error}") from error
+    raw = data.get("waypoints")
+    if not isinstance(raw, list):
+        raise PathFileError(f"{file}: missing 'waypoints = [[x, y], ...]' (metres)")
+    lines = _toml_element_lines(text, len(raw))
+    rows: list[tuple[int, float, float]] = []
+    for index, item in enumerate(raw):
+        line_number = lines[index]
+        if (
+            not isinstance(item, list)
+            or len(item) != 2
+            or not all(isinstance(v, int | float) and not isinstance(v, bool) for v in item)
+        ):
+            raise PathFileError(
+                f"{file}:{line_number}: waypoint {index} must be [x, y] in metres, got {item!r}"
+            )
+        x, y = float(item[0]), float(item[1])
+        for name, value in (("x", x), ("y", y)):
+            if not math.isfinite(value):
+                raise PathFileError(f"{file}:{line_number}: {name} is not finite ({value!r})")
+        rows.append((line_number, x, y))
+    heading = data.get("start_heading_deg")
+    start_heading: float | None = None
+    if heading is not None:
+        if not isinstance(heading, int | float) or isinstance(heading, bool):
+            raise PathFileError(f"{file}: start_heading_deg must be a number, got {heading!r}")
+        if not math.isfinite(heading):
+            raise PathFileError(f"{file}: start_heading_deg is not finite ({heading!r})")
+        start_heading = math.radians(heading)
+    name = data.get("name", file.stem)
+    if not isinstance(name, str) or not name:
+        raise PathFileError(f"{file}: name must be a non-empty string, got {name!r}")
+    return _build(file, name, rows, start_heading)
+
+
+def _toml_element_lines(text: str, count: int) -> list[int]:
+    """Line numbers where each [x, y] of the 'waypoints' array starts (best effort)."""
+    match = re.search(r"^\s*waypoints\s*=", text, flags=re.MULTILINE)
+    lines: list[int] = []
+    if match:
+        depth = 0
+        line = text.count("\n", 0, match.end()) + 1
+        in_comment = False
+        for char in text[match.end() :]:
+            if char == "\n":
+                line += 1
+                in_comment = False
+            elif in_comment:
+                continue
+            elif char == "#":
+                in_comment = True
+            elif char == "[":
+                depth += 1
+                if depth == 2:
+                    lines.append(line)
+            elif char == "]":
+                depth -= 1
+                if depth == 0:
+                    break
+    fallback = lines[-1] if lines else 1
+    return (lines + [fallback] * count)[:count]
+
+
+def _number(file: FilePath, line_number: int, cell: str, name: str) -> float:
+    try:
+        value = float(cell)
+    except ValueError:
+        raise PathFileError(f"{file}:{line_number}: {name} is not a number: {cell!r}") from None
+    if not math.isfinite(value):
+        raise PathFileError(f"{file}:{line_number}: {name} is not finite ({cell!r})")
+    return value
+
+
+def _build(
+    file: FilePath,
+    name: str,
+    rows: Sequence[tuple[int, float, float]],
+    start_heading: float | None,
+) -> Path:
+    last_line = rows[-1][0] if rows else 0
+    if len(rows) < 2:
+        raise PathFileError(f"{file}:{last_line}: a path needs at least 2 waypoints, found {len(rows)}")
+    points = [Point(x, y) for _, x, y in rows]
+    for i in range(1, len(points)):
+        if points[i - 1].distance_to(points[i]) < _MIN_SEGMENT:
+            raise PathFileError(
+                f"{file}:{rows[i][0]}: waypoint ({rows[i][1]}, {rows[i][2]}) repeats the "
+                f"previous one (line {rows[i - 1][0]})"
+            )
+    heading = points[0].bearing_to(points[1]) if start_heading is None else start_heading
+    return Path(name, tuple(points), heading)
