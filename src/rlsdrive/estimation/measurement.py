@@ -1,0 +1,59 @@
+"""Measured body velocity over a segment, from the poses before and after it (SPEC §5)."""
+
+from __future__ import annotations
+
+import math
+from enum import StrEnum
+
+from rlsdrive.angles import angle_diff
+from rlsdrive.datatypes import BodyVelocity, Pose
+
+__all__ = ["SpeedMeasure", "measure_velocity"]
+
+
+class SpeedMeasure(StrEnum):
+    """How the distance travelled over a segment is measured."""
+
+    SIGNED = "signed"
+    """Projection of the displacement on the segment's mean heading (default)."""
+    UNSIGNED = "unsigned"
+    """The seed's Euclidean norm of the displacement, always >= 0."""
+
+
+def measure_velocity(
+    before: Pose,
+    after: Pose,
+    duration: float,
+    measure: SpeedMeasure = SpeedMeasure.SIGNED,
+) -> BodyVelocity:
+    """V_m and thetadot_m over a segment (seed 3.6.1).
+
+    Parameters
+    ----------
+    before, after : Pose
+        Measured poses at the start and at the end of the segment.
+    duration : float
+        The segment's duration, in s (> 0).
+    measure : SpeedMeasure
+        ``signed`` (default): the displacement projected on the mean heading,
+        which is unbiased when the robot barely moves (rotations) and negative
+        when it backs up. ``unsigned``: the seed's norm, whose noise floor is
+        positive, so a rotation in place reads as a small forward speed.
+
+    Returns
+    -------
+    BodyVelocity
+        V_m in m/s, thetadot_m in rad/s.
+    """
+    if not (duration > 0.0 and math.isfinite(duration)):
+        raise ValueError(f"duration must be > 0, got {duration!r} s")
+    dx = after.x - before.x
+    dy = after.y - before.y
+    turn = angle_diff(after.theta, before.theta)
+    if measure is SpeedMeasure.SIGNED:
+        mean_heading = before.theta + 0.5 * turn
+        distance = dx * math.cos(mean_heading) + dy * math.sin(mean_heading)
+    else:
+        distance = math.hypot(dx, dy)
+    # V_m = distance / dt,  thetadot_m = heading change / dt
+    return BodyVelocity(distance / duration, turn / duration)
