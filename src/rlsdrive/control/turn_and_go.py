@@ -1,0 +1,173 @@
+"""The seed's turn-and-go navigator (SPEC §4 and §7).
+
+Each leg to the next waypoint is a rotation in place followed by a straight
+translation. The three methods differ in where the leg is planned from and
+with which kinematic parameters the wheel speeds are computed:
+
+``open-loop``
+    The command series C_vit is computed once from the reference poses and
+    played blind, with fixed parameters (nominal by default).
+``feedback``
+    At every waypoint the leg is re-planned from the *measured* pose, with
+    fixed parameters (nominal): simple feedback, no adaptation.
+``rls``
+    As ``feedback``, with the parameters that the RLS estimator updates after
+    every segment (the seed's method).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from enum import StrEnum
+
+from rlsdrive.datatypes import DriveCommand, KinematicParams, Pose, RobotGeometry
+from rlsdrive.kinematics import saturate, wheel_speeds
+from rlsdrive.paths import (
+    THESIS_ANGULAR_SPEED,
+    THESIS_LINEAR_SPEED,
+    Path,
+    SegmentKind,
+    SpeedCommand,
+    command_series,
+    plan_leg,
+    reference_poses,
+)
+
+__all__ = ["Method", "PlannedSegment", "TurnAndGoNavigator"]
+
+
+class Method(StrEnum):
+    """Navigation methods of the comparison."""
+
+    OPEN_LOOP = "open-loop"
+    FEEDBACK = "feedback"
+    RLS = "rls"
+
+    @property
+    def replans(self) -> bool:
+        """Whether legs are planned from the measured pose."""
+        return self is not Method.OPEN_LOOP
+
+    @property
+    def adapts(self) -> bool:
+        """Whether the kinematic parameters are estimated online."""
+        return self is Method.RLS
+
+
+@dataclass(frozen=True, slots=True)
+class PlannedSegment:
+    """One rotation or translation, as wanted and as commanded.
+
+    Attributes
+    ----------
+    kind : SegmentKind
+        Rotation or translation.
+    target : int
+        Index of the waypoint the leg heads to.
+    wanted : SpeedCommand
+        The element of C_vit: wanted body velocity and duration.
+    command : DriveCommand or None
+        Wheel speeds and duration to drive; None when there is nothing to
+        drive (a rotation by less than the navigator's ``min_rotation``).
+    """
+
+    kind: SegmentKind
+    target: int
+    wanted: SpeedCommand
+    command: DriveCommand | None
+
+    @property
+    def arrives(self) -> bool:
+        """True for the translation that ends at the target waypoint."""
+        return self.kind is SegmentKind.TRANSLATION
+
+
+class TurnAndGoNavigator:
+    """Plans the turn-and-go legs of a path, one segment at a time.
+
+    Parameters
+    ----------
+    path : Path
+        The waypoints to visit.
+    geometry : RobotGeometry
+        Nominal radii, wheelbase and wheel-speed limit.
+    replan : bool
+        Re-plan every leg from the measured pose (``feedback``, ``rls``), or
+        play the series computed from the reference poses (``open-loop``).
+    linear_speed : float
+        V_ref, in m/s.
+    angular_speed : float
+        |thetadot_ref|, in rad/s.
+    min_rotation : float
+        Rotations by less than this angle (rad) are not driven.
+    """
+
+    def __init__(
+        self,
+        path: Path,
+        geometry: RobotGeometry,
+        replan: bool,
+        linear_speed: float = THESIS_LINEAR_SPEED,
+        angular_speed: float = THESIS_ANGULAR_SPEED,
+        min_rotation: float = 0.0,
+    ) -> None:
+        if not (min_rotation >= 0.0 and math.isfinite(min_rotation)):
+            raise ValueError(f"min_rotation must be >= 0, got {min_rotation!r} rad")
+        self._path = path
+        self._geometry = geometry
+        self._replan = replan
+        self._linear_speed = linear_speed
+        self._angular_speed = angular_speed
+        self._min_rotation = min_rotation
+        self._series = command_series(path, linear_speed, angular_speed)
+        self._references = reference_poses(path)
+        self._next = 0  # index into the (virtual) series of 2 segments per leg
+        self._pending: SpeedCommand | None = None
+
+    @property
+    def finished(self) -> bool:
+        """True once every leg has been planned."""
+        return self._next >= len(self._series)
+
+    def next_segment(self, pose: Pose, params: KinematicParams) -> PlannedSegment | None:
+        """The next segment, planned from the measured `pose` with `params`.
+
+        Returns None when the path is done. Raises
+        `rlsdrive.kinematics.SingularKinematicsError` if `params` make the
+        inverse kinematics singular.
+        """
+        if self.finished:
+            return None
+        index = self._next
+        self._next += 1
+        if not self._replan:
+            wanted = self._series[index]
+        elif index % 2 == 0:
+            target = index // 2 + 1
+            rotation, self._pending = plan_leg(
+                pose, self._path.waypoints[target], target, self._linear_speed, self._angular_speed
+            )
+            wanted = rotation
+        else:
+            assert self._pending is not None
+            wanted, self._pending = self._pending, None
+        return PlannedSegment(wanted.kind, wanted.target, wanted, self._command(wanted, params))
+
+    def _command(self, wanted: SpeedCommand, params: KinematicParams) -> DriveCommand | None:
+        if wanted.duration == 0.0:
+            return None
+        rotation = abs(wanted.velocity.angular) * wanted.duration
+        if wanted.kind is SegmentKind.ROTATION and rotation <= self._min_rotation:
+            return None
+        # Inverse kinematics with the current parameters (eq. 3.27-3.28).
+        ideal = wheel_speeds(wanted.velocity, self._geometry, params)
+        wheels = saturate(ideal, self._geometry.max_wheel_speed)
+        # Slower wheels (same ratio) need proportionally longer to cover the same leg.
+        stretch = ideal.largest / wheels.largest if wheels.largest > 0.0 else 1.0
+        return DriveCommand(wheels, wanted.duration * stretch)
+
+    @property
+    def references(self) -> tuple[Pose, ...]:
+        """The reference poses S_pos of the path."""
+        return self._references

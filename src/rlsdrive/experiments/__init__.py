@@ -1,0 +1,1 @@
+"""Experiments: the runner, run records, metrics and the comparison."""

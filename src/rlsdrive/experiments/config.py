@@ -1,0 +1,72 @@
+"""Settings of one navigation experiment."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from typing import Any
+
+from rlsdrive.estimation.measurement import SpeedMeasure
+from rlsdrive.paths import THESIS_ANGULAR_SPEED, THESIS_LINEAR_SPEED
+
+__all__ = ["ExperimentConfig"]
+
+
+@dataclass(frozen=True, slots=True)
+class ExperimentConfig:
+    """Parameters of the navigator and the estimator (defaults: the seed's table 4.1).
+
+    Attributes
+    ----------
+    linear_speed : float
+        V_ref, in m/s.
+    angular_speed : float
+        |thetadot_ref|, in rad/s.
+    lam : float
+        RLS forgetting factor lambda.
+    delta : float
+        RLS regularisation, P(0) = I / delta.
+    speed_measure : SpeedMeasure
+        How V_m is measured: ``signed`` projection (default) or the seed's ``unsigned`` norm.
+    min_update_duration : float
+        Segments shorter than this (s) do not update the estimator: their
+        measured speeds are dominated by sensor noise (a 2 deg compass error
+        over a 20 ms re-aiming turn reads as 1.7 rad/s). 0 updates after every
+        segment, as the seed did.
+    min_rotation : float
+        Rotations by less than this angle (rad) are not driven.
+    """
+
+    linear_speed: float = THESIS_LINEAR_SPEED
+    angular_speed: float = THESIS_ANGULAR_SPEED
+    lam: float = 0.99
+    delta: float = 0.01
+    speed_measure: SpeedMeasure = SpeedMeasure.SIGNED
+    min_update_duration: float = 0.25
+    min_rotation: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name, unit in (("linear_speed", "m/s"), ("angular_speed", "rad/s")):
+            value = getattr(self, name)
+            if not (value > 0.0 and math.isfinite(value)):
+                raise ValueError(f"ExperimentConfig.{name} must be > 0, got {value!r} {unit}")
+        if not (0.0 < self.lam <= 1.0):
+            raise ValueError(f"ExperimentConfig.lam must be in (0, 1], got {self.lam!r}")
+        if not (self.delta > 0.0 and math.isfinite(self.delta)):
+            raise ValueError(f"ExperimentConfig.delta must be > 0, got {self.delta!r}")
+        for name, unit in (("min_update_duration", "s"), ("min_rotation", "rad")):
+            value = getattr(self, name)
+            if not (value >= 0.0 and math.isfinite(value)):
+                raise ValueError(f"ExperimentConfig.{name} must be >= 0, got {value!r} {unit}")
+        object.__setattr__(self, "speed_measure", SpeedMeasure(self.speed_measure))
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain JSON-ready dict."""
+        data = asdict(self)
+        data["speed_measure"] = str(self.speed_measure)
+        return data
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> ExperimentConfig:
+        """Inverse of `to_dict`."""
+        return cls(**data)

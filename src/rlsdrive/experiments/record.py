@@ -1,0 +1,338 @@
+"""The run record: everything one navigation run commanded and measured.
+
+File format (JSON Lines, one JSON object per line, UTF-8)
+---------------------------------------------------------
+Line 1, ``{"type": "header", "schema": 1, ...}``: method, path (name, waypoints
+in m, start heading in rad), geometry, experiment config, initial parameters,
+surface and seed (null on hardware), start time (ISO 8601) and free metadata.
+
+Then, in time order:
+
+``{"type": "waypoint", "index": i, "time": t, "measured": P, "true": P|null}``
+    The pose at waypoint i (i = 0 is the start), P = ``{"x", "y", "theta"}``
+    in m, m, rad; ``true`` only where a truth source exists (simulation).
+``{"type": "segment", ...}``
+    One driven rotation or translation: ``index``, ``kind``, ``target``,
+    ``wanted`` (``linear`` m/s, ``angular`` rad/s, ``duration`` s),
+    ``command`` (``right``, ``left`` rad/s, ``duration`` s), ``t_start`` and
+    ``t_end`` (s, the runner's clock), ``before``/``after`` measured poses,
+    ``true_before``/``true_after`` (or null), ``measured_velocity``,
+    ``update`` (``"applied"``, ``"skipped: <reason>"`` or ``"none"``) and
+    ``estimate`` (alpha, beta, gamma, psi after the update, or null).
+
+Floats are written with Python's shortest round-trip repr, so a record that is
+saved and loaded again compares equal to the original.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path as FilePath
+from typing import Any
+
+from rlsdrive.datatypes import (
+    BodyVelocity,
+    DriveCommand,
+    KinematicParams,
+    Point,
+    Pose,
+    RobotGeometry,
+    WheelSpeeds,
+)
+from rlsdrive.experiments.config import ExperimentConfig
+from rlsdrive.paths import Path, SegmentKind
+
+__all__ = [
+    "SCHEMA",
+    "RecordFormatError",
+    "RunHeader",
+    "RunRecord",
+    "SegmentRecord",
+    "WaypointRecord",
+]
+
+SCHEMA = 1
+
+
+class RecordFormatError(ValueError):
+    """A run-record file that cannot be read; the message names the line."""
+
+
+@dataclass(frozen=True, slots=True)
+class RunHeader:
+    """What was run, on what, with which settings."""
+
+    method: str
+    path: Path
+    geometry: RobotGeometry
+    config: ExperimentConfig
+    initial_params: KinematicParams
+    started_at: str
+    surface: str | None = None
+    seed: int | None = None
+    metadata: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True, slots=True)
+class WaypointRecord:
+    """The pose measured (and, in simulation, true) on reaching a waypoint."""
+
+    index: int
+    time: float
+    measured: Pose
+    true: Pose | None
+
+
+@dataclass(frozen=True, slots=True)
+class SegmentRecord:
+    """One driven segment with its measurements and the estimate after it."""
+
+    index: int
+    kind: SegmentKind
+    target: int
+    wanted: BodyVelocity
+    wanted_duration: float
+    command: DriveCommand
+    t_start: float
+    t_end: float
+    before: Pose
+    after: Pose
+    true_before: Pose | None
+    true_after: Pose | None
+    measured_velocity: BodyVelocity
+    update: str
+    estimate: KinematicParams | None
+
+
+@dataclass(frozen=True, slots=True)
+class RunRecord:
+    """A whole run: header, waypoint poses (0 = start) and driven segments."""
+
+    header: RunHeader
+    waypoints: tuple[WaypointRecord, ...]
+    segments: tuple[SegmentRecord, ...]
+
+    @property
+    def has_truth(self) -> bool:
+        """Whether true poses were recorded (simulation)."""
+        return all(w.true is not None for w in self.waypoints)
+
+    @property
+    def estimates(self) -> tuple[tuple[float, KinematicParams], ...]:
+        """(time, estimate) after every applied update."""
+        return tuple((s.t_end, s.estimate) for s in self.segments if s.estimate is not None)
+
+    def save(self, file: str | FilePath) -> None:
+        """Write the record as JSON Lines."""
+        with FilePath(file).open("w", encoding="utf-8") as stream:
+            for line in self.to_lines():
+                stream.write(line + "\n")
+
+    def to_lines(self) -> Iterator[str]:
+        """The record's JSON Lines, header first."""
+        yield _dump(_header_to_dict(self.header))
+        events: list[tuple[float, int, dict[str, Any]]] = []
+        for w in self.waypoints:
+            events.append((w.time, 0, _waypoint_to_dict(w)))
+        for s in self.segments:
+            events.append((s.t_end, 1, _segment_to_dict(s)))
+        # Stable order: by time, a waypoint after the segment that reached it.
+        for _, _, event in sorted(events, key=lambda e: (e[0], -e[1])):
+            yield _dump(event)
+
+    @classmethod
+    def load(cls, file: str | FilePath) -> RunRecord:
+        """Read a record written by `save`."""
+        with FilePath(file).open(encoding="utf-8") as stream:
+            return cls.from_lines(stream, source=str(file))
+
+    @classmethod
+    def from_lines(cls, lines: Iterator[str] | list[str], source: str = "<record>") -> RunRecord:
+        """Parse JSON Lines into a record."""
+        header: RunHeader | None = None
+        waypoints: list[WaypointRecord] = []
+        segments: list[SegmentRecord] = []
+        for number, line in enumerate(lines, start=1):
+            if not line.strip():
+                continue
+            try:
+                data = json.loads(line)
+                kind = data["type"]
+                if number == 1:
+                    if kind != "header":
+                        raise RecordFormatError(f"{source}:1: first line must be the header")
+                    header = _header_from_dict(data)
+                elif kind == "waypoint":
+                    waypoints.append(_waypoint_from_dict(data))
+                elif kind == "segment":
+                    segments.append(_segment_from_dict(data))
+                else:
+                    raise RecordFormatError(f"{source}:{number}: unknown line type {kind!r}")
+            except RecordFormatError:
+                raise
+            except (KeyError, TypeError, ValueError) as error:
+                raise RecordFormatError(f"{source}:{number}: invalid record line: {error}") from error
+        if header is None:
+            raise RecordFormatError(f"{source}: empty record")
+        return cls(
+            header,
+            tuple(sorted(waypoints, key=lambda w: w.index)),
+            tuple(sorted(segments, key=lambda s: s.index)),
+        )
+
+
+def _dump(data: dict[str, Any]) -> str:
+    return json.dumps(data, allow_nan=False, separators=(",", ":"))
+
+
+def _pose(p: Pose | None) -> dict[str, float] | None:
+    return None if p is None else {"x": p.x, "y": p.y, "theta": p.theta}
+
+
+def _load_pose(d: dict[str, float] | None) -> Pose | None:
+    return None if d is None else Pose(float(d["x"]), float(d["y"]), float(d["theta"]))
+
+
+def _need_pose(d: dict[str, float]) -> Pose:
+    pose = _load_pose(d)
+    if pose is None:
+        raise ValueError("missing pose")
+    return pose
+
+
+def _params(p: KinematicParams | None) -> dict[str, float] | None:
+    if p is None:
+        return None
+    return {"alpha": p.alpha, "beta": p.beta, "gamma": p.gamma, "psi": p.psi}
+
+
+def _load_params(d: dict[str, float] | None) -> KinematicParams | None:
+    if d is None:
+        return None
+    return KinematicParams(float(d["alpha"]), float(d["beta"]), float(d["gamma"]), float(d["psi"]))
+
+
+def _header_to_dict(h: RunHeader) -> dict[str, Any]:
+    g = h.geometry
+    return {
+        "type": "header",
+        "schema": SCHEMA,
+        "method": h.method,
+        "surface": h.surface,
+        "seed": h.seed,
+        "started_at": h.started_at,
+        "path": {
+            "name": h.path.name,
+            "start_heading": h.path.start_heading,
+            "waypoints": [[p.x, p.y] for p in h.path.waypoints],
+        },
+        "geometry": {
+            "wheel_radius_right": g.wheel_radius_right,
+            "wheel_radius_left": g.wheel_radius_left,
+            "wheelbase": g.wheelbase,
+            "max_wheel_speed": g.max_wheel_speed,
+            "mass": g.mass,
+        },
+        "config": h.config.to_dict(),
+        "initial_params": _params(h.initial_params),
+        "metadata": h.metadata,
+    }
+
+
+def _header_from_dict(d: dict[str, Any]) -> RunHeader:
+    if d.get("schema") != SCHEMA:
+        raise RecordFormatError(f"unsupported record schema {d.get('schema')!r} (expected {SCHEMA})")
+    p = d["path"]
+    path = Path(
+        str(p["name"]),
+        tuple(Point(float(x), float(y)) for x, y in p["waypoints"]),
+        float(p["start_heading"]),
+    )
+    initial = _load_params(d["initial_params"])
+    if initial is None:
+        raise ValueError("missing initial_params")
+    seed = d.get("seed")
+    return RunHeader(
+        method=str(d["method"]),
+        path=path,
+        geometry=RobotGeometry(**{k: float(v) for k, v in d["geometry"].items()}),
+        config=ExperimentConfig.from_dict(d["config"]),
+        initial_params=initial,
+        started_at=str(d["started_at"]),
+        surface=d.get("surface"),
+        seed=None if seed is None else int(seed),
+        metadata=dict(d.get("metadata", {})),
+    )
+
+
+def _waypoint_to_dict(w: WaypointRecord) -> dict[str, Any]:
+    return {
+        "type": "waypoint",
+        "index": w.index,
+        "time": w.time,
+        "measured": _pose(w.measured),
+        "true": _pose(w.true),
+    }
+
+
+def _waypoint_from_dict(d: dict[str, Any]) -> WaypointRecord:
+    return WaypointRecord(int(d["index"]), float(d["time"]), _need_pose(d["measured"]), _load_pose(d["true"]))
+
+
+def _segment_to_dict(s: SegmentRecord) -> dict[str, Any]:
+    return {
+        "type": "segment",
+        "index": s.index,
+        "kind": str(s.kind),
+        "target": s.target,
+        "wanted": {
+            "linear": s.wanted.linear,
+            "angular": s.wanted.angular,
+            "duration": s.wanted_duration,
+        },
+        "command": {
+            "right": s.command.wheels.right,
+            "left": s.command.wheels.left,
+            "duration": s.command.duration,
+        },
+        "t_start": s.t_start,
+        "t_end": s.t_end,
+        "before": _pose(s.before),
+        "after": _pose(s.after),
+        "true_before": _pose(s.true_before),
+        "true_after": _pose(s.true_after),
+        "measured_velocity": {
+            "linear": s.measured_velocity.linear,
+            "angular": s.measured_velocity.angular,
+        },
+        "update": s.update,
+        "estimate": _params(s.estimate),
+    }
+
+
+def _segment_from_dict(d: dict[str, Any]) -> SegmentRecord:
+    wanted, command, velocity = d["wanted"], d["command"], d["measured_velocity"]
+    if not math.isfinite(float(command["duration"])):
+        raise ValueError("command duration is not finite")
+    return SegmentRecord(
+        index=int(d["index"]),
+        kind=SegmentKind(d["kind"]),
+        target=int(d["target"]),
+        wanted=BodyVelocity(float(wanted["linear"]), float(wanted["angular"])),
+        wanted_duration=float(wanted["duration"]),
+        command=DriveCommand(
+            WheelSpeeds(float(command["right"]), float(command["left"])), float(command["duration"])
+        ),
+        t_start=float(d["t_start"]),
+        t_end=float(d["t_end"]),
+        before=_need_pose(d["before"]),
+        after=_need_pose(d["after"]),
+        true_before=_load_pose(d["true_before"]),
+        true_after=_load_pose(d["true_after"]),
+        measured_velocity=BodyVelocity(float(velocity["linear"]), float(velocity["angular"])),
+        update=str(d["update"]),
+        estimate=_load_params(d["estimate"]),
+    )

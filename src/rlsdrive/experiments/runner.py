@@ -1,0 +1,162 @@
+"""One runner that drives any drive base with any pose sensor along a path.
+
+The loop reads in one screen: read the pose; ask the navigator for the next
+segment; drive it; read the pose; update the estimator; record; repeat.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from datetime import UTC, datetime
+from typing import Any
+
+from rlsdrive.control.turn_and_go import Method, TurnAndGoNavigator
+from rlsdrive.datatypes import X80PRO, KinematicParams, MotionSample, Pose, RobotGeometry
+from rlsdrive.estimation.kinematic_rls import KinematicRLS
+from rlsdrive.estimation.measurement import measure_velocity
+from rlsdrive.experiments.config import ExperimentConfig
+from rlsdrive.experiments.record import RunHeader, RunRecord, SegmentRecord, WaypointRecord
+from rlsdrive.paths import Path, thesis_path
+from rlsdrive.ports import DriveBase, Estimator, PoseLike, PoseSensor, TruthSource
+
+__all__ = ["run_experiment"]
+
+
+def _as_pose(reading: PoseLike) -> Pose:
+    return reading if isinstance(reading, Pose) else Pose(reading.x, reading.y, reading.theta)
+
+
+def run_experiment(
+    method: Method | str,
+    drive: DriveBase,
+    sensor: PoseSensor,
+    path: Path | None = None,
+    *,
+    geometry: RobotGeometry = X80PRO,
+    config: ExperimentConfig | None = None,
+    params: KinematicParams | None = None,
+    estimator: Estimator | None = None,
+    truth: TruthSource | None = None,
+    clock: Callable[[], float] = time.monotonic,
+    surface: str | None = None,
+    seed: int | None = None,
+    metadata: dict[str, Any] | None = None,
+) -> RunRecord:
+    """Navigate `path` with `method` and record everything.
+
+    Parameters
+    ----------
+    method : Method or str
+        ``open-loop``, ``feedback`` or ``rls``.
+    drive : DriveBase
+        ``drive(command)`` blocks for ``command.duration`` s at
+        ``command.wheels.right`` / ``.left`` rad/s, then stops; ``stop()``.
+    sensor : PoseSensor
+        ``read_pose()`` returns an object with ``.x``, ``.y`` (m) and ``.theta`` (rad).
+    path : Path, optional
+        The waypoints; the seed's ``thesis`` path by default.
+    geometry : RobotGeometry
+        Nominal geometry used by the navigator and the estimator (X80Pro).
+    config : ExperimentConfig, optional
+        Speeds and estimator settings (the seed's table 4.1 by default).
+    params : KinematicParams, optional
+        The parameters used by ``open-loop`` and ``feedback`` and the initial
+        estimate of ``rls``; nominal (all 1) by default.
+    estimator : Estimator, optional
+        For ``rls``: the estimator to update; by default the seed's
+        `KinematicRLS` built from `config`.
+    truth : TruthSource, optional
+        Ground truth (simulation): true poses are recorded beside measured ones.
+    clock : callable
+        Returns the time in s; the simulator passes its simulated clock.
+    surface, seed : optional
+        Stored in the record's header.
+    metadata : dict, optional
+        Free JSON-serialisable information stored in the header.
+
+    Returns
+    -------
+    RunRecord
+        The complete record. The drive base is stopped on any error.
+    """
+    method = Method(method)
+    path = path or thesis_path()
+    config = config or ExperimentConfig()
+    initial = params or KinematicParams.nominal()
+    if method.adapts and estimator is None:
+        estimator = KinematicRLS(geometry, config.lam, config.delta, initial)
+    if not method.adapts:
+        estimator = None
+    navigator = TurnAndGoNavigator(
+        path,
+        geometry,
+        replan=method.replans,
+        linear_speed=config.linear_speed,
+        angular_speed=config.angular_speed,
+        min_rotation=config.min_rotation,
+    )
+    header = RunHeader(
+        method=str(method),
+        path=path,
+        geometry=geometry,
+        config=config,
+        initial_params=estimator.params if estimator else initial,
+        started_at=datetime.now(UTC).isoformat(timespec="seconds"),
+        surface=surface,
+        seed=seed,
+        metadata=dict(metadata or {}),
+    )
+
+    def observe() -> tuple[Pose, Pose | None]:
+        return _as_pose(sensor.read_pose()), (_as_pose(truth.true_pose()) if truth else None)
+
+    waypoints: list[WaypointRecord] = []
+    segments: list[SegmentRecord] = []
+    pose, true_pose = observe()
+    waypoints.append(WaypointRecord(0, clock(), pose, true_pose))
+    try:
+        while True:
+            current = estimator.params if estimator else initial
+            planned = navigator.next_segment(pose, current)
+            if planned is None:
+                break
+            if planned.command is not None:
+                t_start = clock()
+                drive.drive(planned.command)
+                after, true_after = observe()
+                duration = planned.command.duration
+                velocity = measure_velocity(pose, after, duration, config.speed_measure)
+                update, estimate = "none", None
+                if estimator is not None:
+                    if duration < config.min_update_duration:
+                        update = f"skipped: shorter than {config.min_update_duration} s"
+                    else:
+                        sample = MotionSample(planned.command.wheels, duration, velocity)
+                        estimate = estimator.update(sample)
+                        update = "applied"
+                segments.append(
+                    SegmentRecord(
+                        index=len(segments),
+                        kind=planned.kind,
+                        target=planned.target,
+                        wanted=planned.wanted.velocity,
+                        wanted_duration=planned.wanted.duration,
+                        command=planned.command,
+                        t_start=t_start,
+                        t_end=clock(),
+                        before=pose,
+                        after=after,
+                        true_before=true_pose,
+                        true_after=true_after,
+                        measured_velocity=velocity,
+                        update=update,
+                        estimate=estimate,
+                    )
+                )
+                pose, true_pose = after, true_after
+            if planned.arrives:
+                waypoints.append(WaypointRecord(planned.target, clock(), pose, true_pose))
+    finally:
+        drive.stop()
+    return RunRecord(header, tuple(waypoints), tuple(segments))

@@ -1,0 +1,38 @@
+from pathlib import Path as FilePath
+
+import pytest
+
+from rlsdrive.experiments.record import RecordFormatError, RunRecord
+from rlsdrive.experiments.simulate import simulate
+
+
+@pytest.fixture(scope="module")
+def record() -> RunRecord:
+    return simulate("rls", "cement", 7)[0]
+
+
+def test_record_round_trips_through_json_lines(record: RunRecord, tmp_path: FilePath) -> None:
+    file = tmp_path / "run.jsonl"
+    record.save(file)
+    again = RunRecord.load(file)
+    assert again == record
+    assert again.estimates == record.estimates
+
+
+def test_record_file_has_a_header_and_one_line_per_event(record: RunRecord, tmp_path: FilePath) -> None:
+    file = tmp_path / "run.jsonl"
+    record.save(file)
+    lines = file.read_text().splitlines()
+    assert lines[0].startswith('{"type":"header","schema":1')
+    assert len(lines) == 1 + len(record.waypoints) + len(record.segments)
+
+
+def test_broken_record_names_the_line(record: RunRecord, tmp_path: FilePath) -> None:
+    lines = list(record.to_lines())
+    lines[3] = lines[3].replace('"after"', '"aftr"')
+    with pytest.raises(RecordFormatError, match=r"bad\.jsonl:4: invalid record line"):
+        RunRecord.from_lines(lines, source="bad.jsonl")
+    with pytest.raises(RecordFormatError, match="first line must be the header"):
+        RunRecord.from_lines(lines[1:], source="bad.jsonl")
+    with pytest.raises(RecordFormatError, match="schema"):
+        RunRecord.from_lines([lines[0].replace('"schema":1', '"schema":9')], source="bad.jsonl")

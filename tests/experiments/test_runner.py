@@ -1,0 +1,67 @@
+import math
+
+import pytest
+
+from rlsdrive import KinematicParams, Method, evaluate, run_experiment, thesis_path
+from rlsdrive.datatypes import DriveCommand
+from rlsdrive.experiments.config import ExperimentConfig
+from tests.fakes import KinematicRobot
+
+
+def test_a_perfect_robot_follows_the_path_exactly() -> None:
+    robot = KinematicRobot()
+    record = run_experiment("open-loop", robot, robot, truth=robot, clock=robot.clock)
+    metrics = evaluate(record).measured
+    assert metrics.mean_position_error_m == pytest.approx(0.0, abs=1e-12)
+    assert metrics.mean_orientation_error_deg == pytest.approx(0.0, abs=1e-9)
+    assert len(record.waypoints) == 15
+    assert len(record.segments) == 16
+    assert robot.time == pytest.approx(14 * 1.0 + 2 * 0.5)
+
+
+def test_rls_learns_a_wrong_model_and_beats_open_loop() -> None:
+    true = KinematicParams(1.06, 0.96, 0.9, 0.95)
+    errors = {}
+    for method in Method:
+        robot = KinematicRobot(params=true)
+        config = ExperimentConfig(min_update_duration=0.0)
+        record = run_experiment(method, robot, robot, config=config, clock=robot.clock)
+        errors[method] = evaluate(record).measured
+    assert errors[Method.RLS].final_position_error_m < 0.1 * errors[Method.OPEN_LOOP].final_position_error_m
+    assert errors[Method.FEEDBACK].final_position_error_m < errors[Method.OPEN_LOOP].final_position_error_m
+    assert errors[Method.RLS].mean_orientation_error_deg < errors[Method.FEEDBACK].mean_orientation_error_deg
+
+
+def test_every_segment_is_recorded_with_its_estimate() -> None:
+    robot = KinematicRobot(params=KinematicParams(1.05, 0.97, 0.93, 0.98))
+    record = run_experiment("rls", robot, robot, clock=robot.clock)
+    assert [s.command for s in record.segments] == robot.commands
+    applied = [s for s in record.segments if s.update == "applied"]
+    assert len(applied) == len(record.estimates) > 0
+    assert all(s.t_end > s.t_start for s in record.segments)
+    assert record.header.method == "rls"
+    assert record.header.config == ExperimentConfig()
+
+
+def test_short_segments_do_not_update_the_estimator() -> None:
+    robot = KinematicRobot(heading_noise=math.radians(1), seed=3)
+    record = run_experiment("rls", robot, robot, config=ExperimentConfig(min_update_duration=0.3))
+    for segment in record.segments:
+        if segment.command.duration < 0.3:
+            assert segment.update.startswith("skipped") and segment.estimate is None
+        else:
+            assert segment.update == "applied"
+
+
+class _Failing(KinematicRobot):
+    def drive(self, command: DriveCommand) -> None:
+        if len(self.commands) == 3:
+            raise RuntimeError("link lost")
+        super().drive(command)
+
+
+def test_the_drive_is_stopped_when_a_run_fails() -> None:
+    robot = _Failing()
+    with pytest.raises(RuntimeError, match="link lost"):
+        run_experiment("feedback", robot, robot, thesis_path())
+    assert robot.stops == 1
