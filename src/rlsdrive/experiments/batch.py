@@ -1,0 +1,81 @@
+"""Many simulated runs at once, in parallel processes, deterministically.
+
+Every run is seeded on its own, so the results do not depend on the number of
+worker processes or on the order in which runs finish.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+
+from rlsdrive.datatypes import KinematicParams
+from rlsdrive.experiments.config import ExperimentConfig
+from rlsdrive.experiments.record import RunRecord
+from rlsdrive.experiments.simulate import simulate
+from rlsdrive.paths import Path
+from rlsdrive.sim.models import Surface
+
+__all__ = ["RunSpec", "default_jobs", "run_batch", "run_one"]
+
+
+@dataclass(frozen=True, slots=True)
+class RunSpec:
+    """One simulated run to do."""
+
+    method: str
+    surface: str | Surface
+    seed: int
+    path: Path
+    config: ExperimentConfig
+    params: KinematicParams | None = None
+
+
+def run_one(spec: RunSpec) -> RunRecord:
+    """Do one run (in whichever process)."""
+    record, _ = simulate(
+        spec.method, spec.surface, spec.seed, spec.path, config=spec.config, params=spec.params
+    )
+    return record
+
+
+def default_jobs() -> int:
+    """Worker processes to use by default: the CPUs this process may run on."""
+    return max(1, len(os.sched_getaffinity(0)))
+
+
+def run_batch(
+    specs: Sequence[RunSpec],
+    jobs: int | None = None,
+    progress: Callable[[], None] | None = None,
+) -> list[RunRecord]:
+    """Run every spec; the records come back in the order of `specs`.
+
+    Parameters
+    ----------
+    specs : sequence of RunSpec
+        The runs.
+    jobs : int, optional
+        Worker processes; 1 runs in this process. Default: `default_jobs()`.
+    progress : callable, optional
+        Called once per finished run.
+    """
+    jobs = default_jobs() if jobs is None else jobs
+    if jobs < 1:
+        raise ValueError(f"jobs must be >= 1, got {jobs!r}")
+    records: list[RunRecord] = []
+    if jobs == 1 or len(specs) <= 1:
+        for spec in specs:
+            records.append(run_one(spec))
+            if progress:
+                progress()
+        return records
+    chunk = max(1, len(specs) // (jobs * 8))
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
+        for record in pool.map(run_one, specs, chunksize=chunk):
+            records.append(record)
+            if progress:
+                progress()
+    return records

@@ -1,0 +1,186 @@
+"""Calibration of the simulated floors against the seed's open-loop errors.
+
+Each floor has two calibrated knobs (`rlsdrive.sim.models.CALIBRATED_FIELDS`):
+its turn resistance and its compression stiffness. They are fitted so that open-loop
+navigation of the thesis path, averaged over many seeds, gives the seed's
+measured mean position and orientation errors (SPEC §10, open-loop row). Only
+the open-loop row is used: the other methods' errors are predictions.
+
+The seeds used here (from `CALIBRATION_SEED`) are disjoint from the seeds of
+`rlsdrive compare` (which start at 0 by default), and are the same for every
+trial value of the knobs (common random numbers), which makes the fitted
+function smooth in the knobs.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from datetime import UTC, datetime
+from pathlib import Path as FilePath
+from typing import Any
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from rlsdrive.experiments.batch import RunSpec, run_batch
+from rlsdrive.experiments.config import ExperimentConfig
+from rlsdrive.experiments.metrics import evaluate
+from rlsdrive.experiments.seed_results import SEED_RESULTS
+from rlsdrive.paths import thesis_path
+from rlsdrive.sim.models import CALIBRATED_FIELDS, Surface, get_surface
+
+__all__ = [
+    "CALIBRATION_SEED",
+    "SEED_OPEN_LOOP",
+    "FloorCalibration",
+    "calibrate_floor",
+    "open_loop_errors",
+    "write_calibration",
+]
+
+CALIBRATION_SEED = 1_000_000
+
+SEED_OPEN_LOOP = {
+    surface: (rows["open-loop"].mean_position_error_m, rows["open-loop"].mean_orientation_error_deg)
+    for surface, rows in SEED_RESULTS.items()
+}
+"""The seed's open-loop mean errors per floor: (position m, orientation deg), tables 4.3, 4.5, 4.7."""
+
+
+@dataclass(frozen=True, slots=True)
+class FloorCalibration:
+    """Result of calibrating one floor."""
+
+    surface: str
+    parameters: dict[str, float]
+    target_position_m: float
+    target_orientation_deg: float
+    achieved_position_m: float
+    achieved_orientation_deg: float
+    seeds: int
+    evaluations: int
+
+    @property
+    def position_deviation(self) -> float:
+        """(achieved - target) / target for the position error."""
+        return self.achieved_position_m / self.target_position_m - 1.0
+
+    @property
+    def orientation_deviation(self) -> float:
+        """(achieved - target) / target for the orientation error."""
+        return self.achieved_orientation_deg / self.target_orientation_deg - 1.0
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form."""
+        return {
+            "parameters": self.parameters,
+            "target": {
+                "mean_position_error_m": self.target_position_m,
+                "mean_orientation_error_deg": self.target_orientation_deg,
+            },
+            "achieved": {
+                "mean_position_error_m": self.achieved_position_m,
+                "mean_orientation_error_deg": self.achieved_orientation_deg,
+            },
+            "seeds": self.seeds,
+            "evaluations": self.evaluations,
+        }
+
+
+def open_loop_errors(
+    surface: Surface,
+    seeds: int,
+    first_seed: int = CALIBRATION_SEED,
+    jobs: int | None = None,
+) -> tuple[float, float]:
+    """Mean measured open-loop (position m, orientation deg) errors over `seeds` runs."""
+    path = thesis_path()
+    config = ExperimentConfig()
+    specs = [RunSpec("open-loop", surface, first_seed + k, path, config) for k in range(seeds)]
+    metrics = [evaluate(r).measured for r in run_batch(specs, jobs)]
+    return (
+        float(np.mean([m.mean_position_error_m for m in metrics])),
+        float(np.mean([m.mean_orientation_error_deg for m in metrics])),
+    )
+
+
+def calibrate_floor(
+    name: str,
+    seeds: int = 200,
+    jobs: int | None = None,
+    log: Callable[[str], None] | None = None,
+) -> FloorCalibration:
+    """Fit the floor's calibrated knobs to the seed's open-loop errors.
+
+    Solves, in log-space of the knobs, for mean errors equal to the targets
+    (relative residuals) with a trust-region least-squares solver.
+    """
+    if name not in SEED_OPEN_LOOP:
+        raise ValueError(f"no seed target for surface {name!r}; calibrated: {', '.join(SEED_OPEN_LOOP)}")
+    if seeds < 1:
+        raise ValueError(f"seeds must be >= 1, got {seeds!r}")
+    base = get_surface(name)
+    target = np.array(SEED_OPEN_LOOP[name])
+    cache: dict[tuple[float, ...], np.ndarray] = {}
+
+    def surface_at(z: np.ndarray) -> Surface:
+        return replace(base, **_knobs(z))
+
+    def residual(z: np.ndarray) -> np.ndarray:
+        key = tuple(np.round(z, 12))
+        if key not in cache:
+            achieved = np.array(open_loop_errors(surface_at(z), seeds, jobs=jobs))
+            cache[key] = achieved
+            if log:
+                knobs = ", ".join(f"{k}={v:.4g}" for k, v in _knobs(z).items())
+                log(f"{name}: {knobs} -> {achieved[0]:.4f} m, {achieved[1]:.3f} deg")
+        result: np.ndarray = cache[key] / target - 1.0
+        return result
+
+    start = np.log([getattr(base, field) for field in CALIBRATED_FIELDS])
+    low, high = np.log(_BOUNDS[0]), np.log(_BOUNDS[1])
+    solution = least_squares(
+        residual,
+        np.clip(start, low, high),
+        bounds=(low, high),
+        diff_step=[0.03, 0.03],
+        xtol=1e-4,
+        ftol=1e-4,
+        max_nfev=40,
+    )
+    # Stored values are rounded; what is reported is what the rounded values give.
+    parameters = {field: float(f"{v:.6g}") for field, v in _knobs(solution.x).items()}
+    achieved = np.array(open_loop_errors(replace(base, **parameters), seeds, jobs=jobs))
+    return FloorCalibration(
+        surface=name,
+        parameters=parameters,
+        target_position_m=float(target[0]),
+        target_orientation_deg=float(target[1]),
+        achieved_position_m=float(achieved[0]),
+        achieved_orientation_deg=float(achieved[1]),
+        seeds=seeds,
+        evaluations=len(cache) + 1,
+    )
+
+
+# Physically plausible ranges of (turn_resistance, compression_stiffness N/m).
+_BOUNDS = ((0.01, 5.0e3), (2.0, 1.0e7))
+
+
+def _knobs(z: np.ndarray) -> dict[str, Any]:
+    # Both knobs are positive and act multiplicatively: solved for in log-space.
+    return {field: float(math.exp(v)) for field, v in zip(CALIBRATED_FIELDS, z, strict=True)}
+
+
+def write_calibration(results: list[FloorCalibration], file: str | FilePath) -> None:
+    """Store calibration results where `rlsdrive.sim.models` reads them."""
+    data = {
+        "schema": 1,
+        "created": datetime.now(UTC).isoformat(timespec="seconds"),
+        "method": f"open-loop, thesis path, mean measured errors, seeds from {CALIBRATION_SEED}",
+        "surfaces": {r.surface: r.to_dict() for r in results},
+    }
+    FilePath(file).write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")

@@ -1,0 +1,351 @@
+"""Physical parameters of the simulated robot, its floors and its sensors.
+
+The plant is written in physical quantities (radii, wheelbase, loads, slip
+stiffness, motor lag), never in the estimator's alpha..psi: the kinematic
+parameters an estimator finds on a simulated floor are an *outcome* of the
+physics. `docs/simulation.md` gives the equations and every preset's values.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, fields, replace
+from importlib import resources
+from typing import Any
+
+from rlsdrive.datatypes import X80PRO, RobotGeometry
+
+__all__ = [
+    "CALIBRATED_FIELDS",
+    "SENSORS",
+    "SURFACES",
+    "X80_PHYSICS",
+    "RobotPhysics",
+    "SensorModel",
+    "Surface",
+    "get_surface",
+    "load_calibration",
+    "surface_names",
+]
+
+GRAVITY = 9.81  # m/s^2
+
+
+def _check(owner: object, minimum: float = 0.0, strict: tuple[str, ...] = ()) -> None:
+    for f in fields(owner):  # type: ignore[arg-type]
+        value = getattr(owner, f.name)
+        if isinstance(value, float | int) and not isinstance(value, bool):
+            if not math.isfinite(value):
+                raise ValueError(f"{type(owner).__name__}.{f.name} must be finite, got {value!r}")
+            if f.name in strict and value <= minimum:
+                raise ValueError(f"{type(owner).__name__}.{f.name} must be > {minimum}, got {value!r}")
+
+
+@dataclass(frozen=True, slots=True)
+class RobotPhysics:
+    """The real robot behind the nominal geometry.
+
+    Attributes
+    ----------
+    geometry : RobotGeometry
+        The nominal geometry the controller believes in.
+    radius_error_right, radius_error_left : float
+        Manufacturing error of each unloaded wheel radius, relative (0.002 = +0.2 %).
+    wheelbase_error : float
+        Relative error of the nominal wheelbase: the true distance between the
+        wheels' mid-planes is b (1 + error).
+    caster_load_share : float
+        Fraction of the weight carried by the caster, in [0, 1).
+    load_imbalance : float
+        Right-wheel load minus left-wheel load over their sum (battery placement).
+    com_offset : float
+        Centre of mass ahead (+) or behind (-) the wheel axle, in m.
+    motor_time_constant : float
+        First-order lag of the wheel-speed loop, in s.
+    max_wheel_acceleration : float
+        Acceleration limit of each wheel, in rad/s^2.
+    encoder_counts : int
+        Encoder counts per wheel revolution; speed commands are whole counts/s.
+    timer_resolution : float
+        Resolution of the motor board's timed commands, in s.
+    """
+
+    geometry: RobotGeometry
+    radius_error_right: float
+    radius_error_left: float
+    wheelbase_error: float
+    caster_load_share: float
+    load_imbalance: float
+    com_offset: float
+    motor_time_constant: float
+    max_wheel_acceleration: float
+    encoder_counts: int
+    timer_resolution: float
+
+    def __post_init__(self) -> None:
+        _check(self, 0.0, ("motor_time_constant", "max_wheel_acceleration", "timer_resolution"))
+        if not 0.0 <= self.caster_load_share < 1.0:
+            raise ValueError(f"caster_load_share must be in [0, 1), got {self.caster_load_share!r}")
+        if not -1.0 < self.load_imbalance < 1.0:
+            raise ValueError(f"load_imbalance must be in (-1, 1), got {self.load_imbalance!r}")
+        if self.encoder_counts <= 0:
+            raise ValueError(f"encoder_counts must be > 0, got {self.encoder_counts!r}")
+
+    def wheel_loads(self) -> tuple[float, float]:
+        """Static normal loads (N_R, N_L) on the drive wheels, in N."""
+        drive = self.geometry.mass * GRAVITY * (1.0 - self.caster_load_share)
+        return 0.5 * drive * (1.0 + self.load_imbalance), 0.5 * drive * (1.0 - self.load_imbalance)
+
+
+@dataclass(frozen=True, slots=True)
+class Surface:
+    """A floor, in the quantities that make a wheel slip.
+
+    Attributes
+    ----------
+    name, description : str
+        Preset name and a line on what it stands for.
+    rolling_resistance : float
+        Rolling-resistance coefficient c_rr (force / normal load); it stands
+        for every steady along-track loss (pile, dust, flexing boards).
+    slip_stiffness : float
+        Longitudinal slip stiffness C_s: traction force / (normal load x slip ratio).
+    turn_resistance : float
+        Scrubbing resistance of a turn, as a longitudinal force per unit load
+        that each wheel must add to turn (caster and contact patches scrub).
+        Calibrated.
+    tyre_asymmetry : float
+        Difference of grip between the two tyres on this floor (tread wear,
+        compound): the right tyre's slip stiffness is C_s (1 - a), the left's
+        C_s (1 + a). Positive a makes the robot curve to the right.
+    compression_stiffness : float
+        Tyre-plus-floor vertical stiffness, in N/m; the loaded radius is
+        r (1 + error) - N / stiffness. Calibrated.
+    contact_spread : float
+        Relative change of the effective wheelbase on this floor (contact
+        patches wider or narrower than the nominal track).
+    lateral_compliance : float
+        Lateral skid velocity per unit lateral acceleration at the axle, in s.
+    irregularity : float
+        Relative standard deviation of the floor's grip and rolling resistance
+        along the path (seams, patches: the seed's "difformités").
+    correlation_length : float
+        Length scale of those irregularities, in m.
+    """
+
+    name: str
+    description: str
+    rolling_resistance: float
+    slip_stiffness: float
+    turn_resistance: float
+    tyre_asymmetry: float
+    compression_stiffness: float
+    contact_spread: float
+    lateral_compliance: float
+    irregularity: float
+    correlation_length: float
+
+    def __post_init__(self) -> None:
+        _check(self, 0.0, ("slip_stiffness", "compression_stiffness", "correlation_length"))
+        if not -0.5 < self.tyre_asymmetry < 0.5:
+            raise ValueError(f"Surface.tyre_asymmetry must be in (-0.5, 0.5), got {self.tyre_asymmetry!r}")
+        for name in ("rolling_resistance", "turn_resistance", "lateral_compliance", "irregularity"):
+            if getattr(self, name) < 0.0:
+                raise ValueError(f"Surface.{name} must be >= 0, got {getattr(self, name)!r}")
+
+
+@dataclass(frozen=True, slots=True)
+class SensorModel:
+    """Indoor positioning system and compass.
+
+    Attributes
+    ----------
+    position_noise : float
+        Standard deviation of the white jitter of each position coordinate, in m.
+    position_bias : float
+        Standard deviation of each coordinate's smooth, position-dependent
+        error (beacon geometry, speed of sound), in m.
+    position_bias_length : float
+        Length scale over which that error changes, in m.
+    position_rate : float
+        Update rate of the positioning system, in Hz.
+    position_latency : float
+        Age of a position sample when it becomes readable, in s.
+    heading_noise : float
+        Standard deviation of a compass reading, in rad.
+    heading_bias : float
+        Standard deviation of the compass's constant bias, drawn once per run, in rad.
+    heading_deviation : float
+        Amplitude of the compass's heading-dependent deviation (soft/hard-iron
+        residual, one cycle per turn), in rad; its phase is drawn once per run.
+    heading_rate : float
+        Update rate of the compass, in Hz.
+    """
+
+    position_noise: float
+    position_bias: float
+    position_bias_length: float
+    position_rate: float
+    position_latency: float
+    heading_noise: float
+    heading_bias: float
+    heading_deviation: float
+    heading_rate: float
+
+    def __post_init__(self) -> None:
+        _check(self, 0.0, ("position_rate", "heading_rate", "position_bias_length"))
+        for f in fields(self):
+            if getattr(self, f.name) < 0.0:
+                raise ValueError(f"SensorModel.{f.name} must be >= 0, got {getattr(self, f.name)!r}")
+
+
+X80_PHYSICS = RobotPhysics(
+    geometry=X80PRO,
+    radius_error_right=0.0855 / 0.0825 - 1.0 + 0.002,
+    radius_error_left=0.0855 / 0.0825 - 1.0 - 0.002,
+    wheelbase_error=0.287 / 0.28 - 1.0,
+    caster_load_share=0.30,
+    load_imbalance=0.08,
+    com_offset=-0.04,
+    motor_time_constant=0.05,
+    max_wheel_acceleration=25.0,
+    encoder_counts=756,
+    timer_resolution=0.001,
+)
+"""The simulated X80Pro.
+
+The team's nominal geometry (r = 0.0825 m, b = 0.28 m) is not the robot's:
+its unloaded wheels have the radius Dr Robot's own driver assumes (0.0855 m),
++/- 0.2 % between right and left, and its wheelbase is that driver's 0.287 m.
+Its battery sits towards the right wheel.
+"""
+
+SENSORS = SensorModel(
+    position_noise=0.003,
+    position_bias=0.01,
+    position_bias_length=1.0,
+    position_rate=16.0,
+    position_latency=0.1,
+    heading_noise=math.radians(0.3),
+    heading_bias=math.radians(0.7),
+    heading_deviation=math.radians(1.0),
+    heading_rate=75.0,
+)
+"""Marvelmind and HMC5883L.
+
+Position: +/-2 cm (2 sigma) of smooth, position-dependent error plus 3 mm of
+jitter, 16 Hz, 100 ms latency. Heading: +/-2 deg in all, mostly a constant
+bias and a deviation curve (calibration residuals), plus 0.3 deg of noise.
+"""
+
+# Values before calibration; `calibration.json` overrides the calibrated fields.
+_BASE_SURFACES = {
+    "carpet": Surface(
+        name="carpet",
+        description="low-pile carpet: soft, grippy, scrubs in turns",
+        rolling_resistance=0.06,
+        slip_stiffness=10.0,
+        turn_resistance=0.2,
+        tyre_asymmetry=0.03,
+        compression_stiffness=1.5e4,
+        contact_spread=0.01,
+        lateral_compliance=0.005,
+        irregularity=0.1,
+        correlation_length=0.4,
+    ),
+    "cement": Surface(
+        name="cement",
+        description="smooth cement: hard, dusty patches and cracks",
+        rolling_resistance=0.03,
+        slip_stiffness=6.0,
+        turn_resistance=0.35,
+        tyre_asymmetry=0.05,
+        compression_stiffness=3.0e4,
+        contact_spread=0.0,
+        lateral_compliance=0.01,
+        irregularity=0.15,
+        correlation_length=0.3,
+    ),
+    "plywood": Surface(
+        name="plywood",
+        description="plywood sheets: slippery varnish, seams, flexing boards",
+        rolling_resistance=0.03,
+        slip_stiffness=4.0,
+        turn_resistance=0.45,
+        tyre_asymmetry=0.08,
+        compression_stiffness=5.0e4,
+        contact_spread=0.0,
+        lateral_compliance=0.015,
+        irregularity=0.2,
+        correlation_length=0.3,
+    ),
+    "ice": Surface(
+        name="ice",
+        description="ice-like: very low grip (the seed's perspective; extrapolated, not calibrated)",
+        rolling_resistance=0.01,
+        slip_stiffness=1.5,
+        turn_resistance=0.12,
+        tyre_asymmetry=0.05,
+        compression_stiffness=5.0e5,
+        contact_spread=0.0,
+        lateral_compliance=0.05,
+        irregularity=0.4,
+        correlation_length=0.5,
+    ),
+    "sand": Surface(
+        name="sand",
+        description="sand-like: deformable, high rolling resistance (extrapolated, not calibrated)",
+        rolling_resistance=0.15,
+        slip_stiffness=3.0,
+        turn_resistance=0.45,
+        tyre_asymmetry=0.05,
+        compression_stiffness=8.0e3,
+        contact_spread=0.04,
+        lateral_compliance=0.03,
+        irregularity=0.3,
+        correlation_length=0.3,
+    ),
+}
+
+CALIBRATED_FIELDS = ("turn_resistance", "compression_stiffness")
+"""The two knobs per floor that `rlsdrive sim calibrate` fits to the seed's open-loop errors:
+how much a turn scrubs, and how far the wheels sink into the floor."""
+
+
+def load_calibration() -> dict[str, Any]:
+    """The stored calibration (``rlsdrive/sim/calibration.json``), or {} if absent."""
+    resource = resources.files("rlsdrive.sim").joinpath("calibration.json")
+    if not resource.is_file():
+        return {}
+    data: dict[str, Any] = json.loads(resource.read_text(encoding="utf-8"))
+    return data
+
+
+def _calibrated_surfaces() -> dict[str, Surface]:
+    calibrated = load_calibration().get("surfaces", {})
+    surfaces = {}
+    for name, base in _BASE_SURFACES.items():
+        knobs = calibrated.get(name, {}).get("parameters", {})
+        values: dict[str, Any] = {k: float(knobs[k]) for k in CALIBRATED_FIELDS if k in knobs}
+        surfaces[name] = replace(base, **values)
+    return surfaces
+
+
+SURFACES: dict[str, Surface] = _calibrated_surfaces()
+"""Surface presets by name: carpet, cement, plywood (calibrated), ice and sand (extrapolated)."""
+
+
+def surface_names() -> tuple[str, ...]:
+    """Names of the surface presets."""
+    return tuple(SURFACES)
+
+
+def get_surface(surface: str | Surface) -> Surface:
+    """A preset by name (or a `Surface` as is); unknown names raise `ValueError`."""
+    if isinstance(surface, Surface):
+        return surface
+    try:
+        return SURFACES[surface]
+    except KeyError:
+        raise ValueError(f"unknown surface {surface!r}; choose from {', '.join(SURFACES)}") from None

@@ -1,0 +1,263 @@
+"""The simulated differential-drive plant: motors, loaded wheels, slip, skid.
+
+State: pose (x, y, theta) and wheel speeds (omega_R, omega_L). Every step dt:
+
+1. Motors: each wheel speed tracks its (count-quantised) command with a
+   first-order lag tau, its rate clipped at the acceleration limit.
+2. Rim speed of each loaded wheel, u_i = rho_i omega_i, with the loaded radius
+   rho_i = r_i (1 + e_i) - N_i / k_c.
+3. Longitudinal force each wheel must transmit: rolling resistance, the
+   inertia of its share of the robot, and the scrubbing resistance of a turn:
+   F_i = c_rr,i N_i sgn(u_i) + (m/2) du_i/dt +/- c_turn N_i tanh(w_kin / w_0).
+4. Slip ratio s_i = F_i / (C_s,i N_i) (linear tyre), ground speed
+   v_i = u_i - s_i |u_i|. The floor field scales c_rr and C_s under each wheel.
+5. Body motion on the effective wheelbase b_e = b (1 + spread):
+   V = (v_R + v_L) / 2, w = (v_R - v_L) / b_e, plus a lateral skid velocity
+   -k_lat (V w + d_cm dw/dt) from the lateral acceleration at the axle.
+6. Exact-arc integration of the pose over dt.
+
+See `docs/simulation.md` for the derivation and the preset values.
+"""
+
+from __future__ import annotations
+
+import math
+from bisect import bisect_right
+
+from rlsdrive.datatypes import Pose, WheelSpeeds
+from rlsdrive.sim.floor import FloorField
+from rlsdrive.sim.models import RobotPhysics, Surface
+
+__all__ = ["Plant"]
+
+_SETTLED = 0.01  # rad/s: a wheel slower than this after a stop is at rest
+_MAX_SETTLE = 5.0  # s: a stop that takes longer than this is a simulator fault
+_TURN_RATE_SCALE = 0.2  # rad/s: yaw rate at which the turn scrub is fully developed
+_MAX_SLIP = 0.9
+
+
+class Plant:
+    """Integrates the robot's true motion on one floor.
+
+    Parameters
+    ----------
+    physics : RobotPhysics
+        The real robot.
+    surface : Surface
+        The floor.
+    floor : FloorField or None
+        The floor's irregularities; None for a perfectly uniform floor.
+    start : Pose
+        True start pose.
+    step : float
+        Integration step, in s.
+    """
+
+    def __init__(
+        self,
+        physics: RobotPhysics,
+        surface: Surface,
+        floor: FloorField | None,
+        start: Pose,
+        step: float = 0.005,
+    ) -> None:
+        if not (step > 0.0 and math.isfinite(step)):
+            raise ValueError(f"step must be > 0, got {step!r} s")
+        g = physics.geometry
+        self.physics = physics
+        self.surface = surface
+        self._floor = floor
+        self._step = step
+        load_right, load_left = physics.wheel_loads()
+        self._loads = (load_right, load_left)
+        self.loaded_radii = (
+            g.wheel_radius_right * (1.0 + physics.radius_error_right)
+            - load_right / surface.compression_stiffness,
+            g.wheel_radius_left * (1.0 + physics.radius_error_left)
+            - load_left / surface.compression_stiffness,
+        )
+        self.effective_wheelbase = (
+            g.wheelbase * (1.0 + physics.wheelbase_error) * (1.0 + surface.contact_spread)
+        )
+        self._quantum = 2.0 * math.pi / physics.encoder_counts  # rad/s per count/s
+        self._x, self._y, self._theta = start.x, start.y, start.theta
+        self._w_right = 0.0
+        self._w_left = 0.0
+        self._yaw_rate = 0.0
+        self.time = 0.0
+        self.times: list[float] = [0.0]
+        self.xs: list[float] = [start.x]
+        self.ys: list[float] = [start.y]
+        self.thetas: list[float] = [start.theta]
+
+    @property
+    def pose(self) -> Pose:
+        """The true pose now."""
+        return Pose(self._x, self._y, self._theta)
+
+    @property
+    def wheel_speeds(self) -> WheelSpeeds:
+        """The true wheel speeds now, in rad/s."""
+        return WheelSpeeds(self._w_right, self._w_left)
+
+    @property
+    def at_rest(self) -> bool:
+        """True when both wheels are stopped."""
+        return self._w_right == 0.0 and self._w_left == 0.0
+
+    def quantise(self, wheels: WheelSpeeds) -> WheelSpeeds:
+        """The speeds the motor board really runs: whole encoder counts per second."""
+        q = self._quantum
+        return WheelSpeeds(round(wheels.right / q) * q, round(wheels.left / q) * q)
+
+    def hold(self, wheels: WheelSpeeds, duration: float) -> None:
+        """Command `wheels` (rad/s) for `duration` s (the board's timer resolution)."""
+        tick = self.physics.timer_resolution
+        remaining = max(round(duration / tick), 1) * tick
+        target = self.quantise(wheels)
+        while remaining > 1e-12:
+            dt = min(self._step, remaining)
+            self._advance(target.right, target.left, dt)
+            remaining -= dt
+
+    def stop(self) -> None:
+        """Command zero and integrate until both wheels are at rest."""
+        elapsed = 0.0
+        while not self.at_rest:
+            self._advance(0.0, 0.0, self._step)
+            elapsed += self._step
+            if elapsed > _MAX_SETTLE:
+                raise RuntimeError("the simulated wheels did not stop within 5 s")
+
+    def wait(self, duration: float) -> None:
+        """Let time pass with the robot at rest."""
+        if not self.at_rest:
+            raise RuntimeError("wait() needs the robot at rest; call stop() first")
+        self.time += duration
+        self._log()
+
+    def place(self, pose: Pose) -> None:
+        """Put the (stopped) robot at `pose`, as an operator would."""
+        if not self.at_rest:
+            raise RuntimeError("place() needs the robot at rest; call stop() first")
+        self._x, self._y, self._theta = pose.x, pose.y, pose.theta
+        self._log()
+
+    def pose_at(self, t: float) -> Pose:
+        """True pose at time `t` (s) from the log, linearly interpolated."""
+        times = self.times
+        i = bisect_right(times, t)
+        if i == 0:
+            return Pose(self.xs[0], self.ys[0], self.thetas[0])
+        if i >= len(times):
+            return self.pose
+        t0, t1 = times[i - 1], times[i]
+        a = 0.0 if t1 <= t0 else (t - t0) / (t1 - t0)
+        th0, th1 = self.thetas[i - 1], self.thetas[i]
+        dth = math.remainder(th1 - th0, 2.0 * math.pi)
+        return Pose(
+            self.xs[i - 1] + a * (self.xs[i] - self.xs[i - 1]),
+            self.ys[i - 1] + a * (self.ys[i] - self.ys[i - 1]),
+            th0 + a * dth,
+        )
+
+    def _log(self) -> None:
+        self.times.append(self.time)
+        self.xs.append(self._x)
+        self.ys.append(self._y)
+        self.thetas.append(self._theta)
+
+    def _motor(self, speed: float, command: float, dt: float) -> float:
+        tau = self.physics.motor_time_constant
+        limit = self.physics.max_wheel_acceleration
+        error = command - speed
+        if abs(error) > limit * tau:
+            # Rate-limited: ramp at the acceleration limit without passing the lag's knee.
+            ramp = limit * dt
+            knee = error - math.copysign(limit * tau, error)
+            if abs(knee) >= ramp:
+                return speed + math.copysign(ramp, error)
+            used = abs(knee) / limit
+            speed += knee
+            dt -= used
+            error = command - speed
+        # First-order lag, integrated exactly.
+        speed = command - error * math.exp(-dt / tau)
+        if command == 0.0 and abs(speed) < _SETTLED:
+            speed = 0.0
+        return speed
+
+    def _advance(self, command_right: float, command_left: float, dt: float) -> None:
+        s = self.surface
+        rho_r, rho_l = self.loaded_radii
+        n_r, n_l = self._loads
+        half_mass = 0.5 * self.physics.geometry.mass
+        b_e = self.effective_wheelbase
+
+        w_r0, w_l0 = self._w_right, self._w_left
+        w_r1 = self._motor(w_r0, command_right, dt)
+        w_l1 = self._motor(w_l0, command_left, dt)
+        self._w_right, self._w_left = w_r1, w_l1
+        # Mean rim speeds over the step and rim accelerations.
+        u_r = 0.5 * rho_r * (w_r0 + w_r1)
+        u_l = 0.5 * rho_l * (w_l0 + w_l1)
+        a_r = rho_r * (w_r1 - w_r0) / dt
+        a_l = rho_l * (w_l1 - w_l0) / dt
+
+        # Floor under each wheel.
+        c_rr_r = c_rr_l = s.rolling_resistance
+        stiff_r = s.slip_stiffness * (1.0 - s.tyre_asymmetry)
+        stiff_l = s.slip_stiffness * (1.0 + s.tyre_asymmetry)
+        if self._floor is not None and s.irregularity > 0.0:
+            half = 0.5 * b_e
+            sin_t, cos_t = math.sin(self._theta), math.cos(self._theta)
+            f_r = s.irregularity * self._floor(self._x + half * sin_t, self._y - half * cos_t)
+            f_l = s.irregularity * self._floor(self._x - half * sin_t, self._y + half * cos_t)
+            c_rr_r *= max(0.0, 1.0 + f_r)
+            c_rr_l *= max(0.0, 1.0 + f_l)
+            stiff_r *= max(0.2, 1.0 - f_r)
+            stiff_l *= max(0.2, 1.0 - f_l)
+
+        # Longitudinal force each wheel transmits.
+        scrub = s.turn_resistance * math.tanh((u_r - u_l) / b_e / _TURN_RATE_SCALE)
+        force_r = _sign(u_r) * c_rr_r * n_r + half_mass * a_r + scrub * n_r
+        force_l = _sign(u_l) * c_rr_l * n_l + half_mass * a_l - scrub * n_l
+        # Linear tyre: slip ratio s = F / (C_s N); ground speed v = u - s |u|.
+        slip_r = max(-_MAX_SLIP, min(_MAX_SLIP, force_r / (stiff_r * n_r)))
+        slip_l = max(-_MAX_SLIP, min(_MAX_SLIP, force_l / (stiff_l * n_l)))
+        v_r = u_r - slip_r * abs(u_r)
+        v_l = u_l - slip_l * abs(u_l)
+
+        linear = 0.5 * (v_r + v_l)
+        yaw_rate = (v_r - v_l) / b_e
+        yaw_accel = (yaw_rate - self._yaw_rate) / dt
+        self._yaw_rate = yaw_rate
+        # Lateral skid from the lateral acceleration at the axle.
+        lateral = -s.lateral_compliance * (linear * yaw_rate + self.physics.com_offset * yaw_accel)
+
+        # Exact arc for the forward motion, lateral skid along the mid heading.
+        turn = yaw_rate * dt
+        theta = self._theta
+        mid = theta + 0.5 * turn
+        if abs(turn) < 1e-9:
+            dx = linear * dt * math.cos(mid)
+            dy = linear * dt * math.sin(mid)
+        else:
+            radius = linear / yaw_rate
+            dx = radius * (math.sin(theta + turn) - math.sin(theta))
+            dy = -radius * (math.cos(theta + turn) - math.cos(theta))
+        dx -= lateral * dt * math.sin(mid)
+        dy += lateral * dt * math.cos(mid)
+        self._x += dx
+        self._y += dy
+        self._theta = math.remainder(theta + turn, 2.0 * math.pi)
+        self.time += dt
+        self._log()
+
+
+def _sign(value: float) -> float:
+    if value > 1e-9:
+        return 1.0
+    if value < -1e-9:
+        return -1.0
+    return 0.0
