@@ -1,0 +1,49 @@
+"""rlsdrive: adaptive motion control of differential-drive robots on real floors.
+
+The seed's method (online RLS estimation of the kinematic parameters
+{alpha, beta, gamma, psi}, wheel commands from the corrected model), the
+navigation baselines it is compared with, and a physical simulator of the
+Dr Robot X80Pro on carpet, cement and plywood.
+"""
+
+from rlsdrive.control.turn_and_go import Method
+from rlsdrive.datatypes import (
+    X80PRO,
+    BodyVelocity,
+    DriveCommand,
+    KinematicParams,
+    MotionSample,
+    Point,
+    Pose,
+    RobotGeometry,
+    WheelSpeeds,
+)
+from rlsdrive.experiments.config import ExperimentConfig
+from rlsdrive.experiments.metrics import ErrorMetrics, RunMetrics, evaluate
+from rlsdrive.experiments.record import RunRecord
+from rlsdrive.experiments.runner import run_experiment
+from rlsdrive.paths import Path, load_path, thesis_path
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "X80PRO",
+    "BodyVelocity",
+    "DriveCommand",
+    "ErrorMetrics",
+    "ExperimentConfig",
+    "KinematicParams",
+    "Method",
+    "MotionSample",
+    "Path",
+    "Point",
+    "Pose",
+    "RobotGeometry",
+    "RunMetrics",
+    "RunRecord",
+    "WheelSpeeds",
+    "evaluate",
+    "load_path",
+    "run_experiment",
+    "thesis_path",
+]

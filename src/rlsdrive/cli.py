@@ -1,0 +1,329 @@
+"""The ``rlsdrive`` command line.
+
+Bad input (unknown surface or method, malformed path file, non-positive
+counts) prints one line naming the problem and exits with status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from collections.abc import Sequence
+from datetime import datetime
+from pathlib import Path as FilePath
+from typing import Any, NoReturn
+
+from tqdm import tqdm
+
+from rlsdrive.control.turn_and_go import Method
+from rlsdrive.experiments.config import ExperimentConfig
+from rlsdrive.paths import Path, PathFileError, command_series, get_path, reference_poses
+from rlsdrive.sim.models import SURFACES, get_surface
+
+__all__ = ["main"]
+
+DEFAULT_RUNS = 50
+
+
+class UsageError(Exception):
+    """Bad command-line input: reported in one line, exit status 2."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> NoReturn:
+        raise UsageError(message)
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (value > 0 and math.isfinite(value)):
+        raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
+    return value
+
+
+def _surfaces(text: str) -> list[str]:
+    names = [s.strip() for s in text.split(",") if s.strip()]
+    if not names:
+        raise argparse.ArgumentTypeError("give at least one surface")
+    for name in names:
+        if name not in SURFACES:
+            raise argparse.ArgumentTypeError(f"unknown surface {name!r}; choose from {', '.join(SURFACES)}")
+    return names
+
+
+def _methods(text: str) -> list[str]:
+    names = [s.strip() for s in text.split(",") if s.strip()]
+    if not names:
+        raise argparse.ArgumentTypeError("give at least one method")
+    choices = [str(m) for m in Method]
+    for name in names:
+        if name not in choices:
+            raise argparse.ArgumentTypeError(f"unknown method {name!r}; choose from {', '.join(choices)}")
+    return names
+
+
+def _path(text: str) -> Path:
+    try:
+        return get_path(text)
+    except PathFileError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
+
+
+def _default_out() -> FilePath:
+    return FilePath("runs") / datetime.now().strftime("%Y%m%d-%H%M%S")
+
+
+def _build_parser() -> _Parser:
+    parser = _Parser(
+        prog="rlsdrive",
+        description="Adaptive motion control of a differential-drive robot (RLS on kinematic parameters).",
+    )
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    compare = commands.add_parser("compare", help="the seed's comparison on the simulated robot")
+    compare.add_argument(
+        "--surfaces",
+        type=_surfaces,
+        default=["carpet", "cement", "plywood"],
+        help="comma-separated floors (default: carpet,cement,plywood)",
+    )
+    compare.add_argument(
+        "--methods",
+        type=_methods,
+        default=["open-loop", "feedback", "rls"],
+        help="comma-separated methods (default: open-loop,feedback,rls)",
+    )
+    compare.add_argument(
+        "--runs",
+        type=_positive_int,
+        default=DEFAULT_RUNS,
+        help=f"seeded runs per method and floor (default: {DEFAULT_RUNS})",
+    )
+    compare.add_argument("--seed", type=int, default=0, help="seed of run 0; run k uses seed+k (default: 0)")
+    compare.add_argument("--path", type=_path, default=None, help="built-in path name or .csv/.toml file")
+    compare.add_argument(
+        "--out", type=FilePath, default=None, help="output folder (default: runs/<timestamp>)"
+    )
+    compare.add_argument("--json", type=FilePath, default=None, help="also write results.json here")
+    compare.add_argument(
+        "--jobs", type=_positive_int, default=None, help="worker processes (default: all CPUs)"
+    )
+    compare.add_argument("--no-records", action="store_true", help="do not write one record file per run")
+
+    run = commands.add_parser("run", help="one run on the simulated robot")
+    run.add_argument("--method", type=_methods, default=["rls"], help="navigation method (default: rls)")
+    run.add_argument("--surface", type=_surfaces, default=["carpet"], help="floor (default: carpet)")
+    run.add_argument("--seed", type=int, default=0, help="simulator seed (default: 0)")
+    run.add_argument("--path", type=_path, default=None, help="built-in path name or .csv/.toml file")
+    run.add_argument("--out", type=FilePath, default=None, help="output folder (default: runs/<timestamp>)")
+
+    paths = commands.add_parser("paths", help="show paths")
+    paths_commands = paths.add_subparsers(dest="paths_command", required=True, parser_class=_Parser)
+    show = paths_commands.add_parser("show", help="waypoints, reference poses and command series of a path")
+    show.add_argument("path", type=_path, help="built-in path name (thesis) or .csv/.toml file")
+
+    sim = commands.add_parser("sim", help="the simulated floors")
+    sim_commands = sim.add_subparsers(dest="sim_command", required=True, parser_class=_Parser)
+    sim_commands.add_parser("surfaces", help="list the floor presets and their parameters")
+    calibrate = sim_commands.add_parser("calibrate", help="re-fit the floors to the seed's open-loop errors")
+    calibrate.add_argument("--surfaces", type=_surfaces, default=["carpet", "cement", "plywood"])
+    calibrate.add_argument("--seeds", type=_positive_int, default=200, help="runs per trial (default: 200)")
+    calibrate.add_argument("--jobs", type=_positive_int, default=None)
+    calibrate.add_argument(
+        "--write",
+        action="store_true",
+        help="store the result in the package's sim/calibration.json",
+    )
+    return parser
+
+
+def _advance(bar: tqdm[Any]) -> None:
+    bar.update(1)
+
+
+def _cmd_compare(args: argparse.Namespace) -> int:
+    from rlsdrive.experiments.compare import compare
+    from rlsdrive.experiments.export import write_comparison, write_json
+    from rlsdrive.experiments.tables import convergence_table, error_table
+
+    out: FilePath = args.out or _default_out()
+    total = len(args.surfaces) * len(args.methods) * args.runs
+    with tqdm(total=total, desc="runs", unit="run", file=sys.stderr, disable=None) as bar:
+        comparison = compare(
+            args.surfaces,
+            args.methods,
+            args.runs,
+            args.seed,
+            args.path,
+            jobs=args.jobs,
+            progress=lambda: _advance(bar),
+        )
+    print(
+        f"path {comparison.path.name}: {args.runs} runs per method and floor, seeds "
+        f"{args.seed}..{args.seed + args.runs - 1}; mean [95 % CI]"
+    )
+    for surface in comparison.surfaces:
+        print(f"\n{surface}: mean errors (eq. 4.1)")
+        print(error_table(comparison, surface))
+        if "open-loop" in comparison.methods and len(comparison.methods) > 1:
+            print(f"\n{surface}: convergence to the final pose against open loop, % (eq. 4.2)")
+            print(convergence_table(comparison, surface))
+    files = write_comparison(comparison, out, records=not args.no_records)
+    if args.json:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        write_json(comparison, args.json)
+    print(
+        f"\nwrote {out}/: report.md, results.json, results.csv, results.xlsx, figures/"
+        + ("" if args.no_records else ", records/")
+    )
+    print(f"report: {files['report']}")
+    return 0
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from rlsdrive.experiments import plots
+    from rlsdrive.experiments.metrics import evaluate
+    from rlsdrive.experiments.simulate import simulate
+
+    method, surface = args.method[0], args.surface[0]
+    if len(args.method) > 1 or len(args.surface) > 1:
+        raise UsageError("run takes one --method and one --surface")
+    record, robot = simulate(method, surface, args.seed, args.path, config=ExperimentConfig())
+    metrics = evaluate(record)
+    out: FilePath = args.out or _default_out()
+    out.mkdir(parents=True, exist_ok=True)
+    record.save(out / "record.jsonl")
+    _, xs, ys, _ = robot.trajectory
+    plots.trajectory_figure(record, (xs, ys)).savefig(out / "trajectory.png", dpi=110)
+    plots.run_errors_figure(record).savefig(out / "errors.png", dpi=110)
+    plots.estimates_figure(record).savefig(out / "estimates.png", dpi=110)
+    print(
+        f"{method} on {surface}, seed {args.seed}: {len(record.segments)} segments, "
+        f"{record.segments[-1].t_end:.1f} s simulated"
+    )
+    for kind, m in (("measured", metrics.measured), ("true", metrics.true)):
+        if m is None:
+            continue
+        print(
+            f"  {kind:8s} mean error {m.mean_position_error_m:.3f} m, {m.mean_orientation_error_deg:.2f} deg;"
+            f" final {m.final_position_error_m:.3f} m, {m.final_orientation_error_deg:.2f} deg;"
+            f" kinetic energy {m.kinetic_energy_j:.3f} J"
+        )
+    if record.estimates:
+        p = record.estimates[-1][1]
+        print(
+            f"  final estimate alpha={p.alpha:.4f} beta={p.beta:.4f} gamma={p.gamma:.4f} psi={p.psi:.4f}"
+            f" ({len(record.estimates)} updates)"
+        )
+    print(f"wrote {out}/: record.jsonl, trajectory.png, errors.png, estimates.png")
+    return 0
+
+
+def _cmd_paths_show(args: argparse.Namespace) -> int:
+    path: Path = args.path
+    poses = reference_poses(path)
+    print(
+        f"path {path.name}: {len(path.waypoints)} waypoints, {path.length:.3f} m, "
+        f"start heading {math.degrees(path.start_heading):.1f} deg"
+    )
+    print(f"{'i':>3} {'x [m]':>8} {'y [m]':>8} {'theta_ref [deg]':>16}")
+    for i, pose in enumerate(poses):
+        print(f"{i:>3} {pose.x:>8.3f} {pose.y:>8.3f} {math.degrees(pose.theta):>16.1f}")
+    config = ExperimentConfig()
+    print(
+        f"\ncommand series C_vit (V_ref = {config.linear_speed} m/s, "
+        f"thetadot_ref = {config.angular_speed:.4f} rad/s)"
+    )
+    print(f"{'k':>3} {'kind':<12} {'to':>3} {'V [m/s]':>8} {'thetadot [rad/s]':>17} {'dt [s]':>8}")
+    for k, c in enumerate(command_series(path, config.linear_speed, config.angular_speed)):
+        print(
+            f"{k:>3} {c.kind!s:<12} {c.target:>3} {c.velocity.linear:>8.3f} "
+            f"{c.velocity.angular:>17.4f} {c.duration:>8.4f}"
+        )
+    return 0
+
+
+def _cmd_sim_surfaces(_: argparse.Namespace) -> int:
+    from dataclasses import fields
+
+    names = list(SURFACES)
+    params = [f.name for f in fields(get_surface(names[0])) if f.name not in ("name", "description")]
+    width = max(len(p) for p in params)
+    print(f"{'':{width}}  " + "  ".join(f"{n:>10}" for n in names))
+    for p in params:
+        print(f"{p:{width}}  " + "  ".join(f"{getattr(SURFACES[n], p):>10.4g}" for n in names))
+    for n in names:
+        print(f"{n}: {SURFACES[n].description}")
+    return 0
+
+
+def _cmd_sim_calibrate(args: argparse.Namespace) -> int:
+    from importlib import resources
+
+    from rlsdrive.experiments.floor_calibration import calibrate_floor, write_calibration
+
+    results = []
+    for name in args.surfaces:
+        if name not in ("carpet", "cement", "plywood"):
+            raise UsageError(f"surface {name!r} has no seed figures to calibrate against")
+        results.append(calibrate_floor(name, args.seeds, args.jobs, log=lambda s: print(s, file=sys.stderr)))
+    print(
+        f"{'surface':<8} {'position [m] target':>20} {'achieved':>9} {'dev':>7} "
+        f"{'orientation [deg] target':>25} {'achieved':>9} {'dev':>7}  parameters"
+    )
+    for r in results:
+        knobs = ", ".join(f"{k}={v:.6g}" for k, v in r.parameters.items())
+        print(
+            f"{r.surface:<8} {r.target_position_m:>20.3f} {r.achieved_position_m:>9.4f} "
+            f"{r.position_deviation:>+7.1%} {r.target_orientation_deg:>25.2f} "
+            f"{r.achieved_orientation_deg:>9.3f} {r.orientation_deviation:>+7.1%}  {knobs}"
+        )
+    if args.write:
+        target = FilePath(str(resources.files("rlsdrive.sim").joinpath("calibration.json")))
+        write_calibration(results, target)
+        print(f"wrote {target}")
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``rlsdrive`` command."""
+    parser = _build_parser()
+    try:
+        args = parser.parse_args(argv)
+        if args.command == "compare":
+            return _cmd_compare(args)
+        if args.command == "run":
+            return _cmd_run(args)
+        if args.command == "paths":
+            return _cmd_paths_show(args)
+        if args.sim_command == "surfaces":
+            return _cmd_sim_surfaces(args)
+        return _cmd_sim_calibrate(args)
+    except UsageError as error:
+        print(f"rlsdrive: error: {error}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:
+        # The reader (head, less) went away: not an error of ours.
+        sys.stderr.close()
+        return 0
+    except KeyboardInterrupt:
+        print("rlsdrive: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

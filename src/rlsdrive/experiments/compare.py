@@ -1,0 +1,180 @@
+"""The seed's comparison: every method on every floor, many seeded runs each.
+
+Run k of every method on every floor uses the simulator seed ``seed + k``:
+the same floor irregularities, compass bias and sensor-noise streams, so the
+methods are compared on paired runs (common random numbers).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from rlsdrive.control.turn_and_go import Method
+from rlsdrive.experiments.batch import RunSpec, run_batch
+from rlsdrive.experiments.config import ExperimentConfig
+from rlsdrive.experiments.metrics import ErrorMetrics, RunMetrics, evaluate
+from rlsdrive.experiments.record import RunRecord
+from rlsdrive.experiments.stats import Estimate, bootstrap_ci, mean_ci
+from rlsdrive.paths import Path, thesis_path
+from rlsdrive.sim.models import get_surface
+
+__all__ = ["METRICS", "Comparison", "MethodResult", "compare"]
+
+SCHEMA = 1
+
+METRICS = (
+    "mean_position_error_m",
+    "mean_orientation_error_deg",
+    "final_position_error_m",
+    "final_orientation_error_deg",
+    "convergence_position_pct",
+    "convergence_orientation_pct",
+    "kinetic_energy_j",
+)
+"""The metric names of results.json, in order."""
+
+_SCALARS = [m for m in METRICS if not m.startswith("convergence")]
+_CONVERGENCE = {
+    "convergence_position_pct": "final_position_error_m",
+    "convergence_orientation_pct": "final_orientation_error_deg",
+}
+
+
+@dataclass(frozen=True, slots=True)
+class MethodResult:
+    """All runs of one method on one floor, and their statistics."""
+
+    surface: str
+    method: str
+    records: tuple[RunRecord, ...]
+    metrics: tuple[RunMetrics, ...]
+    measured: dict[str, Estimate | None]
+    true: dict[str, Estimate | None]
+
+    def per_run(self, kind: str) -> list[ErrorMetrics]:
+        """The per-run metrics, ``kind`` = ``measured`` or ``true``."""
+        if kind == "measured":
+            return [m.measured for m in self.metrics]
+        return [m.true for m in self.metrics if m.true is not None]
+
+
+@dataclass(frozen=True, slots=True)
+class Comparison:
+    """The whole comparison."""
+
+    path: Path
+    runs: int
+    seed: int
+    surfaces: tuple[str, ...]
+    methods: tuple[str, ...]
+    results: dict[tuple[str, str], MethodResult]
+
+    def result(self, surface: str, method: str) -> MethodResult:
+        """One (floor, method) cell."""
+        return self.results[(surface, method)]
+
+    def to_json_dict(self) -> dict[str, Any]:
+        """The results.json contract (see docs/results.md)."""
+        rows = []
+        for surface in self.surfaces:
+            for method in self.methods:
+                r = self.result(surface, method)
+                rows.append(
+                    {
+                        "surface": surface,
+                        "method": method,
+                        "runs": len(r.records),
+                        "measured": {k: _estimate_dict(r.measured[k]) for k in METRICS},
+                        "true": {k: _estimate_dict(r.true[k]) for k in METRICS},
+                    }
+                )
+        return {
+            "schema": SCHEMA,
+            "path": self.path.name,
+            "runs": self.runs,
+            "seed": self.seed,
+            "rows": rows,
+        }
+
+
+def _estimate_dict(e: Estimate | None) -> dict[str, Any] | None:
+    return None if e is None else e.to_dict()
+
+
+def _statistics(
+    metrics: Sequence[ErrorMetrics], reference: Sequence[ErrorMetrics] | None
+) -> dict[str, Estimate | None]:
+    out: dict[str, Estimate | None] = {}
+    for name in _SCALARS:
+        out[name] = mean_ci([m.scalars()[name] for m in metrics])
+    for name, final in _CONVERGENCE.items():
+        if reference is None:
+            out[name] = None
+            continue
+        ours = np.array([m.scalars()[final] for m in metrics])
+        theirs = np.array([m.scalars()[final] for m in reference])
+
+        def convergence(
+            idx: NDArray[np.intp],
+            ours: NDArray[np.float64] = ours,
+            theirs: NDArray[np.float64] = theirs,
+        ) -> float:
+            # %C = (E_f(open loop) - E_f(method)) / E_f(open loop) * 100  (eq. 4.2)
+            base = float(theirs[idx].mean())
+            return (base - float(ours[idx].mean())) / base * 100.0
+
+        out[name] = bootstrap_ci(convergence, len(ours))
+    return out
+
+
+def compare(
+    surfaces: Sequence[str] = ("carpet", "cement", "plywood"),
+    methods: Sequence[str] = ("open-loop", "feedback", "rls"),
+    runs: int = 50,
+    seed: int = 0,
+    path: Path | None = None,
+    config: ExperimentConfig | None = None,
+    jobs: int | None = None,
+    progress: Callable[[], None] | None = None,
+) -> Comparison:
+    """Run every method on every floor `runs` times and summarise.
+
+    Convergence %C is computed against ``open-loop`` on the same floor from
+    the mean final errors over the runs (eq. 4.2), with a paired bootstrap
+    interval; it is None for open loop itself and when open loop is not among
+    `methods`.
+    """
+    if runs < 1:
+        raise ValueError(f"runs must be >= 1, got {runs}")
+    for name in surfaces:
+        get_surface(name)
+    methods = [str(Method(m)) for m in methods]
+    if not surfaces or not methods:
+        raise ValueError("give at least one surface and one method")
+    path = path or thesis_path()
+    config = config or ExperimentConfig()
+    cells = [(s, m) for s in surfaces for m in methods]
+    specs = [RunSpec(m, s, seed + k, path, config) for s, m in cells for k in range(runs)]
+    records = run_batch(specs, jobs, progress)
+    by_cell = {cell: records[i * runs : (i + 1) * runs] for i, cell in enumerate(cells)}
+    all_metrics = {cell: [evaluate(r) for r in recs] for cell, recs in by_cell.items()}
+    results: dict[tuple[str, str], MethodResult] = {}
+    for surface, method in cells:
+        metrics = all_metrics[(surface, method)]
+        reference = all_metrics.get((surface, "open-loop")) if method != "open-loop" else None
+        measured_ref = None if reference is None else [m.measured for m in reference]
+        measured = _statistics([m.measured for m in metrics], measured_ref)
+        true_runs = [m.true for m in metrics if m.true is not None]
+        true_ref = None if reference is None else [m.true for m in reference if m.true is not None]
+        true: dict[str, Estimate | None] = (
+            _statistics(true_runs, true_ref) if true_runs else dict.fromkeys(METRICS)
+        )
+        results[(surface, method)] = MethodResult(
+            surface, method, tuple(by_cell[(surface, method)]), tuple(metrics), measured, true
+        )
+    return Comparison(path, runs, seed, tuple(surfaces), tuple(methods), results)

@@ -1,0 +1,220 @@
+"""Writing a comparison to disk: results.json, results.csv, results.xlsx, records, figures, report."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path as FilePath
+
+from openpyxl import Workbook
+from openpyxl.styles import Font
+
+from rlsdrive.experiments import plots
+from rlsdrive.experiments.compare import METRICS, Comparison
+from rlsdrive.experiments.tables import convergence_table, error_table
+from rlsdrive.paths import reference_poses
+
+__all__ = ["write_comparison", "write_csv", "write_json", "write_report", "write_xlsx"]
+
+_FIGURES = {
+    "positions": plots.positions_figure,
+    "orientations": plots.orientations_figure,
+    "position_errors": plots.position_errors_figure,
+    "orientation_errors": plots.orientation_errors_figure,
+}
+
+
+def write_json(comparison: Comparison, file: FilePath) -> None:
+    """The results.json contract (docs/results.md)."""
+    file.write_text(json.dumps(comparison.to_json_dict(), indent=2, allow_nan=False) + "\n", encoding="utf-8")
+
+
+def _summary_rows(comparison: Comparison) -> tuple[list[str], list[list[object]]]:
+    header = ["surface", "method", "runs", "kind"]
+    for metric in METRICS:
+        header += [metric, f"{metric}_ci95_low", f"{metric}_ci95_high"]
+    rows: list[list[object]] = []
+    for surface in comparison.surfaces:
+        for method in comparison.methods:
+            r = comparison.result(surface, method)
+            for kind, stats in (("measured", r.measured), ("true", r.true)):
+                row: list[object] = [surface, method, len(r.records), kind]
+                for metric in METRICS:
+                    e = stats[metric]
+                    row += [None, None, None] if e is None else [e.mean, e.ci95[0], e.ci95[1]]
+                rows.append(row)
+    return header, rows
+
+
+def write_csv(comparison: Comparison, file: FilePath) -> None:
+    """One row per (surface, method, measured/true): every metric's mean and 95 % CI."""
+    header, rows = _summary_rows(comparison)
+    with file.open("w", newline="", encoding="utf-8") as stream:
+        writer = csv.writer(stream)
+        writer.writerow(header)
+        for row in rows:
+            writer.writerow(["" if v is None else v for v in row])
+
+
+def write_xlsx(comparison: Comparison, file: FilePath) -> None:
+    """An Excel workbook: summary, one row per run, one row per waypoint of every run."""
+    book = Workbook()
+    summary = book.active
+    assert summary is not None
+    summary.title = "summary"
+    header, rows = _summary_rows(comparison)
+    summary.append(header)
+    for row in rows:
+        summary.append(row)
+    runs = book.create_sheet("runs")
+    scalar_names = list(
+        comparison.result(comparison.surfaces[0], comparison.methods[0]).metrics[0].measured.scalars()
+    )
+    runs.append(
+        [
+            "surface",
+            "method",
+            "seed",
+            *[f"measured_{n}" for n in scalar_names],
+            *[f"true_{n}" for n in scalar_names],
+        ]
+    )
+    waypoints = book.create_sheet("waypoints")
+    waypoints.append(
+        [
+            "surface",
+            "method",
+            "seed",
+            "waypoint",
+            "x_ref_m",
+            "y_ref_m",
+            "theta_ref_deg",
+            "x_measured_m",
+            "y_measured_m",
+            "theta_measured_deg",
+            "x_true_m",
+            "y_true_m",
+            "theta_true_deg",
+            "position_error_m",
+            "orientation_error_deg",
+        ]
+    )
+    for surface in comparison.surfaces:
+        for method in comparison.methods:
+            result = comparison.result(surface, method)
+            for record, metrics in zip(result.records, result.metrics, strict=True):
+                true_values = (
+                    list(metrics.true.scalars().values()) if metrics.true else [None] * len(scalar_names)
+                )
+                runs.append(
+                    [
+                        surface,
+                        method,
+                        record.header.seed,
+                        *metrics.measured.scalars().values(),
+                        *true_values,
+                    ]
+                )
+                refs = reference_poses(record.header.path)
+                for w in record.waypoints[1:]:
+                    ref = refs[w.index]
+                    t = w.true
+                    waypoints.append(
+                        [
+                            surface,
+                            method,
+                            record.header.seed,
+                            w.index,
+                            ref.x,
+                            ref.y,
+                            math.degrees(ref.theta),
+                            w.measured.x,
+                            w.measured.y,
+                            math.degrees(w.measured.theta),
+                            t.x if t else None,
+                            t.y if t else None,
+                            math.degrees(t.theta) if t else None,
+                            metrics.measured.position_errors[w.index - 1],
+                            math.degrees(metrics.measured.orientation_errors[w.index - 1]),
+                        ]
+                    )
+    for sheet in (summary, runs, waypoints):
+        for cell in sheet[1]:
+            cell.font = Font(bold=True)
+        sheet.freeze_panes = "A2"
+    book.save(file)
+
+
+def write_report(comparison: Comparison, directory: FilePath, figures: dict[str, list[str]]) -> FilePath:
+    """A one-page Markdown report embedding the tables and figures."""
+    lines = [
+        "# rlsdrive comparison",
+        "",
+        f"Path `{comparison.path.name}` ({comparison.path.length:.1f} m, "
+        f"{len(comparison.path.waypoints)} waypoints); {comparison.runs} runs per method and floor, "
+        f"simulator seeds {comparison.seed}..{comparison.seed + comparison.runs - 1} "
+        "(paired across methods).",
+        "",
+        "Values are means over the runs with their 95 % confidence intervals; *measured* is what",
+        "the simulated positioning system and compass saw (comparable with the seed), *true* is",
+        "what the simulated robot really did. The seed's figures are single runs on the real robot.",
+        "",
+    ]
+    for surface in comparison.surfaces:
+        lines += [
+            f"## {surface}",
+            "",
+            "Mean errors (eq. 4.1)",
+            "",
+            error_table(comparison, surface, True),
+            "",
+        ]
+        if "open-loop" in comparison.methods and len(comparison.methods) > 1:
+            lines += [
+                "Convergence to the final pose against open loop, % (eq. 4.2)",
+                "",
+                convergence_table(comparison, surface, True),
+                "",
+            ]
+        for name in figures.get(surface, []):
+            lines += [f"![{surface} {name}](figures/{name})", ""]
+    lines += [
+        "Files: `results.json`, `results.csv`, `results.xlsx`, one record per run in `records/`.",
+        "",
+    ]
+    report = directory / "report.md"
+    report.write_text("\n".join(lines), encoding="utf-8")
+    return report
+
+
+def write_comparison(
+    comparison: Comparison, directory: FilePath, records: bool = True
+) -> dict[str, FilePath]:
+    """Write every output of a comparison into `directory`; returns the main files."""
+    directory.mkdir(parents=True, exist_ok=True)
+    figure_dir = directory / "figures"
+    figure_dir.mkdir(exist_ok=True)
+    figures: dict[str, list[str]] = {}
+    for surface in comparison.surfaces:
+        figures[surface] = []
+        for name, make in _FIGURES.items():
+            file_name = f"{surface}_{name}.png"
+            make(comparison, surface).savefig(figure_dir / file_name, dpi=110)
+            figures[surface].append(file_name)
+    if records:
+        record_dir = directory / "records"
+        record_dir.mkdir(exist_ok=True)
+        for (surface, method), result in comparison.results.items():
+            for record in result.records:
+                record.save(record_dir / f"{surface}_{method}_seed{record.header.seed}.jsonl")
+    files = {
+        "json": directory / "results.json",
+        "csv": directory / "results.csv",
+        "xlsx": directory / "results.xlsx",
+    }
+    write_json(comparison, files["json"])
+    write_csv(comparison, files["csv"])
+    write_xlsx(comparison, files["xlsx"])
+    files["report"] = write_report(comparison, directory, figures)
+    return files

@@ -1,0 +1,210 @@
+"""Figures like the seed's (its figures 4.6-4.17), from records; no plotting elsewhere.
+
+Every function returns a `matplotlib.figure.Figure` and never shows it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from rlsdrive.experiments.compare import Comparison
+from rlsdrive.experiments.metrics import evaluate
+from rlsdrive.experiments.record import RunRecord
+from rlsdrive.experiments.stats import mean_ci
+from rlsdrive.paths import Path, reference_poses
+
+__all__ = [
+    "estimates_figure",
+    "orientation_errors_figure",
+    "orientations_figure",
+    "position_errors_figure",
+    "positions_figure",
+    "run_errors_figure",
+    "trajectory_figure",
+]
+
+_COLOURS = {
+    "open-loop": "tab:red",
+    "umbmark": "tab:orange",
+    "feedback": "tab:green",
+    "rls": "tab:blue",
+}
+
+
+def _colour(method: str) -> str:
+    return _COLOURS.get(method, "tab:purple")
+
+
+def _draw_reference(ax: object, path: Path) -> None:
+    xs = [p.x for p in path.waypoints]
+    ys = [p.y for p in path.waypoints]
+    ax.plot(xs, ys, "k-", lw=1.5, label="reference", zorder=1)  # type: ignore[attr-defined]
+    ax.plot(xs, ys, "o", mfc="none", mec="tab:blue", ms=8, zorder=2)  # type: ignore[attr-defined]
+
+
+def positions_figure(comparison: Comparison, surface: str, run: int = 0) -> Figure:
+    """Reference path and the measured (solid) and true (dashed) waypoint positions of one run."""
+    fig = Figure(figsize=(6.4, 6.0), layout="constrained")
+    ax = fig.add_subplot()
+    _draw_reference(ax, comparison.path)
+    for method in comparison.methods:
+        record = comparison.result(surface, method).records[run]
+        xs = [w.measured.x for w in record.waypoints]
+        ys = [w.measured.y for w in record.waypoints]
+        ax.plot(xs, ys, "-s", color=_colour(method), ms=4, lw=1.2, label=f"{method} (measured)")
+        if record.has_truth:
+            tx = [w.true.x for w in record.waypoints if w.true]
+            ty = [w.true.y for w in record.waypoints if w.true]
+            ax.plot(tx, ty, "--", color=_colour(method), lw=0.8, alpha=0.7)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(f"Positions at the waypoints ({surface}, run {run}; dashed: true)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="center", fontsize=8)
+    return fig
+
+
+def orientations_figure(comparison: Comparison, surface: str, run: int = 0) -> Figure:
+    """Reference and measured headings at every waypoint, one run."""
+    fig = Figure(figsize=(7.0, 4.0), layout="constrained")
+    ax = fig.add_subplot()
+    refs = reference_poses(comparison.path)
+    index = np.arange(len(refs))
+    ax.plot(index, np.degrees([r.theta for r in refs]), "k-o", lw=1.5, ms=4, label="reference")
+    for method in comparison.methods:
+        record = comparison.result(surface, method).records[run]
+        headings = np.degrees(np.unwrap([w.measured.theta for w in record.waypoints]))
+        ax.plot(
+            [w.index for w in record.waypoints],
+            headings,
+            "-s",
+            color=_colour(method),
+            ms=3,
+            label=method,
+        )
+    ax.set_xlabel("waypoint")
+    ax.set_ylabel("heading [deg]")
+    ax.set_title(f"Measured orientations ({surface}, run {run})")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig
+
+
+def _errors_figure(comparison: Comparison, surface: str, which: str) -> Figure:
+    fig = Figure(figsize=(7.0, 4.0), layout="constrained")
+    ax = fig.add_subplot()
+    for method in comparison.methods:
+        per_run = comparison.result(surface, method).per_run("measured")
+        if which == "position":
+            data = np.array([m.position_errors for m in per_run])
+        else:
+            data = np.degrees(np.array([m.orientation_errors for m in per_run]))
+        waypoints = np.arange(1, data.shape[1] + 1)
+        cis = [mean_ci(list(column)) for column in data.T]
+        mean = np.array([c.mean for c in cis])
+        ax.plot(waypoints, mean, "-o", color=_colour(method), ms=3, label=method)
+        ax.fill_between(
+            waypoints,
+            [c.ci95[0] for c in cis],
+            [c.ci95[1] for c in cis],
+            color=_colour(method),
+            alpha=0.2,
+            lw=0,
+        )
+    unit = "m" if which == "position" else "deg"
+    ax.set_xlabel("waypoint")
+    ax.set_ylabel(f"{which} error [{unit}]")
+    ax.set_title(f"Measured {which} error per waypoint ({surface}; mean of {comparison.runs} runs, 95 % CI)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig
+
+
+def position_errors_figure(comparison: Comparison, surface: str) -> Figure:
+    """Mean measured position error per waypoint with its 95 % band, every method."""
+    return _errors_figure(comparison, surface, "position")
+
+
+def orientation_errors_figure(comparison: Comparison, surface: str) -> Figure:
+    """Mean measured orientation error per waypoint with its 95 % band, every method."""
+    return _errors_figure(comparison, surface, "orientation")
+
+
+def trajectory_figure(
+    record: RunRecord,
+    true_trajectory: tuple[Sequence[float], Sequence[float]] | None = None,
+) -> Figure:
+    """One run: reference path, measured poses after every segment, true trajectory."""
+    fig = Figure(figsize=(6.4, 6.0), layout="constrained")
+    ax = fig.add_subplot()
+    _draw_reference(ax, record.header.path)
+    if true_trajectory is not None:
+        ax.plot(
+            true_trajectory[0],
+            true_trajectory[1],
+            "-",
+            color="0.5",
+            lw=1.0,
+            label="true trajectory",
+        )
+    xs = [record.waypoints[0].measured.x] + [s.after.x for s in record.segments]
+    ys = [record.waypoints[0].measured.y] + [s.after.y for s in record.segments]
+    ax.plot(xs, ys, "s", color=_colour(record.header.method), ms=4, label="measured after each segment")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(f"{record.header.method} on {record.header.surface or 'robot'}")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig
+
+
+def run_errors_figure(record: RunRecord) -> Figure:
+    """One run: position and orientation error at every waypoint, measured and true."""
+    metrics = evaluate(record)
+    fig = Figure(figsize=(7.0, 5.0), layout="constrained")
+    top, bottom = fig.subplots(2, 1, sharex=True)
+    rows = [("measured", metrics.measured)]
+    if metrics.true is not None:
+        rows.append(("true", metrics.true))
+    for label, m in rows:
+        waypoints = np.arange(1, len(m.position_errors) + 1)
+        style = "-o" if label == "measured" else "--^"
+        top.plot(waypoints, m.position_errors, style, ms=3, label=label)
+        bottom.plot(waypoints, np.degrees(m.orientation_errors), style, ms=3, label=label)
+    top.set_ylabel("position error [m]")
+    bottom.set_ylabel("orientation error [deg]")
+    bottom.set_xlabel("waypoint")
+    top.legend(fontsize=8)
+    top.grid(True, alpha=0.3)
+    bottom.grid(True, alpha=0.3)
+    top.set_title(f"Errors per waypoint: {record.header.method} on {record.header.surface or 'robot'}")
+    return fig
+
+
+def estimates_figure(record: RunRecord) -> Figure:
+    """Evolution of the estimated alpha, beta, gamma, psi over the updates of one run."""
+    fig = Figure(figsize=(7.0, 4.0), layout="constrained")
+    ax = fig.add_subplot()
+    estimates = record.estimates
+    times = [0.0] + [t for t, _ in estimates]
+    values = [record.header.initial_params.as_tuple()] + [p.as_tuple() for _, p in estimates]
+    for i, name in enumerate(("alpha", "beta", "gamma", "psi")):
+        ax.plot(times, [v[i] for v in values], "-o", ms=3, label=name)
+    ax.axhline(1.0, color="k", lw=0.8, alpha=0.5)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("estimate")
+    ax.set_title(f"Kinematic parameters estimated online ({len(estimates)} updates)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    if not estimates:
+        ax.text(0.5, 0.5, "no estimator in this method", transform=ax.transAxes, ha="center")
+    return fig

@@ -1,0 +1,72 @@
+"""Confidence intervals over runs."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import stats
+
+__all__ = ["Estimate", "bootstrap_ci", "mean_ci"]
+
+
+@dataclass(frozen=True, slots=True)
+class Estimate:
+    """A mean over runs and its 95 % confidence interval."""
+
+    mean: float
+    ci95: tuple[float, float]
+
+    def to_dict(self) -> dict[str, float | list[float]]:
+        """``{"mean": x, "ci95": [lo, hi]}``."""
+        return {"mean": self.mean, "ci95": [self.ci95[0], self.ci95[1]]}
+
+
+def mean_ci(values: Sequence[float], level: float = 0.95) -> Estimate:
+    """Mean and Student-t confidence interval of independent runs.
+
+    With a single value the interval is that value (no spread can be estimated).
+    """
+    data = np.asarray(values, dtype=np.float64)
+    if data.size == 0:
+        raise ValueError("no values to average")
+    mean = float(data.mean())
+    if data.size == 1:
+        return Estimate(mean, (mean, mean))
+    half = float(stats.t.ppf(0.5 + level / 2.0, data.size - 1) * data.std(ddof=1) / math.sqrt(data.size))
+    return Estimate(mean, (mean - half, mean + half))
+
+
+def bootstrap_ci(
+    statistic: Callable[[NDArray[np.intp]], float],
+    runs: int,
+    resamples: int = 2000,
+    seed: int = 0,
+    level: float = 0.95,
+) -> Estimate:
+    """Percentile-bootstrap interval of a statistic of paired runs.
+
+    Parameters
+    ----------
+    statistic : callable
+        Maps an array of run indices (with repetitions) to the statistic.
+    runs : int
+        Number of runs; ``statistic(arange(runs))`` is the point estimate.
+    resamples : int
+        Bootstrap resamples.
+    seed : int
+        Seed of the resampling, so the interval is reproducible.
+    """
+    if runs < 1:
+        raise ValueError("no runs to resample")
+    point = statistic(np.arange(runs))
+    if runs == 1:
+        return Estimate(point, (point, point))
+    rng = np.random.default_rng(seed)
+    samples = np.array([statistic(rng.integers(0, runs, runs)) for _ in range(resamples)])
+    alpha = (1.0 - level) / 2.0
+    low, high = np.quantile(samples, [alpha, 1.0 - alpha])
+    return Estimate(point, (float(low), float(high)))

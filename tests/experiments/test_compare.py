@@ -1,0 +1,87 @@
+import json
+from pathlib import Path as FilePath
+
+import pytest
+from openpyxl import load_workbook
+
+from rlsdrive.experiments.compare import METRICS, compare
+from rlsdrive.experiments.export import write_comparison
+from rlsdrive.experiments.tables import convergence_table, error_table
+
+
+@pytest.fixture(scope="module")
+def comparison():  # type: ignore[no-untyped-def]
+    return compare(["carpet", "plywood"], ["open-loop", "rls"], runs=3, seed=5, jobs=1)
+
+
+def test_results_json_contract(comparison, tmp_path: FilePath) -> None:  # type: ignore[no-untyped-def]
+    data = comparison.to_json_dict()
+    assert {k: data[k] for k in ("schema", "path", "runs", "seed")} == {
+        "schema": 1,
+        "path": "thesis",
+        "runs": 3,
+        "seed": 5,
+    }
+    assert [(r["surface"], r["method"]) for r in data["rows"]] == [
+        ("carpet", "open-loop"),
+        ("carpet", "rls"),
+        ("plywood", "open-loop"),
+        ("plywood", "rls"),
+    ]
+    for row in data["rows"]:
+        assert row["runs"] == 3
+        for kind in ("measured", "true"):
+            assert list(row[kind]) == list(METRICS)
+            for name, value in row[kind].items():
+                if row["method"] == "open-loop" and name.startswith("convergence"):
+                    assert value is None
+                else:
+                    assert set(value) == {"mean", "ci95"}
+                    lo, hi = value["ci95"]
+                    assert lo <= value["mean"] <= hi
+    json.dumps(data, allow_nan=False)
+
+
+def test_convergence_is_computed_from_mean_final_errors(comparison) -> None:  # type: ignore[no-untyped-def]
+    ol = comparison.result("carpet", "open-loop").per_run("measured")
+    rls = comparison.result("carpet", "rls").per_run("measured")
+    ef_ol = sum(m.final_position_error_m for m in ol) / 3
+    ef_rls = sum(m.final_position_error_m for m in rls) / 3
+    got = comparison.result("carpet", "rls").measured["convergence_position_pct"]
+    assert got.mean == pytest.approx((ef_ol - ef_rls) / ef_ol * 100)
+
+
+def test_results_do_not_depend_on_the_number_of_workers(comparison) -> None:  # type: ignore[no-untyped-def]
+    parallel = compare(["carpet", "plywood"], ["open-loop", "rls"], runs=3, seed=5, jobs=2)
+    assert parallel.to_json_dict() == comparison.to_json_dict()
+
+
+def test_written_files(comparison, tmp_path: FilePath) -> None:  # type: ignore[no-untyped-def]
+    files = write_comparison(comparison, tmp_path)
+    assert json.loads(files["json"].read_text()) == comparison.to_json_dict()
+    book = load_workbook(files["xlsx"])
+    assert book.sheetnames == ["summary", "runs", "waypoints"]
+    assert book["runs"].max_row == 1 + 4 * 3
+    assert book["waypoints"].max_row == 1 + 4 * 3 * 14
+    assert files["csv"].read_text().count("\n") == 1 + 4 * 2
+    report = files["report"].read_text()
+    for surface in ("carpet", "plywood"):
+        for kind in ("positions", "orientations", "position_errors", "orientation_errors"):
+            figure = tmp_path / "figures" / f"{surface}_{kind}.png"
+            assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+            assert f"figures/{surface}_{kind}.png" in report
+    assert len(list((tmp_path / "records").glob("*.jsonl"))) == 12
+
+
+def test_tables_show_the_seeds_figures(comparison) -> None:  # type: ignore[no-untyped-def]
+    table = error_table(comparison, "carpet")
+    assert "0.119" in table and "2.43" in table and "0.016" in table and "0.47" in table
+    assert "84.92" in convergence_table(comparison, "carpet")
+    assert "| rls |" in convergence_table(comparison, "carpet", markdown=True)
+
+
+def test_bad_arguments() -> None:
+    with pytest.raises(ValueError, match="runs"):
+        compare(["carpet"], ["rls"], runs=0)
+    with pytest.raises(ValueError, match="unknown surface"):
+        compare(["mud"], ["rls"], runs=1)

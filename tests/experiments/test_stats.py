@@ -1,0 +1,34 @@
+import numpy as np
+import pytest
+
+from rlsdrive.experiments.stats import bootstrap_ci, mean_ci
+
+
+def test_t_interval_of_known_data() -> None:
+    e = mean_ci([1.0, 2.0, 3.0, 4.0])
+    # mean 2.5, sd 1.291, t(0.975, 3) = 3.182
+    assert e.mean == 2.5
+    assert e.ci95 == pytest.approx((2.5 - 3.1824 * 1.2910 / 2, 2.5 + 3.1824 * 1.2910 / 2), abs=1e-3)
+
+
+def test_t_interval_covers_the_mean_about_95_percent_of_the_time() -> None:
+    rng = np.random.default_rng(0)
+    hits = sum(lo <= 0.0 <= hi for lo, hi in (mean_ci(list(rng.normal(0, 1, 20))).ci95 for _ in range(2000)))
+    assert 0.93 < hits / 2000 < 0.97
+
+
+def test_single_value_has_no_spread() -> None:
+    assert mean_ci([3.0]).ci95 == (3.0, 3.0)
+    with pytest.raises(ValueError):
+        mean_ci([])
+
+
+def test_bootstrap_is_reproducible_and_brackets_the_estimate() -> None:
+    data = np.random.default_rng(1).normal(5, 1, 30)
+
+    def stat(idx: np.ndarray) -> float:
+        return float(data[idx].mean())
+
+    a, b = bootstrap_ci(stat, 30, seed=3), bootstrap_ci(stat, 30, seed=3)
+    assert a == b
+    assert a.ci95[0] < a.mean < a.ci95[1]

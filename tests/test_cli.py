@@ -1,0 +1,116 @@
+import json
+import subprocess
+import sys
+from pathlib import Path as FilePath
+
+import pytest
+
+from rlsdrive.cli import main
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["compare", "--surfaces", "carpet,mud"], "unknown surface 'mud'"),
+        (["compare", "--methods", "rls,teleport"], "unknown method 'teleport'"),
+        (["compare", "--runs", "0"], "--runs: must be at least 1"),
+        (["compare", "--runs", "many"], "expected a whole number"),
+        (["run", "--method", "fly"], "unknown method 'fly'"),
+        (["paths", "show", "nowhere"], "unknown path 'nowhere'"),
+        (["frobnicate"], "invalid choice"),
+    ],
+)
+def test_bad_input_gives_one_line_and_status_2(
+    argv: list[str], message: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert err.startswith("rlsdrive: error: ") and message in err
+
+
+def test_malformed_path_file_is_named(tmp_path: FilePath, capsys: pytest.CaptureFixture[str]) -> None:
+    file = tmp_path / "p.csv"
+    file.write_text("0,0\n0,0\n")
+    assert main(["paths", "show", str(file)]) == 2
+    err = capsys.readouterr().err
+    assert "p.csv:2:" in err and "repeats" in err and err.count("\n") == 1
+
+
+def test_the_installed_command_reports_bad_input_without_a_traceback() -> None:
+    result = subprocess.run(
+        [sys.executable, "-m", "rlsdrive.cli", "compare", "--surfaces", "mud"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert result.returncode == 2
+    assert "Traceback" not in result.stderr
+    assert result.stderr.strip().splitlines() == [
+        "rlsdrive: error: argument --surfaces: unknown surface "
+        "'mud'; choose from carpet, cement, plywood, ice, sand"
+    ]
+
+
+def test_paths_show_thesis(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["paths", "show", "thesis"]) == 0
+    out = capsys.readouterr().out
+    assert "15 waypoints, 7.000 m" in out
+    assert " 14    0.000    3.000            180.0" in out
+    assert out.count("rotation") == 14 and out.count("translation") == 14
+
+
+def test_compare_writes_everything(tmp_path: FilePath, capsys: pytest.CaptureFixture[str]) -> None:
+    out, extra = tmp_path / "cmp", tmp_path / "elsewhere" / "r.json"
+    argv = [
+        "compare",
+        "--surfaces",
+        "cement",
+        "--runs",
+        "2",
+        "--seed",
+        "3",
+        "--out",
+        str(out),
+        "--json",
+        str(extra),
+        "--jobs",
+        "1",
+    ]
+    assert main(argv) == 0
+    text = capsys.readouterr().out
+    assert "cement: mean errors" in text and "cement: convergence" in text
+    for name in ("report.md", "results.json", "results.csv", "results.xlsx"):
+        assert (out / name).is_file()
+    data = json.loads(extra.read_text())
+    assert data == json.loads((out / "results.json").read_text())
+    assert data["runs"] == 2 and data["seed"] == 3
+
+
+def test_run_writes_record_and_figures(tmp_path: FilePath, capsys: pytest.CaptureFixture[str]) -> None:
+    assert (
+        main(
+            [
+                "run",
+                "--method",
+                "rls",
+                "--surface",
+                "plywood",
+                "--seed",
+                "4",
+                "--out",
+                str(tmp_path),
+            ]
+        )
+        == 0
+    )
+    out = capsys.readouterr().out
+    assert "final estimate alpha=" in out
+    for name in ("record.jsonl", "trajectory.png", "errors.png", "estimates.png"):
+        assert (tmp_path / name).stat().st_size > 0
+
+
+def test_sim_surfaces_lists_the_presets(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["sim", "surfaces"]) == 0
+    out = capsys.readouterr().out
+    assert "turn_resistance" in out and "plywood" in out
