@@ -23,7 +23,7 @@ from rlsdrive.sim.models import SURFACES, get_surface
 
 __all__ = ["main"]
 
-DEFAULT_RUNS = 50
+DEFAULT_RUNS = 100
 
 
 class UsageError(Exception):

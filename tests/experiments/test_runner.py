@@ -65,3 +65,14 @@ def test_the_drive_is_stopped_when_a_run_fails() -> None:
     with pytest.raises(RuntimeError, match="link lost"):
         run_experiment("feedback", robot, robot, thesis_path())
     assert robot.stops == 1
+
+
+def test_a_diverged_estimate_stops_the_run_instead_of_driving_for_ever() -> None:
+    from rlsdrive.experiments.runner import SegmentTooLongError
+
+    robot = KinematicRobot()
+    bad = KinematicParams(0.01, 0.01, 1.0, 1.0)  # believes the wheels barely move the robot
+    with pytest.raises(SegmentTooLongError, match=r"refusing to drive a [0-9.]+ s translation .* waypoint 1"):
+        run_experiment("feedback", robot, robot, params=bad)
+    assert robot.stops == 1
+    assert robot.commands == []

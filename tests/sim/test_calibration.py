@@ -31,3 +31,26 @@ def test_stored_calibration_is_what_its_seeds_give() -> None:
     position, orientation = open_loop_errors(get_surface("carpet"), entry["seeds"], CALIBRATION_SEED)
     assert position == pytest.approx(entry["achieved"]["mean_position_error_m"], rel=1e-9)
     assert orientation == pytest.approx(entry["achieved"]["mean_orientation_error_deg"], rel=1e-9)
+
+
+def test_calibration_fits_and_reports_what_its_rounded_knobs_give() -> None:
+    from dataclasses import replace
+
+    from rlsdrive.experiments.floor_calibration import calibrate_floor
+
+    result = calibrate_floor("carpet", seeds=4, jobs=1)
+    assert set(result.parameters) == {"turn_resistance", "compression_stiffness"}
+    assert 0.01 <= result.parameters["turn_resistance"] <= 2.0
+    again = open_loop_errors(replace(get_surface("carpet"), **result.parameters), 4, CALIBRATION_SEED, jobs=1)
+    assert (result.achieved_position_m, result.achieved_orientation_deg) == again
+    assert abs(result.position_deviation) < 0.02
+    assert abs(result.orientation_deviation) < 0.02
+
+
+def test_calibrate_command_prints_target_and_achieved(capsys: pytest.CaptureFixture[str]) -> None:
+    from rlsdrive.cli import main
+
+    assert main(["sim", "calibrate", "--surfaces", "cement", "--seeds", "3", "--jobs", "1"]) == 0
+    out = capsys.readouterr().out
+    assert "cement" in out and "0.221" in out and "4.81" in out
+    assert main(["sim", "calibrate", "--surfaces", "ice"]) == 2

@@ -35,6 +35,10 @@ class ExperimentConfig:
         segment, as the seed did.
     min_rotation : float
         Rotations by less than this angle (rad) are not driven.
+    max_segment_duration : float
+        A planned segment longer than this (s) stops the run with
+        `SegmentTooLongError`: it means the estimates have diverged, so the
+        inverse kinematics asks for wheel speeds far beyond the limit.
     """
 
     linear_speed: float = THESIS_LINEAR_SPEED
@@ -44,9 +48,14 @@ class ExperimentConfig:
     speed_measure: SpeedMeasure = SpeedMeasure.SIGNED
     min_update_duration: float = 0.25
     min_rotation: float = 0.0
+    max_segment_duration: float = 30.0
 
     def __post_init__(self) -> None:
-        for name, unit in (("linear_speed", "m/s"), ("angular_speed", "rad/s")):
+        for name, unit in (
+            ("linear_speed", "m/s"),
+            ("angular_speed", "rad/s"),
+            ("max_segment_duration", "s"),
+        ):
             value = getattr(self, name)
             if not (value > 0.0 and math.isfinite(value)):
                 raise ValueError(f"ExperimentConfig.{name} must be > 0, got {value!r} {unit}")

@@ -152,15 +152,15 @@ def calibrate_floor(
         max_nfev=40,
     )
     # Stored values are rounded; what is reported is what the rounded values give.
-    parameters = {field: float(f"{v:.6g}") for field, v in _knobs(solution.x).items()}
-    achieved = np.array(open_loop_errors(replace(base, **parameters), seeds, jobs=jobs))
+    parameters: dict[str, Any] = {field: float(f"{v:.6g}") for field, v in _knobs(solution.x).items()}
+    achieved_position, achieved_orientation = open_loop_errors(replace(base, **parameters), seeds, jobs=jobs)
     return FloorCalibration(
         surface=name,
         parameters=parameters,
         target_position_m=float(target[0]),
         target_orientation_deg=float(target[1]),
-        achieved_position_m=float(achieved[0]),
-        achieved_orientation_deg=float(achieved[1]),
+        achieved_position_m=achieved_position,
+        achieved_orientation_deg=achieved_orientation,
         seeds=seeds,
         evaluations=len(cache) + 1,
     )

@@ -20,7 +20,11 @@ from rlsdrive.experiments.record import RunHeader, RunRecord, SegmentRecord, Way
 from rlsdrive.paths import Path, thesis_path
 from rlsdrive.ports import DriveBase, Estimator, PoseLike, PoseSensor, TruthSource
 
-__all__ = ["run_experiment"]
+__all__ = ["SegmentTooLongError", "run_experiment"]
+
+
+class SegmentTooLongError(RuntimeError):
+    """A planned segment is longer than the configured limit (the estimates diverged)."""
 
 
 def _as_pose(reading: PoseLike) -> Pose:
@@ -122,6 +126,13 @@ def run_experiment(
             if planned is None:
                 break
             if planned.command is not None:
+                if planned.command.duration > config.max_segment_duration:
+                    raise SegmentTooLongError(
+                        f"refusing to drive a {planned.command.duration:.1f} s {planned.kind} "
+                        f"(limit {config.max_segment_duration} s) towards waypoint {planned.target}: "
+                        f"with (alpha, beta, gamma, psi) = {tuple(round(v, 3) for v in current.as_tuple())} "
+                        "the inverse kinematics asks for wheel speeds far beyond the limit"
+                    )
                 t_start = clock()
                 drive.drive(planned.command)
                 after, true_after = observe()

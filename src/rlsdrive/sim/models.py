@@ -269,7 +269,7 @@ _BASE_SURFACES = {
     ),
     "plywood": Surface(
         name="plywood",
-        description="plywood sheets: slippery varnish, seams, flexing boards",
+        description="varnished plywood sheets: slippery, seams between sheets",
         rolling_resistance=0.03,
         slip_stiffness=4.0,
         turn_resistance=0.45,

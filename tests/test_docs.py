@@ -1,0 +1,33 @@
+"""The documentation states the numbers the code has."""
+
+from pathlib import Path as FilePath
+
+import pytest
+
+from rlsdrive.sim.models import SURFACES, load_calibration
+
+ROOT = FilePath(__file__).parent.parent
+SIMULATION = (ROOT / "docs" / "simulation.md").read_text()
+
+
+@pytest.mark.parametrize("surface", ["carpet", "cement", "plywood"])
+def test_simulation_doc_gives_the_stored_calibration(surface: str) -> None:
+    entry = load_calibration()["surfaces"][surface]
+    target, achieved = entry["target"], entry["achieved"]
+    row = (
+        f"| {surface} | {target['mean_position_error_m']:.3f} | {achieved['mean_position_error_m']:.4f} "
+        f"| {target['mean_orientation_error_deg']:.2f} | {achieved['mean_orientation_error_deg']:.3f} |"
+    )
+    assert row in SIMULATION
+    for value in entry["parameters"].values():
+        assert f"**{value:.6g}**" in SIMULATION
+
+
+def test_simulation_doc_lists_every_preset() -> None:
+    header = next(line for line in SIMULATION.splitlines() if line.startswith("| parameter |"))
+    assert [c.strip() for c in header.strip("|").split("|")[1:]] == list(SURFACES)
+
+
+def test_readme_shows_the_two_commands() -> None:
+    readme = (ROOT / "README.md").read_text()
+    assert "make demo" in readme and "make test" in readme
