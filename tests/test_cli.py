@@ -114,3 +114,40 @@ def test_sim_surfaces_lists_the_presets(capsys: pytest.CaptureFixture[str]) -> N
     assert main(["sim", "surfaces"]) == 0
     out = capsys.readouterr().out
     assert "turn_resistance" in out and "plywood" in out
+
+
+def test_estimator_settings_are_checked(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["compare", "--lam", "1.5", "--runs", "1"]) == 2
+    assert "lam must be in (0, 1]" in capsys.readouterr().err
+    assert main(["run", "--speed-measure", "sideways"]) == 2
+    assert "invalid choice" in capsys.readouterr().err
+
+
+def test_settings_reach_the_record(tmp_path: FilePath) -> None:
+    argv = [
+        "run",
+        "--surface",
+        "cement",
+        "--lam",
+        "0.95",
+        "--speed-measure",
+        "unsigned",
+        "--min-update-duration",
+        "0.4",
+        "--out",
+        str(tmp_path),
+    ]
+    assert main(argv) == 0
+    from rlsdrive.experiments.record import RunRecord
+
+    config = RunRecord.load(tmp_path / "record.jsonl").header.config
+    assert (config.lam, str(config.speed_measure), config.min_update_duration) == (0.95, "unsigned", 0.4)
+
+
+def test_a_diverged_run_is_reported_in_one_line(
+    tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # Seed 2 on sand diverges with the seed's plain RLS (see test_compare).
+    assert main(["run", "--surface", "sand", "--seed", "2", "--out", str(tmp_path)]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("rlsdrive: the run was abandoned: refusing to drive") and err.count("\n") == 1

@@ -17,6 +17,7 @@ from typing import Any, NoReturn
 from tqdm import tqdm
 
 from rlsdrive.control.turn_and_go import Method
+from rlsdrive.estimation.measurement import SpeedMeasure
 from rlsdrive.experiments.config import ExperimentConfig
 from rlsdrive.paths import Path, PathFileError, command_series, get_path, reference_poses
 from rlsdrive.sim.models import SURFACES, get_surface
@@ -83,6 +84,48 @@ def _path(text: str) -> Path:
         raise argparse.ArgumentTypeError(str(error)) from None
 
 
+def _add_config_arguments(parser: argparse.ArgumentParser) -> None:
+    defaults = ExperimentConfig()
+    group = parser.add_argument_group("estimator (defaults: the seed's table 4.1)")
+    group.add_argument(
+        "--lam",
+        type=_positive_float,
+        default=defaults.lam,
+        help=f"RLS forgetting factor lambda, in (0, 1] (default: {defaults.lam})",
+    )
+    group.add_argument(
+        "--delta",
+        type=_positive_float,
+        default=defaults.delta,
+        help=f"RLS regularisation, P(0) = I / delta (default: {defaults.delta})",
+    )
+    group.add_argument(
+        "--speed-measure",
+        choices=[str(m) for m in SpeedMeasure],
+        default=str(defaults.speed_measure),
+        help="measured V: signed projection, or the seed's unsigned norm (default: signed)",
+    )
+    group.add_argument(
+        "--min-update-duration",
+        type=float,
+        default=defaults.min_update_duration,
+        help="segments shorter than this (s) do not update the estimator; "
+        f"0 updates after every segment as the seed did (default: {defaults.min_update_duration})",
+    )
+
+
+def _config(args: argparse.Namespace) -> ExperimentConfig:
+    try:
+        return ExperimentConfig(
+            lam=args.lam,
+            delta=args.delta,
+            speed_measure=SpeedMeasure(args.speed_measure),
+            min_update_duration=args.min_update_duration,
+        )
+    except ValueError as error:
+        raise UsageError(str(error)) from None
+
+
 def _default_out() -> FilePath:
     return FilePath("runs") / datetime.now().strftime("%Y%m%d-%H%M%S")
 
@@ -123,6 +166,7 @@ def _build_parser() -> _Parser:
         "--jobs", type=_positive_int, default=None, help="worker processes (default: all CPUs)"
     )
     compare.add_argument("--no-records", action="store_true", help="do not write one record file per run")
+    _add_config_arguments(compare)
 
     run = commands.add_parser("run", help="one run on the simulated robot")
     run.add_argument("--method", type=_methods, default=["rls"], help="navigation method (default: rls)")
@@ -130,6 +174,7 @@ def _build_parser() -> _Parser:
     run.add_argument("--seed", type=int, default=0, help="simulator seed (default: 0)")
     run.add_argument("--path", type=_path, default=None, help="built-in path name or .csv/.toml file")
     run.add_argument("--out", type=FilePath, default=None, help="output folder (default: runs/<timestamp>)")
+    _add_config_arguments(run)
 
     paths = commands.add_parser("paths", help="show paths")
     paths_commands = paths.add_subparsers(dest="paths_command", required=True, parser_class=_Parser)
@@ -158,7 +203,7 @@ def _advance(bar: tqdm[Any]) -> None:
 def _cmd_compare(args: argparse.Namespace) -> int:
     from rlsdrive.experiments.compare import compare
     from rlsdrive.experiments.export import write_comparison, write_json
-    from rlsdrive.experiments.tables import convergence_table, error_table
+    from rlsdrive.experiments.tables import convergence_table, error_table, failure_notes
 
     out: FilePath = args.out or _default_out()
     total = len(args.surfaces) * len(args.methods) * args.runs
@@ -169,6 +214,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
             args.runs,
             args.seed,
             args.path,
+            config=_config(args),
             jobs=args.jobs,
             progress=lambda: _advance(bar),
         )
@@ -179,6 +225,8 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     for surface in comparison.surfaces:
         print(f"\n{surface}: mean errors (eq. 4.1)")
         print(error_table(comparison, surface))
+        for note in failure_notes(comparison, surface):
+            print(f"note: {note}")
         if "open-loop" in comparison.methods and len(comparison.methods) > 1:
             print(f"\n{surface}: convergence to the final pose against open loop, % (eq. 4.2)")
             print(convergence_table(comparison, surface))
@@ -197,12 +245,17 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 def _cmd_run(args: argparse.Namespace) -> int:
     from rlsdrive.experiments import plots
     from rlsdrive.experiments.metrics import evaluate
+    from rlsdrive.experiments.runner import SegmentTooLongError
     from rlsdrive.experiments.simulate import simulate
 
     method, surface = args.method[0], args.surface[0]
     if len(args.method) > 1 or len(args.surface) > 1:
         raise UsageError("run takes one --method and one --surface")
-    record, robot = simulate(method, surface, args.seed, args.path, config=ExperimentConfig())
+    try:
+        record, robot = simulate(method, surface, args.seed, args.path, config=_config(args))
+    except SegmentTooLongError as error:
+        print(f"rlsdrive: the run was abandoned: {error}", file=sys.stderr)
+        return 1
     metrics = evaluate(record)
     out: FilePath = args.out or _default_out()
     out.mkdir(parents=True, exist_ok=True)

@@ -6,7 +6,7 @@ from openpyxl import load_workbook
 
 from rlsdrive.experiments.compare import METRICS, compare
 from rlsdrive.experiments.export import write_comparison
-from rlsdrive.experiments.tables import convergence_table, error_table
+from rlsdrive.experiments.tables import convergence_table, error_table, failure_notes
 
 
 @pytest.fixture(scope="module")
@@ -85,3 +85,16 @@ def test_bad_arguments() -> None:
         compare(["carpet"], ["rls"], runs=0)
     with pytest.raises(ValueError, match="unknown surface"):
         compare(["mud"], ["rls"], runs=1)
+
+
+def test_diverged_runs_are_counted_apart_not_crashed_on() -> None:
+    # On the extrapolated sand floor the seed's plain RLS diverges in some runs.
+    comparison = compare(["sand"], ["open-loop", "rls"], runs=6, seed=0, jobs=1)
+    rls = comparison.result("sand", "rls")
+    assert len(rls.failures) + len(rls.records) == 6
+    assert rls.failures, "expected at least one diverged run on sand"
+    assert all("SegmentTooLongError" in f.reason for f in rls.failures)
+    row = comparison.to_json_dict()["rows"][1]
+    assert row["runs"] == len(rls.records) and row["failed"] == len(rls.failures)
+    notes = failure_notes(comparison, "sand")
+    assert len(notes) == 1 and notes[0].startswith(f"rls: {len(rls.failures)} of 6 runs abandoned")

@@ -129,3 +129,11 @@ def test_drive_commands_hold_for_the_boards_timer_resolution() -> None:
     plant.hold(WheelSpeeds(1.0, 1.0), 0.0123)
     assert plant.time == pytest.approx(0.012)
     assert DriveCommand(WheelSpeeds(1.0, 1.0), 0.0123).duration == 0.0123
+
+
+def test_motors_stop_at_the_top_speed() -> None:
+    plant = Plant(X80_PHYSICS, RIGID_FLOOR, None, Pose(0, 0, 0))
+    plant.hold(WheelSpeeds(50.0, -50.0), 2.0)
+    top = X80PRO.max_wheel_speed
+    assert plant.wheel_speeds.right == pytest.approx(top, rel=1e-3)
+    assert plant.wheel_speeds.left == pytest.approx(-top, rel=1e-3)

@@ -14,11 +14,13 @@ from dataclasses import dataclass
 from rlsdrive.datatypes import KinematicParams
 from rlsdrive.experiments.config import ExperimentConfig
 from rlsdrive.experiments.record import RunRecord
+from rlsdrive.experiments.runner import SegmentTooLongError
 from rlsdrive.experiments.simulate import simulate
+from rlsdrive.kinematics import SingularKinematicsError
 from rlsdrive.paths import Path
 from rlsdrive.sim.models import Surface
 
-__all__ = ["RunSpec", "default_jobs", "run_batch", "run_one"]
+__all__ = ["RunFailure", "RunSpec", "default_jobs", "run_batch", "run_one"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -33,11 +35,23 @@ class RunSpec:
     params: KinematicParams | None = None
 
 
-def run_one(spec: RunSpec) -> RunRecord:
-    """Do one run (in whichever process)."""
-    record, _ = simulate(
-        spec.method, spec.surface, spec.seed, spec.path, config=spec.config, params=spec.params
-    )
+@dataclass(frozen=True, slots=True)
+class RunFailure:
+    """A run that the navigation had to abandon (its estimates diverged)."""
+
+    method: str
+    seed: int
+    reason: str
+
+
+def run_one(spec: RunSpec) -> RunRecord | RunFailure:
+    """Do one run (in whichever process); a diverged run comes back as a `RunFailure`."""
+    try:
+        record, _ = simulate(
+            spec.method, spec.surface, spec.seed, spec.path, config=spec.config, params=spec.params
+        )
+    except (SegmentTooLongError, SingularKinematicsError) as error:
+        return RunFailure(spec.method, spec.seed, f"{type(error).__name__}: {error}")
     return record
 
 
@@ -50,8 +64,8 @@ def run_batch(
     specs: Sequence[RunSpec],
     jobs: int | None = None,
     progress: Callable[[], None] | None = None,
-) -> list[RunRecord]:
-    """Run every spec; the records come back in the order of `specs`.
+) -> list[RunRecord | RunFailure]:
+    """Run every spec; the records (or failures) come back in the order of `specs`.
 
     Parameters
     ----------
@@ -65,7 +79,7 @@ def run_batch(
     jobs = default_jobs() if jobs is None else jobs
     if jobs < 1:
         raise ValueError(f"jobs must be >= 1, got {jobs!r}")
-    records: list[RunRecord] = []
+    records: list[RunRecord | RunFailure] = []
     if jobs == 1 or len(specs) <= 1:
         for spec in specs:
             records.append(run_one(spec))

@@ -15,9 +15,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from rlsdrive.control.turn_and_go import Method
-from rlsdrive.experiments.batch import RunSpec, run_batch
+from rlsdrive.experiments.batch import RunFailure, RunSpec, run_batch
 from rlsdrive.experiments.config import ExperimentConfig
-from rlsdrive.experiments.metrics import ErrorMetrics, RunMetrics, evaluate
+from rlsdrive.experiments.metrics import SCALAR_METRICS, ErrorMetrics, RunMetrics, evaluate
 from rlsdrive.experiments.record import RunRecord
 from rlsdrive.experiments.stats import Estimate, bootstrap_ci, mean_ci
 from rlsdrive.paths import Path, thesis_path
@@ -38,7 +38,6 @@ METRICS = (
 )
 """The metric names of results.json, in order."""
 
-_SCALARS = [m for m in METRICS if not m.startswith("convergence")]
 _CONVERGENCE = {
     "convergence_position_pct": "final_position_error_m",
     "convergence_orientation_pct": "final_orientation_error_deg",
@@ -47,12 +46,18 @@ _CONVERGENCE = {
 
 @dataclass(frozen=True, slots=True)
 class MethodResult:
-    """All runs of one method on one floor, and their statistics."""
+    """All runs of one method on one floor, and their statistics.
+
+    `records` and `metrics` hold the completed runs; `failures` the runs the
+    navigation abandoned because the estimates diverged. Statistics are over
+    the completed runs.
+    """
 
     surface: str
     method: str
     records: tuple[RunRecord, ...]
     metrics: tuple[RunMetrics, ...]
+    failures: tuple[RunFailure, ...]
     measured: dict[str, Estimate | None]
     true: dict[str, Estimate | None]
 
@@ -89,6 +94,7 @@ class Comparison:
                         "surface": surface,
                         "method": method,
                         "runs": len(r.records),
+                        "failed": len(r.failures),
                         "measured": {k: _estimate_dict(r.measured[k]) for k in METRICS},
                         "true": {k: _estimate_dict(r.true[k]) for k in METRICS},
                     }
@@ -107,28 +113,31 @@ def _estimate_dict(e: Estimate | None) -> dict[str, Any] | None:
 
 
 def _statistics(
-    metrics: Sequence[ErrorMetrics], reference: Sequence[ErrorMetrics] | None
+    metrics: dict[int, ErrorMetrics], reference: dict[int, ErrorMetrics] | None
 ) -> dict[str, Estimate | None]:
-    out: dict[str, Estimate | None] = {}
-    for name in _SCALARS:
-        out[name] = mean_ci([m.scalars()[name] for m in metrics])
+    """Means and intervals over runs (keyed by seed); convergence on the seeds both completed."""
+    out: dict[str, Estimate | None] = dict.fromkeys(METRICS)
+    if not metrics:
+        return out
+    for name in SCALAR_METRICS:
+        out[name] = mean_ci([m.scalars()[name] for m in metrics.values()])
+    if reference is None:
+        return out
+    common = sorted(set(metrics) & set(reference))
+    if not common:
+        return out
     for name, final in _CONVERGENCE.items():
-        if reference is None:
-            out[name] = None
-            continue
-        ours = np.array([m.scalars()[final] for m in metrics])
-        theirs = np.array([m.scalars()[final] for m in reference])
+        ours = np.array([metrics[k].scalars()[final] for k in common])
+        theirs = np.array([reference[k].scalars()[final] for k in common])
 
         def convergence(
-            idx: NDArray[np.intp],
-            ours: NDArray[np.float64] = ours,
-            theirs: NDArray[np.float64] = theirs,
+            idx: NDArray[np.intp], ours: NDArray[np.float64] = ours, theirs: NDArray[np.float64] = theirs
         ) -> float:
             # %C = (E_f(open loop) - E_f(method)) / E_f(open loop) * 100  (eq. 4.2)
             base = float(theirs[idx].mean())
             return (base - float(ours[idx].mean())) / base * 100.0
 
-        out[name] = bootstrap_ci(convergence, len(ours))
+        out[name] = bootstrap_ci(convergence, len(common))
     return out
 
 
@@ -145,9 +154,10 @@ def compare(
     """Run every method on every floor `runs` times and summarise.
 
     Convergence %C is computed against ``open-loop`` on the same floor from
-    the mean final errors over the runs (eq. 4.2), with a paired bootstrap
-    interval; it is None for open loop itself and when open loop is not among
-    `methods`.
+    the mean final errors over the runs (eq. 4.2), on the seeds both
+    completed, with a paired bootstrap interval; it is None for open loop
+    itself and when open loop is not among `methods`. Runs whose estimates
+    diverge are kept apart as failures (`MethodResult.failures`).
     """
     if runs < 1:
         raise ValueError(f"runs must be >= 1, got {runs}")
@@ -160,21 +170,42 @@ def compare(
     config = config or ExperimentConfig()
     cells = [(s, m) for s in surfaces for m in methods]
     specs = [RunSpec(m, s, seed + k, path, config) for s, m in cells for k in range(runs)]
-    records = run_batch(specs, jobs, progress)
-    by_cell = {cell: records[i * runs : (i + 1) * runs] for i, cell in enumerate(cells)}
-    all_metrics = {cell: [evaluate(r) for r in recs] for cell, recs in by_cell.items()}
+    outcomes = run_batch(specs, jobs, progress)
+    records: dict[tuple[str, str], list[RunRecord]] = {cell: [] for cell in cells}
+    failures: dict[tuple[str, str], list[RunFailure]] = {cell: [] for cell in cells}
+    for i, outcome in enumerate(outcomes):
+        cell = cells[i // runs]
+        if isinstance(outcome, RunFailure):
+            failures[cell].append(outcome)
+        else:
+            records[cell].append(outcome)
+    metrics = {cell: [evaluate(r) for r in recs] for cell, recs in records.items()}
+
+    def by_seed(cell: tuple[str, str], kind: str) -> dict[int, ErrorMetrics]:
+        out = {}
+        for record, m in zip(records[cell], metrics[cell], strict=True):
+            chosen = m.measured if kind == "measured" else m.true
+            if chosen is not None and record.header.seed is not None:
+                out[record.header.seed] = chosen
+        return out
+
     results: dict[tuple[str, str], MethodResult] = {}
     for surface, method in cells:
-        metrics = all_metrics[(surface, method)]
-        reference = all_metrics.get((surface, "open-loop")) if method != "open-loop" else None
-        measured_ref = None if reference is None else [m.measured for m in reference]
-        measured = _statistics([m.measured for m in metrics], measured_ref)
-        true_runs = [m.true for m in metrics if m.true is not None]
-        true_ref = None if reference is None else [m.true for m in reference if m.true is not None]
-        true: dict[str, Estimate | None] = (
-            _statistics(true_runs, true_ref) if true_runs else dict.fromkeys(METRICS)
+        cell = (surface, method)
+        reference = (
+            (surface, "open-loop") if method != "open-loop" and (surface, "open-loop") in records else None
         )
-        results[(surface, method)] = MethodResult(
-            surface, method, tuple(by_cell[(surface, method)]), tuple(metrics), measured, true
+        stats = {
+            kind: _statistics(by_seed(cell, kind), by_seed(reference, kind) if reference else None)
+            for kind in ("measured", "true")
+        }
+        results[cell] = MethodResult(
+            surface,
+            method,
+            tuple(records[cell]),
+            tuple(metrics[cell]),
+            tuple(failures[cell]),
+            stats["measured"],
+            stats["true"],
         )
     return Comparison(path, runs, seed, tuple(surfaces), tuple(methods), results)

@@ -12,7 +12,8 @@ from openpyxl.styles import Font
 
 from rlsdrive.experiments import plots
 from rlsdrive.experiments.compare import METRICS, Comparison
-from rlsdrive.experiments.tables import convergence_table, error_table
+from rlsdrive.experiments.metrics import SCALAR_METRICS
+from rlsdrive.experiments.tables import convergence_table, error_table, failure_notes
 from rlsdrive.paths import reference_poses
 
 __all__ = ["write_comparison", "write_csv", "write_json", "write_report", "write_xlsx"]
@@ -68,9 +69,7 @@ def write_xlsx(comparison: Comparison, file: FilePath) -> None:
     for row in rows:
         summary.append(row)
     runs = book.create_sheet("runs")
-    scalar_names = list(
-        comparison.result(comparison.surfaces[0], comparison.methods[0]).metrics[0].measured.scalars()
-    )
+    scalar_names = SCALAR_METRICS
     runs.append(
         [
             "surface",
@@ -170,6 +169,7 @@ def write_report(comparison: Comparison, directory: FilePath, figures: dict[str,
             error_table(comparison, surface, True),
             "",
         ]
+        lines += [f"*Note: {note}.*\n" for note in failure_notes(comparison, surface)]
         if "open-loop" in comparison.methods and len(comparison.methods) > 1:
             lines += [
                 "Convergence to the final pose against open loop, % (eq. 4.2)",

@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 from scipy.optimize import least_squares
 
-from rlsdrive.experiments.batch import RunSpec, run_batch
+from rlsdrive.experiments.batch import RunFailure, RunSpec, run_batch
 from rlsdrive.experiments.config import ExperimentConfig
 from rlsdrive.experiments.metrics import evaluate
 from rlsdrive.experiments.seed_results import SEED_RESULTS
@@ -100,7 +100,11 @@ def open_loop_errors(
     path = thesis_path()
     config = ExperimentConfig()
     specs = [RunSpec("open-loop", surface, first_seed + k, path, config) for k in range(seeds)]
-    metrics = [evaluate(r).measured for r in run_batch(specs, jobs)]
+    metrics = []
+    for result in run_batch(specs, jobs):
+        if isinstance(result, RunFailure):  # open loop has no estimate to diverge
+            raise RuntimeError(f"open-loop run failed: {result.reason}")
+        metrics.append(evaluate(result).measured)
     return (
         float(np.mean([m.mean_position_error_m for m in metrics])),
         float(np.mean([m.mean_orientation_error_deg for m in metrics])),

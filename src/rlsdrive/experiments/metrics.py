@@ -17,7 +17,16 @@ from rlsdrive.estimation.measurement import SpeedMeasure, measure_velocity
 from rlsdrive.experiments.record import RunRecord
 from rlsdrive.paths import reference_poses
 
-__all__ = ["ErrorMetrics", "RunMetrics", "evaluate", "kinetic_energy"]
+__all__ = ["SCALAR_METRICS", "ErrorMetrics", "RunMetrics", "evaluate", "kinetic_energy"]
+
+SCALAR_METRICS = (
+    "mean_position_error_m",
+    "mean_orientation_error_deg",
+    "final_position_error_m",
+    "final_orientation_error_deg",
+    "kinetic_energy_j",
+)
+"""The scalar metrics of one run, by their results.json names."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -51,13 +60,7 @@ class ErrorMetrics:
 
     def scalars(self) -> dict[str, float]:
         """The scalar metrics by their results.json names."""
-        return {
-            "mean_position_error_m": self.mean_position_error_m,
-            "mean_orientation_error_deg": self.mean_orientation_error_deg,
-            "final_position_error_m": self.final_position_error_m,
-            "final_orientation_error_deg": self.final_orientation_error_deg,
-            "kinetic_energy_j": self.kinetic_energy_j,
-        }
+        return {name: float(getattr(self, name)) for name in SCALAR_METRICS}
 
 
 @dataclass(frozen=True, slots=True)

@@ -49,13 +49,32 @@ def _draw_reference(ax: object, path: Path) -> None:
     ax.plot(xs, ys, "o", mfc="none", mec="tab:blue", ms=8, zorder=2)  # type: ignore[attr-defined]
 
 
-def positions_figure(comparison: Comparison, surface: str, run: int = 0) -> Figure:
+def _one_run(comparison: Comparison, surface: str) -> tuple[int | None, dict[str, RunRecord]]:
+    """The first seed every method completed, and each method's record of it."""
+    seeds = [
+        {r.header.seed for r in comparison.result(surface, m).records if r.header.seed is not None}
+        for m in comparison.methods
+    ]
+    common = sorted(set.intersection(*seeds)) if seeds else []
+    if not common:
+        return None, {}
+    seed = common[0]
+    return seed, {
+        m: next(r for r in comparison.result(surface, m).records if r.header.seed == seed)
+        for m in comparison.methods
+    }
+
+
+def positions_figure(comparison: Comparison, surface: str) -> Figure:
     """Reference path and the measured (solid) and true (dashed) waypoint positions of one run."""
+    seed, chosen = _one_run(comparison, surface)
     fig = Figure(figsize=(6.4, 6.0), layout="constrained")
     ax = fig.add_subplot()
     _draw_reference(ax, comparison.path)
     for method in comparison.methods:
-        record = comparison.result(surface, method).records[run]
+        record = chosen.get(method)
+        if record is None:
+            continue
         xs = [w.measured.x for w in record.waypoints]
         ys = [w.measured.y for w in record.waypoints]
         ax.plot(xs, ys, "-s", color=_colour(method), ms=4, lw=1.2, label=f"{method} (measured)")
@@ -66,21 +85,24 @@ def positions_figure(comparison: Comparison, surface: str, run: int = 0) -> Figu
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.set_title(f"Positions at the waypoints ({surface}, run {run}; dashed: true)")
+    ax.set_title(f"Positions at the waypoints ({surface}, seed {seed}; dashed: true)")
     ax.grid(True, alpha=0.3)
     ax.legend(loc="center", fontsize=8)
     return fig
 
 
-def orientations_figure(comparison: Comparison, surface: str, run: int = 0) -> Figure:
+def orientations_figure(comparison: Comparison, surface: str) -> Figure:
     """Reference and measured headings at every waypoint, one run."""
+    seed, chosen = _one_run(comparison, surface)
     fig = Figure(figsize=(7.0, 4.0), layout="constrained")
     ax = fig.add_subplot()
     refs = reference_poses(comparison.path)
     index = np.arange(len(refs))
     ax.plot(index, np.degrees([r.theta for r in refs]), "k-o", lw=1.5, ms=4, label="reference")
     for method in comparison.methods:
-        record = comparison.result(surface, method).records[run]
+        record = chosen.get(method)
+        if record is None:
+            continue
         headings = np.degrees(np.unwrap([w.measured.theta for w in record.waypoints]))
         ax.plot(
             [w.index for w in record.waypoints],
@@ -92,7 +114,7 @@ def orientations_figure(comparison: Comparison, surface: str, run: int = 0) -> F
         )
     ax.set_xlabel("waypoint")
     ax.set_ylabel("heading [deg]")
-    ax.set_title(f"Measured orientations ({surface}, run {run})")
+    ax.set_title(f"Measured orientations ({surface}, seed {seed})")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     return fig
@@ -103,6 +125,8 @@ def _errors_figure(comparison: Comparison, surface: str, which: str) -> Figure:
     ax = fig.add_subplot()
     for method in comparison.methods:
         per_run = comparison.result(surface, method).per_run("measured")
+        if not per_run:
+            continue
         if which == "position":
             data = np.array([m.position_errors for m in per_run])
         else:

@@ -6,7 +6,7 @@ from rlsdrive.experiments.compare import Comparison
 from rlsdrive.experiments.seed_results import seed_figures
 from rlsdrive.experiments.stats import Estimate
 
-__all__ = ["convergence_table", "error_table", "format_estimate"]
+__all__ = ["convergence_table", "error_table", "failure_notes", "format_estimate"]
 
 
 def format_estimate(estimate: Estimate | None, digits: int) -> str:
@@ -89,3 +89,17 @@ def convergence_table(comparison: Comparison, surface: str, markdown: bool = Fal
             ]
         )
     return _render(header, rows, markdown)
+
+
+def failure_notes(comparison: Comparison, surface: str) -> list[str]:
+    """One line per method that had to abandon runs on this floor."""
+    notes = []
+    for method in comparison.methods:
+        r = comparison.result(surface, method)
+        if r.failures:
+            total = len(r.failures) + len(r.records)
+            notes.append(
+                f"{method}: {len(r.failures)} of {total} runs abandoned (estimates diverged, e.g. seed "
+                f"{r.failures[0].seed}); statistics over the {len(r.records)} completed runs"
+            )
+    return notes

@@ -2,8 +2,9 @@
 
 State: pose (x, y, theta) and wheel speeds (omega_R, omega_L). Every step dt:
 
-1. Motors: each wheel speed tracks its (count-quantised) command with a
-   first-order lag tau, its rate clipped at the acceleration limit.
+1. Motors: each wheel speed tracks its command (whole counts/s, clipped at the
+   top speed) with a first-order lag tau, its rate clipped at the acceleration
+   limit.
 2. Rim speed of each loaded wheel, u_i = rho_i omega_i, with the loaded radius
    rho_i = r_i (1 + e_i) - N_i / k_c.
 3. Longitudinal force each wheel must transmit: rolling resistance, the
@@ -24,6 +25,7 @@ from __future__ import annotations
 import math
 from bisect import bisect_right
 
+from rlsdrive.angles import angle_diff, wrap_angle
 from rlsdrive.datatypes import Pose, WheelSpeeds
 from rlsdrive.sim.floor import FloorField
 from rlsdrive.sim.models import RobotPhysics, Surface
@@ -106,9 +108,12 @@ class Plant:
         return self._w_right == 0.0 and self._w_left == 0.0
 
     def quantise(self, wheels: WheelSpeeds) -> WheelSpeeds:
-        """The speeds the motor board really runs: whole encoder counts per second."""
+        """The speeds the motor board really runs: whole encoder counts per second, at most the top speed."""
         q = self._quantum
-        return WheelSpeeds(round(wheels.right / q) * q, round(wheels.left / q) * q)
+        top = self.physics.geometry.max_wheel_speed
+        right = max(-top, min(top, round(wheels.right / q) * q))
+        left = max(-top, min(top, round(wheels.left / q) * q))
+        return WheelSpeeds(right, left)
 
     def hold(self, wheels: WheelSpeeds, duration: float) -> None:
         """Command `wheels` (rad/s) for `duration` s (the board's timer resolution)."""
@@ -154,7 +159,7 @@ class Plant:
         t0, t1 = times[i - 1], times[i]
         a = 0.0 if t1 <= t0 else (t - t0) / (t1 - t0)
         th0, th1 = self.thetas[i - 1], self.thetas[i]
-        dth = math.remainder(th1 - th0, 2.0 * math.pi)
+        dth = angle_diff(th1, th0)
         return Pose(
             self.xs[i - 1] + a * (self.xs[i] - self.xs[i - 1]),
             self.ys[i - 1] + a * (self.ys[i] - self.ys[i - 1]),
@@ -250,7 +255,7 @@ class Plant:
         dy += lateral * dt * math.cos(mid)
         self._x += dx
         self._y += dy
-        self._theta = math.remainder(theta + turn, 2.0 * math.pi)
+        self._theta = wrap_angle(theta + turn)
         self.time += dt
         self._log()
 
