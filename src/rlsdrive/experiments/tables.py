@@ -31,64 +31,50 @@ def _render(header: list[str], rows: list[list[str]], markdown: bool) -> str:
     return "\n".join(fmt.format(*r) for r in [header, *rows])
 
 
-def error_table(comparison: Comparison, surface: str, markdown: bool = False) -> str:
-    """Mean position and orientation errors (eq. 4.1), measured and true, beside the seed's."""
-    header = [
-        "method",
-        "position [m] measured",
-        "true",
-        "seed",
-        "orientation [deg] measured",
-        "true",
-        "seed",
-    ]
+def _two_metric_table(
+    comparison: Comparison,
+    surface: str,
+    columns: tuple[tuple[str, str, int, int], tuple[str, str, int, int]],
+    methods: list[str],
+    markdown: bool,
+) -> str:
+    """Rows of methods; per metric (label, name, digits, seed digits): measured, true, seed."""
+    header = ["method"]
+    for label, _, _, _ in columns:
+        header += [f"{label} measured", "true", "seed"]
     rows = []
-    for method in comparison.methods:
+    for method in methods:
         r = comparison.result(surface, method)
         seed = seed_figures(surface, method)
-        rows.append(
-            [
-                method,
-                format_estimate(r.measured["mean_position_error_m"], 3),
-                format_estimate(r.true["mean_position_error_m"], 3),
-                _seed(seed.mean_position_error_m if seed else None, 3),
-                format_estimate(r.measured["mean_orientation_error_deg"], 2),
-                format_estimate(r.true["mean_orientation_error_deg"], 2),
-                _seed(seed.mean_orientation_error_deg if seed else None, 2),
+        row = [method]
+        for _, name, digits, seed_digits in columns:
+            seed_value = getattr(seed, name) if seed else None
+            row += [
+                format_estimate(r.measured[name], digits),
+                format_estimate(r.true[name], digits),
+                _seed(seed_value, seed_digits),
             ]
-        )
+        rows.append(row)
     return _render(header, rows, markdown)
+
+
+def error_table(comparison: Comparison, surface: str, markdown: bool = False) -> str:
+    """Mean position and orientation errors (eq. 4.1), measured and true, beside the seed's."""
+    columns = (
+        ("position [m]", "mean_position_error_m", 3, 3),
+        ("orientation [deg]", "mean_orientation_error_deg", 2, 2),
+    )
+    return _two_metric_table(comparison, surface, columns, list(comparison.methods), markdown)
 
 
 def convergence_table(comparison: Comparison, surface: str, markdown: bool = False) -> str:
     """Convergence %C to the final pose against open loop (eq. 4.2), beside the seed's."""
-    header = [
-        "method",
-        "position [%] measured",
-        "true",
-        "seed",
-        "orientation [%] measured",
-        "true",
-        "seed",
-    ]
-    rows = []
-    for method in comparison.methods:
-        if method == "open-loop":
-            continue
-        r = comparison.result(surface, method)
-        seed = seed_figures(surface, method)
-        rows.append(
-            [
-                method,
-                format_estimate(r.measured["convergence_position_pct"], 1),
-                format_estimate(r.true["convergence_position_pct"], 1),
-                _seed(seed.convergence_position_pct if seed else None, 2),
-                format_estimate(r.measured["convergence_orientation_pct"], 1),
-                format_estimate(r.true["convergence_orientation_pct"], 1),
-                _seed(seed.convergence_orientation_pct if seed else None, 2),
-            ]
-        )
-    return _render(header, rows, markdown)
+    columns = (
+        ("position [%]", "convergence_position_pct", 1, 2),
+        ("orientation [%]", "convergence_orientation_pct", 1, 2),
+    )
+    methods = [m for m in comparison.methods if m != "open-loop"]
+    return _two_metric_table(comparison, surface, columns, methods, markdown)
 
 
 def failure_notes(comparison: Comparison, surface: str) -> list[str]:
