@@ -147,7 +147,62 @@ def test_settings_reach_the_record(tmp_path: FilePath) -> None:
 def test_a_diverged_run_is_reported_in_one_line(
     tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    # Seed 2 on sand diverges with the seed's plain RLS (see test_compare).
-    assert main(["run", "--surface", "sand", "--seed", "2", "--out", str(tmp_path)]) == 1
+    # Seed 0 on carpet diverges when every segment updates the estimator, as in the seed.
+    argv = ["run", "--surface", "carpet", "--seed", "0", "--min-update-duration", "0", "--out", str(tmp_path)]
+    assert main(argv) == 1
     err = capsys.readouterr().err
     assert err.startswith("rlsdrive: the run was abandoned: refusing to drive") and err.count("\n") == 1
+
+
+def test_umbmark_then_ros2_export(tmp_path: FilePath, capsys: pytest.CaptureFixture[str]) -> None:
+    import yaml
+
+    result = tmp_path / "u.json"
+    argv = [
+        "umbmark",
+        "--surface",
+        "cement",
+        "--runs",
+        "1",
+        "--side",
+        "2",
+        "--out",
+        str(tmp_path),
+        "--json",
+        str(result),
+    ]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "E_d = " in out and "E_max,syst before" in out and "after correction" in out
+    assert (tmp_path / "umbmark.png").stat().st_size > 0
+    data = json.loads(result.read_text())
+    assert set(data["errors_m"]) == {"cw", "ccw"} and "after" in data
+    yaml_file = tmp_path / "ddc.yaml"
+    assert main(["export", "ros2-control", "--umbmark", str(result), "--out", str(yaml_file)]) == 0
+    params = yaml.safe_load(yaml_file.read_text())["diff_drive_controller"]["ros__parameters"]
+    assert params["wheel_separation_multiplier"] == pytest.approx(data["e_b"])
+    assert params["left_wheel_radius_multiplier"] == pytest.approx(data["c_l"])
+    assert params["right_wheel_radius_multiplier"] == pytest.approx(data["c_r"])
+    assert "residual 0" in capsys.readouterr().err
+
+
+def test_ros2_export_from_a_run_record(tmp_path: FilePath, capsys: pytest.CaptureFixture[str]) -> None:
+    import yaml
+
+    assert main(["run", "--method", "rls", "--surface", "carpet", "--out", str(tmp_path)]) == 0
+    capsys.readouterr()
+    assert main(["export", "ros2-control", "--record", str(tmp_path / "record.jsonl")]) == 0
+    captured = capsys.readouterr()
+    assert (
+        "right_wheel_radius_multiplier"
+        in yaml.safe_load(captured.out)["diff_drive_controller"]["ros__parameters"]
+    )
+    assert captured.err.startswith("residual ")
+
+
+def test_ros2_export_needs_an_estimate(tmp_path: FilePath, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["run", "--method", "open-loop", "--surface", "carpet", "--out", str(tmp_path)]) == 0
+    capsys.readouterr()
+    assert main(["export", "ros2-control", "--record", str(tmp_path / "record.jsonl")]) == 2
+    assert "has no RLS estimate" in capsys.readouterr().err
+    assert main(["export", "ros2-control", "--umbmark", str(tmp_path / "absent.json")]) == 2

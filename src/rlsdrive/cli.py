@@ -147,8 +147,8 @@ def _build_parser() -> _Parser:
     compare.add_argument(
         "--methods",
         type=_methods,
-        default=["open-loop", "feedback", "rls"],
-        help="comma-separated methods (default: open-loop,feedback,rls)",
+        default=["open-loop", "umbmark", "feedback", "rls"],
+        help="comma-separated methods (default: open-loop,umbmark,feedback,rls)",
     )
     compare.add_argument(
         "--runs",
@@ -175,6 +175,26 @@ def _build_parser() -> _Parser:
     run.add_argument("--path", type=_path, default=None, help="built-in path name or .csv/.toml file")
     run.add_argument("--out", type=FilePath, default=None, help="output folder (default: runs/<timestamp>)")
     _add_config_arguments(run)
+
+    umbmark = commands.add_parser("umbmark", help="UMBmark calibration on the simulated robot")
+    umbmark.add_argument("--surface", type=_surfaces, default=["carpet"], help="floor (default: carpet)")
+    umbmark.add_argument("--side", type=_positive_float, default=4.0, help="square side in m (default: 4)")
+    umbmark.add_argument("--runs", type=_positive_int, default=5, help="runs per direction (default: 5)")
+    umbmark.add_argument("--speed", type=_positive_float, default=0.2, help="leg speed in m/s (default: 0.2)")
+    umbmark.add_argument("--seed", type=int, default=0, help="simulator seed (default: 0)")
+    umbmark.add_argument(
+        "--out", type=FilePath, default=None, help="output folder (default: runs/<timestamp>)"
+    )
+    umbmark.add_argument("--json", type=FilePath, default=None, help="also write the result here")
+
+    export = commands.add_parser("export", help="hand the calibration to other tools")
+    export_commands = export.add_subparsers(dest="export_command", required=True, parser_class=_Parser)
+    ros2 = export_commands.add_parser("ros2-control", help="a diff_drive_controller parameter YAML")
+    source = ros2.add_mutually_exclusive_group(required=True)
+    source.add_argument("--umbmark", type=FilePath, help="a result written by `rlsdrive umbmark --json`")
+    source.add_argument("--record", type=FilePath, help="a run record: its final RLS estimate")
+    ros2.add_argument("--controller", default="diff_drive_controller", help="controller name in the YAML")
+    ros2.add_argument("--out", type=FilePath, default=None, help="write the YAML here (default: print it)")
 
     paths = commands.add_parser("paths", help="show paths")
     paths_commands = paths.add_subparsers(dest="paths_command", required=True, parser_class=_Parser)
@@ -207,6 +227,8 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
     out: FilePath = args.out or _default_out()
     total = len(args.surfaces) * len(args.methods) * args.runs
+    if "umbmark" in args.methods:
+        total += len(args.surfaces)  # one calibration per floor first
     with tqdm(total=total, desc="runs", unit="run", file=sys.stderr, disable=None) as bar:
         comparison = compare(
             args.surfaces,
@@ -222,6 +244,13 @@ def _cmd_compare(args: argparse.Namespace) -> int:
         f"path {comparison.path.name}: {args.runs} runs per method and floor, seeds "
         f"{args.seed}..{args.seed + args.runs - 1}; mean [95 % CI]"
     )
+    for surface, calibration in comparison.umbmark.items():
+        r = calibration.result
+        print(
+            f"umbmark calibration on {surface}: E_d = {r.e_d:.5f}, E_b = {r.e_b:.5f}, "
+            f"E_max,syst = {r.e_max_syst:.3f} m ({2 * calibration.settings.runs} squares of "
+            f"{calibration.settings.side:g} m)"
+        )
     for surface in comparison.surfaces:
         print(f"\n{surface}: mean errors (eq. 4.1)")
         print(error_table(comparison, surface))
@@ -283,6 +312,95 @@ def _cmd_run(args: argparse.Namespace) -> int:
             f" ({len(record.estimates)} updates)"
         )
     print(f"wrote {out}/: record.jsonl, trajectory.png, errors.png, estimates.png")
+    return 0
+
+
+def _cmd_umbmark(args: argparse.Namespace) -> int:
+    import json
+
+    from rlsdrive.experiments import plots
+    from rlsdrive.experiments.umbmark import UmbmarkSettings, simulate_umbmark
+
+    if len(args.surface) > 1:
+        raise UsageError("umbmark takes one --surface")
+    surface = args.surface[0]
+    settings = UmbmarkSettings(side=args.side, runs=args.runs, linear_speed=args.speed)
+    with tqdm(total=4 * args.runs, desc="squares", unit="square", file=sys.stderr, disable=None) as bar:
+        before = simulate_umbmark(surface, args.seed, settings=settings, progress=lambda: _advance(bar))
+        after = simulate_umbmark(
+            surface, args.seed, params=before.result.params, settings=settings, progress=lambda: _advance(bar)
+        )
+    r = before.result
+    print(
+        f"UMBmark on {surface}, seed {args.seed}: {args.runs} + {args.runs} squares of {args.side:g} m "
+        f"at {args.speed:g} m/s"
+    )
+    print(
+        f"  alpha = {math.degrees(r.alpha):+.4f} deg, beta = {math.degrees(r.beta):+.4f} deg, "
+        f"R = {r.radius:.2f} m"
+    )
+    print(f"  E_d = {r.e_d:.6f}, E_b = {r.e_b:.6f}, c_L = {r.c_l:.6f}, c_R = {r.c_r:.6f}")
+    p = r.params
+    print(
+        f"  corrected model: alpha = {p.alpha:.6f}, beta = {p.beta:.6f}, "
+        f"gamma = {p.gamma:.6f}, psi = {p.psi:.6f}"
+    )
+    ratio = r.e_max_syst / after.result.e_max_syst if after.result.e_max_syst > 0 else math.inf
+    print(
+        f"  E_max,syst before {r.e_max_syst:.4f} m, after correction {after.result.e_max_syst:.4f} m "
+        f"({ratio:.1f}x smaller)"
+    )
+    out: FilePath = args.out or _default_out()
+    out.mkdir(parents=True, exist_ok=True)
+    data = {"surface": surface, "seed": args.seed, **before.to_dict(), "after": after.to_dict()}
+    text = json.dumps(data, indent=2, allow_nan=False) + "\n"
+    (out / "umbmark.json").write_text(text, encoding="utf-8")
+    plots.umbmark_figure(before, after).savefig(out / "umbmark.png", dpi=110)
+    if args.json:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        args.json.write_text(text, encoding="utf-8")
+    print(f"wrote {out}/: umbmark.json, umbmark.png")
+    return 0
+
+
+def _cmd_export(args: argparse.Namespace) -> int:
+    import json
+
+    from rlsdrive.datatypes import X80PRO, KinematicParams
+    from rlsdrive.experiments.record import RecordFormatError, RunRecord
+    from rlsdrive.ros2 import diff_drive_yaml, ros2_multipliers
+
+    try:
+        if args.umbmark is not None:
+            data = json.loads(args.umbmark.read_text(encoding="utf-8"))
+            params = KinematicParams(**{k: float(v) for k, v in data["params"].items()})
+            geometry, source = X80PRO, f"UMBmark result {args.umbmark}"
+        else:
+            record = RunRecord.load(args.record)
+            if not record.estimates:
+                raise UsageError(
+                    f"{args.record}: the record has no RLS estimate (method {record.header.method})"
+                )
+            params = record.estimates[-1][1]
+            geometry, source = record.header.geometry, f"final RLS estimate of {args.record}"
+    except (OSError, KeyError, TypeError, ValueError, RecordFormatError) as error:
+        raise UsageError(f"cannot read the calibration: {error}") from None
+    try:
+        multipliers = ros2_multipliers(params)
+    except ValueError as error:
+        raise UsageError(str(error)) from None
+    text = diff_drive_yaml(multipliers, geometry, args.controller, source)
+    if args.out:
+        args.out.write_text(text, encoding="utf-8")
+        print(f"wrote {args.out}", file=sys.stderr)
+    else:
+        print(text, end="")
+    print(
+        f"residual {multipliers.residual:.3g}: the three multipliers give (alpha, beta, gamma, psi) = "
+        f"{tuple(round(v, 6) for v in multipliers.represented.as_tuple())} for "
+        f"{tuple(round(v, 6) for v in params.as_tuple())}",
+        file=sys.stderr,
+    )
     return 0
 
 
@@ -361,6 +479,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _cmd_compare(args)
         if args.command == "run":
             return _cmd_run(args)
+        if args.command == "umbmark":
+            return _cmd_umbmark(args)
+        if args.command == "export":
+            return _cmd_export(args)
         if args.command == "paths":
             return _cmd_paths_show(args)
         if args.sim_command == "surfaces":

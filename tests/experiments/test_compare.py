@@ -88,13 +88,32 @@ def test_bad_arguments() -> None:
 
 
 def test_diverged_runs_are_counted_apart_not_crashed_on() -> None:
-    # On the extrapolated sand floor the seed's plain RLS diverges in some runs.
-    comparison = compare(["sand"], ["open-loop", "rls"], runs=6, seed=0, jobs=1)
-    rls = comparison.result("sand", "rls")
+    # Updating after every segment, as the seed did, makes the plain RLS diverge in many runs.
+    from rlsdrive.experiments.config import ExperimentConfig
+
+    seed_like = ExperimentConfig(min_update_duration=0.0)
+    comparison = compare(["carpet"], ["open-loop", "rls"], runs=6, seed=0, config=seed_like, jobs=1)
+    rls = comparison.result("carpet", "rls")
     assert len(rls.failures) + len(rls.records) == 6
-    assert rls.failures, "expected at least one diverged run on sand"
+    assert rls.failures, "expected at least one diverged run"
     assert all("SegmentTooLongError" in f.reason for f in rls.failures)
     row = comparison.to_json_dict()["rows"][1]
     assert row["runs"] == len(rls.records) and row["failed"] == len(rls.failures)
-    notes = failure_notes(comparison, "sand")
+    notes = failure_notes(comparison, "carpet")
     assert len(notes) == 1 and notes[0].startswith(f"rls: {len(rls.failures)} of 6 runs abandoned")
+
+
+def test_umbmark_calibrates_each_floor_then_navigates_open_loop() -> None:
+    comparison = compare(["cement"], ["open-loop", "umbmark"], runs=4, seed=9, jobs=1)
+    calibration = comparison.umbmark["cement"]
+    umbmark = comparison.result("cement", "umbmark")
+    assert all(r.header.method == "umbmark" for r in umbmark.records)
+    assert all(r.header.initial_params == calibration.result.params for r in umbmark.records)
+    open_loop = comparison.result("cement", "open-loop").true
+    assert umbmark.true["mean_position_error_m"].mean < open_loop["mean_position_error_m"].mean
+    data = comparison.to_json_dict()
+    assert data["umbmark"]["cement"]["seed"] == 2_000_009
+    assert data["umbmark"]["cement"]["e_b"] == pytest.approx(calibration.result.e_b)
+    assert "72.84" in convergence_table(comparison, "cement") or "69.28" in convergence_table(
+        comparison, "cement"
+    )

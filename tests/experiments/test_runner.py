@@ -22,7 +22,7 @@ def test_a_perfect_robot_follows_the_path_exactly() -> None:
 def test_rls_learns_a_wrong_model_and_beats_open_loop() -> None:
     true = KinematicParams(1.06, 0.96, 0.9, 0.95)
     errors = {}
-    for method in Method:
+    for method in (Method.OPEN_LOOP, Method.FEEDBACK, Method.RLS):
         robot = KinematicRobot(params=true)
         config = ExperimentConfig(min_update_duration=0.0)
         record = run_experiment(method, robot, robot, config=config, clock=robot.clock)
@@ -76,3 +76,12 @@ def test_a_diverged_estimate_stops_the_run_instead_of_driving_for_ever() -> None
         run_experiment("feedback", robot, robot, params=bad)
     assert robot.stops == 1
     assert robot.commands == []
+
+
+def test_umbmark_navigation_needs_its_parameters() -> None:
+    robot = KinematicRobot()
+    with pytest.raises(ValueError, match="umbmark navigation needs the calibrated parameters"):
+        run_experiment("umbmark", robot, robot)
+    corrected = KinematicParams(1.01, 0.99, 0.97, 0.95)
+    record = run_experiment("umbmark", robot, robot, params=corrected)
+    assert record.header.initial_params == corrected

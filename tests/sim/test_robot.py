@@ -78,3 +78,31 @@ def test_ideal_sensors_read_the_truth() -> None:
     robot.plant.wait(1.0)
     measured, true = robot.read_pose(), robot.true_pose()
     assert (measured.x, measured.y, measured.theta) == pytest.approx((true.x, true.y, true.theta), abs=1e-12)
+
+
+def test_dithering_keeps_the_mean_wheel_speed_between_counts() -> None:
+    # 0.2 m/s is 291.7 counts/s: the driver alternates 291 and 292.
+    from rlsdrive.datatypes import X80PRO
+
+    robot = SimulatedRobot("cement", 0, ideal=True, slip=False)
+    speed = 0.2 / X80PRO.wheel_radius
+    robot.drive(DriveCommand(WheelSpeeds(speed, speed), 10.0))
+    rho = sum(robot.plant.loaded_radii) / 2
+    assert robot.true_pose().x == pytest.approx(speed * rho * 10.0, rel=2e-4)
+    one_count = 2 * math.pi / 756 / speed
+    assert one_count > 3e-3  # a whole count would be 0.34 %, far more than the tolerance
+
+
+def test_placing_the_robot_refreshes_the_sensors() -> None:
+    robot = SimulatedRobot("cement", 1)
+    robot.drive(DriveCommand(WheelSpeeds(6.0, 6.0), 2.0))
+    robot.place(Pose(0.0, 0.0, 0.0))
+    assert robot.read_pose().x == pytest.approx(0.0, abs=0.05)
+
+
+def test_rigid_tyres_do_not_slip() -> None:
+    robot = SimulatedRobot("plywood", 0, ideal=True, slip=False)
+    robot.drive(DriveCommand(WheelSpeeds(5.0, -5.0), 0.5))
+    rho_r, rho_l = robot.plant.loaded_radii
+    expected = (rho_r + rho_l) / 2 * 5.0 * 2 / robot.plant.effective_wheelbase * 0.5
+    assert robot.true_pose().theta == pytest.approx(expected, rel=5e-3)

@@ -7,6 +7,9 @@ with which kinematic parameters the wheel speeds are computed:
 ``open-loop``
     The command series C_vit is computed once from the reference poses and
     played blind, with fixed parameters (nominal by default).
+``umbmark``
+    Open loop with the parameters of a UMBmark calibration done beforehand
+    (alpha = c_R, beta = c_L, gamma = c_R / E_b, psi = c_L / E_b).
 ``feedback``
     At every waypoint the leg is re-planned from the *measured* pose, with
     fixed parameters (nominal): simple feedback, no adaptation.
@@ -41,13 +44,14 @@ class Method(StrEnum):
     """Navigation methods of the comparison."""
 
     OPEN_LOOP = "open-loop"
+    UMBMARK = "umbmark"
     FEEDBACK = "feedback"
     RLS = "rls"
 
     @property
     def replans(self) -> bool:
         """Whether legs are planned from the measured pose."""
-        return self is not Method.OPEN_LOOP
+        return self in (Method.FEEDBACK, Method.RLS)
 
     @property
     def adapts(self) -> bool:

@@ -10,6 +10,7 @@ import os
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
+from typing import TypeVar
 
 from rlsdrive.datatypes import KinematicParams
 from rlsdrive.experiments.config import ExperimentConfig
@@ -20,7 +21,10 @@ from rlsdrive.kinematics import SingularKinematicsError
 from rlsdrive.paths import Path
 from rlsdrive.sim.models import Surface
 
-__all__ = ["RunFailure", "RunSpec", "default_jobs", "run_batch", "run_one"]
+__all__ = ["RunFailure", "RunSpec", "default_jobs", "parallel_map", "run_batch", "run_one"]
+
+T = TypeVar("T")
+R = TypeVar("R")
 
 
 @dataclass(frozen=True, slots=True)
@@ -60,36 +64,48 @@ def default_jobs() -> int:
     return max(1, len(os.sched_getaffinity(0)))
 
 
+def parallel_map(
+    function: Callable[[T], R],
+    items: Sequence[T],
+    jobs: int | None = None,
+    progress: Callable[[], None] | None = None,
+) -> list[R]:
+    """``[function(item) for item in items]`` in worker processes, in order.
+
+    Parameters
+    ----------
+    function : callable
+        A picklable (module-level) function.
+    items : sequence
+        Its arguments.
+    jobs : int, optional
+        Worker processes; 1 runs in this process. Default: `default_jobs()`.
+    progress : callable, optional
+        Called once per finished item.
+    """
+    jobs = default_jobs() if jobs is None else jobs
+    if jobs < 1:
+        raise ValueError(f"jobs must be >= 1, got {jobs!r}")
+    results: list[R] = []
+    if jobs == 1 or len(items) <= 1:
+        for item in items:
+            results.append(function(item))
+            if progress:
+                progress()
+        return results
+    chunk = max(1, len(items) // (jobs * 8))
+    with ProcessPoolExecutor(max_workers=min(jobs, len(items))) as pool:
+        for result in pool.map(function, items, chunksize=chunk):
+            results.append(result)
+            if progress:
+                progress()
+    return results
+
+
 def run_batch(
     specs: Sequence[RunSpec],
     jobs: int | None = None,
     progress: Callable[[], None] | None = None,
 ) -> list[RunRecord | RunFailure]:
-    """Run every spec; the records (or failures) come back in the order of `specs`.
-
-    Parameters
-    ----------
-    specs : sequence of RunSpec
-        The runs.
-    jobs : int, optional
-        Worker processes; 1 runs in this process. Default: `default_jobs()`.
-    progress : callable, optional
-        Called once per finished run.
-    """
-    jobs = default_jobs() if jobs is None else jobs
-    if jobs < 1:
-        raise ValueError(f"jobs must be >= 1, got {jobs!r}")
-    records: list[RunRecord | RunFailure] = []
-    if jobs == 1 or len(specs) <= 1:
-        for spec in specs:
-            records.append(run_one(spec))
-            if progress:
-                progress()
-        return records
-    chunk = max(1, len(specs) // (jobs * 8))
-    with ProcessPoolExecutor(max_workers=jobs) as pool:
-        for record in pool.map(run_one, specs, chunksize=chunk):
-            records.append(record)
-            if progress:
-                progress()
-    return records
+    """Run every spec; the records (or failures) come back in the order of `specs`."""
+    return parallel_map(run_one, specs, jobs, progress)

@@ -8,24 +8,27 @@ methods are compared on paired runs (common random numbers).
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from rlsdrive.control.turn_and_go import Method
-from rlsdrive.experiments.batch import RunFailure, RunSpec, run_batch
+from rlsdrive.experiments.batch import RunFailure, RunSpec, parallel_map, run_batch
 from rlsdrive.experiments.config import ExperimentConfig
 from rlsdrive.experiments.metrics import SCALAR_METRICS, ErrorMetrics, RunMetrics, evaluate
 from rlsdrive.experiments.record import RunRecord
 from rlsdrive.experiments.stats import Estimate, bootstrap_ci, mean_ci
+from rlsdrive.experiments.umbmark import UmbmarkRecord, simulate_umbmark
 from rlsdrive.paths import Path, thesis_path
 from rlsdrive.sim.models import get_surface
 
-__all__ = ["METRICS", "Comparison", "MethodResult", "compare"]
+__all__ = ["METRICS", "UMBMARK_SEED", "Comparison", "MethodResult", "compare"]
 
 SCHEMA = 1
+UMBMARK_SEED = 2_000_000
+"""UMBmark calibrations in `compare` use simulator seed UMBMARK_SEED + seed."""
 
 METRICS = (
     "mean_position_error_m",
@@ -78,6 +81,7 @@ class Comparison:
     surfaces: tuple[str, ...]
     methods: tuple[str, ...]
     results: dict[tuple[str, str], MethodResult]
+    umbmark: dict[str, UmbmarkRecord] = field(default_factory=dict)
 
     def result(self, surface: str, method: str) -> MethodResult:
         """One (floor, method) cell."""
@@ -99,13 +103,19 @@ class Comparison:
                         "true": {k: _estimate_dict(r.true[k]) for k in METRICS},
                     }
                 )
-        return {
+        data: dict[str, Any] = {
             "schema": SCHEMA,
             "path": self.path.name,
             "runs": self.runs,
             "seed": self.seed,
             "rows": rows,
         }
+        if self.umbmark:
+            data["umbmark"] = {
+                surface: {"seed": UMBMARK_SEED + self.seed, **record.to_dict()}
+                for surface, record in self.umbmark.items()
+            }
+        return data
 
 
 def _estimate_dict(e: Estimate | None) -> dict[str, Any] | None:
@@ -141,9 +151,14 @@ def _statistics(
     return out
 
 
+def _calibrate(task: tuple[str, int]) -> UmbmarkRecord:
+    surface, seed = task
+    return simulate_umbmark(surface, seed)
+
+
 def compare(
     surfaces: Sequence[str] = ("carpet", "cement", "plywood"),
-    methods: Sequence[str] = ("open-loop", "feedback", "rls"),
+    methods: Sequence[str] = ("open-loop", "umbmark", "feedback", "rls"),
     runs: int = 50,
     seed: int = 0,
     path: Path | None = None,
@@ -158,6 +173,11 @@ def compare(
     completed, with a paired bootstrap interval; it is None for open loop
     itself and when open loop is not among `methods`. Runs whose estimates
     diverge are kept apart as failures (`MethodResult.failures`).
+
+    ``umbmark`` first calibrates each floor once, by UMBmark on the simulated
+    robot with its own seed (``UMBMARK_SEED + seed``, disjoint from the
+    navigation seeds), then navigates open loop with the corrected parameters.
+    `progress` is called once per calibration and once per run.
     """
     if runs < 1:
         raise ValueError(f"runs must be >= 1, got {runs}")
@@ -168,8 +188,16 @@ def compare(
         raise ValueError("give at least one surface and one method")
     path = path or thesis_path()
     config = config or ExperimentConfig()
+    umbmark: dict[str, UmbmarkRecord] = {}
+    if "umbmark" in methods:
+        tasks = [(surface, UMBMARK_SEED + seed) for surface in surfaces]
+        umbmark = dict(zip(surfaces, parallel_map(_calibrate, tasks, jobs, progress), strict=True))
     cells = [(s, m) for s in surfaces for m in methods]
-    specs = [RunSpec(m, s, seed + k, path, config) for s, m in cells for k in range(runs)]
+    specs = [
+        RunSpec(m, s, seed + k, path, config, umbmark[s].result.params if m == "umbmark" else None)
+        for s, m in cells
+        for k in range(runs)
+    ]
     outcomes = run_batch(specs, jobs, progress)
     records: dict[tuple[str, str], list[RunRecord]] = {cell: [] for cell in cells}
     failures: dict[tuple[str, str], list[RunFailure]] = {cell: [] for cell in cells}
@@ -208,4 +236,4 @@ def compare(
             stats["measured"],
             stats["true"],
         )
-    return Comparison(path, runs, seed, tuple(surfaces), tuple(methods), results)
+    return Comparison(path, runs, seed, tuple(surfaces), tuple(methods), results, umbmark)

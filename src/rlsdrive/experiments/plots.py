@@ -18,6 +18,7 @@ from rlsdrive.experiments.compare import Comparison
 from rlsdrive.experiments.metrics import evaluate
 from rlsdrive.experiments.record import RunRecord
 from rlsdrive.experiments.stats import mean_ci
+from rlsdrive.experiments.umbmark import UmbmarkRecord
 from rlsdrive.paths import Path, reference_poses
 
 __all__ = [
@@ -28,6 +29,7 @@ __all__ = [
     "positions_figure",
     "run_errors_figure",
     "trajectory_figure",
+    "umbmark_figure",
 ]
 
 _COLOURS = {
@@ -231,4 +233,45 @@ def estimates_figure(record: RunRecord) -> Figure:
     ax.legend(fontsize=8)
     if not estimates:
         ax.text(0.5, 0.5, "no estimator in this method", transform=ax.transAxes, ha="center")
+    return fig
+
+
+def umbmark_figure(before: UmbmarkRecord, after: UmbmarkRecord | None = None) -> Figure:
+    """End-point clusters of the CW and CCW squares with their centres of gravity (Borenstein's fig.).
+
+    Before correction filled markers, after correction hollow ones; the
+    centres of gravity are crosses.
+    """
+    fig = Figure(figsize=(6.4, 6.0), layout="constrained")
+    ax = fig.add_subplot()
+    colours = {"cw": "tab:red", "ccw": "tab:blue"}
+    stages = [("before", before, "o", "full")]
+    if after is not None:
+        stages.append(("after", after, "o", "none"))
+    for stage, record, marker, fill in stages:
+        for direction in ("cw", "ccw"):
+            errors = np.array(record.errors(direction))
+            cg = record.result.cg_cw if direction == "cw" else record.result.cg_ccw
+            ax.plot(
+                errors[:, 0],
+                errors[:, 1],
+                marker,
+                color=colours[direction],
+                fillstyle=fill,
+                ms=6,
+                ls="none",
+                label=f"{direction.upper()} {stage}",
+            )
+            ax.plot(*cg, "x", color=colours[direction], ms=12, mew=2)
+    ax.axhline(0.0, color="k", lw=0.6)
+    ax.axvline(0.0, color="k", lw=0.6)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x error [m]")
+    ax.set_ylabel("y error [m]")
+    title = f"UMBmark, {before.settings.side:g} m square: E_max,syst {before.result.e_max_syst:.3f} m"
+    if after is not None:
+        title += f" -> {after.result.e_max_syst:.3f} m"
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
     return fig

@@ -20,14 +20,15 @@ from rlsdrive.experiments.record import RunHeader, RunRecord, SegmentRecord, Way
 from rlsdrive.paths import Path, thesis_path
 from rlsdrive.ports import DriveBase, Estimator, PoseLike, PoseSensor, TruthSource
 
-__all__ = ["SegmentTooLongError", "run_experiment"]
+__all__ = ["SegmentTooLongError", "as_pose", "run_experiment"]
 
 
 class SegmentTooLongError(RuntimeError):
     """A planned segment is longer than the configured limit (the estimates diverged)."""
 
 
-def _as_pose(reading: PoseLike) -> Pose:
+def as_pose(reading: PoseLike) -> Pose:
+    """A reading of any pose sensor as a `Pose` (wrapping its heading)."""
     return reading if isinstance(reading, Pose) else Pose(reading.x, reading.y, reading.theta)
 
 
@@ -52,7 +53,8 @@ def run_experiment(
     Parameters
     ----------
     method : Method or str
-        ``open-loop``, ``feedback`` or ``rls``.
+        ``open-loop``, ``umbmark`` (open loop with UMBmark-corrected `params`),
+        ``feedback`` or ``rls``.
     drive : DriveBase
         ``drive(command)`` blocks for ``command.duration`` s at
         ``command.wheels.right`` / ``.left`` rad/s, then stops; ``stop()``.
@@ -65,8 +67,9 @@ def run_experiment(
     config : ExperimentConfig, optional
         Speeds and estimator settings (the seed's table 4.1 by default).
     params : KinematicParams, optional
-        The parameters used by ``open-loop`` and ``feedback`` and the initial
-        estimate of ``rls``; nominal (all 1) by default.
+        The parameters used by ``open-loop``, ``umbmark`` and ``feedback`` and
+        the initial estimate of ``rls``; nominal (all 1) by default, required
+        for ``umbmark``.
     estimator : Estimator, optional
         For ``rls``: the estimator to update; by default the seed's
         `KinematicRLS` built from `config`.
@@ -85,6 +88,8 @@ def run_experiment(
         The complete record. The drive base is stopped on any error.
     """
     method = Method(method)
+    if method is Method.UMBMARK and params is None:
+        raise ValueError("umbmark navigation needs the calibrated parameters: pass params=result.params")
     path = path or thesis_path()
     config = config or ExperimentConfig()
     initial = params or KinematicParams.nominal()
@@ -113,7 +118,7 @@ def run_experiment(
     )
 
     def observe() -> tuple[Pose, Pose | None]:
-        return _as_pose(sensor.read_pose()), (_as_pose(truth.true_pose()) if truth else None)
+        return as_pose(sensor.read_pose()), (as_pose(truth.true_pose()) if truth else None)
 
     waypoints: list[WaypointRecord] = []
     segments: list[SegmentRecord] = []

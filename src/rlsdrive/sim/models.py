@@ -128,8 +128,11 @@ class Surface:
     lateral_compliance : float
         Lateral skid velocity per unit lateral acceleration at the axle, in s.
     irregularity : float
-        Relative standard deviation of the floor's grip and rolling resistance
-        along the path (seams, patches: the seed's "difformités").
+        Relative standard deviation of the floor's rolling resistance along the
+        path (seams, patches: the seed's "difformités").
+    grip_irregularity : float
+        Relative standard deviation of the tyres' slip stiffness along the path
+        (the same patches, whose grip varies less than their resistance).
     correlation_length : float
         Length scale of those irregularities, in m.
     """
@@ -144,13 +147,20 @@ class Surface:
     contact_spread: float
     lateral_compliance: float
     irregularity: float
+    grip_irregularity: float
     correlation_length: float
 
     def __post_init__(self) -> None:
         _check(self, 0.0, ("slip_stiffness", "compression_stiffness", "correlation_length"))
         if not -0.5 < self.tyre_asymmetry < 0.5:
             raise ValueError(f"Surface.tyre_asymmetry must be in (-0.5, 0.5), got {self.tyre_asymmetry!r}")
-        for name in ("rolling_resistance", "turn_resistance", "lateral_compliance", "irregularity"):
+        for name in (
+            "rolling_resistance",
+            "turn_resistance",
+            "lateral_compliance",
+            "irregularity",
+            "grip_irregularity",
+        ):
             if getattr(self, name) < 0.0:
                 raise ValueError(f"Surface.{name} must be >= 0, got {getattr(self, name)!r}")
 
@@ -202,8 +212,8 @@ class SensorModel:
 
 X80_PHYSICS = RobotPhysics(
     geometry=X80PRO,
-    radius_error_right=0.0855 / 0.0825 - 1.0 + 0.002,
-    radius_error_left=0.0855 / 0.0825 - 1.0 - 0.002,
+    radius_error_right=0.0855 / 0.0825 - 1.0 + 0.001,
+    radius_error_left=0.0855 / 0.0825 - 1.0 - 0.001,
     wheelbase_error=0.287 / 0.28 - 1.0,
     caster_load_share=0.30,
     load_imbalance=0.08,
@@ -217,7 +227,7 @@ X80_PHYSICS = RobotPhysics(
 
 The team's nominal geometry (r = 0.0825 m, b = 0.28 m) is not the robot's:
 its unloaded wheels have the radius Dr Robot's own driver assumes (0.0855 m),
-+/- 0.2 % between right and left, and its wheelbase is that driver's 0.287 m.
++/- 0.1 % between right and left (E_d = 1.002 on a rigid floor), and its wheelbase is that driver's 0.287 m.
 Its battery sits towards the right wheel.
 """
 
@@ -252,6 +262,7 @@ _BASE_SURFACES = {
         contact_spread=0.01,
         lateral_compliance=0.005,
         irregularity=0.1,
+        grip_irregularity=0.025,
         correlation_length=0.4,
     ),
     "cement": Surface(
@@ -265,6 +276,7 @@ _BASE_SURFACES = {
         contact_spread=0.0,
         lateral_compliance=0.01,
         irregularity=0.15,
+        grip_irregularity=0.04,
         correlation_length=0.3,
     ),
     "plywood": Surface(
@@ -278,6 +290,7 @@ _BASE_SURFACES = {
         contact_spread=0.0,
         lateral_compliance=0.015,
         irregularity=0.2,
+        grip_irregularity=0.05,
         correlation_length=0.3,
     ),
     "ice": Surface(
@@ -291,6 +304,7 @@ _BASE_SURFACES = {
         contact_spread=0.0,
         lateral_compliance=0.05,
         irregularity=0.4,
+        grip_irregularity=0.1,
         correlation_length=0.5,
     ),
     "sand": Surface(
@@ -304,6 +318,7 @@ _BASE_SURFACES = {
         contact_spread=0.04,
         lateral_compliance=0.03,
         irregularity=0.3,
+        grip_irregularity=0.075,
         correlation_length=0.3,
     ),
 }

@@ -11,7 +11,8 @@ State: pose (x, y, theta) and wheel speeds (omega_R, omega_L). Every step dt:
    inertia of its share of the robot, and the scrubbing resistance of a turn:
    F_i = c_rr,i N_i sgn(u_i) + (m/2) du_i/dt +/- c_turn N_i tanh(w_kin / w_0).
 4. Slip ratio s_i = F_i / (C_s,i N_i) (linear tyre), ground speed
-   v_i = u_i - s_i |u_i|. The floor field scales c_rr and C_s under each wheel.
+   v_i = u_i - s_i |u_i|. The floor field f scales c_rr by (1 + sigma f) and
+   C_s by (1 - sigma_grip f) under each wheel.
 5. Body motion on the effective wheelbase b_e = b (1 + spread):
    V = (v_R + v_L) / 2, w = (v_R - v_L) / b_e, plus a lateral skid velocity
    -k_lat (V w + d_cm dw/dt) from the lateral acceleration at the axle.
@@ -213,15 +214,15 @@ class Plant:
         c_rr_r = c_rr_l = s.rolling_resistance
         stiff_r = s.slip_stiffness * (1.0 - s.tyre_asymmetry)
         stiff_l = s.slip_stiffness * (1.0 + s.tyre_asymmetry)
-        if self._floor is not None and s.irregularity > 0.0:
+        if self._floor is not None:
             half = 0.5 * b_e
             sin_t, cos_t = math.sin(self._theta), math.cos(self._theta)
-            f_r = s.irregularity * self._floor(self._x + half * sin_t, self._y - half * cos_t)
-            f_l = s.irregularity * self._floor(self._x - half * sin_t, self._y + half * cos_t)
-            c_rr_r *= max(0.0, 1.0 + f_r)
-            c_rr_l *= max(0.0, 1.0 + f_l)
-            stiff_r *= max(0.2, 1.0 - f_r)
-            stiff_l *= max(0.2, 1.0 - f_l)
+            f_r = self._floor(self._x + half * sin_t, self._y - half * cos_t)
+            f_l = self._floor(self._x - half * sin_t, self._y + half * cos_t)
+            c_rr_r *= max(0.0, 1.0 + s.irregularity * f_r)
+            c_rr_l *= max(0.0, 1.0 + s.irregularity * f_l)
+            stiff_r *= max(0.2, 1.0 - s.grip_irregularity * f_r)
+            stiff_l *= max(0.2, 1.0 - s.grip_irregularity * f_l)
 
         # Longitudinal force each wheel transmits.
         scrub = s.turn_resistance * math.tanh((u_r - u_l) / b_e / _TURN_RATE_SCALE)

@@ -7,7 +7,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from rlsdrive.datatypes import DriveCommand, Pose
+from rlsdrive.datatypes import DriveCommand, Pose, WheelSpeeds
 from rlsdrive.sim.floor import FloorField
 from rlsdrive.sim.models import (
     SENSORS,
@@ -21,6 +21,8 @@ from rlsdrive.sim.plant import Plant
 from rlsdrive.sim.sensors import Compass, PositioningSystem
 
 __all__ = ["SimulatedRobot"]
+
+_RIGID = 1e12  # slip stiffness of a tyre that does not slip
 
 
 class SimulatedRobot:
@@ -48,6 +50,11 @@ class SimulatedRobot:
     ideal : bool
         Switch off the floor's irregularities and all sensor noise, bias and
         latency; systematic effects (radii, loads, slip, motors) stay.
+    slip : bool
+        False makes the tyres rigid (no longitudinal slip, no lateral skid):
+        only the loaded radii, the wheelbase and the motors remain.
+    command_rate : float
+        Rate at which the driver re-sends velocity commands, in Hz (dithering).
     """
 
     def __init__(
@@ -61,10 +68,17 @@ class SimulatedRobot:
         step: float = 0.005,
         dwell: float = 0.15,
         ideal: bool = False,
+        slip: bool = True,
+        command_rate: float = 20.0,
     ) -> None:
         if not (dwell >= 0.0 and math.isfinite(dwell)):
             raise ValueError(f"dwell must be >= 0, got {dwell!r} s")
+        if not (command_rate > 0.0 and math.isfinite(command_rate)):
+            raise ValueError(f"command_rate must be > 0, got {command_rate!r} Hz")
+        self._command_rate = command_rate
         self.surface = get_surface(surface)
+        if not slip:
+            self.surface = replace(self.surface, slip_stiffness=_RIGID, lateral_compliance=0.0)
         self.seed = seed
         self.physics = physics
         if ideal:
@@ -88,8 +102,26 @@ class SimulatedRobot:
         self._compass = Compass(self.plant, sensors, heading_rng)
 
     def drive(self, command: DriveCommand) -> None:
-        """Hold the wheel speeds for the duration, stop, and stand still for `dwell` s."""
-        self.plant.hold(command.wheels, command.duration)
+        """Hold the wheel speeds for the duration, stop, and stand still for `dwell` s.
+
+        Like a driver that re-sends the X80's velocity command at `command_rate`
+        Hz, the command is cut into slices of whole encoder counts per second
+        whose running mean follows the wanted speed (first-order sigma-delta),
+        so the board's 1 count/s resolution does not bias the mean speed.
+        """
+        tick = self.physics.timer_resolution
+        total = max(round(command.duration / tick), 1)
+        per_slice = max(round(1.0 / (self._command_rate * tick)), 1)
+        quantum = 2.0 * math.pi / self.physics.encoder_counts
+        wanted = (command.wheels.right / quantum, command.wheels.left / quantum)
+        sent = [0.0, 0.0]  # commanded counts/s x ticks so far
+        done = 0
+        while done < total:
+            n = min(per_slice, total - done)
+            counts = [round((w * (done + n) - c) / n) for w, c in zip(wanted, sent, strict=True)]
+            sent = [c + k * n for c, k in zip(sent, counts, strict=True)]
+            self.plant.hold(WheelSpeeds(counts[0] * quantum, counts[1] * quantum), n * tick)
+            done += n
         self.stop()
 
     def stop(self) -> None:
@@ -111,10 +143,13 @@ class SimulatedRobot:
         """Simulated time, in s."""
         return self.plant.time
 
-    def place(self, pose: Pose) -> None:
-        """Put the stopped robot at `pose` (an operator carrying it back)."""
+    def place(self, pose: Pose, duration: float = 5.0) -> None:
+        """Put the stopped robot at `pose`, as an operator carrying it back would, in `duration` s.
+
+        The sensors' next readings then show the new pose (their latency is far shorter).
+        """
         self.plant.place(pose)
-        self.plant.wait(self._dwell)
+        self.plant.wait(duration)
 
     @property
     def trajectory(self) -> tuple[list[float], list[float], list[float], list[float]]:

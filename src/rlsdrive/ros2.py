@@ -1,0 +1,104 @@
+"""Hand-off to ROS 2: diff_drive_controller's wheel multipliers from kinematic parameters.
+
+ros2_control's diff_drive_controller models the robot with a wheel radius r,
+a wheel separation b and three multipliers: the wheels' radii are r m_R and
+r m_L, the separation b m_b. In the improved model that is
+
+    alpha = m_R,  beta = m_L,  gamma = m_R / m_b,  psi = m_L / m_b,
+
+so four parameters map onto three multipliers only when gamma/alpha = psi/beta
+(a UMBmark correction always does). Otherwise the closest multipliers in the
+least-squares sense are exported and the residual says what ROS cannot
+represent.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import yaml
+from scipy.optimize import least_squares
+
+from rlsdrive.datatypes import KinematicParams, RobotGeometry
+
+__all__ = ["Ros2Multipliers", "diff_drive_yaml", "ros2_multipliers"]
+
+
+@dataclass(frozen=True, slots=True)
+class Ros2Multipliers:
+    """The three multipliers and how well they represent the four parameters.
+
+    Attributes
+    ----------
+    right_wheel_radius, left_wheel_radius, wheel_separation : float
+        m_R, m_L, m_b.
+    residual : float
+        Root-mean-square difference between the four parameters and those the
+        multipliers give (0 when exactly representable).
+    represented : KinematicParams
+        (m_R, m_L, m_R / m_b, m_L / m_b).
+    """
+
+    right_wheel_radius: float
+    left_wheel_radius: float
+    wheel_separation: float
+    residual: float
+    represented: KinematicParams
+
+
+def ros2_multipliers(params: KinematicParams) -> Ros2Multipliers:
+    """Least-squares multipliers (m_R, m_L, m_b) for {alpha, beta, gamma, psi}.
+
+    Raises
+    ------
+    ValueError
+        If a parameter is not positive (no wheel or separation multiplier can
+        represent it).
+    """
+    target = np.array(params.as_tuple())
+    if np.any(target <= 0.0):
+        raise ValueError(f"kinematic parameters must be positive to map onto ROS multipliers, got {params}")
+
+    def residuals(m: np.ndarray) -> np.ndarray:
+        right, left, separation = m
+        out: np.ndarray = np.array([right, left, right / separation, left / separation]) - target
+        return out
+
+    # Start from the exact solution of the first, second and mean yaw equations.
+    separation = 0.5 * (params.alpha / params.gamma + params.beta / params.psi)
+    start = np.array([params.alpha, params.beta, separation])
+    fit = least_squares(residuals, start, xtol=1e-15, ftol=1e-15, gtol=1e-15)
+    right, left, separation = (float(v) for v in fit.x)
+    represented = KinematicParams(right, left, right / separation, left / separation)
+    residual = math.sqrt(float(np.mean(residuals(fit.x) ** 2)))
+    return Ros2Multipliers(right, left, separation, residual, represented)
+
+
+def diff_drive_yaml(
+    multipliers: Ros2Multipliers,
+    geometry: RobotGeometry,
+    controller: str = "diff_drive_controller",
+    source: str = "",
+) -> str:
+    """A diff_drive_controller parameter file with the multipliers and the geometry they assume."""
+    if geometry.wheel_radius_right != geometry.wheel_radius_left:
+        raise ValueError("diff_drive_controller assumes one nominal wheel radius for both wheels")
+    parameters = {
+        controller: {
+            "ros__parameters": {
+                "wheel_radius": geometry.wheel_radius,
+                "wheel_separation": geometry.wheelbase,
+                "left_wheel_radius_multiplier": multipliers.left_wheel_radius,
+                "right_wheel_radius_multiplier": multipliers.right_wheel_radius,
+                "wheel_separation_multiplier": multipliers.wheel_separation,
+            }
+        }
+    }
+    header = [
+        "# diff_drive_controller parameters written by rlsdrive",
+        f"# from: {source}" if source else "# from: kinematic parameters",
+        f"# residual (RMS of alpha..psi that the 3 multipliers cannot represent): {multipliers.residual:.3g}",
+    ]
+    return "\n".join(header) + "\n" + yaml.safe_dump(parameters, sort_keys=False)
