@@ -223,7 +223,7 @@ def _advance(bar: tqdm[Any]) -> None:
 def _cmd_compare(args: argparse.Namespace) -> int:
     from rlsdrive.experiments.compare import compare
     from rlsdrive.experiments.export import write_comparison, write_json
-    from rlsdrive.experiments.tables import convergence_table, error_table, failure_notes
+    from rlsdrive.experiments.tables import convergence_table, error_table, failure_notes, umbmark_lines
 
     out: FilePath = args.out or _default_out()
     total = len(args.surfaces) * len(args.methods) * args.runs
@@ -244,13 +244,8 @@ def _cmd_compare(args: argparse.Namespace) -> int:
         f"path {comparison.path.name}: {args.runs} runs per method and floor, seeds "
         f"{args.seed}..{args.seed + args.runs - 1}; mean [95 % CI]"
     )
-    for surface, calibration in comparison.umbmark.items():
-        r = calibration.result
-        print(
-            f"umbmark calibration on {surface}: E_d = {r.e_d:.5f}, E_b = {r.e_b:.5f}, "
-            f"E_max,syst = {r.e_max_syst:.3f} m ({2 * calibration.settings.runs} squares of "
-            f"{calibration.settings.side:g} m)"
-        )
+    for line in umbmark_lines(comparison):
+        print(line)
     for surface in comparison.surfaces:
         print(f"\n{surface}: mean errors (eq. 4.1)")
         print(error_table(comparison, surface))

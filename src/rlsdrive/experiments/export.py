@@ -13,7 +13,7 @@ from openpyxl.styles import Font
 from rlsdrive.experiments import plots
 from rlsdrive.experiments.compare import METRICS, Comparison
 from rlsdrive.experiments.metrics import SCALAR_METRICS
-from rlsdrive.experiments.tables import convergence_table, error_table, failure_notes
+from rlsdrive.experiments.tables import convergence_table, error_table, failure_notes, umbmark_lines
 from rlsdrive.paths import reference_poses
 
 __all__ = ["write_comparison", "write_csv", "write_json", "write_report", "write_xlsx"]
@@ -160,6 +160,9 @@ def write_report(comparison: Comparison, directory: FilePath, figures: dict[str,
         "what the simulated robot really did. The seed's figures are single runs on the real robot.",
         "",
     ]
+    lines += [f"- {line}" for line in umbmark_lines(comparison)]
+    if comparison.umbmark:
+        lines.append("")
     for surface in comparison.surfaces:
         lines += [
             f"## {surface}",

@@ -6,7 +6,7 @@ from rlsdrive.experiments.compare import Comparison
 from rlsdrive.experiments.seed_results import seed_figures
 from rlsdrive.experiments.stats import Estimate
 
-__all__ = ["convergence_table", "error_table", "failure_notes", "format_estimate"]
+__all__ = ["convergence_table", "error_table", "failure_notes", "format_estimate", "umbmark_lines"]
 
 
 def format_estimate(estimate: Estimate | None, digits: int) -> str:
@@ -89,3 +89,16 @@ def failure_notes(comparison: Comparison, surface: str) -> list[str]:
                 f"{r.failures[0].seed}); statistics over the {len(r.records)} completed runs"
             )
     return notes
+
+
+def umbmark_lines(comparison: Comparison) -> list[str]:
+    """One line per floor on the UMBmark calibration behind the ``umbmark`` row."""
+    lines = []
+    for surface, calibration in comparison.umbmark.items():
+        r = calibration.result
+        lines.append(
+            f"umbmark calibration on {surface}: E_d = {r.e_d:.5f}, E_b = {r.e_b:.5f}, "
+            f"E_max,syst = {r.e_max_syst:.3f} m ({2 * calibration.settings.runs} squares of "
+            f"{calibration.settings.side:g} m)"
+        )
+    return lines
