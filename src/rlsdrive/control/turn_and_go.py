@@ -37,7 +37,7 @@ from rlsdrive.paths import (
     reference_poses,
 )
 
-__all__ = ["Method", "PlannedSegment", "TurnAndGoNavigator"]
+__all__ = ["Method", "PlannedSegment", "TurnAndGoNavigator", "drive_command"]
 
 
 class Method(StrEnum):
@@ -85,6 +85,23 @@ class PlannedSegment:
     def arrives(self) -> bool:
         """True for the translation that ends at the target waypoint."""
         return self.kind is SegmentKind.TRANSLATION
+
+
+def drive_command(
+    wanted: SpeedCommand, geometry: RobotGeometry, params: KinematicParams
+) -> DriveCommand | None:
+    """The wheel speeds and duration that play one C_vit element with `params`.
+
+    Inverse kinematics (eq. 3.27-3.28), then saturation at the wheel-speed
+    limit; saturated (slower) wheels are held proportionally longer, so the
+    segment still covers its angle or distance. None for a zero duration.
+    """
+    if wanted.duration == 0.0:
+        return None
+    ideal = wheel_speeds(wanted.velocity, geometry, params)
+    wheels = saturate(ideal, geometry.max_wheel_speed)
+    stretch = ideal.largest / wheels.largest if wheels.largest > 0.0 else 1.0
+    return DriveCommand(wheels, wanted.duration * stretch)
 
 
 class TurnAndGoNavigator:
@@ -159,17 +176,10 @@ class TurnAndGoNavigator:
         return PlannedSegment(wanted.kind, wanted.target, wanted, self._command(wanted, params))
 
     def _command(self, wanted: SpeedCommand, params: KinematicParams) -> DriveCommand | None:
-        if wanted.duration == 0.0:
-            return None
         rotation = abs(wanted.velocity.angular) * wanted.duration
         if wanted.kind is SegmentKind.ROTATION and rotation <= self._min_rotation:
             return None
-        # Inverse kinematics with the current parameters (eq. 3.27-3.28).
-        ideal = wheel_speeds(wanted.velocity, self._geometry, params)
-        wheels = saturate(ideal, self._geometry.max_wheel_speed)
-        # Slower wheels (same ratio) need proportionally longer to cover the same leg.
-        stretch = ideal.largest / wheels.largest if wheels.largest > 0.0 else 1.0
-        return DriveCommand(wheels, wanted.duration * stretch)
+        return drive_command(wanted, self._geometry, params)
 
     @property
     def references(self) -> tuple[Pose, ...]:

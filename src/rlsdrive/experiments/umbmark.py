@@ -18,11 +18,11 @@ from dataclasses import dataclass
 from typing import Any
 
 from rlsdrive.calibration import UmbmarkResult, umbmark_correction
-from rlsdrive.datatypes import X80PRO, BodyVelocity, DriveCommand, KinematicParams, Point, Pose, RobotGeometry
+from rlsdrive.control.turn_and_go import drive_command
+from rlsdrive.datatypes import X80PRO, BodyVelocity, KinematicParams, Point, Pose, RobotGeometry
 from rlsdrive.experiments.config import ExperimentConfig
 from rlsdrive.experiments.runner import as_pose, run_experiment
-from rlsdrive.kinematics import saturate, wheel_speeds
-from rlsdrive.paths import Path
+from rlsdrive.paths import Path, SegmentKind, SpeedCommand
 from rlsdrive.ports import DriveBase, PoseSensor
 from rlsdrive.sim.models import Surface
 from rlsdrive.sim.robot import SimulatedRobot
@@ -190,14 +190,13 @@ def drive_squares(
                 clock=clock or time.monotonic,
             )
             # The fourth corner: turn back to the start heading, as the original procedure does.
-            turn = wheel_speeds(
-                BodyVelocity(0.0, -settings.angular_speed if direction == "cw" else settings.angular_speed),
-                geometry,
-                params,
+            rate = -settings.angular_speed if direction == "cw" else settings.angular_speed
+            quarter = SpeedCommand(
+                SegmentKind.ROTATION, BodyVelocity(0.0, rate), 0.5 * math.pi / abs(rate), 0
             )
-            drive.drive(
-                DriveCommand(saturate(turn, geometry.max_wheel_speed), 0.5 * math.pi / settings.angular_speed)
-            )
+            last_turn = drive_command(quarter, geometry, params)
+            assert last_turn is not None
+            drive.drive(last_turn)
             end = as_pose(sensor.read_pose())
             start = record.waypoints[0].measured
             runs.append(SquareRun(direction, index, start, end, _in_start_frame(start, end)))
