@@ -4,8 +4,9 @@
 
 Prints, per floor, the true mean errors of ``rls`` with the signed or the
 seed's unsigned speed measure, and with or without the 0.25 s update gate
-(the seed updates after every segment). Runs whose estimates diverge stop
-with `SegmentTooLongError` and are counted, not averaged.
+(the seed updates after every segment), and with or without the navigator's
+guard against implausible estimates. Runs whose estimates diverge stop with
+`SegmentTooLongError` and are counted, not averaged.
 """
 
 from __future__ import annotations
@@ -22,8 +23,11 @@ from rlsdrive.experiments.simulate import simulate
 VARIANTS = {
     "signed, gate 0.25 s (default)": ExperimentConfig(),
     "unsigned (seed), gate 0.25 s": ExperimentConfig(speed_measure="unsigned"),
-    "signed, no gate": ExperimentConfig(min_update_duration=0.0),
-    "unsigned, no gate (the seed)": ExperimentConfig(speed_measure="unsigned", min_update_duration=0.0),
+    "signed, no gate": ExperimentConfig(min_update_duration=0.0, guard_kinematics=False),
+    "unsigned, no gate (the seed)": ExperimentConfig(
+        speed_measure="unsigned", min_update_duration=0.0, guard_kinematics=False
+    ),
+    "signed, no gate, guarded": ExperimentConfig(min_update_duration=0.0),
 }
 
 

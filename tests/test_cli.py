@@ -148,7 +148,18 @@ def test_a_diverged_run_is_reported_in_one_line(
     tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
 ) -> None:
     # Seed 0 on carpet diverges when every segment updates the estimator, as in the seed.
-    argv = ["run", "--surface", "carpet", "--seed", "0", "--min-update-duration", "0", "--out", str(tmp_path)]
+    argv = [
+        "run",
+        "--surface",
+        "carpet",
+        "--seed",
+        "0",
+        "--min-update-duration",
+        "0",
+        "--no-guard",
+        "--out",
+        str(tmp_path),
+    ]
     assert main(argv) == 1
     err = capsys.readouterr().err
     assert err.startswith("rlsdrive: the run was abandoned: refusing to drive") and err.count("\n") == 1

@@ -112,6 +112,11 @@ def _add_config_arguments(parser: argparse.ArgumentParser) -> None:
         help="segments shorter than this (s) do not update the estimator; "
         f"0 updates after every segment as the seed did (default: {defaults.min_update_duration})",
     )
+    group.add_argument(
+        "--no-guard",
+        action="store_true",
+        help="use the estimates even when implausible, as the seed did (default: fall back to the last good)",
+    )
 
 
 def _config(args: argparse.Namespace) -> ExperimentConfig:
@@ -121,6 +126,7 @@ def _config(args: argparse.Namespace) -> ExperimentConfig:
             delta=args.delta,
             speed_measure=SpeedMeasure(args.speed_measure),
             min_update_duration=args.min_update_duration,
+            guard_kinematics=not args.no_guard,
         )
     except ValueError as error:
         raise UsageError(str(error)) from None

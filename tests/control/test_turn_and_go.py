@@ -1,11 +1,13 @@
 import math
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
-from rlsdrive.control.turn_and_go import Method, TurnAndGoNavigator
-from rlsdrive.datatypes import X80PRO, KinematicParams, Point, Pose
-from rlsdrive.kinematics import body_velocity
-from rlsdrive.paths import Path, SegmentKind, thesis_path
+from rlsdrive.control.turn_and_go import Method, TurnAndGoNavigator, drive_command, plausible
+from rlsdrive.datatypes import X80PRO, BodyVelocity, KinematicParams, Point, Pose
+from rlsdrive.kinematics import body_velocity, wheel_speeds
+from rlsdrive.paths import Path, SegmentKind, SpeedCommand, thesis_path
 
 NOMINAL = KinematicParams.nominal()
 
@@ -76,3 +78,59 @@ def test_small_rotations_below_the_threshold_are_not_driven() -> None:
     nav = TurnAndGoNavigator(path, X80PRO, replan=True, min_rotation=math.radians(1))
     rotation = nav.next_segment(Pose(0.0, 0.0, math.radians(0.5)), NOMINAL)
     assert rotation is not None and rotation.command is None
+
+
+any_param = st.floats(min_value=-1e6, max_value=1e6, allow_nan=False, allow_infinity=False)
+
+
+@given(
+    any_param,
+    any_param,
+    any_param,
+    any_param,
+    st.floats(-3.0, 3.0),
+    st.floats(-3.0, 3.0),
+    st.floats(-4.0, 4.0),
+)
+def test_guarded_commands_are_always_finite_and_within_the_limit(
+    alpha: float, beta: float, gamma: float, psi: float, x: float, y: float, theta: float
+) -> None:
+    params = KinematicParams(alpha, beta, gamma, psi)
+    nav = TurnAndGoNavigator(thesis_path(), X80PRO, replan=True)
+    for _ in range(2):
+        segment = nav.next_segment(Pose(x, y, theta), params)
+        assert segment is not None
+        assert segment.fallback is not plausible(params)
+        if segment.command is not None:
+            wheels = segment.command.wheels
+            assert math.isfinite(wheels.right) and math.isfinite(wheels.left)
+            assert wheels.largest <= X80PRO.max_wheel_speed * (1 + 1e-12)
+            assert math.isfinite(segment.command.duration)
+
+
+@given(
+    st.floats(0.5, 1.5),
+    st.floats(0.5, 1.5),
+    st.floats(0.5, 1.5),
+    st.floats(0.5, 1.5),
+    st.floats(-2.0, 2.0),
+    st.floats(-8.0, 8.0),
+)
+def test_saturated_commands_keep_the_wheel_speed_ratio(
+    alpha: float, beta: float, gamma: float, psi: float, v: float, w: float
+) -> None:
+    params = KinematicParams(alpha, beta, gamma, psi)
+    wanted = SpeedCommand(SegmentKind.TRANSLATION, BodyVelocity(v, w), 1.0, 1)
+    command = drive_command(wanted, X80PRO, params)
+    assert command is not None
+    ideal = wheel_speeds(BodyVelocity(v, w), X80PRO, params)
+    assert command.wheels.largest <= X80PRO.max_wheel_speed * (1 + 1e-12)
+    assert command.wheels.right * ideal.left == pytest.approx(command.wheels.left * ideal.right, abs=1e-9)
+    # The same angle and distance: speeds times duration are kept.
+    assert command.wheels.right * command.duration == pytest.approx(ideal.right * 1.0, rel=1e-9, abs=1e-12)
+
+
+def test_plausibility() -> None:
+    assert plausible(KinematicParams.nominal())
+    assert not plausible(KinematicParams(1.0, 1.0, 1.0, 1.6))
+    assert not plausible(KinematicParams(1.0, 1.0, 0.0, 0.0))

@@ -73,9 +73,17 @@ def test_a_diverged_estimate_stops_the_run_instead_of_driving_for_ever() -> None
     robot = KinematicRobot()
     bad = KinematicParams(0.01, 0.01, 1.0, 1.0)  # believes the wheels barely move the robot
     with pytest.raises(SegmentTooLongError, match=r"refusing to drive a [0-9.]+ s translation .* waypoint 1"):
-        run_experiment("feedback", robot, robot, params=bad)
+        run_experiment("feedback", robot, robot, params=bad, config=ExperimentConfig(guard_kinematics=False))
     assert robot.stops == 1
     assert robot.commands == []
+
+
+def test_the_guard_plans_with_the_last_good_parameters_and_flags_it() -> None:
+    robot = KinematicRobot()
+    bad = KinematicParams(0.01, 0.01, 1.0, 1.0)
+    record = run_experiment("feedback", robot, robot, params=bad)
+    assert all(s.fallback for s in record.segments)
+    assert evaluate(record).measured.final_position_error_m < 1e-9  # nominal is this robot's truth
 
 
 def test_umbmark_navigation_needs_its_parameters() -> None:

@@ -16,6 +16,8 @@ with which kinematic parameters the wheel speeds are computed:
 ``rls``
     As ``feedback``, with the parameters that the RLS estimator updates after
     every segment (the seed's method).
+``rls-robust``
+    As ``rls``, with the robust estimator of `rlsdrive.estimation.robust`.
 """
 
 from __future__ import annotations
@@ -37,7 +39,15 @@ from rlsdrive.paths import (
     reference_poses,
 )
 
-__all__ = ["Method", "PlannedSegment", "TurnAndGoNavigator", "drive_command"]
+__all__ = [
+    "MIN_NORMALISED_DETERMINANT",
+    "PLAUSIBLE",
+    "Method",
+    "PlannedSegment",
+    "TurnAndGoNavigator",
+    "drive_command",
+    "plausible",
+]
 
 
 class Method(StrEnum):
@@ -47,16 +57,17 @@ class Method(StrEnum):
     UMBMARK = "umbmark"
     FEEDBACK = "feedback"
     RLS = "rls"
+    RLS_ROBUST = "rls-robust"
 
     @property
     def replans(self) -> bool:
         """Whether legs are planned from the measured pose."""
-        return self in (Method.FEEDBACK, Method.RLS)
+        return self in (Method.FEEDBACK, Method.RLS, Method.RLS_ROBUST)
 
     @property
     def adapts(self) -> bool:
         """Whether the kinematic parameters are estimated online."""
-        return self is Method.RLS
+        return self in (Method.RLS, Method.RLS_ROBUST)
 
 
 @dataclass(frozen=True, slots=True)
@@ -74,17 +85,43 @@ class PlannedSegment:
     command : DriveCommand or None
         Wheel speeds and duration to drive; None when there is nothing to
         drive (a rotation by less than the navigator's ``min_rotation``).
+    fallback : bool
+        True when the given parameters were implausible and the command was
+        computed with the last good ones (or nominal) instead.
     """
 
     kind: SegmentKind
     target: int
     wanted: SpeedCommand
     command: DriveCommand | None
+    fallback: bool = False
 
     @property
     def arrives(self) -> bool:
         """True for the translation that ends at the target waypoint."""
         return self.kind is SegmentKind.TRANSLATION
+
+
+PLAUSIBLE = (0.5, 1.5)
+"""Default plausible range of each kinematic parameter."""
+
+MIN_NORMALISED_DETERMINANT = 0.1
+"""Smallest (alpha psi + beta gamma) / (|alpha psi| + |beta gamma|) the navigator accepts."""
+
+
+def plausible(params: KinematicParams, bounds: tuple[float, float] = PLAUSIBLE) -> bool:
+    """Whether the inverse kinematics with `params` is safe to use.
+
+    Every parameter finite and within `bounds`, and the normalised determinant
+    (alpha psi + beta gamma) / (|alpha psi| + |beta gamma|) at least
+    `MIN_NORMALISED_DETERMINANT`, far from the singular 2x2 system.
+    """
+    values = params.as_tuple()
+    if not all(math.isfinite(v) and bounds[0] <= v <= bounds[1] for v in values):
+        return False
+    a, b, g, p = values
+    scale = abs(a * p) + abs(b * g)
+    return scale > 0.0 and (a * p + b * g) / scale >= MIN_NORMALISED_DETERMINANT
 
 
 def drive_command(
@@ -122,6 +159,11 @@ class TurnAndGoNavigator:
         |thetadot_ref|, in rad/s.
     min_rotation : float
         Rotations by less than this angle (rad) are not driven.
+    guard : bool
+        Refuse implausible or ill-conditioned parameters (see `plausible`):
+        plan with the last good ones, or nominal, and flag the segment.
+    bounds : (float, float)
+        The plausible range of each kinematic parameter.
     """
 
     def __init__(
@@ -132,6 +174,8 @@ class TurnAndGoNavigator:
         linear_speed: float = THESIS_LINEAR_SPEED,
         angular_speed: float = THESIS_ANGULAR_SPEED,
         min_rotation: float = 0.0,
+        guard: bool = True,
+        bounds: tuple[float, float] = PLAUSIBLE,
     ) -> None:
         if not (min_rotation >= 0.0 and math.isfinite(min_rotation)):
             raise ValueError(f"min_rotation must be >= 0, got {min_rotation!r} rad")
@@ -143,6 +187,9 @@ class TurnAndGoNavigator:
         self._min_rotation = min_rotation
         self._series = command_series(path, linear_speed, angular_speed)
         self._references = reference_poses(path)
+        self._guard = guard
+        self._bounds = bounds
+        self._last_good = KinematicParams.nominal()
         self._next = 0  # index into the (virtual) series of 2 segments per leg
         self._pending: SpeedCommand | None = None
 
@@ -154,7 +201,7 @@ class TurnAndGoNavigator:
     def next_segment(self, pose: Pose, params: KinematicParams) -> PlannedSegment | None:
         """The next segment, planned from the measured `pose` with `params`.
 
-        Returns None when the path is done. Raises
+        Returns None when the path is done. With the guard off, raises
         `rlsdrive.kinematics.SingularKinematicsError` if `params` make the
         inverse kinematics singular.
         """
@@ -173,7 +220,13 @@ class TurnAndGoNavigator:
         else:
             assert self._pending is not None
             wanted, self._pending = self._pending, None
-        return PlannedSegment(wanted.kind, wanted.target, wanted, self._command(wanted, params))
+        fallback = False
+        if self._guard:
+            if plausible(params, self._bounds):
+                self._last_good = params
+            else:
+                params, fallback = self._last_good, True
+        return PlannedSegment(wanted.kind, wanted.target, wanted, self._command(wanted, params), fallback)
 
     def _command(self, wanted: SpeedCommand, params: KinematicParams) -> DriveCommand | None:
         rotation = abs(wanted.velocity.angular) * wanted.duration

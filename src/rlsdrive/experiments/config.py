@@ -39,6 +39,11 @@ class ExperimentConfig:
         A planned segment longer than this (s) stops the run with
         `SegmentTooLongError`: it means the estimates have diverged, so the
         inverse kinematics asks for wheel speeds far beyond the limit.
+    guard_kinematics : bool
+        Plan with the last plausible parameters (flagged ``fallback`` in the
+        record) when the estimate leaves [0.5, 1.5] or nears a singular
+        inverse kinematics. False reproduces the seed, which used whatever
+        the estimator gave.
     """
 
     linear_speed: float = THESIS_LINEAR_SPEED
@@ -49,6 +54,7 @@ class ExperimentConfig:
     min_update_duration: float = 0.25
     min_rotation: float = 0.0
     max_segment_duration: float = 30.0
+    guard_kinematics: bool = True
 
     def __post_init__(self) -> None:
         for name, unit in (

@@ -17,8 +17,10 @@ Then, in time order:
     ``command`` (``right``, ``left`` rad/s, ``duration`` s), ``t_start`` and
     ``t_end`` (s, the runner's clock), ``before``/``after`` measured poses,
     ``true_before``/``true_after`` (or null), ``measured_velocity``,
-    ``update`` (``"applied"``, ``"skipped: <reason>"`` or ``"none"``) and
-    ``estimate`` (alpha, beta, gamma, psi after the update, or null).
+    ``update`` (``"applied"``, ``"skipped: <reason>"``, ``"none"``, or the
+    robust estimator's outcome per channel), ``estimate`` (alpha, beta, gamma,
+    psi after the update, or null) and ``fallback`` (true when the navigator
+    refused implausible parameters and planned with the last good ones).
 
 Floats are written with Python's shortest round-trip repr, so a record that is
 saved and loaded again compares equal to the original.
@@ -105,6 +107,7 @@ class SegmentRecord:
     measured_velocity: BodyVelocity
     update: str
     estimate: KinematicParams | None
+    fallback: bool = False
 
 
 @dataclass(frozen=True, slots=True)
@@ -310,6 +313,7 @@ def _segment_to_dict(s: SegmentRecord) -> dict[str, Any]:
         },
         "update": s.update,
         "estimate": _params(s.estimate),
+        "fallback": s.fallback,
     }
 
 
@@ -335,4 +339,5 @@ def _segment_from_dict(d: dict[str, Any]) -> SegmentRecord:
         measured_velocity=BodyVelocity(float(velocity["linear"]), float(velocity["angular"])),
         update=str(d["update"]),
         estimate=_load_params(d["estimate"]),
+        fallback=bool(d.get("fallback", False)),
     )

@@ -15,6 +15,7 @@ from rlsdrive.control.turn_and_go import Method, TurnAndGoNavigator
 from rlsdrive.datatypes import X80PRO, KinematicParams, MotionSample, Pose, RobotGeometry
 from rlsdrive.estimation.kinematic_rls import KinematicRLS
 from rlsdrive.estimation.measurement import measure_velocity
+from rlsdrive.estimation.robust import RobustKinematicRLS, RobustSettings
 from rlsdrive.experiments.config import ExperimentConfig
 from rlsdrive.experiments.record import RunHeader, RunRecord, SegmentRecord, WaypointRecord
 from rlsdrive.paths import Path, thesis_path
@@ -93,7 +94,9 @@ def run_experiment(
     path = path or thesis_path()
     config = config or ExperimentConfig()
     initial = params or KinematicParams.nominal()
-    if method.adapts and estimator is None:
+    if method is Method.RLS_ROBUST and estimator is None:
+        estimator = RobustKinematicRLS(geometry, RobustSettings(lam=config.lam), initial)
+    elif method.adapts and estimator is None:
         estimator = KinematicRLS(geometry, config.lam, config.delta, initial)
     if not method.adapts:
         estimator = None
@@ -104,6 +107,7 @@ def run_experiment(
         linear_speed=config.linear_speed,
         angular_speed=config.angular_speed,
         min_rotation=config.min_rotation,
+        guard=config.guard_kinematics,
     )
     header = RunHeader(
         method=str(method),
@@ -150,7 +154,7 @@ def run_experiment(
                     else:
                         sample = MotionSample(planned.command.wheels, duration, velocity)
                         estimate = estimator.update(sample)
-                        update = "applied"
+                        update = str(getattr(estimator, "last_outcome", "applied"))
                 segments.append(
                     SegmentRecord(
                         index=len(segments),
@@ -168,6 +172,7 @@ def run_experiment(
                         measured_velocity=velocity,
                         update=update,
                         estimate=estimate,
+                        fallback=planned.fallback,
                     )
                 )
                 pose, true_pose = after, true_after
