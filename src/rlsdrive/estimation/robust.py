@@ -35,7 +35,10 @@ class RobustSettings:
     lam : float
         Forgetting factor lambda.
     delta : float
-        Prior information, R(0) = delta I (P(0) = I / delta), on whitened data.
+        Prior information on whitened data, R(0) = delta I: each parameter's
+        prior standard deviation is 1 / sqrt(delta) (0.2 by default). On
+        whitened data the seed's delta = 0.01 would be a prior of +/-10,
+        which lets nearly collinear regressors throw the estimate far.
     position_noise : float
         Standard deviation assumed for each measured position coordinate, in m.
     heading_noise : float
@@ -49,7 +52,8 @@ class RobustSettings:
     bounded : bool
         Keep the eigenvalues of R within [info_min, info_max].
     info_min, info_max : float
-        The eigenvalue bounds of R (P is then bounded by 1/info_min and 1/info_max).
+        The eigenvalue bounds of R (P is then bounded by 1/info_min and
+        1/info_max); info_min = delta keeps P within the prior.
     outliers : bool
         Reject samples whose normalised innovation exceeds `outlier_threshold`.
     outlier_threshold : float
@@ -68,13 +72,13 @@ class RobustSettings:
     """
 
     lam: float = 0.99
-    delta: float = 0.01
+    delta: float = 25.0
     position_noise: float = 0.015
     heading_noise: float = math.radians(1.5)
     directional: bool = True
     excitation_gate: float = 1e-6
     bounded: bool = True
-    info_min: float = 0.01
+    info_min: float = 25.0
     info_max: float = 1e8
     outliers: bool = True
     outlier_threshold: float = 5.0

@@ -32,7 +32,8 @@ class ExperimentConfig:
         Segments shorter than this (s) do not update the estimator: their
         measured speeds are dominated by sensor noise (a 2 deg compass error
         over a 20 ms re-aiming turn reads as 1.7 rad/s). 0 updates after every
-        segment, as the seed did.
+        segment, as the seed did. ``rls-robust`` ignores it: it weighs every
+        sample by its information instead.
     min_rotation : float
         Rotations by less than this angle (rad) are not driven.
     max_segment_duration : float

@@ -149,7 +149,8 @@ def run_experiment(
                 velocity = measure_velocity(pose, after, duration, config.speed_measure)
                 update, estimate = "none", None
                 if estimator is not None:
-                    if duration < config.min_update_duration:
+                    # The plain RLS needs the gate; the robust one weighs each sample by its information.
+                    if method is not Method.RLS_ROBUST and duration < config.min_update_duration:
                         update = f"skipped: shorter than {config.min_update_duration} s"
                     else:
                         sample = MotionSample(planned.command.wheels, duration, velocity)

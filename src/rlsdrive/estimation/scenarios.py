@@ -1,0 +1,123 @@
+"""Stress scenarios for kinematic estimators: long missions, outliers, a change of floor.
+
+Synthetic samples from the improved kinematic model with Gaussian noise
+(standard deviations of speeds measured over 1 s segments), used by the test
+suite and by `benchmarks/ablation_robust.py`.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from collections.abc import Iterator
+from typing import Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+
+from rlsdrive.datatypes import X80PRO, BodyVelocity, KinematicParams, MotionSample, WheelSpeeds
+from rlsdrive.kinematics import body_velocity
+
+__all__ = ["SCENARIOS", "TRUE_PARAMS", "health_violations", "recovery_updates", "scenario_samples"]
+
+SCENARIOS = ("standstill", "straight", "random", "outliers")
+TRUE_PARAMS = KinematicParams(1.03, 0.99, 0.95, 0.96)
+SIGMA_LINEAR = math.sqrt(2) * 0.015  # m/s: 1.5 cm positions differenced over 1 s
+SIGMA_ANGULAR = math.sqrt(2) * math.radians(1.5)  # rad/s
+
+
+class _Estimator(Protocol):
+    @property
+    def params(self) -> KinematicParams: ...
+    @property
+    def covariances(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+    def update(self, sample: MotionSample) -> KinematicParams: ...
+
+
+def scenario_samples(kind: str, updates: int = 72_000, seed: int = 0) -> Iterator[MotionSample]:
+    """Samples of one scenario.
+
+    ``standstill``: wheels at rest, only noise. ``straight``: straight driving
+    only. ``random``: random wheel speeds. ``outliers``: turn-and-go with
+    bursts of three wild measurements (a beacon losing line of sight), 0.2 %
+    of the time.
+    """
+    if kind not in SCENARIOS:
+        raise ValueError(f"unknown scenario {kind!r}; choose from {', '.join(SCENARIOS)}")
+    rng = np.random.default_rng(seed)
+    noise = rng.normal(size=(updates, 2)) * [SIGMA_LINEAR, SIGMA_ANGULAR]
+    wheels_random = rng.uniform(-8.0, 8.0, size=(updates, 2))
+    burst = rng.random(updates) < 0.002
+    for k in range(updates):
+        if kind == "standstill":
+            wheels = WheelSpeeds(0.0, 0.0)
+        elif kind == "straight":
+            wheels = WheelSpeeds(6.0, 6.0)
+        elif kind == "random":
+            wheels = WheelSpeeds(float(wheels_random[k, 0]), float(wheels_random[k, 1]))
+        else:
+            wheels = WheelSpeeds(6.0, 6.0) if k % 2 == 0 else WheelSpeeds(5.3, -5.3)
+        v = body_velocity(wheels, X80PRO, TRUE_PARAMS)
+        linear, angular = v.linear + noise[k, 0], v.angular + noise[k, 1]
+        if kind == "outliers" and (burst[k] or burst[k - 1] or burst[k - 2]):
+            linear += float(rng.choice([-1, 1]) * rng.uniform(1.0, 5.0))
+            angular += float(rng.choice([-1, 1]) * rng.uniform(2.0, 10.0))
+        yield MotionSample(wheels, 1.0, BodyVelocity(linear, angular))
+
+
+def health_violations(
+    estimator: _Estimator,
+    kind: str,
+    updates: int = 72_000,
+    bounds: tuple[float, float] = (0.5, 1.5),
+    check_every: int = 500,
+) -> list[str]:
+    """Run a scenario; the first way the estimator's state went wrong, if any.
+
+    Checked: parameters finite and within `bounds` after every update; every
+    `check_every` updates, each covariance P finite, symmetric to 1e-12,
+    with trace at most ten times its initial trace and condition number at
+    most 1e10.
+    """
+    low, high = bounds
+    trace_bound = [10 * float(np.trace(P)) for P in estimator.covariances]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # the plain RLS overflows
+        for k, sample in enumerate(scenario_samples(kind, updates)):
+            estimator.update(sample)
+            p = estimator.params.as_tuple()
+            if not all(math.isfinite(v) and low <= v <= high for v in p):
+                return [f"parameters {tuple(round(v, 4) for v in p)} left the plausible set at update {k}"]
+            if k % check_every and k != updates - 1:
+                continue
+            for P, bound in zip(estimator.covariances, trace_bound, strict=True):
+                if not np.all(np.isfinite(P)):
+                    return [f"P not finite at update {k}"]
+                if np.max(np.abs(P - P.T)) > 1e-12 * max(1.0, float(np.max(np.abs(P)))):
+                    return [f"P not symmetric at update {k}"]
+                if np.trace(P) > bound or np.linalg.cond(P) > 1e10:
+                    return [f"P unbounded at update {k}: trace {np.trace(P):.3g}"]
+    return []
+
+
+def recovery_updates(estimator: _Estimator, seed: int = 1, limit: int = 2000) -> int:
+    """Updates until alpha and gamma are within 5 % after the right radius drops by 20 %.
+
+    400 turn-and-go updates on the old floor first; returns `limit` + 1 if
+    never recovered.
+    """
+    rng = np.random.default_rng(seed)
+    t = TRUE_PARAMS
+    after = KinematicParams(t.alpha * 0.8, t.beta, t.gamma * 0.8, t.psi)
+    for k in range(-400, limit):
+        params = t if k < 0 else after
+        wheels = WheelSpeeds(6.0, 6.0) if k % 2 == 0 else WheelSpeeds(5.3, -5.3)
+        v = body_velocity(wheels, X80PRO, params)
+        measured = BodyVelocity(
+            v.linear + rng.normal(0, SIGMA_LINEAR), v.angular + rng.normal(0, SIGMA_ANGULAR)
+        )
+        estimator.update(MotionSample(wheels, 1.0, measured))
+        p = estimator.params
+        if k >= 0 and abs(p.alpha / after.alpha - 1) < 0.05 and abs(p.gamma / after.gamma - 1) < 0.05:
+            return k + 1
+    return limit + 1
