@@ -4,7 +4,7 @@ from pathlib import Path as FilePath
 
 import pytest
 
-from rlsdrive.sim.models import SURFACES, load_calibration
+from rlsdrive.sim.models import SURFACES, Surface, load_calibration
 
 ROOT = FilePath(__file__).parent.parent
 SIMULATION = (ROOT / "docs" / "simulation.md").read_text()
@@ -25,7 +25,10 @@ def test_simulation_doc_gives_the_stored_calibration(surface: str) -> None:
 
 def test_simulation_doc_lists_every_preset() -> None:
     header = next(line for line in SIMULATION.splitlines() if line.startswith("| parameter |"))
-    assert [c.strip() for c in header.strip("|").split("|")[1:]] == list(SURFACES)
+    uniform = [name for name, floor in SURFACES.items() if isinstance(floor, Surface)]
+    assert [c.strip() for c in header.strip("|").split("|")[1:]] == uniform
+    for name in SURFACES:
+        assert f"`{name}`" in SIMULATION
 
 
 def test_readme_shows_the_two_commands() -> None:

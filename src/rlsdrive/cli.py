@@ -20,7 +20,7 @@ from rlsdrive.control.turn_and_go import Method
 from rlsdrive.estimation.measurement import SpeedMeasure
 from rlsdrive.experiments.config import ExperimentConfig
 from rlsdrive.paths import Path, PathFileError, command_series, get_path, reference_poses
-from rlsdrive.sim.models import SURFACES, get_surface
+from rlsdrive.sim.models import SURFACES
 
 __all__ = ["main"]
 
@@ -276,7 +276,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from rlsdrive.experiments import plots
     from rlsdrive.experiments.metrics import evaluate
     from rlsdrive.experiments.runner import SegmentTooLongError
-    from rlsdrive.experiments.simulate import simulate
+    from rlsdrive.experiments.simulate import simulate, true_params_along
 
     method, surface = args.method[0], args.surface[0]
     if len(args.method) > 1 or len(args.surface) > 1:
@@ -293,7 +293,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     _, xs, ys, _ = robot.trajectory
     plots.trajectory_figure(record, (xs, ys)).savefig(out / "trajectory.png", dpi=110)
     plots.run_errors_figure(record).savefig(out / "errors.png", dpi=110)
-    plots.estimates_figure(record).savefig(out / "estimates.png", dpi=110)
+    plots.estimates_figure(record, true_params_along(record)).savefig(out / "estimates.png", dpi=110)
     print(
         f"{method} on {surface}, seed {args.seed}: {len(record.segments)} segments, "
         f"{record.segments[-1].t_end:.1f} s simulated"
@@ -432,14 +432,17 @@ def _cmd_paths_show(args: argparse.Namespace) -> int:
 def _cmd_sim_surfaces(_: argparse.Namespace) -> int:
     from dataclasses import fields
 
-    names = list(SURFACES)
-    params = [f.name for f in fields(get_surface(names[0])) if f.name not in ("name", "description")]
+    from rlsdrive.sim.models import Surface
+
+    uniform = {n: f for n, f in SURFACES.items() if isinstance(f, Surface)}
+    names = list(uniform)
+    params = [f.name for f in fields(Surface) if f.name not in ("name", "description")]
     width = max(len(p) for p in params)
     print(f"{'':{width}}  " + "  ".join(f"{n:>10}" for n in names))
     for p in params:
-        print(f"{p:{width}}  " + "  ".join(f"{getattr(SURFACES[n], p):>10.4g}" for n in names))
-    for n in names:
-        print(f"{n}: {SURFACES[n].description}")
+        print(f"{p:{width}}  " + "  ".join(f"{getattr(uniform[n], p):>10.4g}" for n in names))
+    for n, floor in SURFACES.items():
+        print(f"{n}: {floor.description}")
     return 0
 
 

@@ -22,6 +22,7 @@ TOML::
 from __future__ import annotations
 
 import csv
+import itertools
 import math
 import re
 import tomllib
@@ -45,6 +46,7 @@ __all__ = [
     "plan_leg",
     "reference_poses",
     "thesis_path",
+    "warehouse_path",
 ]
 
 # The seed's experimental speeds (table 4.1).
@@ -217,9 +219,39 @@ def thesis_path() -> Path:
     return Path("thesis", tuple(Point(x, y) for x, y in coordinates), 0.0)
 
 
+def warehouse_path(loops: int = 2, aisle: float = 30.0, spacing: float = 5.0, station: float = 5.0) -> Path:
+    """Loops of long aisles with a stop at every station, for long missions.
+
+    Each loop runs down and up four parallel aisles `aisle` m long and
+    `spacing` m apart, serpentine, then back along the side to the start:
+    4 aisle + 3 spacing + 3 spacing (return) metres. With the defaults a loop
+    is 150 m and the path 300 m, with a waypoint (a stop) every `station` m.
+    """
+    if loops < 1:
+        raise ValueError(f"loops must be >= 1, got {loops!r}")
+    corners = [(0.0, 0.0)]
+    for k in range(4):
+        y = k * spacing
+        ends = [(aisle, y), (0.0, y)] if k % 2 == 0 else [(0.0, y), (aisle, y)]
+        corners += [ends[0]] if k == 0 else [(corners[-1][0], y), ends[0]]
+    corners.append((0.0, 3 * spacing))
+    corners.append((0.0, 0.0))
+    points: list[Point] = [Point(0.0, 0.0)]
+    for _ in range(loops):
+        for (x0, y0), (x1, y1) in itertools.pairwise(corners):
+            length = math.hypot(x1 - x0, y1 - y0)
+            if length == 0.0:
+                continue
+            pieces = max(1, round(length / station))
+            points += [
+                Point(x0 + (x1 - x0) * i / pieces, y0 + (y1 - y0) * i / pieces) for i in range(1, pieces + 1)
+            ]
+    return Path("warehouse", tuple(points), 0.0)
+
+
 def builtin_paths() -> dict[str, Path]:
     """The built-in paths, by name."""
-    return {"thesis": thesis_path()}
+    return {"thesis": thesis_path(), "warehouse": warehouse_path()}
 
 
 def get_path(spec: str) -> Path:

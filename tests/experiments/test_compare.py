@@ -117,3 +117,18 @@ def test_umbmark_calibrates_each_floor_then_navigates_open_loop() -> None:
     assert "72.84" in convergence_table(comparison, "cement") or "69.28" in convergence_table(
         comparison, "cement"
     )
+
+
+def test_every_method_runs_the_warehouse_on_the_mixed_floor() -> None:
+    from rlsdrive.control.turn_and_go import Method
+    from rlsdrive.paths import warehouse_path
+
+    methods = [str(m) for m in Method]
+    comparison = compare(["mixed"], methods, runs=1, seed=3, path=warehouse_path(loops=1))
+    for method in methods:
+        result = comparison.result("mixed", method)
+        assert len(result.records) == 1 and not result.failures
+        assert len(result.records[0].waypoints) == 31
+    feedback = comparison.result("mixed", "feedback").true["mean_position_error_m"]
+    open_loop = comparison.result("mixed", "open-loop").true["mean_position_error_m"]
+    assert feedback.mean < open_loop.mean

@@ -13,6 +13,7 @@ from openpyxl.styles import Font
 from rlsdrive.experiments import plots
 from rlsdrive.experiments.compare import METRICS, Comparison
 from rlsdrive.experiments.metrics import SCALAR_METRICS
+from rlsdrive.experiments.simulate import true_params_along
 from rlsdrive.experiments.tables import convergence_table, error_table, failure_notes, umbmark_lines
 from rlsdrive.paths import reference_poses
 
@@ -205,6 +206,13 @@ def write_comparison(
             file_name = f"{surface}_{name}.png"
             make(comparison, surface).savefig(figure_dir / file_name, dpi=110)
             figures[surface].append(file_name)
+        for method in comparison.methods:
+            completed = comparison.result(surface, method).records
+            if completed and completed[0].estimates:
+                file_name = f"{surface}_{method}_estimates.png"
+                figure = plots.estimates_figure(completed[0], true_params_along(completed[0]))
+                figure.savefig(figure_dir / file_name, dpi=110)
+                figures[surface].append(file_name)
     if records:
         record_dir = directory / "records"
         record_dir.mkdir(exist_ok=True)

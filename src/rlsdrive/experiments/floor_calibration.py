@@ -30,7 +30,7 @@ from rlsdrive.experiments.config import ExperimentConfig
 from rlsdrive.experiments.metrics import evaluate
 from rlsdrive.experiments.seed_results import SEED_RESULTS
 from rlsdrive.paths import thesis_path
-from rlsdrive.sim.models import CALIBRATED_FIELDS, Surface, get_surface
+from rlsdrive.sim.models import CALIBRATED_FIELDS, Surface, get_uniform_surface
 
 __all__ = [
     "CALIBRATION_SEED",
@@ -126,7 +126,7 @@ def calibrate_floor(
         raise ValueError(f"no seed target for surface {name!r}; calibrated: {', '.join(SEED_OPEN_LOOP)}")
     if seeds < 1:
         raise ValueError(f"seeds must be >= 1, got {seeds!r}")
-    base = get_surface(name)
+    base = get_uniform_surface(name)
     target = np.array(SEED_OPEN_LOOP[name])
     cache: dict[tuple[float, ...], np.ndarray] = {}
 

@@ -14,6 +14,7 @@ matplotlib.use("Agg")
 import numpy as np
 from matplotlib.figure import Figure
 
+from rlsdrive.datatypes import KinematicParams
 from rlsdrive.experiments.compare import Comparison
 from rlsdrive.experiments.metrics import evaluate
 from rlsdrive.experiments.record import RunRecord
@@ -216,19 +217,34 @@ def run_errors_figure(record: RunRecord) -> Figure:
     return fig
 
 
-def estimates_figure(record: RunRecord) -> Figure:
-    """Evolution of the estimated alpha, beta, gamma, psi over the updates of one run."""
+def estimates_figure(record: RunRecord, truth: Sequence[tuple[float, KinematicParams]] = ()) -> Figure:
+    """Evolution of the estimated alpha, beta, gamma, psi over one run.
+
+    With `truth` (time, parameters), the floor's true effective parameters
+    are drawn as dashed steps of the same colours.
+    """
     fig = Figure(figsize=(7.0, 4.0), layout="constrained")
     ax = fig.add_subplot()
     estimates = record.estimates
     times = [0.0] + [t for t, _ in estimates]
     values = [record.header.initial_params.as_tuple()] + [p.as_tuple() for _, p in estimates]
     for i, name in enumerate(("alpha", "beta", "gamma", "psi")):
-        ax.plot(times, [v[i] for v in values], "-o", ms=3, label=name)
+        line = ax.plot(times, [v[i] for v in values], "-", lw=1.2, label=name)[0]
+        if truth:
+            ax.step(
+                [t for t, _ in truth],
+                [p.as_tuple()[i] for _, p in truth],
+                "--",
+                where="post",
+                color=line.get_color(),
+                lw=0.9,
+                alpha=0.8,
+            )
     ax.axhline(1.0, color="k", lw=0.8, alpha=0.5)
     ax.set_xlabel("time [s]")
     ax.set_ylabel("estimate")
-    ax.set_title(f"Kinematic parameters estimated online ({len(estimates)} updates)")
+    title = f"{record.header.method}: kinematic parameters estimated online ({len(estimates)} updates)"
+    ax.set_title(title + ("; dashed: the floor's true values" if truth else ""), fontsize=9)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     if not estimates:

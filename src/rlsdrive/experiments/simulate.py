@@ -10,15 +10,15 @@ from rlsdrive.experiments.config import ExperimentConfig
 from rlsdrive.experiments.record import RunRecord
 from rlsdrive.experiments.runner import run_experiment
 from rlsdrive.paths import Path, reference_poses, thesis_path
-from rlsdrive.sim.models import Surface
+from rlsdrive.sim.models import Floor
 from rlsdrive.sim.robot import SimulatedRobot
 
-__all__ = ["simulate"]
+__all__ = ["simulate", "true_params_along"]
 
 
 def simulate(
     method: Method | str,
-    surface: str | Surface,
+    surface: str | Floor,
     seed: int,
     path: Path | None = None,
     *,
@@ -47,3 +47,20 @@ def simulate(
         seed=seed,
     )
     return record, robot
+
+
+def true_params_along(record: RunRecord) -> list[tuple[float, KinematicParams]]:
+    """The floor's true effective parameters under the robot after every segment of a simulated run.
+
+    Empty for records without truth or surface (hardware).
+    """
+    if record.header.surface is None or not record.has_truth:
+        return []
+    robot = SimulatedRobot(record.header.surface, record.header.seed or 0)
+    plant = robot.plant
+    out = []
+    for segment in record.segments:
+        pose = segment.true_after
+        if pose is not None:
+            out.append((segment.t_end, plant.effective_params(plant.surface_at(pose.x, pose.y))))
+    return out

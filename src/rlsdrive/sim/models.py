@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, fields, replace
 from importlib import resources
 from typing import Any
@@ -21,10 +22,13 @@ __all__ = [
     "SENSORS",
     "SURFACES",
     "X80_PHYSICS",
+    "Floor",
     "RobotPhysics",
     "SensorModel",
     "Surface",
+    "ZonedSurface",
     "get_surface",
+    "get_uniform_surface",
     "load_calibration",
     "surface_names",
 ]
@@ -163,6 +167,53 @@ class Surface:
         ):
             if getattr(self, name) < 0.0:
                 raise ValueError(f"Surface.{name} must be >= 0, got {getattr(self, name)!r}")
+
+
+@dataclass(frozen=True, slots=True)
+class ZonedSurface:
+    """A floor made of bands of several surfaces, across the x axis.
+
+    Band k covers band * k <= x < band * (k + 1) and is made of
+    ``surfaces[k mod len(surfaces)]``: a robot driving along x crosses from one
+    surface to the next every `band` metres.
+
+    Attributes
+    ----------
+    name, description : str
+        Preset name and a line on what it stands for.
+    surfaces : tuple of Surface
+        The surfaces, in the order the bands repeat.
+    band : float
+        Width of each band, in m.
+    """
+
+    name: str
+    description: str
+    surfaces: tuple[Surface, ...]
+    band: float
+
+    def __post_init__(self) -> None:
+        if not self.surfaces:
+            raise ValueError("ZonedSurface.surfaces needs at least one surface")
+        if not (self.band > 0.0 and math.isfinite(self.band)):
+            raise ValueError(f"ZonedSurface.band must be > 0, got {self.band!r} m")
+
+    def surface_at(self, x: float, y: float) -> Surface:
+        """The surface under the point (x, y), in m."""
+        return self.surfaces[math.floor(x / self.band) % len(self.surfaces)]
+
+    @property
+    def correlation_length(self) -> float:
+        """Shortest correlation length of its surfaces' irregularities, in m."""
+        return min(s.correlation_length for s in self.surfaces)
+
+    def map(self, change: Callable[[Surface], Surface]) -> ZonedSurface:
+        """The same bands with every surface changed by `change`."""
+        return replace(self, surfaces=tuple(change(s) for s in self.surfaces))
+
+
+Floor = Surface | ZonedSurface
+"""A uniform surface or a floor of bands."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -347,8 +398,20 @@ def _calibrated_surfaces() -> dict[str, Surface]:
     return surfaces
 
 
-SURFACES: dict[str, Surface] = _calibrated_surfaces()
-"""Surface presets by name: carpet, cement, plywood (calibrated), ice and sand (extrapolated)."""
+_UNIFORM = _calibrated_surfaces()
+
+SURFACES: dict[str, Floor] = {
+    **_UNIFORM,
+    "mixed": ZonedSurface(
+        name="mixed",
+        description="bands of carpet, cement and plywood, 11 m each across x "
+        "(warehouse aisles start on carpet, cross cement, end on plywood)",
+        surfaces=(_UNIFORM["carpet"], _UNIFORM["cement"], _UNIFORM["plywood"]),
+        band=11.0,
+    ),
+}
+"""Floor presets by name: carpet, cement, plywood (calibrated), ice and sand
+(extrapolated), and mixed (bands of the three calibrated floors)."""
 
 
 def surface_names() -> tuple[str, ...]:
@@ -356,11 +419,19 @@ def surface_names() -> tuple[str, ...]:
     return tuple(SURFACES)
 
 
-def get_surface(surface: str | Surface) -> Surface:
-    """A preset by name (or a `Surface` as is); unknown names raise `ValueError`."""
-    if isinstance(surface, Surface):
+def get_surface(surface: str | Floor) -> Floor:
+    """A preset by name (or a floor as is); unknown names raise `ValueError`."""
+    if isinstance(surface, Surface | ZonedSurface):
         return surface
     try:
         return SURFACES[surface]
     except KeyError:
         raise ValueError(f"unknown surface {surface!r}; choose from {', '.join(SURFACES)}") from None
+
+
+def get_uniform_surface(surface: str | Surface) -> Surface:
+    """A uniform surface preset by name; a banded floor raises `ValueError`."""
+    floor = get_surface(surface)
+    if not isinstance(floor, Surface):
+        raise ValueError(f"{floor.name!r} is not a uniform surface")
+    return floor

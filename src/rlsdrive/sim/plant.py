@@ -27,9 +27,9 @@ import math
 from bisect import bisect_right
 
 from rlsdrive.angles import angle_diff, wrap_angle
-from rlsdrive.datatypes import Pose, WheelSpeeds
+from rlsdrive.datatypes import KinematicParams, Pose, WheelSpeeds
 from rlsdrive.sim.floor import FloorField
-from rlsdrive.sim.models import RobotPhysics, Surface
+from rlsdrive.sim.models import Floor, RobotPhysics, Surface
 
 __all__ = ["Plant"]
 
@@ -46,8 +46,8 @@ class Plant:
     ----------
     physics : RobotPhysics
         The real robot.
-    surface : Surface
-        The floor.
+    surface : Surface or ZonedSurface
+        The floor (a banded floor changes surface along x).
     floor : FloorField or None
         The floor's irregularities; None for a perfectly uniform floor.
     start : Pose
@@ -59,29 +59,19 @@ class Plant:
     def __init__(
         self,
         physics: RobotPhysics,
-        surface: Surface,
+        surface: Floor,
         floor: FloorField | None,
         start: Pose,
         step: float = 0.005,
     ) -> None:
         if not (step > 0.0 and math.isfinite(step)):
             raise ValueError(f"step must be > 0, got {step!r} s")
-        g = physics.geometry
         self.physics = physics
         self.surface = surface
         self._floor = floor
         self._step = step
-        load_right, load_left = physics.wheel_loads()
-        self._loads = (load_right, load_left)
-        self.loaded_radii = (
-            g.wheel_radius_right * (1.0 + physics.radius_error_right)
-            - load_right / surface.compression_stiffness,
-            g.wheel_radius_left * (1.0 + physics.radius_error_left)
-            - load_left / surface.compression_stiffness,
-        )
-        self.effective_wheelbase = (
-            g.wheelbase * (1.0 + physics.wheelbase_error) * (1.0 + surface.contact_spread)
-        )
+        self._loads = physics.wheel_loads()
+        self._geometry_cache: dict[int, tuple[float, float, float]] = {}
         self._quantum = 2.0 * math.pi / physics.encoder_counts  # rad/s per count/s
         self._x, self._y, self._theta = start.x, start.y, start.theta
         self._w_right = 0.0
@@ -92,6 +82,60 @@ class Plant:
         self.xs: list[float] = [start.x]
         self.ys: list[float] = [start.y]
         self.thetas: list[float] = [start.theta]
+
+    def surface_at(self, x: float, y: float) -> Surface:
+        """The surface under the point (x, y), in m."""
+        floor = self.surface
+        return floor if isinstance(floor, Surface) else floor.surface_at(x, y)
+
+    def wheel_geometry(self, surface: Surface) -> tuple[float, float, float]:
+        """Loaded radii (right, left) and effective wheelbase on `surface`, in m."""
+        key = id(surface)
+        cached = self._geometry_cache.get(key)
+        if cached is None:
+            g, p = self.physics.geometry, self.physics
+            load_right, load_left = self._loads
+            cached = (
+                g.wheel_radius_right * (1.0 + p.radius_error_right)
+                - load_right / surface.compression_stiffness,
+                g.wheel_radius_left * (1.0 + p.radius_error_left) - load_left / surface.compression_stiffness,
+                g.wheelbase * (1.0 + p.wheelbase_error) * (1.0 + surface.contact_spread),
+            )
+            self._geometry_cache[key] = cached
+        return cached
+
+    def effective_params(self, surface: Surface) -> KinematicParams:
+        """The kinematic parameters this robot shows on `surface` in steady motion.
+
+        alpha, beta from straight driving, gamma, psi from turning on the
+        spot (the four-parameter model cannot hold both exactly): loaded
+        radii, steady slip from rolling resistance (and turn scrub in turns),
+        effective wheelbase; the floor's irregularities average out and
+        acceleration transients are left aside.
+        """
+        rho_r, rho_l, b_e = self.wheel_geometry(surface)
+        g = self.physics.geometry
+        c, k = surface.rolling_resistance, surface.turn_resistance
+        stiff_r = surface.slip_stiffness * (1.0 - surface.tyre_asymmetry)
+        stiff_l = surface.slip_stiffness * (1.0 + surface.tyre_asymmetry)
+        turning = g.wheelbase / b_e
+        return KinematicParams(
+            alpha=rho_r * (1.0 - c / stiff_r) / g.wheel_radius_right,
+            beta=rho_l * (1.0 - c / stiff_l) / g.wheel_radius_left,
+            gamma=rho_r * (1.0 - (c + k) / stiff_r) / g.wheel_radius_right * turning,
+            psi=rho_l * (1.0 - (c + k) / stiff_l) / g.wheel_radius_left * turning,
+        )
+
+    @property
+    def loaded_radii(self) -> tuple[float, float]:
+        """Loaded radii (right, left) of the wheels where the robot stands, in m."""
+        right, left, _ = self.wheel_geometry(self.surface_at(self._x, self._y))
+        return right, left
+
+    @property
+    def effective_wheelbase(self) -> float:
+        """Effective wheelbase where the robot stands, in m."""
+        return self.wheel_geometry(self.surface_at(self._x, self._y))[2]
 
     @property
     def pose(self) -> Pose:
@@ -194,11 +238,10 @@ class Plant:
         return speed
 
     def _advance(self, command_right: float, command_left: float, dt: float) -> None:
-        s = self.surface
-        rho_r, rho_l = self.loaded_radii
+        s = self.surface_at(self._x, self._y)
+        rho_r, rho_l, b_e = self.wheel_geometry(s)
         n_r, n_l = self._loads
         half_mass = 0.5 * self.physics.geometry.mass
-        b_e = self.effective_wheelbase
 
         w_r0, w_l0 = self._w_right, self._w_left
         w_r1 = self._motor(w_r0, command_right, dt)

@@ -12,6 +12,7 @@ from rlsdrive.sim.floor import FloorField
 from rlsdrive.sim.models import (
     SENSORS,
     X80_PHYSICS,
+    Floor,
     RobotPhysics,
     SensorModel,
     Surface,
@@ -25,6 +26,13 @@ __all__ = ["SimulatedRobot"]
 _RIGID = 1e12  # slip stiffness of a tyre that does not slip
 
 
+def _rigid(floor: Floor) -> Floor:
+    def rigid(surface: Surface) -> Surface:
+        return replace(surface, slip_stiffness=_RIGID, lateral_compliance=0.0)
+
+    return rigid(floor) if isinstance(floor, Surface) else floor.map(rigid)
+
+
 class SimulatedRobot:
     """An X80Pro on a simulated floor, with a positioning system and a compass.
 
@@ -33,8 +41,9 @@ class SimulatedRobot:
 
     Parameters
     ----------
-    surface : str or Surface
-        A preset name (``carpet``, ``cement``, ``plywood``, ``ice``, ``sand``) or a `Surface`.
+    surface : str, Surface or ZonedSurface
+        A preset name (``carpet``, ``cement``, ``plywood``, ``ice``, ``sand``,
+        ``mixed``) or a floor.
     seed : int
         Seeds the floor's irregularities, the compass bias and all sensor noise.
     physics : RobotPhysics
@@ -59,7 +68,7 @@ class SimulatedRobot:
 
     def __init__(
         self,
-        surface: str | Surface = "carpet",
+        surface: str | Floor = "carpet",
         seed: int = 0,
         *,
         physics: RobotPhysics = X80_PHYSICS,
@@ -78,7 +87,7 @@ class SimulatedRobot:
         self._command_rate = command_rate
         self.surface = get_surface(surface)
         if not slip:
-            self.surface = replace(self.surface, slip_stiffness=_RIGID, lateral_compliance=0.0)
+            self.surface = _rigid(self.surface)
         self.seed = seed
         self.physics = physics
         if ideal:
