@@ -52,9 +52,8 @@ def main() -> None:
         ("rls-robust", lambda: RobustKinematicRLS(X80PRO)),
     ):
         updates = [recovery_updates(build(), seed) for seed in range(10)]
-        print(
-            f"{name:10s} updates to within 5 %: median {np.median(updates):g}, max {max(updates)} (seeds 0..9)"
-        )
+        median, worst = np.median(updates), max(updates)
+        print(f"{name:10s} updates to within 5 %: median {median:g}, max {worst} (seeds 0..9)")
     fig = Figure(figsize=(7.0, 4.0), layout="constrained")
     ax = fig.add_subplot()
     k = np.arange(-400, 400)
