@@ -153,8 +153,8 @@ def _build_parser() -> _Parser:
     compare.add_argument(
         "--methods",
         type=_methods,
-        default=["open-loop", "umbmark", "feedback", "rls"],
-        help="comma-separated methods (default: open-loop,umbmark,feedback,rls)",
+        default=["open-loop", "umbmark", "feedback", "rls", "rls-robust"],
+        help="comma-separated methods (default: open-loop,umbmark,feedback,rls,rls-robust)",
     )
     compare.add_argument(
         "--runs",

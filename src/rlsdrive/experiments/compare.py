@@ -158,7 +158,7 @@ def _calibrate(task: tuple[str, int]) -> UmbmarkRecord:
 
 def compare(
     surfaces: Sequence[str] = ("carpet", "cement", "plywood"),
-    methods: Sequence[str] = ("open-loop", "umbmark", "feedback", "rls"),
+    methods: Sequence[str] = ("open-loop", "umbmark", "feedback", "rls", "rls-robust"),
     runs: int = 50,
     seed: int = 0,
     path: Path | None = None,
