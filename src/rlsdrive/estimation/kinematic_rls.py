@@ -11,7 +11,18 @@ import numpy as np
 from rlsdrive.datatypes import KinematicParams, MotionSample, RobotGeometry, WheelSpeeds
 from rlsdrive.estimation.rls import FloatArray, RecursiveLeastSquares
 
-__all__ = ["KinematicRLS"]
+__all__ = ["KinematicRLS", "params_from_weights", "regressors"]
+
+
+def regressors(wheels: WheelSpeeds, geometry: RobotGeometry) -> tuple[FloatArray, FloatArray]:
+    """u1 = [r_R phi_R, r_L phi_L] / 2 and u2 = [r_R phi_R, r_L phi_L] / b (SPEC §6)."""
+    rims = np.array([geometry.wheel_radius_right * wheels.right, geometry.wheel_radius_left * wheels.left])
+    return rims / 2.0, rims / geometry.wheelbase
+
+
+def params_from_weights(w1: FloatArray, w2: FloatArray) -> KinematicParams:
+    """{alpha, beta, gamma, psi} from w1 = [alpha, beta] and w2 = [gamma, -psi]."""
+    return KinematicParams(float(w1[0]), float(w1[1]), float(w2[0]), float(-w2[1]))
 
 
 class KinematicRLS:
@@ -44,8 +55,7 @@ class KinematicRLS:
     @property
     def params(self) -> KinematicParams:
         """The current estimate."""
-        w1, w2 = self._linear.w, self._angular.w
-        return KinematicParams(float(w1[0]), float(w1[1]), float(w2[0]), float(-w2[1]))
+        return params_from_weights(self._linear.w, self._angular.w)
 
     @property
     def covariances(self) -> tuple[FloatArray, FloatArray]:
@@ -54,9 +64,7 @@ class KinematicRLS:
 
     def regressors(self, wheels: WheelSpeeds) -> tuple[FloatArray, FloatArray]:
         """u1 and u2 for commanded wheel speeds (rad/s)."""
-        g = self._geometry
-        rims = np.array([g.wheel_radius_right * wheels.right, g.wheel_radius_left * wheels.left])
-        return rims / 2.0, rims / g.wheelbase
+        return regressors(wheels, self._geometry)
 
     def update(self, sample: MotionSample) -> KinematicParams:
         """One update of each estimator from a measured segment; returns the new estimate."""

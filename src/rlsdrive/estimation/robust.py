@@ -20,7 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from rlsdrive.datatypes import KinematicParams, MotionSample, RobotGeometry, WheelSpeeds
+from rlsdrive.datatypes import KinematicParams, MotionSample, RobotGeometry
+from rlsdrive.estimation.kinematic_rls import params_from_weights, regressors
 from rlsdrive.estimation.rls import FloatArray
 
 __all__ = ["RobustKinematicRLS", "RobustRLS", "RobustSettings"]
@@ -233,22 +234,16 @@ class RobustKinematicRLS:
     @property
     def params(self) -> KinematicParams:
         """The current estimate."""
-        w1, w2 = self._linear.w, self._angular.w
-        return KinematicParams(float(w1[0]), float(w1[1]), float(w2[0]), float(-w2[1]))
+        return params_from_weights(self._linear.w, self._angular.w)
 
     @property
     def covariances(self) -> tuple[FloatArray, FloatArray]:
         """P1 (alpha, beta) and P2 (gamma, -psi), on whitened data (copies)."""
         return self._linear.P, self._angular.P
 
-    def _regressors(self, wheels: WheelSpeeds) -> tuple[FloatArray, FloatArray]:
-        g = self._geometry
-        rims = np.array([g.wheel_radius_right * wheels.right, g.wheel_radius_left * wheels.left])
-        return rims / 2.0, rims / g.wheelbase
-
     def update(self, sample: MotionSample) -> KinematicParams:
         """Fold in one measured segment (each channel may reject it); returns the estimate."""
-        u1, u2 = self._regressors(sample.wheels)
+        u1, u2 = regressors(sample.wheels, self._geometry)
         sigma_v = math.sqrt(2.0) * self.settings.position_noise / sample.duration
         sigma_w = math.sqrt(2.0) * self.settings.heading_noise / sample.duration
         outcomes = []
