@@ -8,6 +8,7 @@ from dataclasses import replace
 import numpy as np
 
 from rlsdrive.datatypes import DriveCommand, Pose, WheelSpeeds
+from rlsdrive.dither import CountDither
 from rlsdrive.sim.floor import FloorField
 from rlsdrive.sim.models import (
     SENSORS,
@@ -122,14 +123,12 @@ class SimulatedRobot:
         total = max(round(command.duration / tick), 1)
         per_slice = max(round(1.0 / (self._command_rate * tick)), 1)
         quantum = 2.0 * math.pi / self.physics.encoder_counts
-        wanted = (command.wheels.right / quantum, command.wheels.left / quantum)
-        sent = [0.0, 0.0]  # commanded counts/s x ticks so far
+        right = CountDither(command.wheels.right / quantum)
+        left = CountDither(command.wheels.left / quantum)
         done = 0
         while done < total:
             n = min(per_slice, total - done)
-            counts = [round((w * (done + n) - c) / n) for w, c in zip(wanted, sent, strict=True)]
-            sent = [c + k * n for c, k in zip(sent, counts, strict=True)]
-            self.plant.hold(WheelSpeeds(counts[0] * quantum, counts[1] * quantum), n * tick)
+            self.plant.hold(WheelSpeeds(right.next(n) * quantum, left.next(n) * quantum), n * tick)
             done += n
         self.stop()
 
