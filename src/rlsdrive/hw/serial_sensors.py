@@ -1,0 +1,239 @@
+"""Serial pose sensors of the bench: Marvelmind position, compass bridge, and both combined.
+
+Each sensor is handed an open serial port (pyserial's `serial.Serial`, or
+anything with ``read(n)`` and ``in_waiting``), reads what has arrived without
+blocking, keeps the newest valid reading with the host time it arrived, and
+reports its age. `CombinedPoseSensor` implements `rlsdrive.ports.PoseSensor`
+and refuses stale readings.
+
+Compass bridge line format (ASCII, one reading per line, ``\\n`` or ``\\r\\n``)::
+
+    H <heading_deg>            heading in degrees, clockwise from north
+    M <x> <z> <y>              raw HMC5883L counts (calibrated here)
+
+Other lines (start-up banners, partial lines) are ignored; a non-finite
+value is rejected.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Protocol
+
+from rlsdrive.datatypes import Pose
+from rlsdrive.hw import hmc5883l
+from rlsdrive.hw.marvelmind_protocol import HedgehogPosition, PacketParser
+
+__all__ = [
+    "CombinedPoseSensor",
+    "CompassBridge",
+    "HeadingReading",
+    "MarvelmindSensor",
+    "PositionReading",
+    "StaleSensorError",
+    "open_serial",
+]
+
+
+class SerialPort(Protocol):
+    """What the sensors need of a serial port."""
+
+    @property
+    def in_waiting(self) -> int: ...
+
+    def read(self, size: int = 1) -> bytes: ...
+
+
+class StaleSensorError(RuntimeError):
+    """A sensor has no valid reading young enough."""
+
+
+@dataclass(frozen=True, slots=True)
+class PositionReading:
+    """A position (m) and the host time (s) it arrived."""
+
+    x: float
+    y: float
+    received: float
+
+
+@dataclass(frozen=True, slots=True)
+class HeadingReading:
+    """A compass heading (rad, clockwise from north) and the host time (s) it arrived."""
+
+    heading: float
+    received: float
+
+
+def open_serial(device: str, baudrate: int) -> SerialPort:
+    """Open a serial device for non-blocking reads (pyserial)."""
+    import serial
+
+    port: SerialPort = serial.Serial(device, baudrate=baudrate, timeout=0)
+    return port
+
+
+def _read_available(port: SerialPort) -> bytes:
+    waiting = port.in_waiting
+    return port.read(waiting) if waiting else b""
+
+
+class MarvelmindSensor:
+    """The hedgehog's position from its serial stream.
+
+    Parameters
+    ----------
+    port : serial port
+        Open, non-blocking.
+    address : int, optional
+        Keep only this hedgehog's packets.
+    clock : callable
+        Host time, in s.
+    """
+
+    def __init__(
+        self, port: SerialPort, address: int | None = None, clock: Callable[[], float] = time.monotonic
+    ) -> None:
+        self._port = port
+        self._address = address
+        self._clock = clock
+        self._parser = PacketParser()
+        self._last_stamp: float | None = None
+        self.latest: PositionReading | None = None
+        self.invalid = 0
+        self.duplicates = 0
+
+    def poll(self) -> None:
+        """Read what has arrived and keep the newest valid, new position."""
+        for _, position in self._parser.feed(_read_available(self._port)):
+            self._take(position)
+
+    def _take(self, position: HedgehogPosition) -> None:
+        if self._address is not None and position.address != self._address:
+            return
+        if not position.valid or not (math.isfinite(position.x) and math.isfinite(position.y)):
+            self.invalid += 1
+            return
+        if position.timestamp_ms == self._last_stamp:
+            self.duplicates += 1
+            return
+        self._last_stamp = position.timestamp_ms
+        self.latest = PositionReading(position.x, position.y, self._clock())
+
+
+class CompassBridge:
+    """Heading from a microcontroller that forwards the HMC5883L over a serial line.
+
+    Parameters
+    ----------
+    port : serial port
+        Open, non-blocking.
+    calibration : hmc5883l.CompassCalibration, optional
+        Applied to raw ``M`` lines.
+    gain : int
+        HMC5883L gain setting of the raw counts.
+    clock : callable
+        Host time, in s.
+    """
+
+    def __init__(
+        self,
+        port: SerialPort,
+        calibration: hmc5883l.CompassCalibration | None = None,
+        gain: int = 1,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
+        self._port = port
+        self._calibration = calibration
+        self._gain = gain
+        self._clock = clock
+        self._pending = b""
+        self.latest: HeadingReading | None = None
+        self.rejected = 0
+
+    def poll(self) -> None:
+        """Read complete lines and keep the newest valid heading (rad, clockwise)."""
+        self._pending += _read_available(self._port)
+        *lines, self._pending = self._pending.split(b"\n")
+        for line in lines:
+            value = self._parse(line.strip().decode("ascii", errors="replace"))
+            if value is None:
+                self.rejected += 1
+            else:
+                self.latest = HeadingReading(value, self._clock())
+
+    def _parse(self, line: str) -> float | None:
+        fields = line.split()
+        try:
+            if len(fields) == 2 and fields[0] == "H":
+                degrees = float(fields[1])
+                return math.radians(degrees) if math.isfinite(degrees) else None
+            if len(fields) == 4 and fields[0] == "M":
+                x, z, y = (int(v) for v in fields[1:])
+                sample = hmc5883l.MagneticSample(
+                    *(None if c == hmc5883l.OVERFLOW else c / hmc5883l.GAINS[self._gain] for c in (x, y, z))
+                )
+                return None if sample.overflow else hmc5883l.heading(sample, self._calibration)
+        except ValueError:
+            return None
+        return None
+
+
+class CombinedPoseSensor:
+    """Position from the positioning system and heading from the compass, as one pose.
+
+    Parameters
+    ----------
+    position : MarvelmindSensor
+        The positioning system.
+    compass : CompassBridge
+        The compass.
+    max_age : float
+        A reading older than this (s) is stale: `read_pose` raises.
+    heading_sign, heading_offset : float, float
+        yaw = heading_sign * compass heading + heading_offset (rad): the compass
+        turns clockwise, the robot's yaw counter-clockwise; the offset aligns
+        magnetic north with the world frame's +x.
+    clock : callable
+        Host time, in s.
+    """
+
+    def __init__(
+        self,
+        position: MarvelmindSensor,
+        compass: CompassBridge,
+        max_age: float = 0.3,
+        heading_sign: float = -1.0,
+        heading_offset: float = 0.0,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
+        self.position = position
+        self.compass = compass
+        self.max_age = max_age
+        self._sign = heading_sign
+        self._offset = heading_offset
+        self._clock = clock
+
+    def ages(self) -> tuple[float, float]:
+        """Ages of the newest position and heading, in s (inf if none yet)."""
+        self.position.poll()
+        self.compass.poll()
+        now = self._clock()
+        position, heading = self.position.latest, self.compass.latest
+        return (
+            now - position.received if position else math.inf,
+            now - heading.received if heading else math.inf,
+        )
+
+    def read_pose(self) -> Pose:
+        """The newest pose; raises `StaleSensorError` if either reading is older than `max_age`."""
+        position_age, heading_age = self.ages()
+        position, heading = self.position.latest, self.compass.latest
+        for name, age in (("position", position_age), ("heading", heading_age)):
+            if age > self.max_age:
+                raise StaleSensorError(f"{name} reading is {age:.3f} s old (limit {self.max_age} s)")
+        assert position is not None and heading is not None
+        return Pose(position.x, position.y, self._sign * heading.heading + self._offset)
