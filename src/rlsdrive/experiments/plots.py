@@ -12,6 +12,7 @@ import matplotlib
 matplotlib.use("Agg")
 
 import numpy as np
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from rlsdrive.datatypes import KinematicParams
@@ -45,11 +46,11 @@ def _colour(method: str) -> str:
     return _COLOURS.get(method, "tab:purple")
 
 
-def _draw_reference(ax: object, path: Path) -> None:
+def _draw_reference(ax: Axes, path: Path) -> None:
     xs = [p.x for p in path.waypoints]
     ys = [p.y for p in path.waypoints]
-    ax.plot(xs, ys, "k-", lw=1.5, label="reference", zorder=1)  # type: ignore[attr-defined]
-    ax.plot(xs, ys, "o", mfc="none", mec="tab:blue", ms=8, zorder=2)  # type: ignore[attr-defined]
+    ax.plot(xs, ys, "k-", lw=1.5, label="reference", zorder=1)
+    ax.plot(xs, ys, "o", mfc="none", mec="tab:blue", ms=8, zorder=2)
 
 
 def _one_run(comparison: Comparison, surface: str) -> tuple[int | None, dict[str, RunRecord]]:
