@@ -18,6 +18,7 @@ value is rejected.
 from __future__ import annotations
 
 import math
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -216,13 +217,15 @@ class CombinedPoseSensor:
         self._sign = heading_sign
         self._offset = heading_offset
         self._clock = clock
+        self._lock = threading.Lock()  # a watchdog polls from its own thread
 
     def ages(self) -> tuple[float, float]:
         """Ages of the newest position and heading, in s (inf if none yet)."""
-        self.position.poll()
-        self.compass.poll()
+        with self._lock:
+            self.position.poll()
+            self.compass.poll()
+            position, heading = self.position.latest, self.compass.latest
         now = self._clock()
-        position, heading = self.position.latest, self.compass.latest
         return (
             now - position.received if position else math.inf,
             now - heading.received if heading else math.inf,

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import socket
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -22,11 +23,15 @@ from rlsdrive.datatypes import DriveCommand
 from rlsdrive.dither import CountDither
 from rlsdrive.hw import x80_protocol as x80
 
-__all__ = ["LinkLostError", "X80DriveBase", "X80Settings"]
+__all__ = ["HaltedError", "LinkLostError", "X80DriveBase", "X80Settings"]
 
 
 class LinkLostError(RuntimeError):
     """The robot stopped answering (no datagram within the link timeout)."""
+
+
+class HaltedError(RuntimeError):
+    """The drive base was halted (by a watchdog, a signal, an operator) and is latched."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -98,6 +103,9 @@ class X80DriveBase:
         self.last_sensors: x80.MotorSensors | None = None
         self.last_heard = -math.inf
         self.send_errors = 0
+        self.halted: str | None = None
+        self.link_lost_at: float | None = None
+        self._lock = threading.Lock()
 
     def open(self) -> None:
         """Say hello, ask for the motor-sensor stream, and wait for the first packet."""
@@ -152,11 +160,27 @@ class X80DriveBase:
                     break
                 self.poll()
                 if now - self.last_heard > self.settings.link_timeout:
+                    self.link_lost_at = now
                     raise LinkLostError(f"no datagram from {self._remote} for {now - self.last_heard:.2f} s")
-                self._send(x80.velocity_all(dither_left.next(1), dither_right.next(1)))
+                with self._lock:
+                    # Checked under the lock: once halted, no motion command can follow the stops.
+                    if self.halted is not None:
+                        raise HaltedError(f"halted: {self.halted}")
+                    self._send(x80.velocity_all(dither_left.next(1), dither_right.next(1)))
                 self._sleep(max(0.0, min(period, start + command.duration - self._clock())))
         finally:
             self.stop()
+
+    def halt(self, reason: str) -> None:
+        """Stop now and latch: every later `drive` raises `HaltedError` until `rearm`."""
+        with self._lock:
+            self.halted = self.halted or reason
+            self.stop()
+
+    def rearm(self) -> None:
+        """Clear the latch (an explicit operator decision)."""
+        with self._lock:
+            self.halted = None
 
     def stop(self) -> None:
         """Zero velocity on both wheels, sent `stop_repeats` times `stop_spacing` apart."""
