@@ -24,7 +24,8 @@ def test_record_file_has_a_header_and_one_line_per_event(record: RunRecord, tmp_
     record.save(file)
     lines = file.read_text().splitlines()
     assert lines[0].startswith('{"type":"header","schema":1')
-    assert len(lines) == 1 + len(record.waypoints) + len(record.segments)
+    assert len(lines) == 1 + len(record.waypoints) + len(record.segments) + 1
+    assert lines[-1] == '{"type":"end","reason":"completed"}'
 
 
 def test_broken_record_names_the_line(record: RunRecord, tmp_path: FilePath) -> None:

@@ -93,3 +93,35 @@ def test_umbmark_navigation_needs_its_parameters() -> None:
     corrected = KinematicParams(1.01, 0.99, 0.97, 0.95)
     record = run_experiment("umbmark", robot, robot, params=corrected)
     assert record.header.initial_params == corrected
+
+
+def test_the_journal_is_the_record_written_as_it_goes(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from rlsdrive.experiments.record import RunRecord
+
+    robot = KinematicRobot(params=KinematicParams(1.02, 0.98, 0.97, 0.99))
+    record = run_experiment("rls", robot, robot, clock=robot.clock, journal=tmp_path / "j.jsonl")
+    assert record.end == "completed"
+    assert RunRecord.load(tmp_path / "j.jsonl") == record
+
+
+def test_a_failed_run_leaves_a_journal_that_says_why(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from rlsdrive.experiments.record import RunRecord
+
+    robot = _Failing()
+    with pytest.raises(RuntimeError, match="link lost"):
+        run_experiment("feedback", robot, robot, journal=tmp_path / "j.jsonl")
+    partial = RunRecord.load(tmp_path / "j.jsonl")
+    assert partial.end == "RuntimeError: link lost"
+    assert len(partial.segments) == 3
+
+
+def test_a_journal_cut_mid_line_loads_what_was_whole(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from rlsdrive.experiments.record import RunRecord
+
+    robot = KinematicRobot()
+    run_experiment("open-loop", robot, robot, clock=robot.clock, journal=tmp_path / "j.jsonl")
+    text = (tmp_path / "j.jsonl").read_text()
+    cut = text[: text.rindex('{"type":"segment"') + 40]  # killed while writing a segment
+    (tmp_path / "cut.jsonl").write_text(cut)
+    partial = RunRecord.load(tmp_path / "cut.jsonl")
+    assert partial.end is None and len(partial.segments) == 15

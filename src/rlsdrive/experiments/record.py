@@ -22,6 +22,10 @@ Then, in time order:
     psi after the update, or null) and ``fallback`` (true when the navigator
     refused implausible parameters and planned with the last good ones).
 
+``{"type": "end", "reason": r}``
+    Last line, where present: how the run ended (``completed``, or the
+    error that stopped it).
+
 Floats are written with Python's shortest round-trip repr, so a record that is
 saved and loaded again compares equal to the original.
 """
@@ -50,6 +54,7 @@ from rlsdrive.paths import Path, SegmentKind
 __all__ = [
     "SCHEMA",
     "RecordFormatError",
+    "RecordJournal",
     "RunHeader",
     "RunRecord",
     "SegmentRecord",
@@ -117,6 +122,7 @@ class RunRecord:
     header: RunHeader
     waypoints: tuple[WaypointRecord, ...]
     segments: tuple[SegmentRecord, ...]
+    end: str | None = None
 
     @property
     def has_truth(self) -> bool:
@@ -145,6 +151,8 @@ class RunRecord:
         # Stable order: by time, a waypoint after the segment that reached it.
         for _, _, event in sorted(events, key=lambda e: (e[0], -e[1])):
             yield _dump(event)
+        if self.end is not None:
+            yield _dump({"type": "end", "reason": self.end})
 
     @classmethod
     def load(cls, file: str | FilePath) -> RunRecord:
@@ -158,9 +166,17 @@ class RunRecord:
         header: RunHeader | None = None
         waypoints: list[WaypointRecord] = []
         segments: list[SegmentRecord] = []
+        end: str | None = None
+        lines = list(lines)
         for number, line in enumerate(lines, start=1):
             if not line.strip():
                 continue
+            if number == len(lines) and not line.endswith("\n") and number > 1:
+                try:
+                    json.loads(line)
+                except ValueError:
+                    # A journal cut mid-line (the process was killed): keep what was whole.
+                    break
             try:
                 data = json.loads(line)
                 kind = data["type"]
@@ -172,6 +188,8 @@ class RunRecord:
                     waypoints.append(_waypoint_from_dict(data))
                 elif kind == "segment":
                     segments.append(_segment_from_dict(data))
+                elif kind == "end":
+                    end = str(data["reason"])
                 else:
                     raise RecordFormatError(f"{source}:{number}: unknown line type {kind!r}")
             except RecordFormatError:
@@ -184,7 +202,42 @@ class RunRecord:
             header,
             tuple(sorted(waypoints, key=lambda w: w.index)),
             tuple(sorted(segments, key=lambda s: s.index)),
+            end,
         )
+
+
+class RecordJournal:
+    """Writes a run's record line by line as it happens, flushed, so a killed run leaves it readable.
+
+    The file is the record format above; the last line, ``{"type": "end",
+    "reason": ...}``, says how the run ended (``completed`` or the error). A
+    file cut mid-line by a crash loads without its last, partial line.
+    """
+
+    def __init__(self, file: str | FilePath) -> None:
+        # Held open for the run's length; `close` ends it.
+        self._stream = FilePath(file).open("w", encoding="utf-8")  # noqa: SIM115
+
+    def _write(self, data: dict[str, Any]) -> None:
+        self._stream.write(_dump(data) + "\n")
+        self._stream.flush()
+
+    def header(self, header: RunHeader) -> None:
+        """Write the header line."""
+        self._write(_header_to_dict(header))
+
+    def waypoint(self, waypoint: WaypointRecord) -> None:
+        """Write a waypoint line."""
+        self._write(_waypoint_to_dict(waypoint))
+
+    def segment(self, segment: SegmentRecord) -> None:
+        """Write a segment line."""
+        self._write(_segment_to_dict(segment))
+
+    def close(self, reason: str) -> None:
+        """Write the end line and close the file."""
+        self._write({"type": "end", "reason": reason})
+        self._stream.close()
 
 
 def _dump(data: dict[str, Any]) -> str:

@@ -9,6 +9,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from datetime import UTC, datetime
+from pathlib import Path as FilePath
 from typing import Any
 
 from rlsdrive.control.turn_and_go import Method, TurnAndGoNavigator
@@ -17,7 +18,7 @@ from rlsdrive.estimation.kinematic_rls import KinematicRLS
 from rlsdrive.estimation.measurement import measure_velocity
 from rlsdrive.estimation.robust import RobustKinematicRLS, RobustSettings
 from rlsdrive.experiments.config import ExperimentConfig
-from rlsdrive.experiments.record import RunHeader, RunRecord, SegmentRecord, WaypointRecord
+from rlsdrive.experiments.record import RecordJournal, RunHeader, RunRecord, SegmentRecord, WaypointRecord
 from rlsdrive.paths import Path, thesis_path
 from rlsdrive.ports import DriveBase, Estimator, PoseLike, PoseSensor, TruthSource
 
@@ -48,6 +49,7 @@ def run_experiment(
     surface: str | None = None,
     seed: int | None = None,
     metadata: dict[str, Any] | None = None,
+    journal: str | FilePath | None = None,
 ) -> RunRecord:
     """Navigate `path` with `method` and record everything.
 
@@ -82,6 +84,10 @@ def run_experiment(
         Stored in the record's header.
     metadata : dict, optional
         Free JSON-serialisable information stored in the header.
+    journal : path, optional
+        Also write the record to this file line by line as the run goes
+        (`RecordJournal`), ending with how it ended: readable even if the
+        process is killed.
 
     Returns
     -------
@@ -126,9 +132,24 @@ def run_experiment(
 
     waypoints: list[WaypointRecord] = []
     segments: list[SegmentRecord] = []
-    pose, true_pose = observe()
-    waypoints.append(WaypointRecord(0, clock(), pose, true_pose))
+    writer = RecordJournal(journal) if journal is not None else None
+    if writer:
+        writer.header(header)
+
+    def add_waypoint(waypoint: WaypointRecord) -> None:
+        waypoints.append(waypoint)
+        if writer:
+            writer.waypoint(waypoint)
+
+    def add_segment(segment: SegmentRecord) -> None:
+        segments.append(segment)
+        if writer:
+            writer.segment(segment)
+
+    end = "completed"
     try:
+        pose, true_pose = observe()
+        add_waypoint(WaypointRecord(0, clock(), pose, true_pose))
         while True:
             current = estimator.params if estimator else initial
             planned = navigator.next_segment(pose, current)
@@ -156,7 +177,7 @@ def run_experiment(
                         sample = MotionSample(planned.command.wheels, duration, velocity)
                         estimate = estimator.update(sample)
                         update = str(getattr(estimator, "last_outcome", "applied"))
-                segments.append(
+                add_segment(
                     SegmentRecord(
                         index=len(segments),
                         kind=planned.kind,
@@ -178,7 +199,12 @@ def run_experiment(
                 )
                 pose, true_pose = after, true_after
             if planned.arrives:
-                waypoints.append(WaypointRecord(planned.target, clock(), pose, true_pose))
+                add_waypoint(WaypointRecord(planned.target, clock(), pose, true_pose))
+    except BaseException as error:
+        end = f"{type(error).__name__}: {error}"
+        raise
     finally:
         drive.stop()
-    return RunRecord(header, tuple(waypoints), tuple(segments))
+        if writer:
+            writer.close(end)
+    return RunRecord(header, tuple(waypoints), tuple(segments), end)
