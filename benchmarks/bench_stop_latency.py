@@ -20,8 +20,8 @@ import threading
 import time
 
 from rlsdrive.datatypes import DriveCommand, WheelSpeeds
+from rlsdrive.fakes.x80 import FakeX80
 from rlsdrive.hw import x80_protocol as x80
-from rlsdrive.hw.fake_x80 import FakeX80
 from rlsdrive.hw.watchdog import Watchdog
 from rlsdrive.hw.x80 import HaltedError, LinkLostError, X80DriveBase, X80Settings
 

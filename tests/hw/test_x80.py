@@ -11,8 +11,8 @@ import time
 import pytest
 
 from rlsdrive.datatypes import DriveCommand, WheelSpeeds
+from rlsdrive.fakes.x80 import FakeX80
 from rlsdrive.hw import x80_protocol as x80
-from rlsdrive.hw.fake_x80 import FakeX80
 from rlsdrive.hw.x80 import LinkLostError, X80DriveBase, X80Settings
 from rlsdrive.ports import DriveBase
 

@@ -231,6 +231,17 @@ class CombinedPoseSensor:
             now - heading.received if heading else math.inf,
         )
 
+    def wait_ready(self, timeout: float = 2.0, sleep: Callable[[float], None] = time.sleep) -> None:
+        """Return once both sensors have a fresh reading; `StaleSensorError` after `timeout` s."""
+        deadline = self._clock() + timeout
+        while max(self.ages()) > self.max_age:
+            if self._clock() > deadline:
+                ages = ", ".join(
+                    f"{n} {a:.3f} s" for n, a in zip(("position", "heading"), self.ages(), strict=True)
+                )
+                raise StaleSensorError(f"no fresh readings within {timeout} s ({ages})")
+            sleep(0.01)
+
     def read_pose(self) -> Pose:
         """The newest pose; raises `StaleSensorError` if either reading is older than `max_age`."""
         position_age, heading_age = self.ages()

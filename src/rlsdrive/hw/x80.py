@@ -53,6 +53,11 @@ class X80Settings:
         No datagram from the robot for this long (s) means the link is lost.
     stop_repeats, stop_spacing : int, float
         A stop is zero velocity sent this many times, this far apart (s).
+    settle_timeout : float
+        After a drive, wait at most this long (s) for both encoders to report
+        zero speed, so the pose is measured on a stopped robot, as the seed did.
+    dwell : float
+        Then stand still this long (s), for the sensors' latency.
     """
 
     host: str = "192.168.0.201"
@@ -64,6 +69,8 @@ class X80Settings:
     link_timeout: float = 1.0
     stop_repeats: int = 3
     stop_spacing: float = 0.02
+    settle_timeout: float = 1.0
+    dwell: float = 0.15
 
     def __post_init__(self) -> None:
         if not 0.0 < self.command_rate <= 50.0:
@@ -170,6 +177,16 @@ class X80DriveBase:
                 self._sleep(max(0.0, min(period, start + command.duration - self._clock())))
         finally:
             self.stop()
+        self._settle()
+
+    def _settle(self) -> None:
+        deadline = self._clock() + self.settings.settle_timeout
+        while self._clock() < deadline:
+            self.poll()
+            if self.last_sensors is not None and self.last_sensors.speeds == (0, 0):
+                break
+            self._sleep(0.01)
+        self._sleep(self.settings.dwell)
 
     def halt(self, reason: str) -> None:
         """Stop now and latch: every later `drive` raises `HaltedError` until `rearm`."""

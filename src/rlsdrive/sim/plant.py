@@ -170,6 +170,18 @@ class Plant:
             self._advance(target.right, target.left, dt)
             remaining -= dt
 
+    def step(self, wheels: WheelSpeeds, dt: float) -> None:
+        """Integrate `dt` s (any length, in steps of at most `step`) with the wheels commanded as given.
+
+        For a plant driven in real time by a fake device; `wheels` is used as
+        the board's command (no quantisation here: the device sends counts).
+        """
+        remaining = dt
+        while remaining > 1e-12:
+            piece = min(self._step, remaining)
+            self._advance(wheels.right, wheels.left, piece)
+            remaining -= piece
+
     def stop(self) -> None:
         """Command zero and integrate until both wheels are at rest."""
         elapsed = 0.0

@@ -12,6 +12,7 @@ import socket
 import struct
 import threading
 import time
+from collections.abc import Callable
 
 from rlsdrive.hw import x80_protocol as x80
 
@@ -33,7 +34,11 @@ class FakeX80:
         Set to stop sending anything (fault injection).
     """
 
-    def __init__(self, rate: float = 20.0) -> None:
+    def __init__(
+        self,
+        rate: float = 20.0,
+        wheels: Callable[[], tuple[tuple[float, float], tuple[float, float]]] | None = None,
+    ) -> None:
         self._sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self._sock.bind(("127.0.0.1", 0))
         self._sock.settimeout(0.005)
@@ -48,6 +53,9 @@ class FakeX80:
         self.velocity = (0, 0)
         self.positions = (0.0, 0.0)
         self.silent = False
+        # ((left, right) positions in counts, (left, right) speeds in counts/s) of a real
+        # plant, when one moves the wheels; otherwise the last command is integrated.
+        self._wheels = wheels
 
     def start(self) -> FakeX80:
         """Start serving in a background thread."""
@@ -106,7 +114,12 @@ class FakeX80:
             self.velocity = (0, 0)
 
     def _motor_packet(self) -> bytes:
-        left, right = self.velocity
+        if self._wheels is not None:
+            (pos_left, pos_right), (speed_left, speed_right) = self._wheels()
+            self.positions = (pos_left, pos_right)
+            left, right = round(speed_left), round(speed_right)
+        else:
+            left, right = self.velocity
         positions = [int(p) % x80.ENCODER_RANGE for p in self.positions]
         direction = (1 if left >= 0 else 0) | (2 if right >= 0 else 0)
         data = bytes(24) + struct.pack("<4H", positions[0], abs(left), positions[1], abs(right))

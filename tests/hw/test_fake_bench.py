@@ -1,0 +1,31 @@
+"""End to end through the real drivers: UDP drive base, serial sensors, watchdog, on the fake bench."""
+
+from __future__ import annotations
+
+import math
+
+from rlsdrive import evaluate, run_experiment
+from rlsdrive.datatypes import Point
+from rlsdrive.fakes.bench import FakeBench
+from rlsdrive.hw.serial_sensors import CombinedPoseSensor, CompassBridge, MarvelmindSensor, open_serial
+from rlsdrive.hw.watchdog import Watchdog
+from rlsdrive.hw.x80 import X80DriveBase, X80Settings
+from rlsdrive.paths import Path
+
+
+def test_a_run_through_the_real_drivers_follows_the_path(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    path = Path("ell", (Point(0.0, 0.0), Point(0.5, 0.0), Point(0.5, 0.5)), 0.0)
+    with FakeBench("cement", 0) as bench:
+        position = MarvelmindSensor(open_serial(bench.marvelmind_device, 500_000))
+        compass = CompassBridge(open_serial(bench.compass_device, 115_200))
+        sensor = CombinedPoseSensor(position, compass, max_age=0.3, heading_offset=math.pi / 2)
+        sensor.wait_ready()
+        with X80DriveBase(X80Settings(host="127.0.0.1", port=bench.x80.port)) as base, Watchdog(base, sensor):
+            record = run_experiment("rls", base, sensor, path, journal=tmp_path / "bench.jsonl")
+        final = bench.pose()
+    assert record.end == "completed"
+    assert len(record.waypoints) == 3
+    # The simulated X80 has its real geometry (wheels 3.6 % large): feedback keeps it near the path.
+    assert math.hypot(final.x - 0.5, final.y - 0.5) < 0.08
+    metrics = evaluate(record).measured
+    assert metrics.final_position_error_m < 0.08
