@@ -188,6 +188,9 @@ def test_umbmark_then_ros2_export(tmp_path: FilePath, capsys: pytest.CaptureFixt
     assert (tmp_path / "umbmark.png").stat().st_size > 0
     data = json.loads(result.read_text())
     assert set(data["errors_m"]) == {"cw", "ccw"} and "after" in data
+    assert data["settings"]["correction"] == "exact" and "(exact)" in out
+    assert data["leg_length_m"] == pytest.approx(2.0 * data["leg_scale"], rel=1e-2)
+    assert set(data["first_order"]) == {"e_d", "e_b", "params"}
     yaml_file = tmp_path / "ddc.yaml"
     assert main(["export", "ros2-control", "--umbmark", str(result), "--out", str(yaml_file)]) == 0
     params = yaml.safe_load(yaml_file.read_text())["diff_drive_controller"]["ros__parameters"]
@@ -195,6 +198,27 @@ def test_umbmark_then_ros2_export(tmp_path: FilePath, capsys: pytest.CaptureFixt
     assert params["left_wheel_radius_multiplier"] == pytest.approx(data["c_l"])
     assert params["right_wheel_radius_multiplier"] == pytest.approx(data["c_r"])
     assert "residual 0" in capsys.readouterr().err
+
+
+def test_umbmark_first_order(tmp_path: FilePath, capsys: pytest.CaptureFixture[str]) -> None:
+    argv = [
+        "umbmark",
+        "--runs",
+        "1",
+        "--side",
+        "2",
+        "--correction",
+        "first-order",
+        "--json",
+        str(tmp_path / "u.json"),
+    ]
+    assert main([*argv, "--out", str(tmp_path)]) == 0
+    data = json.loads((tmp_path / "u.json").read_text())
+    assert "(first-order)" in capsys.readouterr().out
+    assert (data["e_d"], data["e_b"]) == (data["first_order"]["e_d"], data["first_order"]["e_b"])
+    assert data["leg_scale"] == 1.0
+    assert main(["umbmark", "--correction", "second-order"]) == 2
+    assert "invalid choice: 'second-order'" in capsys.readouterr().err
 
 
 def test_ros2_export_from_a_run_record(tmp_path: FilePath, capsys: pytest.CaptureFixture[str]) -> None:

@@ -172,6 +172,12 @@ def _build_parser() -> _Parser:
         "--jobs", type=_positive_int, default=None, help="worker processes (default: all CPUs)"
     )
     compare.add_argument("--no-records", action="store_true", help="do not write one record file per run")
+    compare.add_argument(
+        "--umbmark-correction",
+        choices=("exact", "first-order"),
+        default="exact",
+        help="how the umbmark method solves its squares (default: exact)",
+    )
     _add_config_arguments(compare)
 
     run = commands.add_parser("run", help="one run on the simulated robot")
@@ -188,6 +194,13 @@ def _build_parser() -> _Parser:
     umbmark.add_argument("--runs", type=_positive_int, default=5, help="runs per direction (default: 5)")
     umbmark.add_argument("--speed", type=_positive_float, default=0.2, help="leg speed in m/s (default: 0.2)")
     umbmark.add_argument("--seed", type=int, default=0, help="simulator seed (default: 0)")
+    umbmark.add_argument(
+        "--correction",
+        choices=("exact", "first-order"),
+        default="exact",
+        help="exact: solve the squares with the measured legs; first-order: Borenstein's formulas "
+        "(default: exact)",
+    )
     umbmark.add_argument(
         "--out", type=FilePath, default=None, help="output folder (default: runs/<timestamp>)"
     )
@@ -245,6 +258,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
             config=_config(args),
             jobs=args.jobs,
             progress=lambda: _advance(bar),
+            umbmark_correction=args.umbmark_correction,
         )
     print(
         f"path {comparison.path.name}: {args.runs} runs per method and floor, seeds "
@@ -325,7 +339,9 @@ def _cmd_umbmark(args: argparse.Namespace) -> int:
     if len(args.surface) > 1:
         raise UsageError("umbmark takes one --surface")
     surface = args.surface[0]
-    settings = UmbmarkSettings(side=args.side, runs=args.runs, linear_speed=args.speed)
+    settings = UmbmarkSettings(
+        side=args.side, runs=args.runs, linear_speed=args.speed, correction=args.correction
+    )
     with tqdm(total=4 * args.runs, desc="squares", unit="square", file=sys.stderr, disable=None) as bar:
         before = simulate_umbmark(surface, args.seed, settings=settings, progress=lambda: _advance(bar))
         after = simulate_umbmark(
@@ -340,7 +356,13 @@ def _cmd_umbmark(args: argparse.Namespace) -> int:
         f"  alpha = {math.degrees(r.alpha):+.4f} deg, beta = {math.degrees(r.beta):+.4f} deg, "
         f"R = {r.radius:.2f} m"
     )
-    print(f"  E_d = {r.e_d:.6f}, E_b = {r.e_b:.6f}, c_L = {r.c_l:.6f}, c_R = {r.c_r:.6f}")
+    print(f"  E_d = {r.e_d:.6f}, E_b = {r.e_b:.6f}, c_L = {r.c_l:.6f}, c_R = {r.c_r:.6f} ({args.correction})")
+    if args.correction == "exact":
+        f = before.first_order
+        print(
+            f"  measured legs {before.leg_length:.4f} m (scale {r.leg_scale:.5f}); "
+            f"first-order formulas: E_d = {f.e_d:.6f}, E_b = {f.e_b:.6f}"
+        )
     p = r.params
     print(
         f"  corrected model: alpha = {p.alpha:.6f}, beta = {p.beta:.6f}, "

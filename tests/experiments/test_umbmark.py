@@ -1,5 +1,4 @@
 import math
-import statistics
 
 import pytest
 
@@ -36,8 +35,17 @@ def test_round_trip_table_of_umbmark_notes(
     record = drive_squares(robot, robot, reset, geometry=GEOMETRY, settings=UmbmarkSettings(runs=1))
     assert record.errors("cw")[0] == pytest.approx(cw, abs=1e-6)
     assert record.errors("ccw")[0] == pytest.approx(ccw, abs=1e-6)
-    assert record.result.e_d == pytest.approx(est_d, abs=1e-6)
-    assert record.result.e_b == pytest.approx(est_b, abs=1e-6)
+    assert record.first_order.e_d == pytest.approx(est_d, abs=1e-6)
+    assert record.first_order.e_b == pytest.approx(est_b, abs=1e-6)
+    # Solved exactly, with the measured legs, the procedure gives the robot's own errors.
+    assert record.result.e_d == pytest.approx(e_d, abs=1e-9)
+    assert record.result.e_b == pytest.approx(e_b, abs=1e-9)
+    assert record.result.leg_scale == pytest.approx(1.0, abs=1e-9)
+    assert record.leg_length == pytest.approx(4.0, abs=1e-3)
+    first = drive_squares(
+        robot, robot, reset, geometry=GEOMETRY, settings=UmbmarkSettings(runs=1, correction="first-order")
+    )
+    assert first.result == first.first_order == record.first_order
 
 
 def test_squares_turn_the_documented_way() -> None:
@@ -48,6 +56,8 @@ def test_squares_turn_the_documented_way() -> None:
         square_path("up", 4.0)
     with pytest.raises(ValueError, match="runs"):
         UmbmarkSettings(runs=0)
+    with pytest.raises(ValueError, match="correction must be one of exact, first-order"):
+        UmbmarkSettings(correction="second-order")
 
 
 def test_errors_are_taken_in_the_start_frame() -> None:
@@ -69,16 +79,13 @@ def test_without_slip_and_noise_umbmark_finds_the_plants_true_errors(surface: st
     rho_right, rho_left = plant.loaded_radii
     nominal = plant.physics.geometry
     true_e_d = rho_right / rho_left
+    scale = (rho_right + rho_left) / 2 / nominal.wheel_radius
     # Turning scales with (mean radius / wheelbase): E_b in UMBmark's sense.
-    true_e_b = (plant.effective_wheelbase / nominal.wheelbase) / (
-        (rho_right + rho_left) / 2 / nominal.wheel_radius
-    )
+    true_e_b = (plant.effective_wheelbase / nominal.wheelbase) / scale
     assert abs(record.result.e_d - true_e_d) <= 0.1 * abs(true_e_d - 1)
-    # On the rigid floors UMBmark's first-order formulas miss E_b by 10.3 % of its
-    # deviation: the X80's wheels are 3.6 % larger than nominal, so the legs are 3.6 %
-    # longer than the L the formulas divide by (docs/calibration.md, "Accuracy").
-    tolerance = 0.1 if surface == "carpet" else 0.11
-    assert abs(record.result.e_b - true_e_b) <= tolerance * abs(true_e_b - 1)
+    assert abs(record.result.e_b - true_e_b) <= 0.1 * abs(true_e_b - 1)
+    # The X80's wheels are larger than nominal; the measured legs tell by how much.
+    assert record.result.leg_scale == pytest.approx(scale, abs=1e-3)
 
 
 def _ratio(task: tuple[str, int]) -> float:
@@ -90,8 +97,7 @@ def _ratio(task: tuple[str, int]) -> float:
 
 def test_with_slip_and_noise_umbmark_shrinks_the_error_5x_on_every_floor() -> None:
     floors = ("carpet", "cement", "plywood")
-    tasks = [(surface, seed) for surface in floors for seed in range(5)]
+    tasks = [(surface, seed) for surface in floors for seed in range(4)]
     ratios = parallel_map(_ratio, tasks)
     for i, surface in enumerate(floors):
-        median = statistics.median(ratios[5 * i : 5 * i + 5])
-        assert median >= 5.0, (surface, ratios[5 * i : 5 * i + 5])
+        assert min(ratios[4 * i : 4 * i + 4]) >= 5.0, (surface, ratios[4 * i : 4 * i + 4])

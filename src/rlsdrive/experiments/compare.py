@@ -20,7 +20,7 @@ from rlsdrive.experiments.config import ExperimentConfig
 from rlsdrive.experiments.metrics import SCALAR_METRICS, ErrorMetrics, RunMetrics, evaluate
 from rlsdrive.experiments.record import RunRecord
 from rlsdrive.experiments.stats import Estimate, bootstrap_ci, mean_ci
-from rlsdrive.experiments.umbmark import UmbmarkRecord, simulate_umbmark
+from rlsdrive.experiments.umbmark import UmbmarkRecord, UmbmarkSettings, simulate_umbmark
 from rlsdrive.paths import Path, thesis_path
 from rlsdrive.sim.models import get_surface
 
@@ -151,9 +151,9 @@ def _statistics(
     return out
 
 
-def _calibrate(task: tuple[str, int]) -> UmbmarkRecord:
-    surface, seed = task
-    return simulate_umbmark(surface, seed)
+def _calibrate(task: tuple[str, int, str]) -> UmbmarkRecord:
+    surface, seed, correction = task
+    return simulate_umbmark(surface, seed, settings=UmbmarkSettings(correction=correction))
 
 
 def compare(
@@ -165,6 +165,7 @@ def compare(
     config: ExperimentConfig | None = None,
     jobs: int | None = None,
     progress: Callable[[], None] | None = None,
+    umbmark_correction: str = "exact",
 ) -> Comparison:
     """Run every method on every floor `runs` times and summarise.
 
@@ -176,8 +177,9 @@ def compare(
 
     ``umbmark`` first calibrates each floor once, by UMBmark on the simulated
     robot with its own seed (``UMBMARK_SEED + seed``, disjoint from the
-    navigation seeds), then navigates open loop with the corrected parameters.
-    `progress` is called once per calibration and once per run.
+    navigation seeds), then navigates open loop with the corrected parameters;
+    `umbmark_correction` chooses how the squares are solved (see
+    `UmbmarkSettings.correction`). `progress` is called once per calibration and once per run.
     """
     if runs < 1:
         raise ValueError(f"runs must be >= 1, got {runs}")
@@ -188,9 +190,10 @@ def compare(
         raise ValueError("give at least one surface and one method")
     path = path or thesis_path()
     config = config or ExperimentConfig()
+    UmbmarkSettings(correction=umbmark_correction)  # checked before any run
     umbmark: dict[str, UmbmarkRecord] = {}
     if "umbmark" in methods:
-        tasks = [(surface, UMBMARK_SEED + seed) for surface in surfaces]
+        tasks = [(surface, UMBMARK_SEED + seed, umbmark_correction) for surface in surfaces]
         umbmark = dict(zip(surfaces, parallel_map(_calibrate, tasks, jobs, progress), strict=True))
     cells = [(s, m) for s in surfaces for m in methods]
     specs = [

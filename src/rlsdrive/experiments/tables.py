@@ -99,6 +99,6 @@ def umbmark_lines(comparison: Comparison) -> list[str]:
         lines.append(
             f"umbmark calibration on {surface}: E_d = {r.e_d:.5f}, E_b = {r.e_b:.5f}, "
             f"E_max,syst = {r.e_max_syst:.3f} m ({2 * calibration.settings.runs} squares of "
-            f"{calibration.settings.side:g} m)"
+            f"{calibration.settings.side:g} m, {calibration.settings.correction})"
         )
     return lines

@@ -6,7 +6,12 @@ parameters; before each run `reset(direction, index)` puts it back at the
 start (the simulator places it; on a real robot an operator carries it and
 confirms). Each run's end-position error is the measured displacement from
 its measured start, in the start pose's frame (true minus believed: the
-believed end point of a closed square is the start).
+believed end point of a closed square is the start); the measured corners
+give the legs' length.
+
+The correction is solved exactly by default (`umbmark_exact`, with the
+measured legs); ``correction="first-order"`` applies Borenstein's formulas
+as published. Both are kept in the record.
 """
 
 from __future__ import annotations
@@ -17,7 +22,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from rlsdrive.calibration import UmbmarkResult, umbmark_correction
+from rlsdrive.calibration import UmbmarkResult, leg_lengths, umbmark_correction, umbmark_exact
 from rlsdrive.control.turn_and_go import drive_command
 from rlsdrive.datatypes import X80PRO, BodyVelocity, KinematicParams, Point, Pose, RobotGeometry
 from rlsdrive.experiments.config import ExperimentConfig
@@ -28,6 +33,7 @@ from rlsdrive.sim.models import Surface
 from rlsdrive.sim.robot import SimulatedRobot
 
 __all__ = [
+    "CORRECTIONS",
     "DIRECTIONS",
     "SquareRun",
     "UmbmarkRecord",
@@ -38,6 +44,7 @@ __all__ = [
 ]
 
 DIRECTIONS = ("cw", "ccw")
+CORRECTIONS = ("exact", "first-order")
 
 
 @dataclass(frozen=True, slots=True)
@@ -54,12 +61,16 @@ class UmbmarkSettings:
         Speed on the legs, in m/s.
     angular_speed : float
         Turning rate at the corners, in rad/s.
+    correction : str
+        ``"exact"`` (default): `umbmark_exact` with the measured legs;
+        ``"first-order"``: Borenstein & Feng's formulas with the nominal side.
     """
 
     side: float = 4.0
     runs: int = 5
     linear_speed: float = 0.2
     angular_speed: float = math.pi / 4
+    correction: str = "exact"
 
     def __post_init__(self) -> None:
         for name, unit in (("side", "m"), ("linear_speed", "m/s"), ("angular_speed", "rad/s")):
@@ -68,6 +79,10 @@ class UmbmarkSettings:
                 raise ValueError(f"UmbmarkSettings.{name} must be > 0, got {value!r} {unit}")
         if self.runs < 1:
             raise ValueError(f"UmbmarkSettings.runs must be >= 1, got {self.runs!r}")
+        if self.correction not in CORRECTIONS:
+            raise ValueError(
+                f"UmbmarkSettings.correction must be one of {', '.join(CORRECTIONS)}, got {self.correction!r}"
+            )
 
 
 def square_path(direction: str, side: float) -> Path:
@@ -81,27 +96,40 @@ def square_path(direction: str, side: float) -> Path:
 
 @dataclass(frozen=True, slots=True)
 class SquareRun:
-    """One square: measured start and end poses and the end-position error (m, start frame)."""
+    """One square: measured start and end, end-position error (m, start frame), legs (m)."""
 
     direction: str
     index: int
     start: Pose
     end: Pose
     error: tuple[float, float]
+    legs: tuple[float, ...] = ()
 
 
 @dataclass(frozen=True, slots=True)
 class UmbmarkRecord:
-    """All squares of one procedure and the correction they give."""
+    """All squares of one procedure and the correction they give.
+
+    ``result`` is the correction of ``settings.correction``; ``first_order``
+    is Borenstein & Feng's, kept for reference (the same when that is the
+    setting).
+    """
 
     settings: UmbmarkSettings
     params: KinematicParams
     runs: tuple[SquareRun, ...]
     result: UmbmarkResult
+    first_order: UmbmarkResult
 
     def errors(self, direction: str) -> list[tuple[float, float]]:
         """End-position errors of one direction."""
         return [r.error for r in self.runs if r.direction == direction]
+
+    @property
+    def leg_length(self) -> float | None:
+        """Mean measured leg length, in m (None when no run measured its legs)."""
+        legs = [leg for r in self.runs for leg in r.legs]
+        return sum(legs) / len(legs) if legs else None
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form (see docs/calibration.md)."""
@@ -112,9 +140,12 @@ class UmbmarkRecord:
                 "runs": self.settings.runs,
                 "linear_speed_m_s": self.settings.linear_speed,
                 "angular_speed_rad_s": self.settings.angular_speed,
+                "correction": self.settings.correction,
             },
             "driven_with": _params_dict(self.params),
             "errors_m": {d: [list(e) for e in self.errors(d)] for d in DIRECTIONS},
+            "leg_length_m": self.leg_length,
+            "leg_scale": r.leg_scale,
             "alpha_rad": r.alpha,
             "beta_rad": r.beta,
             "radius_m": None if math.isinf(r.radius) else r.radius,
@@ -126,6 +157,11 @@ class UmbmarkRecord:
             "cg_cw_m": list(r.cg_cw),
             "cg_ccw_m": list(r.cg_ccw),
             "params": _params_dict(r.params),
+            "first_order": {
+                "e_d": self.first_order.e_d,
+                "e_b": self.first_order.e_b,
+                "params": _params_dict(self.first_order.params),
+            },
         }
 
 
@@ -198,14 +234,27 @@ def drive_squares(
             assert last_turn is not None
             drive.drive(last_turn)
             end = as_pose(sensor.read_pose())
-            start = record.waypoints[0].measured
-            runs.append(SquareRun(direction, index, start, end, _in_start_frame(start, end)))
+            corners = [w.measured for w in record.waypoints]
+            start = corners[0]
+            legs = tuple(leg_lengths(corners))
+            runs.append(SquareRun(direction, index, start, end, _in_start_frame(start, end), legs))
             if progress:
                 progress()
     cw = [r.error for r in runs if r.direction == "cw"]
     ccw = [r.error for r in runs if r.direction == "ccw"]
-    result = umbmark_correction(cw, ccw, settings.side, geometry.wheelbase)
-    return UmbmarkRecord(settings, params, tuple(runs), result)
+    first_order = umbmark_correction(cw, ccw, settings.side, geometry.wheelbase)
+    result = first_order
+    if settings.correction == "exact":
+        measured = [leg for r in runs for leg in r.legs]
+        result = umbmark_exact(
+            cw,
+            ccw,
+            settings.side,
+            geometry.wheelbase,
+            leg_length=sum(measured) / len(measured),
+            driven_with=params,
+        )
+    return UmbmarkRecord(settings, params, tuple(runs), result, first_order)
 
 
 def simulate_umbmark(
