@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 DEV_STAMP := $(VENV)/.installed-dev
 
-.PHONY: demo test lint typecheck pytest calibrate clean
+.PHONY: demo test lint typecheck pytest calibrate fuzz clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -26,8 +26,8 @@ demo: $(STAMP)
 test: $(DEV_STAMP) lint typecheck pytest
 
 lint: $(DEV_STAMP)
-	$(BIN)/ruff check src tests examples benchmarks
-	$(BIN)/ruff format --check src tests examples benchmarks
+	$(BIN)/ruff check src tests examples benchmarks fuzz
+	$(BIN)/ruff format --check src tests examples benchmarks fuzz
 	$(BIN)/lint-imports
 
 typecheck: $(DEV_STAMP)
@@ -39,6 +39,12 @@ pytest: $(DEV_STAMP)
 ## calibrate: re-fit the simulated floors to the seed's open-loop errors
 calibrate: $(STAMP)
 	$(BIN)/rlsdrive sim calibrate --write
+
+## fuzz: the optional, longer fuzzing of the two stream parsers with atheris (FUZZ_RUNS inputs)
+FUZZ_RUNS ?= 1000000
+fuzz: $(DEV_STAMP)
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[fuzz]'
+	$(BIN)/python fuzz/fuzz_parsers.py -atheris_runs=$(FUZZ_RUNS)
 
 clean:
 	rm -rf $(VENV) runs .pytest_cache .mypy_cache .ruff_cache

@@ -1,12 +1,14 @@
-"""Time from a fault to the third stop datagram, over loopback, for each fault.
+"""Time from an injected fault to the third stop datagram, through the fake bench.
 
     .venv/bin/python benchmarks/bench_stop_latency.py [--trials 100]
 
-Faults: the robot stops answering (the drive base's link timeout, 0.3 s), a
-sensor freezes (the watchdog, max age 0.3 s), SIGINT (the watchdog's
-handler). A fake X80Pro records when each stop (zero velocity) datagram
-arrives. Prints, per fault, the median and worst delay from the fault, and
-from the moment the fault was detected, to the third stop.
+The whole bench on loopback (`rlsdrive.bench.session.fake_bench`): the real
+X80Pro UDP driver, the real Marvelmind and compass-bridge drivers on
+pseudo-terminals, the watchdog armed as `rlsdrive run --bench` arms it
+(max age 0.3 s, link timeout 0.3 s). While the robot drives straight, one
+fault is injected in the fakes (or the host); the fake X80Pro stamps every
+zero-velocity datagram it receives. Prints, per fault, the median and worst
+delay from the injection, and from its detection, to the third stop.
 """
 
 from __future__ import annotations
@@ -18,31 +20,56 @@ import statistics
 import struct
 import threading
 import time
+from collections.abc import Callable
 
+from rlsdrive.bench.session import BenchSession, fake_bench
 from rlsdrive.datatypes import DriveCommand, WheelSpeeds
-from rlsdrive.fakes.x80 import FakeX80
 from rlsdrive.hw import x80_protocol as x80
-from rlsdrive.hw.watchdog import Watchdog
-from rlsdrive.hw.x80 import HaltedError, LinkLostError, X80DriveBase, X80Settings
+from rlsdrive.hw.serial_sensors import StaleSensorError
+from rlsdrive.hw.x80 import HaltedError, LinkLostError
 
-MOVE = DriveCommand(WheelSpeeds(5.0, 5.0), 10.0)
-
-
-class AgedSensor:
-    max_age = 0.3
-
-    def __init__(self) -> None:
-        self.frozen_at: float | None = None
-
-    def ages(self) -> tuple[float, float]:
-        return (0.0 if self.frozen_at is None else time.monotonic() - self.frozen_at), 0.0
+MOVE = DriveCommand(WheelSpeeds(2.0, 2.0), 3.0)
 
 
-def third_stop(fake: FakeX80, since: float) -> float:
-    time.sleep(0.06)
+class InjectedError(RuntimeError):
+    """A host-side exception, raised inside the drive loop."""
+
+
+def faults(
+    session: BenchSession, raise_next: list[bool]
+) -> dict[str, tuple[Callable[[], None], Callable[[], None]]]:
+    fake = session.fake
+    assert fake is not None
+
+    def set_attr(target: object, name: str, value: object) -> Callable[[], None]:
+        return lambda: setattr(target, name, value)
+
+    def raise_in_loop() -> None:
+        raise_next[0] = True
+
+    return {
+        "robot silent": (set_attr(fake.x80, "silent", True), set_attr(fake.x80, "silent", False)),
+        "position silent": (
+            set_attr(fake, "position_fault", "silent"),
+            set_attr(fake, "position_fault", None),
+        ),
+        "position frozen": (
+            set_attr(fake, "position_fault", "frozen"),
+            set_attr(fake, "position_fault", None),
+        ),
+        "compass silent": (set_attr(fake, "compass_fault", "silent"), set_attr(fake, "compass_fault", None)),
+        "position jump": (set_attr(fake, "position_fault", "jump"), set_attr(fake, "position_fault", None)),
+        "SIGINT": (lambda: os.kill(os.getpid(), signal.SIGINT), lambda: None),
+        "exception": (raise_in_loop, lambda: None),
+    }
+
+
+def third_stop(session: BenchSession, since: float) -> float:
+    assert session.fake is not None
+    time.sleep(0.08)
     zeros = [
         t
-        for t, f in fake.frames(x80.DID_VELOCITY_ALL)
+        for t, f in session.fake.x80.frames(x80.DID_VELOCITY_ALL)
         if t >= since and struct.unpack_from("<2h", f.data) == (0, 0)
     ]
     return zeros[2]
@@ -52,47 +79,56 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--trials", type=int, default=100)
     args = parser.parse_args()
-    results: dict[str, list[tuple[float, float]]] = {"robot silent": [], "sensor frozen": [], "SIGINT": []}
-    with FakeX80() as fake:
-        base = X80DriveBase(X80Settings(host="127.0.0.1", port=fake.port, link_timeout=0.3))
-        base.open()
-        sensor = AgedSensor()
-        with Watchdog(base, sensor, link_timeout=10.0) as watchdog:
-            for _ in range(args.trials):
-                for fault in results:
-                    fake.silent, sensor.frozen_at = False, None
-                    base.rearm()
-                    time.sleep(0.06)
-                    base.poll()
-                    trips = len(watchdog.trips)
-                    injected: list[float] = []
+    results: dict[str, list[tuple[float, float]]] = {}
+    with fake_bench("cement", 0) as session:
+        raise_next = [False]
+        raised_at: list[float] = []
+        sleep = session.drive._sleep
 
-                    def inject(fault: str = fault, injected: list[float] = injected) -> None:
-                        injected.append(time.monotonic())
-                        if fault == "robot silent":
-                            fake.silent = True
-                        elif fault == "sensor frozen":
-                            sensor.frozen_at = injected[0]
-                        else:
-                            os.kill(os.getpid(), signal.SIGINT)
+        def sleep_or_raise(seconds: float) -> None:
+            if raise_next[0]:
+                raise_next[0] = False
+                raised_at.append(time.monotonic())
+                raise InjectedError("injected host exception")
+            sleep(seconds)
 
-                    threading.Timer(0.05, inject).start()
-                    detected = None
-                    try:
-                        base.drive(MOVE)
-                    except LinkLostError:
-                        detected = base.link_lost_at
-                    except HaltedError:
-                        detected = watchdog.trips[trips][0]
-                    assert detected is not None
-                    stop = third_stop(fake, injected[0])
-                    results[fault].append((stop - injected[0], stop - detected))
-        base.close()
-    for fault, delays in results.items():
+        session.drive._sleep = sleep_or_raise
+        table = faults(session, raise_next)
+        for trial in range(args.trials):
+            for name, (inject, heal) in table.items():
+                session.to_start(name, trial)
+                session.rearm()
+                trips = len(session.watchdog.trips)
+                injected: list[float] = []
+
+                def fire(inject: Callable[[], None] = inject, injected: list[float] = injected) -> None:
+                    injected.append(time.monotonic())
+                    inject()
+
+                threading.Timer(0.3, fire).start()
+                detected = None
+                try:
+                    session.drive.drive(MOVE)
+                except LinkLostError:
+                    detected = session.drive.link_lost_at
+                except (HaltedError, StaleSensorError):
+                    detected = session.watchdog.trips[trips][0]
+                except InjectedError:
+                    detected = raised_at[-1]
+                assert detected is not None, f"{name}: the drive was not stopped"
+                if not injected:
+                    raise RuntimeError(f"{name}: stopped before the fault: {session.watchdog.trips[trips:]}")
+                stop = third_stop(session, injected[0])
+                results.setdefault(name, []).append((stop - injected[0], stop - detected))
+                heal()
+                time.sleep(0.4)  # the sensors come back before the next trial
+            if (trial + 1) % 10 == 0:
+                print(f"{trial + 1} trials", flush=True)
+    for name, delays in results.items():
         total = [d for d, _ in delays]
         after = [a for _, a in delays]
         print(
-            f"{fault:13s} fault -> 3rd stop: median {statistics.median(total) * 1e3:6.1f} ms, "
+            f"{name:16s} fault -> 3rd stop: median {statistics.median(total) * 1e3:6.1f} ms, "
             f"worst {max(total) * 1e3:6.1f} ms;  detection -> 3rd stop: median "
             f"{statistics.median(after) * 1e3:5.1f} ms, worst {max(after) * 1e3:5.1f} ms "
             f"({len(delays)} trials)"

@@ -132,6 +132,182 @@ def _config(args: argparse.Namespace) -> ExperimentConfig:
         raise UsageError(str(error)) from None
 
 
+def _add_umbmark_square_arguments(parser: argparse.ArgumentParser, fake: bool = False) -> None:
+    side, runs = (1.0, 2) if fake else (4.0, 5)
+    group = parser.add_argument_group("UMBmark squares on a bench")
+    group.add_argument(
+        "--umbmark-side", type=_positive_float, default=side, help=f"square side in m (default: {side:g})"
+    )
+    group.add_argument(
+        "--umbmark-runs", type=_positive_int, default=runs, help=f"squares per direction (default: {runs})"
+    )
+
+
+def _load_bench(file: FilePath) -> Any:
+    from rlsdrive.bench.config import BenchFileError, load_bench_config
+
+    try:
+        return load_bench_config(file)
+    except BenchFileError as error:
+        raise UsageError(str(error)) from None
+
+
+def _cmd_bench_compare(args: argparse.Namespace, fake: bool) -> int:
+    from contextlib import AbstractContextManager
+
+    from rlsdrive.bench.runs import BenchHaltedError, bench_compare
+    from rlsdrive.bench.session import BenchSession, fake_bench, open_bench
+    from rlsdrive.experiments.umbmark import UmbmarkSettings
+    from rlsdrive.paths import thesis_path
+
+    if fake:
+
+        def open_session(surface: str) -> AbstractContextManager[BenchSession]:
+            return fake_bench(surface, args.seed)
+
+    else:
+        config = _load_bench(args.bench)
+
+        def open_session(surface: str) -> AbstractContextManager[BenchSession]:
+            if len(args.surfaces) > 1:
+                input(f"Put the robot on the {surface} floor, at the start pose, then press Enter: ")
+            return open_bench(config)
+
+    runs = args.runs or 1
+    methods = args.methods
+    out: FilePath = args.out or _default_out()
+    total = len(args.surfaces) * (len(methods) * runs + ("umbmark" in methods))
+    squares = UmbmarkSettings(side=args.umbmark_side, runs=args.umbmark_runs)
+    where = "the fake bench (loopback, simulated robot, real time)" if fake else f"the bench of {args.bench}"
+    print(
+        f"driving {total} runs on {where}; every run goes through the X80Pro, Marvelmind and compass drivers"
+    )
+    with tqdm(total=total, desc="runs", unit="run", file=sys.stderr, disable=None) as bar:
+        try:
+            comparison = bench_compare(
+                open_session,
+                args.surfaces,
+                methods,
+                runs,
+                args.path or thesis_path(),
+                config=_config(args),
+                umbmark=squares,
+                journal_dir=None if args.no_records else out / "records",
+                progress=lambda: _advance(bar),
+            )
+        except BenchHaltedError as error:
+            print(
+                f"rlsdrive: the bench halted the robot: {error} ({len(error.records)} runs done)",
+                file=sys.stderr,
+            )
+            return 1
+    args.no_records = True  # the journals are the records
+    return _report(comparison, args, out)
+
+
+def _cmd_bench_run(args: argparse.Namespace, method: str, surface: str) -> int:
+    from rlsdrive.bench.runs import BenchHaltedError, bench_run
+    from rlsdrive.bench.session import open_bench
+    from rlsdrive.experiments import plots
+    from rlsdrive.experiments.metrics import evaluate
+    from rlsdrive.experiments.runner import SegmentTooLongError
+    from rlsdrive.hw.serial_sensors import StaleSensorError
+    from rlsdrive.hw.x80 import HaltedError, LinkLostError
+    from rlsdrive.paths import thesis_path
+
+    if method == "umbmark":
+        raise UsageError("the umbmark method needs a calibration: use compare --bench with it")
+    config = _load_bench(args.bench)
+    out: FilePath = args.out or _default_out()
+    out.mkdir(parents=True, exist_ok=True)
+    try:
+        with open_bench(config) as session:
+            record = bench_run(
+                session,
+                method,
+                args.path or thesis_path(),
+                config=_config(args),
+                surface=surface,
+                journal=out / "record.jsonl",
+            )
+    except (HaltedError, LinkLostError, StaleSensorError, BenchHaltedError) as error:
+        print(
+            f"rlsdrive: the bench halted the robot: {error}; record: {out / 'record.jsonl'}", file=sys.stderr
+        )
+        return 1
+    except SegmentTooLongError as error:
+        print(f"rlsdrive: the run was abandoned: {error}", file=sys.stderr)
+        return 1
+    except OSError as error:
+        print(f"rlsdrive: cannot open the bench: {error}", file=sys.stderr)
+        return 1
+    m = evaluate(record).measured
+    print(
+        f"{method} on the bench ({config.source}): {len(record.segments)} segments; mean error "
+        f"{m.mean_position_error_m:.3f} m, {m.mean_orientation_error_deg:.2f} deg; final "
+        f"{m.final_position_error_m:.3f} m, {m.final_orientation_error_deg:.2f} deg"
+    )
+    plots.trajectory_figure(record).savefig(out / "trajectory.png", dpi=110)
+    print(f"wrote {out}/: record.jsonl, trajectory.png")
+    return 0
+
+
+def _cmd_bench(args: argparse.Namespace) -> int:
+    if args.bench_command == "check":
+        return _cmd_bench_check(args)
+    if not args.fake:
+        raise UsageError("bench runs on the fakes with --fake; on the real bench use compare --bench FILE")
+    return _cmd_bench_compare(args, fake=True)
+
+
+def _cmd_bench_check(args: argparse.Namespace) -> int:
+    from contextlib import ExitStack
+
+    from rlsdrive.bench.check import check_bench
+    from rlsdrive.bench.session import fake_config
+    from rlsdrive.fakes.bench import FakeBench
+
+    with ExitStack() as stack:
+        if args.check_fake:
+            config = fake_config(stack.enter_context(FakeBench("cement", 0)))
+        else:
+            config = _load_bench(args.config)
+        reports = check_bench(config, args.duration)
+    for report in reports:
+        print(f"{'ok     ' if report.ok else 'MISSING'} {report.name}: {report.summary}")
+    missing = [r.name for r in reports if not r.ok]
+    if missing:
+        print(f"rlsdrive: bench check failed: {', '.join(missing)}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _cmd_compass_calibrate(args: argparse.Namespace) -> int:
+    from contextlib import AbstractContextManager
+
+    from rlsdrive.bench.compass import calibrate_compass, calibration_toml
+    from rlsdrive.bench.session import BenchSession, fake_bench, open_bench
+
+    session_cm: AbstractContextManager[BenchSession] = (
+        fake_bench("cement", 0, compass_lines="M") if args.fake else open_bench(_load_bench(args.bench))
+    )
+    with session_cm as session:
+        print("turning on the spot, 1.25 turns at 30 deg/s ...", file=sys.stderr)
+        try:
+            calibration, samples = calibrate_compass(session)
+        except ValueError as error:
+            print(f"rlsdrive: compass calibration failed: {error}", file=sys.stderr)
+            return 1
+    text = calibration_toml(calibration)
+    print(f"# {samples} raw samples; put these keys in the bench file's [compass] table")
+    if args.out:
+        args.out.write_text(text, encoding="utf-8")
+        print(f"wrote {args.out}")
+    else:
+        print(text, end="")
+    return 0
+
+
 def _default_out() -> FilePath:
     return FilePath("runs") / datetime.now().strftime("%Y%m%d-%H%M%S")
 
@@ -159,9 +335,16 @@ def _build_parser() -> _Parser:
     compare.add_argument(
         "--runs",
         type=_positive_int,
-        default=DEFAULT_RUNS,
-        help=f"seeded runs per method and floor (default: {DEFAULT_RUNS})",
+        default=None,
+        help=f"seeded runs per method and floor (default: {DEFAULT_RUNS}; 1 on a bench)",
     )
+    compare.add_argument(
+        "--bench",
+        type=FilePath,
+        default=None,
+        help="run on the real bench of this bench file (docs/hardware.md)",
+    )
+    _add_umbmark_square_arguments(compare)
     compare.add_argument("--seed", type=int, default=0, help="seed of run 0; run k uses seed+k (default: 0)")
     compare.add_argument("--path", type=_path, default=None, help="built-in path name or .csv/.toml file")
     compare.add_argument(
@@ -186,7 +369,58 @@ def _build_parser() -> _Parser:
     run.add_argument("--seed", type=int, default=0, help="simulator seed (default: 0)")
     run.add_argument("--path", type=_path, default=None, help="built-in path name or .csv/.toml file")
     run.add_argument("--out", type=FilePath, default=None, help="output folder (default: runs/<timestamp>)")
+    run.add_argument(
+        "--bench",
+        type=FilePath,
+        default=None,
+        help="run on the real bench of this bench file (docs/hardware.md)",
+    )
     _add_config_arguments(run)
+
+    bench = commands.add_parser(
+        "bench", help="the comparison through the hardware drivers, on the fake bench"
+    )
+    bench.add_argument("--fake", action="store_true", help="the loopback fakes around a simulated robot")
+    bench.add_argument(
+        "--surfaces",
+        type=_surfaces,
+        default=["carpet", "cement", "plywood"],
+        help="comma-separated floors (default: carpet,cement,plywood)",
+    )
+    bench.add_argument(
+        "--methods",
+        type=_methods,
+        default=["open-loop", "umbmark", "feedback", "rls", "rls-robust"],
+        help="comma-separated methods (default: open-loop,umbmark,feedback,rls,rls-robust)",
+    )
+    bench.add_argument("--runs", type=_positive_int, default=1, help="runs per method and floor (default: 1)")
+    bench.add_argument("--path", type=_path, default=None, help="built-in path name or .csv/.toml file")
+    bench.add_argument("--out", type=FilePath, default=None, help="output folder (default: runs/<timestamp>)")
+    bench.add_argument("--json", type=FilePath, default=None, help="also write results.json here")
+    bench.add_argument("--no-records", action="store_true", help="do not write one record file per run")
+    bench.add_argument("--seed", type=int, default=0, help="seed of the simulated robot (default: 0)")
+    _add_umbmark_square_arguments(bench, fake=True)
+    _add_config_arguments(bench)
+    bench_commands = bench.add_subparsers(dest="bench_command", required=False, parser_class=_Parser)
+    check = bench_commands.add_parser("check", help="talk to each device and say what it reads")
+    check_source = check.add_mutually_exclusive_group(required=True)
+    check_source.add_argument("config", nargs="?", type=FilePath, default=None, help="the bench file")
+    check_source.add_argument("--fake", dest="check_fake", action="store_true", help="check the fake bench")
+    check.add_argument(
+        "--duration", type=_positive_float, default=2.0, help="seconds per device (default: 2)"
+    )
+
+    compass = commands.add_parser("compass", help="the bench's compass")
+    compass_commands = compass.add_subparsers(dest="compass_command", required=True, parser_class=_Parser)
+    calibrate_compass = compass_commands.add_parser(
+        "calibrate", help="turn once on the spot and write the hard-iron offsets"
+    )
+    compass_source = calibrate_compass.add_mutually_exclusive_group(required=True)
+    compass_source.add_argument("--bench", type=FilePath, default=None, help="the bench file")
+    compass_source.add_argument("--fake", action="store_true", help="on the fake bench (raw M lines)")
+    calibrate_compass.add_argument(
+        "--out", type=FilePath, default=None, help="write the [compass] keys here (default: print them)"
+    )
 
     umbmark = commands.add_parser("umbmark", help="UMBmark calibration on the simulated robot")
     umbmark.add_argument("--surface", type=_surfaces, default=["carpet"], help="floor (default: carpet)")
@@ -241,9 +475,10 @@ def _advance(bar: tqdm[Any]) -> None:
 
 def _cmd_compare(args: argparse.Namespace) -> int:
     from rlsdrive.experiments.compare import compare
-    from rlsdrive.experiments.export import write_comparison, write_json
-    from rlsdrive.experiments.tables import convergence_table, error_table, failure_notes, umbmark_lines
 
+    if args.bench is not None:
+        return _cmd_bench_compare(args, fake=False)
+    args.runs = args.runs or DEFAULT_RUNS
     out: FilePath = args.out or _default_out()
     total = len(args.surfaces) * len(args.methods) * args.runs
     if "umbmark" in args.methods:
@@ -260,9 +495,16 @@ def _cmd_compare(args: argparse.Namespace) -> int:
             progress=lambda: _advance(bar),
             umbmark_correction=args.umbmark_correction,
         )
+    return _report(comparison, args, out)
+
+
+def _report(comparison: Any, args: argparse.Namespace, out: FilePath) -> int:
+    from rlsdrive.experiments.export import write_comparison, write_json
+    from rlsdrive.experiments.tables import convergence_table, error_table, failure_notes, umbmark_lines
+
     print(
-        f"path {comparison.path.name}: {args.runs} runs per method and floor, seeds "
-        f"{args.seed}..{args.seed + args.runs - 1}; mean [95 % CI]"
+        f"path {comparison.path.name}: {comparison.runs} runs per method and floor, seeds "
+        f"{comparison.seed}..{comparison.seed + comparison.runs - 1}; mean [95 % CI]"
     )
     for line in umbmark_lines(comparison):
         print(line)
@@ -295,6 +537,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     method, surface = args.method[0], args.surface[0]
     if len(args.method) > 1 or len(args.surface) > 1:
         raise UsageError("run takes one --method and one --surface")
+    if args.bench is not None:
+        return _cmd_bench_run(args, method, surface)
     try:
         record, robot = simulate(method, surface, args.seed, args.path, config=_config(args))
     except SegmentTooLongError as error:
@@ -511,6 +755,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _cmd_export(args)
         if args.command == "paths":
             return _cmd_paths_show(args)
+        if args.command == "bench":
+            return _cmd_bench(args)
+        if args.command == "compass":
+            return _cmd_compass_calibrate(args)
         if args.sim_command == "surfaces":
             return _cmd_sim_surfaces(args)
         return _cmd_sim_calibrate(args)

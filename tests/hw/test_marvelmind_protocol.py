@@ -91,3 +91,15 @@ def test_a_false_header_claiming_a_long_packet_does_not_stall_the_stream() -> No
     false_header = b"\xff\x47\x34\x12\xf0"  # unknown code, 240 payload bytes announced
     ((code, _),) = mm.PacketParser().feed(false_header + P11)
     assert code == 0x0011
+
+
+@given(st.sampled_from([P01, P11, P81]), st.data())
+def test_fuzz_a_flipped_bit_is_never_decoded(packet: bytes, data: st.DataObject) -> None:
+    bit = data.draw(st.integers(0, 8 * len(packet) - 1))
+    flipped = bytearray(packet)
+    flipped[bit // 8] ^= 1 << (bit % 8)
+    parser = mm.PacketParser()
+    # The corrupted packet, then an intact one: only the intact one comes out.
+    got = parser.feed(bytes(flipped)) + parser.feed(P11)
+    assert [code for code, _ in got] == [0x0011]
+    assert got[0][1] == mm.PacketParser().feed(P11)[0][1]

@@ -130,3 +130,35 @@ def test_combined_pose_refuses_stale_readings(pty: tuple[int, str]) -> None:
     finally:
         os.close(master2)
         os.close(slave2)
+
+
+def test_a_position_jump_latches_a_fault_until_cleared() -> None:
+    clock = Clock()
+    port = BytesPort(_position(1000, 0, 10))
+    sensor = MarvelmindSensor(port, clock=clock)
+    sensor.poll()
+    clock.now += 0.0625
+    port.data = _position(1050, 0, 20)  # 5 cm in a sensor period: plausible
+    sensor.poll()
+    assert sensor.fault is None and sensor.latest is not None and sensor.latest.x == 1.05
+    clock.now += 0.0625
+    port.data = _position(6050, 0, 30)  # 5 m in a sensor period
+    sensor.poll()
+    assert sensor.fault == "implausible position jump of 5.00 m in 0.10 s"
+    assert sensor.latest.x == 1.05  # the jump is not taken
+    port.data = _position(6060, 0, 40) + b"\xff\x47unread"
+    sensor.clear_fault()  # also drops what was waiting: it is from before
+    assert sensor.fault is None and sensor.latest is None
+    port.data = _position(6070, 0, 50)
+    sensor.poll()
+    assert sensor.latest is not None and sensor.latest.x == 6.07
+
+
+def test_a_combined_sensor_refuses_a_latched_fault() -> None:
+    clock = Clock()
+    position = MarvelmindSensor(BytesPort(_position(0, 0, 10)), clock=clock)
+    compass = CompassBridge(BytesPort(b"H 10.0\nH nan\n"), clock=clock)
+    sensor = CombinedPoseSensor(position, compass, clock=clock)
+    assert sensor.fault() == "heading not finite"
+    with pytest.raises(StaleSensorError, match="sensor fault: heading not finite"):
+        sensor.read_pose()

@@ -28,9 +28,14 @@ class AgedSensor:
     def __init__(self) -> None:
         self.frozen_at: float | None = None
 
+        self.latched: str | None = None
+
     def ages(self) -> tuple[float, float]:
         age = 0.0 if self.frozen_at is None else time.monotonic() - self.frozen_at
         return age, 0.0
+
+    def fault(self) -> str | None:
+        return self.latched
 
 
 def _zeros_since(fake: FakeX80, since: float) -> list[float]:
@@ -78,3 +83,16 @@ def test_a_silent_robot_trips_the_watchdog() -> None:
             with pytest.raises(HaltedError, match="robot link lost"):
                 base.drive(MOVE)
         assert math.isfinite(watchdog.trips[0][0])
+
+
+def test_an_implausible_reading_halts_at_once() -> None:
+    sensor = AgedSensor()
+    with FakeX80() as fake, X80DriveBase(X80Settings(host="127.0.0.1", port=fake.port)) as base:
+        with Watchdog(base, sensor, signals=False) as watchdog:
+            threading.Timer(0.2, lambda: setattr(sensor, "latched", "implausible position jump")).start()
+            with pytest.raises(HaltedError, match="implausible position jump"):
+                base.drive(MOVE)
+        time.sleep(0.05)
+        tripped = watchdog.trips[0][0]
+        zeros = _zeros_since(fake, tripped)
+        assert len(zeros) >= 3 and zeros[2] - tripped < 0.1

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import math
 import statistics
 import struct
@@ -13,7 +14,7 @@ import pytest
 from rlsdrive.datatypes import DriveCommand, WheelSpeeds
 from rlsdrive.fakes.x80 import FakeX80
 from rlsdrive.hw import x80_protocol as x80
-from rlsdrive.hw.x80 import LinkLostError, X80DriveBase, X80Settings
+from rlsdrive.hw.x80 import HaltedError, LinkLostError, X80DriveBase, X80Settings
 from rlsdrive.ports import DriveBase
 
 COUNT = 2 * math.pi / 756  # rad/s per count/s
@@ -29,8 +30,8 @@ def _velocities(fake: FakeX80, since: float = 0.0) -> list[tuple[float, tuple[in
     ]
 
 
-def test_the_drive_base_drives_the_fake_robot_and_stops_it() -> None:
-    with FakeX80() as fake, _base(fake) as base:
+def test_velocity_mode_drives_the_fake_robot_and_stops_it() -> None:
+    with FakeX80() as fake, _base(fake, command_mode="velocity") as base:
         assert isinstance(base, DriveBase)
         assert base.last_sensors is not None  # the stream answered the hello
         start = time.monotonic()
@@ -55,9 +56,8 @@ def test_a_silent_robot_stops_the_drive() -> None:
         with pytest.raises(LinkLostError, match="no datagram"):
             base.drive(DriveCommand(WheelSpeeds(5.0, 5.0), 5.0))
         time.sleep(0.05)
-        sent = _velocities(fake, start)
-        assert any(v != (0, 0) for _, v in sent)
-        assert [v for _, v in sent[-3:]] == [(0, 0)] * 3
+        assert _positions(fake, start)  # it was driving (position targets) ...
+        assert [v for _, v in _velocities(fake, start)[-3:]] == [(0, 0)] * 3  # ... and ends with three stops
 
 
 def test_the_hello_fails_cleanly_without_a_robot() -> None:
@@ -72,3 +72,69 @@ def test_the_hello_fails_cleanly_without_a_robot() -> None:
 def test_settings_are_checked() -> None:
     with pytest.raises(ValueError, match="command_rate"):
         X80Settings(command_rate=100.0)
+
+
+def _positions(fake: FakeX80, since: float = 0.0) -> list[tuple[float, tuple[int, int, int]]]:
+    return [
+        (t, struct.unpack_from("<2h", f.data, 0) + struct.unpack_from("<H", f.data, 12))
+        for t, f in fake.frames(x80.DID_POSITION_ALL)
+        if t >= since
+    ]
+
+
+def test_position_mode_sends_targets_one_horizon_ahead_and_holds_the_last() -> None:
+    with FakeX80() as fake, _base(fake) as base:
+        # Open set the drive channels to encoder sensing and position control.
+        params = [f.data[:3] for _, f in fake.frames(x80.DID_PARAMETER)]
+        assert bytes((13, 0, 2)) in params and bytes((14, 1, 1)) in params
+        start_left, start_right = base.last_sensors.positions if base.last_sensors else (0, 0)
+        start = time.monotonic()
+        base.drive(DriveCommand(WheelSpeeds(300.0 * COUNT, 200.0 * COUNT), 1.0))
+        sent = _positions(fake, start)
+        assert len(sent) >= 15  # 20 Hz
+        _, (left, right, time_ms) = sent[0]
+        # The first target: where the wheels must be 0.25 s in, reached in 0.25 s.
+        assert time_ms == 250
+        assert x80.encoder_delta(start_left, left) == pytest.approx(200 * 0.25 * 1.0 / 0.875, abs=1)
+        assert x80.encoder_delta(start_right, right) == pytest.approx(-300 * 0.25 * 1.0 / 0.875, abs=1)
+        _, (left, right, _) = sent[-1]
+        # The last: the whole drive's distance, which the board holds (no velocity stop after it).
+        assert x80.encoder_delta(start_left, left) == 200 and x80.encoder_delta(start_right, right) == -300
+        time.sleep(0.05)
+        assert not [v for t, v in _velocities(fake) if t > sent[-1][0]]
+        assert fake.positions[0] - start_left == pytest.approx(200, abs=5)
+
+
+def test_in_position_mode_a_dead_host_leaves_the_robot_stopped() -> None:
+    """The host freezes mid-drive (no stop is ever sent): position targets bound the motion."""
+    travelled = {}
+    for mode in ("position", "velocity"):
+        frozen = threading.Event()
+        with FakeX80() as fake:
+            base = _base(fake, command_mode=mode)
+            base.open()
+            start = time.monotonic()
+
+            def sleep(seconds: float, start: float = start, frozen: threading.Event = frozen) -> None:
+                if time.monotonic() - start > 0.5:
+                    frozen.wait()  # the host hangs: no more commands, no stops
+                time.sleep(seconds)
+
+            base._sleep = sleep
+
+            def run(base: X80DriveBase = base) -> None:
+                with contextlib.suppress(HaltedError):
+                    base.drive(DriveCommand(WheelSpeeds(5.0, 5.0), 10.0))
+
+            drive = threading.Thread(target=run)
+            drive.start()
+            time.sleep(1.5)
+            at_1_5 = fake.positions[0]
+            time.sleep(1.0)
+            travelled[mode] = fake.positions[0] - at_1_5  # counts in the second second of silence
+            frozen.set()
+            base.halt("test over")
+            drive.join(timeout=5.0)
+            base.close()
+    assert abs(travelled["position"]) < 1.0  # stopped at the last target, 0.25 s after the last command
+    assert travelled["velocity"] > 500  # 5 rad/s = 600 counts/s: driving on

@@ -160,3 +160,14 @@ def test_fuzz_every_intact_frame_is_decoded_and_no_garbage_framed(
 def test_a_false_header_claiming_a_long_frame_does_not_stall_the_stream() -> None:
     frames = x80.FrameParser().feed(b"\x5e\x02\x00\x00\x7b\xf0" + x80.ACK)
     assert [f.did for f in frames] == [x80.DID_SYSTEM]
+
+
+@given(st.integers(0, 255), st.binary(max_size=40), st.data())
+def test_fuzz_a_flipped_bit_is_never_decoded(did: int, payload: bytes, data: st.DataObject) -> None:
+    frame = x80.encode_frame(did, payload, 0)
+    bit = data.draw(st.integers(0, 8 * len(frame) - 1))
+    flipped = bytearray(frame)
+    flipped[bit // 8] ^= 1 << (bit % 8)
+    parser = x80.FrameParser()
+    got = parser.feed(bytes(flipped)) + parser.feed(x80.ACK)
+    assert [(f.did, f.data) for f in got] == [(x80.DID_SYSTEM, x80.FrameParser().feed(x80.ACK)[0].data)]

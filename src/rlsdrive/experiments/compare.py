@@ -24,7 +24,7 @@ from rlsdrive.experiments.umbmark import UmbmarkRecord, UmbmarkSettings, simulat
 from rlsdrive.paths import Path, thesis_path
 from rlsdrive.sim.models import get_surface
 
-__all__ = ["METRICS", "UMBMARK_SEED", "Comparison", "MethodResult", "compare"]
+__all__ = ["METRICS", "UMBMARK_SEED", "Comparison", "MethodResult", "compare", "summarise"]
 
 SCHEMA = 1
 UMBMARK_SEED = 2_000_000
@@ -202,6 +202,27 @@ def compare(
         for k in range(runs)
     ]
     outcomes = run_batch(specs, jobs, progress)
+    return summarise(path, runs, seed, surfaces, methods, outcomes, umbmark)
+
+
+def summarise(
+    path: Path,
+    runs: int,
+    seed: int,
+    surfaces: Sequence[str],
+    methods: Sequence[str],
+    outcomes: Sequence[RunRecord | RunFailure],
+    umbmark: dict[str, UmbmarkRecord] | None = None,
+) -> Comparison:
+    """The comparison of finished runs, however they were driven.
+
+    `outcomes` holds `runs` results per (floor, method) cell, floors outer,
+    methods inner, in run order; records carry their seed (run k: ``seed + k``),
+    by which convergence pairs each method with open loop.
+    """
+    cells = [(s, m) for s in surfaces for m in methods]
+    if len(outcomes) != len(cells) * runs:
+        raise ValueError(f"expected {len(cells) * runs} outcomes ({runs} per cell), got {len(outcomes)}")
     records: dict[tuple[str, str], list[RunRecord]] = {cell: [] for cell in cells}
     failures: dict[tuple[str, str], list[RunFailure]] = {cell: [] for cell in cells}
     for i, outcome in enumerate(outcomes):
@@ -239,4 +260,4 @@ def compare(
             stats["measured"],
             stats["true"],
         )
-    return Comparison(path, runs, seed, tuple(surfaces), tuple(methods), results, umbmark)
+    return Comparison(path, runs, seed, tuple(surfaces), tuple(methods), results, umbmark or {})

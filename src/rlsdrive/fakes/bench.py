@@ -6,12 +6,21 @@ integrates in real time; a fake Marvelmind writes 0x0011 position packets and
 a fake compass bridge writes ``H <heading_deg>`` lines to pseudo-terminals,
 from the same plant. The real drivers (`X80DriveBase`, `MarvelmindSensor`,
 `CompassBridge`) talk to them as to the lab's devices.
+
+The sensors add Gaussian noise to the true pose. Faults, settable while it
+runs: on the X80Pro, those of `FakeX80`; on each sensor (`position_fault`,
+`compass_fault`), ``"silent"`` (nothing more is written), ``"frozen"`` (the
+last message over and over: the same time stamp for the Marvelmind),
+``"corrupt"`` (one byte flipped in a share `corrupt_rate` of the messages,
+and line noise after them) and ``"jump"`` (positions 5 m off, headings 90 degrees off: an
+implausible reading).
 """
 
 from __future__ import annotations
 
 import math
 import os
+import random
 import struct
 import threading
 import time
@@ -42,7 +51,14 @@ class FakeBench:
         The fake robot's right motor is mirrored (as the driver's default).
     position_rate, heading_rate : float
         Rates of the fake sensors, in Hz.
+    position_noise, heading_noise : float
+        Standard deviations of the sensors' noise, in m and rad.
+    compass_lines : str
+        ``"H"``: the bridge sends headings; ``"M"``: raw HMC5883L counts (gain 1)
+        of a 0.25 gauss horizontal field shifted by `hard_iron` (gauss).
     """
+
+    FAULTS = (None, "silent", "frozen", "corrupt", "jump")
 
     def __init__(
         self,
@@ -53,9 +69,25 @@ class FakeBench:
         invert_right: bool = True,
         position_rate: float = 16.0,
         heading_rate: float = 20.0,
+        position_noise: float = 0.01,
+        heading_noise: float = math.radians(0.5),
+        compass_lines: str = "H",
+        hard_iron: tuple[float, float] = (0.06, -0.04),
     ) -> None:
-        self.robot = SimulatedRobot(surface, seed, start=start or Pose(0.0, 0.0, 0.0), ideal=True)
-        self.x80 = FakeX80(wheels=self._wheels)
+        if compass_lines not in ("H", "M"):
+            raise ValueError(f"compass_lines must be 'H' or 'M', got {compass_lines!r}")
+        self._compass_lines = compass_lines
+        self.hard_iron = hard_iron
+        self.surface = surface
+        self.seed = seed
+        self.robot = SimulatedRobot(surface, seed, start=start or Pose(0.0, 0.0, 0.0))
+        self.x80 = FakeX80(wheels=self._wheels, seed=seed)
+        self.position_fault: str | None = None
+        self.compass_fault: str | None = None
+        self._noise = (position_noise, heading_noise)
+        self.corrupt_rate = 0.125
+        # One generator per writer thread: what each writes does not depend on the other's timing.
+        self._rngs = {"position": random.Random(seed), "compass": random.Random(seed + 1)}
         self._counts = [0.0, 0.0]  # left, right wheel angle in counts
         self._scale = 2.0 * math.pi / counts_per_rev
         self._right_sign = -1.0 if invert_right else 1.0
@@ -77,6 +109,36 @@ class FakeBench:
         """The simulated robot's true pose."""
         with self._lock:
             return self.robot.true_pose()
+
+    def true_pose(self) -> Pose:
+        """The simulated robot's true pose (the `TruthSource` port)."""
+        return self.pose()
+
+    def place(self, pose: Pose) -> None:
+        """Carry the robot to `pose` (lifted, its wheels spin down; carried, they do not turn)."""
+        with self._lock:
+            plant = self.robot.plant
+            for _ in range(400):
+                if plant.at_rest:
+                    break
+                plant.step(WheelSpeeds(0.0, 0.0), 0.005)
+            plant.place(pose)
+
+    def _faulty(
+        self, fault: str | None, message: bytes, last: bytes | None, rng: random.Random
+    ) -> bytes | None:
+        """The message a sensor with `fault` writes instead of `message` (None: nothing)."""
+        if fault not in self.FAULTS:
+            raise ValueError(f"unknown sensor fault {fault!r}")
+        if fault == "silent":
+            return None
+        if fault == "frozen":
+            return last if last is not None else message
+        if fault == "corrupt" and rng.random() < self.corrupt_rate:
+            i = rng.randrange(len(message))
+            noise = bytes(rng.randrange(256) for _ in range(3))
+            return message[:i] + bytes((message[i] ^ 0x10,)) + message[i + 1 :] + noise
+        return message
 
     def __enter__(self) -> FakeBench:
         self._running = True
@@ -101,7 +163,7 @@ class FakeBench:
         while self._running:
             time.sleep(0.005)
             now = time.monotonic()
-            left, right = self.x80.velocity
+            left, right = self.x80.commanded(now)
             wheels = WheelSpeeds(self._right_sign * right * self._scale, left * self._scale)
             with self._lock:
                 self.robot.plant.step(wheels, now - last)
@@ -114,20 +176,42 @@ class FakeBench:
         master = self._ptys[0][0]
         period = 1.0 / self._rates[0]
         stamp = 0
+        last: bytes | None = None
+        rng = self._rngs["position"]
         while self._running:
             pose = self.pose()
+            offset = 5.0 if self.position_fault == "jump" else 0.0
+            x = pose.x + offset + rng.gauss(0.0, self._noise[0])
+            y = pose.y + rng.gauss(0.0, self._noise[0])
             stamp += round(period * 1000)
-            payload = struct.pack(
-                "<I3iBBH2x", stamp, round(pose.x * 1000), round(pose.y * 1000), 0, 0x02, 1, 0
-            )
-            os.write(master, mm.encode_packet(mm.CODE_POSITION_MM, payload))
+            payload = struct.pack("<I3iBBH2x", stamp, round(x * 1000), round(y * 1000), 0, 0x02, 1, 0)
+            packet = mm.encode_packet(mm.CODE_POSITION_MM, payload)
+            message = self._faulty(self.position_fault, packet, last, rng)
+            if message is not None:
+                os.write(master, message)
+                last = message if self.position_fault != "corrupt" else last
             time.sleep(period)
 
     def _compass(self) -> None:
         master = self._ptys[1][0]
         period = 1.0 / self._rates[1]
+        last: bytes | None = None
+        rng = self._rngs["compass"]
         while self._running:
             # Compass heading: clockwise from north; north is the world's +y here.
-            heading = math.degrees(math.pi / 2 - self.pose().theta) % 360.0
-            os.write(master, f"H {heading:.3f}\r\n".encode("ascii"))
+            theta = self.pose().theta + rng.gauss(0.0, self._noise[1])
+            heading = math.degrees(math.pi / 2 - theta) % 360.0
+            if self.compass_fault == "jump":
+                heading = (heading + 90.0) % 360.0
+            line = f"H {heading:.3f}"
+            if self._compass_lines == "M":
+                # heading = atan2(Y, X): the field seen by the part, plus the hard iron, in counts.
+                lsb = 1090
+                x = round((0.25 * math.cos(math.radians(heading)) + self.hard_iron[0]) * lsb)
+                y = round((0.25 * math.sin(math.radians(heading)) + self.hard_iron[1]) * lsb)
+                line = f"M {x} {-200} {y}"
+            message = self._faulty(self.compass_fault, f"{line}\r\n".encode("ascii"), last, rng)
+            if message is not None:
+                os.write(master, message)
+                last = message if self.compass_fault != "corrupt" else last
             time.sleep(period)

@@ -11,8 +11,11 @@ Compass bridge line format (ASCII, one reading per line, ``\\n`` or ``\\r\\n``):
     H <heading_deg>            heading in degrees, clockwise from north
     M <x> <z> <y>              raw HMC5883L counts (calibrated here)
 
-Other lines (start-up banners, partial lines) are ignored; a non-finite
-value is rejected.
+Other lines (start-up banners, partial lines) are ignored. A non-finite
+value, or a reading that jumps further from the last one than the robot can
+move (`max_speed`, `max_turn_rate`, plus a noise margin), is refused and
+latches the sensor's `fault` (cleared by `clear_fault`), which the watchdog
+turns into a halt.
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Protocol
 
+from rlsdrive.angles import wrap_angle
 from rlsdrive.datatypes import Pose
 from rlsdrive.hw import hmc5883l
 from rlsdrive.hw.marvelmind_protocol import HedgehogPosition, PacketParser
@@ -32,6 +36,7 @@ __all__ = [
     "CombinedPoseSensor",
     "CompassBridge",
     "HeadingReading",
+    "HeadingSource",
     "MarvelmindSensor",
     "PositionReading",
     "StaleSensorError",
@@ -46,6 +51,8 @@ class SerialPort(Protocol):
     def in_waiting(self) -> int: ...
 
     def read(self, size: int = 1) -> bytes: ...
+
+    def close(self) -> None: ...
 
 
 class StaleSensorError(RuntimeError):
@@ -91,16 +98,28 @@ class MarvelmindSensor:
         Open, non-blocking.
     address : int, optional
         Keep only this hedgehog's packets.
+    max_speed : float
+        Fastest plausible motion between readings, in m/s; a jump beyond it
+        (plus `JUMP_MARGIN`) latches `fault`.
     clock : callable
         Host time, in s.
     """
 
+    JUMP_MARGIN = 0.25
+    """Position noise allowed on top of the motion, in m."""
+
     def __init__(
-        self, port: SerialPort, address: int | None = None, clock: Callable[[], float] = time.monotonic
+        self,
+        port: SerialPort,
+        address: int | None = None,
+        max_speed: float = 2.0,
+        clock: Callable[[], float] = time.monotonic,
     ) -> None:
         self._port = port
         self._address = address
+        self._max_speed = max_speed
         self._clock = clock
+        self.fault: str | None = None
         self._parser = PacketParser()
         self._last_stamp: float | None = None
         self.latest: PositionReading | None = None
@@ -115,17 +134,80 @@ class MarvelmindSensor:
     def _take(self, position: HedgehogPosition) -> None:
         if self._address is not None and position.address != self._address:
             return
-        if not position.valid or not (math.isfinite(position.x) and math.isfinite(position.y)):
+        if not (math.isfinite(position.x) and math.isfinite(position.y)):
+            self.invalid += 1
+            self.fault = self.fault or f"position not finite ({position.x!r}, {position.y!r})"
+            return
+        if not position.valid:
             self.invalid += 1
             return
         if position.timestamp_ms == self._last_stamp:
             self.duplicates += 1
             return
         self._last_stamp = position.timestamp_ms
-        self.latest = PositionReading(position.x, position.y, self._clock())
+        now = self._clock()
+        if self.latest is not None:
+            jump = math.hypot(position.x - self.latest.x, position.y - self.latest.y)
+            elapsed = max(now - self.latest.received, 0.1)
+            if jump > self._max_speed * elapsed + self.JUMP_MARGIN:
+                self.fault = self.fault or f"implausible position jump of {jump:.2f} m in {elapsed:.2f} s"
+                return
+        self.latest = PositionReading(position.x, position.y, now)
+
+    def clear_fault(self) -> None:
+        """Forget the latched fault, the last reading and what is waiting unread (from before)."""
+        _read_available(self._port)
+        self._parser = PacketParser()
+        self.fault, self.latest = None, None
 
 
-class CompassBridge:
+class HeadingSource:
+    """What every compass transport shares: the newest heading, its plausibility, its fault.
+
+    Parameters
+    ----------
+    max_turn_rate : float
+        Fastest plausible turn between readings, in rad/s; a jump beyond it
+        (plus `JUMP_MARGIN`) latches `fault`.
+    clock : callable
+        Host time, in s.
+    """
+
+    JUMP_MARGIN = 0.35
+    """Heading noise allowed on top of the turn, in rad (20 degrees)."""
+
+    def __init__(self, max_turn_rate: float = 8.0, clock: Callable[[], float] = time.monotonic) -> None:
+        self._max_turn_rate = max_turn_rate
+        self._clock = clock
+        self.latest: HeadingReading | None = None
+        self.last_sample: hmc5883l.MagneticSample | None = None
+        self.rejected = 0
+        self.fault: str | None = None
+
+    def poll(self) -> None:
+        """Take what the compass has (transport-specific)."""
+        raise NotImplementedError
+
+    def _take(self, value: float) -> None:
+        if not math.isfinite(value):
+            self.rejected += 1
+            self.fault = self.fault or "heading not finite"
+            return
+        now = self._clock()
+        if self.latest is not None:
+            jump = abs(wrap_angle(value - self.latest.heading))
+            elapsed = max(now - self.latest.received, 0.1)
+            if jump > self._max_turn_rate * elapsed + self.JUMP_MARGIN:
+                self.fault = self.fault or f"implausible heading jump of {math.degrees(jump):.0f} deg"
+                return
+        self.latest = HeadingReading(value, now)
+
+    def clear_fault(self) -> None:
+        """Forget the latched fault and the last reading (the next one is taken as it is)."""
+        self.fault, self.latest = None, None
+
+
+class CompassBridge(HeadingSource):
     """Heading from a microcontroller that forwards the HMC5883L over a serial line.
 
     Parameters
@@ -136,8 +218,8 @@ class CompassBridge:
         Applied to raw ``M`` lines.
     gain : int
         HMC5883L gain setting of the raw counts.
-    clock : callable
-        Host time, in s.
+    max_turn_rate, clock
+        As for `HeadingSource`.
     """
 
     def __init__(
@@ -145,15 +227,14 @@ class CompassBridge:
         port: SerialPort,
         calibration: hmc5883l.CompassCalibration | None = None,
         gain: int = 1,
+        max_turn_rate: float = 8.0,
         clock: Callable[[], float] = time.monotonic,
     ) -> None:
+        super().__init__(max_turn_rate, clock)
         self._port = port
         self._calibration = calibration
         self._gain = gain
-        self._clock = clock
         self._pending = b""
-        self.latest: HeadingReading | None = None
-        self.rejected = 0
 
     def poll(self) -> None:
         """Read complete lines and keep the newest valid heading (rad, clockwise)."""
@@ -164,20 +245,28 @@ class CompassBridge:
             if value is None:
                 self.rejected += 1
             else:
-                self.latest = HeadingReading(value, self._clock())
+                self._take(value)
+
+    def clear_fault(self) -> None:
+        """Forget the latched fault, the last reading and the lines waiting unread (from before)."""
+        _read_available(self._port)
+        self._pending = b""
+        super().clear_fault()
 
     def _parse(self, line: str) -> float | None:
         fields = line.split()
         try:
             if len(fields) == 2 and fields[0] == "H":
-                degrees = float(fields[1])
-                return math.radians(degrees) if math.isfinite(degrees) else None
+                return math.radians(float(fields[1]))
             if len(fields) == 4 and fields[0] == "M":
                 x, z, y = (int(v) for v in fields[1:])
                 sample = hmc5883l.MagneticSample(
                     *(None if c == hmc5883l.OVERFLOW else c / hmc5883l.GAINS[self._gain] for c in (x, y, z))
                 )
-                return None if sample.overflow else hmc5883l.heading(sample, self._calibration)
+                if sample.overflow:
+                    return None
+                self.last_sample = sample
+                return hmc5883l.heading(sample, self._calibration)
         except ValueError:
             return None
         return None
@@ -190,8 +279,8 @@ class CombinedPoseSensor:
     ----------
     position : MarvelmindSensor
         The positioning system.
-    compass : CompassBridge
-        The compass.
+    compass : HeadingSource
+        The compass (`CompassBridge`, `I2CCompass`).
     max_age : float
         A reading older than this (s) is stale: `read_pose` raises.
     heading_sign, heading_offset : float, float
@@ -205,7 +294,7 @@ class CombinedPoseSensor:
     def __init__(
         self,
         position: MarvelmindSensor,
-        compass: CompassBridge,
+        compass: HeadingSource,
         max_age: float = 0.3,
         heading_sign: float = -1.0,
         heading_offset: float = 0.0,
@@ -231,6 +320,19 @@ class CombinedPoseSensor:
             now - heading.received if heading else math.inf,
         )
 
+    def fault(self) -> str | None:
+        """The latched fault of either sensor (implausible or non-finite reading), or None."""
+        with self._lock:
+            self.position.poll()
+            self.compass.poll()
+        return self.position.fault or self.compass.fault
+
+    def clear_fault(self) -> None:
+        """Clear both sensors' latched faults (with the drive base's re-arm)."""
+        with self._lock:
+            self.position.clear_fault()
+            self.compass.clear_fault()
+
     def wait_ready(self, timeout: float = 2.0, sleep: Callable[[float], None] = time.sleep) -> None:
         """Return once both sensors have a fresh reading; `StaleSensorError` after `timeout` s."""
         deadline = self._clock() + timeout
@@ -243,8 +345,11 @@ class CombinedPoseSensor:
             sleep(0.01)
 
     def read_pose(self) -> Pose:
-        """The newest pose; raises `StaleSensorError` if either reading is older than `max_age`."""
+        """The newest pose; `StaleSensorError` if a reading is older than `max_age` or a fault is latched."""
         position_age, heading_age = self.ages()
+        fault = self.position.fault or self.compass.fault
+        if fault is not None:
+            raise StaleSensorError(f"sensor fault: {fault}")
         position, heading = self.position.latest, self.compass.latest
         for name, age in (("position", position_age), ("heading", heading_age)):
             if age > self.max_age:

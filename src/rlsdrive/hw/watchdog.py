@@ -1,7 +1,8 @@
 """A watchdog that halts the drive base when a sensor, the link or the host fails.
 
-Every `period` it polls the pose sensor's reading ages and the robot link;
-a stale or missing reading, a lost link, SIGINT or SIGTERM calls
+Every `period` it polls the pose sensor's reading ages, its latched fault
+(a non-finite or implausible reading) and the robot link; a stale or
+missing reading, a sensor fault, a lost link, SIGINT or SIGTERM calls
 `X80DriveBase.halt(reason)`: zero velocity sent three times 20 ms apart, and
 a latch that only `rearm()` clears. Trips are kept with their time and
 reason.
@@ -12,7 +13,8 @@ from __future__ import annotations
 import signal
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from types import FrameType, TracebackType
 from typing import Protocol
 
@@ -22,6 +24,8 @@ __all__ = ["Watchdog"]
 class _Halting(Protocol):
     last_heard: float
 
+    def poll(self) -> None: ...
+
     def halt(self, reason: str) -> None: ...
 
 
@@ -29,6 +33,8 @@ class _Aged(Protocol):
     max_age: float
 
     def ages(self) -> tuple[float, float]: ...
+
+    def fault(self) -> str | None: ...
 
 
 class Watchdog:
@@ -68,7 +74,17 @@ class Watchdog:
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._watch, daemon=True)
         self._previous: dict[int, object] = {}
+        self._sensor_checks = True
         self.trips: list[tuple[float, str]] = []
+
+    @contextmanager
+    def sensors_ignored(self) -> Iterator[None]:
+        """Skip the sensor checks while the stopped robot is carried (the link and signals stay watched)."""
+        self._sensor_checks = False
+        try:
+            yield
+        finally:
+            self._sensor_checks = True
 
     def trip(self, reason: str) -> None:
         """Halt the base now, for `reason`."""
@@ -76,9 +92,13 @@ class Watchdog:
         self._base.halt(reason)
 
     def _check(self) -> str | None:
+        self._base.poll()  # keeps the link fresh between drives too
         if self._clock() - self._base.last_heard > self._link_timeout:
             return "robot link lost"
-        if self._sensor is not None:
+        if self._sensor is not None and self._sensor_checks:
+            fault = self._sensor.fault()
+            if fault is not None:
+                return fault
             for name, age in zip(("position", "heading"), self._sensor.ages(), strict=True):
                 if age > self._sensor.max_age:
                     return f"{name} reading stale ({age:.3f} s)"

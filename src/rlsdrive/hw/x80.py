@@ -3,10 +3,26 @@
 A thin transport around `x80_protocol`: it is handed (or opens) one UDP
 socket, says hello with the ACK packet, asks for the motor-sensor stream,
 ACKs every motor-sensor packet as the vendor driver does, re-sends the
-velocity command at `command_rate` (dithering between whole counts/s), and
-stops on any error: zero velocity sent `stop_repeats` times, `stop_spacing`
-apart, in `finally`. Facts marked [L] in the hardware notes (wheel signs) are
+wheel command at `command_rate`, and stops on any error: zero velocity sent
+`stop_repeats` times, `stop_spacing` apart, in `finally`. Facts marked [L] in
+the hardware notes (wheel signs, how the board follows position targets) are
 settings.
+
+Two command modes (`X80Settings.command_mode`):
+
+``"position"`` (default)
+    Every tick sends an all-channel *position-timed* command: the encoder
+    target where the wheel must be `position_horizon` seconds later, to be
+    reached in that time (the board ramps to it and holds it). The motion
+    bounds itself: if the host, the WiFi or this program dies, the robot
+    stops within one horizon (0.25 s, 5 cm at 0.2 m/s). The targets follow
+    one exact plan from the encoders at the drive's start, so whole counts
+    never accumulate an error.
+``"velocity"``
+    Every tick re-sends the all-channel velocity, dithered between whole
+    counts/s to the wanted mean (as Dr Robot's own ROS node drives it). A
+    velocity target persists on the board: if the host dies, the robot
+    drives on until its battery or an e-stop stops it.
 """
 
 from __future__ import annotations
@@ -47,15 +63,28 @@ class X80Settings:
     invert_left, invert_right : bool
         Negate a wheel's command: the motors are mounted mirror-image, which
         one needs it must be checked on the robot.
+    command_mode : str
+        ``"position"`` (position-timed targets one horizon ahead) or
+        ``"velocity"`` (see the module docstring).
+    position_horizon : float
+        How far ahead each position target is, in s (0.05 to 1).
+    position_ramp : float
+        In position mode the wheels slow down to rest over the last
+        `position_ramp` s of a drive (at most half of it), the same distance
+        covered, in s.
+    position_pid : (int, int, int) or None
+        (Kp, Kd, Ki x 100) sent for both drive channels in position mode;
+        None keeps the board's (the hardware notes' [L]: tune on the robot).
     command_rate : float
-        Velocity commands per second while driving, in Hz (<= 20).
+        Wheel commands per second while driving, in Hz (<= 50).
     link_timeout : float
         No datagram from the robot for this long (s) means the link is lost.
     stop_repeats, stop_spacing : int, float
         A stop is zero velocity sent this many times, this far apart (s).
-    settle_timeout : float
-        After a drive, wait at most this long (s) for both encoders to report
-        zero speed, so the pose is measured on a stopped robot, as the seed did.
+    settle_timeout, settle_speed : float, int
+        After a drive, wait at most `settle_timeout` s for both encoders to
+        report at most `settle_speed` counts/s, so the pose is measured on a
+        stopped robot, as the seed did.
     dwell : float
         Then stand still this long (s), for the sensors' latency.
     """
@@ -65,11 +94,16 @@ class X80Settings:
     counts_per_rev: int = 756
     invert_left: bool = False
     invert_right: bool = True
+    command_mode: str = "position"
+    position_horizon: float = 0.25
+    position_ramp: float = 0.25
+    position_pid: tuple[int, int, int] | None = None
     command_rate: float = 20.0
     link_timeout: float = 1.0
     stop_repeats: int = 3
     stop_spacing: float = 0.02
     settle_timeout: float = 1.0
+    settle_speed: int = 2
     dwell: float = 0.15
 
     def __post_init__(self) -> None:
@@ -77,6 +111,10 @@ class X80Settings:
             raise ValueError(f"command_rate must be in (0, 50] Hz, got {self.command_rate!r}")
         if self.stop_repeats < 1 or not 0.0 <= self.stop_spacing <= 0.05:
             raise ValueError("stop_repeats must be >= 1 and stop_spacing within [0, 0.05] s")
+        if self.command_mode not in ("position", "velocity"):
+            raise ValueError(f"command_mode must be 'position' or 'velocity', got {self.command_mode!r}")
+        if not 0.05 <= self.position_horizon <= 1.0:
+            raise ValueError(f"position_horizon must be within [0.05, 1] s, got {self.position_horizon!r}")
 
 
 class X80DriveBase:
@@ -110,9 +148,11 @@ class X80DriveBase:
         self.last_sensors: x80.MotorSensors | None = None
         self.last_heard = -math.inf
         self.send_errors = 0
+        self.packets = 0
         self.halted: str | None = None
         self.link_lost_at: float | None = None
         self._lock = threading.Lock()
+        self._rx_lock = threading.Lock()  # the watchdog polls too, from its thread
 
     def open(self) -> None:
         """Say hello, ask for the motor-sensor stream, and wait for the first packet."""
@@ -121,6 +161,12 @@ class X80DriveBase:
         self._sock.setblocking(False)
         self._send(x80.ACK)
         self._send(x80.sensor_stream(x80.DID_MOTOR_SENSORS, 1))
+        if self.settings.command_mode == "position":
+            for channel in (x80.LEFT, x80.RIGHT):
+                self._send(x80.sensor_usage(channel, 2))  # quadrature encoder
+                self._send(x80.control_mode(channel, 1))  # closed-loop position
+                if self.settings.position_pid is not None:
+                    self._send(x80.position_pid(channel, *self.settings.position_pid))
         deadline = self._clock() + self.settings.link_timeout
         while self.last_sensors is None:
             self.poll()
@@ -132,19 +178,28 @@ class X80DriveBase:
         self.stop()
 
     def poll(self) -> None:
-        """Read what arrived; ACK motor-sensor and system packets."""
-        while True:
-            try:
-                datagram = self._sock.recv(2048)
-            except (BlockingIOError, InterruptedError):
-                return
-            self.last_heard = self._clock()
-            for frame in self._parser.feed(datagram):
-                if frame.did == x80.DID_MOTOR_SENSORS:
-                    self.last_sensors = x80.decode_motor_sensors(frame.data)
-                    self._send(x80.ACK)
-                elif frame.did == x80.DID_SYSTEM and frame.data[:1] in (b"\x01", b"\x02", b"\x03"):
-                    self._send(x80.ACK)
+        """Read what arrived; ACK motor-sensor and system packets (thread-safe)."""
+        with self._rx_lock:
+            while True:
+                try:
+                    datagram = self._sock.recv(2048)
+                except (BlockingIOError, InterruptedError):
+                    return
+                except OSError:
+                    return  # closed under us; the link check will tell
+                self.last_heard = self._clock()
+                for frame in self._parser.feed(datagram):
+                    if frame.did == x80.DID_MOTOR_SENSORS:
+                        self.packets += 1
+                        self.last_sensors = x80.decode_motor_sensors(frame.data)
+                        self._send(x80.ACK)
+                    elif frame.did == x80.DID_SYSTEM and frame.data[:1] in (b"\x01", b"\x02", b"\x03"):
+                        self._send(x80.ACK)
+
+    @property
+    def rejected_bytes(self) -> int:
+        """Bytes the frame parser threw away (corrupt or truncated frames, noise)."""
+        return self._parser.rejected
 
     def counts(self, right: float, left: float) -> tuple[float, float]:
         """Wheel speeds (rad/s) as signed counts/s (right, left) for the board."""
@@ -154,12 +209,59 @@ class X80DriveBase:
             (-1.0 if self.settings.invert_left else 1.0) * left * scale,
         )
 
-    def drive(self, command: DriveCommand) -> None:
-        """Hold the wheel speeds for the duration, then stop; stops on any error."""
-        right, left = self.counts(command.wheels.right, command.wheels.left)
+    def _velocity_ticks(self, right: float, left: float) -> Callable[[float], bytes]:
         dither_right, dither_left = CountDither(right), CountDither(left)
+        return lambda elapsed: x80.velocity_all(dither_left.next(1), dither_right.next(1))
+
+    def _position_ticks(self, right: float, left: float, duration: float) -> Callable[[float], bytes]:
+        self.poll()
+        if self.last_sensors is None:
+            raise LinkLostError("no encoder positions yet: open() the drive base first")
+        base_left, base_right = self.last_sensors.positions
+        horizon = self.settings.position_horizon
+        # The plan: the wanted speed, a little faster, then down to rest over the last `ramp`
+        # seconds, with the same distance (speed x duration) as asked; the wheels stop at the end
+        # instead of overshooting it.
+        ramp = min(self.settings.position_ramp, 0.5 * duration)
+        peak = duration / (duration - 0.5 * ramp) if duration > 0.0 else 1.0
+
+        def share(t: float) -> float:
+            """Distance planned by time t, in units of (speed x 1 s)."""
+            cruise = duration - ramp
+            if t <= cruise:
+                return peak * t
+            s = min(t, duration) - cruise
+            return peak * (cruise + s - s * s / (2.0 * ramp))
+
+        def tick(elapsed: float) -> bytes:
+            ahead = min(elapsed + horizon, duration)
+            # Where each wheel must be `ahead` s into the drive, reached over (ahead - elapsed) but
+            # never less than 0.4 horizon: the last targets are approached, not lunged at.
+            planned = share(ahead)
+            target_left = round(base_left + left * planned) % x80.ENCODER_RANGE
+            target_right = round(base_right + right * planned) % x80.ENCODER_RANGE
+            reach = max(0.4 * horizon, ahead - elapsed)
+            return x80.position_all(target_left, target_right, round(reach * 1000))
+
+        return tick
+
+    def drive(self, command: DriveCommand) -> None:
+        """Drive the wheel speeds for the duration, then stop; stops on any error.
+
+        In position mode a drive that ran its course ends on its final
+        position target, which the board holds; any error ends it with the
+        zero-velocity stops, in both modes.
+        """
+        right, left = self.counts(command.wheels.right, command.wheels.left)
         period = 1.0 / self.settings.command_rate
         start = self._clock()
+        position = self.settings.command_mode == "position"
+        tick = (
+            self._position_ticks(right, left, command.duration)
+            if position
+            else self._velocity_ticks(right, left)
+        )
+        completed = False
         try:
             while True:
                 now = self._clock()
@@ -173,17 +275,26 @@ class X80DriveBase:
                     # Checked under the lock: once halted, no motion command can follow the stops.
                     if self.halted is not None:
                         raise HaltedError(f"halted: {self.halted}")
-                    self._send(x80.velocity_all(dither_left.next(1), dither_right.next(1)))
+                    self._send(tick(now - start))
                 self._sleep(max(0.0, min(period, start + command.duration - self._clock())))
+            completed = True
         finally:
-            self.stop()
+            if completed and position:
+                with self._lock:
+                    if self.halted is None:
+                        self._send(tick(command.duration))  # the end of the plan, held by the board
+            else:
+                self.stop()
         self._settle()
 
     def _settle(self) -> None:
         deadline = self._clock() + self.settings.settle_timeout
         while self._clock() < deadline:
             self.poll()
-            if self.last_sensors is not None and self.last_sensors.speeds == (0, 0):
+            if (
+                self.last_sensors is not None
+                and max(map(abs, self.last_sensors.speeds)) <= self.settings.settle_speed
+            ):
                 break
             self._sleep(0.01)
         self._sleep(self.settings.dwell)

@@ -29,6 +29,7 @@ __all__ = [
     "encode_frame",
     "encoder_delta",
     "position_all",
+    "position_pid",
     "pwm_all",
     "sensor_stream",
     "sensor_usage",
@@ -158,10 +159,19 @@ def sensor_usage(channel: int, sensor: int) -> bytes:
     return encode_frame(DID_PARAMETER, bytes((13, channel, sensor)))
 
 
+def _pid(sub: int, channel: int, kp: int, kd: int, ki_times_100: int) -> bytes:
+    data = bytes((sub, channel, 1)) + _int16(kp, "Kp") + b"\x02" + _int16(kd, "Kd") + b"\x03"
+    return encode_frame(DID_PARAMETER, data + _int16(ki_times_100, "Ki x 100"))
+
+
 def velocity_pid(channel: int, kp: int, kd: int, ki_times_100: int) -> bytes:
     """Velocity PID of a DC channel (DID 7, sub 8); Ki is sent times 100."""
-    data = bytes((8, channel, 1)) + _int16(kp, "Kp") + b"\x02" + _int16(kd, "Kd") + b"\x03"
-    return encode_frame(DID_PARAMETER, data + _int16(ki_times_100, "Ki x 100"))
+    return _pid(8, channel, kp, kd, ki_times_100)
+
+
+def position_pid(channel: int, kp: int, kd: int, ki_times_100: int) -> bytes:
+    """Position PID of a DC channel (DID 7, sub 7); Ki is sent times 100."""
+    return _pid(7, channel, kp, kd, ki_times_100)
 
 
 def sensor_stream(did: int = DID_MOTOR_SENSORS, count: int | None = None) -> bytes:

@@ -1,0 +1,146 @@
+"""The comparison, a run and the UMBmark squares, driven through the bench's drivers.
+
+The same runner, navigators and estimators as in simulation; only the
+ports differ. Runs are journaled line by line (`run_experiment(journal=)`).
+A halt (watchdog, signal) ends the whole session: the robot stays stopped
+and latched, and `BenchHaltedError` carries what was done so far.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from contextlib import AbstractContextManager
+from pathlib import Path as FilePath
+
+from rlsdrive.bench.session import BenchSession
+from rlsdrive.control.turn_and_go import Method
+from rlsdrive.datatypes import KinematicParams
+from rlsdrive.experiments.batch import RunFailure
+from rlsdrive.experiments.compare import Comparison, summarise
+from rlsdrive.experiments.config import ExperimentConfig
+from rlsdrive.experiments.record import RunRecord
+from rlsdrive.experiments.runner import SegmentTooLongError, run_experiment
+from rlsdrive.experiments.umbmark import UmbmarkRecord, UmbmarkSettings, drive_squares
+from rlsdrive.hw.serial_sensors import StaleSensorError
+from rlsdrive.hw.x80 import HaltedError, LinkLostError
+from rlsdrive.kinematics import SingularKinematicsError
+from rlsdrive.paths import Path
+
+__all__ = ["BenchHaltedError", "bench_compare", "bench_run", "bench_umbmark"]
+
+SessionFactory = Callable[[str], AbstractContextManager[BenchSession]]
+"""``factory(surface)`` opens the bench on that floor (the operator lays it; the fake simulates it)."""
+
+
+class BenchHaltedError(RuntimeError):
+    """The bench stopped the robot (watchdog, signal, lost link, stale sensor); nothing more was driven.
+
+    Attributes
+    ----------
+    records : list of RunRecord
+        The runs completed before the halt.
+    """
+
+    def __init__(self, reason: str, records: list[RunRecord]) -> None:
+        super().__init__(reason)
+        self.records = records
+
+
+_HALTS = (HaltedError, LinkLostError, StaleSensorError)
+
+
+def bench_run(
+    session: BenchSession,
+    method: str,
+    path: Path,
+    *,
+    config: ExperimentConfig | None = None,
+    params: KinematicParams | None = None,
+    surface: str | None = None,
+    seed: int | None = None,
+    journal: str | FilePath | None = None,
+) -> RunRecord:
+    """One run from the start pose (the robot is put there first)."""
+    session.to_start(method, seed or 0)
+    return run_experiment(
+        method,
+        session.drive,
+        session.sensor,
+        path,
+        geometry=session.geometry,
+        config=config,
+        params=params,
+        truth=session.truth,
+        surface=surface,
+        seed=seed,
+        journal=journal,
+    )
+
+
+def bench_umbmark(session: BenchSession, settings: UmbmarkSettings | None = None) -> UmbmarkRecord:
+    """The UMBmark squares on the bench (the robot is put back at the start before each)."""
+    return drive_squares(
+        session.drive, session.sensor, session.to_start, geometry=session.geometry, settings=settings
+    )
+
+
+def bench_compare(
+    open_session: SessionFactory,
+    surfaces: Sequence[str],
+    methods: Sequence[str],
+    runs: int,
+    path: Path,
+    *,
+    config: ExperimentConfig | None = None,
+    umbmark: UmbmarkSettings | None = None,
+    journal_dir: FilePath | None = None,
+    progress: Callable[[], None] | None = None,
+) -> Comparison:
+    """Every method on every floor, `runs` times each, through the bench.
+
+    Run k of each method is labelled seed k (convergence pairs it with open
+    loop's run k). With ``umbmark`` among the methods, each floor is first
+    calibrated with the squares of `umbmark`. Runs whose estimates diverge are
+    kept as failures, as in simulation; a halt raises `BenchHaltedError`.
+    """
+    if runs < 1:
+        raise ValueError(f"runs must be >= 1, got {runs}")
+    methods = [str(Method(m)) for m in methods]
+    outcomes: list[RunRecord | RunFailure] = []
+    calibrations: dict[str, UmbmarkRecord] = {}
+    done: list[RunRecord] = []
+    try:
+        for surface in surfaces:
+            with open_session(surface) as session:
+                if "umbmark" in methods:
+                    calibrations[surface] = bench_umbmark(session, umbmark)
+                    if progress:
+                        progress()
+                for method in methods:
+                    params = calibrations[surface].result.params if method == "umbmark" else None
+                    for k in range(runs):
+                        journal = None
+                        if journal_dir is not None:
+                            journal_dir.mkdir(parents=True, exist_ok=True)
+                            journal = journal_dir / f"{surface}-{method}-{k:03d}.jsonl"
+                        try:
+                            record = bench_run(
+                                session,
+                                method,
+                                path,
+                                config=config,
+                                params=params,
+                                surface=surface,
+                                seed=k,
+                                journal=journal,
+                            )
+                        except (SegmentTooLongError, SingularKinematicsError) as error:
+                            outcomes.append(RunFailure(method, k, f"{type(error).__name__}: {error}"))
+                        else:
+                            outcomes.append(record)
+                            done.append(record)
+                        if progress:
+                            progress()
+    except _HALTS as error:
+        raise BenchHaltedError(f"{type(error).__name__}: {error}", done) from error
+    return summarise(path, runs, 0, surfaces, methods, outcomes, calibrations)

@@ -1,0 +1,160 @@
+"""Faults injected through the fake bench: the real drivers ride out what they can, stop on the rest.
+
+Every test drives the simulated X80Pro through `X80DriveBase`, reads it
+through `MarvelmindSensor` and `CompassBridge` on pseudo-terminals, with the
+watchdog armed (`fake_bench`).
+"""
+
+from __future__ import annotations
+
+import math
+import struct
+import threading
+import time
+from collections.abc import Iterator
+from pathlib import Path as FilePath
+
+import pytest
+
+from rlsdrive import run_experiment
+from rlsdrive.bench.session import BenchSession, fake_bench
+from rlsdrive.datatypes import DriveCommand, Point, WheelSpeeds
+from rlsdrive.experiments.record import RunRecord
+from rlsdrive.hw import x80_protocol as x80
+from rlsdrive.hw.serial_sensors import StaleSensorError
+from rlsdrive.hw.x80 import HaltedError
+from rlsdrive.paths import Path
+
+MOVE = DriveCommand(WheelSpeeds(2.0, 2.0), 2.0)  # 0.17 m/s straight ahead for 2 s
+LEG = Path("leg", (Point(0.0, 0.0), Point(0.4, 0.0)), 0.0)
+
+
+@pytest.fixture(scope="module")
+def session() -> Iterator[BenchSession]:
+    with fake_bench("cement", 0, signals=False) as session:
+        yield session
+
+
+@pytest.fixture(autouse=True)
+def healthy(session: BenchSession) -> Iterator[None]:
+    """Each test starts from a healthy, re-armed bench at the origin and leaves it so."""
+    fake = session.fake
+    assert fake is not None
+    yield
+    fake.position_fault = fake.compass_fault = None
+    fake.x80.silent = False
+    fake.x80.loss = fake.x80.delay = fake.x80.corrupt = fake.x80.truncate = 0.0
+    time.sleep(0.3)
+    session.rearm()
+    session.to_start("next", 0)
+
+
+def _zeros_after(session: BenchSession, since: float) -> list[float]:
+    assert session.fake is not None
+    return [
+        t
+        for t, f in session.fake.x80.frames(x80.DID_VELOCITY_ALL)
+        if t >= since and struct.unpack_from("<2h", f.data) == (0, 0)
+    ]
+
+
+def _inject_later(delay: float, action: object, *args: object) -> list[float]:
+    at: list[float] = []
+
+    def fire() -> None:
+        at.append(time.monotonic())
+        action(*args)  # type: ignore[operator]
+
+    threading.Timer(delay, fire).start()
+    return at
+
+
+def _travelled(session: BenchSession, drive: DriveCommand) -> float:
+    assert session.truth is not None
+    start = session.truth.true_pose()
+    session.drive.drive(drive)
+    end = session.truth.true_pose()
+    return math.hypot(end.x - start.x, end.y - start.y)
+
+
+def test_the_drive_base_rides_out_loss_delay_corruption_and_truncation(session: BenchSession) -> None:
+    fake = session.fake
+    assert fake is not None
+    trips = len(session.watchdog.trips)
+    healthy = _travelled(session, MOVE)
+    session.to_start("faulty", 0)
+    rejected = session.drive.rejected_bytes
+    fake.x80.loss, fake.x80.delay, fake.x80.corrupt, fake.x80.truncate = 0.2, 0.03, 0.2, 0.2
+    faulty = _travelled(session, MOVE)
+    assert session.watchdog.trips[trips:] == []
+    assert fake.x80.dropped > 0
+    assert session.drive.rejected_bytes > rejected  # corrupt and cut frames thrown away, not decoded
+    # Lost velocity commands are re-sent at 20 Hz: the robot drives as far as without faults.
+    assert faulty == pytest.approx(healthy, rel=0.05)
+
+
+def test_a_run_completes_on_corrupted_sensor_streams(session: BenchSession, tmp_path: FilePath) -> None:
+    fake = session.fake
+    assert fake is not None
+    fake.position_fault = fake.compass_fault = "corrupt"
+    trips = len(session.watchdog.trips)
+    rejected = session.sensor.position._parser.rejected
+    record = run_experiment("rls", session.drive, session.sensor, LEG, truth=session.truth)
+    assert record.end == "completed"
+    assert session.sensor.position._parser.rejected > rejected
+    assert session.sensor.compass.rejected > 0
+    # No corrupted message got through as a reading (it would be implausible or not finite).
+    assert not [reason for _, reason in session.watchdog.trips[trips:] if "stale" not in reason]
+    final = record.waypoints[-1].true
+    assert final is not None and math.hypot(final.x - 0.4, final.y) < 0.08
+
+
+@pytest.mark.parametrize(
+    ("target", "fault", "reason"),
+    [
+        ("position_fault", "silent", "position reading stale"),
+        ("position_fault", "frozen", "position reading stale"),
+        ("compass_fault", "silent", "heading reading stale"),
+        ("position_fault", "jump", "implausible position jump"),
+        ("compass_fault", "jump", "implausible heading jump"),
+    ],
+)
+def test_a_sensor_fault_halts_within_the_window(
+    session: BenchSession, target: str, fault: str, reason: str
+) -> None:
+    assert session.fake is not None
+    at = _inject_later(0.3, setattr, session.fake, target, fault)
+    with pytest.raises(HaltedError, match=reason):
+        session.drive.drive(MOVE)
+    time.sleep(0.1)
+    zeros = _zeros_after(session, at[0])
+    # Stale: at most max_age (0.3 s) + a sensor period + three stops 20 ms apart; implausible: at once.
+    limit = 0.45 if "stale" in reason else 0.2
+    assert len(zeros) >= 3 and zeros[2] - at[0] < limit
+    # Latched: the sensor is healthy again, the robot stays stopped until re-armed.
+    setattr(session.fake, target, None)
+    time.sleep(0.4)
+    with pytest.raises(HaltedError):
+        session.drive.drive(DriveCommand(WheelSpeeds(2.0, 2.0), 0.1))
+
+
+def test_a_robot_that_stops_answering_halts(session: BenchSession) -> None:
+    assert session.fake is not None
+    at = _inject_later(0.3, setattr, session.fake.x80, "silent", True)
+    with pytest.raises(HaltedError, match="robot link lost"):
+        session.drive.drive(MOVE)
+    time.sleep(0.1)
+    zeros = _zeros_after(session, at[0])
+    assert len(zeros) >= 3 and zeros[2] - at[0] < 0.45
+
+
+def test_a_halted_run_is_on_disk_with_its_reason(session: BenchSession, tmp_path: FilePath) -> None:
+    assert session.fake is not None
+    journal = tmp_path / "run.jsonl"
+    _inject_later(1.0, setattr, session.fake, "position_fault", "silent")
+    # Halted while driving (HaltedError) or refused while reading the stopped robot (StaleSensorError).
+    with pytest.raises((HaltedError, StaleSensorError)):
+        run_experiment("rls", session.drive, session.sensor, LEG, truth=session.truth, journal=journal)
+    record = RunRecord.load(journal)
+    assert record.end is not None and "position reading" in record.end
+    assert record.waypoints  # what was done before the fault is there
