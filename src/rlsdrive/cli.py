@@ -282,6 +282,73 @@ def _cmd_bench_check(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_paper(args: argparse.Namespace) -> int:
+    import json
+
+    from rlsdrive.experiments import plots
+    from rlsdrive.experiments.paper import PAPER_TABLE_II, PaperSettings, reproduce, true_robot
+    from rlsdrive.experiments.tables import format_estimate
+
+    out: FilePath = args.out or _default_out()
+    out.mkdir(parents=True, exist_ok=True)
+    print(
+        "Kachour et al., VPPC 2017, table II: kinetic energy (J), mean of m V^2 / 2 over the steps; "
+        f"{args.runs} runs each way, seeds {args.seed}..{args.seed + args.runs - 1}, "
+        f"alpha = {args.alpha:g}; mean [95 % CI]"
+    )
+    header = f"{'':32s} {'paper':>8s}" + "".join(f"  {floor:>24s}" for floor in args.floors)
+    results = {}
+    for floor in args.floors:
+        results[floor] = reproduce(PaperSettings(alpha=args.alpha, floor=floor), args.runs, args.seed)
+    print(header)
+    first = results[args.floors[0]]
+    print(
+        f"{'desired trajectory':32s} {PAPER_TABLE_II['desired']:8.4f}"
+        + f"  {first.desired_j:24.4f}" * len(args.floors)
+    )
+    for key, label in (("without", "without adaptive controller"), ("with", "with adaptive controller")):
+        cells = [
+            format_estimate(r.without if key == "without" else r.with_adaptation, 4) for r in results.values()
+        ]
+        print(f"{label:32s} {PAPER_TABLE_II[key]:8.4f}" + "".join(f"  {c:>24s}" for c in cells))
+    data = {
+        "paper": PAPER_TABLE_II,
+        "runs": args.runs,
+        "seed": args.seed,
+        "alpha": None if math.isinf(args.alpha) else args.alpha,
+        "floors": {},
+    }
+    for floor, r in results.items():
+        truth, true_geometry = true_robot(r.settings)
+        radius, base = true_geometry.wheel_radius, true_geometry.wheelbase
+        c1 = (truth.alpha * radius / 2, truth.beta * radius / 2)
+        c2 = (truth.gamma * radius / base, -truth.psi * radius / base)
+        nominal_c1, nominal_c2 = r.settings.wheel_radius / 2, r.settings.wheel_radius / r.settings.wheelbase
+        print(
+            f"  {floor}: true C1 = [{c1[0]:.5f}, {c1[1]:.5f}] m, C2 = [{c2[0]:.4f}, {c2[1]:.4f}] "
+            f"(nominal [{nominal_c1:.5f}, ...], [{nominal_c2:.4f}, ...]); final distance to (0, 5): "
+            f"{format_estimate(_mean_final(r.runs_without), 3)} m without, "
+            f"{format_estimate(_mean_final(r.runs_with), 3)} m with"
+        )
+        data["floors"][floor] = {
+            "desired_j": r.desired_j,
+            "without_j": r.without.to_dict(),
+            "with_j": r.with_adaptation.to_dict(),
+            "true_params": dict(zip(("alpha", "beta", "gamma", "psi"), truth.as_tuple(), strict=True)),
+        }
+        plots.paper_path_figure(r).savefig(out / f"paper-path-{floor}.png", dpi=110)
+        plots.paper_errors_figure(r).savefig(out / f"paper-errors-{floor}.png", dpi=110)
+    (out / "paper.json").write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+    print(f"wrote {out}/: paper.json, paper-path-<floor>.png, paper-errors-<floor>.png")
+    return 0
+
+
+def _mean_final(runs: Sequence[Any]) -> Any:
+    from rlsdrive.experiments.stats import mean_ci
+
+    return mean_ci([r.errors_m[-1] for r in runs])
+
+
 def _cmd_compass_calibrate(args: argparse.Namespace) -> int:
     from contextlib import AbstractContextManager
 
@@ -410,6 +477,29 @@ def _build_parser() -> _Parser:
         "--duration", type=_positive_float, default=2.0, help="seconds per device (default: 2)"
     )
 
+    paper = commands.add_parser("paper", help="reproduce a paper appended to the seed")
+    paper_commands = paper.add_subparsers(dest="paper_command", required=True, parser_class=_Parser)
+    kachour = paper_commands.add_parser(
+        "kachour2017", help="Kachour et al., VPPC 2017: increment RLS and kinetic energy (its table II)"
+    )
+    kachour.add_argument("--runs", type=_positive_int, default=1000, help="runs each way (default: 1000)")
+    kachour.add_argument("--seed", type=int, default=0, help="seed of run 0 (default: 0)")
+    kachour.add_argument(
+        "--floors",
+        type=_surfaces,
+        default=["carpet", "cement", "plywood"],
+        help="floors whose simulated X80 is the true robot (default: carpet,cement,plywood)",
+    )
+    kachour.add_argument(
+        "--alpha",
+        type=_positive_float,
+        default=math.inf,
+        help="perturbation decay exp(-k/alpha) (default: inf)",
+    )
+    kachour.add_argument(
+        "--out", type=FilePath, default=None, help="output folder (default: runs/<timestamp>)"
+    )
+
     compass = commands.add_parser("compass", help="the bench's compass")
     compass_commands = compass.add_subparsers(dest="compass_command", required=True, parser_class=_Parser)
     calibrate_compass = compass_commands.add_parser(
@@ -500,7 +590,13 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
 def _report(comparison: Any, args: argparse.Namespace, out: FilePath) -> int:
     from rlsdrive.experiments.export import write_comparison, write_json
-    from rlsdrive.experiments.tables import convergence_table, error_table, failure_notes, umbmark_lines
+    from rlsdrive.experiments.tables import (
+        convergence_table,
+        energy_table,
+        error_table,
+        failure_notes,
+        umbmark_lines,
+    )
 
     print(
         f"path {comparison.path.name}: {comparison.runs} runs per method and floor, seeds "
@@ -516,6 +612,8 @@ def _report(comparison: Any, args: argparse.Namespace, out: FilePath) -> int:
         if "open-loop" in comparison.methods and len(comparison.methods) > 1:
             print(f"\n{surface}: convergence to the final pose against open loop, % (eq. 4.2)")
             print(convergence_table(comparison, surface))
+        print(f"\n{surface}: energy, kinetic (mean m V^2 / 2) and spent by the motors")
+        print(energy_table(comparison, surface))
     files = write_comparison(comparison, out, records=not args.no_records)
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)
@@ -759,6 +857,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _cmd_bench(args)
         if args.command == "compass":
             return _cmd_compass_calibrate(args)
+        if args.command == "paper":
+            return _cmd_paper(args)
         if args.sim_command == "surfaces":
             return _cmd_sim_surfaces(args)
         return _cmd_sim_calibrate(args)

@@ -241,11 +241,16 @@ class MotionSample:
         Commanded duration of the segment, in s (> 0).
     measured : BodyVelocity
         Body velocity measured over the segment (SPEC §5).
+    before, after : Pose or None
+        The measured poses at the segment's start and end, for the estimators
+        that work on pose increments (SPEC §13); None when not given.
     """
 
     wheels: WheelSpeeds
     duration: float
     measured: BodyVelocity
+    before: Pose | None = None
+    after: Pose | None = None
 
     def __post_init__(self) -> None:
         _positive("MotionSample", "duration", self.duration, "s")

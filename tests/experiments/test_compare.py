@@ -132,3 +132,21 @@ def test_every_method_runs_the_warehouse_on_the_mixed_floor() -> None:
     feedback = comparison.result("mixed", "feedback").true["mean_position_error_m"]
     open_loop = comparison.result("mixed", "open-loop").true["mean_position_error_m"]
     assert feedback.mean < open_loop.mean
+
+
+def test_both_adaptive_variants_side_by_side(tmp_path: FilePath) -> None:
+    both = compare(["cement"], ["open-loop", "rls", "rls-increments"], runs=3, seed=0, jobs=1)
+    increments = both.result("cement", "rls-increments")
+    assert len(increments.records) == 3 and not increments.failures
+    # It adapts: every segment updates its estimate (no duration gate), unlike the seed's rls.
+    record = increments.records[0]
+    assert all(s.estimate is not None for s in record.segments)
+    assert any(s.estimate is None for s in both.result("cement", "rls").records[0].segments)
+    open_loop = both.result("cement", "open-loop").measured["mean_position_error_m"]
+    assert open_loop is not None and increments.measured["mean_position_error_m"].mean < open_loop.mean / 3  # type: ignore[union-attr]
+    report = write_comparison(both, tmp_path, records=False)["report"].read_text()
+    assert "## Speed-based and increment-based RLS" in report
+    assert "| cement |" in report
+    assert "Energy: kinetic" in report and "motor [J]" in report
+    row = next(r for r in both.to_json_dict()["rows"] if r["method"] == "rls-increments")
+    assert row["measured"]["motor_energy_j"]["mean"] > 0.0

@@ -1,4 +1,5 @@
 import math
+from dataclasses import replace
 
 import pytest
 
@@ -45,3 +46,28 @@ def test_an_incomplete_run_is_refused() -> None:
     partial = RunRecord(record.header, record.waypoints[:5], record.segments[:5])
     with pytest.raises(ValueError, match="incomplete"):
         evaluate(partial)
+
+
+def test_motor_energy_is_rolling_resistance_plus_acceleration_work() -> None:
+    from rlsdrive.experiments.metrics import GRAVITY, motor_energy
+    from rlsdrive.sim.models import get_surface
+
+    robot = KinematicRobot()
+    record = run_experiment("open-loop", robot, robot, truth=robot, clock=robot.clock, surface="cement")
+    g = record.header.geometry
+    c_rr = get_surface("cement").rolling_resistance
+    expected = 0.0
+    for segment in record.segments:
+        w, dt = segment.command.wheels, segment.command.duration
+        expected += c_rr * g.mass * GRAVITY / 2 * dt * (abs(w.right) + abs(w.left)) * g.wheel_radius
+        v = g.wheel_radius * (w.right + w.left) / 2
+        omega = g.wheel_radius * (w.right - w.left) / g.wheelbase
+        expected += 0.5 * g.mass * v**2 + 0.5 * g.mass * (g.wheelbase / 2) ** 2 * omega**2
+    assert motor_energy(record) == pytest.approx(expected)
+    metrics = evaluate(record)
+    assert metrics.measured.motor_energy_j == metrics.true.motor_energy_j == pytest.approx(expected)  # type: ignore[union-attr]
+    # A floor that is no preset (a bench label) counts no rolling resistance; a slipperier floor more.
+    unknown = RunRecord(replace(record.header, surface="lab corridor"), record.waypoints, record.segments)
+    assert motor_energy(unknown) < motor_energy(record)
+    carpet = RunRecord(replace(record.header, surface="carpet"), record.waypoints, record.segments)
+    assert motor_energy(carpet) > motor_energy(record)  # c_rr 0.06 against 0.03

@@ -18,6 +18,9 @@ with which kinematic parameters the wheel speeds are computed:
     every segment (the seed's method).
 ``rls-robust``
     As ``rls``, with the robust estimator of `rlsdrive.estimation.robust`.
+``rls-increments``
+    As ``rls``, with the appended paper's estimator on pose increments
+    (`rlsdrive.estimation.increments`).
 """
 
 from __future__ import annotations
@@ -58,16 +61,17 @@ class Method(StrEnum):
     FEEDBACK = "feedback"
     RLS = "rls"
     RLS_ROBUST = "rls-robust"
+    RLS_INCREMENTS = "rls-increments"
 
     @property
     def replans(self) -> bool:
         """Whether legs are planned from the measured pose."""
-        return self in (Method.FEEDBACK, Method.RLS, Method.RLS_ROBUST)
+        return self in (Method.FEEDBACK, Method.RLS, Method.RLS_ROBUST, Method.RLS_INCREMENTS)
 
     @property
     def adapts(self) -> bool:
         """Whether the kinematic parameters are estimated online."""
-        return self in (Method.RLS, Method.RLS_ROBUST)
+        return self in (Method.RLS, Method.RLS_ROBUST, Method.RLS_INCREMENTS)
 
 
 @dataclass(frozen=True, slots=True)

@@ -38,6 +38,7 @@ METRICS = (
     "convergence_position_pct",
     "convergence_orientation_pct",
     "kinetic_energy_j",
+    "motor_energy_j",
 )
 """The metric names of results.json, in order."""
 

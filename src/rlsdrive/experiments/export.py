@@ -14,7 +14,14 @@ from rlsdrive.experiments import plots
 from rlsdrive.experiments.compare import METRICS, Comparison
 from rlsdrive.experiments.metrics import SCALAR_METRICS
 from rlsdrive.experiments.simulate import true_params_along
-from rlsdrive.experiments.tables import convergence_table, error_table, failure_notes, umbmark_lines
+from rlsdrive.experiments.tables import (
+    adaptive_discussion,
+    convergence_table,
+    energy_table,
+    error_table,
+    failure_notes,
+    umbmark_lines,
+)
 from rlsdrive.paths import reference_poses
 
 __all__ = ["write_comparison", "write_csv", "write_json", "write_report", "write_xlsx"]
@@ -181,8 +188,11 @@ def write_report(comparison: Comparison, directory: FilePath, figures: dict[str,
                 convergence_table(comparison, surface, True),
                 "",
             ]
+        lines += ["Energy: kinetic (mean m V² / 2) and spent by the motors (docs/estimation.md)", ""]
+        lines += [energy_table(comparison, surface, True), ""]
         for name in figures.get(surface, []):
             lines += [f"![{surface} {name}](figures/{name})", ""]
+    lines += adaptive_discussion(comparison)
     lines += [
         "Files: `results.json`, `results.csv`, `results.xlsx`, one record per run in `records/`.",
         "",

@@ -1,4 +1,4 @@
-"""Metrics of a run (SPEC §9): per-waypoint errors, mean errors E_m, kinetic energy.
+"""Metrics of a run (SPEC §9): per-waypoint errors, mean errors E_m, kinetic and motor energy.
 
 Each metric exists twice: *measured*, from the poses the sensors reported
 (what the seed could see), and *true*, from the ground truth where the record
@@ -9,15 +9,29 @@ has it (simulation). Convergence %C compares two methods and lives in
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from rlsdrive.angles import angle_diff
 from rlsdrive.datatypes import Pose
 from rlsdrive.estimation.measurement import SpeedMeasure, measure_velocity
-from rlsdrive.experiments.record import RunRecord
+from rlsdrive.experiments.record import RunRecord, SegmentRecord
+from rlsdrive.kinematics import body_velocity
 from rlsdrive.paths import reference_poses
+from rlsdrive.sim.models import ZonedSurface, get_surface
 
-__all__ = ["SCALAR_METRICS", "ErrorMetrics", "RunMetrics", "evaluate", "kinetic_energy"]
+__all__ = [
+    "GRAVITY",
+    "SCALAR_METRICS",
+    "ErrorMetrics",
+    "RunMetrics",
+    "evaluate",
+    "kinetic_energy",
+    "motor_energy",
+]
+
+GRAVITY = 9.81
+"""m/s^2."""
 
 SCALAR_METRICS = (
     "mean_position_error_m",
@@ -25,6 +39,7 @@ SCALAR_METRICS = (
     "final_position_error_m",
     "final_orientation_error_deg",
     "kinetic_energy_j",
+    "motor_energy_j",
 )
 """The scalar metrics of one run, by their results.json names."""
 
@@ -45,6 +60,9 @@ class ErrorMetrics:
         E_f, the errors at the last waypoint.
     kinetic_energy_j : float
         Time-weighted mean of m V^2 / 2 over the driven segments, in J.
+    motor_energy_j : float
+        Energy the motors spend over the run (`motor_energy`, from the
+        commands: the same measured and true), in J.
     poses : tuple of Pose
         The poses compared (waypoints 1..l).
     """
@@ -56,6 +74,7 @@ class ErrorMetrics:
     final_position_error_m: float
     final_orientation_error_deg: float
     kinetic_energy_j: float
+    motor_energy_j: float
     poses: tuple[Pose, ...]
 
     def scalars(self) -> dict[str, float]:
@@ -71,7 +90,7 @@ class RunMetrics:
     true: ErrorMetrics | None
 
 
-def _errors(poses: list[Pose], references: tuple[Pose, ...], energy: float) -> ErrorMetrics:
+def _errors(poses: list[Pose], references: tuple[Pose, ...], energy: float, motor: float) -> ErrorMetrics:
     position = tuple(p.point.distance_to(r.point) for p, r in zip(poses, references, strict=True))
     orientation = tuple(abs(angle_diff(p.theta, r.theta)) for p, r in zip(poses, references, strict=True))
     count = len(position)
@@ -84,8 +103,61 @@ def _errors(poses: list[Pose], references: tuple[Pose, ...], energy: float) -> E
         final_position_error_m=position[-1],
         final_orientation_error_deg=math.degrees(orientation[-1]),
         kinetic_energy_j=energy,
+        motor_energy_j=motor,
         poses=tuple(poses),
     )
+
+
+def _segment_poses(segment: SegmentRecord, true: bool) -> tuple[Pose, Pose]:
+    if not true:
+        return segment.before, segment.after
+    if segment.true_before is None or segment.true_after is None:
+        raise ValueError("the record has no true poses")
+    return segment.true_before, segment.true_after
+
+
+def _rolling_coefficient(surface: str | None) -> Callable[[Pose], float]:
+    try:
+        floor = get_surface(surface) if surface is not None else None
+    except ValueError:
+        floor = None  # a bench floor label that is no preset: no rolling resistance counted
+    if floor is None:
+        return lambda pose: 0.0
+    if isinstance(floor, ZonedSurface):
+        zoned = floor
+        return lambda pose: zoned.surface_at(pose.x, pose.y).rolling_resistance
+    uniform = floor.rolling_resistance
+    return lambda pose: uniform
+
+
+def motor_energy(record: RunRecord) -> float:
+    """Energy the motors spend to follow the path, in J (a simple model, docs/estimation.md).
+
+    Per segment, from what the motors were told (the commanded wheel speeds
+    and duration, through the nominal model): the rolling resistance c_rr m g
+    of the floor under the segment's start (the preset's, per band on a
+    banded floor; none on a floor that is no preset) over the distance the
+    wheels roll — each carries half the weight and rolls |phi| r for the
+    duration — plus the work of bringing the robot from rest to the
+    segment's speed, m V^2 / 2 + I thetadot^2 / 2 with I = m (b/2)^2, spent
+    again at every segment since turn-and-go stops after each (no
+    regeneration).
+    """
+    geometry = record.header.geometry
+    mass = geometry.mass
+    inertia = mass * (0.5 * geometry.wheelbase) ** 2
+    rolling = _rolling_coefficient(record.header.surface)
+    total = 0.0
+    for segment in record.segments:
+        command = segment.command
+        rolled = command.duration * (
+            abs(command.wheels.right) * geometry.wheel_radius_right
+            + abs(command.wheels.left) * geometry.wheel_radius_left
+        )
+        total += rolling(segment.before) * mass * GRAVITY / 2.0 * rolled
+        velocity = body_velocity(command.wheels, geometry)
+        total += 0.5 * mass * velocity.linear**2 + 0.5 * inertia * velocity.angular**2
+    return total
 
 
 def kinetic_energy(record: RunRecord, true: bool = False) -> float:
@@ -99,12 +171,7 @@ def kinetic_energy(record: RunRecord, true: bool = False) -> float:
     weighted = 0.0
     total = 0.0
     for segment in record.segments:
-        if true:
-            if segment.true_before is None or segment.true_after is None:
-                raise ValueError("the record has no true poses")
-            before, after = segment.true_before, segment.true_after
-        else:
-            before, after = segment.before, segment.after
+        before, after = _segment_poses(segment, true)
         duration = segment.command.duration
         speed = measure_velocity(before, after, duration, SpeedMeasure.SIGNED).linear
         weighted += 0.5 * mass * speed * speed * duration
@@ -127,9 +194,13 @@ def evaluate(record: RunRecord) -> RunMetrics:
             f"the record reaches waypoints {[w.index for w in reached]}, "
             f"expected 1..{len(references)}: the run is incomplete"
         )
-    measured = _errors([w.measured for w in reached], references, kinetic_energy(record))
+    measured = _errors(
+        [w.measured for w in reached], references, kinetic_energy(record), motor_energy(record)
+    )
     true_metrics = None
     if record.has_truth:
         true_poses = [w.true for w in reached if w.true is not None]
-        true_metrics = _errors(true_poses, references, kinetic_energy(record, true=True))
+        true_metrics = _errors(
+            true_poses, references, kinetic_energy(record, true=True), motor_energy(record)
+        )
     return RunMetrics(measured, true_metrics)

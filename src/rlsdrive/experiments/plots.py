@@ -18,6 +18,7 @@ from matplotlib.figure import Figure
 from rlsdrive.datatypes import KinematicParams
 from rlsdrive.experiments.compare import Comparison
 from rlsdrive.experiments.metrics import evaluate
+from rlsdrive.experiments.paper import PaperResult
 from rlsdrive.experiments.record import RunRecord
 from rlsdrive.experiments.stats import mean_ci
 from rlsdrive.experiments.umbmark import UmbmarkRecord
@@ -27,6 +28,8 @@ __all__ = [
     "estimates_figure",
     "orientation_errors_figure",
     "orientations_figure",
+    "paper_errors_figure",
+    "paper_path_figure",
     "position_errors_figure",
     "positions_figure",
     "run_errors_figure",
@@ -39,6 +42,7 @@ _COLOURS = {
     "umbmark": "tab:orange",
     "feedback": "tab:green",
     "rls": "tab:blue",
+    "rls-increments": "tab:brown",
 }
 
 
@@ -289,6 +293,50 @@ def umbmark_figure(before: UmbmarkRecord, after: UmbmarkRecord | None = None) ->
     if after is not None:
         title += f" -> {after.result.e_max_syst:.3f} m"
     ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig
+
+
+def paper_path_figure(result: PaperResult, index: int = 0) -> Figure:
+    """The paper's figs. 2 and 4: the desired path and the followed one, without and with adaptation."""
+    fig = Figure(figsize=(5.6, 6.4), layout="constrained")
+    ax = fig.add_subplot()
+    xs, ys = zip(*result.settings.via_points, strict=True)
+    ax.plot(xs, ys, "k--o", mfc="none", label="desired")
+    for runs, label, colour in (
+        (result.runs_without, "without adaptation", "tab:red"),
+        (result.runs_with, "with adaptation", "tab:blue"),
+    ):
+        poses = runs[index].poses
+        ax.plot([p.x for p in poses], [p.y for p in poses], "-o", color=colour, ms=4, label=label)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(f"Kachour et al. 2017 scenario on {result.settings.floor}, run {index}")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig
+
+
+def paper_errors_figure(result: PaperResult) -> Figure:
+    """The paper's figs. 3 and 5: distance to the via point after each step, mean and 95 % CI over runs."""
+    fig = Figure(figsize=(6.4, 4.0), layout="constrained")
+    ax = fig.add_subplot()
+    for runs, label, colour in (
+        (result.runs_without, "without adaptation", "tab:red"),
+        (result.runs_with, "with adaptation", "tab:blue"),
+    ):
+        steps = len(runs[0].errors_m)
+        estimates = [mean_ci([r.errors_m[k] for r in runs]) for k in range(steps)]
+        ks = np.arange(1, steps + 1)
+        ax.plot(ks, [e.mean for e in estimates], "-o", color=colour, label=label)
+        ax.fill_between(
+            ks, [e.ci95[0] for e in estimates], [e.ci95[1] for e in estimates], color=colour, alpha=0.2
+        )
+    ax.set_xlabel("step k")
+    ax.set_ylabel("distance to via point k [m]")
+    ax.set_title(f"Errors per step over {len(result.runs_with)} runs")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     return fig

@@ -14,6 +14,7 @@ from typing import Any
 
 from rlsdrive.control.turn_and_go import Method, TurnAndGoNavigator
 from rlsdrive.datatypes import X80PRO, KinematicParams, MotionSample, Pose, RobotGeometry
+from rlsdrive.estimation.increments import IncrementRLS
 from rlsdrive.estimation.kinematic_rls import KinematicRLS
 from rlsdrive.estimation.measurement import measure_velocity
 from rlsdrive.estimation.robust import RobustKinematicRLS, RobustSettings
@@ -102,6 +103,8 @@ def run_experiment(
     initial = params or KinematicParams.nominal()
     if method is Method.RLS_ROBUST and estimator is None:
         estimator = RobustKinematicRLS(geometry, RobustSettings(lam=config.lam), initial)
+    elif method is Method.RLS_INCREMENTS and estimator is None:
+        estimator = IncrementRLS(geometry, config.lam, config.delta, initial)
     elif method.adapts and estimator is None:
         estimator = KinematicRLS(geometry, config.lam, config.delta, initial)
     if not method.adapts:
@@ -170,11 +173,12 @@ def run_experiment(
                 velocity = measure_velocity(pose, after, duration, config.speed_measure)
                 update, estimate = "none", None
                 if estimator is not None:
-                    # The plain RLS needs the gate; the robust one weighs each sample by its information.
-                    if method is not Method.RLS_ROBUST and duration < config.min_update_duration:
+                    # The plain RLS needs the gate (its speeds divide by the duration); the robust one
+                    # weighs each sample by its information, the increments one by its length.
+                    if method is Method.RLS and duration < config.min_update_duration:
                         update = f"skipped: shorter than {config.min_update_duration} s"
                     else:
-                        sample = MotionSample(planned.command.wheels, duration, velocity)
+                        sample = MotionSample(planned.command.wheels, duration, velocity, pose, after)
                         estimate = estimator.update(sample)
                         update = str(getattr(estimator, "last_outcome", "applied"))
                 add_segment(

@@ -6,7 +6,15 @@ from rlsdrive.experiments.compare import Comparison
 from rlsdrive.experiments.seed_results import seed_figures
 from rlsdrive.experiments.stats import Estimate
 
-__all__ = ["convergence_table", "error_table", "failure_notes", "format_estimate", "umbmark_lines"]
+__all__ = [
+    "adaptive_discussion",
+    "convergence_table",
+    "energy_table",
+    "error_table",
+    "failure_notes",
+    "format_estimate",
+    "umbmark_lines",
+]
 
 
 def format_estimate(estimate: Estimate | None, digits: int) -> str:
@@ -75,6 +83,52 @@ def convergence_table(comparison: Comparison, surface: str, markdown: bool = Fal
     )
     methods = [m for m in comparison.methods if m != "open-loop"]
     return _two_metric_table(comparison, surface, columns, methods, markdown)
+
+
+def energy_table(comparison: Comparison, surface: str, markdown: bool = False) -> str:
+    """Kinetic energy (mean m V^2 / 2; measured, true) and the energy the motors spend (from the commands)."""
+    header = ["method", "kinetic [J] measured", "true", "motor [J]"]
+    rows = []
+    for method in comparison.methods:
+        r = comparison.result(surface, method)
+        rows.append(
+            [
+                method,
+                format_estimate(r.measured["kinetic_energy_j"], 3),
+                format_estimate(r.true["kinetic_energy_j"], 3),
+                format_estimate(r.measured["motor_energy_j"], 2),
+            ]
+        )
+    return _render(header, rows, markdown)
+
+
+def adaptive_discussion(comparison: Comparison) -> list[str]:
+    """When both adaptive variants ran: how they compare on each floor, and why (Markdown lines)."""
+    if not {"rls", "rls-increments"} <= set(comparison.methods):
+        return []
+    lines = [
+        "## Speed-based and increment-based RLS",
+        "",
+        "`rls` (the seed) fits the parameters to the body speeds measured over each segment, "
+        "displacement over duration, from a robot at rest at both ends; `rls-increments` (the "
+        "appended paper) fits them to the pose increments themselves, projected on the midpoint "
+        "heading. The speeds divide the positioning noise by the segment's duration, so `rls` "
+        "must skip the short re-aiming turns (`--min-update-duration`); the increments weigh every "
+        "segment by its length and use them all. The midpoint heading is exact for the "
+        "turn-and-go segments (straight legs, turns on the spot) and degrades with curved ones.",
+        "",
+        "| floor | rls position [m] | rls-increments position [m] | rls orientation [deg] | "
+        "rls-increments orientation [deg] |",
+        "|---|---|---|---|---|",
+    ]
+    for surface in comparison.surfaces:
+        cells = []
+        for name, digits in (("mean_position_error_m", 3), ("mean_orientation_error_deg", 2)):
+            for method in ("rls", "rls-increments"):
+                cells.append(format_estimate(comparison.result(surface, method).measured[name], digits))
+        lines.append(f"| {surface} | {cells[0]} | {cells[1]} | {cells[2]} | {cells[3]} |")
+    lines.append("")
+    return lines
 
 
 def failure_notes(comparison: Comparison, surface: str) -> list[str]:
