@@ -6,9 +6,13 @@ The whole bench on loopback (`rlsdrive.bench.session.fake_bench`): the real
 X80Pro UDP driver, the real Marvelmind and compass-bridge drivers on
 pseudo-terminals, the watchdog armed as `rlsdrive run --bench` arms it
 (max age 0.3 s, link timeout 0.3 s). While the robot drives straight, one
-fault is injected in the fakes (or the host); the fake X80Pro stamps every
-zero-velocity datagram it receives. Prints, per fault, the median and worst
-delay from the injection, and from its detection, to the third stop.
+fault is injected in the fakes (or the host); the driver's sends and the
+fake X80Pro's receptions of zero-velocity datagrams are both stamped. Prints,
+per fault, the median, 99th percentile and worst delay from the injection to
+the third stop received, and from the fault's detection to the third stop
+sent and received. The fake bench shares the driver's process (one GIL, a
+200 Hz plant and three device threads), so the received figures include the
+fake's own scheduling delays.
 """
 
 from __future__ import annotations
@@ -64,7 +68,11 @@ def faults(
     }
 
 
-def third_stop(session: BenchSession, since: float) -> float:
+STOP = x80.velocity_all(0, 0)
+
+
+def third_stop(session: BenchSession, since: float, sent: list[float]) -> tuple[float, float]:
+    """(third stop sent by the driver, third stop received by the fake) after `since`."""
     assert session.fake is not None
     time.sleep(0.08)
     zeros = [
@@ -72,14 +80,19 @@ def third_stop(session: BenchSession, since: float) -> float:
         for t, f in session.fake.x80.frames(x80.DID_VELOCITY_ALL)
         if t >= since and struct.unpack_from("<2h", f.data) == (0, 0)
     ]
-    return zeros[2]
+    return [t for t in sent if t >= since][2], zeros[2]
+
+
+def _percentile(values: list[float], q: float) -> float:
+    ordered = sorted(values)
+    return ordered[min(len(ordered) - 1, round(q * (len(ordered) - 1)))]
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--trials", type=int, default=100)
     args = parser.parse_args()
-    results: dict[str, list[tuple[float, float]]] = {}
+    results: dict[str, list[tuple[float, float, float]]] = {}
     with fake_bench("cement", 0) as session:
         raise_next = [False]
         raised_at: list[float] = []
@@ -93,6 +106,15 @@ def main() -> None:
             sleep(seconds)
 
         session.drive._sleep = sleep_or_raise
+        sent: list[float] = []
+        send = session.drive._send
+
+        def send_and_stamp(packet: bytes) -> None:
+            send(packet)
+            if packet == STOP:
+                sent.append(time.monotonic())
+
+        session.drive._send = send_and_stamp
         table = faults(session, raise_next)
         for trial in range(args.trials):
             for name, (inject, heal) in table.items():
@@ -118,21 +140,27 @@ def main() -> None:
                 assert detected is not None, f"{name}: the drive was not stopped"
                 if not injected:
                     raise RuntimeError(f"{name}: stopped before the fault: {session.watchdog.trips[trips:]}")
-                stop = third_stop(session, injected[0])
-                results.setdefault(name, []).append((stop - injected[0], stop - detected))
+                stop_sent, stop = third_stop(session, injected[0], sent)
+                results.setdefault(name, []).append(
+                    (stop - injected[0], stop_sent - detected, stop - detected)
+                )
                 heal()
                 time.sleep(0.4)  # the sensors come back before the next trial
             if (trial + 1) % 10 == 0:
                 print(f"{trial + 1} trials", flush=True)
     for name, delays in results.items():
-        total = [d for d, _ in delays]
-        after = [a for _, a in delays]
-        print(
-            f"{name:16s} fault -> 3rd stop: median {statistics.median(total) * 1e3:6.1f} ms, "
-            f"worst {max(total) * 1e3:6.1f} ms;  detection -> 3rd stop: median "
-            f"{statistics.median(after) * 1e3:5.1f} ms, worst {max(after) * 1e3:5.1f} ms "
-            f"({len(delays)} trials)"
-        )
+        columns = []
+        for k, label in (
+            (0, "fault -> 3rd stop received"),
+            (1, "detection -> sent"),
+            (2, "detection -> received"),
+        ):
+            values = [d[k] * 1e3 for d in delays]
+            columns.append(
+                f"{label}: median {statistics.median(values):5.1f}, p99 {_percentile(values, 0.99):5.1f}, "
+                f"worst {max(values):5.1f} ms"
+            )
+        print(f"{name:16s} " + ";  ".join(columns) + f" ({len(delays)} trials)")
 
 
 if __name__ == "__main__":

@@ -96,5 +96,7 @@ def test_as_a_navigation_method_it_learns_the_robot() -> None:
     robot = KinematicRobot(params=truth, position_noise=0.002, heading_noise=0.002)
     record = run_experiment("rls-increments", robot, robot, thesis_path(), geometry=X80PRO, clock=robot.clock)
     assert record.header.method == "rls-increments"
-    assert len(record.estimates) == len(record.segments)  # no duration gate: every segment counts
+    # The same duration gate as rls: the short re-aiming turns do not update it.
+    updated = [s for s in record.segments if s.estimate is not None]
+    assert updated and all(s.command.duration >= 0.25 for s in updated)
     assert record.estimates[-1][1].as_tuple() == pytest.approx(truth.as_tuple(), abs=0.02)

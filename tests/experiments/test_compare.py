@@ -138,10 +138,12 @@ def test_both_adaptive_variants_side_by_side(tmp_path: FilePath) -> None:
     both = compare(["cement"], ["open-loop", "rls", "rls-increments"], runs=3, seed=0, jobs=1)
     increments = both.result("cement", "rls-increments")
     assert len(increments.records) == 3 and not increments.failures
-    # It adapts: every segment updates its estimate (no duration gate), unlike the seed's rls.
-    record = increments.records[0]
-    assert all(s.estimate is not None for s in record.segments)
-    assert any(s.estimate is None for s in both.result("cement", "rls").records[0].segments)
+    # It adapts, on the same segments as the seed's rls (the same duration gate).
+    gated = [
+        [s.estimate is None for s in both.result("cement", m).records[0].segments]
+        for m in ("rls", "rls-increments")
+    ]
+    assert any(gated[1]) and not all(gated[1])
     open_loop = both.result("cement", "open-loop").measured["mean_position_error_m"]
     assert open_loop is not None and increments.measured["mean_position_error_m"].mean < open_loop.mean / 3  # type: ignore[union-attr]
     report = write_comparison(both, tmp_path, records=False)["report"].read_text()

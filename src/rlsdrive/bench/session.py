@@ -17,7 +17,7 @@ from collections.abc import Callable, Iterator
 from contextlib import ExitStack, contextmanager
 from dataclasses import dataclass, replace
 
-from rlsdrive.bench.config import BenchConfig, CompassConfig, PositioningConfig, SafetyConfig
+from rlsdrive.bench.config import BenchConfig, CompassConfig, PositioningConfig
 from rlsdrive.datatypes import Pose, RobotGeometry
 from rlsdrive.fakes.bench import FakeBench
 from rlsdrive.hw.i2c_compass import I2CCompass, open_i2c
@@ -158,7 +158,6 @@ def fake_config(bench: FakeBench, base: BenchConfig | None = None) -> BenchConfi
         robot=replace(base.robot, host="127.0.0.1", port=bench.x80.port),
         positioning=replace(base.positioning, device=bench.marvelmind_device),
         compass=replace(base.compass, transport="serial", device=bench.compass_device),
-        safety=base.safety if base.source != "<defaults>" else SafetyConfig(),
         source=f"fake bench ({bench.surface}, seed {bench.seed})",
     )
 

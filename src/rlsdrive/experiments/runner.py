@@ -35,6 +35,10 @@ def as_pose(reading: PoseLike) -> Pose:
     return reading if isinstance(reading, Pose) else Pose(reading.x, reading.y, reading.theta)
 
 
+GATED = (Method.RLS, Method.RLS_INCREMENTS)
+"""Methods whose estimator skips segments shorter than `ExperimentConfig.min_update_duration`."""
+
+
 def run_experiment(
     method: Method | str,
     drive: DriveBase,
@@ -173,9 +177,9 @@ def run_experiment(
                 velocity = measure_velocity(pose, after, duration, config.speed_measure)
                 update, estimate = "none", None
                 if estimator is not None:
-                    # The plain RLS needs the gate (its speeds divide by the duration); the robust one
-                    # weighs each sample by its information, the increments one by its length.
-                    if method is Method.RLS and duration < config.min_update_duration:
+                    # The plain RLS needs the gate: a 20 ms segment's speed, or increment, is mostly
+                    # noise. The robust one weighs each sample by its information instead.
+                    if method in GATED and duration < config.min_update_duration:
                         update = f"skipped: shorter than {config.min_update_duration} s"
                     else:
                         sample = MotionSample(planned.command.wheels, duration, velocity, pose, after)

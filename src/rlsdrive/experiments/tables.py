@@ -112,10 +112,13 @@ def adaptive_discussion(comparison: Comparison) -> list[str]:
         "`rls` (the seed) fits the parameters to the body speeds measured over each segment, "
         "displacement over duration, from a robot at rest at both ends; `rls-increments` (the "
         "appended paper) fits them to the pose increments themselves, projected on the midpoint "
-        "heading. The speeds divide the positioning noise by the segment's duration, so `rls` "
-        "must skip the short re-aiming turns (`--min-update-duration`); the increments weigh every "
-        "segment by its length and use them all. The midpoint heading is exact for the "
-        "turn-and-go segments (straight legs, turns on the spot) and degrades with curved ones.",
+        "heading. On turn-and-go segments (straight legs, turns on the spot) the two models are the "
+        "same equations scaled by the duration, and with the same duration gate "
+        "(`--min-update-duration`) they give the same estimates to three digits. Without the gate "
+        "both suffer from the 20 ms re-aiming turns, whose increments are mostly positioning and "
+        "compass noise; the increments would win where segments are long and the robot never "
+        "stops (no speed to measure at rest), the speeds where the motion curves (the midpoint "
+        "heading is a chord's, not an arc's).",
         "",
         "| floor | rls position [m] | rls-increments position [m] | rls orientation [deg] | "
         "rls-increments orientation [deg] |",

@@ -3,7 +3,7 @@
 Every `period` it polls the pose sensor's reading ages, its latched fault
 (a non-finite or implausible reading) and the robot link; a stale or
 missing reading, a sensor fault, a lost link, SIGINT or SIGTERM calls
-`X80DriveBase.halt(reason)`: zero velocity sent three times 20 ms apart, and
+`X80DriveBase.halt(reason)`: zero velocity sent three times at once and twice more, and
 a latch that only `rearm()` clears. Trips are kept with their time and
 reason.
 """

@@ -4,7 +4,8 @@ A thin transport around `x80_protocol`: it is handed (or opens) one UDP
 socket, says hello with the ACK packet, asks for the motor-sensor stream,
 ACKs every motor-sensor packet as the vendor driver does, re-sends the
 wheel command at `command_rate`, and stops on any error: zero velocity sent
-`stop_repeats` times, `stop_spacing` apart, in `finally`. Facts marked [L] in
+`stop_repeats` times at once and `stop_followups` times more, `stop_spacing`
+apart, in `finally`. Facts marked [L] in
 the hardware notes (wheel signs, how the board follows position targets) are
 settings.
 
@@ -79,8 +80,10 @@ class X80Settings:
         Wheel commands per second while driving, in Hz (<= 50).
     link_timeout : float
         No datagram from the robot for this long (s) means the link is lost.
-    stop_repeats, stop_spacing : int, float
-        A stop is zero velocity sent this many times, this far apart (s).
+    stop_repeats, stop_followups, stop_spacing : int, int, float
+        A stop is zero velocity sent `stop_repeats` times back to back (so
+        they are out at once, whatever the scheduling), then `stop_followups`
+        more, `stop_spacing` s apart.
     settle_timeout, settle_speed : float, int
         After a drive, wait at most `settle_timeout` s for both encoders to
         report at most `settle_speed` counts/s, so the pose is measured on a
@@ -101,6 +104,7 @@ class X80Settings:
     command_rate: float = 20.0
     link_timeout: float = 1.0
     stop_repeats: int = 3
+    stop_followups: int = 2
     stop_spacing: float = 0.02
     settle_timeout: float = 1.0
     settle_speed: int = 2
@@ -109,12 +113,20 @@ class X80Settings:
     def __post_init__(self) -> None:
         if not 0.0 < self.command_rate <= 50.0:
             raise ValueError(f"command_rate must be in (0, 50] Hz, got {self.command_rate!r}")
-        if self.stop_repeats < 1 or not 0.0 <= self.stop_spacing <= 0.05:
-            raise ValueError("stop_repeats must be >= 1 and stop_spacing within [0, 0.05] s")
+        if self.stop_repeats < 1 or self.stop_followups < 0 or not 0.0 <= self.stop_spacing <= 0.05:
+            raise ValueError(
+                "stop_repeats must be >= 1, stop_followups >= 0, stop_spacing within [0, 0.05] s"
+            )
         if self.command_mode not in ("position", "velocity"):
             raise ValueError(f"command_mode must be 'position' or 'velocity', got {self.command_mode!r}")
         if not 0.05 <= self.position_horizon <= 1.0:
             raise ValueError(f"position_horizon must be within [0.05, 1] s, got {self.position_horizon!r}")
+        if not 0.0 <= self.position_ramp <= 1.0:
+            raise ValueError(f"position_ramp must be within [0, 1] s, got {self.position_ramp!r}")
+        if self.position_pid is not None and len(self.position_pid) != 3:
+            raise ValueError(f"position_pid must be (Kp, Kd, Ki x 100), got {self.position_pid!r}")
+        if self.settle_speed < 0:
+            raise ValueError(f"settle_speed must be >= 0 counts/s, got {self.settle_speed!r}")
 
 
 class X80DriveBase:
@@ -228,8 +240,8 @@ class X80DriveBase:
         def share(t: float) -> float:
             """Distance planned by time t, in units of (speed x 1 s)."""
             cruise = duration - ramp
-            if t <= cruise:
-                return peak * t
+            if t <= cruise or ramp == 0.0:
+                return peak * min(t, duration)
             s = min(t, duration) - cruise
             return peak * (cruise + s - s * s / (2.0 * ramp))
 
@@ -311,11 +323,14 @@ class X80DriveBase:
             self.halted = None
 
     def stop(self) -> None:
-        """Zero velocity on both wheels, sent `stop_repeats` times `stop_spacing` apart."""
-        for k in range(self.settings.stop_repeats):
-            if k:
-                self._sleep(self.settings.stop_spacing)
-            self._send(x80.velocity_all(0, 0))
+        """Zero velocity on both wheels: `stop_repeats` datagrams at once, then `stop_followups`
+        more, `stop_spacing` apart (against a burst of losses)."""
+        stop = x80.velocity_all(0, 0)
+        for _ in range(self.settings.stop_repeats):
+            self._send(stop)
+        for _ in range(self.settings.stop_followups):
+            self._sleep(self.settings.stop_spacing)
+            self._send(stop)
 
     def close(self) -> None:
         """Stop, suspend both drive channels, close the socket (if ours)."""
