@@ -10,8 +10,10 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from contextlib import ExitStack
 from dataclasses import dataclass
+from typing import Any
 
 from rlsdrive.bench.config import BenchConfig
 from rlsdrive.bench.session import open_compass, open_position
@@ -49,18 +51,27 @@ def _check_robot(config: BenchConfig, duration: float) -> DeviceReport:
         return DeviceReport(name, False, f"no answer: {error}")
 
 
+def _listen(
+    poll: Callable[[], None], latest: Callable[[], object | None], duration: float
+) -> tuple[int, Any]:
+    """Poll for `duration` s: the number of new readings and the last one (None if none)."""
+    readings, last = 0, None
+    start = time.monotonic()
+    while time.monotonic() - start < duration:
+        poll()
+        reading = latest()
+        if reading is not None and reading is not last:
+            readings, last = readings + 1, reading
+        time.sleep(0.005)
+    return readings, last
+
+
 def _check_position(config: BenchConfig, duration: float) -> DeviceReport:
     name = f"Marvelmind {config.positioning.device}"
     try:
         with ExitStack() as stack:
             sensor = open_position(config.positioning, stack)
-            readings, last = 0, None
-            start = time.monotonic()
-            while time.monotonic() - start < duration:
-                sensor.poll()
-                if sensor.latest is not None and sensor.latest is not last:
-                    readings, last = readings + 1, sensor.latest
-                time.sleep(0.005)
+            readings, last = _listen(sensor.poll, lambda: sensor.latest, duration)
             if last is None:
                 return DeviceReport(
                     name, False, f"no valid position in {duration:g} s ({sensor.invalid} invalid)"
@@ -83,13 +94,7 @@ def _check_compass(config: BenchConfig, duration: float) -> DeviceReport:
     try:
         with ExitStack() as stack:
             compass = open_compass(c, stack)
-            readings, last = 0, None
-            start = time.monotonic()
-            while time.monotonic() - start < duration:
-                compass.poll()
-                if compass.latest is not None and compass.latest is not last:
-                    readings, last = readings + 1, compass.latest
-                time.sleep(0.005)
+            readings, last = _listen(compass.poll, lambda: compass.latest, duration)
             if last is None:
                 return DeviceReport(
                     name, False, f"no valid heading in {duration:g} s ({compass.rejected} rejected)"

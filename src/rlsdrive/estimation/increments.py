@@ -27,8 +27,8 @@ import numpy as np
 
 from rlsdrive.angles import wrap_angle
 from rlsdrive.datatypes import KinematicParams, MotionSample, Pose, RobotGeometry, WheelSpeeds
-from rlsdrive.estimation.kinematic_rls import params_from_weights
-from rlsdrive.estimation.rls import FloatArray, RecursiveLeastSquares
+from rlsdrive.estimation.kinematic_rls import KinematicRLS, params_from_weights
+from rlsdrive.estimation.rls import FloatArray
 
 __all__ = ["IncrementRLS", "batch_increment_fit", "increment_regressors"]
 
@@ -58,8 +58,11 @@ def _increments(
     return increment_regressors(sample.wheels, sample.duration, sample.before, sample.after, geometry)
 
 
-class IncrementRLS:
+class IncrementRLS(KinematicRLS):
     """Online estimate of {alpha, beta, gamma, psi} from measured pose increments.
+
+    The two estimators, the parameters and their covariances are those of
+    `KinematicRLS`; only what they are fed differs.
 
     Parameters
     ----------
@@ -80,15 +83,7 @@ class IncrementRLS:
         delta: float = 1.0,
         initial: KinematicParams | None = None,
     ) -> None:
-        start = initial or KinematicParams.nominal()
-        self._geometry = geometry
-        self._linear = RecursiveLeastSquares([start.alpha, start.beta], lam, delta)
-        self._angular = RecursiveLeastSquares([start.gamma, -start.psi], lam, delta)
-
-    @property
-    def params(self) -> KinematicParams:
-        """The current estimate."""
-        return params_from_weights(self._linear.w, self._angular.w)
+        super().__init__(geometry, lam, delta, initial)
 
     @property
     def c1_c2(self) -> tuple[FloatArray, FloatArray]:
