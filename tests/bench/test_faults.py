@@ -98,10 +98,10 @@ def test_a_run_completes_on_corrupted_sensor_streams(session: BenchSession, tmp_
     assert fake is not None
     fake.position_fault = fake.compass_fault = "corrupt"
     trips = len(session.watchdog.trips)
-    rejected = session.sensor.position._parser.rejected
+    written = dict(fake.corrupted)
     record = run_experiment("rls", session.drive, session.sensor, LEG, truth=session.truth)
     assert record.end == "completed"
-    assert session.sensor.position._parser.rejected > rejected
+    assert all(fake.corrupted[name] > written[name] for name in written)  # both streams were corrupted
     assert session.sensor.compass.rejected > 0
     # No corrupted message got through as a reading (it would be implausible or not finite).
     assert not [reason for _, reason in session.watchdog.trips[trips:] if "stale" not in reason]

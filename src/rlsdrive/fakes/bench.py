@@ -86,6 +86,7 @@ class FakeBench:
         self.compass_fault: str | None = None
         self._noise = (position_noise, heading_noise)
         self.corrupt_rate = 0.125
+        self.corrupted = {"position": 0, "compass": 0}  # messages written corrupted
         # One generator per writer thread: what each writes does not depend on the other's timing.
         self._rngs = {"position": random.Random(seed), "compass": random.Random(seed + 1)}
         self._counts = [0.0, 0.0]  # left, right wheel angle in counts
@@ -125,7 +126,7 @@ class FakeBench:
             plant.place(pose)
 
     def _faulty(
-        self, fault: str | None, message: bytes, last: bytes | None, rng: random.Random
+        self, fault: str | None, message: bytes, last: bytes | None, rng: random.Random, stream: str
     ) -> bytes | None:
         """The message a sensor with `fault` writes instead of `message` (None: nothing)."""
         if fault not in self.FAULTS:
@@ -135,6 +136,7 @@ class FakeBench:
         if fault == "frozen":
             return last if last is not None else message
         if fault == "corrupt" and rng.random() < self.corrupt_rate:
+            self.corrupted[stream] += 1
             i = rng.randrange(len(message))
             noise = bytes(rng.randrange(256) for _ in range(3))
             return message[:i] + bytes((message[i] ^ 0x10,)) + message[i + 1 :] + noise
@@ -186,7 +188,7 @@ class FakeBench:
             stamp += round(period * 1000)
             payload = struct.pack("<I3iBBH2x", stamp, round(x * 1000), round(y * 1000), 0, 0x02, 1, 0)
             packet = mm.encode_packet(mm.CODE_POSITION_MM, payload)
-            message = self._faulty(self.position_fault, packet, last, rng)
+            message = self._faulty(self.position_fault, packet, last, rng, "position")
             if message is not None:
                 os.write(master, message)
                 last = message if self.position_fault != "corrupt" else last
@@ -210,7 +212,7 @@ class FakeBench:
                 x = round((0.25 * math.cos(math.radians(heading)) + self.hard_iron[0]) * lsb)
                 y = round((0.25 * math.sin(math.radians(heading)) + self.hard_iron[1]) * lsb)
                 line = f"M {x} {-200} {y}"
-            message = self._faulty(self.compass_fault, f"{line}\r\n".encode("ascii"), last, rng)
+            message = self._faulty(self.compass_fault, f"{line}\r\n".encode("ascii"), last, rng, "compass")
             if message is not None:
                 os.write(master, message)
                 last = message if self.compass_fault != "corrupt" else last
