@@ -157,8 +157,7 @@ def _result(
     cg_ccw: tuple[float, float],
     leg_scale: float = 1.0,
 ) -> UmbmarkResult:
-    c_l = 2.0 / (e_d + 1.0)
-    c_r = 2.0 / (1.0 / e_d + 1.0)
+    c_l, c_r = _diameter_corrections(e_d)
     return UmbmarkResult(
         alpha=alpha,
         beta=beta,
@@ -175,11 +174,15 @@ def _result(
     )
 
 
+def _diameter_corrections(e_d: float) -> tuple[float, float]:
+    """c_L = 2 / (E_d + 1), c_R = 2 / (1/E_d + 1)."""
+    return 2.0 / (e_d + 1.0), 2.0 / (1.0 / e_d + 1.0)
+
+
 def _true_params(e_d: float, e_b: float, scale: float) -> KinematicParams:
     # Wheels D_R = D 2E_d/(E_d+1), D_L = D 2/(E_d+1), both scaled by `scale`; turns
     # by (pi/2)/E_b for a commanded quarter turn: gamma = c_R/E_b, psi = c_L/E_b.
-    c_l = 2.0 / (e_d + 1.0)
-    c_r = 2.0 / (1.0 / e_d + 1.0)
+    c_l, c_r = _diameter_corrections(e_d)
     return KinematicParams(scale * c_r, scale * c_l, c_r / e_b, c_l / e_b)
 
 

@@ -132,6 +132,29 @@ def _config(args: argparse.Namespace) -> ExperimentConfig:
         raise UsageError(str(error)) from None
 
 
+def _add_floors_and_methods(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--surfaces",
+        type=_surfaces,
+        default=["carpet", "cement", "plywood"],
+        help="comma-separated floors (default: carpet,cement,plywood)",
+    )
+    parser.add_argument(
+        "--methods",
+        type=_methods,
+        default=["open-loop", "umbmark", "feedback", "rls", "rls-robust"],
+        help="comma-separated methods (default: open-loop,umbmark,feedback,rls,rls-robust)",
+    )
+
+
+def _add_comparison_outputs(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--out", type=FilePath, default=None, help="output folder (default: runs/<timestamp>)"
+    )
+    parser.add_argument("--json", type=FilePath, default=None, help="also write results.json here")
+    parser.add_argument("--no-records", action="store_true", help="do not write one record file per run")
+
+
 def _add_umbmark_square_arguments(parser: argparse.ArgumentParser, fake: bool = False) -> None:
     side, runs = (1.0, 2) if fake else (4.0, 5)
     group = parser.add_argument_group("UMBmark squares on a bench")
@@ -387,18 +410,7 @@ def _build_parser() -> _Parser:
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     compare = commands.add_parser("compare", help="the seed's comparison on the simulated robot")
-    compare.add_argument(
-        "--surfaces",
-        type=_surfaces,
-        default=["carpet", "cement", "plywood"],
-        help="comma-separated floors (default: carpet,cement,plywood)",
-    )
-    compare.add_argument(
-        "--methods",
-        type=_methods,
-        default=["open-loop", "umbmark", "feedback", "rls", "rls-robust"],
-        help="comma-separated methods (default: open-loop,umbmark,feedback,rls,rls-robust)",
-    )
+    _add_floors_and_methods(compare)
     compare.add_argument(
         "--runs",
         type=_positive_int,
@@ -414,14 +426,10 @@ def _build_parser() -> _Parser:
     _add_umbmark_square_arguments(compare)
     compare.add_argument("--seed", type=int, default=0, help="seed of run 0; run k uses seed+k (default: 0)")
     compare.add_argument("--path", type=_path, default=None, help="built-in path name or .csv/.toml file")
-    compare.add_argument(
-        "--out", type=FilePath, default=None, help="output folder (default: runs/<timestamp>)"
-    )
-    compare.add_argument("--json", type=FilePath, default=None, help="also write results.json here")
+    _add_comparison_outputs(compare)
     compare.add_argument(
         "--jobs", type=_positive_int, default=None, help="worker processes (default: all CPUs)"
     )
-    compare.add_argument("--no-records", action="store_true", help="do not write one record file per run")
     compare.add_argument(
         "--umbmark-correction",
         choices=("exact", "first-order"),
@@ -448,23 +456,10 @@ def _build_parser() -> _Parser:
         "bench", help="the comparison through the hardware drivers, on the fake bench"
     )
     bench.add_argument("--fake", action="store_true", help="the loopback fakes around a simulated robot")
-    bench.add_argument(
-        "--surfaces",
-        type=_surfaces,
-        default=["carpet", "cement", "plywood"],
-        help="comma-separated floors (default: carpet,cement,plywood)",
-    )
-    bench.add_argument(
-        "--methods",
-        type=_methods,
-        default=["open-loop", "umbmark", "feedback", "rls", "rls-robust"],
-        help="comma-separated methods (default: open-loop,umbmark,feedback,rls,rls-robust)",
-    )
+    _add_floors_and_methods(bench)
     bench.add_argument("--runs", type=_positive_int, default=1, help="runs per method and floor (default: 1)")
     bench.add_argument("--path", type=_path, default=None, help="built-in path name or .csv/.toml file")
-    bench.add_argument("--out", type=FilePath, default=None, help="output folder (default: runs/<timestamp>)")
-    bench.add_argument("--json", type=FilePath, default=None, help="also write results.json here")
-    bench.add_argument("--no-records", action="store_true", help="do not write one record file per run")
+    _add_comparison_outputs(bench)
     bench.add_argument("--seed", type=int, default=0, help="seed of the simulated robot (default: 0)")
     _add_umbmark_square_arguments(bench, fake=True)
     _add_config_arguments(bench)

@@ -119,11 +119,16 @@ class PaperRun:
     estimate: KinematicParams
 
 
-def paper_run(settings: PaperSettings, seed: int, adapt: bool) -> PaperRun:
-    """One run of the scenario, with or without adaptation."""
+def paper_run(
+    settings: PaperSettings,
+    seed: int,
+    adapt: bool,
+    robot: tuple[KinematicParams, RobotGeometry] | None = None,
+) -> PaperRun:
+    """One run of the scenario, with or without adaptation (`robot`: `true_robot(settings)`, by default)."""
     rng = np.random.default_rng(seed)
     geometry = settings.geometry
-    truth, true_geometry = true_robot(settings)
+    truth, true_geometry = robot or true_robot(settings)
     estimator = IncrementRLS(geometry, settings.lam, settings.delta) if adapt else None
     params = KinematicParams.nominal()
     points = settings.via_points
@@ -176,8 +181,9 @@ def reproduce(settings: PaperSettings | None = None, runs: int = 1000, seed: int
     if runs < 1:
         raise ValueError(f"runs must be >= 1, got {runs}")
     settings = settings or PaperSettings()
-    without = tuple(paper_run(settings, seed + k, adapt=False) for k in range(runs))
-    adapted = tuple(paper_run(settings, seed + k, adapt=True) for k in range(runs))
+    robot = true_robot(settings)
+    without = tuple(paper_run(settings, seed + k, False, robot) for k in range(runs))
+    adapted = tuple(paper_run(settings, seed + k, True, robot) for k in range(runs))
     desired = 0.5 * settings.mass * (settings.step / settings.dt) ** 2
     return PaperResult(
         settings,

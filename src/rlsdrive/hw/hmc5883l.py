@@ -24,6 +24,7 @@ __all__ = [
     "decode_sample",
     "hard_iron_calibration",
     "heading",
+    "sample_from_counts",
     "setup_writes",
 ]
 
@@ -68,12 +69,13 @@ def decode_sample(data: bytes, gain: int = 1) -> MagneticSample:
     if len(data) != 6:
         raise ValueError(f"expected the 6 data bytes, got {len(data)}")
     x, z, y = struct.unpack(">3h", data)
+    return sample_from_counts(x, y, z, gain)
+
+
+def sample_from_counts(x: int, y: int, z: int, gain: int = 1) -> MagneticSample:
+    """Raw counts of the three axes at a gain setting, in gauss (None where -4096: overflow)."""
     lsb = GAINS[gain]
-
-    def scale(counts: int) -> float | None:
-        return None if counts == OVERFLOW else counts / lsb
-
-    return MagneticSample(scale(x), scale(y), scale(z))
+    return MagneticSample(*(None if c == OVERFLOW else c / lsb for c in (x, y, z)))
 
 
 @dataclass(frozen=True, slots=True)

@@ -260,9 +260,7 @@ class CompassBridge(HeadingSource):
                 return math.radians(float(fields[1]))
             if len(fields) == 4 and fields[0] == "M":
                 x, z, y = (int(v) for v in fields[1:])
-                sample = hmc5883l.MagneticSample(
-                    *(None if c == hmc5883l.OVERFLOW else c / hmc5883l.GAINS[self._gain] for c in (x, y, z))
-                )
+                sample = hmc5883l.sample_from_counts(x, y, z, self._gain)
                 if sample.overflow:
                     return None
                 self.last_sample = sample
