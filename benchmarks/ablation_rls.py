@@ -15,10 +15,10 @@ import argparse
 
 import numpy as np
 
-from rlsdrive.experiments.config import ExperimentConfig
-from rlsdrive.experiments.metrics import evaluate
-from rlsdrive.experiments.runner import SegmentTooLongError
-from rlsdrive.experiments.simulate import simulate
+from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.analysis.metrics import evaluate
+from rlsdrive.run.runner import SegmentTooLongError
+from rlsdrive.run.simulate import simulate
 
 VARIANTS = {
     "signed, gate 0.25 s (default)": ExperimentConfig(),

@@ -3,7 +3,7 @@
     .venv/bin/python benchmarks/ablation_robust.py [--updates 72000]
 
 For every variant: the first violation in each hour-long scenario
-(`rlsdrive.estimation.scenarios`), and the median number of updates to
+(`rlsdrive.studies.scenarios`), and the median number of updates to
 recover within 5 % after a -20 % step of the right wheel's radius.
 """
 
@@ -16,7 +16,7 @@ from dataclasses import replace
 from rlsdrive.datatypes import X80PRO
 from rlsdrive.estimation.kinematic_rls import KinematicRLS
 from rlsdrive.estimation.robust import RobustKinematicRLS, RobustSettings
-from rlsdrive.estimation.scenarios import SCENARIOS, health_violations, recovery_updates
+from rlsdrive.studies.scenarios import SCENARIOS, health_violations, recovery_updates
 
 REMEDIES = ("directional", "bounded", "outliers", "projection", "change_detection")
 

@@ -9,7 +9,7 @@ import argparse
 import statistics
 import time
 
-from rlsdrive.experiments.simulate import simulate
+from rlsdrive.run.simulate import simulate
 
 
 def main() -> None:

@@ -3,7 +3,7 @@
     .venv/bin/python benchmarks/step_change.py [--out runs/step_change.png]
 
 Turn-and-go samples (1 s segments, the scenario noise of
-`rlsdrive.estimation.scenarios`), 400 updates on the old floor, then alpha
+`rlsdrive.studies.scenarios`), 400 updates on the old floor, then alpha
 and gamma drop by 20 %. Prints the updates each estimator needs to be back
 within 5 % and draws alpha over the updates.
 """
@@ -23,7 +23,7 @@ from matplotlib.figure import Figure
 from rlsdrive.datatypes import X80PRO, BodyVelocity, KinematicParams, MotionSample, WheelSpeeds
 from rlsdrive.estimation.kinematic_rls import KinematicRLS
 from rlsdrive.estimation.robust import RobustKinematicRLS
-from rlsdrive.estimation.scenarios import SIGMA_ANGULAR, SIGMA_LINEAR, TRUE_PARAMS, recovery_updates
+from rlsdrive.studies.scenarios import SIGMA_ANGULAR, SIGMA_LINEAR, TRUE_PARAMS, recovery_updates
 from rlsdrive.kinematics import body_velocity
 
 

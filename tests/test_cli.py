@@ -138,7 +138,7 @@ def test_settings_reach_the_record(tmp_path: FilePath) -> None:
         str(tmp_path),
     ]
     assert main(argv) == 0
-    from rlsdrive.experiments.record import RunRecord
+    from rlsdrive.run.record import RunRecord
 
     config = RunRecord.load(tmp_path / "record.jsonl").header.config
     assert (config.lam, str(config.speed_measure), config.min_update_duration) == (0.95, "unsigned", 0.4)

@@ -4,7 +4,7 @@ from pathlib import Path as FilePath
 
 import pytest
 
-from rlsdrive.sim.models import SURFACES, Surface, load_calibration
+from rlsdrive.sim.models import surfaces, Surface, load_calibration
 
 ROOT = FilePath(__file__).parent.parent
 SIMULATION = (ROOT / "docs" / "simulation.md").read_text()
@@ -25,9 +25,9 @@ def test_simulation_doc_gives_the_stored_calibration(surface: str) -> None:
 
 def test_simulation_doc_lists_every_preset() -> None:
     header = next(line for line in SIMULATION.splitlines() if line.startswith("| parameter |"))
-    uniform = [name for name, floor in SURFACES.items() if isinstance(floor, Surface)]
+    uniform = [name for name, floor in surfaces().items() if isinstance(floor, Surface)]
     assert [c.strip() for c in header.strip("|").split("|")[1:]] == uniform
-    for name in SURFACES:
+    for name in surfaces():
         assert f"`{name}`" in SIMULATION
 
 

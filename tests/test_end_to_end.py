@@ -2,7 +2,7 @@
 
 import pytest
 
-from rlsdrive.experiments.compare import compare
+from rlsdrive.studies.comparison import compare
 
 # Position errors at least halved, orientation errors cut by at least 30 %.
 MARGINS = {

@@ -6,7 +6,7 @@ navigation baselines it is compared with, and a physical simulator of the
 Dr Robot X80Pro on carpet, cement and plywood.
 """
 
-from rlsdrive.control.turn_and_go import Method
+from rlsdrive.analysis.metrics import ErrorMetrics, RunMetrics, evaluate
 from rlsdrive.datatypes import (
     X80PRO,
     BodyVelocity,
@@ -18,11 +18,11 @@ from rlsdrive.datatypes import (
     RobotGeometry,
     WheelSpeeds,
 )
-from rlsdrive.experiments.config import ExperimentConfig
-from rlsdrive.experiments.metrics import ErrorMetrics, RunMetrics, evaluate
-from rlsdrive.experiments.record import RunRecord
-from rlsdrive.experiments.runner import run_experiment
 from rlsdrive.paths import Path, load_path, thesis_path
+from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.run.methods import Method
+from rlsdrive.run.record import RunRecord
+from rlsdrive.run.runner import run_experiment
 
 __version__ = "0.1.0"
 

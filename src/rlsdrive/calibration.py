@@ -29,14 +29,79 @@ import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from enum import StrEnum
+from typing import Any
 
 import numpy as np
 from scipy.optimize import least_squares
 
+from rlsdrive import checks
 from rlsdrive.datatypes import BodyVelocity, KinematicParams, Pose, RobotGeometry
 from rlsdrive.kinematics import body_velocity, integrate_pose, wheel_speeds
 
-__all__ = ["UmbmarkResult", "leg_lengths", "square_corners", "umbmark_correction", "umbmark_exact"]
+__all__ = [
+    "CORRECTIONS",
+    "DIRECTIONS",
+    "Correction",
+    "SquareRun",
+    "UmbmarkRecord",
+    "UmbmarkResult",
+    "UmbmarkSettings",
+    "leg_lengths",
+    "square_corners",
+    "umbmark_correction",
+    "umbmark_exact",
+]
+
+DIRECTIONS = ("cw", "ccw")
+
+
+class Correction(StrEnum):
+    """How the squares are solved: exactly (`umbmark_exact`) or with the first-order formulas."""
+
+    EXACT = "exact"
+    FIRST_ORDER = "first-order"
+
+
+CORRECTIONS = tuple(Correction)
+
+
+@dataclass(frozen=True, slots=True)
+class UmbmarkSettings:
+    """The procedure's settings (defaults: Borenstein & Feng's 4 m, 5 + 5 runs, slow).
+
+    Attributes
+    ----------
+    side : float
+        L, in m.
+    runs : int
+        Runs per direction.
+    linear_speed : float
+        Speed on the legs, in m/s.
+    angular_speed : float
+        Turning rate at the corners, in rad/s.
+    correction : str
+        ``"exact"`` (default): `umbmark_exact` with the measured legs;
+        ``"first-order"``: Borenstein & Feng's formulas with the nominal side.
+    """
+
+    side: float = 4.0
+    runs: int = 5
+    linear_speed: float = 0.2
+    angular_speed: float = math.pi / 4
+    correction: Correction = Correction.EXACT
+
+    def __post_init__(self) -> None:
+        checks.positive("UmbmarkSettings", "side", self.side, "m")
+        checks.positive("UmbmarkSettings", "linear_speed", self.linear_speed, "m/s")
+        checks.positive("UmbmarkSettings", "angular_speed", self.angular_speed, "rad/s")
+        if self.runs < 1:
+            raise ValueError(f"UmbmarkSettings.runs must be >= 1, got {self.runs!r}")
+        if self.correction not in CORRECTIONS:
+            raise ValueError(
+                f"UmbmarkSettings.correction must be one of {', '.join(CORRECTIONS)}, got {self.correction!r}"
+            )
+        object.__setattr__(self, "correction", Correction(self.correction))
 
 
 @dataclass(frozen=True, slots=True)
@@ -324,3 +389,76 @@ def umbmark_exact(
     beta = 2.0 * math.asin(chord)
     alpha = 0.5 * math.pi - 0.5 * math.pi / e_b
     return _result(alpha, beta, radius, e_d, e_b, first.cg_cw, first.cg_ccw, scale)
+
+
+@dataclass(frozen=True, slots=True)
+class SquareRun:
+    """One square: measured start and end, end-position error (m, start frame), legs (m)."""
+
+    direction: str
+    index: int
+    start: Pose
+    end: Pose
+    error: tuple[float, float]
+    legs: tuple[float, ...] = ()
+
+
+@dataclass(frozen=True, slots=True)
+class UmbmarkRecord:
+    """All squares of one procedure and the correction they give.
+
+    ``result`` is the correction of ``settings.correction``; ``first_order``
+    is Borenstein & Feng's, kept for reference (the same when that is the
+    setting). ``seed`` is the simulator's seed (None on a real robot).
+    """
+
+    settings: UmbmarkSettings
+    params: KinematicParams
+    runs: tuple[SquareRun, ...]
+    result: UmbmarkResult
+    first_order: UmbmarkResult
+    seed: int | None = None
+
+    def errors(self, direction: str) -> list[tuple[float, float]]:
+        """End-position errors of one direction."""
+        return [r.error for r in self.runs if r.direction == direction]
+
+    @property
+    def leg_length(self) -> float | None:
+        """Mean measured leg length, in m (None when no run measured its legs)."""
+        legs = [leg for r in self.runs for leg in r.legs]
+        return sum(legs) / len(legs) if legs else None
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form (see docs/calibration.md)."""
+        r = self.result
+        data: dict[str, Any] = {} if self.seed is None else {"seed": self.seed}
+        return data | {
+            "settings": {
+                "side_m": self.settings.side,
+                "runs": self.settings.runs,
+                "linear_speed_m_s": self.settings.linear_speed,
+                "angular_speed_rad_s": self.settings.angular_speed,
+                "correction": str(self.settings.correction),
+            },
+            "driven_with": self.params.to_dict(),
+            "errors_m": {d: [list(e) for e in self.errors(d)] for d in DIRECTIONS},
+            "leg_length_m": self.leg_length,
+            "leg_scale": r.leg_scale,
+            "alpha_rad": r.alpha,
+            "beta_rad": r.beta,
+            "radius_m": None if math.isinf(r.radius) else r.radius,
+            "e_d": r.e_d,
+            "e_b": r.e_b,
+            "c_l": r.c_l,
+            "c_r": r.c_r,
+            "e_max_syst_m": r.e_max_syst,
+            "cg_cw_m": list(r.cg_cw),
+            "cg_ccw_m": list(r.cg_ccw),
+            "params": r.params.to_dict(),
+            "first_order": {
+                "e_d": self.first_order.e_d,
+                "e_b": self.first_order.e_b,
+                "params": self.first_order.params.to_dict(),
+            },
+        }

@@ -10,8 +10,11 @@ import math
 from dataclasses import dataclass
 
 from rlsdrive.angles import wrap_angle
+from rlsdrive.checks import finite, positive
 
 __all__ = [
+    "GRAVITY",
+    "PLAUSIBLE_PARAMS",
     "X80PRO",
     "BodyVelocity",
     "DriveCommand",
@@ -24,15 +27,13 @@ __all__ = [
 ]
 
 
-def _finite(owner: str, name: str, value: float, unit: str) -> None:
-    if not math.isfinite(value):
-        raise ValueError(f"{owner}.{name} must be finite, got {value!r} {unit}")
+GRAVITY = 9.81
+"""Standard gravity, in m/s^2."""
 
-
-def _positive(owner: str, name: str, value: float, unit: str) -> None:
-    _finite(owner, name, value, unit)
-    if value <= 0.0:
-        raise ValueError(f"{owner}.{name} must be > 0, got {value!r} {unit}")
+PLAUSIBLE_PARAMS = (0.5, 1.5)
+"""The range in which each of alpha, beta, gamma, psi is physically plausible (a wheel
+that rolls at half or one and a half times its nominal rim speed): the navigator's guard
+and the robust estimator's projection both keep to it."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -49,8 +50,8 @@ class Point:
     y: float
 
     def __post_init__(self) -> None:
-        _finite("Point", "x", self.x, "m")
-        _finite("Point", "y", self.y, "m")
+        finite("Point", "x", self.x, "m")
+        finite("Point", "y", self.y, "m")
 
     def distance_to(self, other: Point) -> float:
         """Euclidean distance to `other`, in m."""
@@ -78,9 +79,9 @@ class Pose:
     theta: float
 
     def __post_init__(self) -> None:
-        _finite("Pose", "x", self.x, "m")
-        _finite("Pose", "y", self.y, "m")
-        _finite("Pose", "theta", self.theta, "rad")
+        finite("Pose", "x", self.x, "m")
+        finite("Pose", "y", self.y, "m")
+        finite("Pose", "theta", self.theta, "rad")
         object.__setattr__(self, "theta", wrap_angle(self.theta))
 
     @property
@@ -103,8 +104,8 @@ class WheelSpeeds:
     left: float
 
     def __post_init__(self) -> None:
-        _finite("WheelSpeeds", "right", self.right, "rad/s")
-        _finite("WheelSpeeds", "left", self.left, "rad/s")
+        finite("WheelSpeeds", "right", self.right, "rad/s")
+        finite("WheelSpeeds", "left", self.left, "rad/s")
 
     @property
     def largest(self) -> float:
@@ -128,8 +129,8 @@ class BodyVelocity:
     angular: float
 
     def __post_init__(self) -> None:
-        _finite("BodyVelocity", "linear", self.linear, "m/s")
-        _finite("BodyVelocity", "angular", self.angular, "rad/s")
+        finite("BodyVelocity", "linear", self.linear, "m/s")
+        finite("BodyVelocity", "angular", self.angular, "rad/s")
 
 
 @dataclass(frozen=True, slots=True)
@@ -148,7 +149,7 @@ class DriveCommand:
     duration: float
 
     def __post_init__(self) -> None:
-        _positive("DriveCommand", "duration", self.duration, "s")
+        positive("DriveCommand", "duration", self.duration, "s")
 
 
 @dataclass(frozen=True, slots=True)
@@ -174,11 +175,11 @@ class RobotGeometry:
     mass: float
 
     def __post_init__(self) -> None:
-        _positive("RobotGeometry", "wheel_radius_right", self.wheel_radius_right, "m")
-        _positive("RobotGeometry", "wheel_radius_left", self.wheel_radius_left, "m")
-        _positive("RobotGeometry", "wheelbase", self.wheelbase, "m")
-        _positive("RobotGeometry", "max_wheel_speed", self.max_wheel_speed, "rad/s")
-        _positive("RobotGeometry", "mass", self.mass, "kg")
+        positive("RobotGeometry", "wheel_radius_right", self.wheel_radius_right, "m")
+        positive("RobotGeometry", "wheel_radius_left", self.wheel_radius_left, "m")
+        positive("RobotGeometry", "wheelbase", self.wheelbase, "m")
+        positive("RobotGeometry", "max_wheel_speed", self.max_wheel_speed, "rad/s")
+        positive("RobotGeometry", "mass", self.mass, "kg")
 
     @property
     def wheel_radius(self) -> float:
@@ -217,7 +218,7 @@ class KinematicParams:
 
     def __post_init__(self) -> None:
         for name in ("alpha", "beta", "gamma", "psi"):
-            _finite("KinematicParams", name, getattr(self, name), "(dimensionless)")
+            finite("KinematicParams", name, getattr(self, name))
 
     @classmethod
     def nominal(cls) -> KinematicParams:
@@ -227,6 +228,24 @@ class KinematicParams:
     def as_tuple(self) -> tuple[float, float, float, float]:
         """(alpha, beta, gamma, psi)."""
         return (self.alpha, self.beta, self.gamma, self.psi)
+
+    def to_dict(self) -> dict[str, float]:
+        """``{"alpha": ..., "beta": ..., "gamma": ..., "psi": ...}`` (the form of every file)."""
+        return {"alpha": self.alpha, "beta": self.beta, "gamma": self.gamma, "psi": self.psi}
+
+    @classmethod
+    def from_dict(cls, data: object) -> KinematicParams:
+        """Inverse of `to_dict`; anything else (a list, a missing key, a string) raises `ValueError`."""
+        if not isinstance(data, dict):
+            raise ValueError(f"kinematic parameters must be a table of alpha, beta, gamma, psi, got {data!r}")
+        names = ("alpha", "beta", "gamma", "psi")
+        missing = [n for n in names if n not in data]
+        if missing:
+            raise ValueError(f"kinematic parameters lack {', '.join(missing)}")
+        values = [data[n] for n in names]
+        if not all(isinstance(v, int | float) and not isinstance(v, bool) for v in values):
+            raise ValueError(f"kinematic parameters must be numbers, got {values!r}")
+        return cls(*(float(v) for v in values))
 
 
 @dataclass(frozen=True, slots=True)
@@ -253,4 +272,4 @@ class MotionSample:
     after: Pose | None = None
 
     def __post_init__(self) -> None:
-        _positive("MotionSample", "duration", self.duration, "s")
+        positive("MotionSample", "duration", self.duration, "s")

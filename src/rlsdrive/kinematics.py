@@ -18,8 +18,10 @@ from rlsdrive.datatypes import BodyVelocity, KinematicParams, Pose, RobotGeometr
 
 __all__ = [
     "SingularKinematicsError",
+    "arc_displacement",
     "body_velocity",
     "integrate_pose",
+    "rim_speeds",
     "saturate",
     "wheel_speeds",
 ]
@@ -33,6 +35,11 @@ _SMALL_TURN = 1e-9
 
 class SingularKinematicsError(ValueError):
     """The inverse kinematics has no unique solution (alpha*psi + beta*gamma ~ 0)."""
+
+
+def rim_speeds(wheels: WheelSpeeds, geometry: RobotGeometry) -> tuple[float, float]:
+    """Nominal rim speeds (r_R phi_R, r_L phi_L) of the two wheels, in m/s."""
+    return geometry.wheel_radius_right * wheels.right, geometry.wheel_radius_left * wheels.left
 
 
 def body_velocity(
@@ -57,8 +64,7 @@ def body_velocity(
         V in m/s and thetadot in rad/s.
     """
     p = params or KinematicParams.nominal()
-    right = geometry.wheel_radius_right * wheels.right
-    left = geometry.wheel_radius_left * wheels.left
+    right, left = rim_speeds(wheels, geometry)
     # V = r/2 (alpha phi_R + beta phi_L)  (eq. 3.5)
     linear = 0.5 * (p.alpha * right + p.beta * left)
     # thetadot = r/b (gamma phi_R - psi phi_L)  (eq. 3.6)
@@ -158,15 +164,30 @@ def integrate_pose(pose: Pose, velocity: BodyVelocity, duration: float) -> Pose:
     if not (math.isfinite(duration) and duration >= 0.0):
         raise ValueError(f"duration must be finite and >= 0, got {duration!r} s")
     turn = velocity.angular * duration
-    distance = velocity.linear * duration
+    dx, dy = arc_displacement(pose.theta, velocity.linear, velocity.angular, duration)
+    return Pose(pose.x + dx, pose.y + dy, wrap_angle(pose.theta + turn))
+
+
+def arc_displacement(theta: float, linear: float, angular: float, duration: float) -> tuple[float, float]:
+    """World-frame displacement (dx, dy), in m, along the exact arc of a constant body velocity.
+
+    Parameters
+    ----------
+    theta : float
+        Heading at the start, in rad.
+    linear, angular : float
+        Constant V (m/s) and thetadot (rad/s).
+    duration : float
+        Step length, in s.
+    """
+    turn = angular * duration
     if abs(turn) < _SMALL_TURN:
         # Chord of a vanishing arc: the midpoint-heading formula is exact to O(turn^2).
-        heading = pose.theta + 0.5 * turn
-        dx = distance * math.cos(heading)
-        dy = distance * math.sin(heading)
-    else:
-        # Exact arc of radius V/thetadot.
-        radius = velocity.linear / velocity.angular
-        dx = radius * (math.sin(pose.theta + turn) - math.sin(pose.theta))
-        dy = -radius * (math.cos(pose.theta + turn) - math.cos(pose.theta))
-    return Pose(pose.x + dx, pose.y + dy, wrap_angle(pose.theta + turn))
+        heading = theta + 0.5 * turn
+        distance = linear * duration
+        return distance * math.cos(heading), distance * math.sin(heading)
+    # Exact arc of radius V/thetadot.
+    radius = linear / angular
+    return radius * (math.sin(theta + turn) - math.sin(theta)), -radius * (
+        math.cos(theta + turn) - math.cos(theta)
+    )

@@ -1,16 +1,60 @@
-"""The small protocols that drive bases, sensors and estimators implement.
+"""The small protocols that drive bases, sensors, estimators and controllers implement.
 
 The simulator (`rlsdrive.sim`) and real hardware implement the same ports, so
-the runner never knows which one it drives.
+the runner never knows which one it drives; the estimators of
+`rlsdrive.estimation` and the controllers of `rlsdrive.control` implement the
+two ports the runner asks for a plan and an estimate.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
-from rlsdrive.datatypes import DriveCommand, KinematicParams, MotionSample
+from rlsdrive.datatypes import DriveCommand, KinematicParams, MotionSample, Pose
+from rlsdrive.paths import SegmentKind, SpeedCommand
 
-__all__ = ["DriveBase", "Estimator", "PoseLike", "PoseSensor", "TruthSource"]
+__all__ = [
+    "Controller",
+    "DriveBase",
+    "Estimator",
+    "PlannedSegment",
+    "PoseLike",
+    "PoseSensor",
+    "TruthSource",
+]
+
+
+@dataclass(frozen=True, slots=True)
+class PlannedSegment:
+    """One rotation or translation, as wanted and as commanded.
+
+    Attributes
+    ----------
+    kind : SegmentKind
+        Rotation or translation.
+    target : int
+        Index of the waypoint the leg heads to.
+    wanted : SpeedCommand
+        The element of C_vit: wanted body velocity and duration.
+    command : DriveCommand or None
+        Wheel speeds and duration to drive; None when there is nothing to
+        drive (a rotation by less than the navigator's ``min_rotation``).
+    fallback : bool
+        True when the given parameters were implausible and the command was
+        computed with the last good ones (or nominal) instead.
+    """
+
+    kind: SegmentKind
+    target: int
+    wanted: SpeedCommand
+    command: DriveCommand | None
+    fallback: bool = False
+
+    @property
+    def arrives(self) -> bool:
+        """True for the translation that ends at the target waypoint."""
+        return self.kind is SegmentKind.TRANSLATION
 
 
 class PoseLike(Protocol):
@@ -54,14 +98,39 @@ class TruthSource(Protocol):
         """The robot's true pose now."""
         ...
 
+    def true_params(self) -> KinematicParams | None:
+        """The kinematic parameters the robot really has where it stands now, if known."""
+        ...
+
 
 @runtime_checkable
 class Estimator(Protocol):
     """An online estimator of the kinematic parameters."""
 
     @property
-    def params(self) -> KinematicParams: ...
+    def params(self) -> KinematicParams:
+        """The current estimate."""
+        ...
+
+    @property
+    def last_outcome(self) -> str:
+        """What the last update did (``applied``, or why a sample was rejected); stored in the record."""
+        ...
 
     def update(self, sample: MotionSample) -> KinematicParams:
         """Fold in one measured segment and return the new estimate."""
+        ...
+
+
+@runtime_checkable
+class Controller(Protocol):
+    """Plans the motion along a path, one segment at a time (the turn-and-go navigator, say)."""
+
+    @property
+    def finished(self) -> bool:
+        """True once every segment of the path has been planned."""
+        ...
+
+    def next_segment(self, pose: Pose, params: KinematicParams) -> PlannedSegment | None:
+        """The next segment from the measured `pose` with the parameters `params`; None when done."""
         ...

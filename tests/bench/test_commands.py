@@ -13,7 +13,7 @@ from rlsdrive.bench.runs import bench_umbmark
 from rlsdrive.bench.session import fake_bench, fake_config
 from rlsdrive.cli import main
 from rlsdrive.datatypes import Pose
-from rlsdrive.experiments.umbmark import UmbmarkSettings
+from rlsdrive.studies.umbmark import UmbmarkSettings
 from rlsdrive.fakes.bench import FakeBench
 
 

@@ -19,7 +19,7 @@ import pytest
 from rlsdrive import run_experiment
 from rlsdrive.bench.session import BenchSession, fake_bench
 from rlsdrive.datatypes import DriveCommand, Point, WheelSpeeds
-from rlsdrive.experiments.record import RunRecord
+from rlsdrive.run.record import RunRecord
 from rlsdrive.hw import x80_protocol as x80
 from rlsdrive.hw.serial_sensors import StaleSensorError
 from rlsdrive.hw.x80 import HaltedError

@@ -10,7 +10,7 @@ import pytest
 from rlsdrive.datatypes import X80PRO, BodyVelocity, MotionSample, WheelSpeeds
 from rlsdrive.estimation.kinematic_rls import KinematicRLS
 from rlsdrive.estimation.robust import RobustKinematicRLS, RobustSettings
-from rlsdrive.estimation.scenarios import (
+from rlsdrive.studies.scenarios import (
     SCENARIOS,
     TRUE_PARAMS,
     health_violations,

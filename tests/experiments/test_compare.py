@@ -4,9 +4,9 @@ from pathlib import Path as FilePath
 import pytest
 from openpyxl import load_workbook
 
-from rlsdrive.experiments.compare import METRICS, compare
-from rlsdrive.experiments.export import write_comparison
-from rlsdrive.experiments.tables import convergence_table, error_table, failure_notes
+from rlsdrive.studies.comparison import METRICS, compare
+from rlsdrive.report.export import write_comparison
+from rlsdrive.report.tables import convergence_table, error_table, failure_notes
 
 
 @pytest.fixture(scope="module")
@@ -89,7 +89,7 @@ def test_bad_arguments() -> None:
 
 def test_diverged_runs_are_counted_apart_not_crashed_on() -> None:
     # Updating after every segment, as the seed did, makes the plain RLS diverge in many runs.
-    from rlsdrive.experiments.config import ExperimentConfig
+    from rlsdrive.run.config import ExperimentConfig
 
     seed_like = ExperimentConfig(min_update_duration=0.0, guard_kinematics=False)
     comparison = compare(["carpet"], ["open-loop", "rls"], runs=6, seed=0, config=seed_like, jobs=1)
@@ -120,7 +120,7 @@ def test_umbmark_calibrates_each_floor_then_navigates_open_loop() -> None:
 
 
 def test_every_method_runs_the_warehouse_on_the_mixed_floor() -> None:
-    from rlsdrive.control.turn_and_go import Method
+    from rlsdrive.run.methods import Method
     from rlsdrive.paths import warehouse_path
 
     methods = [str(m) for m in Method]

@@ -5,8 +5,8 @@ import pytest
 
 from rlsdrive import evaluate, run_experiment
 from rlsdrive.datatypes import Pose
-from rlsdrive.experiments.metrics import kinetic_energy
-from rlsdrive.experiments.record import RunRecord, WaypointRecord
+from rlsdrive.analysis.metrics import kinetic_energy
+from rlsdrive.run.record import RunRecord, WaypointRecord
 from tests.fakes import KinematicRobot
 
 
@@ -49,7 +49,7 @@ def test_an_incomplete_run_is_refused() -> None:
 
 
 def test_motor_energy_is_rolling_resistance_plus_acceleration_work() -> None:
-    from rlsdrive.experiments.metrics import GRAVITY, motor_energy
+    from rlsdrive.analysis.metrics import GRAVITY, motor_energy
     from rlsdrive.sim.models import get_surface
 
     robot = KinematicRobot()

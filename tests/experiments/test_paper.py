@@ -11,8 +11,8 @@ import pytest
 
 from rlsdrive.cli import main
 from rlsdrive.datatypes import KinematicParams
-from rlsdrive.experiments import paper
-from rlsdrive.experiments.paper import PAPER_TABLE_II, PaperSettings, paper_run, reproduce
+from rlsdrive.studies import paper
+from rlsdrive.studies.paper import PAPER_TABLE_II, PaperSettings, paper_run, reproduce
 
 
 def test_the_scenario_is_the_papers() -> None:

@@ -2,8 +2,8 @@ from pathlib import Path as FilePath
 
 import pytest
 
-from rlsdrive.experiments.record import RecordFormatError, RunRecord
-from rlsdrive.experiments.simulate import simulate
+from rlsdrive.run.record import RecordFormatError, RunRecord
+from rlsdrive.run.simulate import simulate
 
 
 @pytest.fixture(scope="module")

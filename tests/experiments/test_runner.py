@@ -4,7 +4,7 @@ import pytest
 
 from rlsdrive import KinematicParams, Method, evaluate, run_experiment, thesis_path
 from rlsdrive.datatypes import DriveCommand
-from rlsdrive.experiments.config import ExperimentConfig
+from rlsdrive.run.config import ExperimentConfig
 from tests.fakes import KinematicRobot
 
 
@@ -68,7 +68,7 @@ def test_the_drive_is_stopped_when_a_run_fails() -> None:
 
 
 def test_a_diverged_estimate_stops_the_run_instead_of_driving_for_ever() -> None:
-    from rlsdrive.experiments.runner import SegmentTooLongError
+    from rlsdrive.run.runner import SegmentTooLongError
 
     robot = KinematicRobot()
     bad = KinematicParams(0.01, 0.01, 1.0, 1.0)  # believes the wheels barely move the robot
@@ -96,7 +96,7 @@ def test_umbmark_navigation_needs_its_parameters() -> None:
 
 
 def test_the_journal_is_the_record_written_as_it_goes(tmp_path) -> None:  # type: ignore[no-untyped-def]
-    from rlsdrive.experiments.record import RunRecord
+    from rlsdrive.run.record import RunRecord
 
     robot = KinematicRobot(params=KinematicParams(1.02, 0.98, 0.97, 0.99))
     record = run_experiment("rls", robot, robot, clock=robot.clock, journal=tmp_path / "j.jsonl")
@@ -105,7 +105,7 @@ def test_the_journal_is_the_record_written_as_it_goes(tmp_path) -> None:  # type
 
 
 def test_a_failed_run_leaves_a_journal_that_says_why(tmp_path) -> None:  # type: ignore[no-untyped-def]
-    from rlsdrive.experiments.record import RunRecord
+    from rlsdrive.run.record import RunRecord
 
     robot = _Failing()
     with pytest.raises(RuntimeError, match="link lost"):
@@ -116,7 +116,7 @@ def test_a_failed_run_leaves_a_journal_that_says_why(tmp_path) -> None:  # type:
 
 
 def test_a_journal_cut_mid_line_loads_what_was_whole(tmp_path) -> None:  # type: ignore[no-untyped-def]
-    from rlsdrive.experiments.record import RunRecord
+    from rlsdrive.run.record import RunRecord
 
     robot = KinematicRobot()
     run_experiment("open-loop", robot, robot, clock=robot.clock, journal=tmp_path / "j.jsonl")

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from rlsdrive.experiments.stats import bootstrap_ci, mean_ci
+from rlsdrive.analysis.stats import bootstrap_ci, mean_ci
 
 
 def test_t_interval_of_known_data() -> None:

@@ -3,8 +3,8 @@ import math
 import pytest
 
 from rlsdrive.datatypes import KinematicParams, Pose, RobotGeometry
-from rlsdrive.experiments.batch import parallel_map
-from rlsdrive.experiments.umbmark import UmbmarkSettings, drive_squares, simulate_umbmark, square_path
+from rlsdrive.run.batch import parallel_map
+from rlsdrive.studies.umbmark import UmbmarkSettings, drive_squares, simulate_umbmark, square_path
 from rlsdrive.sim import SimulatedRobot
 from tests.fakes import KinematicRobot
 

@@ -2,7 +2,7 @@
 
 import pytest
 
-from rlsdrive.experiments.floor_calibration import (
+from rlsdrive.studies.floor_calibration import (
     CALIBRATION_SEED,
     SEED_OPEN_LOOP,
     open_loop_errors,
@@ -36,7 +36,7 @@ def test_stored_calibration_is_what_its_seeds_give() -> None:
 def test_calibration_fits_and_reports_what_its_rounded_knobs_give() -> None:
     from dataclasses import replace
 
-    from rlsdrive.experiments.floor_calibration import calibrate_floor
+    from rlsdrive.studies.floor_calibration import calibrate_floor
 
     result = calibrate_floor("carpet", seeds=4, jobs=1)
     assert set(result.parameters) == {"turn_resistance", "compression_stiffness"}

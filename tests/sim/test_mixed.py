@@ -5,7 +5,7 @@ import pytest
 from rlsdrive.datatypes import X80PRO, DriveCommand, Pose, WheelSpeeds
 from rlsdrive.paths import get_path, warehouse_path
 from rlsdrive.sim import SimulatedRobot
-from rlsdrive.sim.models import SURFACES, ZonedSurface, get_surface
+from rlsdrive.sim.models import surfaces, ZonedSurface, get_surface
 
 
 def test_mixed_floor_bands() -> None:
@@ -13,7 +13,7 @@ def test_mixed_floor_bands() -> None:
     assert isinstance(mixed, ZonedSurface)
     names = [mixed.surface_at(x, 3.0).name for x in (0.0, 10.9, 11.0, 21.9, 22.0, 30.0, 33.0, -0.1)]
     assert names == ["carpet", "carpet", "cement", "cement", "plywood", "plywood", "carpet", "plywood"]
-    assert mixed.surfaces[0] is SURFACES["carpet"]
+    assert mixed.surfaces[0] is surfaces()["carpet"]
 
 
 def test_the_plant_feels_the_floor_it_is_on() -> None:
@@ -22,7 +22,7 @@ def test_the_plant_feels_the_floor_it_is_on() -> None:
     robot.place(Pose(15.0, 0.0, 0.0))
     on_cement = robot.plant.loaded_radii
     assert on_carpet[0] < on_cement[0]  # the wheels sink into carpet
-    assert robot.plant.wheel_geometry(SURFACES["cement"])[:2] == on_cement
+    assert robot.plant.wheel_geometry(surfaces()["cement"])[:2] == on_cement
 
 
 def test_effective_params_match_steady_driving() -> None:

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from rlsdrive.datatypes import DriveCommand, Pose, WheelSpeeds
-from rlsdrive.experiments.simulate import simulate
+from rlsdrive.run.simulate import simulate
 from rlsdrive.ports import DriveBase, PoseSensor, TruthSource
 from rlsdrive.sim import SimulatedRobot, surface_names
 from rlsdrive.sim.models import SENSORS

@@ -12,19 +12,21 @@ from collections.abc import Callable, Sequence
 from contextlib import AbstractContextManager
 from pathlib import Path as FilePath
 
+from rlsdrive.analysis.summary import Comparison, summarise
 from rlsdrive.bench.session import BenchSession
-from rlsdrive.control.turn_and_go import Method
+from rlsdrive.calibration import UmbmarkRecord, UmbmarkSettings
 from rlsdrive.datatypes import KinematicParams
-from rlsdrive.experiments.batch import RunFailure
-from rlsdrive.experiments.compare import Comparison, summarise
-from rlsdrive.experiments.config import ExperimentConfig
-from rlsdrive.experiments.record import RunRecord
-from rlsdrive.experiments.runner import SegmentTooLongError, run_experiment
-from rlsdrive.experiments.umbmark import UmbmarkRecord, UmbmarkSettings, drive_squares
 from rlsdrive.hw.serial_sensors import StaleSensorError
 from rlsdrive.hw.x80 import HaltedError, LinkLostError
 from rlsdrive.kinematics import SingularKinematicsError
 from rlsdrive.paths import Path
+from rlsdrive.run.batch import RunFailure
+from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.run.methods import Method, method_spec
+from rlsdrive.run.record import RunRecord
+from rlsdrive.run.runner import SegmentTooLongError, run_experiment
+from rlsdrive.studies.comparison import needs_calibration
+from rlsdrive.studies.umbmark import drive_squares
 
 __all__ = ["BenchHaltedError", "bench_compare", "bench_run", "bench_umbmark"]
 
@@ -51,7 +53,7 @@ _HALTS = (HaltedError, LinkLostError, StaleSensorError)
 
 def bench_run(
     session: BenchSession,
-    method: str,
+    method: Method | str,
     path: Path,
     *,
     config: ExperimentConfig | None = None,
@@ -61,7 +63,7 @@ def bench_run(
     journal: str | FilePath | None = None,
 ) -> RunRecord:
     """One run from the start pose (the robot is put there first)."""
-    session.to_start(method, seed or 0)
+    session.to_start(str(method), seed or 0)
     return run_experiment(
         method,
         session.drive,
@@ -73,6 +75,7 @@ def bench_run(
         truth=session.truth,
         surface=surface,
         seed=seed,
+        floor_resistance=session.floor_resistance,
         journal=journal,
     )
 
@@ -87,7 +90,7 @@ def bench_umbmark(session: BenchSession, settings: UmbmarkSettings | None = None
 def bench_compare(
     open_session: SessionFactory,
     surfaces: Sequence[str],
-    methods: Sequence[str],
+    methods: Sequence[Method | str],
     runs: int,
     path: Path,
     *,
@@ -105,19 +108,19 @@ def bench_compare(
     """
     if runs < 1:
         raise ValueError(f"runs must be >= 1, got {runs}")
-    methods = [str(Method(m)) for m in methods]
+    chosen = [method_spec(m).method for m in methods]
     outcomes: list[RunRecord | RunFailure] = []
     calibrations: dict[str, UmbmarkRecord] = {}
     done: list[RunRecord] = []
     try:
         for surface in surfaces:
             with open_session(surface) as session:
-                if "umbmark" in methods:
+                if needs_calibration(chosen):
                     calibrations[surface] = bench_umbmark(session, umbmark)
                     if progress:
                         progress()
-                for method in methods:
-                    params = calibrations[surface].result.params if method == "umbmark" else None
+                for method in chosen:
+                    params = calibrations[surface].result.params if method.spec.calibrated else None
                     for k in range(runs):
                         journal = None
                         if journal_dir is not None:
@@ -143,4 +146,4 @@ def bench_compare(
                             progress()
     except _HALTS as error:
         raise BenchHaltedError(f"{type(error).__name__}: {error}", done) from error
-    return summarise(path, runs, 0, surfaces, methods, outcomes, calibrations)
+    return summarise(path, runs, 0, surfaces, chosen, outcomes, calibrations)

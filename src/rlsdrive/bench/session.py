@@ -31,6 +31,8 @@ from rlsdrive.hw.serial_sensors import (
 from rlsdrive.hw.watchdog import Watchdog
 from rlsdrive.hw.x80 import X80DriveBase
 from rlsdrive.ports import TruthSource
+from rlsdrive.run.record import FloorResistance
+from rlsdrive.run.simulate import floor_resistance
 
 __all__ = ["BenchSession", "ask_operator", "fake_bench", "open_bench", "open_compass"]
 
@@ -59,6 +61,9 @@ class BenchSession:
         (the operator on the real bench).
     truth : TruthSource or None
         The simulated robot's true pose on the fake bench; None on the real one.
+    floor_resistance : FloorResistance or None
+        The floor's rolling resistance for the motor energy: the simulated
+        floor's on the fake bench; unknown (None) on the real one.
     fake : FakeBench or None
         The fakes, for fault injection.
     """
@@ -69,6 +74,7 @@ class BenchSession:
     geometry: RobotGeometry
     reset: Callable[[str, int], None]
     truth: TruthSource | None = None
+    floor_resistance: FloorResistance | None = None
     fake: FakeBench | None = None
 
     def to_start(self, label: str, index: int) -> None:
@@ -184,5 +190,6 @@ def fake_bench(
 
         with open_bench(fake_config(bench, config), reset, signals=signals) as session:
             session.truth = bench
+            session.floor_resistance = floor_resistance(bench.robot.surface)
             session.fake = bench
             yield session

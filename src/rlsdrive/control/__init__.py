@@ -1,5 +1,5 @@
-"""Navigators that turn a path and a pose into drive commands."""
+"""Controllers that turn a path and a pose into drive commands (they implement `ports.Controller`)."""
 
-from rlsdrive.control.turn_and_go import Method, PlannedSegment, TurnAndGoNavigator
+from rlsdrive.control.turn_and_go import TurnAndGoNavigator
 
-__all__ = ["Method", "PlannedSegment", "TurnAndGoNavigator"]
+__all__ = ["TurnAndGoNavigator"]

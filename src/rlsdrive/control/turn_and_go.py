@@ -1,35 +1,25 @@
 """The seed's turn-and-go navigator (SPEC §4 and §7).
 
 Each leg to the next waypoint is a rotation in place followed by a straight
-translation. The three methods differ in where the leg is planned from and
-with which kinematic parameters the wheel speeds are computed:
+translation. Two things set how a method navigates (`rlsdrive.run.methods`
+has the table): where each leg is planned from, and with which kinematic
+parameters the wheel speeds are computed.
 
-``open-loop``
+Playing the series (``replan=False``)
     The command series C_vit is computed once from the reference poses and
-    played blind, with fixed parameters (nominal by default).
-``umbmark``
-    Open loop with the parameters of a UMBmark calibration done beforehand
-    (alpha = c_R, beta = c_L, gamma = c_R / E_b, psi = c_L / E_b).
-``feedback``
-    At every waypoint the leg is re-planned from the *measured* pose, with
-    fixed parameters (nominal): simple feedback, no adaptation.
-``rls``
-    As ``feedback``, with the parameters that the RLS estimator updates after
-    every segment (the seed's method).
-``rls-robust``
-    As ``rls``, with the robust estimator of `rlsdrive.estimation.robust`.
-``rls-increments``
-    As ``rls``, with the appended paper's estimator on pose increments
-    (`rlsdrive.estimation.increments`).
+    played blind (``open-loop``; ``umbmark`` with the parameters of a UMBmark
+    calibration done beforehand).
+Re-planning (``replan=True``)
+    At every waypoint the leg is re-planned from the *measured* pose
+    (``feedback`` with fixed parameters; ``rls``, ``rls-robust``,
+    ``rls-increments`` with the estimator's current ones).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from enum import StrEnum
 
-from rlsdrive.datatypes import DriveCommand, KinematicParams, Pose, RobotGeometry
+from rlsdrive.datatypes import PLAUSIBLE_PARAMS, DriveCommand, KinematicParams, Pose, RobotGeometry
 from rlsdrive.kinematics import saturate, wheel_speeds
 from rlsdrive.paths import (
     THESIS_ANGULAR_SPEED,
@@ -41,79 +31,20 @@ from rlsdrive.paths import (
     plan_leg,
     reference_poses,
 )
+from rlsdrive.ports import PlannedSegment
 
 __all__ = [
     "MIN_NORMALISED_DETERMINANT",
-    "PLAUSIBLE",
-    "Method",
-    "PlannedSegment",
     "TurnAndGoNavigator",
     "drive_command",
     "plausible",
 ]
 
-
-class Method(StrEnum):
-    """Navigation methods of the comparison."""
-
-    OPEN_LOOP = "open-loop"
-    UMBMARK = "umbmark"
-    FEEDBACK = "feedback"
-    RLS = "rls"
-    RLS_ROBUST = "rls-robust"
-    RLS_INCREMENTS = "rls-increments"
-
-    @property
-    def replans(self) -> bool:
-        """Whether legs are planned from the measured pose."""
-        return self in (Method.FEEDBACK, Method.RLS, Method.RLS_ROBUST, Method.RLS_INCREMENTS)
-
-    @property
-    def adapts(self) -> bool:
-        """Whether the kinematic parameters are estimated online."""
-        return self in (Method.RLS, Method.RLS_ROBUST, Method.RLS_INCREMENTS)
-
-
-@dataclass(frozen=True, slots=True)
-class PlannedSegment:
-    """One rotation or translation, as wanted and as commanded.
-
-    Attributes
-    ----------
-    kind : SegmentKind
-        Rotation or translation.
-    target : int
-        Index of the waypoint the leg heads to.
-    wanted : SpeedCommand
-        The element of C_vit: wanted body velocity and duration.
-    command : DriveCommand or None
-        Wheel speeds and duration to drive; None when there is nothing to
-        drive (a rotation by less than the navigator's ``min_rotation``).
-    fallback : bool
-        True when the given parameters were implausible and the command was
-        computed with the last good ones (or nominal) instead.
-    """
-
-    kind: SegmentKind
-    target: int
-    wanted: SpeedCommand
-    command: DriveCommand | None
-    fallback: bool = False
-
-    @property
-    def arrives(self) -> bool:
-        """True for the translation that ends at the target waypoint."""
-        return self.kind is SegmentKind.TRANSLATION
-
-
-PLAUSIBLE = (0.5, 1.5)
-"""Default plausible range of each kinematic parameter."""
-
 MIN_NORMALISED_DETERMINANT = 0.1
 """Smallest (alpha psi + beta gamma) / (|alpha psi| + |beta gamma|) the navigator accepts."""
 
 
-def plausible(params: KinematicParams, bounds: tuple[float, float] = PLAUSIBLE) -> bool:
+def plausible(params: KinematicParams, bounds: tuple[float, float] = PLAUSIBLE_PARAMS) -> bool:
     """Whether the inverse kinematics with `params` is safe to use.
 
     Every parameter finite and within `bounds`, and the normalised determinant
@@ -179,7 +110,7 @@ class TurnAndGoNavigator:
         angular_speed: float = THESIS_ANGULAR_SPEED,
         min_rotation: float = 0.0,
         guard: bool = True,
-        bounds: tuple[float, float] = PLAUSIBLE,
+        bounds: tuple[float, float] = PLAUSIBLE_PARAMS,
     ) -> None:
         if not (min_rotation >= 0.0 and math.isfinite(min_rotation)):
             raise ValueError(f"min_rotation must be >= 0, got {min_rotation!r} rad")

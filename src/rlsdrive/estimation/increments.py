@@ -29,8 +29,17 @@ from rlsdrive.angles import wrap_angle
 from rlsdrive.datatypes import KinematicParams, MotionSample, Pose, RobotGeometry, WheelSpeeds
 from rlsdrive.estimation.kinematic_rls import KinematicRLS, params_from_weights
 from rlsdrive.estimation.rls import FloatArray
+from rlsdrive.kinematics import rim_speeds
 
-__all__ = ["IncrementRLS", "batch_increment_fit", "increment_regressors"]
+__all__ = ["IncrementRLS", "batch_increment_fit", "c1_c2", "increment_regressors"]
+
+
+def c1_c2(geometry: RobotGeometry, params: KinematicParams) -> tuple[FloatArray, FloatArray]:
+    """The paper's C1 = (1/2)[alpha r_R, beta r_L] (m) and C2 = (1/b)[gamma r_R, -psi r_L] (m/m)."""
+    radii = np.array([geometry.wheel_radius_right, geometry.wheel_radius_left])
+    return np.array([params.alpha, params.beta]) * radii / 2.0, (
+        np.array([params.gamma, -params.psi]) * radii / geometry.wheelbase
+    )
 
 
 def increment_regressors(
@@ -39,9 +48,7 @@ def increment_regressors(
     """Phi_x, Phi_y, Phi_theta and the increments (dx, dy, dtheta) of one segment."""
     dtheta = wrap_angle(after.theta - before.theta)
     mid = before.theta + 0.5 * dtheta
-    rims = duration * np.array(
-        [geometry.wheel_radius_right * wheels.right, geometry.wheel_radius_left * wheels.left]
-    )
+    rims = duration * np.array(rim_speeds(wheels, geometry))
     linear = rims / 2.0
     phi_x, phi_y = linear * np.cos(mid), linear * np.sin(mid)
     phi_theta = rims / geometry.wheelbase
@@ -69,9 +76,11 @@ class IncrementRLS(KinematicRLS):
     geometry : RobotGeometry
         Nominal radii (m) and wheelbase (m) that scale the regressors.
     lam : float
-        Forgetting factor of both estimators (the paper: 1).
+        Forgetting factor of both estimators; the seed's 0.99 by default, as
+        `KinematicRLS` and the runner (the paper: 1, which
+        `rlsdrive.studies.paper` passes).
     delta : float
-        Regularisation, P(0) = I / delta (the paper: 1).
+        Regularisation, P(0) = I / delta; the seed's 0.01 by default (the paper: 1).
     initial : KinematicParams, optional
         Initial estimate (all 1: the nominal C1, C2 of the paper's table I).
     """
@@ -79,8 +88,8 @@ class IncrementRLS(KinematicRLS):
     def __init__(
         self,
         geometry: RobotGeometry,
-        lam: float = 1.0,
-        delta: float = 1.0,
+        lam: float = 0.99,
+        delta: float = 0.01,
         initial: KinematicParams | None = None,
     ) -> None:
         super().__init__(geometry, lam, delta, initial)
@@ -88,9 +97,7 @@ class IncrementRLS(KinematicRLS):
     @property
     def c1_c2(self) -> tuple[FloatArray, FloatArray]:
         """The paper's C1 = [r_R/2, r_L/2] and C2 = [r_R/b, -r_L/b], in m and 1/s per rad/s."""
-        g = self._geometry
-        scale = np.array([g.wheel_radius_right, g.wheel_radius_left])
-        return self._linear.w * scale / 2.0, self._angular.w * scale / g.wheelbase
+        return c1_c2(self._geometry, self.params)
 
     def update(self, sample: MotionSample) -> KinematicParams:
         """Fold in one segment's increments (x and y into w1, heading into w2)."""
@@ -98,6 +105,7 @@ class IncrementRLS(KinematicRLS):
         self._linear.update(phi_x, dx)
         self._linear.update(phi_y, dy)
         self._angular.update(phi_theta, dtheta)
+        self.last_outcome = "applied"
         return self.params
 
 

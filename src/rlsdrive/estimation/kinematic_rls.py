@@ -10,13 +10,14 @@ import numpy as np
 
 from rlsdrive.datatypes import KinematicParams, MotionSample, RobotGeometry, WheelSpeeds
 from rlsdrive.estimation.rls import FloatArray, RecursiveLeastSquares
+from rlsdrive.kinematics import rim_speeds
 
 __all__ = ["KinematicRLS", "params_from_weights", "regressors"]
 
 
 def regressors(wheels: WheelSpeeds, geometry: RobotGeometry) -> tuple[FloatArray, FloatArray]:
     """u1 = [r_R phi_R, r_L phi_L] / 2 and u2 = [r_R phi_R, r_L phi_L] / b (SPEC §6)."""
-    rims = np.array([geometry.wheel_radius_right * wheels.right, geometry.wheel_radius_left * wheels.left])
+    rims = np.array(rim_speeds(wheels, geometry))
     return rims / 2.0, rims / geometry.wheelbase
 
 
@@ -38,6 +39,11 @@ class KinematicRLS:
         Regularisation, P(0) = I / delta (seed: 0.01).
     initial : KinematicParams, optional
         Initial estimate (seed: all 1).
+
+    Attributes
+    ----------
+    last_outcome : str
+        What the last update did (``applied``; ``none`` before the first).
     """
 
     def __init__(
@@ -51,6 +57,7 @@ class KinematicRLS:
         self._geometry = geometry
         self._linear = RecursiveLeastSquares([start.alpha, start.beta], lam, delta)
         self._angular = RecursiveLeastSquares([start.gamma, -start.psi], lam, delta)
+        self.last_outcome = "none"
 
     @property
     def params(self) -> KinematicParams:
@@ -71,4 +78,5 @@ class KinematicRLS:
         u1, u2 = self.regressors(sample.wheels)
         self._linear.update(u1, sample.measured.linear)
         self._angular.update(u2, sample.measured.angular)
+        self.last_outcome = "applied"
         return self.params

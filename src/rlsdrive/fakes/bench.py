@@ -25,7 +25,7 @@ import struct
 import threading
 import time
 
-from rlsdrive.datatypes import Pose, WheelSpeeds
+from rlsdrive.datatypes import KinematicParams, Pose, WheelSpeeds
 from rlsdrive.fakes.x80 import FakeX80
 from rlsdrive.hw import marvelmind_protocol as mm
 from rlsdrive.sim.robot import SimulatedRobot
@@ -114,6 +114,11 @@ class FakeBench:
     def true_pose(self) -> Pose:
         """The simulated robot's true pose (the `TruthSource` port)."""
         return self.pose()
+
+    def true_params(self) -> KinematicParams:
+        """The simulated robot's true kinematic parameters where it stands (the `TruthSource` port)."""
+        with self._lock:
+            return self.robot.true_params()
 
     def place(self, pose: Pose) -> None:
         """Carry the robot to `pose` (lifted, its wheels spin down; carried, they do not turn)."""

@@ -2,19 +2,18 @@
 
 from rlsdrive.sim.models import (
     SENSORS,
-    SURFACES,
     X80_PHYSICS,
     RobotPhysics,
     SensorModel,
     Surface,
     get_surface,
     surface_names,
+    surfaces,
 )
 from rlsdrive.sim.robot import SimulatedRobot
 
 __all__ = [
     "SENSORS",
-    "SURFACES",
     "X80_PHYSICS",
     "RobotPhysics",
     "SensorModel",
@@ -22,4 +21,5 @@ __all__ = [
     "Surface",
     "get_surface",
     "surface_names",
+    "surfaces",
 ]

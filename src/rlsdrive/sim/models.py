@@ -10,17 +10,19 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, fields, replace
+from functools import cache
 from importlib import resources
+from types import MappingProxyType
 from typing import Any
 
-from rlsdrive.datatypes import X80PRO, RobotGeometry
+from rlsdrive import checks
+from rlsdrive.datatypes import GRAVITY, X80PRO, RobotGeometry
 
 __all__ = [
     "CALIBRATED_FIELDS",
     "SENSORS",
-    "SURFACES",
     "X80_PHYSICS",
     "Floor",
     "RobotPhysics",
@@ -31,19 +33,17 @@ __all__ = [
     "get_uniform_surface",
     "load_calibration",
     "surface_names",
+    "surfaces",
 ]
 
-GRAVITY = 9.81  # m/s^2
 
-
-def _check(owner: object, minimum: float = 0.0, strict: tuple[str, ...] = ()) -> None:
+def _check(owner: object, strict: tuple[str, ...] = ()) -> None:
+    """Every number of a preset finite; the `strict` ones > 0."""
+    name = type(owner).__name__
     for f in fields(owner):  # type: ignore[arg-type]
         value = getattr(owner, f.name)
         if isinstance(value, float | int) and not isinstance(value, bool):
-            if not math.isfinite(value):
-                raise ValueError(f"{type(owner).__name__}.{f.name} must be finite, got {value!r}")
-            if f.name in strict and value <= minimum:
-                raise ValueError(f"{type(owner).__name__}.{f.name} must be > {minimum}, got {value!r}")
+            (checks.positive if f.name in strict else checks.finite)(name, f.name, value)
 
 
 @dataclass(frozen=True, slots=True)
@@ -88,7 +88,7 @@ class RobotPhysics:
     timer_resolution: float
 
     def __post_init__(self) -> None:
-        _check(self, 0.0, ("motor_time_constant", "max_wheel_acceleration", "timer_resolution"))
+        _check(self, ("motor_time_constant", "max_wheel_acceleration", "timer_resolution"))
         if not 0.0 <= self.caster_load_share < 1.0:
             raise ValueError(f"caster_load_share must be in [0, 1), got {self.caster_load_share!r}")
         if not -1.0 < self.load_imbalance < 1.0:
@@ -155,7 +155,7 @@ class Surface:
     correlation_length: float
 
     def __post_init__(self) -> None:
-        _check(self, 0.0, ("slip_stiffness", "compression_stiffness", "correlation_length"))
+        _check(self, ("slip_stiffness", "compression_stiffness", "correlation_length"))
         if not -0.5 < self.tyre_asymmetry < 0.5:
             raise ValueError(f"Surface.tyre_asymmetry must be in (-0.5, 0.5), got {self.tyre_asymmetry!r}")
         for name in (
@@ -255,7 +255,7 @@ class SensorModel:
     heading_rate: float
 
     def __post_init__(self) -> None:
-        _check(self, 0.0, ("position_rate", "heading_rate", "position_bias_length"))
+        _check(self, ("position_rate", "heading_rate", "position_bias_length"))
         for f in fields(self):
             if getattr(self, f.name) < 0.0:
                 raise ValueError(f"SensorModel.{f.name} must be >= 0, got {getattr(self, f.name)!r}")
@@ -388,45 +388,43 @@ def load_calibration() -> dict[str, Any]:
     return data
 
 
-def _calibrated_surfaces() -> dict[str, Surface]:
+@cache
+def surfaces() -> Mapping[str, Floor]:
+    """Floor presets by name: carpet, cement, plywood (calibrated), ice and sand
+    (extrapolated), and mixed (bands of the three calibrated floors).
+
+    The calibration file is read on the first call, not at import.
+    """
     calibrated = load_calibration().get("surfaces", {})
-    surfaces = {}
+    uniform = {}
     for name, base in _BASE_SURFACES.items():
         knobs = calibrated.get(name, {}).get("parameters", {})
         values: dict[str, Any] = {k: float(knobs[k]) for k in CALIBRATED_FIELDS if k in knobs}
-        surfaces[name] = replace(base, **values)
-    return surfaces
-
-
-_UNIFORM = _calibrated_surfaces()
-
-SURFACES: dict[str, Floor] = {
-    **_UNIFORM,
-    "mixed": ZonedSurface(
+        uniform[name] = replace(base, **values)
+    mixed = ZonedSurface(
         name="mixed",
         description="bands of carpet, cement and plywood, 11 m each across x "
         "(warehouse aisles start on carpet, cross cement, end on plywood)",
-        surfaces=(_UNIFORM["carpet"], _UNIFORM["cement"], _UNIFORM["plywood"]),
+        surfaces=(uniform["carpet"], uniform["cement"], uniform["plywood"]),
         band=11.0,
-    ),
-}
-"""Floor presets by name: carpet, cement, plywood (calibrated), ice and sand
-(extrapolated), and mixed (bands of the three calibrated floors)."""
+    )
+    return MappingProxyType({**uniform, "mixed": mixed})
 
 
 def surface_names() -> tuple[str, ...]:
     """Names of the surface presets."""
-    return tuple(SURFACES)
+    return tuple(surfaces())
 
 
 def get_surface(surface: str | Floor) -> Floor:
     """A preset by name (or a floor as is); unknown names raise `ValueError`."""
     if isinstance(surface, Surface | ZonedSurface):
         return surface
+    presets = surfaces()
     try:
-        return SURFACES[surface]
+        return presets[surface]
     except KeyError:
-        raise ValueError(f"unknown surface {surface!r}; choose from {', '.join(SURFACES)}") from None
+        raise ValueError(f"unknown surface {surface!r}; choose from {', '.join(presets)}") from None
 
 
 def get_uniform_surface(surface: str | Surface) -> Surface:

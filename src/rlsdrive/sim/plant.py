@@ -28,6 +28,7 @@ from bisect import bisect_right
 
 from rlsdrive.angles import angle_diff, wrap_angle
 from rlsdrive.datatypes import KinematicParams, Pose, WheelSpeeds
+from rlsdrive.kinematics import arc_displacement
 from rlsdrive.sim.floor import FloorField
 from rlsdrive.sim.models import Floor, RobotPhysics, Surface
 
@@ -300,13 +301,7 @@ class Plant:
         turn = yaw_rate * dt
         theta = self._theta
         mid = theta + 0.5 * turn
-        if abs(turn) < 1e-9:
-            dx = linear * dt * math.cos(mid)
-            dy = linear * dt * math.sin(mid)
-        else:
-            radius = linear / yaw_rate
-            dx = radius * (math.sin(theta + turn) - math.sin(theta))
-            dy = -radius * (math.cos(theta + turn) - math.cos(theta))
+        dx, dy = arc_displacement(theta, linear, yaw_rate, dt)
         dx -= lateral * dt * math.sin(mid)
         dy += lateral * dt * math.cos(mid)
         self._x += dx

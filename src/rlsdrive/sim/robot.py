@@ -7,7 +7,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from rlsdrive.datatypes import DriveCommand, Pose, WheelSpeeds
+from rlsdrive.datatypes import DriveCommand, KinematicParams, Pose, WheelSpeeds
 from rlsdrive.dither import CountDither
 from rlsdrive.sim.floor import FloorField
 from rlsdrive.sim.models import (
@@ -146,6 +146,11 @@ class SimulatedRobot:
     def true_pose(self) -> Pose:
         """True pose now."""
         return self.plant.pose
+
+    def true_params(self) -> KinematicParams:
+        """The floor's true effective parameters under the robot now (`Plant.effective_params`)."""
+        pose = self.plant.pose
+        return self.plant.effective_params(self.plant.surface_at(pose.x, pose.y))
 
     def clock(self) -> float:
         """Simulated time, in s."""

@@ -39,10 +39,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rlsdrive import checks
+from rlsdrive.analysis.stats import Estimate, mean_ci
 from rlsdrive.angles import wrap_angle
 from rlsdrive.datatypes import BodyVelocity, KinematicParams, MotionSample, Pose, RobotGeometry
-from rlsdrive.estimation.increments import IncrementRLS
-from rlsdrive.experiments.stats import Estimate, mean_ci
+from rlsdrive.estimation.increments import IncrementRLS, c1_c2
 from rlsdrive.kinematics import body_velocity, wheel_speeds
 from rlsdrive.sim.models import X80_PHYSICS, get_uniform_surface
 from rlsdrive.sim.plant import Plant
@@ -83,12 +84,19 @@ class PaperSettings:
     floor: str = "plywood"
 
     def __post_init__(self) -> None:
-        for name in ("dt", "delta", "wheel_radius", "wheelbase", "mass", "step", "length", "alpha"):
-            value = getattr(self, name)
-            if not value > 0.0:
-                raise ValueError(f"PaperSettings.{name} must be > 0, got {value!r}")
-        if not 0.0 < self.lam <= 1.0:
-            raise ValueError(f"PaperSettings.lam must be in (0, 1], got {self.lam!r}")
+        for name, unit in (
+            ("dt", "s"),
+            ("delta", ""),
+            ("wheel_radius", "m"),
+            ("wheelbase", "m"),
+            ("mass", "kg"),
+            ("step", "m"),
+            ("length", "m"),
+        ):
+            checks.positive("PaperSettings", name, getattr(self, name), unit)
+        if not self.alpha > 0.0:  # inf (no decay) is the default
+            raise ValueError(f"PaperSettings.alpha must be > 0, got {self.alpha!r}")
+        checks.in_range("PaperSettings", "lam", self.lam, 0.0, 1.0, low_open=True)
 
     @property
     def geometry(self) -> RobotGeometry:
@@ -166,7 +174,10 @@ def paper_run(
 
 @dataclass(frozen=True, slots=True)
 class PaperResult:
-    """Table II over many seeds: kinetic energy with and without adaptation, and the runs."""
+    """Table II over many seeds: kinetic energy with and without adaptation, and the runs.
+
+    ``true_params`` and ``true_geometry`` are the true robot's (`true_robot`).
+    """
 
     settings: PaperSettings
     desired_j: float
@@ -174,6 +185,23 @@ class PaperResult:
     with_adaptation: Estimate
     runs_without: tuple[PaperRun, ...]
     runs_with: tuple[PaperRun, ...]
+    true_params: KinematicParams
+    true_geometry: RobotGeometry
+
+    @property
+    def true_c1_c2(self) -> tuple[tuple[float, float], tuple[float, float]]:
+        """The true robot's C1 (m) and C2 (m/m), the paper's notation."""
+        c1, c2 = c1_c2(self.true_geometry, self.true_params)
+        return (float(c1[0]), float(c1[1])), (float(c2[0]), float(c2[1]))
+
+    @property
+    def nominal_c1_c2(self) -> tuple[float, float]:
+        """The nominal model's C1 and C2 entries, r/2 and r/b (table I)."""
+        return self.settings.wheel_radius / 2.0, self.settings.wheel_radius / self.settings.wheelbase
+
+    def final_distance(self, adapted: bool) -> Estimate:
+        """Mean distance to the last via point at the end, in m, with or without adaptation."""
+        return mean_ci([r.errors_m[-1] for r in (self.runs_with if adapted else self.runs_without)])
 
 
 def reproduce(settings: PaperSettings | None = None, runs: int = 1000, seed: int = 0) -> PaperResult:
@@ -192,4 +220,5 @@ def reproduce(settings: PaperSettings | None = None, runs: int = 1000, seed: int
         mean_ci([r.kinetic_energy_j for r in adapted]),
         without,
         adapted,
+        *robot,
     )

@@ -4,7 +4,10 @@ File format (JSON Lines, one JSON object per line, UTF-8)
 ---------------------------------------------------------
 Line 1, ``{"type": "header", "schema": 1, ...}``: method, path (name, waypoints
 in m, start heading in rad), geometry, experiment config, initial parameters,
-surface and seed (null on hardware), start time (ISO 8601) and free metadata.
+surface and seed (null on hardware), the floor's rolling resistance
+(``floor_resistance``: ``{"values": [c_rr, ...], "band_m": b}``, bands of
+width b across x, or one value with ``band_m`` null; null when unknown),
+start time (ISO 8601) and free metadata.
 
 Then, in time order:
 
@@ -19,8 +22,10 @@ Then, in time order:
     ``true_before``/``true_after`` (or null), ``measured_velocity``,
     ``update`` (``"applied"``, ``"skipped: <reason>"``, ``"none"``, or the
     robust estimator's outcome per channel), ``estimate`` (alpha, beta, gamma,
-    psi after the update, or null) and ``fallback`` (true when the navigator
-    refused implausible parameters and planned with the last good ones).
+    psi after the update, or null), ``fallback`` (true when the navigator
+    refused implausible parameters and planned with the last good ones) and
+    ``true_params`` (the parameters the robot really had at the segment's
+    end, where a truth source knows them, else null).
 
 ``{"type": "end", "reason": r}``
     Last line, where present: how the run ended (``completed``, or the
@@ -39,6 +44,7 @@ from dataclasses import dataclass, field
 from pathlib import Path as FilePath
 from typing import Any
 
+from rlsdrive import checks
 from rlsdrive.datatypes import (
     BodyVelocity,
     DriveCommand,
@@ -48,8 +54,9 @@ from rlsdrive.datatypes import (
     RobotGeometry,
     WheelSpeeds,
 )
-from rlsdrive.experiments.config import ExperimentConfig
 from rlsdrive.paths import Path, SegmentKind
+from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.run.methods import Method
 
 __all__ = [
     "SCHEMA",
@@ -69,10 +76,46 @@ class RecordFormatError(ValueError):
 
 
 @dataclass(frozen=True, slots=True)
+class FloorResistance:
+    """The rolling-resistance coefficient c_rr (force / normal load) of the floor a run drove on.
+
+    One value (``band`` None), or bands of width ``band`` m across x: band k,
+    band * k <= x < band * (k + 1), has ``values[k mod len(values)]``.
+    """
+
+    values: tuple[float, ...]
+    band: float | None = None
+
+    def __post_init__(self) -> None:
+        if not self.values:
+            raise ValueError("FloorResistance.values needs at least one value")
+        for value in self.values:
+            checks.non_negative("FloorResistance", "values", value)
+        if self.band is not None:
+            checks.positive("FloorResistance", "band", self.band, "m")
+
+    def at(self, x: float, y: float) -> float:
+        """c_rr under the point (x, y), in m."""
+        if self.band is None:
+            return self.values[0]
+        return self.values[math.floor(x / self.band) % len(self.values)]
+
+    def to_dict(self) -> dict[str, Any]:
+        """``{"values": [...], "band_m": b or None}``."""
+        return {"values": list(self.values), "band_m": self.band}
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> FloorResistance:
+        """Inverse of `to_dict`."""
+        band = data["band_m"]
+        return cls(tuple(float(v) for v in data["values"]), None if band is None else float(band))
+
+
+@dataclass(frozen=True, slots=True)
 class RunHeader:
     """What was run, on what, with which settings."""
 
-    method: str
+    method: Method
     path: Path
     geometry: RobotGeometry
     config: ExperimentConfig
@@ -80,6 +123,7 @@ class RunHeader:
     started_at: str
     surface: str | None = None
     seed: int | None = None
+    floor_resistance: FloorResistance | None = None
     metadata: dict[str, Any] = field(default_factory=dict)
 
 
@@ -113,6 +157,7 @@ class SegmentRecord:
     update: str
     estimate: KinematicParams | None
     fallback: bool = False
+    true_params: KinematicParams | None = None
 
 
 @dataclass(frozen=True, slots=True)
@@ -133,6 +178,11 @@ class RunRecord:
     def estimates(self) -> tuple[tuple[float, KinematicParams], ...]:
         """(time, estimate) after every applied update."""
         return tuple((s.t_end, s.estimate) for s in self.segments if s.estimate is not None)
+
+    @property
+    def true_params_along(self) -> tuple[tuple[float, KinematicParams], ...]:
+        """(time, the robot's true parameters) after every segment, where a truth source gave them."""
+        return tuple((s.t_end, s.true_params) for s in self.segments if s.true_params is not None)
 
     def save(self, file: str | FilePath) -> None:
         """Write the record as JSON Lines."""
@@ -260,15 +310,11 @@ def _need_pose(d: dict[str, float]) -> Pose:
 
 
 def _params(p: KinematicParams | None) -> dict[str, float] | None:
-    if p is None:
-        return None
-    return {"alpha": p.alpha, "beta": p.beta, "gamma": p.gamma, "psi": p.psi}
+    return None if p is None else p.to_dict()
 
 
-def _load_params(d: dict[str, float] | None) -> KinematicParams | None:
-    if d is None:
-        return None
-    return KinematicParams(float(d["alpha"]), float(d["beta"]), float(d["gamma"]), float(d["psi"]))
+def _load_params(d: object) -> KinematicParams | None:
+    return None if d is None else KinematicParams.from_dict(d)
 
 
 def _header_to_dict(h: RunHeader) -> dict[str, Any]:
@@ -276,7 +322,7 @@ def _header_to_dict(h: RunHeader) -> dict[str, Any]:
     return {
         "type": "header",
         "schema": SCHEMA,
-        "method": h.method,
+        "method": str(h.method),
         "surface": h.surface,
         "seed": h.seed,
         "started_at": h.started_at,
@@ -294,6 +340,7 @@ def _header_to_dict(h: RunHeader) -> dict[str, Any]:
         },
         "config": h.config.to_dict(),
         "initial_params": _params(h.initial_params),
+        "floor_resistance": None if h.floor_resistance is None else h.floor_resistance.to_dict(),
         "metadata": h.metadata,
     }
 
@@ -311,8 +358,9 @@ def _header_from_dict(d: dict[str, Any]) -> RunHeader:
     if initial is None:
         raise ValueError("missing initial_params")
     seed = d.get("seed")
+    resistance = d.get("floor_resistance")
     return RunHeader(
-        method=str(d["method"]),
+        method=Method(d["method"]),
         path=path,
         geometry=RobotGeometry(**{k: float(v) for k, v in d["geometry"].items()}),
         config=ExperimentConfig.from_dict(d["config"]),
@@ -320,6 +368,7 @@ def _header_from_dict(d: dict[str, Any]) -> RunHeader:
         started_at=str(d["started_at"]),
         surface=d.get("surface"),
         seed=None if seed is None else int(seed),
+        floor_resistance=None if resistance is None else FloorResistance.from_dict(resistance),
         metadata=dict(d.get("metadata", {})),
     )
 
@@ -367,6 +416,7 @@ def _segment_to_dict(s: SegmentRecord) -> dict[str, Any]:
         "update": s.update,
         "estimate": _params(s.estimate),
         "fallback": s.fallback,
+        "true_params": _params(s.true_params),
     }
 
 
@@ -393,4 +443,5 @@ def _segment_from_dict(d: dict[str, Any]) -> SegmentRecord:
         update=str(d["update"]),
         estimate=_load_params(d["estimate"]),
         fallback=bool(d.get("fallback", False)),
+        true_params=_load_params(d.get("true_params")),
     )

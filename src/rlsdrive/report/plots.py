@@ -7,22 +7,19 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-import matplotlib
-
-matplotlib.use("Agg")
-
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from rlsdrive.analysis.metrics import evaluate
+from rlsdrive.analysis.stats import mean_ci
+from rlsdrive.analysis.summary import Comparison
+from rlsdrive.calibration import UmbmarkRecord
 from rlsdrive.datatypes import KinematicParams
-from rlsdrive.experiments.compare import Comparison
-from rlsdrive.experiments.metrics import evaluate
-from rlsdrive.experiments.paper import PaperResult
-from rlsdrive.experiments.record import RunRecord
-from rlsdrive.experiments.stats import mean_ci
-from rlsdrive.experiments.umbmark import UmbmarkRecord
 from rlsdrive.paths import Path, reference_poses
+from rlsdrive.run.methods import Method
+from rlsdrive.run.record import RunRecord
+from rlsdrive.studies.paper import PaperResult
 
 __all__ = [
     "estimates_figure",
@@ -37,17 +34,9 @@ __all__ = [
     "umbmark_figure",
 ]
 
-_COLOURS = {
-    "open-loop": "tab:red",
-    "umbmark": "tab:orange",
-    "feedback": "tab:green",
-    "rls": "tab:blue",
-    "rls-increments": "tab:brown",
-}
 
-
-def _colour(method: str) -> str:
-    return _COLOURS.get(method, "tab:purple")
+def _colour(method: Method) -> str:
+    return method.spec.colour
 
 
 def _draw_reference(ax: Axes, path: Path) -> None:
@@ -57,7 +46,7 @@ def _draw_reference(ax: Axes, path: Path) -> None:
     ax.plot(xs, ys, "o", mfc="none", mec="tab:blue", ms=8, zorder=2)
 
 
-def _one_run(comparison: Comparison, surface: str) -> tuple[int | None, dict[str, RunRecord]]:
+def _one_run(comparison: Comparison, surface: str) -> tuple[int | None, dict[Method, RunRecord]]:
     """The first seed every method completed, and each method's record of it."""
     seeds = [
         {r.header.seed for r in comparison.result(surface, m).records if r.header.seed is not None}

@@ -5,16 +5,19 @@ from __future__ import annotations
 import csv
 import json
 import math
+from collections.abc import Mapping, Sequence
 from pathlib import Path as FilePath
+from typing import Any
 
 from openpyxl import Workbook
 from openpyxl.styles import Font
 
-from rlsdrive.experiments import plots
-from rlsdrive.experiments.compare import METRICS, Comparison
-from rlsdrive.experiments.metrics import SCALAR_METRICS
-from rlsdrive.experiments.simulate import true_params_along
-from rlsdrive.experiments.tables import (
+from rlsdrive.analysis.metrics import SCALAR_METRICS
+from rlsdrive.analysis.summary import METRICS, Comparison
+from rlsdrive.calibration import UmbmarkRecord
+from rlsdrive.paths import reference_poses
+from rlsdrive.report import plots
+from rlsdrive.report.tables import (
     adaptive_discussion,
     convergence_table,
     energy_table,
@@ -22,9 +25,19 @@ from rlsdrive.experiments.tables import (
     failure_notes,
     umbmark_lines,
 )
-from rlsdrive.paths import reference_poses
+from rlsdrive.run.record import RunRecord
+from rlsdrive.studies.paper import PAPER_TABLE_II, PaperResult
 
-__all__ = ["write_comparison", "write_csv", "write_json", "write_report", "write_xlsx"]
+__all__ = [
+    "write_comparison",
+    "write_csv",
+    "write_json",
+    "write_paper",
+    "write_report",
+    "write_run",
+    "write_umbmark",
+    "write_xlsx",
+]
 
 _FIGURES = {
     "positions": plots.positions_figure,
@@ -48,7 +61,7 @@ def _summary_rows(comparison: Comparison) -> tuple[list[str], list[list[object]]
         for method in comparison.methods:
             r = comparison.result(surface, method)
             for kind, stats in (("measured", r.measured), ("true", r.true)):
-                row: list[object] = [surface, method, len(r.records), kind]
+                row: list[object] = [surface, str(method), len(r.records), kind]
                 for metric in METRICS:
                     e = stats[metric]
                     row += [None, None, None] if e is None else [e.mean, e.ci95[0], e.ci95[1]]
@@ -117,7 +130,7 @@ def write_xlsx(comparison: Comparison, file: FilePath) -> None:
                 runs.append(
                     [
                         surface,
-                        method,
+                        str(method),
                         record.header.seed,
                         *metrics.measured.scalars().values(),
                         *true_values,
@@ -130,7 +143,7 @@ def write_xlsx(comparison: Comparison, file: FilePath) -> None:
                     waypoints.append(
                         [
                             surface,
-                            method,
+                            str(method),
                             record.header.seed,
                             w.index,
                             ref.x,
@@ -181,7 +194,7 @@ def write_report(comparison: Comparison, directory: FilePath, figures: dict[str,
             "",
         ]
         lines += [f"*Note: {note}.*\n" for note in failure_notes(comparison, surface)]
-        if "open-loop" in comparison.methods and len(comparison.methods) > 1:
+        if comparison.has_reference:
             lines += [
                 "Convergence to the final pose against open loop, % (eq. 4.2)",
                 "",
@@ -220,7 +233,7 @@ def write_comparison(
             completed = comparison.result(surface, method).records
             if completed and completed[0].estimates:
                 file_name = f"{surface}_{method}_estimates.png"
-                figure = plots.estimates_figure(completed[0], true_params_along(completed[0]))
+                figure = plots.estimates_figure(completed[0], completed[0].true_params_along)
                 figure.savefig(figure_dir / file_name, dpi=110)
                 figures[surface].append(file_name)
     if records:
@@ -239,3 +252,73 @@ def write_comparison(
     write_xlsx(comparison, files["xlsx"])
     files["report"] = write_report(comparison, directory, figures)
     return files
+
+
+def write_run(
+    record: RunRecord,
+    directory: FilePath,
+    true_trajectory: tuple[Sequence[float], Sequence[float]] | None = None,
+    save_record: bool = True,
+) -> list[str]:
+    """One run's files: its record (unless journaled already) and its figures; returns their names."""
+    directory.mkdir(parents=True, exist_ok=True)
+    names = []
+    if save_record:
+        record.save(directory / "record.jsonl")
+        names.append("record.jsonl")
+    plots.trajectory_figure(record, true_trajectory).savefig(directory / "trajectory.png", dpi=110)
+    names.append("trajectory.png")
+    if true_trajectory is not None:
+        plots.run_errors_figure(record).savefig(directory / "errors.png", dpi=110)
+        plots.estimates_figure(record, record.true_params_along).savefig(directory / "estimates.png", dpi=110)
+        names += ["errors.png", "estimates.png"]
+    return names
+
+
+def umbmark_json(before: UmbmarkRecord, after: UmbmarkRecord, surface: str) -> str:
+    """A calibration and its check as one JSON document (docs/calibration.md)."""
+    data = {"surface": surface, **before.to_dict(), "after": after.to_dict()}
+    return json.dumps(data, indent=2, allow_nan=False) + "\n"
+
+
+def write_umbmark(
+    before: UmbmarkRecord, after: UmbmarkRecord, surface: str, directory: FilePath, copy: FilePath | None
+) -> None:
+    """umbmark.json (and a copy where asked) and the end-point figure."""
+    directory.mkdir(parents=True, exist_ok=True)
+    text = umbmark_json(before, after, surface)
+    (directory / "umbmark.json").write_text(text, encoding="utf-8")
+    plots.umbmark_figure(before, after).savefig(directory / "umbmark.png", dpi=110)
+    if copy is not None:
+        copy.parent.mkdir(parents=True, exist_ok=True)
+        copy.write_text(text, encoding="utf-8")
+
+
+def _paper_dict(results: Mapping[str, PaperResult], runs: int, seed: int, alpha: float) -> dict[str, Any]:
+    return {
+        "paper": PAPER_TABLE_II,
+        "runs": runs,
+        "seed": seed,
+        "alpha": None if math.isinf(alpha) else alpha,
+        "floors": {
+            floor: {
+                "desired_j": r.desired_j,
+                "without_j": r.without.to_dict(),
+                "with_j": r.with_adaptation.to_dict(),
+                "true_params": r.true_params.to_dict(),
+            }
+            for floor, r in results.items()
+        },
+    }
+
+
+def write_paper(
+    results: Mapping[str, PaperResult], runs: int, seed: int, alpha: float, directory: FilePath
+) -> None:
+    """paper.json and the paper's figures per floor."""
+    directory.mkdir(parents=True, exist_ok=True)
+    for floor, r in results.items():
+        plots.paper_path_figure(r).savefig(directory / f"paper-path-{floor}.png", dpi=110)
+        plots.paper_errors_figure(r).savefig(directory / f"paper-errors-{floor}.png", dpi=110)
+    text = json.dumps(_paper_dict(results, runs, seed, alpha), indent=2) + "\n"
+    (directory / "paper.json").write_text(text, encoding="utf-8")

@@ -3,25 +3,22 @@
 Each metric exists twice: *measured*, from the poses the sensors reported
 (what the seed could see), and *true*, from the ground truth where the record
 has it (simulation). Convergence %C compares two methods and lives in
-`rlsdrive.experiments.compare`.
+`rlsdrive.studies.comparison`.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass
 
 from rlsdrive.angles import angle_diff
-from rlsdrive.datatypes import Pose
+from rlsdrive.datatypes import GRAVITY, Pose
 from rlsdrive.estimation.measurement import SpeedMeasure, measure_velocity
-from rlsdrive.experiments.record import RunRecord, SegmentRecord
-from rlsdrive.kinematics import body_velocity
+from rlsdrive.kinematics import body_velocity, rim_speeds
 from rlsdrive.paths import reference_poses
-from rlsdrive.sim.models import ZonedSurface, get_surface
+from rlsdrive.run.record import RunRecord, SegmentRecord
 
 __all__ = [
-    "GRAVITY",
     "SCALAR_METRICS",
     "ErrorMetrics",
     "RunMetrics",
@@ -29,9 +26,6 @@ __all__ = [
     "kinetic_energy",
     "motor_energy",
 ]
-
-GRAVITY = 9.81
-"""m/s^2."""
 
 SCALAR_METRICS = (
     "mean_position_error_m",
@@ -116,20 +110,6 @@ def _segment_poses(segment: SegmentRecord, true: bool) -> tuple[Pose, Pose]:
     return segment.true_before, segment.true_after
 
 
-def _rolling_coefficient(surface: str | None) -> Callable[[Pose], float]:
-    try:
-        floor = get_surface(surface) if surface is not None else None
-    except ValueError:
-        floor = None  # a bench floor label that is no preset: no rolling resistance counted
-    if floor is None:
-        return lambda pose: 0.0
-    if isinstance(floor, ZonedSurface):
-        zoned = floor
-        return lambda pose: zoned.surface_at(pose.x, pose.y).rolling_resistance
-    uniform = floor.rolling_resistance
-    return lambda pose: uniform
-
-
 def motor_energy(record: RunRecord) -> float:
     """Energy the motors spend to follow the path, in J (a simple model, docs/estimation.md).
 
@@ -146,15 +126,14 @@ def motor_energy(record: RunRecord) -> float:
     geometry = record.header.geometry
     mass = geometry.mass
     inertia = mass * (0.5 * geometry.wheelbase) ** 2
-    rolling = _rolling_coefficient(record.header.surface)
+    floor = record.header.floor_resistance
     total = 0.0
     for segment in record.segments:
         command = segment.command
-        rolled = command.duration * (
-            abs(command.wheels.right) * geometry.wheel_radius_right
-            + abs(command.wheels.left) * geometry.wheel_radius_left
-        )
-        total += rolling(segment.before) * mass * GRAVITY / 2.0 * rolled
+        right, left = rim_speeds(command.wheels, geometry)
+        rolled = command.duration * (abs(right) + abs(left))
+        rolling = 0.0 if floor is None else floor.at(segment.before.x, segment.before.y)
+        total += rolling * mass * GRAVITY / 2.0 * rolled
         velocity = body_velocity(command.wheels, geometry)
         total += 0.5 * mass * velocity.linear**2 + 0.5 * inertia * velocity.angular**2
     return total

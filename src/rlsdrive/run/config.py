@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass
 from typing import Any
 
+from rlsdrive import checks
 from rlsdrive.estimation.measurement import SpeedMeasure
 from rlsdrive.paths import THESIS_ANGULAR_SPEED, THESIS_LINEAR_SPEED
 
@@ -42,7 +42,7 @@ class ExperimentConfig:
         inverse kinematics asks for wheel speeds far beyond the limit.
     guard_kinematics : bool
         Plan with the last plausible parameters (flagged ``fallback`` in the
-        record) when the estimate leaves [0.5, 1.5] or nears a singular
+        record) when the estimate leaves `PLAUSIBLE_PARAMS` or nears a singular
         inverse kinematics. False reproduces the seed, which used whatever
         the estimator gave.
     """
@@ -58,22 +58,13 @@ class ExperimentConfig:
     guard_kinematics: bool = True
 
     def __post_init__(self) -> None:
-        for name, unit in (
-            ("linear_speed", "m/s"),
-            ("angular_speed", "rad/s"),
-            ("max_segment_duration", "s"),
-        ):
-            value = getattr(self, name)
-            if not (value > 0.0 and math.isfinite(value)):
-                raise ValueError(f"ExperimentConfig.{name} must be > 0, got {value!r} {unit}")
-        if not (0.0 < self.lam <= 1.0):
-            raise ValueError(f"ExperimentConfig.lam must be in (0, 1], got {self.lam!r}")
-        if not (self.delta > 0.0 and math.isfinite(self.delta)):
-            raise ValueError(f"ExperimentConfig.delta must be > 0, got {self.delta!r}")
-        for name, unit in (("min_update_duration", "s"), ("min_rotation", "rad")):
-            value = getattr(self, name)
-            if not (value >= 0.0 and math.isfinite(value)):
-                raise ValueError(f"ExperimentConfig.{name} must be >= 0, got {value!r} {unit}")
+        checks.positive("ExperimentConfig", "linear_speed", self.linear_speed, "m/s")
+        checks.positive("ExperimentConfig", "angular_speed", self.angular_speed, "rad/s")
+        checks.positive("ExperimentConfig", "max_segment_duration", self.max_segment_duration, "s")
+        checks.in_range("ExperimentConfig", "lam", self.lam, 0.0, 1.0, low_open=True)
+        checks.positive("ExperimentConfig", "delta", self.delta)
+        checks.non_negative("ExperimentConfig", "min_update_duration", self.min_update_duration, "s")
+        checks.non_negative("ExperimentConfig", "min_rotation", self.min_rotation, "rad")
         object.__setattr__(self, "speed_measure", SpeedMeasure(self.speed_measure))
 
     def to_dict(self) -> dict[str, Any]:

@@ -1,35 +1,30 @@
-"""The seed's comparison: every method on every floor, many seeded runs each.
+"""The comparison's numbers: every method on every floor, from finished runs however they were driven.
 
-Run k of every method on every floor uses the simulator seed ``seed + k``:
-the same floor irregularities, compass bias and sensor-noise streams, so the
-methods are compared on paired runs (common random numbers).
+Run k of every method on every floor carries seed ``seed + k``; convergence
+pairs each method with the reference method (`REFERENCE_METHOD`, open loop)
+on the seeds both completed (common random numbers in simulation).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from rlsdrive.control.turn_and_go import Method
-from rlsdrive.experiments.batch import RunFailure, RunSpec, parallel_map, run_batch
-from rlsdrive.experiments.config import ExperimentConfig
-from rlsdrive.experiments.metrics import SCALAR_METRICS, ErrorMetrics, RunMetrics, evaluate
-from rlsdrive.experiments.record import RunRecord
-from rlsdrive.experiments.stats import Estimate, bootstrap_ci, mean_ci
-from rlsdrive.experiments.umbmark import UmbmarkRecord, UmbmarkSettings, simulate_umbmark
-from rlsdrive.paths import Path, thesis_path
-from rlsdrive.sim.models import get_surface
+from rlsdrive.analysis.metrics import SCALAR_METRICS, ErrorMetrics, RunMetrics, evaluate
+from rlsdrive.analysis.stats import Estimate, bootstrap_ci, mean_ci
+from rlsdrive.calibration import UmbmarkRecord
+from rlsdrive.paths import Path
+from rlsdrive.run.batch import RunFailure
+from rlsdrive.run.methods import REFERENCE_METHOD, Method
+from rlsdrive.run.record import RunRecord
 
-__all__ = ["METRICS", "UMBMARK_SEED", "Comparison", "MethodResult", "compare", "summarise"]
+__all__ = ["METRICS", "SCHEMA", "Comparison", "MethodResult", "summarise"]
 
 SCHEMA = 1
-UMBMARK_SEED = 2_000_000
-"""UMBmark calibrations in `compare` use simulator seed UMBMARK_SEED + seed."""
-
 METRICS = (
     "mean_position_error_m",
     "mean_orientation_error_deg",
@@ -58,7 +53,7 @@ class MethodResult:
     """
 
     surface: str
-    method: str
+    method: Method
     records: tuple[RunRecord, ...]
     metrics: tuple[RunMetrics, ...]
     failures: tuple[RunFailure, ...]
@@ -80,13 +75,18 @@ class Comparison:
     runs: int
     seed: int
     surfaces: tuple[str, ...]
-    methods: tuple[str, ...]
-    results: dict[tuple[str, str], MethodResult]
+    methods: tuple[Method, ...]
+    results: dict[tuple[str, Method], MethodResult]
     umbmark: dict[str, UmbmarkRecord] = field(default_factory=dict)
 
-    def result(self, surface: str, method: str) -> MethodResult:
+    def result(self, surface: str, method: Method | str) -> MethodResult:
         """One (floor, method) cell."""
-        return self.results[(surface, method)]
+        return self.results[(surface, Method(method))]
+
+    @property
+    def has_reference(self) -> bool:
+        """Whether the reference method ran beside others, so that convergence %C exists."""
+        return REFERENCE_METHOD in self.methods and len(self.methods) > 1
 
     def to_json_dict(self) -> dict[str, Any]:
         """The results.json contract (see docs/results.md)."""
@@ -97,7 +97,7 @@ class Comparison:
                 rows.append(
                     {
                         "surface": surface,
-                        "method": method,
+                        "method": str(method),
                         "runs": len(r.records),
                         "failed": len(r.failures),
                         "measured": {k: _estimate_dict(r.measured[k]) for k in METRICS},
@@ -112,10 +112,7 @@ class Comparison:
             "rows": rows,
         }
         if self.umbmark:
-            data["umbmark"] = {
-                surface: {"seed": UMBMARK_SEED + self.seed, **record.to_dict()}
-                for surface, record in self.umbmark.items()
-            }
+            data["umbmark"] = {surface: record.to_dict() for surface, record in self.umbmark.items()}
         return data
 
 
@@ -152,66 +149,12 @@ def _statistics(
     return out
 
 
-def _calibrate(task: tuple[str, int, str]) -> UmbmarkRecord:
-    surface, seed, correction = task
-    return simulate_umbmark(surface, seed, settings=UmbmarkSettings(correction=correction))
-
-
-def compare(
-    surfaces: Sequence[str] = ("carpet", "cement", "plywood"),
-    methods: Sequence[str] = ("open-loop", "umbmark", "feedback", "rls", "rls-robust"),
-    runs: int = 50,
-    seed: int = 0,
-    path: Path | None = None,
-    config: ExperimentConfig | None = None,
-    jobs: int | None = None,
-    progress: Callable[[], None] | None = None,
-    umbmark_correction: str = "exact",
-) -> Comparison:
-    """Run every method on every floor `runs` times and summarise.
-
-    Convergence %C is computed against ``open-loop`` on the same floor from
-    the mean final errors over the runs (eq. 4.2), on the seeds both
-    completed, with a paired bootstrap interval; it is None for open loop
-    itself and when open loop is not among `methods`. Runs whose estimates
-    diverge are kept apart as failures (`MethodResult.failures`).
-
-    ``umbmark`` first calibrates each floor once, by UMBmark on the simulated
-    robot with its own seed (``UMBMARK_SEED + seed``, disjoint from the
-    navigation seeds), then navigates open loop with the corrected parameters;
-    `umbmark_correction` chooses how the squares are solved (see
-    `UmbmarkSettings.correction`). `progress` is called once per calibration and once per run.
-    """
-    if runs < 1:
-        raise ValueError(f"runs must be >= 1, got {runs}")
-    for name in surfaces:
-        get_surface(name)
-    methods = [str(Method(m)) for m in methods]
-    if not surfaces or not methods:
-        raise ValueError("give at least one surface and one method")
-    path = path or thesis_path()
-    config = config or ExperimentConfig()
-    UmbmarkSettings(correction=umbmark_correction)  # checked before any run
-    umbmark: dict[str, UmbmarkRecord] = {}
-    if "umbmark" in methods:
-        tasks = [(surface, UMBMARK_SEED + seed, umbmark_correction) for surface in surfaces]
-        umbmark = dict(zip(surfaces, parallel_map(_calibrate, tasks, jobs, progress), strict=True))
-    cells = [(s, m) for s in surfaces for m in methods]
-    specs = [
-        RunSpec(m, s, seed + k, path, config, umbmark[s].result.params if m == "umbmark" else None)
-        for s, m in cells
-        for k in range(runs)
-    ]
-    outcomes = run_batch(specs, jobs, progress)
-    return summarise(path, runs, seed, surfaces, methods, outcomes, umbmark)
-
-
 def summarise(
     path: Path,
     runs: int,
     seed: int,
     surfaces: Sequence[str],
-    methods: Sequence[str],
+    methods: Sequence[Method | str],
     outcomes: Sequence[RunRecord | RunFailure],
     umbmark: dict[str, UmbmarkRecord] | None = None,
 ) -> Comparison:
@@ -219,13 +162,14 @@ def summarise(
 
     `outcomes` holds `runs` results per (floor, method) cell, floors outer,
     methods inner, in run order; records carry their seed (run k: ``seed + k``),
-    by which convergence pairs each method with open loop.
+    by which convergence pairs each method with the reference method (open loop).
     """
-    cells = [(s, m) for s in surfaces for m in methods]
+    chosen = [Method(m) for m in methods]
+    cells = [(s, m) for s in surfaces for m in chosen]
     if len(outcomes) != len(cells) * runs:
         raise ValueError(f"expected {len(cells) * runs} outcomes ({runs} per cell), got {len(outcomes)}")
-    records: dict[tuple[str, str], list[RunRecord]] = {cell: [] for cell in cells}
-    failures: dict[tuple[str, str], list[RunFailure]] = {cell: [] for cell in cells}
+    records: dict[tuple[str, Method], list[RunRecord]] = {cell: [] for cell in cells}
+    failures: dict[tuple[str, Method], list[RunFailure]] = {cell: [] for cell in cells}
     for i, outcome in enumerate(outcomes):
         cell = cells[i // runs]
         if isinstance(outcome, RunFailure):
@@ -234,7 +178,7 @@ def summarise(
             records[cell].append(outcome)
     metrics = {cell: [evaluate(r) for r in recs] for cell, recs in records.items()}
 
-    def by_seed(cell: tuple[str, str], kind: str) -> dict[int, ErrorMetrics]:
+    def by_seed(cell: tuple[str, Method], kind: str) -> dict[int, ErrorMetrics]:
         out = {}
         for record, m in zip(records[cell], metrics[cell], strict=True):
             chosen = m.measured if kind == "measured" else m.true
@@ -242,12 +186,11 @@ def summarise(
                 out[record.header.seed] = chosen
         return out
 
-    results: dict[tuple[str, str], MethodResult] = {}
+    results: dict[tuple[str, Method], MethodResult] = {}
     for surface, method in cells:
         cell = (surface, method)
-        reference = (
-            (surface, "open-loop") if method != "open-loop" and (surface, "open-loop") in records else None
-        )
+        baseline = (surface, REFERENCE_METHOD)
+        reference = baseline if method is not REFERENCE_METHOD and baseline in records else None
         stats = {
             kind: _statistics(by_seed(cell, kind), by_seed(reference, kind) if reference else None)
             for kind in ("measured", "true")
@@ -261,4 +204,4 @@ def summarise(
             stats["measured"],
             stats["true"],
         )
-    return Comparison(path, runs, seed, tuple(surfaces), tuple(methods), results, umbmark or {})
+    return Comparison(path, runs, seed, tuple(surfaces), tuple(chosen), results, umbmark or {})

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-from rlsdrive.experiments.compare import Comparison
-from rlsdrive.experiments.seed_results import seed_figures
-from rlsdrive.experiments.stats import Estimate
+from rlsdrive.analysis.seed_results import seed_figures
+from rlsdrive.analysis.stats import Estimate
+from rlsdrive.analysis.summary import Comparison
+from rlsdrive.run.methods import REFERENCE_METHOD, Method
 
 __all__ = [
     "adaptive_discussion",
@@ -43,7 +44,7 @@ def _two_metric_table(
     comparison: Comparison,
     surface: str,
     columns: tuple[tuple[str, str, int, int], tuple[str, str, int, int]],
-    methods: list[str],
+    methods: list[Method],
     markdown: bool,
 ) -> str:
     """Rows of methods; per metric (label, name, digits, seed digits): measured, true, seed."""
@@ -54,7 +55,7 @@ def _two_metric_table(
     for method in methods:
         r = comparison.result(surface, method)
         seed = seed_figures(surface, method)
-        row = [method]
+        row = [str(method)]
         for _, name, digits, seed_digits in columns:
             seed_value = getattr(seed, name) if seed else None
             row += [
@@ -81,7 +82,7 @@ def convergence_table(comparison: Comparison, surface: str, markdown: bool = Fal
         ("position [%]", "convergence_position_pct", 1, 2),
         ("orientation [%]", "convergence_orientation_pct", 1, 2),
     )
-    methods = [m for m in comparison.methods if m != "open-loop"]
+    methods = [m for m in comparison.methods if m is not REFERENCE_METHOD]
     return _two_metric_table(comparison, surface, columns, methods, markdown)
 
 
@@ -93,7 +94,7 @@ def energy_table(comparison: Comparison, surface: str, markdown: bool = False) -
         r = comparison.result(surface, method)
         rows.append(
             [
-                method,
+                str(method),
                 format_estimate(r.measured["kinetic_energy_j"], 3),
                 format_estimate(r.true["kinetic_energy_j"], 3),
                 format_estimate(r.measured["motor_energy_j"], 2),
@@ -104,7 +105,7 @@ def energy_table(comparison: Comparison, surface: str, markdown: bool = False) -
 
 def adaptive_discussion(comparison: Comparison) -> list[str]:
     """When both adaptive variants ran: how they compare on each floor, and why (Markdown lines)."""
-    if not {"rls", "rls-increments"} <= set(comparison.methods):
+    if not {Method.RLS, Method.RLS_INCREMENTS} <= set(comparison.methods):
         return []
     lines = [
         "## Speed-based and increment-based RLS",
@@ -127,7 +128,7 @@ def adaptive_discussion(comparison: Comparison) -> list[str]:
     for surface in comparison.surfaces:
         cells = []
         for name, digits in (("mean_position_error_m", 3), ("mean_orientation_error_deg", 2)):
-            for method in ("rls", "rls-increments"):
+            for method in (Method.RLS, Method.RLS_INCREMENTS):
                 cells.append(format_estimate(comparison.result(surface, method).measured[name], digits))
         lines.append(f"| {surface} | {cells[0]} | {cells[1]} | {cells[2]} | {cells[3]} |")
     lines.append("")

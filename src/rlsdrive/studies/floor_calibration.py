@@ -25,11 +25,12 @@ from typing import Any
 import numpy as np
 from scipy.optimize import least_squares
 
-from rlsdrive.experiments.batch import RunFailure, RunSpec, run_batch
-from rlsdrive.experiments.config import ExperimentConfig
-from rlsdrive.experiments.metrics import evaluate
-from rlsdrive.experiments.seed_results import SEED_RESULTS
+from rlsdrive.analysis.metrics import evaluate
+from rlsdrive.analysis.seed_results import SEED_RESULTS
 from rlsdrive.paths import thesis_path
+from rlsdrive.run.batch import RunFailure, RunSpec, run_batch
+from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.run.methods import Method
 from rlsdrive.sim.models import CALIBRATED_FIELDS, Surface, get_uniform_surface
 
 __all__ = [
@@ -44,7 +45,7 @@ __all__ = [
 CALIBRATION_SEED = 1_000_000
 
 SEED_OPEN_LOOP = {
-    surface: (rows["open-loop"].mean_position_error_m, rows["open-loop"].mean_orientation_error_deg)
+    surface: (rows[Method.OPEN_LOOP].mean_position_error_m, rows[Method.OPEN_LOOP].mean_orientation_error_deg)
     for surface, rows in SEED_RESULTS.items()
 }
 """The seed's open-loop mean errors per floor: (position m, orientation deg), tables 4.3, 4.5, 4.7."""
@@ -99,7 +100,7 @@ def open_loop_errors(
     """Mean measured open-loop (position m, orientation deg) errors over `seeds` runs."""
     path = thesis_path()
     config = ExperimentConfig()
-    specs = [RunSpec("open-loop", surface, first_seed + k, path, config) for k in range(seeds)]
+    specs = [RunSpec(Method.OPEN_LOOP, surface, first_seed + k, path, config) for k in range(seeds)]
     metrics = []
     for result in run_batch(specs, jobs):
         if isinstance(result, RunFailure):  # open loop has no estimate to diverge

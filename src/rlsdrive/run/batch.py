@@ -13,13 +13,14 @@ from dataclasses import dataclass
 from typing import TypeVar
 
 from rlsdrive.datatypes import KinematicParams
-from rlsdrive.experiments.config import ExperimentConfig
-from rlsdrive.experiments.record import RunRecord
-from rlsdrive.experiments.runner import SegmentTooLongError
-from rlsdrive.experiments.simulate import simulate
 from rlsdrive.kinematics import SingularKinematicsError
 from rlsdrive.paths import Path
-from rlsdrive.sim.models import Surface
+from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.run.methods import Method
+from rlsdrive.run.record import RunRecord
+from rlsdrive.run.runner import SegmentTooLongError
+from rlsdrive.run.simulate import simulate
+from rlsdrive.sim.models import Floor
 
 __all__ = ["RunFailure", "RunSpec", "default_jobs", "parallel_map", "run_batch", "run_one"]
 
@@ -29,10 +30,10 @@ R = TypeVar("R")
 
 @dataclass(frozen=True, slots=True)
 class RunSpec:
-    """One simulated run to do."""
+    """One simulated run to do: the method on a floor (the floor itself, not its name), with a seed."""
 
-    method: str
-    surface: str | Surface
+    method: Method
+    floor: Floor
     seed: int
     path: Path
     config: ExperimentConfig
@@ -43,7 +44,7 @@ class RunSpec:
 class RunFailure:
     """A run that the navigation had to abandon (its estimates diverged)."""
 
-    method: str
+    method: Method
     seed: int
     reason: str
 
@@ -52,7 +53,7 @@ def run_one(spec: RunSpec) -> RunRecord | RunFailure:
     """Do one run (in whichever process); a diverged run comes back as a `RunFailure`."""
     try:
         record, _ = simulate(
-            spec.method, spec.surface, spec.seed, spec.path, config=spec.config, params=spec.params
+            spec.method, spec.floor, spec.seed, spec.path, config=spec.config, params=spec.params
         )
     except (SegmentTooLongError, SingularKinematicsError) as error:
         return RunFailure(spec.method, spec.seed, f"{type(error).__name__}: {error}")

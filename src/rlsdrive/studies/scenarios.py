@@ -15,7 +15,14 @@ from typing import Protocol
 import numpy as np
 from numpy.typing import NDArray
 
-from rlsdrive.datatypes import X80PRO, BodyVelocity, KinematicParams, MotionSample, WheelSpeeds
+from rlsdrive.datatypes import (
+    PLAUSIBLE_PARAMS,
+    X80PRO,
+    BodyVelocity,
+    KinematicParams,
+    MotionSample,
+    WheelSpeeds,
+)
 from rlsdrive.kinematics import body_velocity
 
 __all__ = ["SCENARIOS", "TRUE_PARAMS", "health_violations", "recovery_updates", "scenario_samples"]
@@ -69,7 +76,7 @@ def health_violations(
     estimator: _Estimator,
     kind: str,
     updates: int = 72_000,
-    bounds: tuple[float, float] = (0.5, 1.5),
+    bounds: tuple[float, float] = PLAUSIBLE_PARAMS,
     check_every: int = 500,
 ) -> list[str]:
     """Run a scenario; the first way the estimator's state went wrong, if any.

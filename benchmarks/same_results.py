@@ -1,0 +1,117 @@
+"""Check that a refactoring changed nothing: the same comparison at two git revisions, compared.
+
+Runs ``rlsdrive compare`` (every method, the given floors, a few seeds) once
+with the code of an earlier revision (checked out in a temporary git
+worktree) and once with the working tree, then compares what both printed
+(the tables), their results.json and every run record, line by line and key
+by key. Keys that only the newer code writes are listed, not counted as
+differences; the header's start time is ignored.
+
+    python benchmarks/same_results.py --before HEAD~3 --runs 3
+    python benchmarks/same_results.py --before HEAD~3 --runs 100 --default-methods   # make demo's tables
+
+Exit status 0 when everything the earlier revision wrote is the same.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+from typing import Any
+
+ROOT = Path(__file__).resolve().parent.parent
+ALL_METHODS = "open-loop,umbmark,feedback,rls,rls-robust,rls-increments"
+IGNORED = {"started_at"}
+
+
+def _run(source: Path, out: Path, args: list[str]) -> str:
+    env = {**os.environ, "PYTHONPATH": str(source / "src"), "MPLBACKEND": "Agg"}
+    command = [sys.executable, "-m", "rlsdrive.cli", "compare", "--out", str(out), *args]
+    done = subprocess.run(command, env=env, capture_output=True, text=True, check=True, cwd=source)
+    # The output folder differs between the two runs; nothing else may.
+    return done.stdout.replace(str(out), "<out>")
+
+
+def _compare(old: Any, new: Any, where: str, added: set[str], diffs: list[str]) -> None:
+    if isinstance(old, dict) and isinstance(new, dict):
+        for key in new.keys() - old.keys():
+            added.add(re.sub(r"^[^.]*\.jsonl:\d+|\[\d+\]", "", f"{where}.{key}").lstrip("."))
+        for key in old.keys() - IGNORED:
+            if key not in new:
+                diffs.append(f"{where}.{key}: missing in the new output")
+            else:
+                _compare(old[key], new[key], f"{where}.{key}", added, diffs)
+    elif isinstance(old, list) and isinstance(new, list) and len(old) == len(new):
+        for i, (a, b) in enumerate(zip(old, new, strict=True)):
+            _compare(a, b, f"{where}[{i}]", added, diffs)
+    elif old != new:
+        diffs.append(f"{where}: {old!r} != {new!r}")
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--before", required=True, help="the earlier git revision")
+    parser.add_argument("--runs", type=int, default=3)
+    parser.add_argument("--surfaces", default="carpet,cement,plywood,mixed,ice,sand")
+    parser.add_argument("--default-methods", action="store_true", help="compare's default methods")
+    options = parser.parse_args()
+    args = ["--runs", str(options.runs), "--surfaces", options.surfaces, "--jobs", "2"]
+    if not options.default_methods:
+        args += ["--methods", ALL_METHODS]
+    with tempfile.TemporaryDirectory() as tmp:
+        work = Path(tmp)
+        subprocess.run(
+            ["git", "worktree", "add", "--detach", str(work / "before"), options.before],
+            cwd=ROOT,
+            check=True,
+            capture_output=True,
+        )
+        try:
+            printed_old = _run(work / "before", work / "out-before", args)
+            printed_new = _run(ROOT, work / "out-after", args)
+            diffs: list[str] = []
+            added: set[str] = set()
+            if printed_old != printed_new:
+                diffs.append("the printed tables differ")
+            for name in ("results.json",):
+                old = json.loads((work / "out-before" / name).read_text())
+                new = json.loads((work / "out-after" / name).read_text())
+                _compare(old, new, name, added, diffs)
+            old_records = sorted((work / "out-before" / "records").glob("*.jsonl"))
+            for file in old_records:
+                twin = work / "out-after" / "records" / file.name
+                if not twin.exists():
+                    diffs.append(f"{file.name}: no such record in the new output")
+                    continue
+                old_lines = file.read_text().splitlines()
+                new_lines = twin.read_text().splitlines()
+                if len(old_lines) != len(new_lines):
+                    diffs.append(f"{file.name}: {len(old_lines)} lines before, {len(new_lines)} after")
+                    continue
+                for number, (a, b) in enumerate(zip(old_lines, new_lines, strict=True), start=1):
+                    _compare(json.loads(a), json.loads(b), f"{file.name}:{number}", added, diffs)
+        finally:
+            subprocess.run(
+                ["git", "worktree", "remove", "--force", str(work / "before")], cwd=ROOT, check=False
+            )
+    lines = printed_new.count("\n")
+    print(
+        f"compared {options.before} with the working tree: {len(old_records)} records, results.json "
+        f"and {lines} printed lines"
+    )
+    for key in sorted(added):
+        print(f"  new key (not compared): {key}")
+    for diff in diffs[:20]:
+        print(f"  DIFFERENT {diff}")
+    print("identical" if not diffs else f"{len(diffs)} differences")
+    return 0 if not diffs else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,332 @@
+"""The commands of ``rlsdrive``: each takes the parsed arguments, wires the pieces and prints.
+
+Nothing is computed here: the studies compute, `rlsdrive.report` formats and
+writes. Bad input raises `UsageError` (one line, exit status 2).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import AbstractContextManager, ExitStack, contextmanager
+from datetime import datetime
+from importlib import resources
+from pathlib import Path as FilePath
+
+from tqdm import tqdm
+
+from rlsdrive.analysis.metrics import evaluate
+from rlsdrive.analysis.seed_results import SEED_FLOORS
+from rlsdrive.analysis.summary import Comparison
+from rlsdrive.bench.check import check_bench
+from rlsdrive.bench.compass import calibrate_compass, calibration_toml
+from rlsdrive.bench.config import BenchConfig, BenchFileError, load_bench_config
+from rlsdrive.bench.runs import BenchHaltedError, bench_compare, bench_run
+from rlsdrive.bench.session import BenchSession, fake_bench, fake_config, open_bench
+from rlsdrive.calibration import UmbmarkSettings
+from rlsdrive.datatypes import X80PRO, KinematicParams
+from rlsdrive.estimation.measurement import SpeedMeasure
+from rlsdrive.fakes.bench import FakeBench
+from rlsdrive.hw.serial_sensors import StaleSensorError
+from rlsdrive.hw.x80 import HaltedError, LinkLostError
+from rlsdrive.paths import thesis_path
+from rlsdrive.report import console
+from rlsdrive.report.export import write_comparison, write_json, write_paper, write_run, write_umbmark
+from rlsdrive.ros2 import diff_drive_yaml, ros2_multipliers
+from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.run.record import RecordFormatError, RunRecord
+from rlsdrive.run.runner import SegmentTooLongError
+from rlsdrive.run.simulate import simulate
+from rlsdrive.sim.models import get_surface, surfaces
+from rlsdrive.studies.comparison import DEFAULT_RUNS, compare, comparison_size
+from rlsdrive.studies.floor_calibration import calibrate_floor, write_calibration
+from rlsdrive.studies.paper import PaperSettings, reproduce
+from rlsdrive.studies.umbmark import simulate_umbmark
+
+__all__ = ["UsageError"]
+
+_HALTS = (HaltedError, LinkLostError, StaleSensorError, BenchHaltedError)
+
+
+class UsageError(Exception):
+    """Bad command-line input: reported in one line, exit status 2."""
+
+
+def _config(args: argparse.Namespace) -> ExperimentConfig:
+    try:
+        return ExperimentConfig(
+            lam=args.lam,
+            delta=args.delta,
+            speed_measure=SpeedMeasure(args.speed_measure),
+            min_update_duration=args.min_update_duration,
+            guard_kinematics=not args.no_guard,
+        )
+    except ValueError as error:
+        raise UsageError(str(error)) from None
+
+
+def _load_bench(file: FilePath) -> BenchConfig:
+    try:
+        return load_bench_config(file)
+    except BenchFileError as error:
+        raise UsageError(str(error)) from None
+
+
+def _out(args: argparse.Namespace) -> FilePath:
+    out: FilePath = args.out or FilePath("runs") / datetime.now().strftime("%Y%m%d-%H%M%S")
+    return out
+
+
+@contextmanager
+def _bar(total: int, unit: str) -> Iterator[Callable[[], None]]:
+    with tqdm(total=total, desc=f"{unit}s", unit=unit, file=sys.stderr, disable=None) as bar:
+
+        def advance() -> None:
+            bar.update(1)
+
+        yield advance
+
+
+def _print(lines: Sequence[str]) -> None:
+    for line in lines:
+        print(line)
+
+
+def _report(comparison: Comparison, args: argparse.Namespace, out: FilePath, records: bool) -> int:
+    _print(console.comparison_lines(comparison))
+    files = write_comparison(comparison, out, records=records)
+    if args.json:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        write_json(comparison, args.json)
+    print(
+        f"\nwrote {out}/: report.md, results.json, results.csv, results.xlsx, figures/"
+        + (", records/" if records else "")
+    )
+    print(f"report: {files['report']}")
+    return 0
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    if args.bench is not None:
+        return _bench_comparison(args, _load_bench(args.bench))
+    runs = args.runs or DEFAULT_RUNS
+    with _bar(comparison_size(args.surfaces, args.methods, runs), "run") as progress:
+        comparison = compare(
+            args.surfaces,
+            args.methods,
+            runs,
+            args.seed,
+            args.path,
+            config=_config(args),
+            jobs=args.jobs,
+            progress=progress,
+            umbmark_correction=args.umbmark_correction,
+        )
+    return _report(comparison, args, _out(args), records=not args.no_records)
+
+
+def _bench_comparison(args: argparse.Namespace, config: BenchConfig | None) -> int:
+    """The comparison through the drivers: on the bench of `config`, or on the fakes when None."""
+
+    def open_session(surface: str) -> AbstractContextManager[BenchSession]:
+        if config is None:
+            return fake_bench(surface, args.seed)
+        if len(args.surfaces) > 1:
+            input(f"Put the robot on the {surface} floor, at the start pose, then press Enter: ")
+        return open_bench(config)
+
+    runs, out = args.runs or 1, _out(args)
+    total = comparison_size(args.surfaces, args.methods, runs)
+    where = "the fake bench (loopback, simulated robot, real time)" if config is None else config.source
+    print(
+        f"driving {total} runs on {where}; every run goes through the X80Pro, Marvelmind and compass drivers"
+    )
+    with _bar(total, "run") as progress:
+        try:
+            comparison = bench_compare(
+                open_session,
+                args.surfaces,
+                args.methods,
+                runs,
+                args.path or thesis_path(),
+                config=_config(args),
+                umbmark=UmbmarkSettings(side=args.umbmark_side, runs=args.umbmark_runs),
+                journal_dir=None if args.no_records else out / "records",
+                progress=progress,
+            )
+        except BenchHaltedError as error:
+            print(
+                f"rlsdrive: the bench halted the robot: {error} ({len(error.records)} runs done)",
+                file=sys.stderr,
+            )
+            return 1
+    return _report(comparison, args, out, records=False)  # the journals are the records
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    if len(args.method) > 1 or len(args.surface) > 1:
+        raise UsageError("run takes one --method and one --surface")
+    method, surface, out = args.method[0], args.surface[0], _out(args)
+    if args.bench is not None and method.spec.calibrated:
+        raise UsageError(f"the {method} method needs a calibration: use compare --bench with it")
+    try:
+        if args.bench is None:
+            record, robot = simulate(method, get_surface(surface), args.seed, args.path, config=_config(args))
+            trajectory: tuple[list[float], list[float]] | None = robot.trajectory[1:3]
+            where, journaled = f"{surface}, seed {args.seed}", False
+        else:
+            config = _load_bench(args.bench)
+            out.mkdir(parents=True, exist_ok=True)
+            with open_bench(config) as session:
+                record = bench_run(
+                    session, method, args.path or thesis_path(), config=_config(args), surface=surface,
+                    journal=out / "record.jsonl",
+                )  # fmt: skip
+            trajectory, where, journaled = None, f"the bench ({config.source})", True
+    except _HALTS as error:
+        print(
+            f"rlsdrive: the bench halted the robot: {error}; record: {out / 'record.jsonl'}", file=sys.stderr
+        )
+        return 1
+    except SegmentTooLongError as error:
+        print(f"rlsdrive: the run was abandoned: {error}", file=sys.stderr)
+        return 1
+    except OSError as error:
+        print(f"rlsdrive: cannot open the bench: {error}", file=sys.stderr)
+        return 1
+    _print(console.run_lines(record, evaluate(record), where, simulated=trajectory is not None))
+    names = write_run(record, out, trajectory, save_record=not journaled)
+    print(f"wrote {out}/: {', '.join(['record.jsonl', *names] if journaled else names)}")
+    return 0
+
+
+def cmd_umbmark(args: argparse.Namespace) -> int:
+    if len(args.surface) > 1:
+        raise UsageError("umbmark takes one --surface")
+    surface = args.surface[0]
+    settings = UmbmarkSettings(
+        side=args.side, runs=args.runs, linear_speed=args.speed, correction=args.correction
+    )
+    with _bar(4 * args.runs, "square") as progress:
+        before = simulate_umbmark(surface, args.seed, settings=settings, progress=progress)
+        after = simulate_umbmark(
+            surface, args.seed, params=before.result.params, settings=settings, progress=progress
+        )
+    _print(console.umbmark_result_lines(before, after, f"{surface}, seed {args.seed}"))
+    out = _out(args)
+    write_umbmark(before, after, surface, out, args.json)
+    print(f"wrote {out}/: umbmark.json, umbmark.png")
+    return 0
+
+
+def cmd_paper(args: argparse.Namespace) -> int:
+    results = {
+        floor: reproduce(PaperSettings(alpha=args.alpha, floor=floor), args.runs, args.seed)
+        for floor in args.floors
+    }
+    _print(console.paper_lines(results, args.runs, args.seed, args.alpha))
+    out = _out(args)
+    write_paper(results, args.runs, args.seed, args.alpha, out)
+    print(f"wrote {out}/: paper.json, paper-path-<floor>.png, paper-errors-<floor>.png")
+    return 0
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    if not args.fake:
+        raise UsageError("bench runs on the fakes with --fake; on the real bench use compare --bench FILE")
+    return _bench_comparison(args, None)
+
+
+def cmd_bench_check(args: argparse.Namespace) -> int:
+    with ExitStack() as stack:
+        config = (
+            fake_config(stack.enter_context(FakeBench("cement", 0)))
+            if args.check_fake
+            else _load_bench(args.config)
+        )
+        reports = check_bench(config, args.duration)
+    for report in reports:
+        print(f"{'ok     ' if report.ok else 'MISSING'} {report.name}: {report.summary}")
+    missing = [r.name for r in reports if not r.ok]
+    if missing:
+        print(f"rlsdrive: bench check failed: {', '.join(missing)}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def cmd_compass_calibrate(args: argparse.Namespace) -> int:
+    session_cm = (
+        fake_bench("cement", 0, compass_lines="M") if args.fake else open_bench(_load_bench(args.bench))
+    )
+    with session_cm as session:
+        print("turning on the spot, 1.25 turns at 30 deg/s ...", file=sys.stderr)
+        try:
+            calibration, samples = calibrate_compass(session)
+        except ValueError as error:
+            print(f"rlsdrive: compass calibration failed: {error}", file=sys.stderr)
+            return 1
+    text = calibration_toml(calibration)
+    print(f"# {samples} raw samples; put these keys in the bench file's [compass] table")
+    if args.out:
+        args.out.write_text(text, encoding="utf-8")
+        print(f"wrote {args.out}")
+    else:
+        print(text, end="")
+    return 0
+
+
+def cmd_export(args: argparse.Namespace) -> int:
+    try:
+        if args.umbmark is not None:
+            data = json.loads(args.umbmark.read_text(encoding="utf-8"))
+            params = KinematicParams.from_dict(data["params"])
+            geometry, source = X80PRO, f"UMBmark result {args.umbmark}"
+        else:
+            record = RunRecord.load(args.record)
+            if not record.estimates:
+                raise UsageError(
+                    f"{args.record}: the record has no RLS estimate (method {record.header.method})"
+                )
+            params = record.estimates[-1][1]
+            geometry, source = record.header.geometry, f"final RLS estimate of {args.record}"
+        multipliers = ros2_multipliers(params)
+    except (OSError, KeyError, TypeError, ValueError, RecordFormatError) as error:
+        raise UsageError(f"cannot read the calibration: {error}") from None
+    text = diff_drive_yaml(multipliers, geometry, args.controller, source)
+    if args.out:
+        args.out.write_text(text, encoding="utf-8")
+        print(f"wrote {args.out}", file=sys.stderr)
+    else:
+        print(text, end="")
+    print(console.ros2_residual_line(multipliers, params.as_tuple()), file=sys.stderr)
+    return 0
+
+
+def cmd_paths_show(args: argparse.Namespace) -> int:
+    _print(console.path_lines(args.path, ExperimentConfig()))
+    return 0
+
+
+def cmd_sim_surfaces(_: argparse.Namespace) -> int:
+    _print(console.surfaces_lines(surfaces()))
+    return 0
+
+
+def cmd_sim_calibrate(args: argparse.Namespace) -> int:
+    unknown = [name for name in args.surfaces if name not in SEED_FLOORS]
+    if unknown:
+        raise UsageError(f"surface {unknown[0]!r} has no seed figures to calibrate against")
+    results = [
+        calibrate_floor(name, args.seeds, args.jobs, log=lambda s: print(s, file=sys.stderr))
+        for name in args.surfaces
+    ]
+    _print(console.floor_calibration_lines(results))
+    target = args.out
+    if args.into_package:
+        target = FilePath(str(resources.files("rlsdrive.sim").joinpath("calibration.json")))
+    if target is not None:
+        write_calibration(results, target)
+        print(f"wrote {target}")
+    return 0

@@ -1,0 +1,341 @@
+"""The ``rlsdrive`` argument parser: every option, its type, its default and its command."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path as FilePath
+from typing import NoReturn
+
+from rlsdrive.analysis.seed_results import SEED_FLOORS
+from rlsdrive.calibration import CORRECTIONS, Correction
+from rlsdrive.cli import commands as handlers
+from rlsdrive.cli.commands import UsageError
+from rlsdrive.estimation.measurement import SpeedMeasure
+from rlsdrive.paths import Path, PathFileError, get_path
+from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.run.methods import DEFAULT_METHODS, METHODS, Method, method_spec
+from rlsdrive.sim.models import get_surface
+from rlsdrive.studies.comparison import DEFAULT_RUNS
+
+__all__ = ["build_parser"]
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> NoReturn:
+        raise UsageError(message)
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (value > 0 and math.isfinite(value)):
+        raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
+    return value
+
+
+def _names(text: str, what: str) -> list[str]:
+    names = [s.strip() for s in text.split(",") if s.strip()]
+    if not names:
+        raise argparse.ArgumentTypeError(f"give at least one {what}")
+    return names
+
+
+def _surfaces(text: str) -> list[str]:
+    names = _names(text, "surface")
+    try:
+        for name in names:
+            get_surface(name)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
+    return names
+
+
+def _methods(text: str) -> list[Method]:
+    try:
+        return [method_spec(name).method for name in _names(text, "method")]
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
+
+
+def _path(text: str) -> Path:
+    try:
+        return get_path(text)
+    except PathFileError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
+
+
+def _listed(items: tuple[str, ...] | tuple[Method, ...]) -> str:
+    return ",".join(str(i) for i in items)
+
+
+_METHODS_HELP = "; ".join(f"{m}: {spec.description}" for m, spec in METHODS.items())
+
+
+def _add_config_arguments(parser: argparse.ArgumentParser) -> None:
+    defaults = ExperimentConfig()
+    group = parser.add_argument_group("estimator (defaults: the seed's table 4.1)")
+    group.add_argument(
+        "--lam",
+        type=_positive_float,
+        default=defaults.lam,
+        help=f"RLS forgetting factor lambda, in (0, 1] (default: {defaults.lam})",
+    )
+    group.add_argument(
+        "--delta",
+        type=_positive_float,
+        default=defaults.delta,
+        help=f"RLS regularisation, P(0) = I / delta (default: {defaults.delta})",
+    )
+    group.add_argument(
+        "--speed-measure",
+        choices=[str(m) for m in SpeedMeasure],
+        default=str(defaults.speed_measure),
+        help="measured V: signed projection, or the seed's unsigned norm (default: signed)",
+    )
+    group.add_argument(
+        "--min-update-duration",
+        type=float,
+        default=defaults.min_update_duration,
+        help="segments shorter than this (s) do not update the estimator; "
+        f"0 updates after every segment as the seed did (default: {defaults.min_update_duration})",
+    )
+    group.add_argument(
+        "--no-guard",
+        action="store_true",
+        help="use the estimates even when implausible, as the seed did (default: fall back to the last good)",
+    )
+
+
+def _add_floors_and_methods(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--surfaces",
+        type=_surfaces,
+        default=list(SEED_FLOORS),
+        help=f"comma-separated floors (default: {_listed(SEED_FLOORS)})",
+    )
+    parser.add_argument(
+        "--methods",
+        type=_methods,
+        default=list(DEFAULT_METHODS),
+        help=f"comma-separated methods (default: {_listed(DEFAULT_METHODS)}). {_METHODS_HELP}",
+    )
+
+
+def _add_outputs(parser: argparse.ArgumentParser, json_help: str | None = None) -> None:
+    parser.add_argument(
+        "--out", type=FilePath, default=None, help="output folder (default: runs/<timestamp>)"
+    )
+    if json_help:
+        parser.add_argument("--json", type=FilePath, default=None, help=json_help)
+
+
+def _add_comparison_outputs(parser: argparse.ArgumentParser) -> None:
+    _add_outputs(parser, "also write results.json here")
+    parser.add_argument("--no-records", action="store_true", help="do not write one record file per run")
+
+
+def _add_umbmark_square_arguments(parser: argparse.ArgumentParser, fake: bool = False) -> None:
+    side, runs = (1.0, 2) if fake else (4.0, 5)
+    group = parser.add_argument_group("UMBmark squares on a bench")
+    group.add_argument(
+        "--umbmark-side", type=_positive_float, default=side, help=f"square side in m (default: {side:g})"
+    )
+    group.add_argument(
+        "--umbmark-runs", type=_positive_int, default=runs, help=f"squares per direction (default: {runs})"
+    )
+
+
+def _add_seed_and_path(parser: argparse.ArgumentParser, seed_help: str) -> None:
+    parser.add_argument("--seed", type=int, default=0, help=seed_help)
+    parser.add_argument("--path", type=_path, default=None, help="built-in path name or .csv/.toml file")
+
+
+def _add_bench_file(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--bench",
+        type=FilePath,
+        default=None,
+        help="run on the real bench of this bench file (docs/hardware.md)",
+    )
+
+
+def _compare_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
+    compare = commands.add_parser("compare", help="the seed's comparison on the simulated robot")
+    compare.set_defaults(handler=handlers.cmd_compare)
+    _add_floors_and_methods(compare)
+    compare.add_argument(
+        "--runs",
+        type=_positive_int,
+        default=None,
+        help=f"seeded runs per method and floor (default: {DEFAULT_RUNS}; 1 on a bench)",
+    )
+    _add_bench_file(compare)
+    _add_umbmark_square_arguments(compare)
+    _add_seed_and_path(compare, "seed of run 0; run k uses seed+k (default: 0)")
+    _add_comparison_outputs(compare)
+    compare.add_argument(
+        "--jobs", type=_positive_int, default=None, help="worker processes (default: all CPUs)"
+    )
+    compare.add_argument(
+        "--umbmark-correction",
+        choices=[str(c) for c in CORRECTIONS],
+        default=str(Correction.EXACT),
+        help="how the umbmark method solves its squares (default: exact)",
+    )
+    _add_config_arguments(compare)
+
+
+def _run_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
+    run = commands.add_parser("run", help="one run on the simulated robot")
+    run.set_defaults(handler=handlers.cmd_run)
+    run.add_argument(
+        "--method",
+        type=_methods,
+        default=[Method.RLS],
+        help=f"navigation method (default: rls). {_METHODS_HELP}",
+    )
+    run.add_argument("--surface", type=_surfaces, default=["carpet"], help="floor (default: carpet)")
+    _add_seed_and_path(run, "simulator seed (default: 0)")
+    _add_outputs(run)
+    _add_bench_file(run)
+    _add_config_arguments(run)
+
+
+def _bench_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
+    bench = commands.add_parser(
+        "bench", help="the comparison through the hardware drivers, on the fake bench"
+    )
+    bench.set_defaults(handler=handlers.cmd_bench)
+    bench.add_argument("--fake", action="store_true", help="the loopback fakes around a simulated robot")
+    _add_floors_and_methods(bench)
+    bench.add_argument("--runs", type=_positive_int, default=1, help="runs per method and floor (default: 1)")
+    _add_seed_and_path(bench, "seed of the simulated robot (default: 0)")
+    _add_comparison_outputs(bench)
+    _add_umbmark_square_arguments(bench, fake=True)
+    _add_config_arguments(bench)
+    bench_commands = bench.add_subparsers(dest="bench_command", required=False, parser_class=_Parser)
+    check = bench_commands.add_parser("check", help="talk to each device and say what it reads")
+    check.set_defaults(handler=handlers.cmd_bench_check)
+    check_source = check.add_mutually_exclusive_group(required=True)
+    check_source.add_argument("config", nargs="?", type=FilePath, default=None, help="the bench file")
+    check_source.add_argument("--fake", dest="check_fake", action="store_true", help="check the fake bench")
+    check.add_argument(
+        "--duration", type=_positive_float, default=2.0, help="seconds per device (default: 2)"
+    )
+
+    compass = commands.add_parser("compass", help="the bench's compass")
+    compass_commands = compass.add_subparsers(dest="compass_command", required=True, parser_class=_Parser)
+    calibrate = compass_commands.add_parser(
+        "calibrate", help="turn once on the spot and write the hard-iron offsets"
+    )
+    calibrate.set_defaults(handler=handlers.cmd_compass_calibrate)
+    source = calibrate.add_mutually_exclusive_group(required=True)
+    source.add_argument("--bench", type=FilePath, default=None, help="the bench file")
+    source.add_argument("--fake", action="store_true", help="on the fake bench (raw M lines)")
+    calibrate.add_argument(
+        "--out", type=FilePath, default=None, help="write the [compass] keys here (default: print them)"
+    )
+
+
+def _study_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
+    paper = commands.add_parser("paper", help="reproduce a paper appended to the seed")
+    paper_commands = paper.add_subparsers(dest="paper_command", required=True, parser_class=_Parser)
+    kachour = paper_commands.add_parser(
+        "kachour2017", help="Kachour et al., VPPC 2017: increment RLS and kinetic energy (its table II)"
+    )
+    kachour.set_defaults(handler=handlers.cmd_paper)
+    kachour.add_argument("--runs", type=_positive_int, default=1000, help="runs each way (default: 1000)")
+    kachour.add_argument("--seed", type=int, default=0, help="seed of run 0 (default: 0)")
+    kachour.add_argument(
+        "--floors",
+        type=_surfaces,
+        default=list(SEED_FLOORS),
+        help=f"floors whose simulated X80 is the true robot (default: {_listed(SEED_FLOORS)})",
+    )
+    kachour.add_argument(
+        "--alpha",
+        type=_positive_float,
+        default=math.inf,
+        help="perturbation decay exp(-k/alpha) (default: inf)",
+    )
+    _add_outputs(kachour)
+
+    umbmark = commands.add_parser("umbmark", help="UMBmark calibration on the simulated robot")
+    umbmark.set_defaults(handler=handlers.cmd_umbmark)
+    umbmark.add_argument("--surface", type=_surfaces, default=["carpet"], help="floor (default: carpet)")
+    umbmark.add_argument("--side", type=_positive_float, default=4.0, help="square side in m (default: 4)")
+    umbmark.add_argument("--runs", type=_positive_int, default=5, help="runs per direction (default: 5)")
+    umbmark.add_argument("--speed", type=_positive_float, default=0.2, help="leg speed in m/s (default: 0.2)")
+    umbmark.add_argument("--seed", type=int, default=0, help="simulator seed (default: 0)")
+    umbmark.add_argument(
+        "--correction",
+        choices=[str(c) for c in CORRECTIONS],
+        default=str(Correction.EXACT),
+        help="exact: solve the squares with the measured legs; first-order: Borenstein's formulas "
+        "(default: exact)",
+    )
+    _add_outputs(umbmark, "also write the result here")
+
+
+def _tool_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
+    export = commands.add_parser("export", help="hand the calibration to other tools")
+    export_commands = export.add_subparsers(dest="export_command", required=True, parser_class=_Parser)
+    ros2 = export_commands.add_parser("ros2-control", help="a diff_drive_controller parameter YAML")
+    ros2.set_defaults(handler=handlers.cmd_export)
+    source = ros2.add_mutually_exclusive_group(required=True)
+    source.add_argument("--umbmark", type=FilePath, help="a result written by `rlsdrive umbmark --json`")
+    source.add_argument("--record", type=FilePath, help="a run record: its final RLS estimate")
+    ros2.add_argument("--controller", default="diff_drive_controller", help="controller name in the YAML")
+    ros2.add_argument("--out", type=FilePath, default=None, help="write the YAML here (default: print it)")
+
+    paths = commands.add_parser("paths", help="show paths")
+    paths_commands = paths.add_subparsers(dest="paths_command", required=True, parser_class=_Parser)
+    show = paths_commands.add_parser("show", help="waypoints, reference poses and command series of a path")
+    show.set_defaults(handler=handlers.cmd_paths_show)
+    show.add_argument("path", type=_path, help="built-in path name (thesis) or .csv/.toml file")
+
+    sim = commands.add_parser("sim", help="the simulated floors")
+    sim_commands = sim.add_subparsers(dest="sim_command", required=True, parser_class=_Parser)
+    listing = sim_commands.add_parser("surfaces", help="list the floor presets and their parameters")
+    listing.set_defaults(handler=handlers.cmd_sim_surfaces)
+    calibrate = sim_commands.add_parser("calibrate", help="re-fit the floors to the seed's open-loop errors")
+    calibrate.set_defaults(handler=handlers.cmd_sim_calibrate)
+    calibrate.add_argument("--surfaces", type=_surfaces, default=list(SEED_FLOORS))
+    calibrate.add_argument("--seeds", type=_positive_int, default=200, help="runs per trial (default: 200)")
+    calibrate.add_argument("--jobs", type=_positive_int, default=None)
+    target = calibrate.add_mutually_exclusive_group()
+    target.add_argument("--out", type=FilePath, default=None, help="write the calibration to this JSON file")
+    target.add_argument(
+        "--into-package",
+        action="store_true",
+        help="overwrite the calibration the presets read (the package's sim/calibration.json; "
+        "only for a source checkout, as `make calibrate` does)",
+    )
+
+
+def build_parser() -> _Parser:
+    """The whole command line; every leaf command sets ``handler`` to its function of `commands`."""
+    parser = _Parser(
+        prog="rlsdrive",
+        description="Adaptive motion control of a differential-drive robot (RLS on kinematic parameters).",
+    )
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    _compare_parser(commands)
+    _run_parser(commands)
+    _bench_parser(commands)
+    _study_parsers(commands)
+    _tool_parsers(commands)
+    return parser

@@ -1,1 +1,0 @@
-"""Experiments: the runner, run records, metrics and the comparison."""

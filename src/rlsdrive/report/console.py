@@ -1,0 +1,200 @@
+"""The text the ``rlsdrive`` command prints: results in, lines out (the CLI only prints them)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import fields
+
+from rlsdrive.analysis.metrics import RunMetrics
+from rlsdrive.analysis.summary import Comparison
+from rlsdrive.calibration import Correction, UmbmarkRecord
+from rlsdrive.paths import Path, command_series, reference_poses
+from rlsdrive.report.tables import (
+    convergence_table,
+    energy_table,
+    error_table,
+    failure_notes,
+    format_estimate,
+    umbmark_lines,
+)
+from rlsdrive.ros2 import Ros2Multipliers
+from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.run.record import RunRecord
+from rlsdrive.sim.models import Floor, Surface
+from rlsdrive.studies.floor_calibration import FloorCalibration
+from rlsdrive.studies.paper import PAPER_TABLE_II, PaperResult
+
+__all__ = [
+    "comparison_lines",
+    "floor_calibration_lines",
+    "paper_lines",
+    "path_lines",
+    "ros2_residual_line",
+    "run_lines",
+    "surfaces_lines",
+    "umbmark_result_lines",
+]
+
+
+def comparison_lines(comparison: Comparison) -> list[str]:
+    """The comparison's tables per floor: errors, convergence (when open loop ran), energy."""
+    lines = [
+        f"path {comparison.path.name}: {comparison.runs} runs per method and floor, seeds "
+        f"{comparison.seed}..{comparison.seed + comparison.runs - 1}; mean [95 % CI]",
+        *umbmark_lines(comparison),
+    ]
+    for surface in comparison.surfaces:
+        lines += [f"\n{surface}: mean errors (eq. 4.1)", error_table(comparison, surface)]
+        lines += [f"note: {note}" for note in failure_notes(comparison, surface)]
+        if comparison.has_reference:
+            lines += [
+                f"\n{surface}: convergence to the final pose against open loop, % (eq. 4.2)",
+                convergence_table(comparison, surface),
+            ]
+        lines += [
+            f"\n{surface}: energy, kinetic (mean m V^2 / 2) and spent by the motors",
+            energy_table(comparison, surface),
+        ]
+    return lines
+
+
+def run_lines(record: RunRecord, metrics: RunMetrics, where: str, simulated: bool) -> list[str]:
+    """One run: its length, its errors measured (and true) and its final estimate."""
+    end = record.segments[-1].t_end if record.segments else 0.0
+    lines = [
+        f"{record.header.method} on {where}: {len(record.segments)} segments, "
+        f"{end:.1f} s {'simulated' if simulated else 'on the clock'}"
+    ]
+    for kind, m in (("measured", metrics.measured), ("true", metrics.true)):
+        if m is None:
+            continue
+        lines.append(
+            f"  {kind:8s} mean error {m.mean_position_error_m:.3f} m, {m.mean_orientation_error_deg:.2f} deg;"
+            f" final {m.final_position_error_m:.3f} m, {m.final_orientation_error_deg:.2f} deg;"
+            f" kinetic energy {m.kinetic_energy_j:.3f} J"
+        )
+    if record.estimates:
+        p = record.estimates[-1][1]
+        lines.append(
+            f"  final estimate alpha={p.alpha:.4f} beta={p.beta:.4f} gamma={p.gamma:.4f} psi={p.psi:.4f}"
+            f" ({len(record.estimates)} updates)"
+        )
+    return lines
+
+
+def umbmark_result_lines(before: UmbmarkRecord, after: UmbmarkRecord, where: str) -> list[str]:
+    """A UMBmark calibration and the check of its correction (the squares driven again)."""
+    s, r = before.settings, before.result
+    lines = [
+        f"UMBmark on {where}: {s.runs} + {s.runs} squares of {s.side:g} m at {s.linear_speed:g} m/s",
+        f"  alpha = {math.degrees(r.alpha):+.4f} deg, beta = {math.degrees(r.beta):+.4f} deg, "
+        f"R = {r.radius:.2f} m",
+        f"  E_d = {r.e_d:.6f}, E_b = {r.e_b:.6f}, c_L = {r.c_l:.6f}, c_R = {r.c_r:.6f} ({s.correction})",
+    ]
+    if s.correction is Correction.EXACT and before.leg_length is not None:
+        f = before.first_order
+        lines.append(
+            f"  measured legs {before.leg_length:.4f} m (scale {r.leg_scale:.5f}); "
+            f"first-order formulas: E_d = {f.e_d:.6f}, E_b = {f.e_b:.6f}"
+        )
+    p = r.params
+    lines.append(
+        f"  corrected model: alpha = {p.alpha:.6f}, beta = {p.beta:.6f}, "
+        f"gamma = {p.gamma:.6f}, psi = {p.psi:.6f}"
+    )
+    ratio = r.e_max_syst / after.result.e_max_syst if after.result.e_max_syst > 0 else math.inf
+    lines.append(
+        f"  E_max,syst before {r.e_max_syst:.4f} m, after correction {after.result.e_max_syst:.4f} m "
+        f"({ratio:.1f}x smaller)"
+    )
+    return lines
+
+
+def paper_lines(results: Mapping[str, PaperResult], runs: int, seed: int, alpha: float) -> list[str]:
+    """Table II of Kachour et al. beside ours per floor, and each floor's true robot."""
+    floors = list(results)
+    lines = [
+        "Kachour et al., VPPC 2017, table II: kinetic energy (J), mean of m V^2 / 2 over the steps; "
+        f"{runs} runs each way, seeds {seed}..{seed + runs - 1}, alpha = {alpha:g}; mean [95 % CI]",
+        f"{'':32s} {'paper':>8s}" + "".join(f"  {floor:>24s}" for floor in floors),
+        f"{'desired trajectory':32s} {PAPER_TABLE_II['desired']:8.4f}"
+        + "".join(f"  {r.desired_j:24.4f}" for r in results.values()),
+    ]
+    for key, label, adapted in (
+        ("without", "without adaptive controller", False),
+        ("with", "with adaptive controller", True),
+    ):
+        cells = [format_estimate(r.with_adaptation if adapted else r.without, 4) for r in results.values()]
+        lines.append(f"{label:32s} {PAPER_TABLE_II[key]:8.4f}" + "".join(f"  {c:>24s}" for c in cells))
+    for floor, r in results.items():
+        (c1r, c1l), (c2r, c2l) = r.true_c1_c2
+        nominal_c1, nominal_c2 = r.nominal_c1_c2
+        lines.append(
+            f"  {floor}: true C1 = [{c1r:.5f}, {c1l:.5f}] m, C2 = [{c2r:.4f}, {c2l:.4f}] "
+            f"(nominal [{nominal_c1:.5f}, ...], [{nominal_c2:.4f}, ...]); final distance to (0, 5): "
+            f"{format_estimate(r.final_distance(False), 3)} m without, "
+            f"{format_estimate(r.final_distance(True), 3)} m with"
+        )
+    return lines
+
+
+def path_lines(path: Path, config: ExperimentConfig) -> list[str]:
+    """A path's waypoints, reference poses S_pos and command series C_vit."""
+    lines = [
+        f"path {path.name}: {len(path.waypoints)} waypoints, {path.length:.3f} m, "
+        f"start heading {math.degrees(path.start_heading):.1f} deg",
+        f"{'i':>3} {'x [m]':>8} {'y [m]':>8} {'theta_ref [deg]':>16}",
+    ]
+    for i, pose in enumerate(reference_poses(path)):
+        lines.append(f"{i:>3} {pose.x:>8.3f} {pose.y:>8.3f} {math.degrees(pose.theta):>16.1f}")
+    lines += [
+        f"\ncommand series C_vit (V_ref = {config.linear_speed} m/s, "
+        f"thetadot_ref = {config.angular_speed:.4f} rad/s)",
+        f"{'k':>3} {'kind':<12} {'to':>3} {'V [m/s]':>8} {'thetadot [rad/s]':>17} {'dt [s]':>8}",
+    ]
+    for k, c in enumerate(command_series(path, config.linear_speed, config.angular_speed)):
+        lines.append(
+            f"{k:>3} {c.kind!s:<12} {c.target:>3} {c.velocity.linear:>8.3f} "
+            f"{c.velocity.angular:>17.4f} {c.duration:>8.4f}"
+        )
+    return lines
+
+
+def surfaces_lines(presets: Mapping[str, Floor]) -> list[str]:
+    """The uniform presets' parameters side by side, then a line on every preset."""
+    uniform = {n: f for n, f in presets.items() if isinstance(f, Surface)}
+    params = [f.name for f in fields(Surface) if f.name not in ("name", "description")]
+    width = max(len(p) for p in params)
+    lines = [f"{'':{width}}  " + "  ".join(f"{n:>10}" for n in uniform)]
+    for p in params:
+        lines.append(
+            f"{p:{width}}  " + "  ".join(f"{getattr(floor, p):>10.4g}" for floor in uniform.values())
+        )
+    lines += [f"{n}: {floor.description}" for n, floor in presets.items()]
+    return lines
+
+
+def floor_calibration_lines(results: Sequence[FloorCalibration]) -> list[str]:
+    """The fitted knobs of each floor and the errors they give against the seed's."""
+    lines = [
+        f"{'surface':<8} {'position [m] target':>20} {'achieved':>9} {'dev':>7} "
+        f"{'orientation [deg] target':>25} {'achieved':>9} {'dev':>7}  parameters"
+    ]
+    for r in results:
+        knobs = ", ".join(f"{k}={v:.6g}" for k, v in r.parameters.items())
+        lines.append(
+            f"{r.surface:<8} {r.target_position_m:>20.3f} {r.achieved_position_m:>9.4f} "
+            f"{r.position_deviation:>+7.1%} {r.target_orientation_deg:>25.2f} "
+            f"{r.achieved_orientation_deg:>9.3f} {r.orientation_deviation:>+7.1%}  {knobs}"
+        )
+    return lines
+
+
+def ros2_residual_line(multipliers: Ros2Multipliers, wanted: Sequence[float]) -> str:
+    """What the three diff_drive_controller multipliers represent of the four parameters."""
+    return (
+        f"residual {multipliers.residual:.3g}: the three multipliers give (alpha, beta, gamma, psi) = "
+        f"{tuple(round(v, 6) for v in multipliers.represented.as_tuple())} for "
+        f"{tuple(round(v, 6) for v in wanted)}"
+    )

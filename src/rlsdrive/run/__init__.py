@@ -1,0 +1,1 @@
+"""Running one navigation: the methods table, the runner, the record, simulated runs and batches."""

@@ -1,0 +1,213 @@
+"""The one table of navigation methods: what each is made of.
+
+A method is a controller (how the path is followed), whether its legs are
+re-planned from the measured pose, an estimator (or none) and how it is
+built from the `ExperimentConfig`, whether the duration gate applies to its
+updates, whether it needs a calibration's parameters first, and how it is
+shown (a one-line description and a plot colour). Every other module asks
+this table; none compares a method with a name.
+
+Adding a method is one member of `Method` and one row of `METHODS`, plus its
+estimator or controller class where it is new (docs/architecture.md, "Where
+new code goes").
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from enum import StrEnum
+from types import MappingProxyType
+
+from rlsdrive.control.turn_and_go import TurnAndGoNavigator
+from rlsdrive.datatypes import KinematicParams, RobotGeometry
+from rlsdrive.estimation.increments import IncrementRLS
+from rlsdrive.estimation.kinematic_rls import KinematicRLS
+from rlsdrive.estimation.robust import RobustKinematicRLS, RobustSettings
+from rlsdrive.paths import Path
+from rlsdrive.ports import Controller, Estimator
+from rlsdrive.run.config import ExperimentConfig
+
+__all__ = [
+    "DEFAULT_METHODS",
+    "METHODS",
+    "REFERENCE_METHOD",
+    "ControllerFactory",
+    "EstimatorFactory",
+    "Method",
+    "MethodSpec",
+    "method_spec",
+]
+
+
+class Method(StrEnum):
+    """Navigation methods of the comparison (their value is the name users type)."""
+
+    OPEN_LOOP = "open-loop"
+    UMBMARK = "umbmark"
+    FEEDBACK = "feedback"
+    RLS = "rls"
+    RLS_ROBUST = "rls-robust"
+    RLS_INCREMENTS = "rls-increments"
+
+    @property
+    def spec(self) -> MethodSpec:
+        """This method's row of `METHODS`."""
+        return METHODS[self]
+
+    @property
+    def replans(self) -> bool:
+        """Whether legs are planned from the measured pose."""
+        return self.spec.replans
+
+    @property
+    def adapts(self) -> bool:
+        """Whether the kinematic parameters are estimated online."""
+        return self.spec.adapts
+
+
+ControllerFactory = Callable[[Path, RobotGeometry, ExperimentConfig, bool], Controller]
+"""``factory(path, geometry, config, replan)`` builds a method's controller for one run."""
+
+EstimatorFactory = Callable[[RobotGeometry, ExperimentConfig, KinematicParams], Estimator]
+"""``factory(geometry, config, initial)`` builds a method's estimator for one run."""
+
+
+def turn_and_go(path: Path, geometry: RobotGeometry, config: ExperimentConfig, replan: bool) -> Controller:
+    """The seed's navigator with the config's speeds, dead band and guard."""
+    return TurnAndGoNavigator(
+        path,
+        geometry,
+        replan=replan,
+        linear_speed=config.linear_speed,
+        angular_speed=config.angular_speed,
+        min_rotation=config.min_rotation,
+        guard=config.guard_kinematics,
+    )
+
+
+def seed_rls(geometry: RobotGeometry, config: ExperimentConfig, initial: KinematicParams) -> Estimator:
+    """The seed's two RLS on measured speeds, with the config's lambda and delta."""
+    return KinematicRLS(geometry, config.lam, config.delta, initial)
+
+
+def robust_rls(geometry: RobotGeometry, config: ExperimentConfig, initial: KinematicParams) -> Estimator:
+    """The robust RLS with the config's lambda (its own prior, docs/estimation.md)."""
+    return RobustKinematicRLS(geometry, RobustSettings(lam=config.lam), initial)
+
+
+def increment_rls(geometry: RobotGeometry, config: ExperimentConfig, initial: KinematicParams) -> Estimator:
+    """The appended paper's RLS on pose increments, with the config's lambda and delta."""
+    return IncrementRLS(geometry, config.lam, config.delta, initial)
+
+
+@dataclass(frozen=True, slots=True)
+class MethodSpec:
+    """What one method is made of.
+
+    Attributes
+    ----------
+    method : Method
+        The method this row describes.
+    description : str
+        One line for help texts and reports.
+    colour : str
+        Its colour in every figure (a matplotlib colour name).
+    replans : bool
+        Legs planned from the measured pose (else the series is played blind).
+    estimator : EstimatorFactory or None
+        How its estimator is built; None for the methods that do not adapt.
+    gated : bool
+        Segments shorter than `ExperimentConfig.min_update_duration` skip the
+        update (a 20 ms segment's speed, or increment, is mostly noise).
+    calibrated : bool
+        Drives with the parameters of a UMBmark calibration done first.
+    controller : ControllerFactory
+        How its controller is built.
+    """
+
+    method: Method
+    description: str
+    colour: str
+    replans: bool
+    estimator: EstimatorFactory | None = None
+    gated: bool = False
+    calibrated: bool = False
+    controller: ControllerFactory = turn_and_go
+
+    def __post_init__(self) -> None:
+        if self.gated and self.estimator is None:
+            raise ValueError(f"method {self.method}: only a method with an estimator can be gated")
+
+    @property
+    def adapts(self) -> bool:
+        """Whether the kinematic parameters are estimated online."""
+        return self.estimator is not None
+
+    def build_controller(self, path: Path, geometry: RobotGeometry, config: ExperimentConfig) -> Controller:
+        """This method's controller for one run along `path`."""
+        return self.controller(path, geometry, config, self.replans)
+
+    def build_estimator(
+        self, geometry: RobotGeometry, config: ExperimentConfig, initial: KinematicParams
+    ) -> Estimator | None:
+        """This method's estimator, starting at `initial`; None when it does not adapt."""
+        return None if self.estimator is None else self.estimator(geometry, config, initial)
+
+
+METHODS: Mapping[Method, MethodSpec] = MappingProxyType(
+    {
+        spec.method: spec
+        for spec in (
+            MethodSpec(Method.OPEN_LOOP, "the series C_vit played blind, nominal model", "tab:red", False),
+            MethodSpec(
+                Method.UMBMARK,
+                "open loop with a UMBmark calibration's parameters",
+                "tab:orange",
+                False,
+                calibrated=True,
+            ),
+            MethodSpec(
+                Method.FEEDBACK, "legs re-planned from the measured pose, nominal model", "tab:green", True
+            ),
+            MethodSpec(
+                Method.RLS,
+                "feedback with the seed's RLS on measured speeds",
+                "tab:blue",
+                True,
+                seed_rls,
+                gated=True,
+            ),
+            MethodSpec(
+                Method.RLS_ROBUST,
+                "feedback with the robust RLS (information-weighted, bounded, projected)",
+                "tab:purple",
+                True,
+                robust_rls,
+            ),
+            MethodSpec(
+                Method.RLS_INCREMENTS,
+                "feedback with the appended paper's RLS on pose increments",
+                "tab:brown",
+                True,
+                increment_rls,
+                gated=True,
+            ),
+        )
+    }
+)
+"""Every method's row, in the order of `Method`."""
+
+DEFAULT_METHODS = (Method.OPEN_LOOP, Method.UMBMARK, Method.FEEDBACK, Method.RLS, Method.RLS_ROBUST)
+"""The methods a comparison runs unless told otherwise."""
+
+REFERENCE_METHOD = Method.OPEN_LOOP
+"""The method convergence %C is measured against (eq. 4.2)."""
+
+
+def method_spec(method: Method | str) -> MethodSpec:
+    """A method's row by the method or its name; an unknown name raises `ValueError` listing the choices."""
+    try:
+        return METHODS[Method(method)]
+    except ValueError:
+        raise ValueError(f"unknown method {method!r}; choose from {', '.join(Method)}") from None

@@ -1,0 +1,259 @@
+"""One runner that drives any drive base with any pose sensor along a path.
+
+The loop reads in one screen: read the pose; ask the controller for the next
+segment; drive it; read the pose; update the estimator; record; repeat until
+the controller has nothing more. What the controller and the estimator are
+comes from the methods table (`rlsdrive.run.methods`).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from datetime import UTC, datetime
+from pathlib import Path as FilePath
+from typing import Any
+
+from rlsdrive.datatypes import X80PRO, KinematicParams, MotionSample, Pose, RobotGeometry
+from rlsdrive.estimation.measurement import measure_velocity
+from rlsdrive.paths import Path, thesis_path
+from rlsdrive.ports import Controller, DriveBase, Estimator, PlannedSegment, PoseLike, PoseSensor, TruthSource
+from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.run.methods import Method, MethodSpec, method_spec
+from rlsdrive.run.record import (
+    FloorResistance,
+    RecordJournal,
+    RunHeader,
+    RunRecord,
+    SegmentRecord,
+    WaypointRecord,
+)
+
+__all__ = ["SegmentTooLongError", "as_pose", "run_experiment"]
+
+
+class SegmentTooLongError(RuntimeError):
+    """A planned segment is longer than the configured limit (the estimates diverged)."""
+
+
+def as_pose(reading: PoseLike) -> Pose:
+    """A reading of any pose sensor as a `Pose` (wrapping its heading)."""
+    return reading if isinstance(reading, Pose) else Pose(reading.x, reading.y, reading.theta)
+
+
+def run_experiment(
+    method: Method | str,
+    drive: DriveBase,
+    sensor: PoseSensor,
+    path: Path | None = None,
+    *,
+    geometry: RobotGeometry = X80PRO,
+    config: ExperimentConfig | None = None,
+    params: KinematicParams | None = None,
+    estimator: Estimator | None = None,
+    controller: Controller | None = None,
+    truth: TruthSource | None = None,
+    clock: Callable[[], float] = time.monotonic,
+    surface: str | None = None,
+    seed: int | None = None,
+    floor_resistance: FloorResistance | None = None,
+    metadata: dict[str, Any] | None = None,
+    journal: str | FilePath | None = None,
+) -> RunRecord:
+    """Navigate `path` with `method` and record everything.
+
+    Parameters
+    ----------
+    method : Method or str
+        A method of `rlsdrive.run.methods.METHODS` (``open-loop``, ``umbmark``,
+        ``feedback``, ``rls``, ``rls-robust``, ``rls-increments``).
+    drive : DriveBase
+        ``drive(command)`` blocks for ``command.duration`` s at
+        ``command.wheels.right`` / ``.left`` rad/s, then stops; ``stop()``.
+    sensor : PoseSensor
+        ``read_pose()`` returns an object with ``.x``, ``.y`` (m) and ``.theta`` (rad).
+    path : Path, optional
+        The waypoints; the seed's ``thesis`` path by default.
+    geometry : RobotGeometry
+        Nominal geometry used by the controller and the estimator (X80Pro).
+    config : ExperimentConfig, optional
+        Speeds and estimator settings (the seed's table 4.1 by default).
+    params : KinematicParams, optional
+        The parameters used by the methods that do not adapt and the initial
+        estimate of those that do; nominal (all 1) by default, required by
+        the methods that need a calibration (``umbmark``).
+    estimator : Estimator, optional
+        For the adaptive methods: the estimator to update; by default the
+        method's own, built from `config` by the table. Ignored by the
+        methods that do not adapt.
+    controller : Controller, optional
+        The controller to follow the path with; by default the method's own.
+    truth : TruthSource, optional
+        Ground truth (simulation): true poses and parameters are recorded beside measured ones.
+    clock : callable
+        Returns the time in s; the simulator passes its simulated clock.
+    surface, seed : optional
+        Stored in the record's header.
+    floor_resistance : FloorResistance, optional
+        The floor's rolling resistance, stored in the header for the motor
+        energy (none counted without it).
+    metadata : dict, optional
+        Free JSON-serialisable information stored in the header.
+    journal : path, optional
+        Also write the record to this file line by line as the run goes
+        (`RecordJournal`), ending with how it ended: readable even if the
+        process is killed.
+
+    Returns
+    -------
+    RunRecord
+        The complete record. The drive base is stopped on any error.
+    """
+    spec = method_spec(method)
+    if spec.calibrated and params is None:
+        raise ValueError(
+            f"{spec.method} navigation needs the calibrated parameters: pass params=result.params"
+        )
+    path = path or thesis_path()
+    config = config or ExperimentConfig()
+    initial = params or KinematicParams.nominal()
+    if not spec.adapts:
+        estimator = None
+    elif estimator is None:
+        estimator = spec.build_estimator(geometry, config, initial)
+    header = RunHeader(
+        method=spec.method,
+        path=path,
+        geometry=geometry,
+        config=config,
+        initial_params=estimator.params if estimator else initial,
+        started_at=datetime.now(UTC).isoformat(timespec="seconds"),
+        surface=surface,
+        seed=seed,
+        floor_resistance=floor_resistance,
+        metadata=dict(metadata or {}),
+    )
+    loop = _Loop(spec, config, drive, sensor, truth, clock, estimator, initial)
+    return loop.run(controller or spec.build_controller(path, geometry, config), _Recorder(header, journal))
+
+
+class _Recorder:
+    """Collects the record, and writes it line by line to the journal when there is one."""
+
+    def __init__(self, header: RunHeader, journal: str | FilePath | None) -> None:
+        self.header = header
+        self.waypoints: list[WaypointRecord] = []
+        self.segments: list[SegmentRecord] = []
+        self._journal = RecordJournal(journal) if journal is not None else None
+        if self._journal:
+            self._journal.header(header)
+
+    def waypoint(self, waypoint: WaypointRecord) -> None:
+        self.waypoints.append(waypoint)
+        if self._journal:
+            self._journal.waypoint(waypoint)
+
+    def segment(self, segment: SegmentRecord) -> None:
+        self.segments.append(segment)
+        if self._journal:
+            self._journal.segment(segment)
+
+    def close(self, end: str) -> RunRecord:
+        if self._journal:
+            self._journal.close(end)
+        return RunRecord(self.header, tuple(self.waypoints), tuple(self.segments), end)
+
+
+@dataclass(frozen=True, slots=True)
+class _Loop:
+    """What one run is driven with: the method, the settings, the robot and its estimator."""
+
+    spec: MethodSpec
+    config: ExperimentConfig
+    drive: DriveBase
+    sensor: PoseSensor
+    truth: TruthSource | None
+    clock: Callable[[], float]
+    estimator: Estimator | None
+    initial: KinematicParams
+
+    def run(self, controller: Controller, recorder: _Recorder) -> RunRecord:
+        """Read the pose, plan, drive, read, update, record; until the controller is done."""
+        end = "completed"
+        try:
+            pose, true_pose = self._observe()
+            recorder.waypoint(WaypointRecord(0, self.clock(), pose, true_pose))
+            while True:
+                current = self.estimator.params if self.estimator else self.initial
+                planned = controller.next_segment(pose, current)
+                if planned is None:
+                    break
+                if planned.command is not None:
+                    segment = self._drive(len(recorder.segments), planned, current, pose, true_pose)
+                    recorder.segment(segment)
+                    pose, true_pose = segment.after, segment.true_after
+                if planned.arrives:
+                    recorder.waypoint(WaypointRecord(planned.target, self.clock(), pose, true_pose))
+        except BaseException as error:
+            end = f"{type(error).__name__}: {error}"
+            raise
+        finally:
+            self.drive.stop()
+            record = recorder.close(end)
+        return record
+
+    def _observe(self) -> tuple[Pose, Pose | None]:
+        measured = as_pose(self.sensor.read_pose())
+        return measured, (as_pose(self.truth.true_pose()) if self.truth else None)
+
+    def _drive(
+        self,
+        index: int,
+        planned: PlannedSegment,
+        current: KinematicParams,
+        pose: Pose,
+        true_pose: Pose | None,
+    ) -> SegmentRecord:
+        """Drive one planned segment, measure it, update the estimator; the segment's record."""
+        command = planned.command
+        assert command is not None
+        if command.duration > self.config.max_segment_duration:
+            raise SegmentTooLongError(
+                f"refusing to drive a {command.duration:.1f} s {planned.kind} "
+                f"(limit {self.config.max_segment_duration} s) towards waypoint {planned.target}: "
+                f"with (alpha, beta, gamma, psi) = {tuple(round(v, 3) for v in current.as_tuple())} "
+                "the inverse kinematics asks for wheel speeds far beyond the limit"
+            )
+        t_start = self.clock()
+        self.drive.drive(command)
+        after, true_after = self._observe()
+        velocity = measure_velocity(pose, after, command.duration, self.config.speed_measure)
+        update, estimate = "none", None
+        if self.estimator is not None:
+            if self.spec.gated and command.duration < self.config.min_update_duration:
+                update = f"skipped: shorter than {self.config.min_update_duration} s"
+            else:
+                estimate = self.estimator.update(
+                    MotionSample(command.wheels, command.duration, velocity, pose, after)
+                )
+                update = self.estimator.last_outcome
+        return SegmentRecord(
+            index=index,
+            kind=planned.kind,
+            target=planned.target,
+            wanted=planned.wanted.velocity,
+            wanted_duration=planned.wanted.duration,
+            command=command,
+            t_start=t_start,
+            t_end=self.clock(),
+            before=pose,
+            after=after,
+            true_before=true_pose,
+            true_after=true_after,
+            measured_velocity=velocity,
+            update=update,
+            estimate=estimate,
+            fallback=planned.fallback,
+            true_params=self.truth.true_params() if self.truth else None,
+        )

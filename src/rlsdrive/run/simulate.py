@@ -1,0 +1,58 @@
+"""Runs on the simulated robot: the runner wired to a `SimulatedRobot`."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from rlsdrive.datatypes import KinematicParams
+from rlsdrive.paths import Path, reference_poses, thesis_path
+from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.run.methods import Method
+from rlsdrive.run.record import FloorResistance, RunRecord
+from rlsdrive.run.runner import run_experiment
+from rlsdrive.sim.models import Floor, Surface
+from rlsdrive.sim.robot import SimulatedRobot
+
+__all__ = ["floor_resistance", "simulate"]
+
+
+def floor_resistance(floor: Floor) -> FloorResistance:
+    """The rolling resistance of a simulated floor, as the record keeps it."""
+    if isinstance(floor, Surface):
+        return FloorResistance((floor.rolling_resistance,))
+    return FloorResistance(tuple(s.rolling_resistance for s in floor.surfaces), floor.band)
+
+
+def simulate(
+    method: Method | str,
+    floor: Floor,
+    seed: int,
+    path: Path | None = None,
+    *,
+    config: ExperimentConfig | None = None,
+    params: KinematicParams | None = None,
+    robot_options: dict[str, Any] | None = None,
+) -> tuple[RunRecord, SimulatedRobot]:
+    """One run of `method` on a simulated floor; returns the record and the robot.
+
+    The robot starts at the path's first reference pose. The robot is
+    returned so its true trajectory can be plotted; the record holds the true
+    poses and parameters along the way.
+    """
+    path = path or thesis_path()
+    robot = SimulatedRobot(floor, seed, start=reference_poses(path)[0], **(robot_options or {}))
+    record = run_experiment(
+        method,
+        robot,
+        robot,
+        path,
+        geometry=robot.physics.geometry,
+        config=config,
+        params=params,
+        truth=robot,
+        clock=robot.clock,
+        surface=robot.surface.name,
+        seed=seed,
+        floor_resistance=floor_resistance(robot.surface),
+    )
+    return record, robot

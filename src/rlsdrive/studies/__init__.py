@@ -1,0 +1,1 @@
+"""Procedures that drive runs: the comparison, UMBmark, floor calibration, the paper, stress scenarios."""

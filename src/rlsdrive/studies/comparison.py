@@ -1,0 +1,93 @@
+"""The seed's comparison on the simulated robot: every method on every floor, many seeded runs each.
+
+Run k of every method on every floor uses the simulator seed ``seed + k``:
+the same floor irregularities, compass bias and sensor-noise streams, so the
+methods are compared on paired runs (common random numbers).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+from rlsdrive.analysis.seed_results import SEED_FLOORS
+from rlsdrive.analysis.summary import Comparison, summarise
+from rlsdrive.calibration import Correction, UmbmarkRecord, UmbmarkSettings
+from rlsdrive.paths import Path, thesis_path
+from rlsdrive.run.batch import RunSpec, parallel_map, run_batch
+from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.run.methods import DEFAULT_METHODS, Method, method_spec
+from rlsdrive.sim.models import Floor, get_surface
+from rlsdrive.studies.umbmark import simulate_umbmark
+
+__all__ = ["DEFAULT_RUNS", "UMBMARK_SEED", "compare", "comparison_size", "needs_calibration"]
+
+DEFAULT_RUNS = 100
+"""Seeded runs per method and floor unless told otherwise."""
+
+UMBMARK_SEED = 2_000_000
+"""UMBmark calibrations in `compare` use simulator seed UMBMARK_SEED + seed."""
+
+
+def _calibrate(task: tuple[Floor, int, Correction]) -> UmbmarkRecord:
+    floor, seed, correction = task
+    return simulate_umbmark(floor, seed, settings=UmbmarkSettings(correction=correction))
+
+
+def needs_calibration(methods: Sequence[Method | str]) -> bool:
+    """Whether any of `methods` drives with a UMBmark calibration's parameters (one per floor first)."""
+    return any(method_spec(m).calibrated for m in methods)
+
+
+def comparison_size(surfaces: Sequence[str], methods: Sequence[Method | str], runs: int) -> int:
+    """How many times `compare` calls its `progress`: one per calibration, one per run."""
+    return len(surfaces) * (len(methods) * runs + needs_calibration(methods))
+
+
+def compare(
+    surfaces: Sequence[str] = SEED_FLOORS,
+    methods: Sequence[Method | str] = DEFAULT_METHODS,
+    runs: int = DEFAULT_RUNS,
+    seed: int = 0,
+    path: Path | None = None,
+    config: ExperimentConfig | None = None,
+    jobs: int | None = None,
+    progress: Callable[[], None] | None = None,
+    umbmark_correction: Correction | str = Correction.EXACT,
+) -> Comparison:
+    """Run every method on every floor `runs` times and summarise.
+
+    Convergence %C is computed against the reference method (open loop) on
+    the same floor from the mean final errors over the runs (eq. 4.2), on the
+    seeds both completed, with a paired bootstrap interval; it is None for
+    open loop itself and when open loop is not among `methods`. Runs whose
+    estimates diverge are kept apart as failures (`MethodResult.failures`).
+
+    A method that needs a calibration (``umbmark``) makes each floor first
+    calibrated once, by UMBmark on the simulated robot with its own seed
+    (``UMBMARK_SEED + seed``, disjoint from the navigation seeds); it then
+    navigates open loop with the corrected parameters. `umbmark_correction`
+    chooses how the squares are solved (see `UmbmarkSettings.correction`).
+    `progress` is called once per calibration and once per run
+    (`comparison_size` times).
+    """
+    if runs < 1:
+        raise ValueError(f"runs must be >= 1, got {runs}")
+    floors = {name: get_surface(name) for name in surfaces}
+    chosen = [method_spec(m).method for m in methods]
+    if not surfaces or not chosen:
+        raise ValueError("give at least one surface and one method")
+    path = path or thesis_path()
+    config = config or ExperimentConfig()
+    correction = UmbmarkSettings(correction=Correction(umbmark_correction)).correction  # before any run
+    umbmark: dict[str, UmbmarkRecord] = {}
+    if needs_calibration(chosen):
+        tasks = [(floors[name], UMBMARK_SEED + seed, correction) for name in surfaces]
+        umbmark = dict(zip(surfaces, parallel_map(_calibrate, tasks, jobs, progress), strict=True))
+    specs = [
+        RunSpec(m, floors[s], seed + k, path, config, umbmark[s].result.params if m.spec.calibrated else None)
+        for s in surfaces
+        for m in chosen
+        for k in range(runs)
+    ]
+    outcomes = run_batch(specs, jobs, progress)
+    return summarise(path, runs, seed, surfaces, chosen, outcomes, umbmark)
