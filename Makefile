@@ -38,7 +38,7 @@ pytest: $(DEV_STAMP)
 
 ## calibrate: re-fit the simulated floors to the seed's open-loop errors
 calibrate: $(STAMP)
-	$(BIN)/rlsdrive sim calibrate --write
+	$(BIN)/rlsdrive sim calibrate --into-package
 
 ## fuzz: the optional, longer fuzzing of the two stream parsers with atheris (FUZZ_RUNS inputs)
 FUZZ_RUNS ?= 1000000

@@ -15,10 +15,11 @@ import argparse
 
 import numpy as np
 
-from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.analysis.metrics import evaluate
+from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.runner import SegmentTooLongError
 from rlsdrive.run.simulate import simulate
+from rlsdrive.sim.models import get_surface
 
 VARIANTS = {
     "signed, gate 0.25 s (default)": ExperimentConfig(),
@@ -44,7 +45,7 @@ def main() -> None:
             metrics, diverged = [], 0
             for seed in range(args.runs):
                 try:
-                    record, _ = simulate("rls", surface, seed, config=config)
+                    record, _ = simulate("rls", get_surface(surface), seed, config=config)
                 except SegmentTooLongError:
                     diverged += 1
                     continue

@@ -10,6 +10,7 @@ import statistics
 import time
 
 from rlsdrive.run.simulate import simulate
+from rlsdrive.sim.models import get_surface
 
 
 def main() -> None:
@@ -20,7 +21,7 @@ def main() -> None:
         times = []
         for seed in range(args.repeats):
             start = time.perf_counter()
-            record, robot = simulate(method, "cement", seed)
+            record, robot = simulate(method, get_surface("cement"), seed)
             times.append(time.perf_counter() - start)
         steps = len(robot.plant.times)
         print(

@@ -23,8 +23,8 @@ from matplotlib.figure import Figure
 from rlsdrive.datatypes import X80PRO, BodyVelocity, KinematicParams, MotionSample, WheelSpeeds
 from rlsdrive.estimation.kinematic_rls import KinematicRLS
 from rlsdrive.estimation.robust import RobustKinematicRLS
-from rlsdrive.studies.scenarios import SIGMA_ANGULAR, SIGMA_LINEAR, TRUE_PARAMS, recovery_updates
 from rlsdrive.kinematics import body_velocity
+from rlsdrive.studies.scenarios import SIGMA_ANGULAR, SIGMA_LINEAR, TRUE_PARAMS, recovery_updates
 
 
 def trace(estimator: KinematicRLS | RobustKinematicRLS, seed: int) -> list[float]:

@@ -4,7 +4,7 @@ from pathlib import Path as FilePath
 
 import pytest
 
-from rlsdrive.sim.models import surfaces, Surface, load_calibration
+from rlsdrive.sim.models import Surface, load_calibration, surfaces
 
 ROOT = FilePath(__file__).parent.parent
 SIMULATION = (ROOT / "docs" / "simulation.md").read_text()

@@ -11,9 +11,9 @@ import pytest
 from rlsdrive.bench.compass import calibrate_compass, calibration_toml
 from rlsdrive.bench.runs import bench_umbmark
 from rlsdrive.bench.session import fake_bench, fake_config
+from rlsdrive.calibration import UmbmarkSettings
 from rlsdrive.cli import main
 from rlsdrive.datatypes import Pose
-from rlsdrive.studies.umbmark import UmbmarkSettings
 from rlsdrive.fakes.bench import FakeBench
 
 

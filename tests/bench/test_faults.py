@@ -19,11 +19,11 @@ import pytest
 from rlsdrive import run_experiment
 from rlsdrive.bench.session import BenchSession, fake_bench
 from rlsdrive.datatypes import DriveCommand, Point, WheelSpeeds
-from rlsdrive.run.record import RunRecord
 from rlsdrive.hw import x80_protocol as x80
 from rlsdrive.hw.serial_sensors import StaleSensorError
 from rlsdrive.hw.x80 import HaltedError
 from rlsdrive.paths import Path
+from rlsdrive.run.record import RunRecord
 
 MOVE = DriveCommand(WheelSpeeds(2.0, 2.0), 2.0)  # 0.17 m/s straight ahead for 2 s
 LEG = Path("leg", (Point(0.0, 0.0), Point(0.4, 0.0)), 0.0)

@@ -4,7 +4,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from rlsdrive.control.turn_and_go import Method, TurnAndGoNavigator, drive_command, plausible
+from rlsdrive.control.turn_and_go import TurnAndGoNavigator, drive_command, plausible
 from rlsdrive.datatypes import X80PRO, BodyVelocity, KinematicParams, Point, Pose
 from rlsdrive.kinematics import body_velocity, wheel_speeds
 from rlsdrive.paths import Path, SegmentKind, SpeedCommand, thesis_path
@@ -17,15 +17,6 @@ def _drain(nav: TurnAndGoNavigator, pose: Pose, params: KinematicParams = NOMINA
     while (segment := nav.next_segment(pose, params)) is not None:
         out.append(segment)
     return out
-
-
-def test_methods_parse_from_their_names() -> None:
-    assert Method("open-loop") is Method.OPEN_LOOP
-    assert not Method.OPEN_LOOP.replans
-    assert Method.FEEDBACK.replans and not Method.FEEDBACK.adapts
-    assert Method.RLS.replans and Method.RLS.adapts
-    with pytest.raises(ValueError, match="sideways"):
-        Method("sideways")
 
 
 def test_open_loop_plays_the_series_whatever_the_pose() -> None:

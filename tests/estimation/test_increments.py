@@ -19,7 +19,7 @@ from rlsdrive.datatypes import (
 )
 from rlsdrive.estimation.increments import IncrementRLS, batch_increment_fit, increment_regressors
 from rlsdrive.paths import thesis_path
-from tests.fakes import KinematicRobot
+from tests.kinematic_robot import KinematicRobot
 
 GEOMETRY = RobotGeometry(0.0825, 0.0825, 0.287, 20.0, 3.5)
 

@@ -1,13 +1,16 @@
 """The floors reproduce the seed's open-loop row (the calibration's promise)."""
 
+import json
+from pathlib import Path
+
 import pytest
 
+from rlsdrive.sim.models import get_surface, load_calibration
 from rlsdrive.studies.floor_calibration import (
     CALIBRATION_SEED,
     SEED_OPEN_LOOP,
     open_loop_errors,
 )
-from rlsdrive.sim.models import get_surface, load_calibration
 
 
 @pytest.mark.parametrize("surface", ["carpet", "cement", "plywood"])
@@ -47,10 +50,19 @@ def test_calibration_fits_and_reports_what_its_rounded_knobs_give() -> None:
     assert abs(result.orientation_deviation) < 0.02
 
 
-def test_calibrate_command_prints_target_and_achieved(capsys: pytest.CaptureFixture[str]) -> None:
+def test_calibrate_command_prints_target_and_achieved(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
     from rlsdrive.cli import main
 
-    assert main(["sim", "calibrate", "--surfaces", "cement", "--seeds", "3", "--jobs", "1"]) == 0
+    stored = load_calibration()
+    target = tmp_path / "calibration.json"
+    args = ["sim", "calibrate", "--surfaces", "cement", "--seeds", "3", "--jobs", "1", "--out", str(target)]
+    assert main(args) == 0
     out = capsys.readouterr().out
     assert "cement" in out and "0.221" in out and "4.81" in out
+    written = json.loads(target.read_text())
+    assert set(written["surfaces"]) == {"cement"}
+    assert written["surfaces"]["cement"]["seeds"] == 3
+    assert load_calibration() == stored  # the package's own file is written only with --into-package
     assert main(["sim", "calibrate", "--surfaces", "ice"]) == 2

@@ -5,7 +5,7 @@ import pytest
 from rlsdrive.datatypes import X80PRO, DriveCommand, Pose, WheelSpeeds
 from rlsdrive.paths import get_path, warehouse_path
 from rlsdrive.sim import SimulatedRobot
-from rlsdrive.sim.models import surfaces, ZonedSurface, get_surface
+from rlsdrive.sim.models import ZonedSurface, get_surface, surfaces
 
 
 def test_mixed_floor_bands() -> None:

@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 
 from rlsdrive.datatypes import DriveCommand, Pose, WheelSpeeds
-from rlsdrive.run.simulate import simulate
 from rlsdrive.ports import DriveBase, PoseSensor, TruthSource
+from rlsdrive.run.simulate import simulate
 from rlsdrive.sim import SimulatedRobot, surface_names
-from rlsdrive.sim.models import SENSORS
+from rlsdrive.sim.models import SENSORS, get_surface
 
 
 def test_simulated_robot_implements_the_ports() -> None:
@@ -24,14 +24,14 @@ def test_presets_exist() -> None:
 
 
 def test_same_seed_same_run_bit_for_bit() -> None:
-    a, _ = simulate("rls", "plywood", 11)
-    b, _ = simulate("rls", "plywood", 11)
+    a, _ = simulate("rls", get_surface("plywood"), 11)
+    b, _ = simulate("rls", get_surface("plywood"), 11)
     assert list(a.to_lines())[1:] == list(b.to_lines())[1:]  # all but the wall-clock start time
 
 
 def test_different_seeds_differ() -> None:
-    a, _ = simulate("open-loop", "plywood", 1)
-    b, _ = simulate("open-loop", "plywood", 2)
+    a, _ = simulate("open-loop", get_surface("plywood"), 1)
+    b, _ = simulate("open-loop", get_surface("plywood"), 2)
     assert a.waypoints[-1].true != b.waypoints[-1].true
 
 

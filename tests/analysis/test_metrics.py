@@ -4,10 +4,10 @@ from dataclasses import replace
 import pytest
 
 from rlsdrive import evaluate, run_experiment
-from rlsdrive.datatypes import Pose
 from rlsdrive.analysis.metrics import kinetic_energy
+from rlsdrive.datatypes import Pose
 from rlsdrive.run.record import RunRecord, WaypointRecord
-from tests.fakes import KinematicRobot
+from tests.kinematic_robot import KinematicRobot
 
 
 def _perfect() -> RunRecord:
@@ -49,13 +49,22 @@ def test_an_incomplete_run_is_refused() -> None:
 
 
 def test_motor_energy_is_rolling_resistance_plus_acceleration_work() -> None:
-    from rlsdrive.analysis.metrics import GRAVITY, motor_energy
-    from rlsdrive.sim.models import get_surface
+    from rlsdrive.analysis.metrics import motor_energy
+    from rlsdrive.datatypes import GRAVITY
+    from rlsdrive.run.record import FloorResistance
 
     robot = KinematicRobot()
-    record = run_experiment("open-loop", robot, robot, truth=robot, clock=robot.clock, surface="cement")
+    c_rr = 0.03
+    record = run_experiment(
+        "open-loop",
+        robot,
+        robot,
+        truth=robot,
+        clock=robot.clock,
+        surface="cement",
+        floor_resistance=FloorResistance((c_rr,)),
+    )
     g = record.header.geometry
-    c_rr = get_surface("cement").rolling_resistance
     expected = 0.0
     for segment in record.segments:
         w, dt = segment.command.wheels, segment.command.duration
@@ -66,8 +75,30 @@ def test_motor_energy_is_rolling_resistance_plus_acceleration_work() -> None:
     assert motor_energy(record) == pytest.approx(expected)
     metrics = evaluate(record)
     assert metrics.measured.motor_energy_j == metrics.true.motor_energy_j == pytest.approx(expected)  # type: ignore[union-attr]
-    # A floor that is no preset (a bench label) counts no rolling resistance; a slipperier floor more.
-    unknown = RunRecord(replace(record.header, surface="lab corridor"), record.waypoints, record.segments)
+    # The resistance is the record's, not a preset looked up by the floor's label: a bench run
+    # labelled "carpet" with no resistance given counts none; a rougher floor counts more.
+    unknown = RunRecord(
+        replace(record.header, surface="carpet", floor_resistance=None), record.waypoints, record.segments
+    )
     assert motor_energy(unknown) < motor_energy(record)
-    carpet = RunRecord(replace(record.header, surface="carpet"), record.waypoints, record.segments)
-    assert motor_energy(carpet) > motor_energy(record)  # c_rr 0.06 against 0.03
+    rough = RunRecord(
+        replace(record.header, floor_resistance=FloorResistance((0.06,))), record.waypoints, record.segments
+    )
+    assert motor_energy(rough) > motor_energy(record)
+
+
+def test_banded_floor_resistance_follows_the_bands_across_x() -> None:
+    from rlsdrive.run.record import FloorResistance
+
+    bands = FloorResistance((0.06, 0.03, 0.02), band=11.0)
+    assert [bands.at(x, 0.0) for x in (0.0, 10.99, 11.0, 25.0, 33.0, -0.5)] == [
+        0.06,
+        0.06,
+        0.03,
+        0.02,
+        0.06,
+        0.02,
+    ]
+    assert FloorResistance((0.04,)).at(1e3, -7.0) == 0.04
+    with pytest.raises(ValueError, match=r"FloorResistance\.values must be >= 0"):
+        FloorResistance((-0.1,))

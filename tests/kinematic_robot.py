@@ -49,5 +49,8 @@ class KinematicRobot:
     def true_pose(self) -> Pose:
         return self.pose
 
+    def true_params(self) -> KinematicParams:
+        return self.params
+
     def clock(self) -> float:
         return self.time

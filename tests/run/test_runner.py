@@ -5,7 +5,7 @@ import pytest
 from rlsdrive import KinematicParams, Method, evaluate, run_experiment, thesis_path
 from rlsdrive.datatypes import DriveCommand
 from rlsdrive.run.config import ExperimentConfig
-from tests.fakes import KinematicRobot
+from tests.kinematic_robot import KinematicRobot
 
 
 def test_a_perfect_robot_follows_the_path_exactly() -> None:

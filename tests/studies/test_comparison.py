@@ -4,9 +4,10 @@ from pathlib import Path as FilePath
 import pytest
 from openpyxl import load_workbook
 
-from rlsdrive.studies.comparison import METRICS, compare
+from rlsdrive.analysis.summary import METRICS
 from rlsdrive.report.export import write_comparison
 from rlsdrive.report.tables import convergence_table, error_table, failure_notes
+from rlsdrive.studies.comparison import compare
 
 
 @pytest.fixture(scope="module")
@@ -120,8 +121,8 @@ def test_umbmark_calibrates_each_floor_then_navigates_open_loop() -> None:
 
 
 def test_every_method_runs_the_warehouse_on_the_mixed_floor() -> None:
-    from rlsdrive.run.methods import Method
     from rlsdrive.paths import warehouse_path
+    from rlsdrive.run.methods import Method
 
     methods = [str(m) for m in Method]
     comparison = compare(["mixed"], methods, runs=1, seed=3, path=warehouse_path(loops=1))

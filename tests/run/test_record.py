@@ -4,11 +4,12 @@ import pytest
 
 from rlsdrive.run.record import RecordFormatError, RunRecord
 from rlsdrive.run.simulate import simulate
+from rlsdrive.sim.models import get_surface
 
 
 @pytest.fixture(scope="module")
 def record() -> RunRecord:
-    return simulate("rls", "cement", 7)[0]
+    return simulate("rls", get_surface("cement"), 7)[0]
 
 
 def test_record_round_trips_through_json_lines(record: RunRecord, tmp_path: FilePath) -> None:

@@ -4,9 +4,9 @@ import pytest
 
 from rlsdrive.datatypes import KinematicParams, Pose, RobotGeometry
 from rlsdrive.run.batch import parallel_map
-from rlsdrive.studies.umbmark import UmbmarkSettings, drive_squares, simulate_umbmark, square_path
 from rlsdrive.sim import SimulatedRobot
-from tests.fakes import KinematicRobot
+from rlsdrive.studies.umbmark import UmbmarkSettings, drive_squares, simulate_umbmark, square_path
+from tests.kinematic_robot import KinematicRobot
 
 # UMBMARK.md's round trip: L = 4 m, nominal b = 0.34 m, D = 0.15 m, exact-arc motion.
 GEOMETRY = RobotGeometry(0.075, 0.075, 0.34, 100.0, 10.0)
