@@ -54,6 +54,13 @@ def _compare(old: Any, new: Any, where: str, added: set[str], diffs: list[str]) 
         diffs.append(f"{where}: {old!r} != {new!r}")
 
 
+def _workbook(file: Path) -> dict[str, list[tuple[Any, ...]]]:
+    from openpyxl import load_workbook
+
+    book = load_workbook(file, read_only=True)
+    return {sheet.title: list(sheet.iter_rows(values_only=True)) for sheet in book.worksheets}
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--before", required=True, help="the earlier git revision")
@@ -79,10 +86,16 @@ def main() -> int:
             added: set[str] = set()
             if printed_old != printed_new:
                 diffs.append("the printed tables differ")
-            for name in ("results.json",):
-                old = json.loads((work / "out-before" / name).read_text())
-                new = json.loads((work / "out-after" / name).read_text())
-                _compare(old, new, name, added, diffs)
+            old = json.loads((work / "out-before" / "results.json").read_text())
+            new = json.loads((work / "out-after" / "results.json").read_text())
+            _compare(old, new, "results.json", added, diffs)
+            for name in ("results.csv", "report.md"):
+                if (work / "out-before" / name).read_text() != (work / "out-after" / name).read_text():
+                    diffs.append(f"{name} differs")
+            if _workbook(work / "out-before" / "results.xlsx") != _workbook(
+                work / "out-after" / "results.xlsx"
+            ):
+                diffs.append("results.xlsx differs")
             old_records = sorted((work / "out-before" / "records").glob("*.jsonl"))
             for file in old_records:
                 twin = work / "out-after" / "records" / file.name
@@ -102,8 +115,8 @@ def main() -> int:
             )
     lines = printed_new.count("\n")
     print(
-        f"compared {options.before} with the working tree: {len(old_records)} records, results.json "
-        f"and {lines} printed lines"
+        f"compared {options.before} with the working tree: {len(old_records)} records, results.json, "
+        f"results.csv, results.xlsx, report.md and {lines} printed lines"
     )
     for key in sorted(added):
         print(f"  new key (not compared): {key}")

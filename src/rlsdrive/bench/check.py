@@ -108,7 +108,11 @@ def _check_compass(config: BenchConfig, duration: float) -> DeviceReport:
         return DeviceReport(name, False, f"cannot open: {error}")
 
 
-def check_bench(config: BenchConfig, duration: float = 2.0) -> list[DeviceReport]:
+CHECK_DURATION = 2.0
+"""Seconds each device is listened to by default."""
+
+
+def check_bench(config: BenchConfig, duration: float = CHECK_DURATION) -> list[DeviceReport]:
     """Check the robot link, the positioning system and the compass, each on its own."""
     return [
         _check_robot(config, duration),

@@ -28,7 +28,20 @@ from rlsdrive.run.runner import SegmentTooLongError, run_experiment
 from rlsdrive.studies.comparison import needs_calibration
 from rlsdrive.studies.umbmark import drive_squares
 
-__all__ = ["BenchHaltedError", "bench_compare", "bench_run", "bench_umbmark"]
+__all__ = [
+    "BENCH_RUNS",
+    "FAKE_BENCH_SQUARES",
+    "BenchHaltedError",
+    "bench_compare",
+    "bench_run",
+    "bench_umbmark",
+]
+
+BENCH_RUNS = 1
+"""Runs per method and floor on a bench, by default (each one is driven in real time)."""
+
+FAKE_BENCH_SQUARES = UmbmarkSettings(side=1.0, runs=2)
+"""The UMBmark squares on the fake bench, by default: small and few, in real time."""
 
 SessionFactory = Callable[[str], AbstractContextManager[BenchSession]]
 """``factory(surface)`` opens the bench on that floor (the operator lays it; the fake simulates it)."""

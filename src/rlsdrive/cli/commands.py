@@ -23,7 +23,7 @@ from rlsdrive.analysis.summary import Comparison
 from rlsdrive.bench.check import check_bench
 from rlsdrive.bench.compass import calibrate_compass, calibration_toml
 from rlsdrive.bench.config import BenchConfig, BenchFileError, load_bench_config
-from rlsdrive.bench.runs import BenchHaltedError, bench_compare, bench_run
+from rlsdrive.bench.runs import BENCH_RUNS, BenchHaltedError, bench_compare, bench_run
 from rlsdrive.bench.session import BenchSession, fake_bench, fake_config, open_bench
 from rlsdrive.calibration import UmbmarkSettings
 from rlsdrive.datatypes import X80PRO, KinematicParams
@@ -137,7 +137,7 @@ def _bench_comparison(args: argparse.Namespace, config: BenchConfig | None) -> i
             input(f"Put the robot on the {surface} floor, at the start pose, then press Enter: ")
         return open_bench(config)
 
-    runs, out = args.runs or 1, _out(args)
+    runs, out = args.runs or BENCH_RUNS, _out(args)
     total = comparison_size(args.surfaces, args.methods, runs)
     where = "the fake bench (loopback, simulated robot, real time)" if config is None else config.source
     print(

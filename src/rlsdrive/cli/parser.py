@@ -8,7 +8,9 @@ from pathlib import Path as FilePath
 from typing import NoReturn
 
 from rlsdrive.analysis.seed_results import SEED_FLOORS
-from rlsdrive.calibration import CORRECTIONS, Correction
+from rlsdrive.bench.check import CHECK_DURATION
+from rlsdrive.bench.runs import BENCH_RUNS, FAKE_BENCH_SQUARES
+from rlsdrive.calibration import CORRECTIONS, Correction, UmbmarkSettings
 from rlsdrive.cli import commands as handlers
 from rlsdrive.cli.commands import UsageError
 from rlsdrive.estimation.measurement import SpeedMeasure
@@ -17,6 +19,8 @@ from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import DEFAULT_METHODS, METHODS, Method, method_spec
 from rlsdrive.sim.models import get_surface
 from rlsdrive.studies.comparison import DEFAULT_RUNS
+from rlsdrive.studies.floor_calibration import CALIBRATION_RUNS
+from rlsdrive.studies.paper import PAPER_RUNS
 
 __all__ = ["build_parser"]
 
@@ -148,7 +152,8 @@ def _add_comparison_outputs(parser: argparse.ArgumentParser) -> None:
 
 
 def _add_umbmark_square_arguments(parser: argparse.ArgumentParser, fake: bool = False) -> None:
-    side, runs = (1.0, 2) if fake else (4.0, 5)
+    squares = FAKE_BENCH_SQUARES if fake else UmbmarkSettings()
+    side, runs = squares.side, squares.runs
     group = parser.add_argument_group("UMBmark squares on a bench")
     group.add_argument(
         "--umbmark-side", type=_positive_float, default=side, help=f"square side in m (default: {side:g})"
@@ -180,7 +185,7 @@ def _compare_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
         "--runs",
         type=_positive_int,
         default=None,
-        help=f"seeded runs per method and floor (default: {DEFAULT_RUNS}; 1 on a bench)",
+        help=f"seeded runs per method and floor (default: {DEFAULT_RUNS}; {BENCH_RUNS} on a bench)",
     )
     _add_bench_file(compare)
     _add_umbmark_square_arguments(compare)
@@ -221,7 +226,12 @@ def _bench_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     bench.set_defaults(handler=handlers.cmd_bench)
     bench.add_argument("--fake", action="store_true", help="the loopback fakes around a simulated robot")
     _add_floors_and_methods(bench)
-    bench.add_argument("--runs", type=_positive_int, default=1, help="runs per method and floor (default: 1)")
+    bench.add_argument(
+        "--runs",
+        type=_positive_int,
+        default=BENCH_RUNS,
+        help=f"runs per method and floor (default: {BENCH_RUNS})",
+    )
     _add_seed_and_path(bench, "seed of the simulated robot (default: 0)")
     _add_comparison_outputs(bench)
     _add_umbmark_square_arguments(bench, fake=True)
@@ -233,7 +243,10 @@ def _bench_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     check_source.add_argument("config", nargs="?", type=FilePath, default=None, help="the bench file")
     check_source.add_argument("--fake", dest="check_fake", action="store_true", help="check the fake bench")
     check.add_argument(
-        "--duration", type=_positive_float, default=2.0, help="seconds per device (default: 2)"
+        "--duration",
+        type=_positive_float,
+        default=CHECK_DURATION,
+        help=f"seconds per device (default: {CHECK_DURATION:g})",
     )
 
     compass = commands.add_parser("compass", help="the bench's compass")
@@ -257,7 +270,9 @@ def _study_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
         "kachour2017", help="Kachour et al., VPPC 2017: increment RLS and kinetic energy (its table II)"
     )
     kachour.set_defaults(handler=handlers.cmd_paper)
-    kachour.add_argument("--runs", type=_positive_int, default=1000, help="runs each way (default: 1000)")
+    kachour.add_argument(
+        "--runs", type=_positive_int, default=PAPER_RUNS, help=f"runs each way (default: {PAPER_RUNS})"
+    )
     kachour.add_argument("--seed", type=int, default=0, help="seed of run 0 (default: 0)")
     kachour.add_argument(
         "--floors",
@@ -276,9 +291,25 @@ def _study_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
     umbmark = commands.add_parser("umbmark", help="UMBmark calibration on the simulated robot")
     umbmark.set_defaults(handler=handlers.cmd_umbmark)
     umbmark.add_argument("--surface", type=_surfaces, default=["carpet"], help="floor (default: carpet)")
-    umbmark.add_argument("--side", type=_positive_float, default=4.0, help="square side in m (default: 4)")
-    umbmark.add_argument("--runs", type=_positive_int, default=5, help="runs per direction (default: 5)")
-    umbmark.add_argument("--speed", type=_positive_float, default=0.2, help="leg speed in m/s (default: 0.2)")
+    squares = UmbmarkSettings()
+    umbmark.add_argument(
+        "--side",
+        type=_positive_float,
+        default=squares.side,
+        help=f"square side in m (default: {squares.side:g})",
+    )
+    umbmark.add_argument(
+        "--runs",
+        type=_positive_int,
+        default=squares.runs,
+        help=f"runs per direction (default: {squares.runs})",
+    )
+    umbmark.add_argument(
+        "--speed",
+        type=_positive_float,
+        default=squares.linear_speed,
+        help=f"leg speed in m/s (default: {squares.linear_speed:g})",
+    )
     umbmark.add_argument("--seed", type=int, default=0, help="simulator seed (default: 0)")
     umbmark.add_argument(
         "--correction",
@@ -314,7 +345,12 @@ def _tool_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
     calibrate = sim_commands.add_parser("calibrate", help="re-fit the floors to the seed's open-loop errors")
     calibrate.set_defaults(handler=handlers.cmd_sim_calibrate)
     calibrate.add_argument("--surfaces", type=_surfaces, default=list(SEED_FLOORS))
-    calibrate.add_argument("--seeds", type=_positive_int, default=200, help="runs per trial (default: 200)")
+    calibrate.add_argument(
+        "--seeds",
+        type=_positive_int,
+        default=CALIBRATION_RUNS,
+        help=f"runs per trial (default: {CALIBRATION_RUNS})",
+    )
     calibrate.add_argument("--jobs", type=_positive_int, default=None)
     target = calibrate.add_mutually_exclusive_group()
     target.add_argument("--out", type=FilePath, default=None, help="write the calibration to this JSON file")

@@ -20,7 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from rlsdrive.datatypes import KinematicParams, MotionSample, RobotGeometry
+from rlsdrive import checks
+from rlsdrive.datatypes import PLAUSIBLE_PARAMS, KinematicParams, MotionSample, RobotGeometry
 from rlsdrive.estimation.kinematic_rls import params_from_weights, regressors
 from rlsdrive.estimation.rls import FloatArray
 
@@ -62,7 +63,7 @@ class RobustSettings:
     projection : bool
         Keep every parameter within [param_min, param_max].
     param_min, param_max : float
-        The plausible set of each kinematic parameter.
+        The plausible set of each kinematic parameter (`PLAUSIBLE_PARAMS`).
     change_detection : bool
         Forget the past at once (R back to R(0), estimate kept) when the recent
         normalised innovations show a persistent bias: the floor changed.
@@ -84,15 +85,14 @@ class RobustSettings:
     outliers: bool = True
     outlier_threshold: float = 5.0
     projection: bool = True
-    param_min: float = 0.5
-    param_max: float = 1.5
+    param_min: float = PLAUSIBLE_PARAMS[0]
+    param_max: float = PLAUSIBLE_PARAMS[1]
     change_detection: bool = True
     change_threshold: float = 1.5
     change_memory: float = 0.85
 
     def __post_init__(self) -> None:
-        if not (0.0 < self.lam <= 1.0):
-            raise ValueError(f"RobustSettings.lam must be in (0, 1], got {self.lam!r}")
+        checks.in_range("RobustSettings", "lam", self.lam, 0.0, 1.0, low_open=True)
         for name in (
             "delta",
             "position_noise",
@@ -102,15 +102,14 @@ class RobustSettings:
             "outlier_threshold",
             "change_threshold",
         ):
-            value = getattr(self, name)
-            if not (value > 0.0 and math.isfinite(value)):
-                raise ValueError(f"RobustSettings.{name} must be > 0, got {value!r}")
+            checks.positive("RobustSettings", name, getattr(self, name))
         if not self.info_min < self.info_max:
             raise ValueError("RobustSettings.info_min must be below info_max")
         if not self.param_min < 1.0 < self.param_max:
             raise ValueError("RobustSettings: the plausible set must contain the nominal value 1")
-        if not 0.0 < self.change_memory < 1.0:
-            raise ValueError(f"RobustSettings.change_memory must be in (0, 1), got {self.change_memory!r}")
+        checks.in_range(
+            "RobustSettings", "change_memory", self.change_memory, 0.0, 1.0, low_open=True, high_open=True
+        )
 
 
 class RobustRLS:

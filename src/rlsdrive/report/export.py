@@ -79,72 +79,44 @@ def write_csv(comparison: Comparison, file: FilePath) -> None:
             writer.writerow(["" if v is None else v for v in row])
 
 
-def write_xlsx(comparison: Comparison, file: FilePath) -> None:
-    """An Excel workbook: summary, one row per run, one row per waypoint of every run."""
-    book = Workbook()
-    summary = book.active
-    assert summary is not None
-    summary.title = "summary"
-    header, rows = _summary_rows(comparison)
-    summary.append(header)
-    for row in rows:
-        summary.append(row)
-    runs = book.create_sheet("runs")
-    scalar_names = SCALAR_METRICS
-    runs.append(
-        [
-            "surface",
-            "method",
-            "seed",
-            *[f"measured_{n}" for n in scalar_names],
-            *[f"true_{n}" for n in scalar_names],
-        ]
-    )
-    waypoints = book.create_sheet("waypoints")
-    waypoints.append(
-        [
-            "surface",
-            "method",
-            "seed",
-            "waypoint",
-            "x_ref_m",
-            "y_ref_m",
-            "theta_ref_deg",
-            "x_measured_m",
-            "y_measured_m",
-            "theta_measured_deg",
-            "x_true_m",
-            "y_true_m",
-            "theta_true_deg",
-            "position_error_m",
-            "orientation_error_deg",
-        ]
-    )
+_WAYPOINT_COLUMNS = (
+    "surface",
+    "method",
+    "seed",
+    "waypoint",
+    "x_ref_m",
+    "y_ref_m",
+    "theta_ref_deg",
+    "x_measured_m",
+    "y_measured_m",
+    "theta_measured_deg",
+    "x_true_m",
+    "y_true_m",
+    "theta_true_deg",
+    "position_error_m",
+    "orientation_error_deg",
+)
+
+
+def _run_rows(comparison: Comparison) -> tuple[list[list[object]], list[list[object]]]:
+    """One row per completed run (its scalar metrics) and one per waypoint of every run."""
+    runs: list[list[object]] = []
+    waypoints: list[list[object]] = []
     for surface in comparison.surfaces:
         for method in comparison.methods:
             result = comparison.result(surface, method)
             for record, metrics in zip(result.records, result.metrics, strict=True):
+                cell: list[object] = [surface, str(method), record.header.seed]
                 true_values = (
-                    list(metrics.true.scalars().values()) if metrics.true else [None] * len(scalar_names)
+                    list(metrics.true.scalars().values()) if metrics.true else [None] * len(SCALAR_METRICS)
                 )
-                runs.append(
-                    [
-                        surface,
-                        str(method),
-                        record.header.seed,
-                        *metrics.measured.scalars().values(),
-                        *true_values,
-                    ]
-                )
+                runs.append([*cell, *metrics.measured.scalars().values(), *true_values])
                 refs = reference_poses(record.header.path)
                 for w in record.waypoints[1:]:
-                    ref = refs[w.index]
-                    t = w.true
+                    ref, t = refs[w.index], w.true
                     waypoints.append(
                         [
-                            surface,
-                            str(method),
-                            record.header.seed,
+                            *cell,
                             w.index,
                             ref.x,
                             ref.y,
@@ -159,7 +131,31 @@ def write_xlsx(comparison: Comparison, file: FilePath) -> None:
                             math.degrees(metrics.measured.orientation_errors[w.index - 1]),
                         ]
                     )
-    for sheet in (summary, runs, waypoints):
+    return runs, waypoints
+
+
+def write_xlsx(comparison: Comparison, file: FilePath) -> None:
+    """An Excel workbook: summary, one row per run, one row per waypoint of every run."""
+    book = Workbook()
+    summary = book.active
+    assert summary is not None
+    summary.title = "summary"
+    header, rows = _summary_rows(comparison)
+    run_rows, waypoint_rows = _run_rows(comparison)
+    run_header = [
+        "surface",
+        "method",
+        "seed",
+        *[f"measured_{n}" for n in SCALAR_METRICS],
+        *[f"true_{n}" for n in SCALAR_METRICS],
+    ]
+    sheets = [(summary, header, rows)]
+    sheets += [(book.create_sheet("runs"), run_header, run_rows)]
+    sheets += [(book.create_sheet("waypoints"), list(_WAYPOINT_COLUMNS), waypoint_rows)]
+    for sheet, columns, content in sheets:
+        sheet.append(columns)
+        for row in content:
+            sheet.append(row)
         for cell in sheet[1]:
             cell.font = Font(bold=True)
         sheet.freeze_panes = "A2"

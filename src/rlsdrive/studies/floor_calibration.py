@@ -112,9 +112,13 @@ def open_loop_errors(
     )
 
 
+CALIBRATION_RUNS = 200
+"""Seeded open-loop runs per trial of the knobs, by default."""
+
+
 def calibrate_floor(
     name: str,
-    seeds: int = 200,
+    seeds: int = CALIBRATION_RUNS,
     jobs: int | None = None,
     log: Callable[[str], None] | None = None,
 ) -> FloorCalibration:

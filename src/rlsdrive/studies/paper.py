@@ -204,7 +204,11 @@ class PaperResult:
         return mean_ci([r.errors_m[-1] for r in (self.runs_with if adapted else self.runs_without)])
 
 
-def reproduce(settings: PaperSettings | None = None, runs: int = 1000, seed: int = 0) -> PaperResult:
+PAPER_RUNS = 1000
+"""Runs each way (with and without adaptation), by default."""
+
+
+def reproduce(settings: PaperSettings | None = None, runs: int = PAPER_RUNS, seed: int = 0) -> PaperResult:
     """The scenario `runs` times each way, seeds seed..seed+runs-1 (the same perturbations both ways)."""
     if runs < 1:
         raise ValueError(f"runs must be >= 1, got {runs}")
