@@ -2,7 +2,6 @@
 
 import os
 
-os.environ.setdefault("MPLBACKEND", "Agg")
 
 from hypothesis import settings
 
