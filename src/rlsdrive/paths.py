@@ -31,6 +31,7 @@ from dataclasses import dataclass
 from enum import StrEnum
 from pathlib import Path as FilePath
 
+from rlsdrive import checks
 from rlsdrive.angles import angle_diff
 from rlsdrive.datatypes import BodyVelocity, Point, Pose
 
@@ -84,8 +85,7 @@ class Path:
         for i in range(1, len(self.waypoints)):
             if self.waypoints[i - 1].distance_to(self.waypoints[i]) < _MIN_SEGMENT:
                 raise ValueError(f"Path.waypoints: waypoint {i} repeats waypoint {i - 1}")
-        if not math.isfinite(self.start_heading):
-            raise ValueError(f"Path.start_heading must be finite, got {self.start_heading!r} rad")
+        checks.finite("Path", "start_heading", self.start_heading, "rad")
 
     @property
     def length(self) -> float:
@@ -122,8 +122,7 @@ class SpeedCommand:
     target: int
 
     def __post_init__(self) -> None:
-        if not (math.isfinite(self.duration) and self.duration >= 0.0):
-            raise ValueError(f"SpeedCommand.duration must be finite and >= 0, got {self.duration!r} s")
+        checks.non_negative("SpeedCommand", "duration", self.duration, "s")
 
 
 def plan_leg(

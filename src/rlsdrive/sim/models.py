@@ -89,12 +89,11 @@ class RobotPhysics:
 
     def __post_init__(self) -> None:
         _check(self, ("motor_time_constant", "max_wheel_acceleration", "timer_resolution"))
-        if not 0.0 <= self.caster_load_share < 1.0:
-            raise ValueError(f"caster_load_share must be in [0, 1), got {self.caster_load_share!r}")
-        if not -1.0 < self.load_imbalance < 1.0:
-            raise ValueError(f"load_imbalance must be in (-1, 1), got {self.load_imbalance!r}")
-        if self.encoder_counts <= 0:
-            raise ValueError(f"encoder_counts must be > 0, got {self.encoder_counts!r}")
+        checks.in_range("RobotPhysics", "caster_load_share", self.caster_load_share, 0.0, 1.0, high_open=True)
+        checks.in_range(
+            "RobotPhysics", "load_imbalance", self.load_imbalance, -1.0, 1.0, low_open=True, high_open=True
+        )
+        checks.positive("RobotPhysics", "encoder_counts", self.encoder_counts)
 
     def wheel_loads(self) -> tuple[float, float]:
         """Static normal loads (N_R, N_L) on the drive wheels, in N."""
@@ -156,8 +155,9 @@ class Surface:
 
     def __post_init__(self) -> None:
         _check(self, ("slip_stiffness", "compression_stiffness", "correlation_length"))
-        if not -0.5 < self.tyre_asymmetry < 0.5:
-            raise ValueError(f"Surface.tyre_asymmetry must be in (-0.5, 0.5), got {self.tyre_asymmetry!r}")
+        checks.in_range(
+            "Surface", "tyre_asymmetry", self.tyre_asymmetry, -0.5, 0.5, low_open=True, high_open=True
+        )
         for name in (
             "rolling_resistance",
             "turn_resistance",
@@ -165,8 +165,7 @@ class Surface:
             "irregularity",
             "grip_irregularity",
         ):
-            if getattr(self, name) < 0.0:
-                raise ValueError(f"Surface.{name} must be >= 0, got {getattr(self, name)!r}")
+            checks.non_negative("Surface", name, getattr(self, name))
 
 
 @dataclass(frozen=True, slots=True)
@@ -195,8 +194,7 @@ class ZonedSurface:
     def __post_init__(self) -> None:
         if not self.surfaces:
             raise ValueError("ZonedSurface.surfaces needs at least one surface")
-        if not (self.band > 0.0 and math.isfinite(self.band)):
-            raise ValueError(f"ZonedSurface.band must be > 0, got {self.band!r} m")
+        checks.positive("ZonedSurface", "band", self.band, "m")
 
     def surface_at(self, x: float, y: float) -> Surface:
         """The surface under the point (x, y), in m."""
@@ -257,8 +255,7 @@ class SensorModel:
     def __post_init__(self) -> None:
         _check(self, ("position_rate", "heading_rate", "position_bias_length"))
         for f in fields(self):
-            if getattr(self, f.name) < 0.0:
-                raise ValueError(f"SensorModel.{f.name} must be >= 0, got {getattr(self, f.name)!r}")
+            checks.non_negative("SensorModel", f.name, getattr(self, f.name))
 
 
 X80_PHYSICS = RobotPhysics(
