@@ -2,7 +2,6 @@
 
 import os
 
-
 from hypothesis import settings
 
 settings.register_profile("ci", max_examples=200, deadline=None)
