@@ -36,6 +36,9 @@ from rlsdrive.angles import angle_diff
 from rlsdrive.datatypes import BodyVelocity, Point, Pose
 
 __all__ = [
+    "MAX_COORDINATE",
+    "MAX_PATH_FILE_BYTES",
+    "MAX_WAYPOINTS",
     "Path",
     "PathFileError",
     "SegmentKind",
@@ -284,9 +287,15 @@ def load_path(file: str | FilePath) -> Path:
     """
     file = FilePath(file)
     try:
+        if file.exists() and not file.is_file():
+            raise PathFileError(f"{file}: not a regular file")
+        if file.exists() and file.stat().st_size > MAX_PATH_FILE_BYTES:
+            raise PathFileError(f"{file}: larger than {MAX_PATH_FILE_BYTES} bytes: not a path file")
         text = file.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as error:
-        raise PathFileError(f"{file}: cannot read path file: {error}") from error
+    except OSError as error:
+        raise PathFileError(f"{file}: cannot read path file: {error.strerror or error}") from error
+    except UnicodeDecodeError as error:
+        raise PathFileError(f"{file}: not UTF-8 text (byte {error.start})") from error
     suffix = file.suffix.lower()
     if suffix == ".csv":
         return _parse_csv(file, text)
@@ -294,6 +303,15 @@ def load_path(file: str | FilePath) -> Path:
         return _parse_toml(file, text)
     raise PathFileError(f"{file}: unknown path file type {suffix!r} (use .csv or .toml)")
 
+
+MAX_PATH_FILE_BYTES = 1 << 20
+"""Path files larger than this (1 MiB) are refused before they are read."""
+
+MAX_COORDINATE = 10_000.0
+"""Waypoint coordinates must be within +/- this many metres of the origin."""
+
+MAX_WAYPOINTS = 5_000
+"""A path file may hold at most this many waypoints (about 6 hours of turn-and-go)."""
 
 _HEADING_LINE = re.compile(r"#\s*start_heading_deg\s*=\s*(\S+)\s*$")
 
@@ -348,10 +366,7 @@ def _parse_toml(file: FilePath, text: str) -> Path:
             raise PathFileError(
                 f"{file}:{line_number}: waypoint {index} must be [x, y] in metres, got {item!r}"
             )
-        x, y = float(item[0]), float(item[1])
-        for name, value in (("x", x), ("y", y)):
-            if not math.isfinite(value):
-                raise PathFileError(f"{file}:{line_number}: {name} is not finite ({value!r})")
+        x, y = (_coordinate(file, line_number, value, name) for value, name in zip(item, "xy", strict=True))
         rows.append((line_number, x, y))
     heading = data.get("start_heading_deg")
     start_heading: float | None = None
@@ -396,13 +411,27 @@ def _toml_element_lines(text: str, count: int) -> list[int]:
 
 
 def _number(file: FilePath, line_number: int, cell: str, name: str) -> float:
+    if len(cell) > 40:
+        raise PathFileError(f"{file}:{line_number}: {name} is not a number of metres: {cell[:20]!r}...")
     try:
         value = float(cell)
     except ValueError:
         raise PathFileError(f"{file}:{line_number}: {name} is not a number: {cell!r}") from None
     if not math.isfinite(value):
         raise PathFileError(f"{file}:{line_number}: {name} is not finite ({cell!r})")
-    return value
+    return value if name == "heading" else _coordinate(file, line_number, value, name)
+
+
+def _coordinate(file: FilePath, line_number: int, value: float, name: str) -> float:
+    try:
+        metres = float(value)
+    except OverflowError:
+        metres = math.inf
+    if not abs(metres) <= MAX_COORDINATE:
+        raise PathFileError(
+            f"{file}:{line_number}: {name} must be within +/-{MAX_COORDINATE:g} m, got {str(value)[:20]}"
+        )
+    return metres
 
 
 def _build(
@@ -412,6 +441,8 @@ def _build(
     start_heading: float | None,
 ) -> Path:
     last_line = rows[-1][0] if rows else 0
+    if len(rows) > MAX_WAYPOINTS:
+        raise PathFileError(f"{file}:{rows[MAX_WAYPOINTS][0]}: more than {MAX_WAYPOINTS} waypoints")
     if len(rows) < 2:
         raise PathFileError(f"{file}:{last_line}: a path needs at least 2 waypoints, found {len(rows)}")
     points = [Point(x, y) for _, x, y in rows]

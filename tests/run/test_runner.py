@@ -1,9 +1,12 @@
 import math
+import threading
+import time
+from types import SimpleNamespace
 
 import pytest
 
 from rlsdrive import KinematicParams, Method, evaluate, run_experiment, thesis_path
-from rlsdrive.datatypes import DriveCommand
+from rlsdrive.datatypes import DriveCommand, Pose
 from rlsdrive.run.config import ExperimentConfig
 from tests.kinematic_robot import KinematicRobot
 
@@ -125,3 +128,69 @@ def test_a_journal_cut_mid_line_loads_what_was_whole(tmp_path) -> None:  # type:
     (tmp_path / "cut.jsonl").write_text(cut)
     partial = RunRecord.load(tmp_path / "cut.jsonl")
     assert partial.end is None and len(partial.segments) == 15
+
+
+class _Blocking(KinematicRobot):
+    """Its sensor stops answering after the third reading (a hung serial port)."""
+
+    def read_pose(self):  # type: ignore[no-untyped-def]
+        self.reads = getattr(self, "reads", 0) + 1
+        if self.reads > 3:
+            threading.Event().wait(30.0)
+        return super().read_pose()
+
+
+def test_a_sensor_that_does_not_answer_stops_the_robot_and_ends_the_run() -> None:
+    from rlsdrive.run.runner import SensorTimeoutError
+
+    robot = _Blocking()
+    started = time.monotonic()
+    with pytest.raises(SensorTimeoutError, match=r"pose sensor _Blocking did not answer within 0\.2 s"):
+        run_experiment("feedback", robot, robot, clock=robot.clock, sensor_timeout=0.2)
+    assert time.monotonic() - started < 5.0
+    assert robot.stops >= 1 and len(robot.commands) == robot.reads - 1  # nothing driven after the hang
+
+
+@pytest.mark.parametrize("reading", [None, "0,0,0", (0.0, 0.0, 0.0), Pose(0, 0, 0).point])
+def test_a_reading_that_is_no_pose_is_named_as_such(reading: object) -> None:
+    from rlsdrive.run.runner import SensorReadingError
+
+    class Garbled(KinematicRobot):
+        def read_pose(self):  # type: ignore[no-untyped-def]
+            return reading
+
+    robot = Garbled()
+    with pytest.raises(
+        SensorReadingError, match=r"pose sensor Garbled returned .* not a pose with finite x, y"
+    ):
+        run_experiment("open-loop", robot, robot, clock=robot.clock)
+    assert robot.stops == 1
+
+
+def test_a_reading_with_nan_is_no_pose() -> None:
+    from rlsdrive.run.runner import SensorReadingError
+
+    class NotANumber(KinematicRobot):
+        def read_pose(self):  # type: ignore[no-untyped-def]
+            return SimpleNamespace(x=float("nan"), y=0.0, theta=0.0)
+
+    robot = NotANumber()
+    with pytest.raises(SensorReadingError, match=r"Pose\.x must be finite"):
+        run_experiment("open-loop", robot, robot, clock=robot.clock)
+
+
+def test_a_pose_that_jumps_100_m_is_a_sensor_fault_not_kinematics() -> None:
+    from rlsdrive.run.runner import SensorJumpError
+
+    class Jumping(KinematicRobot):
+        def read_pose(self) -> Pose:
+            pose = super().read_pose()
+            return Pose(pose.x + 100.0, pose.y, pose.theta) if len(self.commands) >= 4 else pose
+
+    robot = Jumping()
+    with pytest.raises(SensorJumpError, match=r"moved 100\.\d\d m during a .* a pose sensor fault"):
+        run_experiment("rls", robot, robot, clock=robot.clock)
+    assert len(robot.commands) == 4 and robot.stops == 1
+    # The same robot without the jump completes: the check does not fire on honest readings.
+    honest = KinematicRobot(position_noise=0.02, heading_noise=0.03, seed=2)
+    assert run_experiment("rls", honest, honest, clock=honest.clock).end == "completed"

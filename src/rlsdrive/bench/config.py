@@ -56,8 +56,9 @@ from dataclasses import MISSING, dataclass, field, fields
 from pathlib import Path as FilePath
 from typing import Any
 
+from rlsdrive import checks
 from rlsdrive.datatypes import X80PRO, RobotGeometry
-from rlsdrive.hw.hmc5883l import CompassCalibration
+from rlsdrive.hw.hmc5883l import GAINS, CompassCalibration
 from rlsdrive.hw.x80 import X80Settings
 
 __all__ = [
@@ -74,6 +75,15 @@ class BenchFileError(ValueError):
     """A bench file that cannot be used; the message names the file, table and key."""
 
 
+MAX_BENCH_FILE_BYTES = 64 * 1024
+"""A bench file is a few dozen lines; anything larger is not one."""
+
+
+def _device(owner: str, device: str) -> None:
+    if not device or "\x00" in device:
+        raise ValueError(f"{owner}.device must name a serial port, got {device!r}")
+
+
 @dataclass(frozen=True, slots=True)
 class PositioningConfig:
     """The Marvelmind hedgehog's serial port."""
@@ -82,6 +92,12 @@ class PositioningConfig:
     baudrate: int = 500_000
     address: int = 0
     max_speed: float = 2.0
+
+    def __post_init__(self) -> None:
+        _device("PositioningConfig", self.device)
+        checks.in_range("PositioningConfig", "baudrate", self.baudrate, 300, 10_000_000, "baud")
+        checks.in_range("PositioningConfig", "address", self.address, 0, 255)
+        checks.in_range("PositioningConfig", "max_speed", self.max_speed, 0.0, 20.0, "m/s", low_open=True)
 
 
 @dataclass(frozen=True, slots=True)
@@ -104,8 +120,21 @@ class CompassConfig:
     max_turn_rate: float = 8.0
 
     def __post_init__(self) -> None:
+        owner = "CompassConfig"
         if self.transport not in ("serial", "i2c"):
-            raise ValueError(f"transport must be 'serial' or 'i2c', got {self.transport!r}")
+            raise ValueError(f"{owner}.transport must be 'serial' or 'i2c', got {self.transport!r}")
+        _device(owner, self.device)
+        checks.in_range(owner, "baudrate", self.baudrate, 300, 10_000_000, "baud")
+        checks.in_range(owner, "i2c_bus", self.i2c_bus, 0, 255)
+        checks.in_range(owner, "i2c_address", self.i2c_address, 0x03, 0x77)
+        if self.gain not in GAINS:
+            raise ValueError(f"{owner}.gain must be one of {sorted(GAINS)}, got {self.gain!r}")
+        if self.heading_sign not in (-1.0, 1.0):
+            raise ValueError(f"{owner}.heading_sign must be 1 or -1, got {self.heading_sign!r}")
+        checks.in_range(owner, "heading_offset_deg", self.heading_offset_deg, -360.0, 360.0, "deg")
+        checks.in_range(owner, "declination_deg", self.declination_deg, -180.0, 180.0, "deg")
+        checks.in_range(owner, "max_turn_rate", self.max_turn_rate, 0.0, 50.0, "rad/s", low_open=True)
+        _ = self.calibration  # its offsets and scales check themselves
 
     @property
     def calibration(self) -> CompassCalibration:
@@ -124,9 +153,7 @@ class SafetyConfig:
 
     def __post_init__(self) -> None:
         for name in ("max_age", "link_timeout"):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0.0):
-                raise ValueError(f"{name} must be > 0 s, got {value!r}")
+            checks.in_range("SafetyConfig", name, getattr(self, name), 0.01, 10.0, "s")
 
 
 @dataclass(frozen=True, slots=True)
@@ -186,10 +213,19 @@ def load_bench_config(file: str | FilePath) -> BenchConfig:
         Unreadable file, invalid TOML, an unknown table or key, a wrong type
         or value.
     """
+    path = FilePath(file)
     try:
-        text = FilePath(file).read_text(encoding="utf-8")
+        if not path.exists():
+            raise BenchFileError(f"{file}: cannot read: no such file")
+        if not path.is_file():
+            raise BenchFileError(f"{file}: not a regular file")
+        if path.stat().st_size > MAX_BENCH_FILE_BYTES:
+            raise BenchFileError(f"{file}: larger than {MAX_BENCH_FILE_BYTES} bytes: not a bench file")
+        text = path.read_text(encoding="utf-8")
     except OSError as error:
         raise BenchFileError(f"{file}: cannot read: {error.strerror}") from error
+    except UnicodeDecodeError as error:
+        raise BenchFileError(f"{file}: not UTF-8 text (byte {error.start})") from error
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:

@@ -15,6 +15,8 @@ import struct
 from collections.abc import Iterable
 from dataclasses import dataclass
 
+from rlsdrive import checks
+
 __all__ = [
     "ADDRESS",
     "GAINS",
@@ -87,6 +89,15 @@ class CompassCalibration:
     scale_x: float = 1.0
     scale_y: float = 1.0
     declination: float = 0.0
+
+    def __post_init__(self) -> None:
+        # Offsets within the sensor's +/-8.1 gauss range; scales positive and far from 0 (a
+        # zero scale would read every heading along one axis).
+        checks.in_range("CompassCalibration", "offset_x", self.offset_x, -8.1, 8.1, "gauss")
+        checks.in_range("CompassCalibration", "offset_y", self.offset_y, -8.1, 8.1, "gauss")
+        checks.in_range("CompassCalibration", "scale_x", self.scale_x, 0.1, 10.0)
+        checks.in_range("CompassCalibration", "scale_y", self.scale_y, 0.1, 10.0)
+        checks.in_range("CompassCalibration", "declination", self.declination, -math.pi, math.pi, "rad")
 
 
 def hard_iron_calibration(samples: Iterable[MagneticSample], declination: float = 0.0) -> CompassCalibration:

@@ -36,6 +36,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from types import TracebackType
 
+from rlsdrive import checks
 from rlsdrive.datatypes import DriveCommand
 from rlsdrive.dither import CountDither
 from rlsdrive.hw import x80_protocol as x80
@@ -111,22 +112,32 @@ class X80Settings:
     dwell: float = 0.15
 
     def __post_init__(self) -> None:
-        if not 0.0 < self.command_rate <= 50.0:
-            raise ValueError(f"command_rate must be in (0, 50] Hz, got {self.command_rate!r}")
-        if self.stop_repeats < 1 or self.stop_followups < 0 or not 0.0 <= self.stop_spacing <= 0.05:
-            raise ValueError(
-                "stop_repeats must be >= 1, stop_followups >= 0, stop_spacing within [0, 0.05] s"
-            )
+        owner = "X80Settings"
+        if not self.host:
+            raise ValueError("X80Settings.host must name the robot's address")
+        checks.in_range(owner, "port", self.port, 1, 65535)
+        checks.in_range(owner, "counts_per_rev", self.counts_per_rev, 1, 1_000_000)
+        checks.in_range(owner, "command_rate", self.command_rate, 0.0, 50.0, "Hz", low_open=True)
+        checks.in_range(owner, "link_timeout", self.link_timeout, 0.01, 60.0, "s")
+        checks.in_range(owner, "stop_repeats", self.stop_repeats, 1, 10)
+        checks.in_range(owner, "stop_followups", self.stop_followups, 0, 10)
+        checks.in_range(owner, "stop_spacing", self.stop_spacing, 0.0, 0.05, "s")
         if self.command_mode not in ("position", "velocity"):
-            raise ValueError(f"command_mode must be 'position' or 'velocity', got {self.command_mode!r}")
-        if not 0.05 <= self.position_horizon <= 1.0:
-            raise ValueError(f"position_horizon must be within [0.05, 1] s, got {self.position_horizon!r}")
-        if not 0.0 <= self.position_ramp <= 1.0:
-            raise ValueError(f"position_ramp must be within [0, 1] s, got {self.position_ramp!r}")
-        if self.position_pid is not None and len(self.position_pid) != 3:
-            raise ValueError(f"position_pid must be (Kp, Kd, Ki x 100), got {self.position_pid!r}")
-        if self.settle_speed < 0:
-            raise ValueError(f"settle_speed must be >= 0 counts/s, got {self.settle_speed!r}")
+            raise ValueError(
+                f"X80Settings.command_mode must be 'position' or 'velocity', got {self.command_mode!r}"
+            )
+        checks.in_range(owner, "position_horizon", self.position_horizon, 0.05, 1.0, "s")
+        checks.in_range(owner, "position_ramp", self.position_ramp, 0.0, 1.0, "s")
+        if self.position_pid is not None:
+            if len(self.position_pid) != 3:
+                raise ValueError(
+                    f"X80Settings.position_pid must be (Kp, Kd, Ki x 100), got {self.position_pid!r}"
+                )
+            for gain in self.position_pid:
+                checks.in_range(owner, "position_pid", gain, 0, 65535)
+        checks.in_range(owner, "settle_timeout", self.settle_timeout, 0.0, 60.0, "s", low_open=True)
+        checks.in_range(owner, "settle_speed", self.settle_speed, 0, 10_000, "counts/s")
+        checks.in_range(owner, "dwell", self.dwell, 0.0, 10.0, "s")
 
 
 class X80DriveBase:

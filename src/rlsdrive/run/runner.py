@@ -8,6 +8,8 @@ comes from the methods table (`rlsdrive.run.methods`).
 
 from __future__ import annotations
 
+import math
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -30,16 +32,84 @@ from rlsdrive.run.record import (
     WaypointRecord,
 )
 
-__all__ = ["SegmentTooLongError", "as_pose", "run_experiment"]
+__all__ = [
+    "DEFAULT_SENSOR_TIMEOUT",
+    "JUMP_MARGIN",
+    "SegmentTooLongError",
+    "SensorError",
+    "SensorJumpError",
+    "SensorReadingError",
+    "SensorTimeoutError",
+    "as_pose",
+    "run_experiment",
+]
+
+DEFAULT_SENSOR_TIMEOUT = 5.0
+"""Seconds a pose sensor may take to answer before the run stops (`run_experiment`)."""
+
+JUMP_MARGIN = 0.5
+"""m: a segment's measured displacement may exceed twice the top speed times its duration by this much
+(sensor error, settling) before the reading counts as a sensor fault."""
 
 
 class SegmentTooLongError(RuntimeError):
     """A planned segment is longer than the configured limit (the estimates diverged)."""
 
 
+class SensorError(RuntimeError):
+    """The pose sensor failed: it did not answer, answered no pose, or jumped; the robot was stopped."""
+
+
+class SensorTimeoutError(SensorError):
+    """The pose sensor did not answer within the run's `sensor_timeout`."""
+
+
+class SensorReadingError(SensorError):
+    """The pose sensor returned something that is not a pose with finite x, y (m) and theta (rad)."""
+
+
+class SensorJumpError(SensorError):
+    """The measured pose moved farther than the robot can drive in the segment: a sensor fault."""
+
+
 def as_pose(reading: PoseLike) -> Pose:
     """A reading of any pose sensor as a `Pose` (wrapping its heading)."""
     return reading if isinstance(reading, Pose) else Pose(reading.x, reading.y, reading.theta)
+
+
+def _checked_pose(reading: object, source: object) -> Pose:
+    """`as_pose`, with an error naming the sensor when the reading is no pose."""
+    try:
+        return as_pose(reading)  # type: ignore[arg-type]
+    except (AttributeError, TypeError, ValueError) as error:
+        raise SensorReadingError(
+            f"pose sensor {type(source).__name__} returned {reading!r:.80}, not a pose with finite "
+            f"x, y (m) and theta (rad): {error}"
+        ) from None
+
+
+def _read_within(sensor: PoseSensor, timeout: float | None) -> object:
+    """``sensor.read_pose()``, given up after `timeout` s (in a helper thread; None: no limit)."""
+    if timeout is None:
+        return sensor.read_pose()
+    answer: list[tuple[bool, object]] = []
+    done = threading.Event()
+
+    def read() -> None:
+        try:
+            answer.append((True, sensor.read_pose()))
+        except BaseException as error:  # handed to the caller
+            answer.append((False, error))
+        finally:
+            done.set()
+
+    threading.Thread(target=read, name="pose-sensor-read", daemon=True).start()
+    if not done.wait(timeout):
+        raise SensorTimeoutError(f"pose sensor {type(sensor).__name__} did not answer within {timeout:g} s")
+    ok, value = answer[0]
+    if not ok:
+        raise value  # type: ignore[misc]
+    return value
 
 
 def run_experiment(
@@ -60,6 +130,7 @@ def run_experiment(
     floor_resistance: FloorResistance | None = None,
     metadata: dict[str, Any] | None = None,
     journal: str | FilePath | None = None,
+    sensor_timeout: float | None = DEFAULT_SENSOR_TIMEOUT,
 ) -> RunRecord:
     """Navigate `path` with `method` and record everything.
 
@@ -104,12 +175,29 @@ def run_experiment(
         Also write the record to this file line by line as the run goes
         (`RecordJournal`), ending with how it ended: readable even if the
         process is killed.
+    sensor_timeout : float or None
+        Seconds `sensor` may take to answer; beyond, the robot is stopped and
+        the run ends with `SensorTimeoutError`. None reads without a limit
+        (and without a helper thread): for sensors that cannot block, such
+        as the simulator's.
 
     Returns
     -------
     RunRecord
         The complete record. The drive base is stopped on any error.
+
+    Raises
+    ------
+    SensorError
+        The sensor did not answer in time (`SensorTimeoutError`), answered no
+        pose (`SensorReadingError`), or the measured pose jumped farther than
+        the robot can drive (`SensorJumpError`).
+    SegmentTooLongError
+        The estimates diverged: the inverse kinematics asks for a segment
+        longer than `ExperimentConfig.max_segment_duration`.
     """
+    if sensor_timeout is not None and not (sensor_timeout > 0.0 and math.isfinite(sensor_timeout)):
+        raise ValueError(f"sensor_timeout must be > 0 s or None, got {sensor_timeout!r}")
     spec = method_spec(method)
     if spec.calibrated and params is None:
         raise ValueError(
@@ -134,7 +222,7 @@ def run_experiment(
         floor_resistance=floor_resistance,
         metadata=dict(metadata or {}),
     )
-    loop = _Loop(spec, config, drive, sensor, truth, clock, estimator, initial)
+    loop = _Loop(spec, config, geometry, drive, sensor, sensor_timeout, truth, clock, estimator, initial)
     return loop.run(controller or spec.build_controller(path, geometry, config), _Recorder(header, journal))
 
 
@@ -171,8 +259,10 @@ class _Loop:
 
     spec: MethodSpec
     config: ExperimentConfig
+    geometry: RobotGeometry
     drive: DriveBase
     sensor: PoseSensor
+    sensor_timeout: float | None
     truth: TruthSource | None
     clock: Callable[[], float]
     estimator: Estimator | None
@@ -204,7 +294,7 @@ class _Loop:
         return record
 
     def _observe(self) -> tuple[Pose, Pose | None]:
-        measured = as_pose(self.sensor.read_pose())
+        measured = _checked_pose(_read_within(self.sensor, self.sensor_timeout), self.sensor)
         return measured, (as_pose(self.truth.true_pose()) if self.truth else None)
 
     def _drive(
@@ -228,6 +318,14 @@ class _Loop:
         t_start = self.clock()
         self.drive.drive(command)
         after, true_after = self._observe()
+        # No robot covers more than its top speed allows: a longer move is the sensor's fault.
+        reach = 2.0 * self.geometry.max_linear_speed * command.duration + JUMP_MARGIN
+        moved = pose.point.distance_to(after.point)
+        if moved > reach:
+            raise SensorJumpError(
+                f"the measured pose moved {moved:.2f} m during a {command.duration:.2f} s {planned.kind} "
+                f"(at most {reach:.2f} m at {self.geometry.max_linear_speed:g} m/s): a pose sensor fault"
+            )
         velocity = measure_velocity(pose, after, command.duration, self.config.speed_measure)
         update, estimate = "none", None
         if self.estimator is not None:

@@ -54,5 +54,6 @@ def simulate(
         surface=robot.surface.name,
         seed=seed,
         floor_resistance=floor_resistance(robot.surface),
+        sensor_timeout=None,  # the simulated sensors answer at once, in this thread
     )
     return record, robot
