@@ -118,7 +118,7 @@ def test_sim_surfaces_lists_the_presets(capsys: pytest.CaptureFixture[str]) -> N
 
 def test_estimator_settings_are_checked(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["compare", "--lam", "1.5", "--runs", "1"]) == 2
-    assert "lam must be in (0, 1]" in capsys.readouterr().err
+    assert "--lam: must be in [0.5, 1], got 1.5" in capsys.readouterr().err
     assert main(["run", "--speed-measure", "sideways"]) == 2
     assert "invalid choice" in capsys.readouterr().err
 

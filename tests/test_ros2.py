@@ -38,6 +38,8 @@ def test_yaml_loads_back_with_the_numbers(tmp_path: object) -> None:
     assert "residual" in text.splitlines()[2]
 
 
-def test_non_positive_parameters_are_refused() -> None:
-    with pytest.raises(ValueError, match="positive"):
-        ros2_multipliers(KinematicParams(1.0, 1.0, -1.0, 1.0))
+@pytest.mark.parametrize("bad", [-1.0, 0.0, 0.49, 1.51, 1e300])
+def test_implausible_parameters_are_refused(bad: float) -> None:
+    with pytest.raises(ValueError, match=r"within the plausible \[0\.5, 1\.5\]"):
+        ros2_multipliers(KinematicParams(1.0, 1.0, bad, 1.0))
+    assert ros2_multipliers(KinematicParams(1.0, 1.0, 1.5, 0.5)).residual >= 0.0  # the box's edges pass

@@ -42,6 +42,8 @@ from rlsdrive.kinematics import body_velocity, integrate_pose, wheel_speeds
 __all__ = [
     "CORRECTIONS",
     "DIRECTIONS",
+    "MAX_UMBMARK_RUNS",
+    "UMBMARK_SIDES",
     "Correction",
     "SquareRun",
     "UmbmarkRecord",
@@ -54,6 +56,13 @@ __all__ = [
 ]
 
 DIRECTIONS = ("cw", "ccw")
+
+
+UMBMARK_SIDES = (0.25, 50.0)
+"""m: the squares' sides that make sense (Borenstein and Feng use 4 m)."""
+
+MAX_UMBMARK_RUNS = 100
+"""Squares per direction at most."""
 
 
 class Correction(StrEnum):
@@ -92,11 +101,10 @@ class UmbmarkSettings:
     correction: Correction = Correction.EXACT
 
     def __post_init__(self) -> None:
-        checks.positive("UmbmarkSettings", "side", self.side, "m")
+        checks.in_range("UmbmarkSettings", "side", self.side, *UMBMARK_SIDES, "m")
         checks.positive("UmbmarkSettings", "linear_speed", self.linear_speed, "m/s")
         checks.positive("UmbmarkSettings", "angular_speed", self.angular_speed, "rad/s")
-        if self.runs < 1:
-            raise ValueError(f"UmbmarkSettings.runs must be >= 1, got {self.runs!r}")
+        checks.in_range("UmbmarkSettings", "runs", self.runs, 1, MAX_UMBMARK_RUNS)
         if self.correction not in CORRECTIONS:
             raise ValueError(
                 f"UmbmarkSettings.correction must be one of {', '.join(CORRECTIONS)}, got {self.correction!r}"

@@ -21,7 +21,7 @@ import numpy as np
 import yaml
 from scipy.optimize import least_squares
 
-from rlsdrive.datatypes import KinematicParams, RobotGeometry
+from rlsdrive.datatypes import PLAUSIBLE_PARAMS, KinematicParams, RobotGeometry
 
 __all__ = ["Ros2Multipliers", "diff_drive_yaml", "ros2_multipliers"]
 
@@ -54,12 +54,17 @@ def ros2_multipliers(params: KinematicParams) -> Ros2Multipliers:
     Raises
     ------
     ValueError
-        If a parameter is not positive (no wheel or separation multiplier can
-        represent it).
+        If a parameter is outside `PLAUSIBLE_PARAMS` (no real wheel rolls at a
+        tenth or ten times its nominal rim speed: such parameters are a failed
+        estimate, not a calibration).
     """
     target = np.array(params.as_tuple())
-    if np.any(target <= 0.0):
-        raise ValueError(f"kinematic parameters must be positive to map onto ROS multipliers, got {params}")
+    low, high = PLAUSIBLE_PARAMS
+    if not np.all((target >= low) & (target <= high)):
+        raise ValueError(
+            f"kinematic parameters must be within the plausible [{low:g}, {high:g}] to map onto ROS "
+            f"multipliers, got {tuple(float(v) for v in target)}"
+        )
 
     def residuals(m: np.ndarray) -> np.ndarray:
         right, left, separation = m

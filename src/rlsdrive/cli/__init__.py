@@ -1,19 +1,38 @@
-"""The ``rlsdrive`` command line: `parser` says what can be typed, `commands` wires what it does."""
+"""The ``rlsdrive`` command line: `parser` says what can be typed, `commands` wires what it does.
+
+Exit status: 0 done; 1 the robot, the bench or a run failed (one line on
+stderr); 2 bad input (one line naming it, before any work); 130 interrupted
+(Ctrl-C); 143 terminated (SIGTERM). Interrupted or terminated, runs in
+progress end their journals with the reason and worker processes are stopped.
+"""
 
 from __future__ import annotations
 
+import signal
 import sys
+import threading
 from collections.abc import Sequence
+from types import FrameType
 
 from rlsdrive.cli.commands import UsageError
 from rlsdrive.cli.parser import build_parser
 
-__all__ = ["main"]
+__all__ = ["Terminated", "main"]
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised where the program is, so that it unwinds as for Ctrl-C."""
+
+
+def _terminate(number: int, frame: FrameType | None) -> None:
+    raise Terminated(signal.Signals(number).name)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``rlsdrive`` command; returns the exit status."""
     parser = build_parser()
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _terminate) if main_thread else None
     try:
         args = parser.parse_args(argv)
         status: int = args.handler(args)
@@ -25,6 +44,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         # The reader (head, less) went away: not an error of ours.
         sys.stderr.close()
         return 0
+    except Terminated:
+        print("rlsdrive: terminated (SIGTERM)", file=sys.stderr)
+        return 143
     except KeyboardInterrupt:
         print("rlsdrive: interrupted", file=sys.stderr)
         return 130
+    finally:
+        if main_thread:
+            signal.signal(signal.SIGTERM, previous)

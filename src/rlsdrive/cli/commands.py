@@ -8,12 +8,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import AbstractContextManager, ExitStack, contextmanager
 from datetime import datetime
 from importlib import resources
 from pathlib import Path as FilePath
+from typing import Any
 
 from tqdm import tqdm
 
@@ -40,7 +42,7 @@ from rlsdrive.run.record import RecordFormatError, RunRecord
 from rlsdrive.run.runner import SegmentTooLongError
 from rlsdrive.run.simulate import simulate
 from rlsdrive.sim.models import get_surface, surfaces
-from rlsdrive.studies.comparison import DEFAULT_RUNS, compare, comparison_size
+from rlsdrive.studies.comparison import DEFAULT_RUNS, compare, comparison_size, umbmark_calibration
 from rlsdrive.studies.floor_calibration import calibrate_floor, write_calibration
 from rlsdrive.studies.paper import PaperSettings, reproduce
 from rlsdrive.studies.umbmark import simulate_umbmark
@@ -74,9 +76,52 @@ def _load_bench(file: FilePath) -> BenchConfig:
         raise UsageError(str(error)) from None
 
 
+MAX_INPUT_BYTES = 1 << 20
+"""A calibration (JSON) given to a command is a few kilobytes; larger files are refused unread."""
+
+
 def _out(args: argparse.Namespace) -> FilePath:
+    """The output folder, created now, before any work: refused if it cannot be written."""
     out: FilePath = args.out or FilePath("runs") / datetime.now().strftime("%Y%m%d-%H%M%S")
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {out}: exists and is not a folder")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise UsageError(f"--out {out}: cannot create the folder: {error.strerror or error}") from None
+    if not os.access(out, os.W_OK | os.X_OK):
+        raise UsageError(f"--out {out}: the folder is not writable")
     return out
+
+
+def _out_file(file: FilePath | None, option: str) -> FilePath | None:
+    """An output file, checked before any work: its folder exists (or is made) and is writable."""
+    if file is None:
+        return None
+    if file.exists() and not file.is_file():
+        raise UsageError(f"{option} {file}: exists and is not a regular file")
+    folder = file.parent
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise UsageError(f"{option} {file}: cannot create its folder: {error.strerror or error}") from None
+    if not os.access(folder, os.W_OK | os.X_OK) or (file.exists() and not os.access(file, os.W_OK)):
+        raise UsageError(f"{option} {file}: not writable")
+    return file
+
+
+def _read_json(file: FilePath, option: str) -> Any:
+    """A JSON document from a regular file of at most `MAX_INPUT_BYTES`; any fault is a `UsageError`."""
+    try:
+        if not file.is_file():
+            raise UsageError(f"{option} {file}: {'not a regular file' if file.exists() else 'no such file'}")
+        if file.stat().st_size > MAX_INPUT_BYTES:
+            raise UsageError(f"{option} {file}: larger than {MAX_INPUT_BYTES} bytes")
+        return json.loads(file.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError) as error:
+        raise UsageError(f"{option} {file}: not a JSON file: {error}") from None
+    except RecursionError:
+        raise UsageError(f"{option} {file}: nested too deeply to be a calibration") from None
 
 
 @contextmanager
@@ -109,9 +154,12 @@ def _report(comparison: Comparison, args: argparse.Namespace, out: FilePath, rec
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
+    config = _config(args)
     if args.bench is not None:
-        return _bench_comparison(args, _load_bench(args.bench))
+        return _bench_comparison(args, config, _load_bench(args.bench))
     runs = args.runs or DEFAULT_RUNS
+    _out_file(args.json, "--json")
+    out = _out(args)
     with _bar(comparison_size(args.surfaces, args.methods, runs), "run") as progress:
         comparison = compare(
             args.surfaces,
@@ -119,15 +167,17 @@ def cmd_compare(args: argparse.Namespace) -> int:
             runs,
             args.seed,
             args.path,
-            config=_config(args),
+            config=config,
             jobs=args.jobs,
             progress=progress,
             umbmark_correction=args.umbmark_correction,
         )
-    return _report(comparison, args, _out(args), records=not args.no_records)
+    return _report(comparison, args, out, records=not args.no_records)
 
 
-def _bench_comparison(args: argparse.Namespace, config: BenchConfig | None) -> int:
+def _bench_comparison(
+    args: argparse.Namespace, experiment: ExperimentConfig, config: BenchConfig | None
+) -> int:
     """The comparison through the drivers: on the bench of `config`, or on the fakes when None."""
 
     def open_session(surface: str) -> AbstractContextManager[BenchSession]:
@@ -137,6 +187,7 @@ def _bench_comparison(args: argparse.Namespace, config: BenchConfig | None) -> i
             input(f"Put the robot on the {surface} floor, at the start pose, then press Enter: ")
         return open_bench(config)
 
+    _out_file(args.json, "--json")
     runs, out = args.runs or BENCH_RUNS, _out(args)
     total = comparison_size(args.surfaces, args.methods, runs)
     where = "the fake bench (loopback, simulated robot, real time)" if config is None else config.source
@@ -151,7 +202,7 @@ def _bench_comparison(args: argparse.Namespace, config: BenchConfig | None) -> i
                 args.methods,
                 runs,
                 args.path or thesis_path(),
-                config=_config(args),
+                config=experiment,
                 umbmark=UmbmarkSettings(side=args.umbmark_side, runs=args.umbmark_runs),
                 journal_dir=None if args.no_records else out / "records",
                 progress=progress,
@@ -168,23 +219,26 @@ def _bench_comparison(args: argparse.Namespace, config: BenchConfig | None) -> i
 def cmd_run(args: argparse.Namespace) -> int:
     if len(args.method) > 1 or len(args.surface) > 1:
         raise UsageError("run takes one --method and one --surface")
-    method, surface, out = args.method[0], args.surface[0], _out(args)
+    method, surface, experiment = args.method[0], args.surface[0], _config(args)
     if args.bench is not None and method.spec.calibrated:
         raise UsageError(f"the {method} method needs a calibration: use compare --bench with it")
+    bench = None if args.bench is None else _load_bench(args.bench)
+    out = _out(args)
+    journal = out / "record.jsonl"  # written line by line: a killed run leaves what it drove
     try:
-        if args.bench is None:
-            record, robot = simulate(method, get_surface(surface), args.seed, args.path, config=_config(args))
+        if bench is None:
+            floor = get_surface(surface)
+            params = umbmark_calibration(floor, args.seed).result.params if method.spec.calibrated else None
+            record, robot = simulate(
+                method, floor, args.seed, args.path, config=experiment, params=params, journal=journal
+            )
             trajectory: tuple[list[float], list[float]] | None = robot.trajectory[1:3]
-            where, journaled = f"{surface}, seed {args.seed}", False
+            where = f"{surface}, seed {args.seed}"
         else:
-            config = _load_bench(args.bench)
-            out.mkdir(parents=True, exist_ok=True)
-            with open_bench(config) as session:
-                record = bench_run(
-                    session, method, args.path or thesis_path(), config=_config(args), surface=surface,
-                    journal=out / "record.jsonl",
-                )  # fmt: skip
-            trajectory, where, journaled = None, f"the bench ({config.source})", True
+            with open_bench(bench) as session:
+                path = args.path or thesis_path()
+                record = bench_run(session, method, path, config=experiment, surface=surface, journal=journal)
+            trajectory, where = None, f"the bench ({bench.source})"
     except _HALTS as error:
         print(
             f"rlsdrive: the bench halted the robot: {error}; record: {out / 'record.jsonl'}", file=sys.stderr
@@ -197,8 +251,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         print(f"rlsdrive: cannot open the bench: {error}", file=sys.stderr)
         return 1
     _print(console.run_lines(record, evaluate(record), where, simulated=trajectory is not None))
-    names = write_run(record, out, trajectory, save_record=not journaled)
-    print(f"wrote {out}/: {', '.join(['record.jsonl', *names] if journaled else names)}")
+    names = write_run(record, out, trajectory, save_record=False)
+    print(f"wrote {out}/: {', '.join(['record.jsonl', *names])}")
     return 0
 
 
@@ -209,25 +263,25 @@ def cmd_umbmark(args: argparse.Namespace) -> int:
     settings = UmbmarkSettings(
         side=args.side, runs=args.runs, linear_speed=args.speed, correction=args.correction
     )
+    copy, out = _out_file(args.json, "--json"), _out(args)
     with _bar(4 * args.runs, "square") as progress:
         before = simulate_umbmark(surface, args.seed, settings=settings, progress=progress)
         after = simulate_umbmark(
             surface, args.seed, params=before.result.params, settings=settings, progress=progress
         )
     _print(console.umbmark_result_lines(before, after, f"{surface}, seed {args.seed}"))
-    out = _out(args)
-    write_umbmark(before, after, surface, out, args.json)
+    write_umbmark(before, after, surface, out, copy)
     print(f"wrote {out}/: umbmark.json, umbmark.png")
     return 0
 
 
 def cmd_paper(args: argparse.Namespace) -> int:
+    out = _out(args)
     results = {
         floor: reproduce(PaperSettings(alpha=args.alpha, floor=floor), args.runs, args.seed)
         for floor in args.floors
     }
     _print(console.paper_lines(results, args.runs, args.seed, args.alpha))
-    out = _out(args)
     write_paper(results, args.runs, args.seed, args.alpha, out)
     print(f"wrote {out}/: paper.json, paper-path-<floor>.png, paper-errors-<floor>.png")
     return 0
@@ -236,7 +290,7 @@ def cmd_paper(args: argparse.Namespace) -> int:
 def cmd_bench(args: argparse.Namespace) -> int:
     if not args.fake:
         raise UsageError("bench runs on the fakes with --fake; on the real bench use compare --bench FILE")
-    return _bench_comparison(args, None)
+    return _bench_comparison(args, _config(args), None)
 
 
 def cmd_bench_check(args: argparse.Namespace) -> int:
@@ -257,30 +311,40 @@ def cmd_bench_check(args: argparse.Namespace) -> int:
 
 
 def cmd_compass_calibrate(args: argparse.Namespace) -> int:
+    target = _out_file(args.out, "--out")
     session_cm = (
         fake_bench("cement", 0, compass_lines="M") if args.fake else open_bench(_load_bench(args.bench))
     )
-    with session_cm as session:
-        print("turning on the spot, 1.25 turns at 30 deg/s ...", file=sys.stderr)
-        try:
+    try:
+        with session_cm as session:
+            print("turning on the spot, 1.25 turns at 30 deg/s ...", file=sys.stderr)
             calibration, samples = calibrate_compass(session)
-        except ValueError as error:
-            print(f"rlsdrive: compass calibration failed: {error}", file=sys.stderr)
-            return 1
+    except ValueError as error:
+        print(f"rlsdrive: compass calibration failed: {error}", file=sys.stderr)
+        return 1
+    except _HALTS as error:
+        print(f"rlsdrive: the bench halted the robot: {error}", file=sys.stderr)
+        return 1
+    except OSError as error:
+        print(f"rlsdrive: cannot open the bench: {error}", file=sys.stderr)
+        return 1
     text = calibration_toml(calibration)
     print(f"# {samples} raw samples; put these keys in the bench file's [compass] table")
-    if args.out:
-        args.out.write_text(text, encoding="utf-8")
-        print(f"wrote {args.out}")
+    if target:
+        target.write_text(text, encoding="utf-8")
+        print(f"wrote {target}")
     else:
         print(text, end="")
     return 0
 
 
 def cmd_export(args: argparse.Namespace) -> int:
+    target = _out_file(args.out, "--out")
     try:
         if args.umbmark is not None:
-            data = json.loads(args.umbmark.read_text(encoding="utf-8"))
+            data = _read_json(args.umbmark, "--umbmark")
+            if not isinstance(data, dict) or "params" not in data:
+                raise UsageError(f"--umbmark {args.umbmark}: no 'params' table: not a UMBmark result")
             params = KinematicParams.from_dict(data["params"])
             geometry, source = X80PRO, f"UMBmark result {args.umbmark}"
         else:
@@ -295,9 +359,9 @@ def cmd_export(args: argparse.Namespace) -> int:
     except (OSError, KeyError, TypeError, ValueError, RecordFormatError) as error:
         raise UsageError(f"cannot read the calibration: {error}") from None
     text = diff_drive_yaml(multipliers, geometry, args.controller, source)
-    if args.out:
-        args.out.write_text(text, encoding="utf-8")
-        print(f"wrote {args.out}", file=sys.stderr)
+    if target:
+        target.write_text(text, encoding="utf-8")
+        print(f"wrote {target}", file=sys.stderr)
     else:
         print(text, end="")
     print(console.ros2_residual_line(multipliers, params.as_tuple()), file=sys.stderr)
@@ -318,14 +382,14 @@ def cmd_sim_calibrate(args: argparse.Namespace) -> int:
     unknown = [name for name in args.surfaces if name not in SEED_FLOORS]
     if unknown:
         raise UsageError(f"surface {unknown[0]!r} has no seed figures to calibrate against")
+    target = _out_file(args.out, "--out")
+    if args.into_package:
+        target = FilePath(str(resources.files("rlsdrive.sim").joinpath("calibration.json")))
     results = [
         calibrate_floor(name, args.seeds, args.jobs, log=lambda s: print(s, file=sys.stderr))
         for name in args.surfaces
     ]
     _print(console.floor_calibration_lines(results))
-    target = args.out
-    if args.into_package:
-        target = FilePath(str(resources.files("rlsdrive.sim").joinpath("calibration.json")))
     if target is not None:
         write_calibration(results, target)
         print(f"wrote {target}")

@@ -4,20 +4,22 @@ from __future__ import annotations
 
 import argparse
 import math
+from collections.abc import Callable
 from pathlib import Path as FilePath
 from typing import NoReturn
 
 from rlsdrive.analysis.seed_results import SEED_FLOORS
 from rlsdrive.bench.check import CHECK_DURATION
 from rlsdrive.bench.runs import BENCH_RUNS, FAKE_BENCH_SQUARES
-from rlsdrive.calibration import CORRECTIONS, Correction, UmbmarkSettings
+from rlsdrive.calibration import CORRECTIONS, MAX_UMBMARK_RUNS, UMBMARK_SIDES, Correction, UmbmarkSettings
 from rlsdrive.cli import commands as handlers
 from rlsdrive.cli.commands import UsageError
+from rlsdrive.datatypes import X80PRO
 from rlsdrive.estimation.measurement import SpeedMeasure
 from rlsdrive.paths import Path, PathFileError, get_path
-from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.run.config import DELTA_RANGE, LAM_RANGE, MAX_UPDATE_DURATION, ExperimentConfig
 from rlsdrive.run.methods import DEFAULT_METHODS, METHODS, Method, method_spec
-from rlsdrive.sim.models import get_surface
+from rlsdrive.sim.models import get_surface, get_uniform_surface, uniform_surface_names
 from rlsdrive.studies.comparison import DEFAULT_RUNS
 from rlsdrive.studies.floor_calibration import CALIBRATION_RUNS
 from rlsdrive.studies.paper import PAPER_RUNS
@@ -30,24 +32,74 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
-def _positive_int(text: str) -> int:
+MAX_RUNS = 1_000_000
+"""Runs per cell (or per trial) at most: a million runs of the thesis path is a day on two cores."""
+
+MAX_JOBS = 256
+"""Worker processes at most."""
+
+MAX_SEED = 2**63 - 1
+"""Seeds are whole numbers in [0, 2^63 - 1] (numpy's SeedSequence takes any, the records keep them)."""
+
+
+def _whole(text: str, low: int, high: int) -> int:
+    if len(text) > 30:
+        raise argparse.ArgumentTypeError(f"expected a whole number in [{low}, {high}], got {text[:20]!r}...")
     try:
         value = int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    if value < low:
+        raise argparse.ArgumentTypeError(f"must be at least {low}, got {value}")
+    if value > high:
+        raise argparse.ArgumentTypeError(f"must be at most {high}, got {value}")
     return value
 
 
-def _positive_float(text: str) -> float:
+def _count(high: int) -> Callable[[str], int]:
+    """A whole number in [1, high]."""
+
+    def parse(text: str) -> int:
+        return _whole(text, 1, high)
+
+    return parse
+
+
+def _seed(text: str) -> int:
+    return _whole(text, 0, MAX_SEED)
+
+
+def _number(text: str) -> float:
     try:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not (value > 0 and math.isfinite(value)):
-        raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text}")
     return value
+
+
+def _within(low: float, high: float, unit: str = "", low_open: bool = False) -> Callable[[str], float]:
+    """A finite number in [low, high] ((low, high] with `low_open`)."""
+    interval = f"{'(' if low_open else '['}{low:g}, {high:g}]{' ' + unit if unit else ''}"
+
+    def parse(text: str) -> float:
+        value = _number(text)
+        if not (low < value <= high if low_open else low <= value <= high):
+            raise argparse.ArgumentTypeError(f"must be in {interval}, got {text}")
+        return value
+
+    return parse
+
+
+def _decay(text: str) -> float:
+    if text.strip().lower() in ("inf", "infinity"):
+        return math.inf
+    return _within(0.0, 1e6, low_open=True)(text)
+
+
+_runs = _count(MAX_RUNS)
+_jobs = _count(MAX_JOBS)
 
 
 def _names(text: str, what: str) -> list[str]:
@@ -64,6 +116,18 @@ def _surfaces(text: str) -> list[str]:
             get_surface(name)
     except ValueError as error:
         raise argparse.ArgumentTypeError(str(error)) from None
+    return names
+
+
+def _uniform_surfaces(text: str) -> list[str]:
+    names = _names(text, "surface")
+    try:
+        for name in names:
+            get_uniform_surface(name)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(
+            f"{error}; choose from {', '.join(uniform_surface_names())}"
+        ) from None
     return names
 
 
@@ -93,15 +157,17 @@ def _add_config_arguments(parser: argparse.ArgumentParser) -> None:
     group = parser.add_argument_group("estimator (defaults: the seed's table 4.1)")
     group.add_argument(
         "--lam",
-        type=_positive_float,
+        type=_within(*LAM_RANGE),
         default=defaults.lam,
-        help=f"RLS forgetting factor lambda, in (0, 1] (default: {defaults.lam})",
+        help=f"RLS forgetting factor lambda, in [{LAM_RANGE[0]:g}, {LAM_RANGE[1]:g}] "
+        f"(default: {defaults.lam})",
     )
     group.add_argument(
         "--delta",
-        type=_positive_float,
+        type=_within(*DELTA_RANGE),
         default=defaults.delta,
-        help=f"RLS regularisation, P(0) = I / delta (default: {defaults.delta})",
+        help=f"RLS regularisation, P(0) = I / delta, in [{DELTA_RANGE[0]:g}, {DELTA_RANGE[1]:g}] "
+        f"(default: {defaults.delta})",
     )
     group.add_argument(
         "--speed-measure",
@@ -111,7 +177,7 @@ def _add_config_arguments(parser: argparse.ArgumentParser) -> None:
     )
     group.add_argument(
         "--min-update-duration",
-        type=float,
+        type=_within(0.0, MAX_UPDATE_DURATION, "s"),
         default=defaults.min_update_duration,
         help="segments shorter than this (s) do not update the estimator; "
         f"0 updates after every segment as the seed did (default: {defaults.min_update_duration})",
@@ -156,15 +222,21 @@ def _add_umbmark_square_arguments(parser: argparse.ArgumentParser, fake: bool = 
     side, runs = squares.side, squares.runs
     group = parser.add_argument_group("UMBmark squares on a bench")
     group.add_argument(
-        "--umbmark-side", type=_positive_float, default=side, help=f"square side in m (default: {side:g})"
+        "--umbmark-side",
+        type=_within(*UMBMARK_SIDES, "m"),
+        default=side,
+        help=f"square side in m (default: {side:g})",
     )
     group.add_argument(
-        "--umbmark-runs", type=_positive_int, default=runs, help=f"squares per direction (default: {runs})"
+        "--umbmark-runs",
+        type=_count(MAX_UMBMARK_RUNS),
+        default=runs,
+        help=f"squares per direction (default: {runs})",
     )
 
 
 def _add_seed_and_path(parser: argparse.ArgumentParser, seed_help: str) -> None:
-    parser.add_argument("--seed", type=int, default=0, help=seed_help)
+    parser.add_argument("--seed", type=_seed, default=0, help=seed_help)
     parser.add_argument("--path", type=_path, default=None, help="built-in path name or .csv/.toml file")
 
 
@@ -183,7 +255,7 @@ def _compare_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     _add_floors_and_methods(compare)
     compare.add_argument(
         "--runs",
-        type=_positive_int,
+        type=_runs,
         default=None,
         help=f"seeded runs per method and floor (default: {DEFAULT_RUNS}; {BENCH_RUNS} on a bench)",
     )
@@ -191,9 +263,7 @@ def _compare_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     _add_umbmark_square_arguments(compare)
     _add_seed_and_path(compare, "seed of run 0; run k uses seed+k (default: 0)")
     _add_comparison_outputs(compare)
-    compare.add_argument(
-        "--jobs", type=_positive_int, default=None, help="worker processes (default: all CPUs)"
-    )
+    compare.add_argument("--jobs", type=_jobs, default=None, help="worker processes (default: all CPUs)")
     compare.add_argument(
         "--umbmark-correction",
         choices=[str(c) for c in CORRECTIONS],
@@ -228,7 +298,7 @@ def _bench_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     _add_floors_and_methods(bench)
     bench.add_argument(
         "--runs",
-        type=_positive_int,
+        type=_runs,
         default=BENCH_RUNS,
         help=f"runs per method and floor (default: {BENCH_RUNS})",
     )
@@ -244,7 +314,7 @@ def _bench_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     check_source.add_argument("--fake", dest="check_fake", action="store_true", help="check the fake bench")
     check.add_argument(
         "--duration",
-        type=_positive_float,
+        type=_within(0.1, 60.0, "s"),
         default=CHECK_DURATION,
         help=f"seconds per device (default: {CHECK_DURATION:g})",
     )
@@ -271,18 +341,18 @@ def _study_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
     )
     kachour.set_defaults(handler=handlers.cmd_paper)
     kachour.add_argument(
-        "--runs", type=_positive_int, default=PAPER_RUNS, help=f"runs each way (default: {PAPER_RUNS})"
+        "--runs", type=_runs, default=PAPER_RUNS, help=f"runs each way (default: {PAPER_RUNS})"
     )
-    kachour.add_argument("--seed", type=int, default=0, help="seed of run 0 (default: 0)")
+    kachour.add_argument("--seed", type=_seed, default=0, help="seed of run 0 (default: 0)")
     kachour.add_argument(
         "--floors",
-        type=_surfaces,
+        type=_uniform_surfaces,
         default=list(SEED_FLOORS),
         help=f"floors whose simulated X80 is the true robot (default: {_listed(SEED_FLOORS)})",
     )
     kachour.add_argument(
         "--alpha",
-        type=_positive_float,
+        type=_decay,
         default=math.inf,
         help="perturbation decay exp(-k/alpha) (default: inf)",
     )
@@ -294,23 +364,23 @@ def _study_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
     squares = UmbmarkSettings()
     umbmark.add_argument(
         "--side",
-        type=_positive_float,
+        type=_within(*UMBMARK_SIDES, "m"),
         default=squares.side,
         help=f"square side in m (default: {squares.side:g})",
     )
     umbmark.add_argument(
         "--runs",
-        type=_positive_int,
+        type=_count(MAX_UMBMARK_RUNS),
         default=squares.runs,
         help=f"runs per direction (default: {squares.runs})",
     )
     umbmark.add_argument(
         "--speed",
-        type=_positive_float,
+        type=_within(0.0, X80PRO.max_linear_speed, "m/s", low_open=True),
         default=squares.linear_speed,
         help=f"leg speed in m/s (default: {squares.linear_speed:g})",
     )
-    umbmark.add_argument("--seed", type=int, default=0, help="simulator seed (default: 0)")
+    umbmark.add_argument("--seed", type=_seed, default=0, help="simulator seed (default: 0)")
     umbmark.add_argument(
         "--correction",
         choices=[str(c) for c in CORRECTIONS],
@@ -347,11 +417,11 @@ def _tool_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
     calibrate.add_argument("--surfaces", type=_surfaces, default=list(SEED_FLOORS))
     calibrate.add_argument(
         "--seeds",
-        type=_positive_int,
+        type=_runs,
         default=CALIBRATION_RUNS,
         help=f"runs per trial (default: {CALIBRATION_RUNS})",
     )
-    calibrate.add_argument("--jobs", type=_positive_int, default=None)
+    calibrate.add_argument("--jobs", type=_jobs, default=None)
     target = calibrate.add_mutually_exclusive_group()
     target.add_argument("--out", type=FilePath, default=None, help="write the calibration to this JSON file")
     target.add_argument(

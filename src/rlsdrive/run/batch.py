@@ -1,14 +1,20 @@
 """Many simulated runs at once, in parallel processes, deterministically.
 
 Every run is seeded on its own, so the results do not depend on the number of
-worker processes or on the order in which runs finish.
+worker processes or on the order in which runs finish. The workers die with
+their parent: on any exit of `parallel_map` (an error, Ctrl-C, SIGTERM) the
+pool is terminated, and on Linux each worker asks the kernel to kill it if
+the parent itself is killed (``PR_SET_PDEATHSIG``), SIGKILL included.
 """
 
 from __future__ import annotations
 
+import ctypes
+import multiprocessing
 import os
+import signal
+import sys
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from typing import TypeVar
 
@@ -95,12 +101,27 @@ def parallel_map(
                 progress()
         return results
     chunk = max(1, len(items) // (jobs * 8))
-    with ProcessPoolExecutor(max_workers=min(jobs, len(items))) as pool:
-        for result in pool.map(function, items, chunksize=chunk):
+    workers = min(jobs, len(items))
+    # Leaving the block for any reason terminates the workers (Pool.__exit__).
+    with multiprocessing.Pool(workers, initializer=_die_with_parent, initargs=(os.getpid(),)) as pool:
+        for result in pool.imap(function, items, chunksize=chunk):
             results.append(result)
             if progress:
                 progress()
     return results
+
+
+_PR_SET_PDEATHSIG = 1  # linux/prctl.h
+
+
+def _die_with_parent(parent: int) -> None:
+    """Worker set-up: signals are the parent's business, and the worker ends when the parent does."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    if sys.platform == "linux":
+        ctypes.CDLL(None).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL)
+    if os.getppid() != parent:  # the parent died before the request took effect
+        os._exit(1)
 
 
 def run_batch(

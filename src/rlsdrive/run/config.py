@@ -9,7 +9,17 @@ from rlsdrive import checks
 from rlsdrive.estimation.measurement import SpeedMeasure
 from rlsdrive.paths import THESIS_ANGULAR_SPEED, THESIS_LINEAR_SPEED
 
-__all__ = ["ExperimentConfig"]
+__all__ = ["DELTA_RANGE", "LAM_RANGE", "MAX_UPDATE_DURATION", "ExperimentConfig"]
+
+LAM_RANGE = (0.5, 1.0)
+"""The forgetting factors that make sense for a kinematic RLS: below 0.5 an estimate remembers
+less than two samples."""
+
+DELTA_RANGE = (1e-6, 1e6)
+"""The regularisations that make sense: P(0) = I / delta from 1e6 (no prior) to 1e-6 (a fixed prior)."""
+
+MAX_UPDATE_DURATION = 10.0
+"""s: a duration gate longer than any segment of a path would switch the estimator off."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -61,9 +71,11 @@ class ExperimentConfig:
         checks.positive("ExperimentConfig", "linear_speed", self.linear_speed, "m/s")
         checks.positive("ExperimentConfig", "angular_speed", self.angular_speed, "rad/s")
         checks.positive("ExperimentConfig", "max_segment_duration", self.max_segment_duration, "s")
-        checks.in_range("ExperimentConfig", "lam", self.lam, 0.0, 1.0, low_open=True)
-        checks.positive("ExperimentConfig", "delta", self.delta)
-        checks.non_negative("ExperimentConfig", "min_update_duration", self.min_update_duration, "s")
+        checks.in_range("ExperimentConfig", "lam", self.lam, *LAM_RANGE)
+        checks.in_range("ExperimentConfig", "delta", self.delta, *DELTA_RANGE)
+        checks.in_range(
+            "ExperimentConfig", "min_update_duration", self.min_update_duration, 0.0, MAX_UPDATE_DURATION, "s"
+        )
         checks.non_negative("ExperimentConfig", "min_rotation", self.min_rotation, "rad")
         object.__setattr__(self, "speed_measure", SpeedMeasure(self.speed_measure))
 

@@ -206,9 +206,15 @@ class RunRecord:
 
     @classmethod
     def load(cls, file: str | FilePath) -> RunRecord:
-        """Read a record written by `save`."""
-        with FilePath(file).open(encoding="utf-8") as stream:
-            return cls.from_lines(stream, source=str(file))
+        """Read a record written by `save` (or a journal); anything else raises `RecordFormatError`."""
+        path = FilePath(file)
+        if path.exists() and not path.is_file():
+            raise RecordFormatError(f"{file}: not a regular file")
+        try:
+            with path.open(encoding="utf-8") as stream:
+                return cls.from_lines(stream, source=str(file))
+        except UnicodeDecodeError as error:
+            raise RecordFormatError(f"{file}: not UTF-8 text (byte {error.start})") from error
 
     @classmethod
     def from_lines(cls, lines: Iterator[str] | list[str], source: str = "<record>") -> RunRecord:
@@ -246,6 +252,8 @@ class RunRecord:
                 raise
             except (KeyError, TypeError, ValueError) as error:
                 raise RecordFormatError(f"{source}:{number}: invalid record line: {error}") from error
+            except RecursionError:
+                raise RecordFormatError(f"{source}:{number}: nested too deeply to be a record line") from None
         if header is None:
             raise RecordFormatError(f"{source}: empty record")
         return cls(

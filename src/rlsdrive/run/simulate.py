@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from pathlib import Path as FilePath
 from typing import Any
 
 from rlsdrive.datatypes import KinematicParams
@@ -32,12 +33,14 @@ def simulate(
     config: ExperimentConfig | None = None,
     params: KinematicParams | None = None,
     robot_options: dict[str, Any] | None = None,
+    journal: str | FilePath | None = None,
 ) -> tuple[RunRecord, SimulatedRobot]:
     """One run of `method` on a simulated floor; returns the record and the robot.
 
     The robot starts at the path's first reference pose. The robot is
     returned so its true trajectory can be plotted; the record holds the true
-    poses and parameters along the way.
+    poses and parameters along the way. With `journal`, the record is also
+    written there line by line as the run goes (`run_experiment`).
     """
     path = path or thesis_path()
     robot = SimulatedRobot(floor, seed, start=reference_poses(path)[0], **(robot_options or {}))
@@ -55,5 +58,6 @@ def simulate(
         seed=seed,
         floor_resistance=floor_resistance(robot.surface),
         sensor_timeout=None,  # the simulated sensors answer at once, in this thread
+        journal=journal,
     )
     return record, robot

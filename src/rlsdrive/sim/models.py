@@ -34,6 +34,7 @@ __all__ = [
     "load_calibration",
     "surface_names",
     "surfaces",
+    "uniform_surface_names",
 ]
 
 
@@ -411,6 +412,11 @@ def surfaces() -> Mapping[str, Floor]:
 def surface_names() -> tuple[str, ...]:
     """Names of the surface presets."""
     return tuple(surfaces())
+
+
+def uniform_surface_names() -> tuple[str, ...]:
+    """Names of the uniform surface presets (no bands)."""
+    return tuple(name for name, floor in surfaces().items() if isinstance(floor, Surface))
 
 
 def get_surface(surface: str | Floor) -> Floor:

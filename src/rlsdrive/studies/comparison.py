@@ -19,7 +19,14 @@ from rlsdrive.run.methods import DEFAULT_METHODS, Method, method_spec
 from rlsdrive.sim.models import Floor, get_surface
 from rlsdrive.studies.umbmark import simulate_umbmark
 
-__all__ = ["DEFAULT_RUNS", "UMBMARK_SEED", "compare", "comparison_size", "needs_calibration"]
+__all__ = [
+    "DEFAULT_RUNS",
+    "UMBMARK_SEED",
+    "compare",
+    "comparison_size",
+    "needs_calibration",
+    "umbmark_calibration",
+]
 
 DEFAULT_RUNS = 100
 """Seeded runs per method and floor unless told otherwise."""
@@ -28,9 +35,16 @@ UMBMARK_SEED = 2_000_000
 """UMBmark calibrations in `compare` use simulator seed UMBMARK_SEED + seed."""
 
 
+def umbmark_calibration(floor: Floor, seed: int, correction: Correction = Correction.EXACT) -> UmbmarkRecord:
+    """The UMBmark calibration a method that needs one drives with, for run seeds from `seed`.
+
+    On the simulated robot, with its own seed ``UMBMARK_SEED + seed`` (disjoint from the runs').
+    """
+    return simulate_umbmark(floor, UMBMARK_SEED + seed, settings=UmbmarkSettings(correction=correction))
+
+
 def _calibrate(task: tuple[Floor, int, Correction]) -> UmbmarkRecord:
-    floor, seed, correction = task
-    return simulate_umbmark(floor, seed, settings=UmbmarkSettings(correction=correction))
+    return umbmark_calibration(*task)
 
 
 def needs_calibration(methods: Sequence[Method | str]) -> bool:
@@ -81,7 +95,7 @@ def compare(
     correction = UmbmarkSettings(correction=Correction(umbmark_correction)).correction  # before any run
     umbmark: dict[str, UmbmarkRecord] = {}
     if needs_calibration(chosen):
-        tasks = [(floors[name], UMBMARK_SEED + seed, correction) for name in surfaces]
+        tasks = [(floors[name], seed, correction) for name in surfaces]
         umbmark = dict(zip(surfaces, parallel_map(_calibrate, tasks, jobs, progress), strict=True))
     specs = [
         RunSpec(m, floors[s], seed + k, path, config, umbmark[s].result.params if m.spec.calibrated else None)
