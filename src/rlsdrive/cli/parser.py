@@ -19,7 +19,7 @@ from rlsdrive.estimation.measurement import SpeedMeasure
 from rlsdrive.paths import Path, PathFileError, get_path
 from rlsdrive.run.config import DELTA_RANGE, LAM_RANGE, MAX_UPDATE_DURATION, ExperimentConfig
 from rlsdrive.run.methods import DEFAULT_METHODS, METHODS, Method, method_spec
-from rlsdrive.sim.models import get_surface, get_uniform_surface, uniform_surface_names
+from rlsdrive.sim.models import get_surface, uniform_surface_names
 from rlsdrive.studies.comparison import DEFAULT_RUNS
 from rlsdrive.studies.floor_calibration import CALIBRATION_RUNS
 from rlsdrive.studies.paper import PAPER_RUNS
@@ -120,14 +120,12 @@ def _surfaces(text: str) -> list[str]:
 
 
 def _uniform_surfaces(text: str) -> list[str]:
-    names = _names(text, "surface")
-    try:
-        for name in names:
-            get_uniform_surface(name)
-    except ValueError as error:
+    names = _surfaces(text)
+    banded = [name for name in names if name not in uniform_surface_names()]
+    if banded:
         raise argparse.ArgumentTypeError(
-            f"{error}; choose from {', '.join(uniform_surface_names())}"
-        ) from None
+            f"{banded[0]!r} is not a uniform surface; choose from {', '.join(uniform_surface_names())}"
+        )
     return names
 
 

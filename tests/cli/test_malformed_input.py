@@ -1,0 +1,230 @@
+"""Every subcommand refuses malformed options and files the same way: exit 2, one line, nothing written.
+
+The table below feeds each subcommand the bad values a user (or a script gone
+wrong) could give; the files are in `tests/cli/malformed/`. Every case must
+end with status 2, exactly one line on stderr naming the problem, no
+traceback, nothing on stdout, and no output folder or file created. A
+hypothesis test then throws arbitrary text at the numeric options.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import string
+from pathlib import Path as FilePath
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from rlsdrive.cli import main
+from rlsdrive.cli.commands import UsageError
+from rlsdrive.cli.parser import MAX_SEED, build_parser
+
+CORPUS = FilePath(__file__).parent / "malformed"
+BAD_PATHS = sorted(
+    p.name
+    for p in CORPUS.iterdir()
+    if p.suffix in (".csv", ".toml") and not p.name.startswith(("bench", "ok"))
+)
+BAD_BENCHES = sorted(p.name for p in CORPUS.glob("bench-*.toml"))
+BAD_UMBMARKS = sorted(p.name for p in CORPUS.glob("umbmark-*.json"))
+BAD_RECORDS = sorted(p.name for p in CORPUS.glob("record-*.jsonl"))
+NUMBERS = ["-1", "0", "nan", "inf", "-inf", "1e308", "1e-300", "1e-320", "abc", "", "1" * 400, "0x10"]
+
+CASES: dict[str, list[list[str]]] = {
+    "compare": [
+        *[["--seed", v] for v in ("-1", "1.5", "abc", str(MAX_SEED + 1), "1" * 400)],
+        *[["--runs", v] for v in ("0", "-3", "1e3", "10000000", "many")],
+        *[["--jobs", v] for v in ("0", "100000")],
+        *[["--lam", v] for v in ("1e-300", "0", "1.5", "nan", "0.2")],
+        *[["--delta", v] for v in ("1e-320", "inf", "-1", "1e9")],
+        *[["--min-update-duration", v] for v in ("nan", "-1", "1e9")],
+        ["--speed-measure", "sideways"],
+        ["--surfaces", "mud"],
+        ["--surfaces", ""],
+        ["--surfaces", ",,"],
+        ["--methods", "teleport"],
+        ["--methods", ""],
+        ["--path", "nowhere"],
+        ["--path", "{t}/absent.csv"],
+        ["--path", "{t}/folder.csv"],
+        ["--path", "{t}/pipe.csv"],
+        ["--path", "{t}/long.csv"],
+        *[["--path", f"{{m}}/{name}"] for name in BAD_PATHS],
+        ["--out", "/proc/rlsdrive-out"],
+        ["--out", "{t}/a-file"],
+        ["--json", "{t}/folder.csv"],
+        ["--json", "/proc/rlsdrive/results.json"],
+        ["--umbmark-correction", "second-order"],
+        *[["--bench", f"{{m}}/{name}"] for name in BAD_BENCHES],
+        ["--bench", "{t}/absent.toml"],
+        ["--bench", "{t}/folder.csv"],
+        ["--umbmark-side", "1e308"],
+        ["--umbmark-runs", "0"],
+        ["--frobnicate"],
+    ],
+    "run": [
+        ["--method", "fly"],
+        ["--method", "rls,feedback"],
+        ["--surface", "carpet,cement"],
+        ["--seed", "-1"],
+        ["--out", "/proc/rlsdrive-out"],
+        ["--out", "{t}/a-file"],
+        ["--lam", "1e-300"],
+        ["--method", "umbmark", "--bench", "{t}/defaults.toml"],
+        *[["--path", f"{{m}}/{name}"] for name in BAD_PATHS],
+        *[["--bench", f"{{m}}/{name}"] for name in BAD_BENCHES],
+    ],
+    "umbmark": [
+        *[["--side", v] for v in ("1e308", "1e-300", "nan", "0", "-4", "100")],
+        *[["--speed", v] for v in ("100", "1e308", "0", "nan", "0.8")],
+        *[["--runs", v] for v in ("0", "1000")],
+        ["--seed", "-1"],
+        ["--correction", "second-order"],
+        ["--surface", "mud"],
+        ["--surface", "carpet,cement"],
+        ["--json", "{t}/folder.csv"],
+        ["--out", "/proc/rlsdrive-out"],
+    ],
+    "paper": [
+        ["kachour2017", "--floors", "mixed"],
+        ["kachour2017", "--floors", "mud"],
+        ["kachour2017", "--runs", "0"],
+        ["kachour2017", "--seed", "-1"],
+        *[["kachour2017", "--alpha", v] for v in ("0", "nan", "-1", "abc")],
+        ["kachour2017", "--out", "{t}/a-file"],
+        ["kachour-1999"],
+        [],
+    ],
+    "bench": [
+        [],
+        ["--fake", "--seed", "-1"],
+        ["--fake", "--runs", "0"],
+        ["--fake", "--methods", "fly"],
+        ["--fake", "--out", "/proc/rlsdrive-out"],
+        ["--fake", "--json", "{t}/folder.csv"],
+        ["--fake", "--umbmark-side", "nan"],
+        *[["check", f"{{m}}/{name}"] for name in BAD_BENCHES],
+        ["check", "{t}/absent.toml"],
+        ["check", "--fake", "--duration", "0"],
+        ["check", "--fake", "--duration", "nan"],
+        ["check"],
+    ],
+    "compass": [
+        *[["calibrate", "--bench", f"{{m}}/{name}"] for name in BAD_BENCHES],
+        ["calibrate", "--fake", "--out", "/proc/rlsdrive/compass.toml"],
+        ["calibrate", "--fake", "--out", "{t}/folder.csv"],
+        ["calibrate"],
+    ],
+    "export": [
+        *[["ros2-control", "--umbmark", f"{{m}}/{name}"] for name in BAD_UMBMARKS],
+        ["ros2-control", "--umbmark", "{t}/absent.json"],
+        ["ros2-control", "--umbmark", "{t}/folder.csv"],
+        ["ros2-control", "--umbmark", "{t}/pipe.csv"],
+        *[["ros2-control", "--record", f"{{m}}/{name}"] for name in BAD_RECORDS],
+        ["ros2-control", "--record", "{t}/absent.jsonl"],
+        ["ros2-control", "--record", "{t}/folder.csv"],
+        ["ros2-control", "--umbmark", "{m}/umbmark-huge.json", "--out", "/proc/rlsdrive/ddc.yaml"],
+        ["ros2-control"],
+    ],
+    "paths": [
+        *[["show", f"{{m}}/{name}"] for name in BAD_PATHS],
+        ["show", "{t}/folder.csv"],
+        ["show", "{t}/pipe.csv"],
+        ["show", "{t}/long.csv"],
+        ["show", "nowhere"],
+        ["show"],
+    ],
+    "sim": [
+        ["calibrate", "--surfaces", "ice"],
+        ["calibrate", "--seeds", "0"],
+        ["calibrate", "--jobs", "0"],
+        ["calibrate", "--out", "{t}/folder.csv"],
+        ["calibrate", "--out", "/proc/rlsdrive/calibration.json"],
+        ["calibrate", "--out", "{t}/c.json", "--into-package"],
+        ["shapes"],
+    ],
+}
+"""The malformed inputs tried, per subcommand."""
+
+
+def _cases() -> list[tuple[str, list[str]]]:
+    return [(command, args) for command, cases in CASES.items() for args in cases]
+
+
+@pytest.fixture
+def workspace(tmp_path: FilePath) -> FilePath:
+    (tmp_path / "folder.csv").mkdir()
+    os.mkfifo(tmp_path / "pipe.csv")
+    (tmp_path / "a-file").write_text("not a folder\n")
+    (tmp_path / "defaults.toml").write_text("# every default\n")
+    (tmp_path / "long.csv").write_text("".join(f"{k},{k % 2}\n" for k in range(6000)))
+    return tmp_path
+
+
+@pytest.mark.parametrize(("command", "args"), _cases(), ids=[f"{c}:{' '.join(a)[:60]}" for c, a in _cases()])
+def test_malformed_input_is_refused_in_one_line_before_any_work(
+    command: str, args: list[str], workspace: FilePath, capsys: pytest.CaptureFixture[str]
+) -> None:
+    argv = [command, *(a.replace("{m}", str(CORPUS)).replace("{t}", str(workspace)) for a in args)]
+    if command in ("compare", "run", "umbmark", "bench") and "--out" not in args and "check" not in args:
+        argv += ["--out", str(workspace / "out")]
+    before = sorted(p.name for p in workspace.iterdir())
+    assert main(argv) == 2
+    out, err = capsys.readouterr()
+    assert out == ""
+    assert err.count("\n") == 1 and err.startswith("rlsdrive: error: "), err
+    assert "Traceback" not in err
+    assert sorted(p.name for p in workspace.iterdir()) == before  # nothing half written
+
+
+def test_the_table_covers_every_subcommand() -> None:
+    parser = build_parser()
+    commands = next(a for a in parser._actions if a.dest == "command")
+    assert set(CASES) == set(commands.choices)  # type: ignore[arg-type]
+    assert sum(len(c) for c in CASES.values()) >= 150
+
+
+_NUMERIC_OPTIONS = {
+    ("compare", "--seed"): lambda v: isinstance(v, int) and 0 <= v <= MAX_SEED,
+    ("compare", "--runs"): lambda v: isinstance(v, int) and v >= 1,
+    ("compare", "--jobs"): lambda v: isinstance(v, int) and v >= 1,
+    ("compare", "--lam"): lambda v: 0.5 <= v <= 1.0,
+    ("compare", "--delta"): lambda v: 1e-6 <= v <= 1e6,
+    ("compare", "--min-update-duration"): lambda v: 0.0 <= v <= 10.0,
+    ("umbmark", "--side"): lambda v: 0.25 <= v <= 50.0,
+    ("umbmark", "--speed"): lambda v: 0.0 < v <= 0.75,
+    ("umbmark", "--runs"): lambda v: 1 <= v <= 100,
+}
+_DEST = {"--min-update-duration": "min_update_duration"}
+
+
+@given(
+    option=st.sampled_from(sorted(_NUMERIC_OPTIONS)),
+    value=st.one_of(
+        st.sampled_from(NUMBERS),
+        st.text(alphabet=string.printable, max_size=12),
+        st.floats(allow_nan=True, allow_infinity=True).map(repr),
+        st.integers(min_value=-(10**30), max_value=10**30).map(str),
+    ),
+)
+def test_numeric_options_are_refused_in_one_line_or_parsed_within_range(
+    option: tuple[str, str], value: str
+) -> None:
+    command, name = option
+    if value.startswith("-") and not value[1:2].isdigit() and value[1:2] != ".":
+        value = " " + value  # argparse would read it as another option
+    try:
+        args = build_parser().parse_args([command, f"{name}={value}"])
+    except UsageError as error:
+        message = str(error)
+    else:
+        message = ""
+    if message:
+        assert "\n" not in message and name in message
+        return
+    parsed = getattr(args, _DEST.get(name, name.lstrip("-")))
+    assert _NUMERIC_OPTIONS[option](parsed), (value, parsed)
+    assert not (isinstance(parsed, float) and not math.isfinite(parsed))
