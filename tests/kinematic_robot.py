@@ -54,3 +54,15 @@ class KinematicRobot:
 
     def clock(self) -> float:
         return self.time
+
+
+class FrozenEstimator:
+    """Negative control for "adaptation helps" claims: an estimator that never moves from `params`."""
+
+    last_outcome = "applied"
+
+    def __init__(self, params: KinematicParams | None = None) -> None:
+        self.params = params or KinematicParams.nominal()
+
+    def update(self, sample: object) -> KinematicParams:
+        return self.params

@@ -19,7 +19,7 @@ from rlsdrive.datatypes import (
 )
 from rlsdrive.estimation.increments import IncrementRLS, batch_increment_fit, increment_regressors
 from rlsdrive.paths import thesis_path
-from tests.kinematic_robot import KinematicRobot
+from tests.kinematic_robot import FrozenEstimator, KinematicRobot
 
 GEOMETRY = RobotGeometry(0.0825, 0.0825, 0.287, 20.0, 3.5)
 
@@ -100,3 +100,9 @@ def test_as_a_navigation_method_it_learns_the_robot() -> None:
     updated = [s for s in record.segments if s.estimate is not None]
     assert updated and all(s.command.duration >= 0.25 for s in updated)
     assert record.estimates[-1][1].as_tuple() == pytest.approx(truth.as_tuple(), abs=0.02)
+    # Negative control: an estimator that does not learn is not within 0.02 of the truth.
+    robot = KinematicRobot(params=truth, position_noise=0.002, heading_noise=0.002)
+    frozen = run_experiment(
+        "rls-increments", robot, robot, thesis_path(), clock=robot.clock, estimator=FrozenEstimator()
+    )
+    assert frozen.estimates[-1][1].as_tuple() != pytest.approx(truth.as_tuple(), abs=0.02)

@@ -1,4 +1,4 @@
-"""Long-mission scenarios: the robust estimator stays healthy where the seed's plain RLS breaks."""
+"""The robust estimator against the truth: long simulated missions, noise it does not assume, multipath."""
 
 from __future__ import annotations
 
@@ -7,15 +7,16 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from rlsdrive.datatypes import X80PRO, BodyVelocity, MotionSample, WheelSpeeds
+from rlsdrive.datatypes import X80PRO, BodyVelocity, KinematicParams, MotionSample, WheelSpeeds
 from rlsdrive.estimation.kinematic_rls import KinematicRLS
 from rlsdrive.estimation.robust import RobustKinematicRLS, RobustSettings
+from rlsdrive.sim.models import get_surface
 from rlsdrive.studies.scenarios import (
-    SCENARIOS,
-    TRUE_PARAMS,
+    Mission,
     health_violations,
     recovery_updates,
     scenario_samples,
+    simulated_mission,
 )
 
 UPDATES = 72_000  # an hour at 20 Hz
@@ -23,20 +24,66 @@ SETTINGS = RobustSettings()
 RECOVERY_BOUND = 40  # updates (20 rotations and 20 translations)
 
 
-@pytest.mark.parametrize("kind", SCENARIOS)
-def test_robust_estimator_stays_healthy_for_an_hour(kind: str) -> None:
-    estimator = RobustKinematicRLS(X80PRO, SETTINGS)
-    assert health_violations(estimator, kind, UPDATES) == []
-    if kind == "standstill":
-        assert estimator.rejections == {"linear: no excitation": UPDATES, "angular: no excitation": UPDATES}
-    if kind == "outliers":
-        assert estimator.rejections["linear: outlier"] > 0 and estimator.rejections["angular: outlier"] > 0
-        np.testing.assert_allclose(estimator.params.as_tuple(), TRUE_PARAMS.as_tuple(), atol=0.01)
+TOLERANCE = 0.015  # largest |estimate - truth| of alpha..psi accepted at the end of a mission
 
 
-@pytest.mark.parametrize("kind", ["standstill", "straight", "outliers"])
-def test_the_same_scenarios_break_the_seeds_plain_rls(kind: str) -> None:
-    assert health_violations(KinematicRLS(X80PRO), kind, UPDATES) != []
+class _Frozen:
+    """Negative control: an "estimator" that never moves from the nominal model."""
+
+    params = KinematicParams.nominal()
+
+    def update(self, sample: MotionSample) -> KinematicParams:
+        return self.params
+
+
+def _final_error(estimator: object, mission: Mission, gate: float = 0.0) -> float:
+    for sample in mission.samples:
+        if sample.duration >= gate:
+            estimator.update(sample)  # type: ignore[attr-defined]
+    truth = np.array(mission.truth[-1].as_tuple())
+    return float(np.max(np.abs(np.array(estimator.params.as_tuple()) - truth)))  # type: ignore[attr-defined]
+
+
+@pytest.fixture(scope="module")
+def missions() -> dict[tuple[str, float, float], Mission]:
+    """Half an hour of turn-and-go each on the simulator, measured with noise the estimator
+    does not assume (x0.3, x1, x3 the sensors' own) and with 5 % multipath jumps of 0.3-1 m."""
+    cases = [("cement", 0.3, 0.0), ("cement", 1.0, 0.0), ("cement", 3.0, 0.0), ("cement", 1.0, 0.05)]
+    cases += [("plywood", 1.0, 0.05)]
+    return {c: simulated_mission(get_surface(c[0]), 1, 300, c[1], c[2]) for c in cases}
+
+
+@pytest.mark.parametrize(
+    "case",
+    [
+        ("cement", 0.3, 0.0),
+        ("cement", 1.0, 0.0),
+        ("cement", 3.0, 0.0),
+        ("cement", 1.0, 0.05),
+        ("plywood", 1.0, 0.05),
+    ],
+)
+def test_robust_estimator_ends_a_long_mission_at_the_true_parameters(
+    missions: dict[tuple[str, float, float], Mission], case: tuple[str, float, float]
+) -> None:
+    mission = missions[case]
+    assert len(mission.samples) > 500 and (mission.jumps > 10) == (case[2] > 0)
+    assert _final_error(RobustKinematicRLS(X80PRO, SETTINGS), mission) < TOLERANCE
+    # Negative control: the nominal model is farther than the tolerance from the truth.
+    assert _final_error(_Frozen(), mission) > 3 * TOLERANCE
+
+
+@pytest.mark.parametrize("floor", ["cement", "plywood"])
+def test_multipath_jumps_throw_the_seeds_plain_rls_but_not_the_robust_one(
+    missions: dict[tuple[str, float, float], Mission], floor: str
+) -> None:
+    mission = missions[(floor, 1.0, 0.05)]
+    robust = _final_error(RobustKinematicRLS(X80PRO, SETTINGS), mission)
+    plain = _final_error(KinematicRLS(X80PRO), mission, gate=0.25)
+    assert plain > TOLERANCE > robust
+    # Without the jumps the plain RLS is as good: it is the jumps that throw it.
+    if floor == "cement":
+        assert _final_error(KinematicRLS(X80PRO), missions[("cement", 1.0, 0.0)], gate=0.25) < TOLERANCE
 
 
 def test_robust_estimator_recovers_from_a_change_of_floor_quickly() -> None:

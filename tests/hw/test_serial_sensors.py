@@ -85,6 +85,21 @@ def test_marvelmind_drops_invalid_duplicate_and_foreign_positions() -> None:
     assert (sensor.duplicates, sensor.invalid) == (1, 1)
 
 
+def test_marvelmind_keeps_only_its_own_hedgehog() -> None:
+    # Another hedgehog 20 cm away, with newer time stamps: plausible, so only the address filter drops it.
+    stream = _position(1000, 0, 1) + _position(1200, 0, 2, address=9) + _position(1210, 0, 3, address=9)
+    own = MarvelmindSensor(BytesPort(stream), address=7)
+    own.poll()
+    assert own.latest is not None and own.latest.x == pytest.approx(1.0) and own.fault is None
+    # Negative control: listening to any hedgehog, the foreign packets are taken.
+    anyone = MarvelmindSensor(BytesPort(stream), address=None)
+    anyone.poll()
+    assert anyone.latest is not None and anyone.latest.x == pytest.approx(1.21)
+    only_foreign = MarvelmindSensor(BytesPort(_position(1200, 0, 2, address=9)), address=7)
+    only_foreign.poll()
+    assert only_foreign.latest is None
+
+
 def test_compass_bridge_lines(pty: tuple[int, str]) -> None:
     master, device = pty
     bridge = CompassBridge(open_serial(device, 115_200))

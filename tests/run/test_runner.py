@@ -8,7 +8,7 @@ import pytest
 from rlsdrive import KinematicParams, Method, evaluate, run_experiment, thesis_path
 from rlsdrive.datatypes import DriveCommand, Pose
 from rlsdrive.run.config import ExperimentConfig
-from tests.kinematic_robot import KinematicRobot
+from tests.kinematic_robot import FrozenEstimator, KinematicRobot
 
 
 def test_a_perfect_robot_follows_the_path_exactly() -> None:
@@ -32,7 +32,21 @@ def test_rls_learns_a_wrong_model_and_beats_open_loop() -> None:
         errors[method] = evaluate(record).measured
     assert errors[Method.RLS].final_position_error_m < 0.1 * errors[Method.OPEN_LOOP].final_position_error_m
     assert errors[Method.FEEDBACK].final_position_error_m < errors[Method.OPEN_LOOP].final_position_error_m
-    assert errors[Method.RLS].mean_orientation_error_deg < errors[Method.FEEDBACK].mean_orientation_error_deg
+    # What adaptation adds over feedback: the learnt model cuts the mean errors several times.
+    assert errors[Method.RLS].mean_position_error_m < 0.2 * errors[Method.FEEDBACK].mean_position_error_m
+    assert (
+        errors[Method.RLS].mean_orientation_error_deg
+        < 0.5 * errors[Method.FEEDBACK].mean_orientation_error_deg
+    )
+    # Negative control: the same method with an estimator that never learns fails the same claims.
+    robot = KinematicRobot(params=true)
+    config = ExperimentConfig(min_update_duration=0.0)
+    record = run_experiment(
+        Method.RLS, robot, robot, config=config, clock=robot.clock, estimator=FrozenEstimator()
+    )
+    frozen = evaluate(record).measured
+    assert not frozen.mean_position_error_m < 0.2 * errors[Method.FEEDBACK].mean_position_error_m
+    assert not frozen.mean_orientation_error_deg < 0.5 * errors[Method.FEEDBACK].mean_orientation_error_deg
 
 
 def test_every_segment_is_recorded_with_its_estimate() -> None:

@@ -35,10 +35,15 @@ def test_a_perfect_robot_without_perturbation_follows_the_path_at_the_desired_en
     assert run.estimate.as_tuple() == pytest.approx((1.0, 1.0, 1.0, 1.0), abs=1e-9)
 
 
-def test_adaptation_learns_a_wrong_model_and_saves_energy(monkeypatch: pytest.MonkeyPatch) -> None:
+WRONG_MODEL = KinematicParams(1.15, 1.12, 1.1, 1.08)  # wheels 13 % larger than the model believes
+
+
+def test_without_perturbations_adaptation_learns_a_wrong_model_and_saves_energy(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # The paper's perturbations damped to nothing (alpha -> 0): only the model error remains.
     settings = PaperSettings(alpha=1e-9)
-    truth = KinematicParams(1.15, 1.12, 1.1, 1.08)  # wheels 13 % larger than the model believes
-    monkeypatch.setattr(paper, "true_robot", lambda s: (truth, s.geometry))
+    monkeypatch.setattr(paper, "true_robot", lambda s: (WRONG_MODEL, s.geometry))
     without = paper_run(settings, 0, adapt=False)
     adapted = paper_run(settings, 0, adapt=True)
     assert adapted.kinetic_energy_j < without.kinetic_energy_j
@@ -46,6 +51,31 @@ def test_adaptation_learns_a_wrong_model_and_saves_energy(monkeypatch: pytest.Mo
     # A straight path excites only the wheels' sum: the estimate's scale moves most of the way.
     scale = (adapted.estimate.alpha + adapted.estimate.beta) / 2
     assert 1.08 < scale < 1.2
+
+
+def test_with_the_papers_perturbations_adaptation_still_saves_energy_on_average(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    settings = PaperSettings()  # alpha = inf: the perturbations never decay
+    monkeypatch.setattr(paper, "true_robot", lambda s: (WRONG_MODEL, s.geometry))
+    result = reproduce(settings, runs=200, seed=0)
+    assert result.with_adaptation.ci95[1] < result.without.ci95[0]  # intervals apart
+    assert result.final_distance(True).mean < result.final_distance(False).mean
+
+
+class _NeverLearns(paper.IncrementRLS):
+    """Negative control: the paper's estimator with its updates switched off."""
+
+    def update(self, sample):  # type: ignore[no-untyped-def]
+        return self.params
+
+
+def test_an_estimator_that_never_learns_saves_nothing(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(paper, "true_robot", lambda s: (WRONG_MODEL, s.geometry))
+    monkeypatch.setattr(paper, "IncrementRLS", _NeverLearns)
+    result = reproduce(PaperSettings(), runs=200, seed=0)
+    assert not result.with_adaptation.ci95[1] < result.without.ci95[0]
+    assert result.with_adaptation.mean == pytest.approx(result.without.mean)
 
 
 def test_both_ways_see_the_same_perturbations() -> None:

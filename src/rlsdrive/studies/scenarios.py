@@ -1,8 +1,12 @@
 """Stress scenarios for kinematic estimators: long missions, outliers, a change of floor.
 
-Synthetic samples from the improved kinematic model with Gaussian noise
-(standard deviations of speeds measured over 1 s segments), used by the test
-suite and by `benchmarks/ablation_robust.py`.
+Two sources of samples. `scenario_samples`: synthetic, from the improved
+kinematic model with Gaussian noise (standard deviations of speeds measured
+over 1 s segments), for the remedies' ablation (`benchmarks/ablation_robust.py`).
+`simulated_mission`: turn-and-go on the physical simulator, measured by its
+positioning system and compass with their noise scaled at will and with
+multipath jumps, so that an estimator is judged against the plant's true
+parameters on data it does not model.
 """
 
 from __future__ import annotations
@@ -10,22 +14,37 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Iterator
+from dataclasses import dataclass, replace
 from typing import Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
+from rlsdrive.angles import wrap_angle
 from rlsdrive.datatypes import (
     PLAUSIBLE_PARAMS,
     X80PRO,
     BodyVelocity,
+    DriveCommand,
     KinematicParams,
     MotionSample,
+    Pose,
     WheelSpeeds,
 )
-from rlsdrive.kinematics import body_velocity
+from rlsdrive.estimation.measurement import SpeedMeasure, measure_velocity
+from rlsdrive.kinematics import body_velocity, saturate, wheel_speeds
+from rlsdrive.sim.models import SENSORS, Floor
+from rlsdrive.sim.robot import SimulatedRobot
 
-__all__ = ["SCENARIOS", "TRUE_PARAMS", "health_violations", "recovery_updates", "scenario_samples"]
+__all__ = [
+    "SCENARIOS",
+    "TRUE_PARAMS",
+    "Mission",
+    "health_violations",
+    "recovery_updates",
+    "scenario_samples",
+    "simulated_mission",
+]
 
 SCENARIOS = ("standstill", "straight", "random", "outliers")
 TRUE_PARAMS = KinematicParams(1.03, 0.99, 0.95, 0.96)
@@ -128,3 +147,86 @@ def recovery_updates(estimator: _Estimator, seed: int = 1, limit: int = 2000) ->
         if k >= 0 and abs(p.alpha / after.alpha - 1) < 0.05 and abs(p.gamma / after.gamma - 1) < 0.05:
             return k + 1
     return limit + 1
+
+
+@dataclass(frozen=True, slots=True)
+class Mission:
+    """Measured segments of a simulated mission and the robot's true parameters along it.
+
+    ``samples[k]`` was measured while the robot's true parameters were
+    ``truth[k]`` (after the segment); ``jumps`` counts the readings a multipath
+    jump corrupted.
+    """
+
+    samples: tuple[MotionSample, ...]
+    truth: tuple[KinematicParams, ...]
+    jumps: int
+
+
+def simulated_mission(
+    floor: Floor,
+    seed: int,
+    legs: int = 300,
+    noise_scale: float = 1.0,
+    jump_rate: float = 0.0,
+    area: float = 3.0,
+) -> Mission:
+    """Turn-and-go legs between random points of a `area` x `area` m square, on the simulator.
+
+    Each leg turns on the spot at pi/2 rad/s towards a random point, then
+    drives to it at 0.4 m/s, with the nominal model's wheel speeds; every stop
+    is measured by the simulated positioning system and compass, their noise
+    and biases multiplied by `noise_scale`. With probability `jump_rate` a stop's
+    position reading is thrown 0.3 to 1 m in a random direction (multipath),
+    which corrupts the segments on both sides of it.
+    """
+    if not (noise_scale >= 0.0 and math.isfinite(noise_scale)):
+        raise ValueError(f"noise_scale must be finite and >= 0, got {noise_scale!r}")
+    if not 0.0 <= jump_rate <= 1.0:
+        raise ValueError(f"jump_rate must be in [0, 1], got {jump_rate!r}")
+    sensors = replace(
+        SENSORS,
+        position_noise=SENSORS.position_noise * noise_scale,
+        position_bias=SENSORS.position_bias * noise_scale,
+        heading_noise=SENSORS.heading_noise * noise_scale,
+        heading_bias=SENSORS.heading_bias * noise_scale,
+        heading_deviation=SENSORS.heading_deviation * noise_scale,
+    )
+    robot = SimulatedRobot(floor, seed, sensors=sensors)
+    geometry = robot.physics.geometry
+    rng = np.random.default_rng(np.random.SeedSequence([seed, 7]))
+    jumps = 0
+
+    def reading() -> Pose:
+        nonlocal jumps
+        pose = robot.read_pose()
+        if rng.random() >= jump_rate:
+            return pose
+        jumps += 1
+        distance, direction = rng.uniform(0.3, 1.0), rng.uniform(-math.pi, math.pi)
+        return Pose(
+            pose.x + distance * math.cos(direction), pose.y + distance * math.sin(direction), pose.theta
+        )
+
+    samples: list[MotionSample] = []
+    truth: list[KinematicParams] = []
+    before = reading()
+    for _ in range(legs):
+        target = rng.uniform(-area / 2, area / 2, size=2)
+        here = robot.true_pose()  # where the leg starts; the estimator sees only the readings
+        dx, dy = float(target[0] - here.x), float(target[1] - here.y)
+        turn = wrap_angle(math.atan2(dy, dx) - here.theta)
+        for velocity, duration in (
+            (BodyVelocity(0.0, math.copysign(math.pi / 2, turn)), abs(turn) / (math.pi / 2)),
+            (BodyVelocity(0.4, 0.0), math.hypot(dx, dy) / 0.4),
+        ):
+            if duration < 0.05:
+                continue
+            wheels = saturate(wheel_speeds(velocity, geometry), geometry.max_wheel_speed)
+            robot.drive(DriveCommand(wheels, duration))
+            after = reading()
+            measured = measure_velocity(before, after, duration, SpeedMeasure.SIGNED)
+            samples.append(MotionSample(wheels, duration, measured, before, after))
+            truth.append(robot.true_params())
+            before = after
+    return Mission(tuple(samples), tuple(truth), jumps)
