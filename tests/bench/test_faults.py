@@ -58,6 +58,24 @@ def _zeros_after(session: BenchSession, since: float) -> list[float]:
     ]
 
 
+def _moves_after_the_stop(session: BenchSession, since: float) -> list[float]:
+    """Arrival times of motion commands (position targets, non-zero velocities) after the first stop
+    that followed `since`: none when the robot was halted and stayed so."""
+    assert session.fake is not None
+    zeros = _zeros_after(session, since)
+    if not zeros:
+        return []
+    moves = []
+    for t, f in session.fake.x80.received:
+        if t <= zeros[0]:
+            continue
+        if f.did == x80.DID_POSITION_ALL or (
+            f.did == x80.DID_VELOCITY_ALL and struct.unpack_from("<2h", f.data) != (0, 0)
+        ):
+            moves.append(t)
+    return moves
+
+
 def _inject_later(delay: float, action: object, *args: object) -> list[float]:
     at: list[float] = []
 
@@ -127,15 +145,15 @@ def test_a_sensor_fault_halts_within_the_window(
     with pytest.raises(HaltedError, match=reason):
         session.drive.drive(MOVE)
     time.sleep(0.1)
-    zeros = _zeros_after(session, at[0])
-    # Stale: at most max_age (0.3 s) + a sensor period + three stops 20 ms apart; implausible: at once.
-    limit = 0.45 if "stale" in reason else 0.2
-    assert len(zeros) >= 3 and zeros[2] - at[0] < limit
+    # Order, not timing (benchmarks/bench_stop_latency.py measures how soon): the stops went out
+    # after the fault, and nothing moved the robot after them.
+    assert len(_zeros_after(session, at[0])) >= 3
     # Latched: the sensor is healthy again, the robot stays stopped until re-armed.
     setattr(session.fake, target, None)
     time.sleep(0.4)
     with pytest.raises(HaltedError):
         session.drive.drive(DriveCommand(WheelSpeeds(2.0, 2.0), 0.1))
+    assert _moves_after_the_stop(session, at[0]) == []
 
 
 def test_a_robot_that_stops_answering_halts(session: BenchSession) -> None:
@@ -144,8 +162,10 @@ def test_a_robot_that_stops_answering_halts(session: BenchSession) -> None:
     with pytest.raises(HaltedError, match="robot link lost"):
         session.drive.drive(MOVE)
     time.sleep(0.1)
-    zeros = _zeros_after(session, at[0])
-    assert len(zeros) >= 3 and zeros[2] - at[0] < 0.45
+    assert len(_zeros_after(session, at[0])) >= 3
+    with pytest.raises(HaltedError):  # latched
+        session.drive.drive(DriveCommand(WheelSpeeds(2.0, 2.0), 0.1))
+    assert _moves_after_the_stop(session, at[0]) == []
 
 
 def test_a_halted_run_is_on_disk_with_its_reason(session: BenchSession, tmp_path: FilePath) -> None:

@@ -95,4 +95,8 @@ def test_an_implausible_reading_halts_at_once() -> None:
         time.sleep(0.05)
         tripped = watchdog.trips[0][0]
         zeros = _zeros_since(fake, tripped)
-        assert len(zeros) >= 3 and zeros[2] - tripped < 0.1
+        # Order, not timing (the stop latency is benchmarks/bench_stop_latency.py's): three stops after
+        # the trip, and no velocity but zero after them.
+        assert len(zeros) >= 3
+        after = [f for t, f in fake.frames(x80.DID_VELOCITY_ALL) if t > zeros[0]]
+        assert all(struct.unpack_from("<2h", f.data) == (0, 0) for f in after)
