@@ -149,7 +149,16 @@ def test_both_adaptive_variants_side_by_side(tmp_path: FilePath) -> None:
     assert open_loop is not None and increments.measured["mean_position_error_m"].mean < open_loop.mean / 3  # type: ignore[union-attr]
     report = write_comparison(both, tmp_path, records=False)["report"].read_text()
     assert "## Speed-based and increment-based RLS" in report
-    assert "| cement |" in report
+    # The discussion is computed: the gap between the two final estimates, run by run, as the report says.
+    gaps = [
+        max(
+            abs(a - b)
+            for a, b in zip(r.estimates[-1][1].as_tuple(), i.estimates[-1][1].as_tuple(), strict=True)
+        )
+        for r, i in zip(both.result("cement", "rls").records, increments.records, strict=True)
+    ]
+    assert f"| cement | {sorted(gaps)[1]:.1e} [{max(gaps):.1e}] over 3 paired runs |" in report
+    assert "Duration gate of these runs: 0.25 s." in report
     assert "Energy: kinetic" in report and "motor [J]" in report
     row = next(r for r in both.to_json_dict()["rows"] if r["method"] == "rls-increments")
     assert row["measured"]["motor_energy_j"]["mean"] > 0.0

@@ -103,34 +103,61 @@ def energy_table(comparison: Comparison, surface: str, markdown: bool = False) -
     return _render(header, rows, markdown)
 
 
+def _final_estimate_gaps(comparison: Comparison, surface: str) -> list[float]:
+    """Largest |difference| of alpha..psi between the two variants' final estimates, seed by seed."""
+    finals: dict[Method, dict[int | None, tuple[float, ...]]] = {}
+    for method in (Method.RLS, Method.RLS_INCREMENTS):
+        finals[method] = {
+            r.header.seed: r.estimates[-1][1].as_tuple()
+            for r in comparison.result(surface, method).records
+            if r.estimates
+        }
+    common = [k for k in finals[Method.RLS] if k in finals[Method.RLS_INCREMENTS]]
+    return [
+        max(abs(a - b) for a, b in zip(finals[Method.RLS][k], finals[Method.RLS_INCREMENTS][k], strict=True))
+        for k in common
+    ]
+
+
+def _verdict(ours: Estimate | None, theirs: Estimate | None, digits: int) -> str:
+    """rls-increments (`ours`) against rls (`theirs`): which is lower, when the intervals say so."""
+    if ours is None or theirs is None:
+        return "not comparable (no completed runs)"
+    both = f"rls {format_estimate(theirs, digits)}, rls-increments {format_estimate(ours, digits)}"
+    if ours.ci95[1] < theirs.ci95[0]:
+        return f"rls-increments lower: {both}"
+    if theirs.ci95[1] < ours.ci95[0]:
+        return f"rls lower: {both}"
+    return f"intervals overlap: {both}"
+
+
 def adaptive_discussion(comparison: Comparison) -> list[str]:
-    """When both adaptive variants ran: how they compare on each floor, and why (Markdown lines)."""
+    """When both adaptive variants ran: how they compare on each floor, computed from the runs (Markdown)."""
     if not {Method.RLS, Method.RLS_INCREMENTS} <= set(comparison.methods):
         return []
+    gate = {r.header.config.min_update_duration for res in comparison.results.values() for r in res.records}
     lines = [
         "## Speed-based and increment-based RLS",
         "",
-        "`rls` (the seed) fits the parameters to the body speeds measured over each segment, "
-        "displacement over duration, from a robot at rest at both ends; `rls-increments` (the "
-        "appended paper) fits them to the pose increments themselves, projected on the midpoint "
-        "heading. On turn-and-go segments (straight legs, turns on the spot) the two models are the "
-        "same equations scaled by the duration, and with the same duration gate "
-        "(`--min-update-duration`) they give the same estimates to three digits. Without the gate "
-        "both suffer from the 20 ms re-aiming turns, whose increments are mostly positioning and "
-        "compass noise; the increments would win where segments are long and the robot never "
-        "stops (no speed to measure at rest), the speeds where the motion curves (the midpoint "
-        "heading is a chord's, not an arc's).",
+        "`rls` (the seed) fits the parameters to the body speeds measured over each segment; "
+        "`rls-increments` (the appended paper) to the pose increments, projected on the midpoint "
+        "heading. On turn-and-go segments (straight legs, turns on the spot) the increment equations are "
+        "the speed equations multiplied by the duration, so with the same segments both should land on "
+        "close estimates. Duration gate of these runs: " + ", ".join(f"{g:g} s" for g in sorted(gate)) + ".",
         "",
-        "| floor | rls position [m] | rls-increments position [m] | rls orientation [deg] | "
-        "rls-increments orientation [deg] |",
-        "|---|---|---|---|---|",
+        "| floor | final estimates apart, median [max] | mean position error [m] "
+        "| mean orientation error [deg] |",
+        "|---|---|---|---|",
     ]
     for surface in comparison.surfaces:
-        cells = []
-        for name, digits in (("mean_position_error_m", 3), ("mean_orientation_error_deg", 2)):
-            for method in (Method.RLS, Method.RLS_INCREMENTS):
-                cells.append(format_estimate(comparison.result(surface, method).measured[name], digits))
-        lines.append(f"| {surface} | {cells[0]} | {cells[1]} | {cells[2]} | {cells[3]} |")
+        rls, inc = comparison.result(surface, Method.RLS), comparison.result(surface, Method.RLS_INCREMENTS)
+        gaps = sorted(_final_estimate_gaps(comparison, surface))
+        apart = f"{gaps[len(gaps) // 2]:.1e} [{gaps[-1]:.1e}] over {len(gaps)} paired runs" if gaps else "—"
+        position = _verdict(inc.measured["mean_position_error_m"], rls.measured["mean_position_error_m"], 3)
+        heading = _verdict(
+            inc.measured["mean_orientation_error_deg"], rls.measured["mean_orientation_error_deg"], 2
+        )
+        lines.append(f"| {surface} | {apart} | {position} | {heading} |")
     lines.append("")
     return lines
 
