@@ -10,6 +10,7 @@ from pathlib import Path as FilePath
 from typing import Any
 
 from openpyxl import Workbook
+from openpyxl.cell import WriteOnlyCell
 from openpyxl.styles import Font
 
 from rlsdrive.analysis.metrics import SCALAR_METRICS
@@ -135,11 +136,11 @@ def _run_rows(comparison: Comparison) -> tuple[list[list[object]], list[list[obj
 
 
 def write_xlsx(comparison: Comparison, file: FilePath) -> None:
-    """An Excel workbook: summary, one row per run, one row per waypoint of every run."""
-    book = Workbook()
-    summary = book.active
-    assert summary is not None
-    summary.title = "summary"
+    """An Excel workbook: summary, one row per run, one row per waypoint of every run.
+
+    Written in openpyxl's write-only mode (streamed, several times faster on the demo's 22,000 rows).
+    """
+    book = Workbook(write_only=True)
     header, rows = _summary_rows(comparison)
     run_rows, waypoint_rows = _run_rows(comparison)
     run_header = [
@@ -149,16 +150,21 @@ def write_xlsx(comparison: Comparison, file: FilePath) -> None:
         *[f"measured_{n}" for n in SCALAR_METRICS],
         *[f"true_{n}" for n in SCALAR_METRICS],
     ]
-    sheets = [(summary, header, rows)]
-    sheets += [(book.create_sheet("runs"), run_header, run_rows)]
-    sheets += [(book.create_sheet("waypoints"), list(_WAYPOINT_COLUMNS), waypoint_rows)]
-    for sheet, columns, content in sheets:
-        sheet.append(columns)
+    for title, columns, content in (
+        ("summary", header, rows),
+        ("runs", run_header, run_rows),
+        ("waypoints", list(_WAYPOINT_COLUMNS), waypoint_rows),
+    ):
+        sheet = book.create_sheet(title)
+        sheet.freeze_panes = "A2"
+        bold = []
+        for name in columns:
+            cell = WriteOnlyCell(sheet, value=name)
+            cell.font = Font(bold=True)
+            bold.append(cell)
+        sheet.append(bold)
         for row in content:
             sheet.append(row)
-        for cell in sheet[1]:
-            cell.font = Font(bold=True)
-        sheet.freeze_panes = "A2"
     book.save(file)
 
 
