@@ -427,6 +427,8 @@ def _coordinate(file: FilePath, line_number: int, value: float, name: str) -> fl
         metres = float(value)
     except OverflowError:
         metres = math.inf
+    if math.isnan(metres) or (math.isinf(metres) and not isinstance(value, int)):
+        raise PathFileError(f"{file}:{line_number}: {name} is not finite ({value!r})")
     if not abs(metres) <= MAX_COORDINATE:
         raise PathFileError(
             f"{file}:{line_number}: {name} must be within +/-{MAX_COORDINATE:g} m, got {str(value)[:20]}"

@@ -101,3 +101,12 @@ def test_with_slip_and_noise_umbmark_shrinks_the_error_5x_on_every_floor() -> No
     ratios = parallel_map(_ratio, tasks)
     for i, surface in enumerate(floors):
         assert min(ratios[4 * i : 4 * i + 4]) >= 5.0, (surface, ratios[4 * i : 4 * i + 4])
+
+
+def test_a_correction_with_the_wrong_sign_does_not_shrink_the_error() -> None:
+    # Negative control for the 5x claim: the same procedure, its E_b applied the wrong way round.
+    before = simulate_umbmark("cement", 0)
+    p = before.result.params
+    wrong = KinematicParams(p.alpha, p.beta, p.alpha * before.result.e_b, p.beta * before.result.e_b)
+    after = simulate_umbmark("cement", 0, params=wrong)
+    assert before.result.e_max_syst / after.result.e_max_syst < 5.0

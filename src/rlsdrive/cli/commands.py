@@ -39,7 +39,7 @@ from rlsdrive.report.export import write_comparison, write_json, write_paper, wr
 from rlsdrive.ros2 import diff_drive_yaml, ros2_multipliers
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.record import RecordFormatError, RunRecord
-from rlsdrive.run.runner import SegmentTooLongError
+from rlsdrive.run.runner import SegmentTooLongError, SensorError
 from rlsdrive.run.simulate import simulate
 from rlsdrive.sim.models import get_surface, surfaces
 from rlsdrive.studies.comparison import DEFAULT_RUNS, compare, comparison_size, umbmark_calibration
@@ -50,6 +50,22 @@ from rlsdrive.studies.umbmark import simulate_umbmark
 __all__ = ["UsageError"]
 
 _HALTS = (HaltedError, LinkLostError, StaleSensorError, BenchHaltedError)
+
+_FAILURE_WORDS: tuple[tuple[tuple[type[BaseException], ...], str], ...] = (
+    (_HALTS, "the bench halted the robot"),
+    ((SensorError,), "the pose sensor failed"),
+    ((SegmentTooLongError,), "the run was abandoned"),
+    ((OSError,), "cannot open the bench"),
+)
+"""How each way a robot, a bench or a run can fail is reported (exit status 1)."""
+
+_FAILURES = tuple(kind for kinds, _ in _FAILURE_WORDS for kind in kinds)
+
+
+def _failed(error: BaseException, where: str = "") -> int:
+    words = next(w for kinds, w in _FAILURE_WORDS if isinstance(error, kinds))
+    print(f"rlsdrive: {words}: {error}{where}", file=sys.stderr)
+    return 1
 
 
 class UsageError(Exception):
@@ -239,17 +255,8 @@ def cmd_run(args: argparse.Namespace) -> int:
                 path = args.path or thesis_path()
                 record = bench_run(session, method, path, config=experiment, surface=surface, journal=journal)
             trajectory, where = None, f"the bench ({bench.source})"
-    except _HALTS as error:
-        print(
-            f"rlsdrive: the bench halted the robot: {error}; record: {out / 'record.jsonl'}", file=sys.stderr
-        )
-        return 1
-    except SegmentTooLongError as error:
-        print(f"rlsdrive: the run was abandoned: {error}", file=sys.stderr)
-        return 1
-    except OSError as error:
-        print(f"rlsdrive: cannot open the bench: {error}", file=sys.stderr)
-        return 1
+    except _FAILURES as error:
+        return _failed(error, f"; record: {journal}")
     _print(console.run_lines(record, evaluate(record), where, simulated=trajectory is not None))
     names = write_run(record, out, trajectory, save_record=False)
     print(f"wrote {out}/: {', '.join(['record.jsonl', *names])}")
@@ -322,12 +329,8 @@ def cmd_compass_calibrate(args: argparse.Namespace) -> int:
     except ValueError as error:
         print(f"rlsdrive: compass calibration failed: {error}", file=sys.stderr)
         return 1
-    except _HALTS as error:
-        print(f"rlsdrive: the bench halted the robot: {error}", file=sys.stderr)
-        return 1
-    except OSError as error:
-        print(f"rlsdrive: cannot open the bench: {error}", file=sys.stderr)
-        return 1
+    except _FAILURES as error:
+        return _failed(error)
     text = calibration_toml(calibration)
     print(f"# {samples} raw samples; put these keys in the bench file's [compass] table")
     if target:
