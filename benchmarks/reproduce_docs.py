@@ -27,7 +27,7 @@ from rlsdrive.datatypes import X80PRO
 from rlsdrive.estimation.kinematic_rls import KinematicRLS
 from rlsdrive.estimation.robust import RobustKinematicRLS
 from rlsdrive.paths import get_path
-from rlsdrive.report.tables import format_estimate
+from rlsdrive.report.tables import adaptation_verdicts, format_estimate
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
 from rlsdrive.sim.models import get_surface
@@ -193,6 +193,62 @@ def umbmark() -> None:
         print(f"{floor}: " + "; ".join(cells))
 
 
+STATIC_AND_ADAPTIVE = [
+    Method.UMBMARK,
+    Method.UMBMARK_SCALED,
+    Method.UMBMARK_FEEDBACK,
+    Method.FEEDBACK,
+    Method.RLS,
+    Method.RLS_ROBUST,
+    Method.RLS_UMBMARK,
+    Method.RLS_ROBUST_UMBMARK,
+]
+
+
+def _static_rows(c: Comparison, floor: str, label: str = "") -> None:
+    for method in c.methods:
+        r = c.result(floor, method)
+        print(
+            f"| {floor} | {method}{label} | {_cell(r.measured['mean_position_error_m'], 4)} | "
+            f"{_cell(r.true['mean_position_error_m'], 4)} | {_cell(r.true['mean_orientation_error_deg'], 2)} | "
+            f"{len(r.failures)} |"
+        )
+
+
+def static() -> None:
+    """docs/calibration.md, issue 12: the static calibrations against adaptation, 200 seeds."""
+    runs = 200
+    print(f"command: rlsdrive compare --methods {','.join(STATIC_AND_ADAPTIVE)} --runs {runs}")
+    print(
+        "| floor | method | measured position [m] | true position [m] | true orientation [deg] | abandoned |"
+    )
+    print("|---|---|---|---|---|---|")
+    own = compare(FLOORS, STATIC_AND_ADAPTIVE, runs, 0)
+    for floor in FLOORS:
+        _static_rows(own, floor)
+    print(
+        f"command: rlsdrive compare --surfaces cement,plywood --umbmark-floor carpet --runs {runs} --methods ..."
+    )
+    stale = compare(
+        ["cement", "plywood"],
+        STATIC_AND_ADAPTIVE[:3] + STATIC_AND_ADAPTIVE[6:],
+        runs,
+        0,
+        umbmark_floor="carpet",
+    )
+    for floor in ("cement", "plywood"):
+        _static_rows(stale, floor, " (calibrated on carpet)")
+    print(
+        f"command: rlsdrive compare --path warehouse --surfaces mixed [--umbmark-floor carpet] --runs {runs}"
+    )
+    mixed = compare(["mixed"], STATIC_AND_ADAPTIVE, runs, 0, get_path("warehouse"))
+    _static_rows(mixed, "mixed", " (warehouse; calibrated on mixed)")
+    for c in (own, stale, mixed):
+        for floor in c.surfaces:
+            for verdict in adaptation_verdicts(c, floor):
+                print(verdict)
+
+
 def _script(name: str, *args: str) -> Callable[[], None]:
     def run() -> None:
         command = [sys.executable, str(ROOT / "benchmarks" / name), *args]
@@ -210,6 +266,7 @@ SECTIONS: dict[str, Callable[[], None]] = {
     "missions": missions,
     "paper": paper,
     "umbmark": umbmark,
+    "static": static,
     "ablation": _script("ablation_robust.py"),
     "step": _script("step_change.py"),
     "latency": _script("bench_stop_latency.py"),

@@ -133,7 +133,8 @@ class UmbmarkResult:
     cg_cw, cg_ccw : (float, float)
         Centres of gravity of the clockwise and counter-clockwise errors, in m.
     params : KinematicParams
-        (c_R, c_L, c_R / E_b, c_L / E_b).
+        (c_R, c_L, c_R / E_b, c_L / E_b): Borenstein and Feng's correction,
+        which keeps the mean wheel diameter.
     leg_scale : float
         Driven leg length over the nominal side, found by `umbmark_exact` from
         the measured legs; 1 when not measured (the first-order formulas).
@@ -151,6 +152,19 @@ class UmbmarkResult:
     cg_ccw: tuple[float, float]
     params: KinematicParams
     leg_scale: float = 1.0
+
+    @property
+    def scaled_params(self) -> KinematicParams:
+        """The correction with the measured scale: (s c_R, s c_L, c_R / E_b, c_L / E_b).
+
+        The legs give the mean wheel diameter (s), the legs' curvature the
+        ratio of the two (E_d), hence both radii; the turns give the yaw per
+        wheel turn, which already holds s (gamma = c_R / E_b, E_b measuring
+        the turns' deficit whatever its cause: wheelbase, radii, scrub). What
+        the squares cannot separate is the wheelbase from the radii in the
+        turns, and the slip of a given speed from the geometry.
+        """
+        return _true_params(self.e_d, self.e_b, self.leg_scale)
 
 
 def _centre(errors: Sequence[tuple[float, float]], name: str) -> tuple[float, float]:
@@ -437,6 +451,15 @@ class UmbmarkRecord:
         legs = [leg for r in self.runs for leg in r.legs]
         return sum(legs) / len(legs) if legs else None
 
+    @property
+    def scaled_params(self) -> KinematicParams:
+        """`UmbmarkResult.scaled_params` of the exact solution; with the first-order formulas, their
+        correction with the mean measured leg over the side as the scale."""
+        if self.settings.correction is Correction.EXACT or self.leg_length is None:
+            return self.result.scaled_params
+        r = self.result
+        return _true_params(r.e_d, r.e_b, self.leg_length / self.settings.side)
+
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form (see docs/calibration.md)."""
         r = self.result
@@ -464,6 +487,7 @@ class UmbmarkRecord:
             "cg_cw_m": list(r.cg_cw),
             "cg_ccw_m": list(r.cg_ccw),
             "params": r.params.to_dict(),
+            "scaled_params": self.scaled_params.to_dict(),
             "first_order": {
                 "e_d": self.first_order.e_d,
                 "e_b": self.first_order.e_b,

@@ -78,6 +78,8 @@ class Comparison:
     methods: tuple[Method, ...]
     results: dict[tuple[str, Method], MethodResult]
     umbmark: dict[str, UmbmarkRecord] = field(default_factory=dict)
+    umbmark_floor: str | None = None
+    """The one floor every calibration was done on, when not each floor's own."""
 
     def result(self, surface: str, method: Method | str) -> MethodResult:
         """One (floor, method) cell."""
@@ -113,6 +115,7 @@ class Comparison:
         }
         if self.umbmark:
             data["umbmark"] = {surface: record.to_dict() for surface, record in self.umbmark.items()}
+            data["umbmark_floor"] = self.umbmark_floor
         return data
 
 

@@ -133,7 +133,7 @@ def bench_compare(
                     if progress:
                         progress()
                 for method in chosen:
-                    params = calibrations[surface].result.params if method.spec.calibrated else None
+                    params = method.spec.start.params(calibrations.get(surface))
                     for k in range(runs):
                         journal = None
                         if journal_dir is not None:

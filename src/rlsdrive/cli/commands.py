@@ -45,7 +45,7 @@ from rlsdrive.sim.models import get_surface, surfaces
 from rlsdrive.studies.comparison import DEFAULT_RUNS, compare, comparison_size, umbmark_calibration
 from rlsdrive.studies.floor_calibration import calibrate_floor, write_calibration
 from rlsdrive.studies.paper import PaperSettings, reproduce
-from rlsdrive.studies.umbmark import simulate_umbmark
+from rlsdrive.studies.umbmark import check_transfer, simulate_umbmark
 
 __all__ = ["UsageError"]
 
@@ -176,7 +176,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     runs = args.runs or DEFAULT_RUNS
     _out_file(args.json, "--json")
     out = _out(args)
-    with _bar(comparison_size(args.surfaces, args.methods, runs), "run") as progress:
+    with _bar(comparison_size(args.surfaces, args.methods, runs, args.umbmark_floor), "run") as progress:
         comparison = compare(
             args.surfaces,
             args.methods,
@@ -187,6 +187,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
             jobs=args.jobs,
             progress=progress,
             umbmark_correction=args.umbmark_correction,
+            umbmark_floor=args.umbmark_floor,
         )
     return _report(comparison, args, out, records=not args.no_records)
 
@@ -244,7 +245,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     try:
         if bench is None:
             floor = get_surface(surface)
-            params = umbmark_calibration(floor, args.seed).result.params if method.spec.calibrated else None
+            calibration = umbmark_calibration(floor, args.seed) if method.spec.calibrated else None
+            params = method.spec.start.params(calibration)
             record, robot = simulate(
                 method, floor, args.seed, args.path, config=experiment, params=params, journal=journal
             )
@@ -277,6 +279,10 @@ def cmd_umbmark(args: argparse.Namespace) -> int:
             surface, args.seed, params=before.result.params, settings=settings, progress=progress
         )
     _print(console.umbmark_result_lines(before, after, f"{surface}, seed {args.seed}"))
+    if args.check_transfer:
+        path = ExperimentConfig()
+        check = check_transfer(surface, args.seed, path.linear_speed, path.angular_speed, settings)
+        _print(console.transfer_lines(check))
     write_umbmark(before, after, surface, out, copy)
     print(f"wrote {out}/: umbmark.json, umbmark.png")
     return 0
@@ -342,14 +348,22 @@ def cmd_compass_calibrate(args: argparse.Namespace) -> int:
 
 
 def cmd_export(args: argparse.Namespace) -> int:
+    if args.with_scale and args.umbmark is None:
+        raise UsageError("--with-scale goes with --umbmark (a record's estimate has no legs to scale)")
     target = _out_file(args.out, "--out")
     try:
         if args.umbmark is not None:
             data = _read_json(args.umbmark, "--umbmark")
             if not isinstance(data, dict) or "params" not in data:
                 raise UsageError(f"--umbmark {args.umbmark}: no 'params' table: not a UMBmark result")
-            params = KinematicParams.from_dict(data["params"])
-            geometry, source = X80PRO, f"UMBmark result {args.umbmark}"
+            key = "scaled_params" if args.with_scale else "params"
+            if key not in data:
+                raise UsageError(
+                    f"--umbmark {args.umbmark}: no {key!r} table (written before --with-scale existed?)"
+                )
+            params = KinematicParams.from_dict(data[key])
+            scale = " with the legs' measured scale" if args.with_scale else ""
+            geometry, source = X80PRO, f"UMBmark result {args.umbmark}{scale}"
         else:
             record = RunRecord.load(args.record)
             if not record.estimates:

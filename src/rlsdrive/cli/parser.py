@@ -129,6 +129,13 @@ def _uniform_surfaces(text: str) -> list[str]:
     return names
 
 
+def _one_surface(text: str) -> str:
+    names = _surfaces(text)
+    if len(names) != 1:
+        raise argparse.ArgumentTypeError(f"give one floor, got {len(names)}")
+    return names[0]
+
+
 def _methods(text: str) -> list[Method]:
     try:
         return [method_spec(name).method for name in _names(text, "method")]
@@ -266,7 +273,14 @@ def _compare_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
         "--umbmark-correction",
         choices=[str(c) for c in CORRECTIONS],
         default=str(Correction.EXACT),
-        help="how the umbmark method solves its squares (default: exact)",
+        help="how the umbmark methods solve their squares (default: exact)",
+    )
+    compare.add_argument(
+        "--umbmark-floor",
+        type=_one_surface,
+        default=None,
+        help="calibrate once, on this floor, and drive every floor with that calibration "
+        "(default: each floor its own)",
     )
     _add_config_arguments(compare)
 
@@ -386,6 +400,11 @@ def _study_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
         help="exact: solve the squares with the measured legs; first-order: Borenstein's formulas "
         "(default: exact)",
     )
+    umbmark.add_argument(
+        "--check-transfer",
+        action="store_true",
+        help="also drive the squares at the thesis path's speeds (0.5 m/s, pi rad/s): does it hold there?",
+    )
     _add_outputs(umbmark, "also write the result here")
 
 
@@ -397,6 +416,11 @@ def _tool_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
     source = ros2.add_mutually_exclusive_group(required=True)
     source.add_argument("--umbmark", type=FilePath, help="a result written by `rlsdrive umbmark --json`")
     source.add_argument("--record", type=FilePath, help="a run record: its final RLS estimate")
+    ros2.add_argument(
+        "--with-scale",
+        action="store_true",
+        help="with --umbmark: export the correction with the legs' measured scale (umbmark-scaled's model)",
+    )
     ros2.add_argument("--controller", default="diff_drive_controller", help="controller name in the YAML")
     ros2.add_argument("--out", type=FilePath, default=None, help="write the YAML here (default: print it)")
 

@@ -11,6 +11,7 @@ from rlsdrive.analysis.summary import Comparison
 from rlsdrive.calibration import Correction, UmbmarkRecord
 from rlsdrive.paths import Path, command_series, reference_poses
 from rlsdrive.report.tables import (
+    adaptation_verdicts,
     convergence_table,
     energy_table,
     error_table,
@@ -24,6 +25,7 @@ from rlsdrive.run.record import RunRecord
 from rlsdrive.sim.models import Floor, Surface
 from rlsdrive.studies.floor_calibration import FloorCalibration
 from rlsdrive.studies.paper import PAPER_TABLE_II, PaperResult
+from rlsdrive.studies.umbmark import TRANSFER_RATIO, TransferCheck
 
 __all__ = [
     "comparison_lines",
@@ -33,6 +35,7 @@ __all__ = [
     "ros2_residual_line",
     "run_lines",
     "surfaces_lines",
+    "transfer_lines",
     "umbmark_result_lines",
 ]
 
@@ -56,6 +59,9 @@ def comparison_lines(comparison: Comparison) -> list[str]:
             f"\n{surface}: energy, kinetic (mean m V^2 / 2) and spent by the motors",
             energy_table(comparison, surface),
         ]
+        verdicts = adaptation_verdicts(comparison, surface)
+        if verdicts:
+            lines += ["", *verdicts]
     return lines
 
 
@@ -98,17 +104,37 @@ def umbmark_result_lines(before: UmbmarkRecord, after: UmbmarkRecord, where: str
             f"  measured legs {before.leg_length:.4f} m (scale {r.leg_scale:.5f}); "
             f"first-order formulas: E_d = {f.e_d:.6f}, E_b = {f.e_b:.6f}"
         )
-    p = r.params
-    lines.append(
-        f"  corrected model: alpha = {p.alpha:.6f}, beta = {p.beta:.6f}, "
-        f"gamma = {p.gamma:.6f}, psi = {p.psi:.6f}"
-    )
+    for label, p in (("corrected model", r.params), ("with the legs' scale", before.scaled_params)):
+        lines.append(
+            f"  {label}: alpha = {p.alpha:.6f}, beta = {p.beta:.6f}, gamma = {p.gamma:.6f}, psi = {p.psi:.6f}"
+        )
     ratio = r.e_max_syst / after.result.e_max_syst if after.result.e_max_syst > 0 else math.inf
     lines.append(
         f"  E_max,syst before {r.e_max_syst:.4f} m, after correction {after.result.e_max_syst:.4f} m "
         f"({ratio:.1f}x smaller)"
     )
     return lines
+
+
+def transfer_lines(check: TransferCheck) -> list[str]:
+    """Whether the correction holds at the navigation's speeds, and what recalibrating there gives."""
+    fast = check.at_navigation.settings
+    verdict = "holds" if check.transfers else "does NOT transfer"
+    c, r = check.calibration.result, check.renewed.result
+    renewed = check.renewed_check.result.e_max_syst
+    speed_slip = not check.transfers and renewed > TRANSFER_RATIO * check.at_calibration.result.e_max_syst
+    return [
+        f"  at the path's speeds ({fast.linear_speed:g} m/s, {fast.angular_speed:.2f} rad/s) the correction "
+        f"{verdict}: it leaves E_max,syst {check.at_navigation.result.e_max_syst:.4f} m there against "
+        f"{check.at_calibration.result.e_max_syst:.4f} m at its own speeds ({check.ratio:.1f}x)",
+        f"  a correction found at the path's speeds (E_d {r.e_d - c.e_d:+.5f}, E_b {r.e_b - c.e_b:+.5f}, "
+        f"scale {r.leg_scale - c.leg_scale:+.5f}) leaves {renewed:.4f} m there"
+        + (
+            ": the rest is slip that grows with speed, which E_d, E_b and a scale cannot hold"
+            if speed_slip
+            else ""
+        ),
+    ]
 
 
 def paper_lines(results: Mapping[str, PaperResult], runs: int, seed: int, alpha: float) -> list[str]:

@@ -19,6 +19,7 @@ from rlsdrive.calibration import UmbmarkRecord
 from rlsdrive.paths import reference_poses
 from rlsdrive.report import plots
 from rlsdrive.report.tables import (
+    adaptation_verdicts,
     adaptive_discussion,
     convergence_table,
     energy_table,
@@ -207,6 +208,25 @@ def write_report(comparison: Comparison, directory: FilePath, figures: dict[str,
         lines += [energy_table(comparison, surface, True), ""]
         for name in figures.get(surface, []):
             lines += [f"![{surface} {name}](figures/{name})", ""]
+    verdicts = [
+        v
+        for s in comparison.surfaces
+        for k in ("true", "measured")
+        for v in adaptation_verdicts(comparison, s, k)
+    ]
+    if verdicts:
+        where = (
+            f"calibrated on {comparison.umbmark_floor}" if comparison.umbmark_floor else "each floor's own"
+        )
+        lines += [
+            "## When does adaptation pay?",
+            "",
+            f"Each adaptive method against the best static calibration (UMBmark, {where}) on the same "
+            "floor; better or worse only where the 95 % intervals are apart.",
+            "",
+            *[f"- {v}" for v in verdicts],
+            "",
+        ]
     lines += adaptive_discussion(comparison)
     lines += [
         "Files: `results.json`, `results.csv`, `results.xlsx`, one record per run in `records/`.",

@@ -8,6 +8,7 @@ from rlsdrive.analysis.summary import Comparison
 from rlsdrive.run.methods import REFERENCE_METHOD, Method
 
 __all__ = [
+    "adaptation_verdicts",
     "adaptive_discussion",
     "convergence_table",
     "energy_table",
@@ -162,6 +163,46 @@ def adaptive_discussion(comparison: Comparison) -> list[str]:
     return lines
 
 
+def _static(method: Method) -> bool:
+    return method.spec.calibrated and not method.spec.adapts
+
+
+def adaptation_verdicts(comparison: Comparison, surface: str, kind: str = "true") -> list[str]:
+    """Against the best static calibration on this floor, what each adaptive method gains, from the runs.
+
+    The best static calibration is the calibrated method that does not adapt
+    with the lowest mean position error; each adaptive method is compared
+    with it on the mean position error (`kind`: ``true`` or ``measured``),
+    and called better or worse only when the 95 % intervals are apart.
+    """
+    stats = {
+        m: getattr(comparison.result(surface, m), kind)["mean_position_error_m"] for m in comparison.methods
+    }
+    static = [m for m in comparison.methods if _static(m) and stats[m] is not None]
+    adaptive = [m for m in comparison.methods if m.spec.adapts and stats[m] is not None]
+    if not static or not adaptive:
+        return []
+    best = min(static, key=lambda m: stats[m].mean)
+    base = stats[best]
+    assert base is not None
+    verdicts = []
+    for method in adaptive:
+        ours = stats[method]
+        assert ours is not None
+        change = (ours.mean - base.mean) / base.mean * 100.0
+        if ours.ci95[1] < base.ci95[0]:
+            word = f"beats it by {-change:.0f} %"
+        elif base.ci95[1] < ours.ci95[0]:
+            word = f"loses to it by {change:.0f} %"
+        else:
+            word = f"is not told apart from it ({change:+.0f} %, intervals overlap)"
+        verdicts.append(
+            f"{surface}: {method} {format_estimate(ours, 3)} m {word}: {best} {format_estimate(base, 3)} m "
+            f"({kind} mean position error)"
+        )
+    return verdicts
+
+
 def failure_notes(comparison: Comparison, surface: str) -> list[str]:
     """One line per method that had to abandon runs on this floor."""
     notes = []
@@ -181,9 +222,10 @@ def umbmark_lines(comparison: Comparison) -> list[str]:
     lines = []
     for surface, calibration in comparison.umbmark.items():
         r = calibration.result
+        used = " (used on every floor)" if comparison.umbmark_floor else ""
         lines.append(
-            f"umbmark calibration on {surface}: E_d = {r.e_d:.5f}, E_b = {r.e_b:.5f}, "
-            f"E_max,syst = {r.e_max_syst:.3f} m ({2 * calibration.settings.runs} squares of "
-            f"{calibration.settings.side:g} m, {calibration.settings.correction})"
+            f"umbmark calibration on {surface}{used}: E_d = {r.e_d:.5f}, E_b = {r.e_b:.5f}, "
+            f"legs x{r.leg_scale:.4f}, E_max,syst = {r.e_max_syst:.3f} m ({2 * calibration.settings.runs} "
+            f"squares of {calibration.settings.side:g} m, {calibration.settings.correction})"
         )
     return lines

@@ -3,8 +3,9 @@
 A method is a controller (how the path is followed), whether its legs are
 re-planned from the measured pose, an estimator (or none) and how it is
 built from the `ExperimentConfig`, whether the duration gate applies to its
-updates, whether it needs a calibration's parameters first, and how it is
-shown (a one-line description and a plot colour). Every other module asks
+updates, which model it starts from (nominal, or a UMBmark calibration done
+first, with or without the legs' measured scale), and how it is shown (a
+one-line description and a plot colour). Every other module asks
 this table; none compares a method with a name.
 
 Adding a method is one member of `Method` and one row of `METHODS`, plus its
@@ -19,6 +20,7 @@ from dataclasses import dataclass
 from enum import StrEnum
 from types import MappingProxyType
 
+from rlsdrive.calibration import UmbmarkRecord
 from rlsdrive.control.turn_and_go import TurnAndGoNavigator
 from rlsdrive.datatypes import KinematicParams, RobotGeometry
 from rlsdrive.estimation.increments import IncrementRLS
@@ -36,6 +38,7 @@ __all__ = [
     "EstimatorFactory",
     "Method",
     "MethodSpec",
+    "Start",
     "method_spec",
 ]
 
@@ -49,6 +52,10 @@ class Method(StrEnum):
     RLS = "rls"
     RLS_ROBUST = "rls-robust"
     RLS_INCREMENTS = "rls-increments"
+    UMBMARK_SCALED = "umbmark-scaled"
+    UMBMARK_FEEDBACK = "umbmark-feedback"
+    RLS_UMBMARK = "rls-umbmark"
+    RLS_ROBUST_UMBMARK = "rls-robust-umbmark"
 
     @property
     def spec(self) -> MethodSpec:
@@ -64,6 +71,24 @@ class Method(StrEnum):
     def adapts(self) -> bool:
         """Whether the kinematic parameters are estimated online."""
         return self.spec.adapts
+
+
+class Start(StrEnum):
+    """The model a method drives with (or starts estimating from)."""
+
+    NOMINAL = "nominal"
+    UMBMARK = "umbmark"
+    """Borenstein and Feng's correction: E_d and E_b, the mean diameter kept."""
+    UMBMARK_SCALED = "umbmark-scaled"
+    """The same squares' correction with the legs' measured scale on alpha and beta."""
+
+    def params(self, calibration: UmbmarkRecord | None) -> KinematicParams | None:
+        """The parameters this start takes from a calibration (None: the nominal model)."""
+        if self is Start.NOMINAL:
+            return None
+        if calibration is None:
+            raise ValueError(f"a {self} start needs a UMBmark calibration")
+        return calibration.result.params if self is Start.UMBMARK else calibration.scaled_params
 
 
 ControllerFactory = Callable[[Path, RobotGeometry, ExperimentConfig, bool], Controller]
@@ -120,8 +145,9 @@ class MethodSpec:
     gated : bool
         Segments shorter than `ExperimentConfig.min_update_duration` skip the
         update (a 20 ms segment's speed, or increment, is mostly noise).
-    calibrated : bool
-        Drives with the parameters of a UMBmark calibration done first.
+    start : Start
+        The model it drives with, or starts estimating from: nominal, or a
+        UMBmark calibration done first.
     controller : ControllerFactory
         How its controller is built.
     """
@@ -132,7 +158,7 @@ class MethodSpec:
     replans: bool
     estimator: EstimatorFactory | None = None
     gated: bool = False
-    calibrated: bool = False
+    start: Start = Start.NOMINAL
     controller: ControllerFactory = turn_and_go
 
     def __post_init__(self) -> None:
@@ -143,6 +169,11 @@ class MethodSpec:
     def adapts(self) -> bool:
         """Whether the kinematic parameters are estimated online."""
         return self.estimator is not None
+
+    @property
+    def calibrated(self) -> bool:
+        """Whether it needs a UMBmark calibration first."""
+        return self.start is not Start.NOMINAL
 
     def build_controller(self, path: Path, geometry: RobotGeometry, config: ExperimentConfig) -> Controller:
         """This method's controller for one run along `path`."""
@@ -162,10 +193,10 @@ METHODS: Mapping[Method, MethodSpec] = MappingProxyType(
             MethodSpec(Method.OPEN_LOOP, "the series C_vit played blind, nominal model", "tab:red", False),
             MethodSpec(
                 Method.UMBMARK,
-                "open loop with a UMBmark calibration's parameters",
+                "open loop with a UMBmark calibration (Borenstein and Feng's: E_d, E_b, mean diameter kept)",
                 "tab:orange",
                 False,
-                calibrated=True,
+                start=Start.UMBMARK,
             ),
             MethodSpec(
                 Method.FEEDBACK, "legs re-planned from the measured pose, nominal model", "tab:green", True
@@ -193,12 +224,50 @@ METHODS: Mapping[Method, MethodSpec] = MappingProxyType(
                 increment_rls,
                 gated=True,
             ),
+            MethodSpec(
+                Method.UMBMARK_SCALED,
+                "open loop with the UMBmark correction and the legs' measured scale (static, complete)",
+                "tab:olive",
+                False,
+                start=Start.UMBMARK_SCALED,
+            ),
+            MethodSpec(
+                Method.UMBMARK_FEEDBACK,
+                "feedback with the full static calibration (umbmark-scaled's model, legs re-planned)",
+                "tab:cyan",
+                True,
+                start=Start.UMBMARK_SCALED,
+            ),
+            MethodSpec(
+                Method.RLS_UMBMARK,
+                "rls starting from the full static calibration instead of the nominal model",
+                "tab:pink",
+                True,
+                seed_rls,
+                gated=True,
+                start=Start.UMBMARK_SCALED,
+            ),
+            MethodSpec(
+                Method.RLS_ROBUST_UMBMARK,
+                "rls-robust starting from the full static calibration",
+                "tab:gray",
+                True,
+                robust_rls,
+                start=Start.UMBMARK_SCALED,
+            ),
         )
     }
 )
 """Every method's row, in the order of `Method`."""
 
-DEFAULT_METHODS = (Method.OPEN_LOOP, Method.UMBMARK, Method.FEEDBACK, Method.RLS, Method.RLS_ROBUST)
+DEFAULT_METHODS = (
+    Method.OPEN_LOOP,
+    Method.UMBMARK,
+    Method.UMBMARK_SCALED,
+    Method.FEEDBACK,
+    Method.RLS,
+    Method.RLS_ROBUST,
+)
 """The methods a comparison runs unless told otherwise."""
 
 REFERENCE_METHOD = Method.OPEN_LOOP

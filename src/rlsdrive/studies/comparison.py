@@ -8,6 +8,7 @@ methods are compared on paired runs (common random numbers).
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 
 from rlsdrive.analysis.seed_results import SEED_FLOORS
 from rlsdrive.analysis.summary import Comparison, summarise
@@ -52,9 +53,12 @@ def needs_calibration(methods: Sequence[Method | str]) -> bool:
     return any(method_spec(m).calibrated for m in methods)
 
 
-def comparison_size(surfaces: Sequence[str], methods: Sequence[Method | str], runs: int) -> int:
+def comparison_size(
+    surfaces: Sequence[str], methods: Sequence[Method | str], runs: int, umbmark_floor: str | None = None
+) -> int:
     """How many times `compare` calls its `progress`: one per calibration, one per run."""
-    return len(surfaces) * (len(methods) * runs + needs_calibration(methods))
+    calibrations = 0 if not needs_calibration(methods) else 1 if umbmark_floor else len(surfaces)
+    return len(surfaces) * len(methods) * runs + calibrations
 
 
 def compare(
@@ -67,6 +71,7 @@ def compare(
     jobs: int | None = None,
     progress: Callable[[], None] | None = None,
     umbmark_correction: Correction | str = Correction.EXACT,
+    umbmark_floor: str | None = None,
 ) -> Comparison:
     """Run every method on every floor `runs` times and summarise.
 
@@ -76,10 +81,13 @@ def compare(
     open loop itself and when open loop is not among `methods`. Runs whose
     estimates diverge are kept apart as failures (`MethodResult.failures`).
 
-    A method that needs a calibration (``umbmark``) makes each floor first
-    calibrated once, by UMBmark on the simulated robot with its own seed
-    (``UMBMARK_SEED + seed``, disjoint from the navigation seeds); it then
-    navigates open loop with the corrected parameters. `umbmark_correction`
+    A method that starts from a calibration (``umbmark``, ``umbmark-scaled``,
+    ``rls-umbmark`` ...) makes each floor first calibrated once, by UMBmark on
+    the simulated robot with its own seed (``UMBMARK_SEED + seed``, disjoint
+    from the navigation seeds); it then drives with (or starts estimating
+    from) the correction its row names. With `umbmark_floor` the robot is
+    calibrated once, on that floor, and drives every floor with that
+    correction: the static calibration gone stale. `umbmark_correction`
     chooses how the squares are solved (see `UmbmarkSettings.correction`).
     `progress` is called once per calibration and once per run
     (`comparison_size` times).
@@ -93,15 +101,20 @@ def compare(
     path = path or thesis_path()
     config = config or ExperimentConfig()
     correction = UmbmarkSettings(correction=Correction(umbmark_correction)).correction  # before any run
+    calibrated_on = {name: umbmark_floor or name for name in surfaces}
+    if umbmark_floor is not None:
+        get_surface(umbmark_floor)
     umbmark: dict[str, UmbmarkRecord] = {}
     if needs_calibration(chosen):
-        tasks = [(floors[name], seed, correction) for name in surfaces]
-        umbmark = dict(zip(surfaces, parallel_map(_calibrate, tasks, jobs, progress), strict=True))
+        where = sorted(set(calibrated_on.values()), key=list(calibrated_on.values()).index)
+        tasks = [(get_surface(name), seed, correction) for name in where]
+        umbmark = dict(zip(where, parallel_map(_calibrate, tasks, jobs, progress), strict=True))
     specs = [
-        RunSpec(m, floors[s], seed + k, path, config, umbmark[s].result.params if m.spec.calibrated else None)
+        RunSpec(m, floors[s], seed + k, path, config, m.spec.start.params(umbmark.get(calibrated_on[s])))
         for s in surfaces
         for m in chosen
         for k in range(runs)
     ]
     outcomes = run_batch(specs, jobs, progress)
-    return summarise(path, runs, seed, surfaces, chosen, outcomes, umbmark)
+    comparison = summarise(path, runs, seed, surfaces, chosen, outcomes, umbmark)
+    return replace(comparison, umbmark_floor=umbmark_floor)

@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 from rlsdrive.calibration import (
@@ -42,7 +42,16 @@ from rlsdrive.run.runner import as_pose, run_experiment
 from rlsdrive.sim.models import Floor
 from rlsdrive.sim.robot import SimulatedRobot
 
-__all__ = ["UmbmarkRecord", "UmbmarkSettings", "drive_squares", "simulate_umbmark", "square_path"]
+__all__ = [
+    "TRANSFER_RATIO",
+    "TransferCheck",
+    "UmbmarkRecord",
+    "UmbmarkSettings",
+    "check_transfer",
+    "drive_squares",
+    "simulate_umbmark",
+    "square_path",
+]
 
 
 def square_path(direction: str, side: float) -> Path:
@@ -169,3 +178,56 @@ def simulate_umbmark(
         progress=progress,
     )
     return replace(record, seed=seed)
+
+
+TRANSFER_RATIO = 1.5
+"""A correction transfers when, at the navigation's speeds, it leaves at most this times what it
+leaves at the speeds it was found at."""
+
+
+@dataclass(frozen=True, slots=True)
+class TransferCheck:
+    """Does a UMBmark correction hold at the speeds the robot will navigate at?
+
+    The squares are driven again at the navigation's leg and turning speeds,
+    with the correction (`at_navigation`), and a correction is also done at
+    those speeds (`renewed`) and driven there (`renewed_check`). The error the
+    correction leaves at its own speeds is `at_calibration`.
+    """
+
+    calibration: UmbmarkRecord
+    at_calibration: UmbmarkRecord
+    at_navigation: UmbmarkRecord
+    renewed: UmbmarkRecord
+    renewed_check: UmbmarkRecord
+
+    @property
+    def ratio(self) -> float:
+        """E_max,syst left at the navigation's speeds over that left at the calibration's."""
+        return self.at_navigation.result.e_max_syst / self.at_calibration.result.e_max_syst
+
+    @property
+    def transfers(self) -> bool:
+        """Whether the correction holds at the navigation's speeds (`TRANSFER_RATIO`)."""
+        return self.ratio <= TRANSFER_RATIO
+
+
+def check_transfer(
+    surface: str | Floor,
+    seed: int,
+    linear_speed: float,
+    angular_speed: float,
+    settings: UmbmarkSettings | None = None,
+) -> TransferCheck:
+    """`TransferCheck` of the simulated robot's UMBmark correction on a floor, for these speeds."""
+    slow = settings or UmbmarkSettings()
+    fast = replace(slow, linear_speed=linear_speed, angular_speed=angular_speed)
+    calibration = simulate_umbmark(surface, seed, settings=slow)
+    renewed = simulate_umbmark(surface, seed, settings=fast)
+    return TransferCheck(
+        calibration,
+        simulate_umbmark(surface, seed, params=calibration.scaled_params, settings=slow),
+        simulate_umbmark(surface, seed, params=calibration.scaled_params, settings=fast),
+        renewed,
+        simulate_umbmark(surface, seed, params=renewed.scaled_params, settings=fast),
+    )
