@@ -210,8 +210,8 @@ def _static_rows(c: Comparison, floor: str, label: str = "") -> None:
         r = c.result(floor, method)
         print(
             f"| {floor} | {method}{label} | {_cell(r.measured['mean_position_error_m'], 4)} | "
-            f"{_cell(r.true['mean_position_error_m'], 4)} | {_cell(r.true['mean_orientation_error_deg'], 2)} | "
-            f"{len(r.failures)} |"
+            f"{_cell(r.true['mean_position_error_m'], 4)} | "
+            f"{_cell(r.true['mean_orientation_error_deg'], 2)} | {len(r.failures)} |"
         )
 
 
@@ -227,7 +227,8 @@ def static() -> None:
     for floor in FLOORS:
         _static_rows(own, floor)
     print(
-        f"command: rlsdrive compare --surfaces cement,plywood --umbmark-floor carpet --runs {runs} --methods ..."
+        f"command: rlsdrive compare --surfaces cement,plywood --umbmark-floor carpet --runs {runs} "
+        "--methods umbmark,umbmark-scaled,umbmark-feedback,rls-umbmark,rls-robust-umbmark"
     )
     stale = compare(
         ["cement", "plywood"],

@@ -62,6 +62,8 @@ CASES: dict[str, list[list[str]]] = {
         ["--bench", "{t}/absent.toml"],
         ["--bench", "{t}/folder.csv"],
         ["--umbmark-side", "1e308"],
+        ["--umbmark-floor", "mud"],
+        ["--umbmark-floor", "carpet,cement"],
         ["--umbmark-runs", "0"],
         ["--frobnicate"],
     ],
@@ -128,6 +130,7 @@ CASES: dict[str, list[list[str]]] = {
         ["ros2-control", "--record", "{t}/folder.csv"],
         ["ros2-control", "--umbmark", "{m}/umbmark-huge.json", "--out", "/proc/rlsdrive/ddc.yaml"],
         ["ros2-control"],
+        ["ros2-control", "--record", "{m}/record-garbage.jsonl", "--with-scale"],
     ],
     "paths": [
         *[["show", f"{{m}}/{name}"] for name in BAD_PATHS],

@@ -14,7 +14,7 @@ from rlsdrive.estimation.robust import RobustKinematicRLS
 from rlsdrive.paths import thesis_path
 from rlsdrive.ports import Controller, Estimator
 from rlsdrive.run.config import ExperimentConfig
-from rlsdrive.run.methods import DEFAULT_METHODS, METHODS, REFERENCE_METHOD, method_spec
+from rlsdrive.run.methods import DEFAULT_METHODS, METHODS, REFERENCE_METHOD, Start, method_spec
 from rlsdrive.run.simulate import simulate
 from rlsdrive.sim.models import get_surface
 from tests.kinematic_robot import KinematicRobot
@@ -30,10 +30,22 @@ def test_every_method_has_exactly_its_own_row() -> None:
 
 
 def test_the_rows_say_what_the_thesis_says() -> None:
-    assert [m for m in Method if not m.replans] == [Method.OPEN_LOOP, Method.UMBMARK]
-    assert [m for m in Method if m.adapts] == [Method.RLS, Method.RLS_ROBUST, Method.RLS_INCREMENTS]
-    assert [m for m in Method if m.spec.gated] == [Method.RLS, Method.RLS_INCREMENTS]
-    assert [m for m in Method if m.spec.calibrated] == [Method.UMBMARK]
+    assert [m for m in Method if not m.replans] == [Method.OPEN_LOOP, Method.UMBMARK, Method.UMBMARK_SCALED]
+    assert [m for m in Method if m.adapts] == [
+        Method.RLS,
+        Method.RLS_ROBUST,
+        Method.RLS_INCREMENTS,
+        Method.RLS_UMBMARK,
+        Method.RLS_ROBUST_UMBMARK,
+    ]
+    assert [m for m in Method if m.spec.gated] == [Method.RLS, Method.RLS_INCREMENTS, Method.RLS_UMBMARK]
+    assert {m: m.spec.start for m in Method if m.spec.calibrated} == {
+        Method.UMBMARK: Start.UMBMARK,
+        Method.UMBMARK_SCALED: Start.UMBMARK_SCALED,
+        Method.UMBMARK_FEEDBACK: Start.UMBMARK_SCALED,
+        Method.RLS_UMBMARK: Start.UMBMARK_SCALED,
+        Method.RLS_ROBUST_UMBMARK: Start.UMBMARK_SCALED,
+    }
     assert Method("open-loop") is Method.OPEN_LOOP
 
 
