@@ -18,9 +18,10 @@ $(DEV_STAMP): pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[dev]'
 	touch $@ $(STAMP)
 
-## demo: install and run the seed's comparison on the simulated robot
+## demo: install and run the seed's comparison on the simulated robot (60 runs per cell, to stay within a minute)
+DEMO_RUNS ?= 60
 demo: $(STAMP)
-	$(BIN)/rlsdrive compare
+	$(BIN)/rlsdrive compare --runs $(DEMO_RUNS)
 
 ## test: install the dev extras, then lint, type-check and run the whole suite
 test: $(DEV_STAMP) lint typecheck pytest

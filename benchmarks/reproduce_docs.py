@@ -49,7 +49,7 @@ def _mean(estimate: Estimate | None, digits: int) -> str:
 
 
 def thesis() -> None:
-    """docs/estimation.md: the thesis path, every method (the make demo seeds), true and measured."""
+    """docs/estimation.md: the thesis path, every method (compare's seeds 0..99), true and measured."""
     print("command: rlsdrive compare --methods open-loop,umbmark,feedback,rls,rls-robust,rls-increments")
     c = compare(FLOORS, list(Method), runs=100, seed=0)
     print("| floor | method | true position [m] | true orientation [deg] | measured position [m] | "
