@@ -19,8 +19,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from rlsdrive.cli import main
-from rlsdrive.cli.commands import UsageError
-from rlsdrive.cli.parser import MAX_SEED, build_parser
+from rlsdrive.cli.edge import UsageError
+from rlsdrive.cli.parser import build_parser
+from rlsdrive.cli.types import MAX_SEED
 
 CORPUS = FilePath(__file__).parent / "malformed"
 BAD_PATHS = sorted(

@@ -14,7 +14,7 @@ import threading
 from collections.abc import Sequence
 from types import FrameType
 
-from rlsdrive.cli.commands import UsageError
+from rlsdrive.cli.edge import UsageError
 from rlsdrive.cli.parser import build_parser
 
 __all__ = ["Terminated", "main"]

@@ -7,15 +7,11 @@ writes. Bad input raises `UsageError` (one line, exit status 2).
 from __future__ import annotations
 
 import argparse
-import json
-import os
 import sys
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import AbstractContextManager, ExitStack, contextmanager
-from datetime import datetime
 from importlib import resources
 from pathlib import Path as FilePath
-from typing import Any
 
 from tqdm import tqdm
 
@@ -28,6 +24,7 @@ from rlsdrive.bench.config import BenchConfig, BenchFileError, load_bench_config
 from rlsdrive.bench.runs import BENCH_RUNS, BenchHaltedError, bench_compare, bench_run
 from rlsdrive.bench.session import BenchSession, fake_bench, fake_config, open_bench
 from rlsdrive.calibration import UmbmarkSettings
+from rlsdrive.cli.edge import UsageError, output_file, output_folder, read_json
 from rlsdrive.datatypes import X80PRO, KinematicParams
 from rlsdrive.estimation.measurement import SpeedMeasure
 from rlsdrive.fakes.bench import FakeBench
@@ -47,7 +44,19 @@ from rlsdrive.studies.floor_calibration import calibrate_floor, write_calibratio
 from rlsdrive.studies.paper import PaperSettings, reproduce
 from rlsdrive.studies.umbmark import check_transfer, simulate_umbmark
 
-__all__ = ["UsageError"]
+__all__ = [
+    "cmd_bench",
+    "cmd_bench_check",
+    "cmd_compare",
+    "cmd_compass_calibrate",
+    "cmd_export",
+    "cmd_paper",
+    "cmd_paths_show",
+    "cmd_run",
+    "cmd_sim_calibrate",
+    "cmd_sim_surfaces",
+    "cmd_umbmark",
+]
 
 _HALTS = (HaltedError, LinkLostError, StaleSensorError, BenchHaltedError)
 
@@ -68,10 +77,6 @@ def _failed(error: BaseException, where: str = "") -> int:
     return 1
 
 
-class UsageError(Exception):
-    """Bad command-line input: reported in one line, exit status 2."""
-
-
 def _config(args: argparse.Namespace) -> ExperimentConfig:
     try:
         return ExperimentConfig(
@@ -90,54 +95,6 @@ def _load_bench(file: FilePath) -> BenchConfig:
         return load_bench_config(file)
     except BenchFileError as error:
         raise UsageError(str(error)) from None
-
-
-MAX_INPUT_BYTES = 1 << 20
-"""A calibration (JSON) given to a command is a few kilobytes; larger files are refused unread."""
-
-
-def _out(args: argparse.Namespace) -> FilePath:
-    """The output folder, created now, before any work: refused if it cannot be written."""
-    out: FilePath = args.out or FilePath("runs") / datetime.now().strftime("%Y%m%d-%H%M%S")
-    if out.exists() and not out.is_dir():
-        raise UsageError(f"--out {out}: exists and is not a folder")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        raise UsageError(f"--out {out}: cannot create the folder: {error.strerror or error}") from None
-    if not os.access(out, os.W_OK | os.X_OK):
-        raise UsageError(f"--out {out}: the folder is not writable")
-    return out
-
-
-def _out_file(file: FilePath | None, option: str) -> FilePath | None:
-    """An output file, checked before any work: its folder exists (or is made) and is writable."""
-    if file is None:
-        return None
-    if file.exists() and not file.is_file():
-        raise UsageError(f"{option} {file}: exists and is not a regular file")
-    folder = file.parent
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        raise UsageError(f"{option} {file}: cannot create its folder: {error.strerror or error}") from None
-    if not os.access(folder, os.W_OK | os.X_OK) or (file.exists() and not os.access(file, os.W_OK)):
-        raise UsageError(f"{option} {file}: not writable")
-    return file
-
-
-def _read_json(file: FilePath, option: str) -> Any:
-    """A JSON document from a regular file of at most `MAX_INPUT_BYTES`; any fault is a `UsageError`."""
-    try:
-        if not file.is_file():
-            raise UsageError(f"{option} {file}: {'not a regular file' if file.exists() else 'no such file'}")
-        if file.stat().st_size > MAX_INPUT_BYTES:
-            raise UsageError(f"{option} {file}: larger than {MAX_INPUT_BYTES} bytes")
-        return json.loads(file.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, ValueError) as error:
-        raise UsageError(f"{option} {file}: not a JSON file: {error}") from None
-    except RecursionError:
-        raise UsageError(f"{option} {file}: nested too deeply to be a calibration") from None
 
 
 @contextmanager
@@ -174,8 +131,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
     if args.bench is not None:
         return _bench_comparison(args, config, _load_bench(args.bench))
     runs = args.runs or DEFAULT_RUNS
-    _out_file(args.json, "--json")
-    out = _out(args)
+    output_file(args.json, "--json")
+    out = output_folder(args)
     with _bar(comparison_size(args.surfaces, args.methods, runs, args.umbmark_floor), "run") as progress:
         comparison = compare(
             args.surfaces,
@@ -204,8 +161,8 @@ def _bench_comparison(
             input(f"Put the robot on the {surface} floor, at the start pose, then press Enter: ")
         return open_bench(config)
 
-    _out_file(args.json, "--json")
-    runs, out = args.runs or BENCH_RUNS, _out(args)
+    output_file(args.json, "--json")
+    runs, out = args.runs or BENCH_RUNS, output_folder(args)
     total = comparison_size(args.surfaces, args.methods, runs)
     where = "the fake bench (loopback, simulated robot, real time)" if config is None else config.source
     print(
@@ -240,7 +197,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.bench is not None and method.spec.calibrated:
         raise UsageError(f"the {method} method needs a calibration: use compare --bench with it")
     bench = None if args.bench is None else _load_bench(args.bench)
-    out = _out(args)
+    out = output_folder(args)
     journal = out / "record.jsonl"  # written line by line: a killed run leaves what it drove
     try:
         if bench is None:
@@ -272,7 +229,7 @@ def cmd_umbmark(args: argparse.Namespace) -> int:
     settings = UmbmarkSettings(
         side=args.side, runs=args.runs, linear_speed=args.speed, correction=args.correction
     )
-    copy, out = _out_file(args.json, "--json"), _out(args)
+    copy, out = output_file(args.json, "--json"), output_folder(args)
     with _bar(4 * args.runs, "square") as progress:
         before = simulate_umbmark(surface, args.seed, settings=settings, progress=progress)
         after = simulate_umbmark(
@@ -289,7 +246,7 @@ def cmd_umbmark(args: argparse.Namespace) -> int:
 
 
 def cmd_paper(args: argparse.Namespace) -> int:
-    out = _out(args)
+    out = output_folder(args)
     results = {
         floor: reproduce(PaperSettings(alpha=args.alpha, floor=floor), args.runs, args.seed)
         for floor in args.floors
@@ -324,7 +281,7 @@ def cmd_bench_check(args: argparse.Namespace) -> int:
 
 
 def cmd_compass_calibrate(args: argparse.Namespace) -> int:
-    target = _out_file(args.out, "--out")
+    target = output_file(args.out, "--out")
     session_cm = (
         fake_bench("cement", 0, compass_lines="M") if args.fake else open_bench(_load_bench(args.bench))
     )
@@ -350,10 +307,10 @@ def cmd_compass_calibrate(args: argparse.Namespace) -> int:
 def cmd_export(args: argparse.Namespace) -> int:
     if args.with_scale and args.umbmark is None:
         raise UsageError("--with-scale goes with --umbmark (a record's estimate has no legs to scale)")
-    target = _out_file(args.out, "--out")
+    target = output_file(args.out, "--out")
     try:
         if args.umbmark is not None:
-            data = _read_json(args.umbmark, "--umbmark")
+            data = read_json(args.umbmark, "--umbmark")
             if not isinstance(data, dict) or "params" not in data:
                 raise UsageError(f"--umbmark {args.umbmark}: no 'params' table: not a UMBmark result")
             key = "scaled_params" if args.with_scale else "params"
@@ -399,7 +356,7 @@ def cmd_sim_calibrate(args: argparse.Namespace) -> int:
     unknown = [name for name in args.surfaces if name not in SEED_FLOORS]
     if unknown:
         raise UsageError(f"surface {unknown[0]!r} has no seed figures to calibrate against")
-    target = _out_file(args.out, "--out")
+    target = output_file(args.out, "--out")
     if args.into_package:
         target = FilePath(str(resources.files("rlsdrive.sim").joinpath("calibration.json")))
     results = [

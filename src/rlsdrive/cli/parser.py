@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import math
-from collections.abc import Callable
 from pathlib import Path as FilePath
 from typing import NoReturn
 
@@ -13,13 +12,12 @@ from rlsdrive.bench.check import CHECK_DURATION
 from rlsdrive.bench.runs import BENCH_RUNS, FAKE_BENCH_SQUARES
 from rlsdrive.calibration import CORRECTIONS, MAX_UMBMARK_RUNS, UMBMARK_SIDES, Correction, UmbmarkSettings
 from rlsdrive.cli import commands as handlers
-from rlsdrive.cli.commands import UsageError
+from rlsdrive.cli import types
+from rlsdrive.cli.edge import UsageError
 from rlsdrive.datatypes import X80PRO
 from rlsdrive.estimation.measurement import SpeedMeasure
-from rlsdrive.paths import Path, PathFileError, get_path
 from rlsdrive.run.config import DELTA_RANGE, LAM_RANGE, MAX_UPDATE_DURATION, ExperimentConfig
-from rlsdrive.run.methods import DEFAULT_METHODS, METHODS, Method, method_spec
-from rlsdrive.sim.models import get_surface, uniform_surface_names
+from rlsdrive.run.methods import DEFAULT_METHODS, METHODS, Method
 from rlsdrive.studies.comparison import DEFAULT_RUNS
 from rlsdrive.studies.floor_calibration import CALIBRATION_RUNS
 from rlsdrive.studies.paper import PAPER_RUNS
@@ -30,124 +28,6 @@ __all__ = ["build_parser"]
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> NoReturn:
         raise UsageError(message)
-
-
-MAX_RUNS = 1_000_000
-"""Runs per cell (or per trial) at most: a million runs of the thesis path is a day on two cores."""
-
-MAX_JOBS = 256
-"""Worker processes at most."""
-
-MAX_SEED = 2**63 - 1
-"""Seeds are whole numbers in [0, 2^63 - 1] (numpy's SeedSequence takes any, the records keep them)."""
-
-
-def _whole(text: str, low: int, high: int) -> int:
-    if len(text) > 30:
-        raise argparse.ArgumentTypeError(f"expected a whole number in [{low}, {high}], got {text[:20]!r}...")
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < low:
-        raise argparse.ArgumentTypeError(f"must be at least {low}, got {value}")
-    if value > high:
-        raise argparse.ArgumentTypeError(f"must be at most {high}, got {value}")
-    return value
-
-
-def _count(high: int) -> Callable[[str], int]:
-    """A whole number in [1, high]."""
-
-    def parse(text: str) -> int:
-        return _whole(text, 1, high)
-
-    return parse
-
-
-def _seed(text: str) -> int:
-    return _whole(text, 0, MAX_SEED)
-
-
-def _number(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"must be a finite number, got {text}")
-    return value
-
-
-def _within(low: float, high: float, unit: str = "", low_open: bool = False) -> Callable[[str], float]:
-    """A finite number in [low, high] ((low, high] with `low_open`)."""
-    interval = f"{'(' if low_open else '['}{low:g}, {high:g}]{' ' + unit if unit else ''}"
-
-    def parse(text: str) -> float:
-        value = _number(text)
-        if not (low < value <= high if low_open else low <= value <= high):
-            raise argparse.ArgumentTypeError(f"must be in {interval}, got {text}")
-        return value
-
-    return parse
-
-
-def _decay(text: str) -> float:
-    if text.strip().lower() in ("inf", "infinity"):
-        return math.inf
-    return _within(0.0, 1e6, low_open=True)(text)
-
-
-_runs = _count(MAX_RUNS)
-_jobs = _count(MAX_JOBS)
-
-
-def _names(text: str, what: str) -> list[str]:
-    names = [s.strip() for s in text.split(",") if s.strip()]
-    if not names:
-        raise argparse.ArgumentTypeError(f"give at least one {what}")
-    return names
-
-
-def _surfaces(text: str) -> list[str]:
-    names = _names(text, "surface")
-    try:
-        for name in names:
-            get_surface(name)
-    except ValueError as error:
-        raise argparse.ArgumentTypeError(str(error)) from None
-    return names
-
-
-def _uniform_surfaces(text: str) -> list[str]:
-    names = _surfaces(text)
-    banded = [name for name in names if name not in uniform_surface_names()]
-    if banded:
-        raise argparse.ArgumentTypeError(
-            f"{banded[0]!r} is not a uniform surface; choose from {', '.join(uniform_surface_names())}"
-        )
-    return names
-
-
-def _one_surface(text: str) -> str:
-    names = _surfaces(text)
-    if len(names) != 1:
-        raise argparse.ArgumentTypeError(f"give one floor, got {len(names)}")
-    return names[0]
-
-
-def _methods(text: str) -> list[Method]:
-    try:
-        return [method_spec(name).method for name in _names(text, "method")]
-    except ValueError as error:
-        raise argparse.ArgumentTypeError(str(error)) from None
-
-
-def _path(text: str) -> Path:
-    try:
-        return get_path(text)
-    except PathFileError as error:
-        raise argparse.ArgumentTypeError(str(error)) from None
 
 
 def _listed(items: tuple[str, ...] | tuple[Method, ...]) -> str:
@@ -162,14 +42,14 @@ def _add_config_arguments(parser: argparse.ArgumentParser) -> None:
     group = parser.add_argument_group("estimator (defaults: the seed's table 4.1)")
     group.add_argument(
         "--lam",
-        type=_within(*LAM_RANGE),
+        type=types.within(*LAM_RANGE),
         default=defaults.lam,
         help=f"RLS forgetting factor lambda, in [{LAM_RANGE[0]:g}, {LAM_RANGE[1]:g}] "
         f"(default: {defaults.lam})",
     )
     group.add_argument(
         "--delta",
-        type=_within(*DELTA_RANGE),
+        type=types.within(*DELTA_RANGE),
         default=defaults.delta,
         help=f"RLS regularisation, P(0) = I / delta, in [{DELTA_RANGE[0]:g}, {DELTA_RANGE[1]:g}] "
         f"(default: {defaults.delta})",
@@ -182,7 +62,7 @@ def _add_config_arguments(parser: argparse.ArgumentParser) -> None:
     )
     group.add_argument(
         "--min-update-duration",
-        type=_within(0.0, MAX_UPDATE_DURATION, "s"),
+        type=types.within(0.0, MAX_UPDATE_DURATION, "s"),
         default=defaults.min_update_duration,
         help="segments shorter than this (s) do not update the estimator; "
         f"0 updates after every segment as the seed did (default: {defaults.min_update_duration})",
@@ -197,13 +77,13 @@ def _add_config_arguments(parser: argparse.ArgumentParser) -> None:
 def _add_floors_and_methods(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--surfaces",
-        type=_surfaces,
+        type=types.surfaces,
         default=list(SEED_FLOORS),
         help=f"comma-separated floors (default: {_listed(SEED_FLOORS)})",
     )
     parser.add_argument(
         "--methods",
-        type=_methods,
+        type=types.methods,
         default=list(DEFAULT_METHODS),
         help=f"comma-separated methods (default: {_listed(DEFAULT_METHODS)}). {_METHODS_HELP}",
     )
@@ -228,21 +108,23 @@ def _add_umbmark_square_arguments(parser: argparse.ArgumentParser, fake: bool = 
     group = parser.add_argument_group("UMBmark squares on a bench")
     group.add_argument(
         "--umbmark-side",
-        type=_within(*UMBMARK_SIDES, "m"),
+        type=types.within(*UMBMARK_SIDES, "m"),
         default=side,
         help=f"square side in m (default: {side:g})",
     )
     group.add_argument(
         "--umbmark-runs",
-        type=_count(MAX_UMBMARK_RUNS),
+        type=types.count(MAX_UMBMARK_RUNS),
         default=runs,
         help=f"squares per direction (default: {runs})",
     )
 
 
 def _add_seed_and_path(parser: argparse.ArgumentParser, seed_help: str) -> None:
-    parser.add_argument("--seed", type=_seed, default=0, help=seed_help)
-    parser.add_argument("--path", type=_path, default=None, help="built-in path name or .csv/.toml file")
+    parser.add_argument("--seed", type=types.seed, default=0, help=seed_help)
+    parser.add_argument(
+        "--path", type=types.path_spec, default=None, help="built-in path name or .csv/.toml file"
+    )
 
 
 def _add_bench_file(parser: argparse.ArgumentParser) -> None:
@@ -260,7 +142,7 @@ def _compare_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     _add_floors_and_methods(compare)
     compare.add_argument(
         "--runs",
-        type=_runs,
+        type=types.runs,
         default=None,
         help=f"seeded runs per method and floor (default: {DEFAULT_RUNS}; {BENCH_RUNS} on a bench)",
     )
@@ -268,7 +150,7 @@ def _compare_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     _add_umbmark_square_arguments(compare)
     _add_seed_and_path(compare, "seed of run 0; run k uses seed+k (default: 0)")
     _add_comparison_outputs(compare)
-    compare.add_argument("--jobs", type=_jobs, default=None, help="worker processes (default: all CPUs)")
+    compare.add_argument("--jobs", type=types.jobs, default=None, help="worker processes (default: all CPUs)")
     compare.add_argument(
         "--umbmark-correction",
         choices=[str(c) for c in CORRECTIONS],
@@ -277,7 +159,7 @@ def _compare_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     )
     compare.add_argument(
         "--umbmark-floor",
-        type=_one_surface,
+        type=types.one_surface,
         default=None,
         help="calibrate once, on this floor, and drive every floor with that calibration "
         "(default: each floor its own)",
@@ -290,11 +172,11 @@ def _run_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     run.set_defaults(handler=handlers.cmd_run)
     run.add_argument(
         "--method",
-        type=_methods,
+        type=types.methods,
         default=[Method.RLS],
         help=f"navigation method (default: rls). {_METHODS_HELP}",
     )
-    run.add_argument("--surface", type=_surfaces, default=["carpet"], help="floor (default: carpet)")
+    run.add_argument("--surface", type=types.surfaces, default=["carpet"], help="floor (default: carpet)")
     _add_seed_and_path(run, "simulator seed (default: 0)")
     _add_outputs(run)
     _add_bench_file(run)
@@ -310,7 +192,7 @@ def _bench_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     _add_floors_and_methods(bench)
     bench.add_argument(
         "--runs",
-        type=_runs,
+        type=types.runs,
         default=BENCH_RUNS,
         help=f"runs per method and floor (default: {BENCH_RUNS})",
     )
@@ -326,7 +208,7 @@ def _bench_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     check_source.add_argument("--fake", dest="check_fake", action="store_true", help="check the fake bench")
     check.add_argument(
         "--duration",
-        type=_within(0.1, 60.0, "s"),
+        type=types.within(0.1, 60.0, "s"),
         default=CHECK_DURATION,
         help=f"seconds per device (default: {CHECK_DURATION:g})",
     )
@@ -353,18 +235,18 @@ def _study_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
     )
     kachour.set_defaults(handler=handlers.cmd_paper)
     kachour.add_argument(
-        "--runs", type=_runs, default=PAPER_RUNS, help=f"runs each way (default: {PAPER_RUNS})"
+        "--runs", type=types.runs, default=PAPER_RUNS, help=f"runs each way (default: {PAPER_RUNS})"
     )
-    kachour.add_argument("--seed", type=_seed, default=0, help="seed of run 0 (default: 0)")
+    kachour.add_argument("--seed", type=types.seed, default=0, help="seed of run 0 (default: 0)")
     kachour.add_argument(
         "--floors",
-        type=_uniform_surfaces,
+        type=types.uniform_surfaces,
         default=list(SEED_FLOORS),
         help=f"floors whose simulated X80 is the true robot (default: {_listed(SEED_FLOORS)})",
     )
     kachour.add_argument(
         "--alpha",
-        type=_decay,
+        type=types.decay,
         default=math.inf,
         help="perturbation decay exp(-k/alpha) (default: inf)",
     )
@@ -372,27 +254,27 @@ def _study_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
 
     umbmark = commands.add_parser("umbmark", help="UMBmark calibration on the simulated robot")
     umbmark.set_defaults(handler=handlers.cmd_umbmark)
-    umbmark.add_argument("--surface", type=_surfaces, default=["carpet"], help="floor (default: carpet)")
+    umbmark.add_argument("--surface", type=types.surfaces, default=["carpet"], help="floor (default: carpet)")
     squares = UmbmarkSettings()
     umbmark.add_argument(
         "--side",
-        type=_within(*UMBMARK_SIDES, "m"),
+        type=types.within(*UMBMARK_SIDES, "m"),
         default=squares.side,
         help=f"square side in m (default: {squares.side:g})",
     )
     umbmark.add_argument(
         "--runs",
-        type=_count(MAX_UMBMARK_RUNS),
+        type=types.count(MAX_UMBMARK_RUNS),
         default=squares.runs,
         help=f"runs per direction (default: {squares.runs})",
     )
     umbmark.add_argument(
         "--speed",
-        type=_within(0.0, X80PRO.max_linear_speed, "m/s", low_open=True),
+        type=types.within(0.0, X80PRO.max_linear_speed, "m/s", low_open=True),
         default=squares.linear_speed,
         help=f"leg speed in m/s (default: {squares.linear_speed:g})",
     )
-    umbmark.add_argument("--seed", type=_seed, default=0, help="simulator seed (default: 0)")
+    umbmark.add_argument("--seed", type=types.seed, default=0, help="simulator seed (default: 0)")
     umbmark.add_argument(
         "--correction",
         choices=[str(c) for c in CORRECTIONS],
@@ -428,7 +310,7 @@ def _tool_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
     paths_commands = paths.add_subparsers(dest="paths_command", required=True, parser_class=_Parser)
     show = paths_commands.add_parser("show", help="waypoints, reference poses and command series of a path")
     show.set_defaults(handler=handlers.cmd_paths_show)
-    show.add_argument("path", type=_path, help="built-in path name (thesis) or .csv/.toml file")
+    show.add_argument("path", type=types.path_spec, help="built-in path name (thesis) or .csv/.toml file")
 
     sim = commands.add_parser("sim", help="the simulated floors")
     sim_commands = sim.add_subparsers(dest="sim_command", required=True, parser_class=_Parser)
@@ -436,14 +318,14 @@ def _tool_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
     listing.set_defaults(handler=handlers.cmd_sim_surfaces)
     calibrate = sim_commands.add_parser("calibrate", help="re-fit the floors to the seed's open-loop errors")
     calibrate.set_defaults(handler=handlers.cmd_sim_calibrate)
-    calibrate.add_argument("--surfaces", type=_surfaces, default=list(SEED_FLOORS))
+    calibrate.add_argument("--surfaces", type=types.surfaces, default=list(SEED_FLOORS))
     calibrate.add_argument(
         "--seeds",
-        type=_runs,
+        type=types.runs,
         default=CALIBRATION_RUNS,
         help=f"runs per trial (default: {CALIBRATION_RUNS})",
     )
-    calibrate.add_argument("--jobs", type=_jobs, default=None)
+    calibrate.add_argument("--jobs", type=types.jobs, default=None)
     target = calibrate.add_mutually_exclusive_group()
     target.add_argument("--out", type=FilePath, default=None, help="write the calibration to this JSON file")
     target.add_argument(

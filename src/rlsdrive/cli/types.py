@@ -1,0 +1,146 @@
+"""The types of the ``rlsdrive`` options: a string in, a checked value out, or a one-line refusal."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from collections.abc import Callable
+
+from rlsdrive.paths import Path, PathFileError, get_path
+from rlsdrive.run.methods import Method, method_spec
+from rlsdrive.sim.models import get_surface, uniform_surface_names
+
+__all__ = [
+    "MAX_JOBS",
+    "MAX_RUNS",
+    "MAX_SEED",
+    "count",
+    "decay",
+    "finite_number",
+    "jobs",
+    "methods",
+    "one_surface",
+    "path_spec",
+    "runs",
+    "seed",
+    "surfaces",
+    "uniform_surfaces",
+    "within",
+]
+
+MAX_RUNS = 1_000_000
+"""Runs per cell (or per trial) at most: a million runs of the thesis path is a day on two cores."""
+
+MAX_JOBS = 256
+"""Worker processes at most."""
+
+MAX_SEED = 2**63 - 1
+"""Seeds are whole numbers in [0, 2^63 - 1] (numpy's SeedSequence takes any, the records keep them)."""
+
+
+def _whole(text: str, low: int, high: int) -> int:
+    if len(text) > 30:
+        raise argparse.ArgumentTypeError(f"expected a whole number in [{low}, {high}], got {text[:20]!r}...")
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < low:
+        raise argparse.ArgumentTypeError(f"must be at least {low}, got {value}")
+    if value > high:
+        raise argparse.ArgumentTypeError(f"must be at most {high}, got {value}")
+    return value
+
+
+def count(high: int) -> Callable[[str], int]:
+    """A whole number in [1, high]."""
+
+    def parse(text: str) -> int:
+        return _whole(text, 1, high)
+
+    return parse
+
+
+def seed(text: str) -> int:
+    return _whole(text, 0, MAX_SEED)
+
+
+def finite_number(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text}")
+    return value
+
+
+def within(low: float, high: float, unit: str = "", low_open: bool = False) -> Callable[[str], float]:
+    """A finite number in [low, high] ((low, high] with `low_open`)."""
+    interval = f"{'(' if low_open else '['}{low:g}, {high:g}]{' ' + unit if unit else ''}"
+
+    def parse(text: str) -> float:
+        value = finite_number(text)
+        if not (low < value <= high if low_open else low <= value <= high):
+            raise argparse.ArgumentTypeError(f"must be in {interval}, got {text}")
+        return value
+
+    return parse
+
+
+def decay(text: str) -> float:
+    if text.strip().lower() in ("inf", "infinity"):
+        return math.inf
+    return within(0.0, 1e6, low_open=True)(text)
+
+
+runs = count(MAX_RUNS)
+jobs = count(MAX_JOBS)
+
+
+def _names(text: str, what: str) -> list[str]:
+    names = [s.strip() for s in text.split(",") if s.strip()]
+    if not names:
+        raise argparse.ArgumentTypeError(f"give at least one {what}")
+    return names
+
+
+def surfaces(text: str) -> list[str]:
+    names = _names(text, "surface")
+    try:
+        for name in names:
+            get_surface(name)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
+    return names
+
+
+def uniform_surfaces(text: str) -> list[str]:
+    names = surfaces(text)
+    banded = [name for name in names if name not in uniform_surface_names()]
+    if banded:
+        raise argparse.ArgumentTypeError(
+            f"{banded[0]!r} is not a uniform surface; choose from {', '.join(uniform_surface_names())}"
+        )
+    return names
+
+
+def one_surface(text: str) -> str:
+    names = surfaces(text)
+    if len(names) != 1:
+        raise argparse.ArgumentTypeError(f"give one floor, got {len(names)}")
+    return names[0]
+
+
+def methods(text: str) -> list[Method]:
+    try:
+        return [method_spec(name).method for name in _names(text, "method")]
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
+
+
+def path_spec(text: str) -> Path:
+    try:
+        return get_path(text)
+    except PathFileError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
