@@ -65,6 +65,7 @@ CASES: dict[str, list[list[str]]] = {
         ["--umbmark-side", "1e308"],
         ["--umbmark-floor", "mud"],
         ["--umbmark-floor", "carpet,cement"],
+        ["--bench", "{t}/defaults.toml", "--umbmark-floor", "carpet"],
         ["--umbmark-runs", "0"],
         ["--frobnicate"],
     ],

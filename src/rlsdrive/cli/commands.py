@@ -129,6 +129,10 @@ def _report(comparison: Comparison, args: argparse.Namespace, out: FilePath, rec
 def cmd_compare(args: argparse.Namespace) -> int:
     config = _config(args)
     if args.bench is not None:
+        if args.umbmark_floor is not None:
+            raise UsageError(
+                "--umbmark-floor is for the simulator: on a bench each floor is calibrated where it is"
+            )
         return _bench_comparison(args, config, _load_bench(args.bench))
     runs = args.runs or DEFAULT_RUNS
     output_file(args.json, "--json")
