@@ -55,7 +55,7 @@ def test_the_transfer_check_tells_a_correction_that_holds_from_one_that_does_not
     path_speeds = (0.5, math.pi)
     assert check_transfer("carpet", 0, *path_speeds).transfers
     plywood = check_transfer("plywood", 0, *path_speeds)
-    assert not plywood.transfers and plywood.ratio > 1.5
+    assert not plywood.transfers and plywood.ratio > 1.5 and plywood.speed_dependent
     # Negative control: checked at its own speeds, any correction holds, exactly.
     same = check_transfer("plywood", 0, 0.2, math.pi / 4)
     assert same.ratio == pytest.approx(1.0) and same.transfers

@@ -25,7 +25,7 @@ from rlsdrive.run.record import RunRecord
 from rlsdrive.sim.models import Floor, Surface
 from rlsdrive.studies.floor_calibration import FloorCalibration
 from rlsdrive.studies.paper import PAPER_TABLE_II, PaperResult
-from rlsdrive.studies.umbmark import TRANSFER_RATIO, TransferCheck
+from rlsdrive.studies.umbmark import TransferCheck
 
 __all__ = [
     "comparison_lines",
@@ -122,7 +122,6 @@ def transfer_lines(check: TransferCheck) -> list[str]:
     verdict = "holds" if check.transfers else "does NOT transfer"
     c, r = check.calibration.result, check.renewed.result
     renewed = check.renewed_check.result.e_max_syst
-    speed_slip = not check.transfers and renewed > TRANSFER_RATIO * check.at_calibration.result.e_max_syst
     return [
         f"  at the path's speeds ({fast.linear_speed:g} m/s, {fast.angular_speed:.2f} rad/s) the correction "
         f"{verdict}: it leaves E_max,syst {check.at_navigation.result.e_max_syst:.4f} m there against "
@@ -131,7 +130,7 @@ def transfer_lines(check: TransferCheck) -> list[str]:
         f"scale {r.leg_scale - c.leg_scale:+.5f}) leaves {renewed:.4f} m there"
         + (
             ": the rest is slip that grows with speed, which E_d, E_b and a scale cannot hold"
-            if speed_slip
+            if check.speed_dependent
             else ""
         ),
     ]

@@ -211,6 +211,13 @@ class TransferCheck:
         """Whether the correction holds at the navigation's speeds (`TRANSFER_RATIO`)."""
         return self.ratio <= TRANSFER_RATIO
 
+    @property
+    def speed_dependent(self) -> bool:
+        """It does not transfer, and a correction found at those speeds does no better: what is left is
+        slip that changes with speed, which no constant E_d, E_b and scale hold."""
+        limit = TRANSFER_RATIO * self.at_calibration.result.e_max_syst
+        return not self.transfers and self.renewed_check.result.e_max_syst > limit
+
 
 def check_transfer(
     surface: str | Floor,
