@@ -18,6 +18,7 @@ __all__ = [
     "X80PRO",
     "BodyVelocity",
     "DriveCommand",
+    "EncoderReading",
     "KinematicParams",
     "MotionSample",
     "Point",
@@ -150,6 +151,28 @@ class DriveCommand:
 
     def __post_init__(self) -> None:
         positive("DriveCommand", "duration", self.duration, "s")
+
+
+@dataclass(frozen=True, slots=True)
+class EncoderReading:
+    """How far each wheel has turned, as its encoder counts it: rotation, not ground distance.
+
+    Attributes
+    ----------
+    right, left : float
+        Wheel rotation since the encoders started, in rad (unwrapped, whole counts).
+    time : float
+        When the counts were read, in s (the reader's clock).
+    """
+
+    right: float
+    left: float
+    time: float
+
+    def __post_init__(self) -> None:
+        finite("EncoderReading", "right", self.right, "rad")
+        finite("EncoderReading", "left", self.left, "rad")
+        finite("EncoderReading", "time", self.time, "s")
 
 
 @dataclass(frozen=True, slots=True)

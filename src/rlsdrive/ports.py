@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
-from rlsdrive.datatypes import DriveCommand, KinematicParams, MotionSample, Pose
+from rlsdrive.datatypes import DriveCommand, EncoderReading, KinematicParams, MotionSample, Pose
 from rlsdrive.paths import SegmentKind, SpeedCommand
 
 __all__ = [
@@ -22,6 +22,7 @@ __all__ = [
     "PoseLike",
     "PoseSensor",
     "TruthSource",
+    "WheelOdometry",
 ]
 
 
@@ -87,6 +88,15 @@ class PoseSensor(Protocol):
 
     def read_pose(self) -> PoseLike:
         """The latest measured pose, in the world frame."""
+        ...
+
+
+@runtime_checkable
+class WheelOdometry(Protocol):
+    """Wheel encoders, where the robot has them (optional: robots without keep working)."""
+
+    def read_encoders(self) -> EncoderReading:
+        """Each wheel's rotation so far, in rad, as its encoder counts it (slip is invisible to it)."""
         ...
 
 

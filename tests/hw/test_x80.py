@@ -138,3 +138,25 @@ def test_in_position_mode_a_dead_host_leaves_the_robot_stopped() -> None:
             base.close()
     assert abs(travelled["position"]) < 1.0  # stopped at the last target, 0.25 s after the last command
     assert travelled["velocity"] > 500  # 5 rad/s = 600 counts/s: driving on
+
+
+def test_encoders_read_the_wheels_rotation_in_their_own_directions() -> None:
+    from rlsdrive.ports import WheelOdometry
+
+    with FakeX80() as fake, _base(fake) as base:
+        assert isinstance(base, WheelOdometry)
+        before = base.read_encoders()
+        base.drive(DriveCommand(WheelSpeeds(300.0 * COUNT, 200.0 * COUNT), 1.0))
+        time.sleep(0.2)  # the last motor-sensor packets
+        after = base.read_encoders()
+        # Forward on both wheels, whatever the mirrored mounting (right inverted by default).
+        assert (after.right - before.right) / COUNT == pytest.approx(300, abs=3)
+        assert (after.left - before.left) / COUNT == pytest.approx(200, abs=3)
+        assert after.time > before.time
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "step"), [(32760, 5, 13), (5, 32760, -13), (100, 90, -10), (0, 16383, 16383)]
+)
+def test_encoder_steps_cross_the_wrap_the_short_way(old: int, new: int, step: int) -> None:
+    assert x80.encoder_delta(old, new) == step

@@ -106,3 +106,28 @@ def test_rigid_tyres_do_not_slip() -> None:
     rho_r, rho_l = robot.plant.loaded_radii
     expected = (rho_r + rho_l) / 2 * 5.0 * 2 / robot.plant.effective_wheelbase * 0.5
     assert robot.true_pose().theta == pytest.approx(expected, rel=5e-3)
+
+
+def test_encoders_count_wheel_rotation_whatever_the_floor_does() -> None:
+    from rlsdrive.datatypes import DriveCommand, WheelSpeeds
+    from rlsdrive.ports import WheelOdometry
+
+    turned, travelled = {}, {}
+    for floor in ("carpet", "ice"):
+        robot = SimulatedRobot(floor, 0, ideal=True)
+        assert isinstance(robot, WheelOdometry)
+        start = robot.read_encoders()
+        robot.drive(DriveCommand(WheelSpeeds(5.0, 5.0), 2.0))
+        end = robot.read_encoders()
+        quantum = 2 * math.pi / robot.physics.encoder_counts
+        counts = (end.right - start.right) / quantum
+        assert counts == pytest.approx(round(counts), abs=1e-9)  # whole counts
+        assert end.time > start.time
+        turned[floor] = (end.right - start.right, end.left - start.left)
+        travelled[floor] = robot.true_pose().x
+    # Ten radians commanded (5 rad/s for 2 s; the motor's lag loses at the start what it gives at the stop).
+    assert turned["carpet"][0] == pytest.approx(10.0, abs=0.1)
+    # The encoders see the same on both floors (slip is invisible to them), the ground does not.
+    assert turned["ice"] == pytest.approx(turned["carpet"], abs=2 * quantum)
+    seen = max(abs(a - b) for a, b in zip(turned["ice"], turned["carpet"], strict=True)) * 0.0855
+    assert abs(travelled["ice"] - travelled["carpet"]) > 0.005 > 3 * seen

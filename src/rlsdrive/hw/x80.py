@@ -37,7 +37,7 @@ from dataclasses import dataclass
 from types import TracebackType
 
 from rlsdrive import checks
-from rlsdrive.datatypes import DriveCommand
+from rlsdrive.datatypes import DriveCommand, EncoderReading
 from rlsdrive.dither import CountDither
 from rlsdrive.hw import x80_protocol as x80
 
@@ -169,6 +169,8 @@ class X80DriveBase:
         self._parser = x80.FrameParser()
         self._remote = (self.settings.host, self.settings.port)
         self.last_sensors: x80.MotorSensors | None = None
+        self._counted = (0, 0)  # (left, right) encoder counts since the first packet, unwrapped
+        self._counted_at = 0.0
         self.last_heard = -math.inf
         self.send_errors = 0
         self.packets = 0
@@ -214,10 +216,31 @@ class X80DriveBase:
                 for frame in self._parser.feed(datagram):
                     if frame.did == x80.DID_MOTOR_SENSORS:
                         self.packets += 1
-                        self.last_sensors = x80.decode_motor_sensors(frame.data)
+                        sensors = x80.decode_motor_sensors(frame.data)
+                        if self.last_sensors is not None:
+                            old, new = self.last_sensors.positions, sensors.positions
+                            self._counted = (
+                                self._counted[0] + x80.encoder_delta(old[0], new[0]),
+                                self._counted[1] + x80.encoder_delta(old[1], new[1]),
+                            )
+                        self.last_sensors, self._counted_at = sensors, self.last_heard
                         self._send(x80.ACK)
                     elif frame.did == x80.DID_SYSTEM and frame.data[:1] in (b"\x01", b"\x02", b"\x03"):
                         self._send(x80.ACK)
+
+    def read_encoders(self) -> EncoderReading:
+        """The wheels' rotation since the first motor-sensor packet, in rad (the `WheelOdometry` port).
+
+        Counted from the packets' 15-bit positions across their wrap, signed as the wheels' own
+        directions (`invert_left`, `invert_right`); timed at the packet's reception.
+        """
+        self.poll()
+        if self.last_sensors is None:
+            raise LinkLostError("no encoder positions yet: open() the drive base first")
+        per_count = 2.0 * math.pi / self.settings.counts_per_rev
+        left = (-1.0 if self.settings.invert_left else 1.0) * self._counted[0] * per_count
+        right = (-1.0 if self.settings.invert_right else 1.0) * self._counted[1] * per_count
+        return EncoderReading(right, left, self._counted_at)
 
     @property
     def rejected_bytes(self) -> int:

@@ -76,6 +76,8 @@ class Plant:
         self._quantum = 2.0 * math.pi / physics.encoder_counts  # rad/s per count/s
         self._x, self._y, self._theta = start.x, start.y, start.theta
         self._w_right = 0.0
+        self._turned_right = 0.0
+        self._turned_left = 0.0
         self._w_left = 0.0
         self._yaw_rate = 0.0
         self.time = 0.0
@@ -142,6 +144,11 @@ class Plant:
     def pose(self) -> Pose:
         """The true pose now."""
         return Pose(self._x, self._y, self._theta)
+
+    @property
+    def wheel_rotation(self) -> tuple[float, float]:
+        """(right, left) rotation of the wheels since the start, in rad (not the ground's distance)."""
+        return self._turned_right, self._turned_left
 
     @property
     def wheel_speeds(self) -> WheelSpeeds:
@@ -260,6 +267,9 @@ class Plant:
         w_r1 = self._motor(w_r0, command_right, dt)
         w_l1 = self._motor(w_l0, command_left, dt)
         self._w_right, self._w_left = w_r1, w_l1
+        # Wheel rotation (what an encoder counts), whatever the ground does.
+        self._turned_right += 0.5 * (w_r0 + w_r1) * dt
+        self._turned_left += 0.5 * (w_l0 + w_l1) * dt
         # Mean rim speeds over the step and rim accelerations.
         u_r = 0.5 * rho_r * (w_r0 + w_r1)
         u_l = 0.5 * rho_l * (w_l0 + w_l1)

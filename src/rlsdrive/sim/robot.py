@@ -7,7 +7,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from rlsdrive.datatypes import DriveCommand, KinematicParams, Pose, WheelSpeeds
+from rlsdrive.datatypes import DriveCommand, EncoderReading, KinematicParams, Pose, WheelSpeeds
 from rlsdrive.dither import CountDither
 from rlsdrive.sim.floor import FloorField
 from rlsdrive.sim.models import (
@@ -37,7 +37,7 @@ def _rigid(floor: Floor) -> Floor:
 class SimulatedRobot:
     """An X80Pro on a simulated floor, with a positioning system and a compass.
 
-    Implements `rlsdrive.ports.DriveBase`, `PoseSensor` and `TruthSource`.
+    Implements `rlsdrive.ports.DriveBase`, `PoseSensor`, `WheelOdometry` and `TruthSource`.
     The same seed gives the same run, bit for bit.
 
     Parameters
@@ -146,6 +146,14 @@ class SimulatedRobot:
     def true_pose(self) -> Pose:
         """True pose now."""
         return self.plant.pose
+
+    def read_encoders(self) -> EncoderReading:
+        """The wheels' rotation in whole encoder counts (`RobotPhysics.encoder_counts` a turn), in rad."""
+        quantum = 2.0 * math.pi / self.physics.encoder_counts
+        right, left = self.plant.wheel_rotation
+        return EncoderReading(
+            math.floor(right / quantum) * quantum, math.floor(left / quantum) * quantum, self.plant.time
+        )
 
     def true_params(self) -> KinematicParams:
         """The floor's true effective parameters under the robot now (`Plant.effective_params`)."""
