@@ -241,3 +241,15 @@ def test_ros2_export_needs_an_estimate(tmp_path: FilePath, capsys: pytest.Captur
     assert main(["export", "ros2-control", "--record", str(tmp_path / "record.jsonl")]) == 2
     assert "has no RLS estimate" in capsys.readouterr().err
     assert main(["export", "ros2-control", "--umbmark", str(tmp_path / "absent.json")]) == 2
+
+
+def test_runs_with_white_sensors_say_so_in_their_records(tmp_path: FilePath) -> None:
+    from rlsdrive.run.record import RunRecord
+
+    argv = ["compare", "--methods", "feedback", "--surfaces", "cement", "--runs", "2", "--sensors", "white"]
+    assert main([*argv, "--out", str(tmp_path / "c")]) == 0
+    record = RunRecord.load(next((tmp_path / "c" / "records").glob("*.jsonl")))
+    assert record.header.metadata["sensors"]["position_noise"] == 0.02
+    assert record.header.metadata["sensors"]["position_bias"] == 0.0
+    assert main(["run", "--sensors", "white", "--out", str(tmp_path / "r")]) == 0
+    assert RunRecord.load(tmp_path / "r" / "record.jsonl").header.metadata["sensors"]["heading_bias"] == 0.0

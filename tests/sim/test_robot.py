@@ -131,3 +131,27 @@ def test_encoders_count_wheel_rotation_whatever_the_floor_does() -> None:
     assert turned["ice"] == pytest.approx(turned["carpet"], abs=2 * quantum)
     seen = max(abs(a - b) for a, b in zip(turned["ice"], turned["carpet"], strict=True)) * 0.0855
     assert abs(travelled["ice"] - travelled["carpet"]) > 0.005 > 3 * seen
+
+
+def test_white_sensors_read_independent_errors_of_2_cm_and_2_deg() -> None:
+    from rlsdrive.sim.models import SENSOR_MODELS
+
+    robot = SimulatedRobot("cement", 4, sensors=SENSOR_MODELS["white"])
+    truth = robot.true_pose()
+    readings = []
+    for _ in range(400):
+        robot.plant.wait(0.25)  # several position periods apart: independent samples
+        readings.append(robot.read_pose())
+    xs = np.array([r.x - truth.x for r in readings])
+    headings = np.array([r.theta - truth.theta for r in readings])
+    assert np.std(xs) == pytest.approx(0.02, rel=0.15)
+    assert abs(np.mean(xs)) < 0.004  # no bias: the mean of 400 is within 2 of its standard errors
+    assert np.degrees(np.std(headings)) == pytest.approx(2.0, rel=0.15)
+    assert abs(np.corrcoef(xs[:-1], xs[1:])[0, 1]) < 0.15  # white
+    # The thesis model, by contrast, is mostly a smooth bias: the same spot reads nearly the same.
+    thesis = SimulatedRobot("cement", 4)
+    again = []
+    for _ in range(100):
+        thesis.plant.wait(0.25)
+        again.append(thesis.read_pose().x)
+    assert np.std(again) < 0.006

@@ -25,6 +25,7 @@ from rlsdrive.bench.runs import BENCH_RUNS, BenchHaltedError, bench_compare, ben
 from rlsdrive.bench.session import BenchSession, fake_bench, fake_config, open_bench
 from rlsdrive.calibration import UmbmarkSettings
 from rlsdrive.cli.edge import UsageError, output_file, output_folder, read_json
+from rlsdrive.cli.types import DEFAULT_SENSORS
 from rlsdrive.datatypes import X80PRO, KinematicParams
 from rlsdrive.estimation.measurement import SpeedMeasure
 from rlsdrive.fakes.bench import FakeBench
@@ -38,7 +39,7 @@ from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.record import RecordFormatError, RunRecord
 from rlsdrive.run.runner import SegmentTooLongError, SensorError
 from rlsdrive.run.simulate import simulate
-from rlsdrive.sim.models import get_surface, surfaces
+from rlsdrive.sim.models import SENSOR_MODELS, get_surface, surfaces
 from rlsdrive.studies.comparison import DEFAULT_RUNS, compare, comparison_size, umbmark_calibration
 from rlsdrive.studies.floor_calibration import calibrate_floor, write_calibration
 from rlsdrive.studies.paper import PaperSettings, reproduce
@@ -129,10 +130,8 @@ def _report(comparison: Comparison, args: argparse.Namespace, out: FilePath, rec
 def cmd_compare(args: argparse.Namespace) -> int:
     config = _config(args)
     if args.bench is not None:
-        if args.umbmark_floor is not None:
-            raise UsageError(
-                "--umbmark-floor is for the simulator: on a bench each floor is calibrated where it is"
-            )
+        if args.umbmark_floor is not None or args.sensors != DEFAULT_SENSORS:
+            raise UsageError("--umbmark-floor and --sensors are for the simulator; a bench has its own")
         return _bench_comparison(args, config, _load_bench(args.bench))
     runs = args.runs or DEFAULT_RUNS
     output_file(args.json, "--json")
@@ -149,6 +148,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
             progress=progress,
             umbmark_correction=args.umbmark_correction,
             umbmark_floor=args.umbmark_floor,
+            sensors=SENSOR_MODELS[args.sensors],
         )
     return _report(comparison, args, out, records=not args.no_records)
 
@@ -200,6 +200,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     method, surface, experiment = args.method[0], args.surface[0], _config(args)
     if args.bench is not None and method.spec.calibrated:
         raise UsageError(f"the {method} method needs a calibration: use compare --bench with it")
+    if args.bench is not None and args.sensors != DEFAULT_SENSORS:
+        raise UsageError("--sensors is for the simulator; a bench has its own")
     bench = None if args.bench is None else _load_bench(args.bench)
     out = output_folder(args)
     journal = out / "record.jsonl"  # written line by line: a killed run leaves what it drove
@@ -209,7 +211,14 @@ def cmd_run(args: argparse.Namespace) -> int:
             calibration = umbmark_calibration(floor, args.seed) if method.spec.calibrated else None
             params = method.spec.start.params(calibration)
             record, robot = simulate(
-                method, floor, args.seed, args.path, config=experiment, params=params, journal=journal
+                method,
+                floor,
+                args.seed,
+                args.path,
+                config=experiment,
+                params=params,
+                robot_options={"sensors": SENSOR_MODELS[args.sensors]},
+                journal=journal,
             )
             trajectory: tuple[list[float], list[float]] | None = robot.trajectory[1:3]
             where = f"{surface}, seed {args.seed}"

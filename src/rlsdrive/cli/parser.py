@@ -18,6 +18,7 @@ from rlsdrive.datatypes import X80PRO
 from rlsdrive.estimation.measurement import SpeedMeasure
 from rlsdrive.run.config import DELTA_RANGE, LAM_RANGE, MAX_UPDATE_DURATION, ExperimentConfig
 from rlsdrive.run.methods import DEFAULT_METHODS, METHODS, Method
+from rlsdrive.sim.models import SENSOR_MODELS
 from rlsdrive.studies.comparison import DEFAULT_RUNS
 from rlsdrive.studies.floor_calibration import CALIBRATION_RUNS
 from rlsdrive.studies.paper import PAPER_RUNS
@@ -127,6 +128,16 @@ def _add_seed_and_path(parser: argparse.ArgumentParser, seed_help: str) -> None:
     )
 
 
+def _add_sensors(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--sensors",
+        choices=list(SENSOR_MODELS),
+        default=types.DEFAULT_SENSORS,
+        help="the simulated positioning system and compass: thesis (smooth biases, docs/simulation.md) or "
+        "white (independent readings, 2 cm and 2 deg standard deviation) (default: thesis)",
+    )
+
+
 def _add_bench_file(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--bench",
@@ -147,6 +158,7 @@ def _compare_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
         help=f"seeded runs per method and floor (default: {DEFAULT_RUNS}; {BENCH_RUNS} on a bench)",
     )
     _add_bench_file(compare)
+    _add_sensors(compare)
     _add_umbmark_square_arguments(compare)
     _add_seed_and_path(compare, "seed of run 0; run k uses seed+k (default: 0)")
     _add_comparison_outputs(compare)
@@ -180,6 +192,7 @@ def _run_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     _add_seed_and_path(run, "simulator seed (default: 0)")
     _add_outputs(run)
     _add_bench_file(run)
+    _add_sensors(run)
     _add_config_arguments(run)
 
 

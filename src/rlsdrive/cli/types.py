@@ -11,6 +11,7 @@ from rlsdrive.run.methods import Method, method_spec
 from rlsdrive.sim.models import get_surface, uniform_surface_names
 
 __all__ = [
+    "DEFAULT_SENSORS",
     "MAX_JOBS",
     "MAX_RUNS",
     "MAX_SEED",
@@ -33,6 +34,9 @@ MAX_RUNS = 1_000_000
 
 MAX_JOBS = 256
 """Worker processes at most."""
+
+DEFAULT_SENSORS = "thesis"
+"""The simulated sensors unless told otherwise: the thesis's (`rlsdrive.sim.models.SENSOR_MODELS`)."""
 
 MAX_SEED = 2**63 - 1
 """Seeds are whole numbers in [0, 2^63 - 1] (numpy's SeedSequence takes any, the records keep them)."""

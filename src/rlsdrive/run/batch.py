@@ -26,7 +26,7 @@ from rlsdrive.run.methods import Method
 from rlsdrive.run.record import RunRecord
 from rlsdrive.run.runner import SegmentTooLongError
 from rlsdrive.run.simulate import simulate
-from rlsdrive.sim.models import Floor
+from rlsdrive.sim.models import SENSORS, Floor, SensorModel
 
 __all__ = ["RunFailure", "RunSpec", "default_jobs", "parallel_map", "run_batch", "run_one"]
 
@@ -44,6 +44,7 @@ class RunSpec:
     path: Path
     config: ExperimentConfig
     params: KinematicParams | None = None
+    sensors: SensorModel = SENSORS
 
 
 @dataclass(frozen=True, slots=True)
@@ -59,7 +60,13 @@ def run_one(spec: RunSpec) -> RunRecord | RunFailure:
     """Do one run (in whichever process); a diverged run comes back as a `RunFailure`."""
     try:
         record, _ = simulate(
-            spec.method, spec.floor, spec.seed, spec.path, config=spec.config, params=spec.params
+            spec.method,
+            spec.floor,
+            spec.seed,
+            spec.path,
+            config=spec.config,
+            params=spec.params,
+            robot_options={"sensors": spec.sensors},
         )
     except (SegmentTooLongError, SingularKinematicsError) as error:
         return RunFailure(spec.method, spec.seed, f"{type(error).__name__}: {error}")

@@ -17,7 +17,7 @@ from rlsdrive.paths import Path, thesis_path
 from rlsdrive.run.batch import RunSpec, parallel_map, run_batch
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import DEFAULT_METHODS, Method, method_spec
-from rlsdrive.sim.models import Floor, get_surface
+from rlsdrive.sim.models import SENSORS, Floor, SensorModel, get_surface
 from rlsdrive.studies.umbmark import simulate_umbmark
 
 __all__ = [
@@ -72,6 +72,7 @@ def compare(
     progress: Callable[[], None] | None = None,
     umbmark_correction: Correction | str = Correction.EXACT,
     umbmark_floor: str | None = None,
+    sensors: SensorModel = SENSORS,
 ) -> Comparison:
     """Run every method on every floor `runs` times and summarise.
 
@@ -89,8 +90,9 @@ def compare(
     calibrated once, on that floor, and drives every floor with that
     correction: the static calibration gone stale. `umbmark_correction`
     chooses how the squares are solved (see `UmbmarkSettings.correction`).
-    `progress` is called once per calibration and once per run
-    (`comparison_size` times).
+    `sensors` is the simulated positioning system and compass of the runs
+    (`SENSOR_MODELS`; the calibrations keep the thesis's). `progress` is called
+    once per calibration and once per run (`comparison_size` times).
     """
     if runs < 1:
         raise ValueError(f"runs must be >= 1, got {runs}")
@@ -110,7 +112,9 @@ def compare(
         tasks = [(get_surface(name), seed, correction) for name in where]
         umbmark = dict(zip(where, parallel_map(_calibrate, tasks, jobs, progress), strict=True))
     specs = [
-        RunSpec(m, floors[s], seed + k, path, config, m.spec.start.params(umbmark.get(calibrated_on[s])))
+        RunSpec(
+            m, floors[s], seed + k, path, config, m.spec.start.params(umbmark.get(calibrated_on[s])), sensors
+        )
         for s in surfaces
         for m in chosen
         for k in range(runs)
