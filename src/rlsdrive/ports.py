@@ -18,6 +18,7 @@ __all__ = [
     "Controller",
     "DriveBase",
     "Estimator",
+    "Localizer",
     "PlannedSegment",
     "PoseLike",
     "PoseSensor",
@@ -88,6 +89,15 @@ class PoseSensor(Protocol):
 
     def read_pose(self) -> PoseLike:
         """The latest measured pose, in the world frame."""
+        ...
+
+
+@runtime_checkable
+class Localizer(Protocol):
+    """Where the robot is, at a stop, from its sensors (one reading, a rest window averaged ...)."""
+
+    def locate(self) -> Pose:
+        """The robot's pose now, the robot standing still."""
         ...
 
 

@@ -31,6 +31,7 @@ from rlsdrive.estimation.measurement import SpeedMeasure
 from rlsdrive.fakes.bench import FakeBench
 from rlsdrive.hw.serial_sensors import StaleSensorError
 from rlsdrive.hw.x80 import HaltedError, LinkLostError
+from rlsdrive.localization import Localization
 from rlsdrive.paths import thesis_path
 from rlsdrive.report import console
 from rlsdrive.report.export import write_comparison, write_json, write_paper, write_run, write_umbmark
@@ -86,6 +87,8 @@ def _config(args: argparse.Namespace) -> ExperimentConfig:
             speed_measure=SpeedMeasure(args.speed_measure),
             min_update_duration=args.min_update_duration,
             guard_kinematics=not args.no_guard,
+            localization=Localization(args.localization),
+            rest_window=args.rest_window,
         )
     except ValueError as error:
         raise UsageError(str(error)) from None

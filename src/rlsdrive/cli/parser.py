@@ -16,7 +16,8 @@ from rlsdrive.cli import types
 from rlsdrive.cli.edge import UsageError
 from rlsdrive.datatypes import X80PRO
 from rlsdrive.estimation.measurement import SpeedMeasure
-from rlsdrive.run.config import DELTA_RANGE, LAM_RANGE, MAX_UPDATE_DURATION, ExperimentConfig
+from rlsdrive.localization import Localization
+from rlsdrive.run.config import DELTA_RANGE, LAM_RANGE, MAX_REST_WINDOW, MAX_UPDATE_DURATION, ExperimentConfig
 from rlsdrive.run.methods import DEFAULT_METHODS, METHODS, Method
 from rlsdrive.sim.models import SENSOR_MODELS
 from rlsdrive.studies.comparison import DEFAULT_RUNS
@@ -67,6 +68,19 @@ def _add_config_arguments(parser: argparse.ArgumentParser) -> None:
         default=defaults.min_update_duration,
         help="segments shorter than this (s) do not update the estimator; "
         f"0 updates after every segment as the seed did (default: {defaults.min_update_duration})",
+    )
+    group.add_argument(
+        "--localization",
+        choices=[str(k) for k in Localization],
+        default=str(defaults.localization),
+        help="at every stop: one reading (raw, the seed's way) or the readings of a rest window averaged "
+        "(rest-average) (default: raw)",
+    )
+    group.add_argument(
+        "--rest-window",
+        type=types.within(0.0, MAX_REST_WINDOW, "s", low_open=True),
+        default=defaults.rest_window,
+        help=f"rest-average's window in s (default: {defaults.rest_window:g})",
     )
     group.add_argument(
         "--no-guard",

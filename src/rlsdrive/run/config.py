@@ -7,9 +7,10 @@ from typing import Any
 
 from rlsdrive import checks
 from rlsdrive.estimation.measurement import SpeedMeasure
+from rlsdrive.localization import Localization
 from rlsdrive.paths import THESIS_ANGULAR_SPEED, THESIS_LINEAR_SPEED
 
-__all__ = ["DELTA_RANGE", "LAM_RANGE", "MAX_UPDATE_DURATION", "ExperimentConfig"]
+__all__ = ["DELTA_RANGE", "LAM_RANGE", "MAX_REST_WINDOW", "MAX_UPDATE_DURATION", "ExperimentConfig"]
 
 LAM_RANGE = (0.5, 1.0)
 """The forgetting factors that make sense for a kinematic RLS: below 0.5 an estimate remembers
@@ -17,6 +18,9 @@ less than two samples."""
 
 DELTA_RANGE = (1e-6, 1e6)
 """The regularisations that make sense: P(0) = I / delta from 1e6 (no prior) to 1e-6 (a fixed prior)."""
+
+MAX_REST_WINDOW = 10.0
+"""s: the longest rest window of ``rest-average``."""
 
 MAX_UPDATE_DURATION = 10.0
 """s: a duration gate longer than any segment of a path would switch the estimator off."""
@@ -50,6 +54,12 @@ class ExperimentConfig:
         A planned segment longer than this (s) stops the run with
         `SegmentTooLongError`: it means the estimates have diverged, so the
         inverse kinematics asks for wheel speeds far beyond the limit.
+    localization : Localization
+        How the robot is localized at each stop: ``raw`` (one reading, the
+        seed's way) or ``rest-average`` (the readings of `rest_window` s
+        averaged).
+    rest_window : float
+        The rest window of ``rest-average``, in s.
     guard_kinematics : bool
         Plan with the last plausible parameters (flagged ``fallback`` in the
         record) when the estimate leaves `PLAUSIBLE_PARAMS` or nears a singular
@@ -66,6 +76,8 @@ class ExperimentConfig:
     min_rotation: float = 0.0
     max_segment_duration: float = 30.0
     guard_kinematics: bool = True
+    localization: Localization = Localization.RAW
+    rest_window: float = 1.0
 
     def __post_init__(self) -> None:
         checks.positive("ExperimentConfig", "linear_speed", self.linear_speed, "m/s")
@@ -77,12 +89,17 @@ class ExperimentConfig:
             "ExperimentConfig", "min_update_duration", self.min_update_duration, 0.0, MAX_UPDATE_DURATION, "s"
         )
         checks.non_negative("ExperimentConfig", "min_rotation", self.min_rotation, "rad")
+        checks.in_range(
+            "ExperimentConfig", "rest_window", self.rest_window, 0.0, MAX_REST_WINDOW, "s", low_open=True
+        )
         object.__setattr__(self, "speed_measure", SpeedMeasure(self.speed_measure))
+        object.__setattr__(self, "localization", Localization(self.localization))
 
     def to_dict(self) -> dict[str, Any]:
         """Plain JSON-ready dict."""
         data = asdict(self)
         data["speed_measure"] = str(self.speed_measure)
+        data["localization"] = str(self.localization)
         return data
 
     @classmethod

@@ -19,8 +19,18 @@ from typing import Any
 
 from rlsdrive.datatypes import X80PRO, KinematicParams, MotionSample, Pose, RobotGeometry
 from rlsdrive.estimation.measurement import measure_velocity
+from rlsdrive.localization import localizer
 from rlsdrive.paths import Path, thesis_path
-from rlsdrive.ports import Controller, DriveBase, Estimator, PlannedSegment, PoseLike, PoseSensor, TruthSource
+from rlsdrive.ports import (
+    Controller,
+    DriveBase,
+    Estimator,
+    Localizer,
+    PlannedSegment,
+    PoseLike,
+    PoseSensor,
+    TruthSource,
+)
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method, MethodSpec, method_spec
 from rlsdrive.run.record import (
@@ -125,6 +135,7 @@ def run_experiment(
     controller: Controller | None = None,
     truth: TruthSource | None = None,
     clock: Callable[[], float] = time.monotonic,
+    wait: Callable[[float], None] = time.sleep,
     surface: str | None = None,
     seed: int | None = None,
     floor_resistance: FloorResistance | None = None,
@@ -162,8 +173,10 @@ def run_experiment(
         The controller to follow the path with; by default the method's own.
     truth : TruthSource, optional
         Ground truth (simulation): true poses and parameters are recorded beside measured ones.
-    clock : callable
-        Returns the time in s; the simulator passes its simulated clock.
+    clock, wait : callable
+        Return the time in s, and wait so many s with the robot at rest; the
+        simulator passes its simulated clock and wait. The localizer
+        (`ExperimentConfig.localization`) reads the sensor through them.
     surface, seed : optional
         Stored in the record's header.
     floor_resistance : FloorResistance, optional
@@ -222,7 +235,12 @@ def run_experiment(
         floor_resistance=floor_resistance,
         metadata=dict(metadata or {}),
     )
-    loop = _Loop(spec, config, geometry, drive, sensor, sensor_timeout, truth, clock, estimator, initial)
+
+    def read() -> Pose:
+        return _checked_pose(_read_within(sensor, sensor_timeout), sensor)
+
+    located = localizer(config.localization, read, clock, wait, config.rest_window)
+    loop = _Loop(spec, config, geometry, drive, located, truth, clock, estimator, initial)
     return loop.run(controller or spec.build_controller(path, geometry, config), _Recorder(header, journal))
 
 
@@ -261,8 +279,7 @@ class _Loop:
     config: ExperimentConfig
     geometry: RobotGeometry
     drive: DriveBase
-    sensor: PoseSensor
-    sensor_timeout: float | None
+    localizer: Localizer
     truth: TruthSource | None
     clock: Callable[[], float]
     estimator: Estimator | None
@@ -294,7 +311,7 @@ class _Loop:
         return record
 
     def _observe(self) -> tuple[Pose, Pose | None]:
-        measured = _checked_pose(_read_within(self.sensor, self.sensor_timeout), self.sensor)
+        measured = self.localizer.locate()
         return measured, (as_pose(self.truth.true_pose()) if self.truth else None)
 
     def _drive(

@@ -55,6 +55,7 @@ def simulate(
         params=params,
         truth=robot,
         clock=robot.clock,
+        wait=robot.wait,
         surface=robot.surface.name,
         seed=seed,
         floor_resistance=floor_resistance(robot.surface),

@@ -160,6 +160,10 @@ class SimulatedRobot:
         pose = self.plant.pose
         return self.plant.effective_params(self.plant.surface_at(pose.x, pose.y))
 
+    def wait(self, duration: float) -> None:
+        """Let `duration` s of simulated time pass, the robot standing still (a rest window)."""
+        self.plant.wait(duration)
+
     def clock(self) -> float:
         """Simulated time, in s."""
         return self.plant.time
