@@ -155,3 +155,21 @@ def test_white_sensors_read_independent_errors_of_2_cm_and_2_deg() -> None:
         thesis.plant.wait(0.25)
         again.append(thesis.read_pose().x)
     assert np.std(again) < 0.006
+
+
+def test_in_a_dropout_zone_no_position_arrives_and_the_last_one_stays() -> None:
+    from rlsdrive.sim.models import SENSOR_MODELS
+
+    robot = SimulatedRobot("cement", 1, sensors=SENSOR_MODELS["dropouts"], ideal=False)
+    robot.plant.wait(1.0)
+    outside = robot.read_pose()
+    robot.place(Pose(2.0, 1.5, 0.0))  # in the zone (x = 2 m, y from 0.4 to 2.6 m)
+    assert (robot.read_pose().x, robot.read_pose().y) == (outside.x, outside.y)
+    robot.plant.wait(2.0)
+    assert (robot.read_pose().x, robot.read_pose().y) == (outside.x, outside.y)  # stale, not lost
+    robot.place(Pose(2.0, 3.0, 0.0))  # out again: the beacons see it
+    assert robot.read_pose().y == pytest.approx(3.0, abs=0.05)
+    # Negative control: the same moves with the thesis sensors read where the robot is.
+    seen = SimulatedRobot("cement", 1)
+    seen.place(Pose(2.0, 1.5, 0.0))
+    assert seen.read_pose().y == pytest.approx(1.5, abs=0.05)

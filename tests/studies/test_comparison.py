@@ -162,3 +162,15 @@ def test_both_adaptive_variants_side_by_side(tmp_path: FilePath) -> None:
     assert "Energy: kinetic" in report and "motor [J]" in report
     row = next(r for r in both.to_json_dict()["rows"] if r["method"] == "rls-increments")
     assert row["measured"]["motor_energy_j"]["mean"] > 0.0
+
+
+def test_a_run_whose_sensor_fails_is_counted_apart_not_crashed_on() -> None:
+    from rlsdrive.sim.models import SENSOR_MODELS
+
+    # Blind over waypoints 5..9, the positions come back 2 m away: a sensor fault for the runner.
+    c = compare(
+        ["cement"], ["open-loop", "feedback"], runs=2, seed=0, sensors=SENSOR_MODELS["dropouts"], jobs=1
+    )
+    failures = c.result("cement", "open-loop").failures
+    assert len(failures) == 2 and all(f.reason.startswith("SensorJumpError") for f in failures)
+    assert "SensorJumpError" in failure_notes(c, "cement")[0]

@@ -24,7 +24,7 @@ from rlsdrive.run.batch import RunFailure
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method, method_spec
 from rlsdrive.run.record import RunRecord
-from rlsdrive.run.runner import SegmentTooLongError, run_experiment
+from rlsdrive.run.runner import SegmentTooLongError, SensorError, run_experiment
 from rlsdrive.studies.comparison import needs_calibration
 from rlsdrive.studies.umbmark import drive_squares
 
@@ -150,7 +150,7 @@ def bench_compare(
                                 seed=k,
                                 journal=journal,
                             )
-                        except (SegmentTooLongError, SingularKinematicsError) as error:
+                        except (SegmentTooLongError, SingularKinematicsError, SensorError) as error:
                             outcomes.append(RunFailure(method, k, f"{type(error).__name__}: {error}"))
                         else:
                             outcomes.append(record)

@@ -147,8 +147,9 @@ def _add_sensors(parser: argparse.ArgumentParser) -> None:
         "--sensors",
         choices=list(SENSOR_MODELS),
         default=types.DEFAULT_SENSORS,
-        help="the simulated positioning system and compass: thesis (smooth biases, docs/simulation.md) or "
-        "white (independent readings, 2 cm and 2 deg standard deviation) (default: thesis)",
+        help="the simulated positioning system and compass: thesis (smooth biases, docs/simulation.md), "
+        "white (independent readings, 2 cm and 2 deg standard deviation) or dropouts (thesis, blind over "
+        "waypoints 5 to 9 of the thesis path) (default: thesis)",
     )
 
 

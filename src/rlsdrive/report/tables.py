@@ -210,8 +210,9 @@ def failure_notes(comparison: Comparison, surface: str) -> list[str]:
         r = comparison.result(surface, method)
         if r.failures:
             total = len(r.failures) + len(r.records)
+            why = ", ".join(sorted({f.reason.split(":")[0] for f in r.failures}))
             notes.append(
-                f"{method}: {len(r.failures)} of {total} runs abandoned (estimates diverged, e.g. seed "
+                f"{method}: {len(r.failures)} of {total} runs abandoned ({why}, e.g. seed "
                 f"{r.failures[0].seed}); statistics over the {len(r.records)} completed runs"
             )
     return notes

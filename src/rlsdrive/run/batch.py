@@ -24,7 +24,7 @@ from rlsdrive.paths import Path
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
 from rlsdrive.run.record import RunRecord
-from rlsdrive.run.runner import SegmentTooLongError
+from rlsdrive.run.runner import SegmentTooLongError, SensorError
 from rlsdrive.run.simulate import simulate
 from rlsdrive.sim.models import SENSORS, Floor, SensorModel
 
@@ -49,7 +49,7 @@ class RunSpec:
 
 @dataclass(frozen=True, slots=True)
 class RunFailure:
-    """A run that the navigation had to abandon (its estimates diverged)."""
+    """A run that had to be abandoned: its estimates diverged, or its pose sensor failed."""
 
     method: Method
     seed: int
@@ -68,7 +68,7 @@ def run_one(spec: RunSpec) -> RunRecord | RunFailure:
             params=spec.params,
             robot_options={"sensors": spec.sensors},
         )
-    except (SegmentTooLongError, SingularKinematicsError) as error:
+    except (SegmentTooLongError, SingularKinematicsError, SensorError) as error:
         return RunFailure(spec.method, spec.seed, f"{type(error).__name__}: {error}")
     return record
 

@@ -22,6 +22,7 @@ from rlsdrive.datatypes import GRAVITY, X80PRO, RobotGeometry
 
 __all__ = [
     "CALIBRATED_FIELDS",
+    "DROPOUT_SENSORS",
     "SENSORS",
     "SENSOR_MODELS",
     "WHITE_SENSORS",
@@ -243,6 +244,10 @@ class SensorModel:
         residual, one cycle per turn), in rad; its phase is drawn once per run.
     heading_rate : float
         Update rate of the compass, in Hz.
+    dropouts : tuple of (x_min, y_min, x_max, y_max)
+        Rectangles of the floor, in m, where the beacons cannot see the robot:
+        no new position arrives while it is inside, the last one stays
+        readable (stale), as a hedgehog behind a shelf.
     """
 
     position_noise: float
@@ -254,11 +259,23 @@ class SensorModel:
     heading_bias: float
     heading_deviation: float
     heading_rate: float
+    dropouts: tuple[tuple[float, float, float, float], ...] = ()
 
     def __post_init__(self) -> None:
         _check(self, ("position_rate", "heading_rate", "position_bias_length"))
         for f in fields(self):
-            checks.non_negative("SensorModel", f.name, getattr(self, f.name))
+            value = getattr(self, f.name)
+            if isinstance(value, float | int):
+                checks.non_negative("SensorModel", f.name, value)
+        for zone in self.dropouts:
+            if len(zone) != 4 or not (zone[0] < zone[2] and zone[1] < zone[3]):
+                raise ValueError(
+                    f"SensorModel.dropouts: a zone is (x_min, y_min, x_max, y_max), got {zone!r}"
+                )
+
+    def sees(self, x: float, y: float) -> bool:
+        """Whether the positioning system sees a robot at (x, y), in m (outside every dropout zone)."""
+        return not any(x0 <= x <= x1 and y0 <= y <= y1 for x0, y0, x1, y1 in self.dropouts)
 
 
 X80_PHYSICS = RobotPhysics(
@@ -314,7 +331,12 @@ WHITE_SENSORS = SensorModel(
 """The thesis's +/-2 cm and +/-2 deg read pessimistically, as one standard deviation of
 independent (white) readings, at the same rates and latency: no bias, no smooth field."""
 
-SENSOR_MODELS: Mapping[str, SensorModel] = MappingProxyType({"thesis": SENSORS, "white": WHITE_SENSORS})
+DROPOUT_SENSORS = replace(SENSORS, dropouts=((1.7, 0.4, 2.3, 2.6),))
+"""The thesis sensors, blind over 2 m of the thesis path (x = 2 m, y from 0.5 to 2.5 m: waypoints 5 to 9)."""
+
+SENSOR_MODELS: Mapping[str, SensorModel] = MappingProxyType(
+    {"thesis": SENSORS, "white": WHITE_SENSORS, "dropouts": DROPOUT_SENSORS}
+)
 """The simulated positioning system and compass, by name (`rlsdrive compare --sensors`)."""
 
 

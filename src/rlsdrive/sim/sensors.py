@@ -49,12 +49,16 @@ class PositioningSystem(_Sampled):
         self._bias = model.position_bias
         self._bias_x = FloorField(model.position_bias_length, rng)
         self._bias_y = FloorField(model.position_bias_length, rng)
+        self._model = model
 
     def read(self) -> tuple[float, float]:
         """The newest available position sample, in m."""
         index = self._sample_index(self._plant.time)
         if self._cache is None or self._cache[0] != index:
             true = self._plant.pose_at(self._sample_time(index))
+            if self._cache is not None and not self._model.sees(true.x, true.y):
+                stale_x, stale_y = self._cache[1]  # behind an obstacle: nothing new, the last sample stays
+                return stale_x, stale_y
             noise = self._rng.normal(0.0, self._noise, size=2) if self._noise > 0.0 else (0.0, 0.0)
             x = true.x + self._bias * self._bias_x(true.x, true.y) + float(noise[0])
             y = true.y + self._bias * self._bias_y(true.x, true.y) + float(noise[1])
