@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict
 from pathlib import Path as FilePath
 from typing import Any
 
@@ -59,7 +58,7 @@ def simulate(
         surface=robot.surface.name,
         seed=seed,
         floor_resistance=floor_resistance(robot.surface),
-        metadata={"sensors": asdict(robot.sensors)},
+        metadata={"sensors": robot.sensors.to_dict()},
         sensor_timeout=None,  # the simulated sensors answer at once, in this thread
         journal=journal,
     )

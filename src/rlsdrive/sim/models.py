@@ -273,6 +273,12 @@ class SensorModel:
                     f"SensorModel.dropouts: a zone is (x_min, y_min, x_max, y_max), got {zone!r}"
                 )
 
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready fields (the dropout zones as lists), as a run record's header keeps them."""
+        data = {f.name: getattr(self, f.name) for f in fields(self)}
+        data["dropouts"] = [list(zone) for zone in self.dropouts]
+        return data
+
     def sees(self, x: float, y: float) -> bool:
         """Whether the positioning system sees a robot at (x, y), in m (outside every dropout zone)."""
         return not any(x0 <= x <= x1 and y0 <= y <= y1 for x0, y0, x1, y1 in self.dropouts)
