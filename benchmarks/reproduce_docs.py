@@ -33,7 +33,7 @@ from rlsdrive.run.methods import Method
 from rlsdrive.sim.models import get_surface
 from rlsdrive.studies.comparison import compare
 from rlsdrive.studies.paper import PAPER_TABLE_II, PaperSettings, reproduce
-from rlsdrive.studies.scenarios import Mission, simulated_mission
+from rlsdrive.studies.scenarios import simulated_mission
 from rlsdrive.studies.umbmark import UmbmarkSettings, simulate_umbmark
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -113,14 +113,6 @@ def warehouse() -> None:
         )
 
 
-def _error(estimator: object, mission: Mission, gate: float) -> float:
-    for sample in mission.samples:
-        if sample.duration >= gate:
-            estimator.update(sample)  # type: ignore[attr-defined]
-    truth = np.array(mission.truth[-1].as_tuple())
-    return float(np.max(np.abs(np.array(estimator.params.as_tuple()) - truth)))  # type: ignore[attr-defined]
-
-
 def missions() -> None:
     """docs/estimation.md: long simulated missions against the truth (tests/estimation/test_robust.py)."""
     print("| floor | sensor noise | multipath jumps | segments | rls-robust | rls (gated) | nominal model |")
@@ -128,8 +120,8 @@ def missions() -> None:
     for floor in ("cement", "plywood"):
         for scale, jumps in ((0.3, 0.0), (1.0, 0.0), (3.0, 0.0), (1.0, 0.05)):
             m = simulated_mission(get_surface(floor), 1, 300, scale, jumps)
-            robust = _error(RobustKinematicRLS(X80PRO), m, 0.0)
-            plain = _error(KinematicRLS(X80PRO), m, 0.25)
+            robust = m.final_error(RobustKinematicRLS(X80PRO))
+            plain = m.final_error(KinematicRLS(X80PRO), 0.25)
             nominal = float(np.max(np.abs(np.array(m.truth[-1].as_tuple()) - 1.0)))
             print(
                 f"| {floor} | x{scale:g} | {m.jumps} | {len(m.samples)} | {robust:.4f} | {plain:.4f} | "

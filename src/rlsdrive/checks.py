@@ -2,14 +2,17 @@
 
 Every frozen value type of rlsdrive checks its fields in ``__post_init__``
 with these helpers, so a bad value is refused where it is made, with a
-message such as ``ExperimentConfig.lam must be in (0, 1], got 1.5``.
+message such as ``ExperimentConfig.lam must be in (0, 1], got 1.5``; every
+input file (path, bench file, record, calibration) is vetted by
+`file_problem` before it is opened.
 """
 
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
-__all__ = ["finite", "in_range", "non_negative", "positive"]
+__all__ = ["file_problem", "finite", "in_range", "non_negative", "positive"]
 
 
 def _unit(unit: str) -> str:
@@ -53,3 +56,19 @@ def in_range(
     if not (math.isfinite(value) and above and below):
         interval = f"{'(' if low_open else '['}{low:g}, {high:g}{')' if high_open else ']'}"
         raise ValueError(f"{owner}.{name} must be in {interval}, got {value!r}{_unit(unit)}")
+
+
+def file_problem(path: Path, max_bytes: int | None = None) -> str | None:
+    """What keeps an existing `path` from being read as an input file, or None.
+
+    Not a regular file (a folder; a named pipe, whose read would block), or
+    larger than `max_bytes`. A path that does not exist is None too: the
+    caller's own read says so in its words.
+    """
+    if not path.exists():
+        return None
+    if not path.is_file():
+        return "not a regular file"
+    if max_bytes is not None and path.stat().st_size > max_bytes:
+        return f"larger than {max_bytes} bytes"
+    return None

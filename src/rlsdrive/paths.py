@@ -287,10 +287,9 @@ def load_path(file: str | FilePath) -> Path:
     """
     file = FilePath(file)
     try:
-        if file.exists() and not file.is_file():
-            raise PathFileError(f"{file}: not a regular file")
-        if file.exists() and file.stat().st_size > MAX_PATH_FILE_BYTES:
-            raise PathFileError(f"{file}: larger than {MAX_PATH_FILE_BYTES} bytes: not a path file")
+        problem = checks.file_problem(file, MAX_PATH_FILE_BYTES)
+        if problem:
+            raise PathFileError(f"{file}: {problem}")
         text = file.read_text(encoding="utf-8")
     except OSError as error:
         raise PathFileError(f"{file}: cannot read path file: {error.strerror or error}") from error

@@ -7,7 +7,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from rlsdrive.datatypes import X80PRO, BodyVelocity, KinematicParams, MotionSample, WheelSpeeds
+from rlsdrive.datatypes import X80PRO, BodyVelocity, MotionSample, WheelSpeeds
 from rlsdrive.estimation.kinematic_rls import KinematicRLS
 from rlsdrive.estimation.robust import RobustKinematicRLS, RobustSettings
 from rlsdrive.sim.models import get_surface
@@ -18,6 +18,7 @@ from rlsdrive.studies.scenarios import (
     scenario_samples,
     simulated_mission,
 )
+from tests.kinematic_robot import FrozenEstimator
 
 UPDATES = 72_000  # an hour at 20 Hz
 SETTINGS = RobustSettings()
@@ -25,23 +26,6 @@ RECOVERY_BOUND = 40  # updates (20 rotations and 20 translations)
 
 
 TOLERANCE = 0.015  # largest |estimate - truth| of alpha..psi accepted at the end of a mission
-
-
-class _Frozen:
-    """Negative control: an "estimator" that never moves from the nominal model."""
-
-    params = KinematicParams.nominal()
-
-    def update(self, sample: MotionSample) -> KinematicParams:
-        return self.params
-
-
-def _final_error(estimator: object, mission: Mission, gate: float = 0.0) -> float:
-    for sample in mission.samples:
-        if sample.duration >= gate:
-            estimator.update(sample)  # type: ignore[attr-defined]
-    truth = np.array(mission.truth[-1].as_tuple())
-    return float(np.max(np.abs(np.array(estimator.params.as_tuple()) - truth)))  # type: ignore[attr-defined]
 
 
 @pytest.fixture(scope="module")
@@ -68,9 +52,9 @@ def test_robust_estimator_ends_a_long_mission_at_the_true_parameters(
 ) -> None:
     mission = missions[case]
     assert len(mission.samples) > 500 and (mission.jumps > 10) == (case[2] > 0)
-    assert _final_error(RobustKinematicRLS(X80PRO, SETTINGS), mission) < TOLERANCE
+    assert mission.final_error(RobustKinematicRLS(X80PRO, SETTINGS)) < TOLERANCE
     # Negative control: the nominal model is farther than the tolerance from the truth.
-    assert _final_error(_Frozen(), mission) > 3 * TOLERANCE
+    assert mission.final_error(FrozenEstimator()) > 3 * TOLERANCE
 
 
 @pytest.mark.parametrize("floor", ["cement", "plywood"])
@@ -78,12 +62,12 @@ def test_multipath_jumps_throw_the_seeds_plain_rls_but_not_the_robust_one(
     missions: dict[tuple[str, float, float], Mission], floor: str
 ) -> None:
     mission = missions[(floor, 1.0, 0.05)]
-    robust = _final_error(RobustKinematicRLS(X80PRO, SETTINGS), mission)
-    plain = _final_error(KinematicRLS(X80PRO), mission, gate=0.25)
+    robust = mission.final_error(RobustKinematicRLS(X80PRO, SETTINGS))
+    plain = mission.final_error(KinematicRLS(X80PRO), gate=0.25)
     assert plain > TOLERANCE > robust
     # Without the jumps the plain RLS is as good: it is the jumps that throw it.
     if floor == "cement":
-        assert _final_error(KinematicRLS(X80PRO), missions[("cement", 1.0, 0.0)], gate=0.25) < TOLERANCE
+        assert missions[("cement", 1.0, 0.0)].final_error(KinematicRLS(X80PRO), gate=0.25) < TOLERANCE
 
 
 def test_robust_estimator_recovers_from_a_change_of_floor_quickly() -> None:

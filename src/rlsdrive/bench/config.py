@@ -217,10 +217,9 @@ def load_bench_config(file: str | FilePath) -> BenchConfig:
     try:
         if not path.exists():
             raise BenchFileError(f"{file}: cannot read: no such file")
-        if not path.is_file():
-            raise BenchFileError(f"{file}: not a regular file")
-        if path.stat().st_size > MAX_BENCH_FILE_BYTES:
-            raise BenchFileError(f"{file}: larger than {MAX_BENCH_FILE_BYTES} bytes: not a bench file")
+        problem = checks.file_problem(path, MAX_BENCH_FILE_BYTES)
+        if problem:
+            raise BenchFileError(f"{file}: {problem}")
         text = path.read_text(encoding="utf-8")
     except OSError as error:
         raise BenchFileError(f"{file}: cannot read: {error.strerror}") from error

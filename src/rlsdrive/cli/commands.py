@@ -119,8 +119,7 @@ def _print(lines: Sequence[str]) -> None:
 def _report(comparison: Comparison, args: argparse.Namespace, out: FilePath, records: bool) -> int:
     _print(console.comparison_lines(comparison))
     files = write_comparison(comparison, out, records=records)
-    if args.json:
-        args.json.parent.mkdir(parents=True, exist_ok=True)
+    if args.json:  # its folder was checked and made before the runs (`output_file`)
         write_json(comparison, args.json)
     print(
         f"\nwrote {out}/: report.md, results.json, results.csv, results.xlsx, figures/"

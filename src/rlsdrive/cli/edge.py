@@ -9,6 +9,8 @@ from datetime import datetime
 from pathlib import Path as FilePath
 from typing import Any
 
+from rlsdrive import checks
+
 __all__ = ["MAX_INPUT_BYTES", "UsageError", "output_file", "output_folder", "read_json"]
 
 
@@ -53,10 +55,9 @@ def output_file(file: FilePath | None, option: str) -> FilePath | None:
 def read_json(file: FilePath, option: str) -> Any:
     """A JSON document from a regular file of at most `MAX_INPUT_BYTES`; any fault is a `UsageError`."""
     try:
-        if not file.is_file():
-            raise UsageError(f"{option} {file}: {'not a regular file' if file.exists() else 'no such file'}")
-        if file.stat().st_size > MAX_INPUT_BYTES:
-            raise UsageError(f"{option} {file}: larger than {MAX_INPUT_BYTES} bytes")
+        problem = checks.file_problem(file, MAX_INPUT_BYTES) or (None if file.exists() else "no such file")
+        if problem:
+            raise UsageError(f"{option} {file}: {problem}")
         return json.loads(file.read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, ValueError) as error:
         raise UsageError(f"{option} {file}: not a JSON file: {error}") from None

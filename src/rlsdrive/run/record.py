@@ -208,8 +208,9 @@ class RunRecord:
     def load(cls, file: str | FilePath) -> RunRecord:
         """Read a record written by `save` (or a journal); anything else raises `RecordFormatError`."""
         path = FilePath(file)
-        if path.exists() and not path.is_file():
-            raise RecordFormatError(f"{file}: not a regular file")
+        problem = checks.file_problem(path)
+        if problem:
+            raise RecordFormatError(f"{file}: {problem}")
         try:
             with path.open(encoding="utf-8") as stream:
                 return cls.from_lines(stream, source=str(file))

@@ -323,16 +323,13 @@ jitter, 16 Hz, 100 ms latency. Heading: +/-2 deg in all, mostly a constant
 bias and a deviation curve (calibration residuals), plus 0.3 deg of noise.
 """
 
-WHITE_SENSORS = SensorModel(
+WHITE_SENSORS = replace(
+    SENSORS,
     position_noise=0.02,
     position_bias=0.0,
-    position_bias_length=1.0,
-    position_rate=16.0,
-    position_latency=0.1,
     heading_noise=math.radians(2.0),
     heading_bias=0.0,
     heading_deviation=0.0,
-    heading_rate=75.0,
 )
 """The thesis's +/-2 cm and +/-2 deg read pessimistically, as one standard deviation of
 independent (white) readings, at the same rates and latency: no bias, no smooth field."""

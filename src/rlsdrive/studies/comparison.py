@@ -108,7 +108,7 @@ def compare(
         get_surface(umbmark_floor)
     umbmark: dict[str, UmbmarkRecord] = {}
     if needs_calibration(chosen):
-        where = sorted(set(calibrated_on.values()), key=list(calibrated_on.values()).index)
+        where = list(dict.fromkeys(calibrated_on.values()))  # each calibration floor once, in order
         tasks = [(get_surface(name), seed, correction) for name in where]
         umbmark = dict(zip(where, parallel_map(_calibrate, tasks, jobs, progress), strict=True))
     specs = [

@@ -33,6 +33,7 @@ from rlsdrive.datatypes import (
 )
 from rlsdrive.estimation.measurement import SpeedMeasure, measure_velocity
 from rlsdrive.kinematics import body_velocity, saturate, wheel_speeds
+from rlsdrive.ports import Estimator
 from rlsdrive.sim.models import SENSORS, Floor
 from rlsdrive.sim.robot import SimulatedRobot
 
@@ -161,6 +162,14 @@ class Mission:
     samples: tuple[MotionSample, ...]
     truth: tuple[KinematicParams, ...]
     jumps: int
+
+    def final_error(self, estimator: Estimator, gate: float = 0.0) -> float:
+        """Feed `estimator` the samples of at least `gate` s; its largest |estimate - truth| at the end."""
+        for sample in self.samples:
+            if sample.duration >= gate:
+                estimator.update(sample)
+        truth = np.array(self.truth[-1].as_tuple())
+        return float(np.max(np.abs(np.array(estimator.params.as_tuple()) - truth)))
 
 
 def simulated_mission(
