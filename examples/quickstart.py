@@ -5,7 +5,7 @@ from rlsdrive.sim import SimulatedRobot
 
 robot = SimulatedRobot("carpet", seed=1)
 record = run_experiment(
-    "rls", robot, robot, thesis_path(), truth=robot, clock=robot.clock, surface="carpet", seed=1
+    "rls", robot, robot, thesis_path(), truth=robot, clock=robot, surface="carpet", seed=1
 )
 metrics = evaluate(record)
 print(

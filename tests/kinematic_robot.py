@@ -52,8 +52,11 @@ class KinematicRobot:
     def true_params(self) -> KinematicParams:
         return self.params
 
-    def clock(self) -> float:
+    def now(self) -> float:
         return self.time
+
+    def sleep(self, duration: float) -> None:
+        self.time += duration
 
 
 class FrozenEstimator:

@@ -59,7 +59,7 @@ def test_feedback_that_does_not_see_the_robot_does_not_beat_open_loop(surface: s
     for seed in range(100, 110):
         robot = SimulatedRobot(surface, seed, start=start)
         blind = _Blind(robot, start)
-        record = run_experiment("feedback", blind, blind, truth=robot, clock=robot.clock, sensor_timeout=None)
+        record = run_experiment("feedback", blind, blind, truth=robot, clock=robot, sensor_timeout=None)
         true = evaluate(record).true
         assert true is not None
         errors.append(true.mean_position_error_m)

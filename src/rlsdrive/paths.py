@@ -134,6 +134,7 @@ def plan_leg(
     target_index: int,
     linear_speed: float = THESIS_LINEAR_SPEED,
     angular_speed: float = THESIS_ANGULAR_SPEED,
+    reversible: bool = False,
 ) -> tuple[SpeedCommand, SpeedCommand]:
     """Rotate in place towards `target`, then translate to it.
 
@@ -149,6 +150,9 @@ def plan_leg(
         V_ref, in m/s (> 0).
     angular_speed : float
         |thetadot_ref|, in rad/s (> 0).
+    reversible : bool
+        Drive backwards, rotating by less than a quarter turn, when the
+        target is behind the robot (a corrective move a few cm long).
 
     Returns
     -------
@@ -162,6 +166,9 @@ def plan_leg(
         raise ValueError(f"angular_speed must be > 0, got {angular_speed!r} rad/s")
     here = pose.point
     angle = angle_diff(here.bearing_to(target), pose.theta)
+    direction = 1.0
+    if reversible and abs(angle) > 0.5 * math.pi:
+        angle, direction = angle_diff(here.bearing_to(target) + math.pi, pose.theta), -1.0
     distance = here.distance_to(target)
     rotation = SpeedCommand(
         SegmentKind.ROTATION,
@@ -171,7 +178,7 @@ def plan_leg(
     )
     translation = SpeedCommand(
         SegmentKind.TRANSLATION,
-        BodyVelocity(linear_speed, 0.0),
+        BodyVelocity(direction * linear_speed, 0.0),
         distance / linear_speed,
         target_index,
     )

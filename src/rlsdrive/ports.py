@@ -15,6 +15,7 @@ from rlsdrive.datatypes import DriveCommand, EncoderReading, KinematicParams, Mo
 from rlsdrive.paths import SegmentKind, SpeedCommand
 
 __all__ = [
+    "Clock",
     "Controller",
     "DriveBase",
     "Estimator",
@@ -22,6 +23,7 @@ __all__ = [
     "PlannedSegment",
     "PoseLike",
     "PoseSensor",
+    "SteeredDrive",
     "TruthSource",
     "WheelOdometry",
 ]
@@ -45,6 +47,14 @@ class PlannedSegment:
     fallback : bool
         True when the given parameters were implausible and the command was
         computed with the last good ones (or nominal) instead.
+    params : KinematicParams or None
+        The parameters the command was computed with (a steered leg keeps to them).
+    heading : float or None
+        For a translation, the heading it was aimed at, in rad: the heading a
+        steered leg holds.
+    corrective : bool
+        A corrective move towards a waypoint already aimed at (it does not
+        update the estimator).
     """
 
     kind: SegmentKind
@@ -52,6 +62,9 @@ class PlannedSegment:
     wanted: SpeedCommand
     command: DriveCommand | None
     fallback: bool = False
+    params: KinematicParams | None = None
+    heading: float | None = None
+    corrective: bool = False
 
     @property
     def arrives(self) -> bool:
@@ -84,6 +97,32 @@ class DriveBase(Protocol):
 
 
 @runtime_checkable
+class SteeredDrive(Protocol):
+    """A drive base that can change its wheel speeds on the move (optional: for steering a leg)."""
+
+    def hold(self, command: DriveCommand) -> None:
+        """Hold ``command.wheels`` (rad/s) for ``command.duration`` s and return *without* stopping."""
+        ...
+
+    def come_to_rest(self) -> None:
+        """Stop the wheels and return once the robot stands still (as `DriveBase.drive` ends)."""
+        ...
+
+
+@runtime_checkable
+class Clock(Protocol):
+    """The time a run is measured and waited in: simulated, or the wall clock on a bench."""
+
+    def now(self) -> float:
+        """The time now, in s (monotonic)."""
+        ...
+
+    def sleep(self, duration: float) -> None:
+        """Let `duration` s pass (the simulator advances its own time)."""
+        ...
+
+
+@runtime_checkable
 class PoseSensor(Protocol):
     """A source of measured poses (positioning system plus compass, for instance)."""
 
@@ -94,10 +133,19 @@ class PoseSensor(Protocol):
 
 @runtime_checkable
 class Localizer(Protocol):
-    """Where the robot is, at a stop, from its sensors (one reading, a rest window averaged ...)."""
+    """Where the robot is, from its sensors (one reading, a rest window averaged, a Kalman filter ...)."""
 
     def locate(self) -> Pose:
         """The robot's pose now, the robot standing still."""
+        ...
+
+    def track(self) -> Pose:
+        """The best pose it has while the robot moves (the newest reading, or a filter's estimate)."""
+        ...
+
+    @property
+    def follows_motion(self) -> bool:
+        """True when `track` should be called all along a leg (a filter integrating the odometry)."""
         ...
 
 

@@ -12,7 +12,7 @@ from tests.kinematic_robot import KinematicRobot
 
 def _perfect() -> RunRecord:
     robot = KinematicRobot()
-    return run_experiment("open-loop", robot, robot, truth=robot, clock=robot.clock)
+    return run_experiment("open-loop", robot, robot, truth=robot, clock=robot)
 
 
 def test_errors_against_the_reference_poses() -> None:
@@ -60,7 +60,7 @@ def test_motor_energy_is_rolling_resistance_plus_acceleration_work() -> None:
         robot,
         robot,
         truth=robot,
-        clock=robot.clock,
+        clock=robot,
         surface="cement",
         floor_resistance=FloorResistance((c_rr,)),
     )

@@ -7,10 +7,11 @@ import pytest
 
 from rlsdrive import KinematicParams, Method, run_experiment
 from rlsdrive.control.turn_and_go import TurnAndGoNavigator
-from rlsdrive.datatypes import X80PRO
+from rlsdrive.datatypes import X80PRO, Pose
 from rlsdrive.estimation.increments import IncrementRLS
 from rlsdrive.estimation.kinematic_rls import KinematicRLS
 from rlsdrive.estimation.robust import RobustKinematicRLS
+from rlsdrive.localization import RawReading
 from rlsdrive.paths import thesis_path
 from rlsdrive.ports import Controller, Estimator
 from rlsdrive.run.config import ExperimentConfig
@@ -37,7 +38,9 @@ def test_the_rows_say_what_the_thesis_says() -> None:
         Method.RLS_INCREMENTS,
         Method.RLS_UMBMARK,
         Method.RLS_ROBUST_UMBMARK,
+        Method.EKF_JOINT,
     ]
+    assert [m for m in Method if m.spec.localizer is not None] == [Method.EKF_JOINT]
     assert [m for m in Method if m.spec.gated] == [Method.RLS, Method.RLS_INCREMENTS, Method.RLS_UMBMARK]
     assert {m: m.spec.start for m in Method if m.spec.calibrated} == {
         Method.UMBMARK: Start.UMBMARK,
@@ -67,12 +70,12 @@ def test_an_unknown_method_is_refused_with_the_choices() -> None:
 def test_the_table_builds_each_estimator_and_the_navigator(method: Method, kind: type) -> None:
     config = ExperimentConfig(lam=0.97)
     initial = KinematicParams(1.01, 0.99, 1.02, 0.98)
-    estimator = method.spec.build_estimator(X80PRO, config, initial)
+    estimator = method.spec.build_estimator(X80PRO, config, initial, RawReading(Pose))
     assert type(estimator) is kind and isinstance(estimator, Estimator)
     assert estimator.params == initial
     controller = method.spec.build_controller(thesis_path(), X80PRO, config)
     assert isinstance(controller, TurnAndGoNavigator) and isinstance(controller, Controller)
-    assert method_spec(Method.FEEDBACK).build_estimator(X80PRO, config, initial) is None
+    assert method_spec(Method.FEEDBACK).build_estimator(X80PRO, config, initial, RawReading(Pose)) is None
 
 
 def test_the_increment_estimator_is_the_same_built_directly_or_by_the_runner() -> None:
@@ -81,7 +84,7 @@ def test_the_increment_estimator_is_the_same_built_directly_or_by_the_runner() -
     runs = {}
     for name, estimator in (("runner", None), ("direct", IncrementRLS(X80PRO))):
         robot = KinematicRobot(params=true, position_noise=0.002, seed=4)
-        record = run_experiment(Method.RLS_INCREMENTS, robot, robot, estimator=estimator, clock=robot.clock)
+        record = run_experiment(Method.RLS_INCREMENTS, robot, robot, estimator=estimator, clock=robot)
         runs[name] = record.estimates
     assert runs["runner"] == runs["direct"] and len(runs["runner"]) > 5
     paper_default = KinematicRLS(X80PRO, 1.0, 1.0)
@@ -109,7 +112,7 @@ class _TwoSpins:
 def test_the_runner_follows_any_controller_it_is_given() -> None:
     controller = _TwoSpins()
     robot = KinematicRobot()
-    record = run_experiment(Method.RLS, robot, robot, controller=controller, clock=robot.clock)
+    record = run_experiment(Method.RLS, robot, robot, controller=controller, clock=robot)
     assert len(controller.asked) == 2 and len(record.segments) == len(robot.commands) == 1
     assert [w.index for w in record.waypoints] == [0, 1]
     assert controller.asked[0] == KinematicParams.nominal()

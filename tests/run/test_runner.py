@@ -13,7 +13,7 @@ from tests.kinematic_robot import FrozenEstimator, KinematicRobot
 
 def test_a_perfect_robot_follows_the_path_exactly() -> None:
     robot = KinematicRobot()
-    record = run_experiment("open-loop", robot, robot, truth=robot, clock=robot.clock)
+    record = run_experiment("open-loop", robot, robot, truth=robot, clock=robot)
     metrics = evaluate(record).measured
     assert metrics.mean_position_error_m == pytest.approx(0.0, abs=1e-12)
     assert metrics.mean_orientation_error_deg == pytest.approx(0.0, abs=1e-9)
@@ -28,7 +28,7 @@ def test_rls_learns_a_wrong_model_and_beats_open_loop() -> None:
     for method in (Method.OPEN_LOOP, Method.FEEDBACK, Method.RLS):
         robot = KinematicRobot(params=true)
         config = ExperimentConfig(min_update_duration=0.0)
-        record = run_experiment(method, robot, robot, config=config, clock=robot.clock)
+        record = run_experiment(method, robot, robot, config=config, clock=robot)
         errors[method] = evaluate(record).measured
     assert errors[Method.RLS].final_position_error_m < 0.1 * errors[Method.OPEN_LOOP].final_position_error_m
     assert errors[Method.FEEDBACK].final_position_error_m < errors[Method.OPEN_LOOP].final_position_error_m
@@ -41,9 +41,7 @@ def test_rls_learns_a_wrong_model_and_beats_open_loop() -> None:
     # Negative control: the same method with an estimator that never learns fails the same claims.
     robot = KinematicRobot(params=true)
     config = ExperimentConfig(min_update_duration=0.0)
-    record = run_experiment(
-        Method.RLS, robot, robot, config=config, clock=robot.clock, estimator=FrozenEstimator()
-    )
+    record = run_experiment(Method.RLS, robot, robot, config=config, clock=robot, estimator=FrozenEstimator())
     frozen = evaluate(record).measured
     assert not frozen.mean_position_error_m < 0.2 * errors[Method.FEEDBACK].mean_position_error_m
     assert not frozen.mean_orientation_error_deg < 0.5 * errors[Method.FEEDBACK].mean_orientation_error_deg
@@ -51,7 +49,7 @@ def test_rls_learns_a_wrong_model_and_beats_open_loop() -> None:
 
 def test_every_segment_is_recorded_with_its_estimate() -> None:
     robot = KinematicRobot(params=KinematicParams(1.05, 0.97, 0.93, 0.98))
-    record = run_experiment("rls", robot, robot, clock=robot.clock)
+    record = run_experiment("rls", robot, robot, clock=robot)
     assert [s.command for s in record.segments] == robot.commands
     applied = [s for s in record.segments if s.update == "applied"]
     assert len(applied) == len(record.estimates) > 0
@@ -116,7 +114,7 @@ def test_the_journal_is_the_record_written_as_it_goes(tmp_path) -> None:  # type
     from rlsdrive.run.record import RunRecord
 
     robot = KinematicRobot(params=KinematicParams(1.02, 0.98, 0.97, 0.99))
-    record = run_experiment("rls", robot, robot, clock=robot.clock, journal=tmp_path / "j.jsonl")
+    record = run_experiment("rls", robot, robot, clock=robot, journal=tmp_path / "j.jsonl")
     assert record.end == "completed"
     assert RunRecord.load(tmp_path / "j.jsonl") == record
 
@@ -136,7 +134,7 @@ def test_a_journal_cut_mid_line_loads_what_was_whole(tmp_path) -> None:  # type:
     from rlsdrive.run.record import RunRecord
 
     robot = KinematicRobot()
-    run_experiment("open-loop", robot, robot, clock=robot.clock, journal=tmp_path / "j.jsonl")
+    run_experiment("open-loop", robot, robot, clock=robot, journal=tmp_path / "j.jsonl")
     text = (tmp_path / "j.jsonl").read_text()
     cut = text[: text.rindex('{"type":"segment"') + 40]  # killed while writing a segment
     (tmp_path / "cut.jsonl").write_text(cut)
@@ -160,7 +158,7 @@ def test_a_sensor_that_does_not_answer_stops_the_robot_and_ends_the_run() -> Non
     robot = _Blocking()
     started = time.monotonic()
     with pytest.raises(SensorTimeoutError, match=r"pose sensor _Blocking did not answer within 0\.2 s"):
-        run_experiment("feedback", robot, robot, clock=robot.clock, sensor_timeout=0.2)
+        run_experiment("feedback", robot, robot, clock=robot, sensor_timeout=0.2)
     assert time.monotonic() - started < 5.0
     assert robot.stops >= 1 and len(robot.commands) == robot.reads - 1  # nothing driven after the hang
 
@@ -177,7 +175,7 @@ def test_a_reading_that_is_no_pose_is_named_as_such(reading: object) -> None:
     with pytest.raises(
         SensorReadingError, match=r"pose sensor Garbled returned .* not a pose with finite x, y"
     ):
-        run_experiment("open-loop", robot, robot, clock=robot.clock)
+        run_experiment("open-loop", robot, robot, clock=robot)
     assert robot.stops == 1
 
 
@@ -190,7 +188,7 @@ def test_a_reading_with_nan_is_no_pose() -> None:
 
     robot = NotANumber()
     with pytest.raises(SensorReadingError, match=r"Pose\.x must be finite"):
-        run_experiment("open-loop", robot, robot, clock=robot.clock)
+        run_experiment("open-loop", robot, robot, clock=robot)
 
 
 def test_a_pose_that_jumps_100_m_is_a_sensor_fault_not_kinematics() -> None:
@@ -203,8 +201,8 @@ def test_a_pose_that_jumps_100_m_is_a_sensor_fault_not_kinematics() -> None:
 
     robot = Jumping()
     with pytest.raises(SensorJumpError, match=r"moved 100\.\d\d m during a .* a pose sensor fault"):
-        run_experiment("rls", robot, robot, clock=robot.clock)
+        run_experiment("rls", robot, robot, clock=robot)
     assert len(robot.commands) == 4 and robot.stops == 1
     # The same robot without the jump completes: the check does not fire on honest readings.
     honest = KinematicRobot(position_noise=0.02, heading_noise=0.03, seed=2)
-    assert run_experiment("rls", honest, honest, clock=honest.clock).end == "completed"
+    assert run_experiment("rls", honest, honest, clock=honest).end == "completed"

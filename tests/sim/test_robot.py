@@ -39,7 +39,7 @@ def test_drive_blocks_until_the_robot_is_at_rest() -> None:
     robot = SimulatedRobot("cement", 0)
     robot.drive(DriveCommand(WheelSpeeds(6.0, 6.0), 1.0))
     assert robot.plant.at_rest
-    assert robot.clock() > 1.0
+    assert robot.now() > 1.0
     assert robot.true_pose().x == pytest.approx(0.5, rel=0.1)
 
 

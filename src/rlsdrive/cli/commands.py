@@ -15,6 +15,7 @@ from pathlib import Path as FilePath
 
 from tqdm import tqdm
 
+from rlsdrive.analysis.localization import best_localizations
 from rlsdrive.analysis.metrics import evaluate
 from rlsdrive.analysis.seed_results import SEED_FLOORS
 from rlsdrive.analysis.summary import Comparison
@@ -31,17 +32,28 @@ from rlsdrive.estimation.measurement import SpeedMeasure
 from rlsdrive.fakes.bench import FakeBench
 from rlsdrive.hw.serial_sensors import StaleSensorError
 from rlsdrive.hw.x80 import HaltedError, LinkLostError
-from rlsdrive.localization import Localization
 from rlsdrive.paths import thesis_path
 from rlsdrive.report import console
-from rlsdrive.report.export import write_comparison, write_json, write_paper, write_run, write_umbmark
+from rlsdrive.report.export import (
+    write_comparison,
+    write_json,
+    write_localization,
+    write_paper,
+    write_run,
+    write_umbmark,
+)
 from rlsdrive.ros2 import diff_drive_yaml, ros2_multipliers
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.record import RecordFormatError, RunRecord
 from rlsdrive.run.runner import SegmentTooLongError, SensorError
 from rlsdrive.run.simulate import simulate
 from rlsdrive.sim.models import SENSOR_MODELS, get_surface, surfaces
-from rlsdrive.studies.comparison import DEFAULT_RUNS, compare, comparison_size, umbmark_calibration
+from rlsdrive.studies.comparison import (
+    DEFAULT_RUNS,
+    compare_localizations,
+    comparison_size,
+    umbmark_calibration,
+)
 from rlsdrive.studies.floor_calibration import calibrate_floor, write_calibration
 from rlsdrive.studies.paper import PaperSettings, reproduce
 from rlsdrive.studies.umbmark import check_transfer, simulate_umbmark
@@ -79,7 +91,10 @@ def _failed(error: BaseException, where: str = "") -> int:
     return 1
 
 
-def _config(args: argparse.Namespace) -> ExperimentConfig:
+def _config(args: argparse.Namespace, several: bool = False) -> ExperimentConfig:
+    """The experiment's settings; with several localizations (compare), the first's."""
+    if len(args.localization) > 1 and not several:
+        raise UsageError(f"--localization: {args.command} takes one, got {len(args.localization)}")
     try:
         return ExperimentConfig(
             lam=args.lam,
@@ -87,8 +102,12 @@ def _config(args: argparse.Namespace) -> ExperimentConfig:
             speed_measure=SpeedMeasure(args.speed_measure),
             min_update_duration=args.min_update_duration,
             guard_kinematics=not args.no_guard,
-            localization=Localization(args.localization),
+            localization=args.localization[0],
             rest_window=args.rest_window,
+            heading_hold=args.heading_hold,
+            arrival_tolerance=args.arrival_tolerance,
+            max_corrections=args.max_corrections,
+            min_move_duration=args.min_move_duration,
         )
     except ValueError as error:
         raise UsageError(str(error)) from None
@@ -130,29 +149,40 @@ def _report(comparison: Comparison, args: argparse.Namespace, out: FilePath, rec
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
-    config = _config(args)
     if args.bench is not None:
+        config = _config(args)
         if args.umbmark_floor is not None or args.sensors != DEFAULT_SENSORS:
             raise UsageError("--umbmark-floor and --sensors are for the simulator; a bench has its own")
         return _bench_comparison(args, config, _load_bench(args.bench))
+    config = _config(args, several=True)
     runs = args.runs or DEFAULT_RUNS
     output_file(args.json, "--json")
     out = output_folder(args)
-    with _bar(comparison_size(args.surfaces, args.methods, runs, args.umbmark_floor), "run") as progress:
-        comparison = compare(
-            args.surfaces,
-            args.methods,
-            runs,
-            args.seed,
-            args.path,
-            config=config,
+    size = comparison_size(args.surfaces, args.methods, runs, args.umbmark_floor) * len(args.localization)
+    with _bar(size, "run") as progress:
+        comparisons = compare_localizations(
+            args.localization,
+            config,
+            surfaces=args.surfaces,
+            methods=args.methods,
+            runs=runs,
+            seed=args.seed,
+            path=args.path,
             jobs=args.jobs,
             progress=progress,
             umbmark_correction=args.umbmark_correction,
             umbmark_floor=args.umbmark_floor,
             sensors=SENSOR_MODELS[args.sensors],
         )
-    return _report(comparison, args, out, records=not args.no_records)
+    comparison = comparisons[args.localization[0]]
+    status = _report(comparison, args, out, records=not args.no_records)
+    if len(comparisons) > 1:
+        lines = console.localization_lines(
+            best_localizations(comparisons), comparison.surfaces, SENSOR_MODELS[args.sensors]
+        )
+        _print(lines)
+        print(f"wrote {write_localization(lines, out)} (the other files: {args.localization[0]} only)")
+    return status
 
 
 def _bench_comparison(

@@ -17,7 +17,16 @@ from rlsdrive.cli.edge import UsageError
 from rlsdrive.datatypes import X80PRO
 from rlsdrive.estimation.measurement import SpeedMeasure
 from rlsdrive.localization import Localization
-from rlsdrive.run.config import DELTA_RANGE, LAM_RANGE, MAX_REST_WINDOW, MAX_UPDATE_DURATION, ExperimentConfig
+from rlsdrive.run.config import (
+    DELTA_RANGE,
+    LAM_RANGE,
+    MAX_ARRIVAL_TOLERANCE,
+    MAX_CORRECTIONS,
+    MAX_MOVE_DURATION,
+    MAX_REST_WINDOW,
+    MAX_UPDATE_DURATION,
+    ExperimentConfig,
+)
 from rlsdrive.run.methods import DEFAULT_METHODS, METHODS, Method
 from rlsdrive.sim.models import SENSOR_MODELS
 from rlsdrive.studies.comparison import DEFAULT_RUNS
@@ -71,16 +80,45 @@ def _add_config_arguments(parser: argparse.ArgumentParser) -> None:
     )
     group.add_argument(
         "--localization",
-        choices=[str(k) for k in Localization],
-        default=str(defaults.localization),
-        help="at every stop: one reading (raw, the seed's way) or the readings of a rest window averaged "
-        "(rest-average) (default: raw)",
+        type=types.localizations,
+        default=[defaults.localization],
+        help="how the robot is localized: one reading at every stop (raw, the seed's way), the readings "
+        "of a rest window averaged (rest-average), or a Kalman filter over encoder odometry, positions "
+        "and compass (ekf); compare takes several, comma-separated, and reports each method's best "
+        f"(choices: {_listed(tuple(Localization))}; default: raw)",
     )
     group.add_argument(
         "--rest-window",
         type=types.within(0.0, MAX_REST_WINDOW, "s", low_open=True),
         default=defaults.rest_window,
-        help=f"rest-average's window in s (default: {defaults.rest_window:g})",
+        help="the rest window of rest-average and ekf at every stop, in s "
+        f"(default: {defaults.rest_window:g})",
+    )
+    legs = parser.add_argument_group("navigator (all off by default: the seed's legs)")
+    legs.add_argument(
+        "--heading-hold",
+        action="store_true",
+        help="steer every translation from the localizer, holding the heading it was aimed at",
+    )
+    legs.add_argument(
+        "--arrival-tolerance",
+        type=types.within(0.0, MAX_ARRIVAL_TOLERANCE, "m"),
+        default=defaults.arrival_tolerance,
+        help="a waypoint missed by more than this (m) gets short corrective moves; 0: none (default: 0)",
+    )
+    legs.add_argument(
+        "--max-corrections",
+        type=types.count(MAX_CORRECTIONS),
+        default=defaults.max_corrections,
+        help=f"the most corrective moves per waypoint, up to {MAX_CORRECTIONS} "
+        f"(default: {defaults.max_corrections})",
+    )
+    legs.add_argument(
+        "--min-move-duration",
+        type=types.within(0.0, MAX_MOVE_DURATION, "s"),
+        default=defaults.min_move_duration,
+        help="moves shorter than this (s) are driven slower to last this long (short re-aiming turns "
+        "the motors cannot deliver); 0: as planned (default: 0)",
     )
     group.add_argument(
         "--no-guard",

@@ -6,6 +6,7 @@ import argparse
 import math
 from collections.abc import Callable
 
+from rlsdrive.localization import Localization
 from rlsdrive.paths import Path, PathFileError, get_path
 from rlsdrive.run.methods import Method, method_spec
 from rlsdrive.sim.models import get_surface, uniform_surface_names
@@ -141,6 +142,19 @@ def methods(text: str) -> list[Method]:
         return [method_spec(name).method for name in _names(text, "method")]
     except ValueError as error:
         raise argparse.ArgumentTypeError(str(error)) from None
+
+
+def localizations(text: str) -> list[Localization]:
+    """Comma-separated localizations, each once."""
+    names = _names(text, "localization")
+    unknown = [name for name in names if name not in set(Localization)]
+    if unknown:
+        raise argparse.ArgumentTypeError(
+            f"unknown localization {unknown[0]!r}; choose from {', '.join(Localization)}"
+        )
+    if len(set(names)) != len(names):
+        raise argparse.ArgumentTypeError(f"each localization once, got {text!r}")
+    return [Localization(name) for name in names]
 
 
 def path_spec(text: str) -> Path:

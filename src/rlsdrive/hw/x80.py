@@ -298,10 +298,26 @@ class X80DriveBase:
         position target, which the board holds; any error ends it with the
         zero-velocity stops, in both modes.
         """
+        self._play(command, self.settings.command_mode == "position", keep_going=False)
+        self._settle()
+
+    def hold(self, command: DriveCommand) -> None:
+        """Send the wheel speeds for the duration and return with the wheels turning (`ports.SteeredDrive`).
+
+        Velocity commands in either mode (a slice of a steered leg has no
+        position target of its own); any error stops the wheels.
+        """
+        self._play(command, False, keep_going=True)
+
+    def come_to_rest(self) -> None:
+        """Stop, then wait until the encoders report the wheels still and the dwell has passed."""
+        self.stop()
+        self._settle()
+
+    def _play(self, command: DriveCommand, position: bool, keep_going: bool) -> None:
         right, left = self.counts(command.wheels.right, command.wheels.left)
         period = 1.0 / self.settings.command_rate
         start = self._clock()
-        position = self.settings.command_mode == "position"
         tick = (
             self._position_ticks(right, left, command.duration)
             if position
@@ -325,13 +341,15 @@ class X80DriveBase:
                 self._sleep(max(0.0, min(period, start + command.duration - self._clock())))
             completed = True
         finally:
-            if completed and position:
+            if not completed:
+                self.stop()
+            elif position:
                 with self._lock:
                     if self.halted is None:
                         self._send(tick(command.duration))  # the end of the plan, held by the board
-            else:
+            elif not keep_going:
                 self.stop()
-        self._settle()
+            # else: the next slice follows at once; the board holds the last speeds meanwhile
 
     def _settle(self) -> None:
         deadline = self._clock() + self.settings.settle_timeout

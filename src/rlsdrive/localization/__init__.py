@@ -1,5 +1,27 @@
-"""Where the robot is at a stop, from its sensors: one reading, or the readings of a rest window averaged."""
+"""Where the robot is, from its sensors: one reading, a rest window averaged, or a Kalman filter."""
 
-from rlsdrive.localization.localizers import LOCALIZERS, Localization, RawReading, RestAverage, localizer
+from rlsdrive.localization.ekf import EkfSettings, JointEKF, PoseEKF
+from rlsdrive.localization.localizers import (
+    LOCALIZERS,
+    Localization,
+    LocalizerInputs,
+    NoEncodersError,
+    RawReading,
+    RestAverage,
+    joint_filter,
+    localizer,
+)
 
-__all__ = ["LOCALIZERS", "Localization", "RawReading", "RestAverage", "localizer"]
+__all__ = [
+    "LOCALIZERS",
+    "EkfSettings",
+    "JointEKF",
+    "Localization",
+    "LocalizerInputs",
+    "NoEncodersError",
+    "PoseEKF",
+    "RawReading",
+    "RestAverage",
+    "joint_filter",
+    "localizer",
+]

@@ -1,4 +1,4 @@
-"""Localizers: the pose of the robot at rest, from the pose sensor's readings (`ports.Localizer`).
+"""Localizers: the pose of the robot from the pose sensor's readings (`ports.Localizer`).
 
 ``raw``
     One reading, as the seed did.
@@ -8,28 +8,49 @@
     circular mean, atan2(mean sin, mean cos). Independent errors shrink by the
     square root of the distinct readings (16 a second from a 16 Hz positioning
     system); a smooth bias (the thesis's sensors) does not.
+``ekf``
+    An extended Kalman filter over encoder odometry, delayed positions and a
+    biased compass (`rlsdrive.localization.ekf`).
+
+While the robot moves (`track`), ``raw`` and ``rest-average`` give the newest
+reading; the filter its estimate, odometry and readings folded in.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from enum import StrEnum
 from types import MappingProxyType
 
 from rlsdrive import checks
-from rlsdrive.datatypes import Pose
-from rlsdrive.ports import Localizer
+from rlsdrive.datatypes import KinematicParams, Pose, RobotGeometry
+from rlsdrive.localization.ekf import EkfSettings, JointEKF, PoseEKF
+from rlsdrive.ports import Clock, Localizer, WheelOdometry
 
-__all__ = ["LOCALIZERS", "Localization", "RawReading", "RestAverage", "localizer"]
+__all__ = [
+    "LOCALIZERS",
+    "Localization",
+    "LocalizerInputs",
+    "NoEncodersError",
+    "RawReading",
+    "RestAverage",
+    "joint_filter",
+    "localizer",
+]
 
 
 class Localization(StrEnum):
-    """How a run localizes the robot at its stops."""
+    """How a run localizes the robot."""
 
     RAW = "raw"
     REST_AVERAGE = "rest-average"
+    EKF = "ekf"
+
+
+class NoEncodersError(ValueError):
+    """A filter over odometry was asked for on a robot without wheel encoders."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -37,8 +58,13 @@ class RawReading:
     """One reading of the pose sensor."""
 
     read: Callable[[], Pose]
+    follows_motion = False
 
     def locate(self) -> Pose:
+        """The sensor's reading now."""
+        return self.read()
+
+    def track(self) -> Pose:
         """The sensor's reading now."""
         return self.read()
 
@@ -51,9 +77,8 @@ class RestAverage:
     ----------
     read : callable
         One checked reading of the pose sensor.
-    now, wait : callable
-        The run's clock: its time in s, and a wait of so many s (the
-        simulator advances its own time).
+    clock : Clock
+        The run's clock (the simulator advances its own time).
     window : float
         Length of the rest window, in s (> 0).
     period : float
@@ -62,10 +87,10 @@ class RestAverage:
     """
 
     read: Callable[[], Pose]
-    now: Callable[[], float]
-    wait: Callable[[float], None]
+    clock: Clock
     window: float = 1.0
     period: float = 1.0 / 32.0
+    follows_motion = False
 
     def __post_init__(self) -> None:
         checks.positive("RestAverage", "window", self.window, "s")
@@ -73,10 +98,10 @@ class RestAverage:
 
     def locate(self) -> Pose:
         """The mean pose over the window, the robot standing still."""
-        start = self.now()
+        start = self.clock.now()
         readings = [self.read()]
-        while self.now() - start < self.window - 1e-9:
-            self.wait(self.period)
+        while self.clock.now() - start < self.window - 1e-9:
+            self.clock.sleep(self.period)
             readings.append(self.read())
         count = len(readings)
         # Circular mean of the headings: atan2(mean sin theta, mean cos theta).
@@ -85,28 +110,87 @@ class RestAverage:
         )
         return Pose(sum(p.x for p in readings) / count, sum(p.y for p in readings) / count, heading)
 
-
-Reader = Callable[[], Pose]
-Now = Callable[[], float]
-Wait = Callable[[float], None]
-LocalizerFactory = Callable[[Reader, Now, Wait, float], Localizer]
-"""``factory(read, now, wait, window)`` builds a localizer for one run."""
+    def track(self) -> Pose:
+        """The newest reading (no window on the move)."""
+        return self.read()
 
 
-def _raw(read: Reader, now: Now, wait: Wait, window: float) -> Localizer:
-    return RawReading(read)
+def _nominal() -> KinematicParams:
+    return KinematicParams.nominal()
 
 
-def _rest(read: Reader, now: Now, wait: Wait, window: float) -> Localizer:
-    return RestAverage(read, now, wait, window)
+@dataclass(frozen=True, slots=True)
+class LocalizerInputs:
+    """What a localizer of one run may use.
+
+    Attributes
+    ----------
+    read : callable
+        One checked reading of the pose sensor.
+    clock : Clock
+        The run's clock.
+    window : float
+        The rest window, in s (``rest-average``, and the filters at a stop).
+    encoders : WheelOdometry or None
+        The wheel encoders, if the robot has them (the filters need them).
+    geometry : RobotGeometry
+        Nominal radii and wheelbase.
+    params : callable
+        The run's current kinematic parameters (the filter's odometry runs on them).
+    initial : KinematicParams
+        The parameters the run starts with (`JointEKF`'s prior).
+    ekf : EkfSettings
+        The filters' noise model.
+    """
+
+    read: Callable[[], Pose]
+    clock: Clock
+    window: float = 1.0
+    encoders: WheelOdometry | None = None
+    geometry: RobotGeometry | None = None
+    params: Callable[[], KinematicParams] = _nominal
+    initial: KinematicParams = field(default_factory=KinematicParams.nominal)
+    ekf: EkfSettings = field(default_factory=EkfSettings)
+
+    def odometry(self, what: str) -> tuple[WheelOdometry, RobotGeometry]:
+        """The encoders and geometry, or `NoEncodersError` naming `what` needs them."""
+        if self.encoders is None or self.geometry is None:
+            raise NoEncodersError(
+                f"{what} needs wheel encoders: a drive base with read_encoders() "
+                "(rlsdrive.ports.WheelOdometry)"
+            )
+        return self.encoders, self.geometry
+
+
+LocalizerFactory = Callable[[LocalizerInputs], Localizer]
+"""``factory(inputs)`` builds a localizer for one run."""
+
+
+def _raw(inputs: LocalizerInputs) -> Localizer:
+    return RawReading(inputs.read)
+
+
+def _rest(inputs: LocalizerInputs) -> Localizer:
+    return RestAverage(inputs.read, inputs.clock, inputs.window)
+
+
+def _ekf(inputs: LocalizerInputs) -> Localizer:
+    encoders, geometry = inputs.odometry("the ekf localization")
+    return PoseEKF(inputs.read, encoders, inputs.clock, geometry, inputs.params, inputs.ekf, inputs.window)
+
+
+def joint_filter(inputs: LocalizerInputs) -> JointEKF:
+    """The joint pose-and-parameters filter of ``ekf-joint``, starting from `inputs.initial`."""
+    encoders, geometry = inputs.odometry("ekf-joint")
+    return JointEKF(inputs.read, encoders, inputs.clock, geometry, inputs.initial, inputs.ekf, inputs.window)
 
 
 LOCALIZERS: Mapping[Localization, LocalizerFactory] = MappingProxyType(
-    {Localization.RAW: _raw, Localization.REST_AVERAGE: _rest}
+    {Localization.RAW: _raw, Localization.REST_AVERAGE: _rest, Localization.EKF: _ekf}
 )
-"""Each localization's factory: ``factory(read, now, wait, window)``."""
+"""Each localization's factory: ``factory(inputs)``."""
 
 
-def localizer(kind: Localization | str, read: Reader, now: Now, wait: Wait, window: float) -> Localizer:
-    """The localizer of `kind` over the checked reading `read` and the run's clock."""
-    return LOCALIZERS[Localization(kind)](read, now, wait, window)
+def localizer(kind: Localization | str, inputs: LocalizerInputs) -> Localizer:
+    """The localizer of `kind` over `inputs`."""
+    return LOCALIZERS[Localization(kind)](inputs)

@@ -6,6 +6,7 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import fields
 
+from rlsdrive.analysis.localization import LocalizationChoice, sensor_floor
 from rlsdrive.analysis.metrics import RunMetrics
 from rlsdrive.analysis.summary import Comparison
 from rlsdrive.calibration import Correction, UmbmarkRecord
@@ -17,12 +18,13 @@ from rlsdrive.report.tables import (
     error_table,
     failure_notes,
     format_estimate,
+    localization_table,
     umbmark_lines,
 )
 from rlsdrive.ros2 import Ros2Multipliers
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.record import RunRecord
-from rlsdrive.sim.models import Floor, Surface
+from rlsdrive.sim.models import Floor, SensorModel, Surface
 from rlsdrive.studies.floor_calibration import FloorCalibration
 from rlsdrive.studies.paper import PAPER_TABLE_II, PaperResult
 from rlsdrive.studies.umbmark import TransferCheck
@@ -62,6 +64,22 @@ def comparison_lines(comparison: Comparison) -> list[str]:
         verdicts = adaptation_verdicts(comparison, surface)
         if verdicts:
             lines += ["", *verdicts]
+    return lines
+
+
+def localization_lines(
+    choices: Sequence[LocalizationChoice], surfaces: Sequence[str], sensors: SensorModel
+) -> list[str]:
+    """Each method's best localization beside the first, per floor, and the floor the sensors set."""
+    floor = sensor_floor(sensors)
+    kind = choices[0].kind if choices else "true"
+    lines = [
+        f"\nlocalization: each method's best ({kind} mean position error, 95 % CI); the positioning "
+        f"system's smooth error alone averages {floor:.4f} m (sigma {sensors.position_bias:g} m per "
+        "coordinate, sigma sqrt(pi/2)): no localization at rest goes under it"
+    ]
+    for surface in surfaces:
+        lines += [f"\n{surface}: localization", localization_table(choices, surface)]
     return lines
 
 

@@ -34,6 +34,7 @@ __all__ = [
     "write_comparison",
     "write_csv",
     "write_json",
+    "write_localization",
     "write_paper",
     "write_report",
     "write_run",
@@ -52,6 +53,13 @@ _FIGURES = {
 def write_json(comparison: Comparison, file: FilePath) -> None:
     """The results.json contract (docs/results.md)."""
     file.write_text(json.dumps(comparison.to_json_dict(), indent=2, allow_nan=False) + "\n", encoding="utf-8")
+
+
+def write_localization(lines: Sequence[str], out: FilePath) -> FilePath:
+    """The localization tables (`console.localization_lines`) as ``localization.md`` in `out`."""
+    file = out / "localization.md"
+    file.write_text("# Localization\n\n```\n" + "\n".join(lines).strip("\n") + "\n```\n", encoding="utf-8")
+    return file
 
 
 def _summary_rows(comparison: Comparison) -> tuple[list[str], list[list[object]]]:

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
+from rlsdrive.analysis.localization import LocalizationChoice
 from rlsdrive.analysis.seed_results import seed_figures
 from rlsdrive.analysis.stats import Estimate
 from rlsdrive.analysis.summary import Comparison
@@ -230,3 +233,27 @@ def umbmark_lines(comparison: Comparison) -> list[str]:
             f"squares of {calibration.settings.side:g} m, {calibration.settings.correction})"
         )
     return lines
+
+
+def localization_table(choices: Sequence[LocalizationChoice], surface: str, markdown: bool = False) -> str:
+    """Per method on `surface`: mean position error with the first localization, and with its best."""
+    rows = []
+    baseline = "first"
+    for choice in choices:
+        if choice.surface != surface:
+            continue
+        baseline = str(choice.baseline)
+        gain = choice.gain
+        rows.append(
+            [
+                str(choice.method),
+                format_estimate(choice.baseline_error, 4),
+                str(choice.best),
+                format_estimate(choice.best_error, 4),
+                "—" if gain is None else f"{gain:.2f}x",
+                format_estimate(choice.best_duration, 0),
+                format_estimate(choice.best_motor_energy, 1),
+            ]
+        )
+    header = ["method", f"{baseline} [m]", "best", "its error [m]", "gain", "time [s]", "motor [J]"]
+    return _render(header, rows, markdown)

@@ -2,15 +2,25 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+import math
+from dataclasses import asdict, dataclass, field
 from typing import Any
 
 from rlsdrive import checks
 from rlsdrive.estimation.measurement import SpeedMeasure
-from rlsdrive.localization import Localization
+from rlsdrive.localization import EkfSettings, Localization
 from rlsdrive.paths import THESIS_ANGULAR_SPEED, THESIS_LINEAR_SPEED
 
-__all__ = ["DELTA_RANGE", "LAM_RANGE", "MAX_REST_WINDOW", "MAX_UPDATE_DURATION", "ExperimentConfig"]
+__all__ = [
+    "DELTA_RANGE",
+    "LAM_RANGE",
+    "MAX_ARRIVAL_TOLERANCE",
+    "MAX_CORRECTIONS",
+    "MAX_MOVE_DURATION",
+    "MAX_REST_WINDOW",
+    "MAX_UPDATE_DURATION",
+    "ExperimentConfig",
+]
 
 LAM_RANGE = (0.5, 1.0)
 """The forgetting factors that make sense for a kinematic RLS: below 0.5 an estimate remembers
@@ -21,6 +31,15 @@ DELTA_RANGE = (1e-6, 1e6)
 
 MAX_REST_WINDOW = 10.0
 """s: the longest rest window of ``rest-average``."""
+
+MAX_MOVE_DURATION = 5.0
+"""s: the longest minimum move duration (a short move stretched beyond it is a crawl)."""
+
+MAX_ARRIVAL_TOLERANCE = 1.0
+"""m: the largest arrival tolerance (a waypoint missed by more is a navigation failure, not a miss)."""
+
+MAX_CORRECTIONS = 10
+"""The most corrective moves per waypoint."""
 
 MAX_UPDATE_DURATION = 10.0
 """s: a duration gate longer than any segment of a path would switch the estimator off."""
@@ -59,7 +78,31 @@ class ExperimentConfig:
         seed's way) or ``rest-average`` (the readings of `rest_window` s
         averaged).
     rest_window : float
-        The rest window of ``rest-average``, in s.
+        The rest window of ``rest-average`` and ``ekf``, in s.
+    ekf : EkfSettings
+        The noise model of ``ekf`` and ``ekf-joint``.
+    heading_hold : bool
+        Steer every translation from the localizer while it runs, holding the
+        heading it was aimed at (`rlsdrive.control.heading_hold`); needs a
+        drive base that changes speeds on the move (`ports.SteeredDrive`).
+    heading_gain : float
+        Heading hold's proportional gain, in 1/s (rad/s of turn per rad of error).
+    track_period : float
+        While a leg is steered or a filter follows the odometry, the wheel
+        speeds are held for slices of this long, in s, the localizer polled between.
+    arrival_tolerance : float
+        After a translation, a waypoint missed by more than this (m, by the
+        localizer) is approached again by a short corrective move (rotation
+        and translation, backwards if it is behind); 0 switches it off.
+    max_corrections : int
+        The most corrective moves per waypoint.
+    heading_tolerance : float
+        With arrival correction on, a waypoint reached but turned by more
+        than this (rad) from the heading it was reached with gets a rotation back.
+    min_move_duration : float
+        Rotations and translations shorter than this (s) are driven slower so
+        that they last this long: the motors cannot deliver a 20 ms re-aiming
+        turn at the thesis's angular speed. 0 switches it off.
     guard_kinematics : bool
         Plan with the last plausible parameters (flagged ``fallback`` in the
         record) when the estimate leaves `PLAUSIBLE_PARAMS` or nears a singular
@@ -78,6 +121,14 @@ class ExperimentConfig:
     guard_kinematics: bool = True
     localization: Localization = Localization.RAW
     rest_window: float = 1.0
+    ekf: EkfSettings = field(default_factory=EkfSettings)
+    heading_hold: bool = False
+    heading_gain: float = 2.0
+    track_period: float = 0.05
+    arrival_tolerance: float = 0.0
+    max_corrections: int = 2
+    heading_tolerance: float = math.radians(0.3)
+    min_move_duration: float = 0.0
 
     def __post_init__(self) -> None:
         checks.positive("ExperimentConfig", "linear_speed", self.linear_speed, "m/s")
@@ -92,6 +143,24 @@ class ExperimentConfig:
         checks.in_range(
             "ExperimentConfig", "rest_window", self.rest_window, 0.0, MAX_REST_WINDOW, "s", low_open=True
         )
+        checks.positive("ExperimentConfig", "heading_gain", self.heading_gain, "1/s")
+        checks.in_range("ExperimentConfig", "track_period", self.track_period, 0.0, 1.0, "s", low_open=True)
+        checks.in_range(
+            "ExperimentConfig", "arrival_tolerance", self.arrival_tolerance, 0.0, MAX_ARRIVAL_TOLERANCE, "m"
+        )
+        checks.in_range(
+            "ExperimentConfig",
+            "heading_tolerance",
+            self.heading_tolerance,
+            0.0,
+            math.pi,
+            "rad",
+            low_open=True,
+        )
+        checks.in_range("ExperimentConfig", "max_corrections", self.max_corrections, 0, MAX_CORRECTIONS)
+        checks.in_range(
+            "ExperimentConfig", "min_move_duration", self.min_move_duration, 0.0, MAX_MOVE_DURATION, "s"
+        )
         object.__setattr__(self, "speed_measure", SpeedMeasure(self.speed_measure))
         object.__setattr__(self, "localization", Localization(self.localization))
 
@@ -100,9 +169,13 @@ class ExperimentConfig:
         data = asdict(self)
         data["speed_measure"] = str(self.speed_measure)
         data["localization"] = str(self.localization)
+        data["ekf"] = self.ekf.to_dict()
         return data
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> ExperimentConfig:
-        """Inverse of `to_dict`."""
+        """Inverse of `to_dict` (records written before a field existed get its default)."""
+        data = dict(data)
+        if "ekf" in data:
+            data["ekf"] = EkfSettings.from_dict(data["ekf"])
         return cls(**data)

@@ -26,8 +26,9 @@ from rlsdrive.datatypes import KinematicParams, RobotGeometry
 from rlsdrive.estimation.increments import IncrementRLS
 from rlsdrive.estimation.kinematic_rls import KinematicRLS
 from rlsdrive.estimation.robust import RobustKinematicRLS, RobustSettings
+from rlsdrive.localization import JointEKF, LocalizerInputs, joint_filter
 from rlsdrive.paths import Path
-from rlsdrive.ports import Controller, Estimator
+from rlsdrive.ports import Controller, Estimator, Localizer
 from rlsdrive.run.config import ExperimentConfig
 
 __all__ = [
@@ -36,6 +37,7 @@ __all__ = [
     "REFERENCE_METHOD",
     "ControllerFactory",
     "EstimatorFactory",
+    "LocalizerFactory",
     "Method",
     "MethodSpec",
     "Start",
@@ -56,6 +58,7 @@ class Method(StrEnum):
     UMBMARK_FEEDBACK = "umbmark-feedback"
     RLS_UMBMARK = "rls-umbmark"
     RLS_ROBUST_UMBMARK = "rls-robust-umbmark"
+    EKF_JOINT = "ekf-joint"
 
     @property
     def spec(self) -> MethodSpec:
@@ -94,8 +97,11 @@ class Start(StrEnum):
 ControllerFactory = Callable[[Path, RobotGeometry, ExperimentConfig, bool], Controller]
 """``factory(path, geometry, config, replan)`` builds a method's controller for one run."""
 
-EstimatorFactory = Callable[[RobotGeometry, ExperimentConfig, KinematicParams], Estimator]
-"""``factory(geometry, config, initial)`` builds a method's estimator for one run."""
+EstimatorFactory = Callable[[RobotGeometry, ExperimentConfig, KinematicParams, Localizer], Estimator]
+"""``factory(geometry, config, initial, localizer)`` builds a method's estimator for one run."""
+
+LocalizerFactory = Callable[[LocalizerInputs], Localizer]
+"""``factory(inputs)``: a method's own localizer (``ekf-joint``'s filter), whatever the run's localization."""
 
 
 def turn_and_go(path: Path, geometry: RobotGeometry, config: ExperimentConfig, replan: bool) -> Controller:
@@ -108,22 +114,44 @@ def turn_and_go(path: Path, geometry: RobotGeometry, config: ExperimentConfig, r
         angular_speed=config.angular_speed,
         min_rotation=config.min_rotation,
         guard=config.guard_kinematics,
+        arrival_tolerance=config.arrival_tolerance,
+        max_corrections=config.max_corrections,
+        min_move_duration=config.min_move_duration,
+        heading_tolerance=config.heading_tolerance,
     )
 
 
-def seed_rls(geometry: RobotGeometry, config: ExperimentConfig, initial: KinematicParams) -> Estimator:
+def seed_rls(
+    geometry: RobotGeometry, config: ExperimentConfig, initial: KinematicParams, localizer: Localizer
+) -> Estimator:
     """The seed's two RLS on measured speeds, with the config's lambda and delta."""
     return KinematicRLS(geometry, config.lam, config.delta, initial)
 
 
-def robust_rls(geometry: RobotGeometry, config: ExperimentConfig, initial: KinematicParams) -> Estimator:
+def robust_rls(
+    geometry: RobotGeometry, config: ExperimentConfig, initial: KinematicParams, localizer: Localizer
+) -> Estimator:
     """The robust RLS with the config's lambda (its own prior, docs/estimation.md)."""
     return RobustKinematicRLS(geometry, RobustSettings(lam=config.lam), initial)
 
 
-def increment_rls(geometry: RobotGeometry, config: ExperimentConfig, initial: KinematicParams) -> Estimator:
+def increment_rls(
+    geometry: RobotGeometry, config: ExperimentConfig, initial: KinematicParams, localizer: Localizer
+) -> Estimator:
     """The appended paper's RLS on pose increments, with the config's lambda and delta."""
     return IncrementRLS(geometry, config.lam, config.delta, initial)
+
+
+def joint_estimator(
+    geometry: RobotGeometry, config: ExperimentConfig, initial: KinematicParams, localizer: Localizer
+) -> Estimator:
+    """``ekf-joint``'s estimator: its own filter, which is also the run's localizer."""
+    if not isinstance(localizer, JointEKF):
+        raise ValueError(
+            f"ekf-joint estimates with its own filter, not with a {type(localizer).__name__}: "
+            "pass no localizer to run it"
+        )
+    return localizer
 
 
 @dataclass(frozen=True, slots=True)
@@ -150,6 +178,9 @@ class MethodSpec:
         UMBmark calibration done first.
     controller : ControllerFactory
         How its controller is built.
+    localizer : LocalizerFactory or None
+        Its own localizer, in place of the run's localization (``ekf-joint``);
+        None: the run's.
     """
 
     method: Method
@@ -160,6 +191,7 @@ class MethodSpec:
     gated: bool = False
     start: Start = Start.NOMINAL
     controller: ControllerFactory = turn_and_go
+    localizer: LocalizerFactory | None = None
 
     def __post_init__(self) -> None:
         if self.gated and self.estimator is None:
@@ -180,10 +212,14 @@ class MethodSpec:
         return self.controller(path, geometry, config, self.replans)
 
     def build_estimator(
-        self, geometry: RobotGeometry, config: ExperimentConfig, initial: KinematicParams
+        self,
+        geometry: RobotGeometry,
+        config: ExperimentConfig,
+        initial: KinematicParams,
+        localizer: Localizer,
     ) -> Estimator | None:
         """This method's estimator, starting at `initial`; None when it does not adapt."""
-        return None if self.estimator is None else self.estimator(geometry, config, initial)
+        return None if self.estimator is None else self.estimator(geometry, config, initial, localizer)
 
 
 METHODS: Mapping[Method, MethodSpec] = MappingProxyType(
@@ -254,6 +290,14 @@ METHODS: Mapping[Method, MethodSpec] = MappingProxyType(
                 True,
                 robust_rls,
                 start=Start.UMBMARK_SCALED,
+            ),
+            MethodSpec(
+                Method.EKF_JOINT,
+                "feedback with alpha..psi estimated as states of the pose filter (encoders needed)",
+                "black",
+                True,
+                joint_estimator,
+                localizer=joint_filter,
             ),
         )
     }

@@ -10,18 +10,28 @@ from __future__ import annotations
 
 import math
 import threading
-import time
-from collections.abc import Callable
 from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path as FilePath
 from typing import Any
 
-from rlsdrive.datatypes import X80PRO, KinematicParams, MotionSample, Pose, RobotGeometry
+from rlsdrive.clock import WALL_CLOCK
+from rlsdrive.control.heading_hold import hold_heading
+from rlsdrive.datatypes import (
+    X80PRO,
+    DriveCommand,
+    KinematicParams,
+    MotionSample,
+    Pose,
+    RobotGeometry,
+    WheelSpeeds,
+)
 from rlsdrive.estimation.measurement import measure_velocity
-from rlsdrive.localization import localizer
-from rlsdrive.paths import Path, thesis_path
+from rlsdrive.localization import Localization, LocalizerInputs
+from rlsdrive.localization import localizer as build_localizer
+from rlsdrive.paths import Path, SegmentKind, thesis_path
 from rlsdrive.ports import (
+    Clock,
     Controller,
     DriveBase,
     Estimator,
@@ -29,7 +39,9 @@ from rlsdrive.ports import (
     PlannedSegment,
     PoseLike,
     PoseSensor,
+    SteeredDrive,
     TruthSource,
+    WheelOdometry,
 )
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method, MethodSpec, method_spec
@@ -134,8 +146,9 @@ def run_experiment(
     estimator: Estimator | None = None,
     controller: Controller | None = None,
     truth: TruthSource | None = None,
-    clock: Callable[[], float] = time.monotonic,
-    wait: Callable[[float], None] = time.sleep,
+    clock: Clock = WALL_CLOCK,
+    localizer: Localizer | Localization | str | None = None,
+    encoders: WheelOdometry | None = None,
     surface: str | None = None,
     seed: int | None = None,
     floor_resistance: FloorResistance | None = None,
@@ -173,10 +186,17 @@ def run_experiment(
         The controller to follow the path with; by default the method's own.
     truth : TruthSource, optional
         Ground truth (simulation): true poses and parameters are recorded beside measured ones.
-    clock, wait : callable
-        Return the time in s, and wait so many s with the robot at rest; the
-        simulator passes its simulated clock and wait. The localizer
-        (`ExperimentConfig.localization`) reads the sensor through them.
+    clock : Clock
+        The run's time and waits (the wall clock by default; the simulator
+        passes itself, its time simulated). The localizer reads the sensor
+        and waits through it.
+    localizer : Localizer, Localization or str, optional
+        How the robot is localized: a localization's name, or a localizer of
+        your own; by default `ExperimentConfig.localization`. ``ekf-joint``
+        always uses its own filter.
+    encoders : WheelOdometry, optional
+        The wheel encoders, for the filters; by default `drive` itself when it
+        has them (``read_encoders``).
     surface, seed : optional
         Stored in the record's header.
     floor_resistance : FloorResistance, optional
@@ -212,6 +232,12 @@ def run_experiment(
     if sensor_timeout is not None and not (sensor_timeout > 0.0 and math.isfinite(sensor_timeout)):
         raise ValueError(f"sensor_timeout must be > 0 s or None, got {sensor_timeout!r}")
     spec = method_spec(method)
+    steer = drive if isinstance(drive, SteeredDrive) else None
+    if config is not None and config.heading_hold and steer is None:
+        raise ValueError(
+            f"heading hold needs a drive base that changes speeds on the move (hold(), "
+            f"rlsdrive.ports.SteeredDrive); {type(drive).__name__} has none"
+        )
     if spec.calibrated and params is None:
         raise ValueError(
             f"{spec.method} navigation needs the calibrated parameters: pass params=result.params"
@@ -219,10 +245,27 @@ def run_experiment(
     path = path or thesis_path()
     config = config or ExperimentConfig()
     initial = params or KinematicParams.nominal()
+    current = _Current(initial)
+
+    def read() -> Pose:
+        return _checked_pose(_read_within(sensor, sensor_timeout), sensor)
+
+    inputs = LocalizerInputs(
+        read,
+        clock,
+        config.rest_window,
+        encoders if encoders is not None else (drive if isinstance(drive, WheelOdometry) else None),
+        geometry,
+        current.params,
+        initial,
+        config.ekf,
+    )
+    located = _localizer(spec, localizer, config, inputs)
     if not spec.adapts:
         estimator = None
     elif estimator is None:
-        estimator = spec.build_estimator(geometry, config, initial)
+        estimator = spec.build_estimator(geometry, config, initial, located)
+    current.estimator = estimator
     header = RunHeader(
         method=spec.method,
         path=path,
@@ -236,12 +279,35 @@ def run_experiment(
         metadata=dict(metadata or {}),
     )
 
-    def read() -> Pose:
-        return _checked_pose(_read_within(sensor, sensor_timeout), sensor)
-
-    located = localizer(config.localization, read, clock, wait, config.rest_window)
-    loop = _Loop(spec, config, geometry, drive, located, truth, clock, estimator, initial)
+    loop = _Loop(spec, config, geometry, drive, steer, located, truth, clock, estimator, initial)
     return loop.run(controller or spec.build_controller(path, geometry, config), _Recorder(header, journal))
+
+
+@dataclass(slots=True)
+class _Current:
+    """The run's current kinematic parameters, as the filters' odometry reads them."""
+
+    initial: KinematicParams
+    estimator: Estimator | None = None
+
+    def params(self) -> KinematicParams:
+        return self.estimator.params if self.estimator is not None else self.initial
+
+
+def _localizer(
+    spec: MethodSpec,
+    given: Localizer | Localization | str | None,
+    config: ExperimentConfig,
+    inputs: LocalizerInputs,
+) -> Localizer:
+    """The run's localizer: the method's own, the one given, or the one the config names."""
+    if spec.localizer is not None:
+        if given is not None:
+            raise ValueError(f"{spec.method} localizes with its own filter: pass no localizer")
+        return spec.localizer(inputs)
+    if given is None or isinstance(given, Localization | str):
+        return build_localizer(given or config.localization, inputs)
+    return given
 
 
 class _Recorder:
@@ -279,29 +345,38 @@ class _Loop:
     config: ExperimentConfig
     geometry: RobotGeometry
     drive: DriveBase
+    steer: SteeredDrive | None
     localizer: Localizer
     truth: TruthSource | None
-    clock: Callable[[], float]
+    clock: Clock
     estimator: Estimator | None
     initial: KinematicParams
 
     def run(self, controller: Controller, recorder: _Recorder) -> RunRecord:
-        """Read the pose, plan, drive, read, update, record; until the controller is done."""
+        """Read the pose, plan, drive, read, update, record; until the controller is done.
+
+        A waypoint is recorded when the controller leaves it: after its
+        translation, or after the last corrective move towards it.
+        """
         end = "completed"
         try:
             pose, true_pose = self._observe()
-            recorder.waypoint(WaypointRecord(0, self.clock(), pose, true_pose))
+            recorder.waypoint(WaypointRecord(0, self.clock.now(), pose, true_pose))
+            arrived: WaypointRecord | None = None
             while True:
                 current = self.estimator.params if self.estimator else self.initial
                 planned = controller.next_segment(pose, current)
+                if arrived is not None and (planned is None or not planned.corrective):
+                    recorder.waypoint(arrived)
+                    arrived = None
                 if planned is None:
                     break
                 if planned.command is not None:
                     segment = self._drive(len(recorder.segments), planned, current, pose, true_pose)
                     recorder.segment(segment)
                     pose, true_pose = segment.after, segment.true_after
-                if planned.arrives:
-                    recorder.waypoint(WaypointRecord(planned.target, self.clock(), pose, true_pose))
+                if planned.arrives or planned.corrective:
+                    arrived = WaypointRecord(planned.target, self.clock.now(), pose, true_pose)
         except BaseException as error:
             end = f"{type(error).__name__}: {error}"
             raise
@@ -332,8 +407,8 @@ class _Loop:
                 f"with (alpha, beta, gamma, psi) = {tuple(round(v, 3) for v in current.as_tuple())} "
                 "the inverse kinematics asks for wheel speeds far beyond the limit"
             )
-        t_start = self.clock()
-        self.drive.drive(command)
+        t_start = self.clock.now()
+        driven = self._play(planned, command, current)
         after, true_after = self._observe()
         # No robot covers more than its top speed allows: a longer move is the sensor's fault.
         reach = 2.0 * self.geometry.max_linear_speed * command.duration + JUMP_MARGIN
@@ -343,14 +418,16 @@ class _Loop:
                 f"the measured pose moved {moved:.2f} m during a {command.duration:.2f} s {planned.kind} "
                 f"(at most {reach:.2f} m at {self.geometry.max_linear_speed:g} m/s): a pose sensor fault"
             )
-        velocity = measure_velocity(pose, after, command.duration, self.config.speed_measure)
+        velocity = measure_velocity(pose, after, driven.duration, self.config.speed_measure)
         update, estimate = "none", None
         if self.estimator is not None:
-            if self.spec.gated and command.duration < self.config.min_update_duration:
+            if planned.corrective:
+                update = "skipped: corrective move"
+            elif self.spec.gated and driven.duration < self.config.min_update_duration:
                 update = f"skipped: shorter than {self.config.min_update_duration} s"
             else:
                 estimate = self.estimator.update(
-                    MotionSample(command.wheels, command.duration, velocity, pose, after)
+                    MotionSample(driven.wheels, driven.duration, velocity, pose, after)
                 )
                 update = self.estimator.last_outcome
         return SegmentRecord(
@@ -359,9 +436,9 @@ class _Loop:
             target=planned.target,
             wanted=planned.wanted.velocity,
             wanted_duration=planned.wanted.duration,
-            command=command,
+            command=driven,
             t_start=t_start,
-            t_end=self.clock(),
+            t_end=self.clock.now(),
             before=pose,
             after=after,
             true_before=true_pose,
@@ -372,3 +449,34 @@ class _Loop:
             fallback=planned.fallback,
             true_params=self.truth.true_params() if self.truth else None,
         )
+
+    def _play(self, planned: PlannedSegment, command: DriveCommand, current: KinematicParams) -> DriveCommand:
+        """Drive `command`: whole, or in slices when the leg is steered or a filter follows it.
+
+        Returns what was driven: the slices' mean wheel speeds (the estimator's
+        sample) and the total duration.
+        """
+        holding = (
+            self.config.heading_hold
+            and planned.kind is SegmentKind.TRANSLATION
+            and planned.heading is not None
+        )
+        if self.steer is None or not (holding or self.localizer.follows_motion):
+            self.drive.drive(command)
+            return command
+        slices = max(math.ceil(command.duration / self.config.track_period - 1e-9), 1)
+        dt = command.duration / slices
+        params = planned.params or current
+        right = left = 0.0
+        for _ in range(slices):
+            estimate = self.localizer.track()
+            wheels = command.wheels
+            if holding:
+                assert planned.heading is not None
+                wheels = hold_heading(
+                    command.wheels, planned.heading, estimate, params, self.geometry, self.config.heading_gain
+                )
+            self.steer.hold(DriveCommand(wheels, dt))
+            right, left = right + wheels.right, left + wheels.left
+        self.steer.come_to_rest()
+        return DriveCommand(WheelSpeeds(right / slices, left / slices), command.duration)

@@ -37,7 +37,8 @@ def _rigid(floor: Floor) -> Floor:
 class SimulatedRobot:
     """An X80Pro on a simulated floor, with a positioning system and a compass.
 
-    Implements `rlsdrive.ports.DriveBase`, `PoseSensor`, `WheelOdometry` and `TruthSource`.
+    Implements `rlsdrive.ports.DriveBase`, `SteeredDrive`, `PoseSensor`, `WheelOdometry`,
+    `TruthSource` and `Clock` (simulated time).
     The same seed gives the same run, bit for bit.
 
     Parameters
@@ -86,6 +87,7 @@ class SimulatedRobot:
         if not (command_rate > 0.0 and math.isfinite(command_rate)):
             raise ValueError(f"command_rate must be > 0, got {command_rate!r} Hz")
         self._command_rate = command_rate
+        self._dither: tuple[WheelSpeeds, CountDither, CountDither] | None = None
         self.surface = get_surface(surface)
         if not slip:
             self.surface = _rigid(self.surface)
@@ -112,28 +114,43 @@ class SimulatedRobot:
         self._compass = Compass(self.plant, sensors, heading_rng)
 
     def drive(self, command: DriveCommand) -> None:
-        """Hold the wheel speeds for the duration, stop, and stand still for `dwell` s.
+        """Hold the wheel speeds for the duration, stop, and stand still for `dwell` s."""
+        self.hold(command)
+        self.stop()
+
+    def hold(self, command: DriveCommand) -> None:
+        """Hold the wheel speeds for the duration and return with the wheels still turning.
 
         Like a driver that re-sends the X80's velocity command at `command_rate`
         Hz, the command is cut into slices of whole encoder counts per second
         whose running mean follows the wanted speed (first-order sigma-delta),
-        so the board's 1 count/s resolution does not bias the mean speed.
+        so the board's 1 count/s resolution does not bias the mean speed. The
+        running mean carries over to the next hold of the same speeds.
         """
         tick = self.physics.timer_resolution
         total = max(round(command.duration / tick), 1)
         per_slice = max(round(1.0 / (self._command_rate * tick)), 1)
         quantum = 2.0 * math.pi / self.physics.encoder_counts
-        right = CountDither(command.wheels.right / quantum)
-        left = CountDither(command.wheels.left / quantum)
+        if self._dither is None or self._dither[0] != command.wheels:
+            self._dither = (
+                command.wheels,
+                CountDither(command.wheels.right / quantum),
+                CountDither(command.wheels.left / quantum),
+            )
+        _, right, left = self._dither
         done = 0
         while done < total:
             n = min(per_slice, total - done)
             self.plant.hold(WheelSpeeds(right.next(n) * quantum, left.next(n) * quantum), n * tick)
             done += n
+
+    def come_to_rest(self) -> None:
+        """`stop`: the simulated robot's stop waits until it is at rest."""
         self.stop()
 
     def stop(self) -> None:
         """Stop the wheels and wait until the robot is at rest."""
+        self._dither = None
         if not self.plant.at_rest:
             self.plant.stop()
             self.plant.wait(self._dwell)
@@ -160,11 +177,11 @@ class SimulatedRobot:
         pose = self.plant.pose
         return self.plant.effective_params(self.plant.surface_at(pose.x, pose.y))
 
-    def wait(self, duration: float) -> None:
+    def sleep(self, duration: float) -> None:
         """Let `duration` s of simulated time pass, the robot standing still (a rest window)."""
         self.plant.wait(duration)
 
-    def clock(self) -> float:
+    def now(self) -> float:
         """Simulated time, in s."""
         return self.plant.time
 

@@ -9,10 +9,12 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import replace
+from typing import Any
 
 from rlsdrive.analysis.seed_results import SEED_FLOORS
 from rlsdrive.analysis.summary import Comparison, summarise
 from rlsdrive.calibration import Correction, UmbmarkRecord, UmbmarkSettings
+from rlsdrive.localization import Localization
 from rlsdrive.paths import Path, thesis_path
 from rlsdrive.run.batch import RunSpec, parallel_map, run_batch
 from rlsdrive.run.config import ExperimentConfig
@@ -24,6 +26,7 @@ __all__ = [
     "DEFAULT_RUNS",
     "UMBMARK_SEED",
     "compare",
+    "compare_localizations",
     "comparison_size",
     "needs_calibration",
     "umbmark_calibration",
@@ -59,6 +62,21 @@ def comparison_size(
     """How many times `compare` calls its `progress`: one per calibration, one per run."""
     calibrations = 0 if not needs_calibration(methods) else 1 if umbmark_floor else len(surfaces)
     return len(surfaces) * len(methods) * runs + calibrations
+
+
+def compare_localizations(
+    localizations: Sequence[Localization | str], config: ExperimentConfig | None = None, **options: Any
+) -> dict[Localization, Comparison]:
+    """`compare` once per localization, the same seeds and options; keyed in the order given.
+
+    The first is the baseline the report sets each method's best beside
+    (`rlsdrive.analysis.localization.best_localizations`).
+    """
+    chosen = [Localization(name) for name in localizations]
+    if not chosen:
+        raise ValueError("give at least one localization")
+    config = config or ExperimentConfig()
+    return {loc: compare(config=replace(config, localization=loc), **options) for loc in chosen}
 
 
 def compare(

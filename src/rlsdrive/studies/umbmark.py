@@ -17,7 +17,6 @@ as published. Both are kept in the record.
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Any
@@ -32,10 +31,11 @@ from rlsdrive.calibration import (
     umbmark_correction,
     umbmark_exact,
 )
+from rlsdrive.clock import WALL_CLOCK
 from rlsdrive.control.turn_and_go import drive_command
 from rlsdrive.datatypes import X80PRO, BodyVelocity, KinematicParams, Point, Pose, RobotGeometry
 from rlsdrive.paths import Path, SegmentKind, SpeedCommand
-from rlsdrive.ports import DriveBase, PoseSensor
+from rlsdrive.ports import Clock, DriveBase, PoseSensor
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
 from rlsdrive.run.runner import as_pose, run_experiment
@@ -77,7 +77,7 @@ def drive_squares(
     geometry: RobotGeometry = X80PRO,
     params: KinematicParams | None = None,
     settings: UmbmarkSettings | None = None,
-    clock: Callable[[], float] | None = None,
+    clock: Clock = WALL_CLOCK,
     progress: Callable[[], None] | None = None,
 ) -> UmbmarkRecord:
     """Drive the UMBmark squares and compute the correction.
@@ -96,8 +96,8 @@ def drive_squares(
         correction to check it ("after").
     settings : UmbmarkSettings, optional
         Side, runs per direction and speeds.
-    clock : callable, optional
-        Time source for the runner (the simulator's clock in simulation).
+    clock : Clock
+        The runner's clock (the simulator itself in simulation; the wall clock by default).
     progress : callable, optional
         Called after every square.
     """
@@ -117,7 +117,7 @@ def drive_squares(
                 geometry=geometry,
                 config=config,
                 params=params,
-                clock=clock or time.monotonic,
+                clock=clock,
             )
             # The fourth corner: turn back to the start heading, as the original procedure does.
             rate = -settings.angular_speed if direction == "cw" else settings.angular_speed
@@ -174,7 +174,7 @@ def simulate_umbmark(
         geometry=robot.physics.geometry,
         params=params,
         settings=settings,
-        clock=robot.clock,
+        clock=robot,
         progress=progress,
     )
     return replace(record, seed=seed)

@@ -1,0 +1,480 @@
+"""An extended Kalman filter over the pose: encoder odometry, delayed positions, a biased compass.
+
+State ``s = (x, y, theta, b)``: the pose in the world frame (m, m, rad) and
+the compass's bias b (rad). `JointEKF` appends the kinematic parameters
+``(alpha, beta, gamma, psi)`` (augmented-state self-calibration, as Martinelli
+et al. estimate odometry parameters together with the pose).
+
+Prediction, from the encoder increments (dphi_R, dphi_L) in rad since the
+last poll and the current kinematic parameters (kinematics.py, eq. 3.5-3.6,
+integrated over the increment)::
+
+    ds      = (alpha r_R dphi_R + beta r_L dphi_L) / 2                (E1)
+    dtheta  = (gamma r_R dphi_R - psi  r_L dphi_L) / b_w              (E2)
+    x'      = x + ds cos(theta + dtheta / 2)                          (E3)
+    y'      = y + ds sin(theta + dtheta / 2)
+    theta'  = theta + dtheta
+    P'      = F P F^T + G Q_u G^T + Q_p                               (E4)
+
+with F = d s' / d s, G = d s' / d(dphi_R, dphi_L), Q_u = diag((k dphi_R)^2,
+(k dphi_L)^2) the wheel noise (slip the parameters do not explain) and Q_p a
+random walk of the parameters per metre driven (`JointEKF` only).
+
+Corrections, each a standard EKF update in Joseph form (filterpy)::
+
+    y = z - h(s)                 (angles wrapped)                     (E5)
+    S = H P H^T + R                                                   (E6)
+    d^2 = y^T S^-1 y  >  chi2_{dim z}(gate)  ->  rejected             (E7)
+    K = P H^T S^-1,  s += K y,  P = (I - K H) P (I - K H)^T + K R K^T (E8)
+
+- a position z = (x, y), h(s) = (x, y), taken `position_latency` s before it
+  is read: the filter keeps a history of its states, goes back to the one of
+  the position's time, corrects it and re-applies the odometry and compass
+  readings that followed;
+- a compass heading z = theta_c, h(s) = theta + b (no latency).
+
+A reading counts once: the same position (a stale sample, or the last one
+kept while the beacons cannot see the robot) or the same heading read
+again is no new information. After `max_rejections` positions in a row
+outside the gate the filter re-starts its position from the readings (it
+had lost them, after a long dropout say).
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+from filterpy.kalman import ExtendedKalmanFilter
+from numpy.typing import NDArray
+from scipy.stats import chi2
+
+from rlsdrive import checks
+from rlsdrive.angles import angle_diff, wrap_angle
+from rlsdrive.datatypes import PLAUSIBLE_PARAMS, KinematicParams, MotionSample, Pose, RobotGeometry
+from rlsdrive.ports import Clock, WheelOdometry
+
+__all__ = ["EkfSettings", "JointEKF", "PoseEKF"]
+
+Array = NDArray[np.float64]
+
+POSE_STATES = 4
+"""x, y, theta, compass bias."""
+
+JOINT_STATES = POSE_STATES + 4
+"""... and alpha, beta, gamma, psi."""
+
+
+@dataclass(frozen=True, slots=True)
+class EkfSettings:
+    """Noise model and bookkeeping of the pose filter (defaults: the thesis's Marvelmind and HMC5883L).
+
+    Attributes
+    ----------
+    position_sigma : float
+        Standard deviation of one position coordinate, in m: the thesis
+        system's 1 cm smooth error and 3 mm jitter together.
+    heading_sigma : float
+        Standard deviation of one compass heading around theta + b, in rad
+        (its 0.3 deg noise and 1 deg deviation curve together).
+    position_latency : float
+        Age of a position when it is read, in s (Marvelmind: 0.1 s).
+    wheel_noise : float
+        k of Q_u: the standard deviation of an encoder increment's ground
+        effect, relative to the increment (slip not explained by the parameters).
+    initial_position_sigma, initial_heading_sigma, compass_bias_sigma : float
+        Prior standard deviations of the first pose (m, rad) and of the compass bias (rad).
+    params_sigma : float
+        Prior standard deviation of each kinematic parameter (`JointEKF`).
+    params_walk : float
+        Random walk of each parameter, standard deviation per square-root
+        metre driven (`JointEKF`: floors change along the path).
+    gate : float
+        Probability inside the Mahalanobis gate (E7); readings beyond are outliers.
+    max_rejections : int
+        Positions in a row outside the gate after which the position restarts from the readings.
+    history : float
+        Seconds of states kept for the delayed positions (> `position_latency`).
+    """
+
+    position_sigma: float = 0.011
+    heading_sigma: float = math.radians(1.0)
+    position_latency: float = 0.1
+    wheel_noise: float = 0.02
+    initial_position_sigma: float = 0.05
+    initial_heading_sigma: float = math.radians(3.0)
+    compass_bias_sigma: float = math.radians(2.0)
+    params_sigma: float = 0.1
+    params_walk: float = 0.01
+    gate: float = 0.999
+    max_rejections: int = 16
+    history: float = 0.5
+
+    def __post_init__(self) -> None:
+        for name, unit in (
+            ("position_sigma", "m"),
+            ("heading_sigma", "rad"),
+            ("initial_position_sigma", "m"),
+            ("initial_heading_sigma", "rad"),
+            ("compass_bias_sigma", "rad"),
+            ("params_sigma", ""),
+            ("history", "s"),
+        ):
+            checks.positive("EkfSettings", name, getattr(self, name), unit)
+        checks.non_negative("EkfSettings", "position_latency", self.position_latency, "s")
+        checks.non_negative("EkfSettings", "wheel_noise", self.wheel_noise)
+        checks.non_negative("EkfSettings", "params_walk", self.params_walk)
+        checks.in_range("EkfSettings", "gate", self.gate, 0.5, 1.0, high_open=True)
+        checks.positive("EkfSettings", "max_rejections", self.max_rejections)
+        if self.history <= self.position_latency:
+            raise ValueError(
+                f"EkfSettings.history must exceed position_latency ({self.position_latency} s), "
+                f"got {self.history} s"
+            )
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain JSON-ready dict."""
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> EkfSettings:
+        """Inverse of `to_dict`."""
+        return cls(**data)
+
+
+@dataclass(slots=True)
+class _Step:
+    """One poll in the history: its time, odometry, compass reading, and the state after it."""
+
+    time: float
+    increment: tuple[float, float]
+    heading: float | None
+    x: Array
+    P: Array
+
+
+def _heading_residual(z: Array, h: Array) -> Array:
+    return np.array([[angle_diff(float(z[0, 0]), float(h[0, 0]))]])
+
+
+class PoseEKF:
+    """The pose filter of the module docstring, as a `rlsdrive.ports.Localizer`.
+
+    Parameters
+    ----------
+    read : callable
+        One checked reading of the pose sensor (position and compass heading).
+    encoders : WheelOdometry
+        The wheel encoders.
+    clock : Clock
+        The run's clock.
+    geometry : RobotGeometry
+        Nominal radii and wheelbase.
+    params : callable
+        The current kinematic parameters (the run's estimate), read at every prediction.
+    settings : EkfSettings
+        Noise model.
+    window : float
+        Rest window of `locate`, in s: the readings of that long are folded in.
+    period : float
+        Time between two polls at rest, in s.
+    """
+
+    states = POSE_STATES
+    follows_motion = True
+
+    def __init__(
+        self,
+        read: Callable[[], Pose],
+        encoders: WheelOdometry,
+        clock: Clock,
+        geometry: RobotGeometry,
+        params: Callable[[], KinematicParams],
+        settings: EkfSettings | None = None,
+        window: float = 1.0,
+        period: float = 1.0 / 32.0,
+    ) -> None:
+        checks.positive("PoseEKF", "window", window, "s")
+        checks.positive("PoseEKF", "period", period, "s")
+        self._read = read
+        self._encoders = encoders
+        self._clock = clock
+        self._geometry = geometry
+        self._params = params
+        self.settings = settings or EkfSettings()
+        self._window = window
+        self._period = period
+        self._filter = ExtendedKalmanFilter(dim_x=self.states, dim_z=2)
+        self._R_position = np.eye(2) * self.settings.position_sigma**2
+        self._R_heading = np.array([[self.settings.heading_sigma**2]])
+        self._thresholds = {dim: float(chi2.ppf(self.settings.gate, dim)) for dim in (1, 2)}
+        self._history: deque[_Step] = deque()
+        self._last_counts: tuple[float, float] | None = None
+        self._last_position: tuple[float, float] | None = None
+        self._last_heading: float | None = None
+        self._rejected_in_row = 0
+        self.rejected = 0
+        """Readings rejected by the gate so far."""
+        self.restarts = 0
+        """Times the position restarted from the readings."""
+
+    # -- the Localizer port ---------------------------------------------------------------
+
+    def locate(self) -> Pose:
+        """Fold in the readings of a rest window; the estimate after it."""
+        start = self._clock.now()
+        self._poll()
+        while self._clock.now() - start < self._window - 1e-9:
+            self._clock.sleep(self._period)
+            self._poll()
+        return self.pose
+
+    def track(self) -> Pose:
+        """Fold in the odometry and readings since the last poll; the estimate now."""
+        self._poll()
+        return self.pose
+
+    # -- the estimate ---------------------------------------------------------------------
+
+    @property
+    def pose(self) -> Pose:
+        """The estimated pose."""
+        x = self._filter.x
+        return Pose(float(x[0, 0]), float(x[1, 0]), wrap_angle(float(x[2, 0])))
+
+    @property
+    def compass_bias(self) -> float:
+        """The estimated compass bias b, in rad."""
+        return float(self._filter.x[3, 0])
+
+    @property
+    def covariance(self) -> Array:
+        """The state covariance P (a copy)."""
+        return np.array(self._filter.P, dtype=float)
+
+    @property
+    def state(self) -> Array:
+        """The state s as a flat array (a copy)."""
+        return np.array(self._filter.x[:, 0], dtype=float)
+
+    # -- one poll -------------------------------------------------------------------------
+
+    def _poll(self) -> None:
+        now = self._clock.now()
+        reading = self._read()
+        reading_encoders = self._encoders.read_encoders()
+        counts = (reading_encoders.right, reading_encoders.left)
+        if self._last_counts is None:
+            self._start(reading, now)
+            self._last_counts = counts
+            return
+        increment = (counts[0] - self._last_counts[0], counts[1] - self._last_counts[1])
+        self._last_counts = counts
+        heading = None if reading.theta == self._last_heading else reading.theta
+        self._last_heading = reading.theta
+        self._predict(increment)
+        if heading is not None:
+            self._correct_heading(heading)
+        self._remember(now, increment, heading)
+        position = (reading.x, reading.y)
+        if position != self._last_position:
+            self._last_position = position
+            self._correct_position_at(np.array(position), now - self.settings.position_latency)
+
+    def _start(self, reading: Pose, now: float) -> None:
+        s = self.settings
+        x = np.zeros((self.states, 1))
+        x[:3, 0] = (reading.x, reading.y, reading.theta)
+        P = np.zeros((self.states, self.states))
+        P[0, 0] = P[1, 1] = s.initial_position_sigma**2
+        P[2, 2] = s.initial_heading_sigma**2
+        P[3, 3] = s.compass_bias_sigma**2
+        self._filter.x, self._filter.P = self._initial_extra(x, P)
+        self._last_position = (reading.x, reading.y)
+        self._last_heading = reading.theta
+        self._remember(now, (0.0, 0.0), None)
+
+    def _initial_extra(self, x: Array, P: Array) -> tuple[Array, Array]:
+        return x, P
+
+    def _odometry_params(self) -> KinematicParams:
+        return self._params()
+
+    def _predict(self, increment: tuple[float, float]) -> None:
+        d_right, d_left = increment
+        if d_right == 0.0 and d_left == 0.0:
+            return
+        g = self._geometry
+        p = self._odometry_params()
+        rr, rl, bw = g.wheel_radius_right, g.wheel_radius_left, g.wheelbase
+        x = self._filter.x
+        theta = float(x[2, 0])
+        ds = 0.5 * (p.alpha * rr * d_right + p.beta * rl * d_left)  # (E1)
+        dtheta = (p.gamma * rr * d_right - p.psi * rl * d_left) / bw  # (E2)
+        mid = theta + 0.5 * dtheta
+        c, s = math.cos(mid), math.sin(mid)
+        n = self.states
+        F = np.eye(n)
+        F[0, 2], F[1, 2] = -ds * s, ds * c
+        # d(x', y', theta') / d(ds, dtheta)
+        J = np.array([[c, -0.5 * ds * s], [s, 0.5 * ds * c], [0.0, 1.0]])
+        # d(ds, dtheta) / d(dphi_R, dphi_L)
+        D_u = np.array([[0.5 * p.alpha * rr, 0.5 * p.beta * rl], [p.gamma * rr / bw, -p.psi * rl / bw]])
+        G = np.zeros((n, 2))
+        G[:3, :] = J @ D_u
+        k = self.settings.wheel_noise
+        Q = G @ np.diag([(k * d_right) ** 2, (k * d_left) ** 2]) @ G.T
+        Q += self._extra_jacobian(F, J, d_right, d_left, ds)
+        x = x.copy()
+        x[0, 0] += ds * c  # (E3)
+        x[1, 0] += ds * s
+        x[2, 0] += dtheta
+        P = F @ self._filter.P @ F.T + Q  # (E4)
+        self._filter.x, self._filter.P = x, 0.5 * (P + P.T)
+
+    def _extra_jacobian(self, F: Array, J: Array, d_right: float, d_left: float, ds: float) -> Array:
+        """Fill the parameter columns of F (`JointEKF`); the parameters' process noise."""
+        return np.zeros_like(F)
+
+    def _update(self, z: Array, H: Array, R: Array, residual: Callable[[Array, Array], Array]) -> bool:
+        """One gated Joseph-form update (E5-E8); False when the reading was rejected."""
+        f = self._filter
+        y = residual(z, H @ f.x)
+        S = H @ f.P @ H.T + R  # (E6)
+        distance = float((y.T @ np.linalg.solve(S, y))[0, 0])  # (E7)
+        if distance > self._thresholds[len(z)]:
+            self.rejected += 1
+            return False
+        f.update(z, lambda _x: H, lambda state: H @ state, R=R, residual=residual)  # (E8)
+        f.P = 0.5 * (f.P + f.P.T)
+        return True
+
+    def _correct_heading(self, heading: float) -> None:
+        H = np.zeros((1, self.states))
+        H[0, 2] = H[0, 3] = 1.0  # h(s) = theta + b
+        self._update(np.array([[heading]]), H, self._R_heading, _heading_residual)
+
+    def _correct_position_at(self, z: Array, when: float) -> None:
+        """Correct the state of time `when` with a position, then re-apply what followed."""
+        history = self._history
+        index = len(history) - 1
+        while index > 0 and history[index].time > when:
+            index -= 1
+        kept = history[index]
+        f = self._filter
+        f.x, f.P = kept.x.copy(), kept.P.copy()
+        H = np.zeros((2, self.states))
+        H[0, 0] = H[1, 1] = 1.0
+        if self._update(z.reshape(2, 1), H, self._R_position, np.subtract):
+            self._rejected_in_row = 0
+        else:
+            self._rejected_in_row += 1
+            if self._rejected_in_row >= self.settings.max_rejections:
+                self._restart_position(z)
+        kept.x, kept.P = f.x.copy(), f.P.copy()
+        for step in list(history)[index + 1 :]:
+            self._predict(step.increment)
+            if step.heading is not None:
+                self._correct_heading(step.heading)
+            step.x, step.P = f.x.copy(), f.P.copy()
+
+    def _restart_position(self, z: Array) -> None:
+        f = self._filter
+        x, P = f.x.copy(), f.P.copy()
+        x[0, 0], x[1, 0] = float(z[0]), float(z[1])
+        P[0, :] = P[:, 0] = P[1, :] = P[:, 1] = 0.0
+        P[0, 0] = P[1, 1] = self.settings.initial_position_sigma**2
+        f.x, f.P = x, P
+        self._rejected_in_row = 0
+        self.restarts += 1
+
+    def _remember(self, now: float, increment: tuple[float, float], heading: float | None) -> None:
+        f = self._filter
+        self._history.append(_Step(now, increment, heading, f.x.copy(), f.P.copy()))
+        while len(self._history) > 1 and now - self._history[1].time > self.settings.history:
+            self._history.popleft()
+
+
+class JointEKF(PoseEKF):
+    """`PoseEKF` with alpha..psi as states: localizer and estimator at once (``ekf-joint``).
+
+    The odometry runs on the filter's own parameters; `params` is the
+    estimate (each clipped to `PLAUSIBLE_PARAMS` for the navigator).
+    Implements `rlsdrive.ports.Localizer` and `rlsdrive.ports.Estimator`.
+
+    Parameters
+    ----------
+    initial : KinematicParams
+        The parameters' prior mean (nominal, or a calibration).
+    others
+        As `PoseEKF` (`params` is not taken: the filter has its own).
+    """
+
+    states = JOINT_STATES
+
+    def __init__(
+        self,
+        read: Callable[[], Pose],
+        encoders: WheelOdometry,
+        clock: Clock,
+        geometry: RobotGeometry,
+        initial: KinematicParams,
+        settings: EkfSettings | None = None,
+        window: float = 1.0,
+        period: float = 1.0 / 32.0,
+    ) -> None:
+        self._initial = initial
+        super().__init__(read, encoders, clock, geometry, self._state_params, settings, window, period)
+
+    def _initial_extra(self, x: Array, P: Array) -> tuple[Array, Array]:
+        x[POSE_STATES:, 0] = self._initial.as_tuple()
+        for i in range(POSE_STATES, JOINT_STATES):
+            P[i, i] = self.settings.params_sigma**2
+        return x, P
+
+    def _state_params(self) -> KinematicParams:
+        if self._last_counts is None:
+            return self._initial
+        low, high = PLAUSIBLE_PARAMS
+        values = (min(max(float(v), low), high) for v in self._filter.x[POSE_STATES:, 0])
+        return KinematicParams(*values)
+
+    def _odometry_params(self) -> KinematicParams:
+        return self._state_params()
+
+    def _extra_jacobian(self, F: Array, J: Array, d_right: float, d_left: float, ds: float) -> Array:
+        g = self._geometry
+        rr, rl, bw = g.wheel_radius_right, g.wheel_radius_left, g.wheelbase
+        # d(ds, dtheta) / d(alpha, beta, gamma, psi), from (E1)-(E2)
+        D_p = np.array(
+            [
+                [0.5 * rr * d_right, 0.5 * rl * d_left, 0.0, 0.0],
+                [0.0, 0.0, rr * d_right / bw, -rl * d_left / bw],
+            ]
+        )
+        F[:3, POSE_STATES:] = J @ D_p
+        Q = np.zeros_like(F)
+        walk = self.settings.params_walk**2 * abs(ds)
+        for i in range(POSE_STATES, JOINT_STATES):
+            Q[i, i] = walk
+        return Q
+
+    # -- the Estimator port ---------------------------------------------------------------
+
+    @property
+    def params(self) -> KinematicParams:
+        """The filter's current parameters (clipped to the plausible range)."""
+        return self._state_params()
+
+    @property
+    def last_outcome(self) -> str:
+        """Always ``joint``: the filter updates the parameters at every reading, not per segment."""
+        return "joint"
+
+    def update(self, sample: MotionSample) -> KinematicParams:
+        """The parameters now (the segment's readings were folded in as they came)."""
+        return self.params
