@@ -41,6 +41,13 @@ class KinematicRobot:
     def stop(self) -> None:
         self.stops += 1
 
+    # ports.SteeredDrive: the same motion, without a stop between slices.
+    def hold(self, command: DriveCommand) -> None:
+        self.drive(command)
+
+    def come_to_rest(self) -> None:
+        self.stop()
+
     def read_pose(self) -> Pose:
         nx, ny = self._rng.normal(0.0, self.position_noise, 2) if self.position_noise else (0.0, 0.0)
         nt = self._rng.normal(0.0, self.heading_noise) if self.heading_noise else 0.0

@@ -46,7 +46,7 @@ from rlsdrive.ros2 import diff_drive_yaml, ros2_multipliers
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.record import RecordFormatError, RunRecord
 from rlsdrive.run.runner import SegmentTooLongError, SensorError
-from rlsdrive.run.simulate import simulate
+from rlsdrive.run.simulate import sensor_noise, simulate
 from rlsdrive.sim.models import SENSOR_MODELS, get_surface, surfaces
 from rlsdrive.studies.comparison import (
     DEFAULT_RUNS,
@@ -247,7 +247,7 @@ def cmd_run(args: argparse.Namespace) -> int:
                 floor,
                 args.seed,
                 args.path,
-                config=experiment,
+                config=sensor_noise(experiment, SENSOR_MODELS[args.sensors]),
                 params=params,
                 robot_options={"sensors": SENSOR_MODELS[args.sensors]},
                 journal=journal,

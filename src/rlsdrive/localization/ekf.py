@@ -77,15 +77,17 @@ class EkfSettings:
     ----------
     position_sigma : float
         Standard deviation of one position coordinate, in m: the thesis
-        system's 1 cm smooth error and 3 mm jitter together.
+        system's 1 cm smooth error and 3 mm jitter together, sqrt(1^2 + 0.3^2) cm.
     heading_sigma : float
-        Standard deviation of one compass heading around theta + b, in rad
-        (its 0.3 deg noise and 1 deg deviation curve together).
+        Standard deviation of one compass heading around theta + b, in rad:
+        its 0.3 deg noise and the RMS of its 1 deg deviation curve, 0.71 deg, together.
     position_latency : float
         Age of a position when it is read, in s (Marvelmind: 0.1 s).
     wheel_noise : float
         k of Q_u: the standard deviation of an encoder increment's ground
-        effect, relative to the increment (slip not explained by the parameters).
+        effect, relative to the increment (slip not explained by the
+        parameters). 5 %: with 2 % the filter is over-confident along the
+        path on the simulator (NEES of x twice its expectation).
     initial_position_sigma, initial_heading_sigma, compass_bias_sigma : float
         Prior standard deviations of the first pose (m, rad) and of the compass bias (rad).
     params_sigma : float
@@ -101,10 +103,10 @@ class EkfSettings:
         Seconds of states kept for the delayed positions (> `position_latency`).
     """
 
-    position_sigma: float = 0.011
-    heading_sigma: float = math.radians(1.0)
+    position_sigma: float = 0.0104
+    heading_sigma: float = math.radians(0.77)
     position_latency: float = 0.1
-    wheel_noise: float = 0.02
+    wheel_noise: float = 0.05
     initial_position_sigma: float = 0.05
     initial_heading_sigma: float = math.radians(3.0)
     compass_bias_sigma: float = math.radians(2.0)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from rlsdrive.analysis.localization import LocalizationChoice
+from rlsdrive.analysis.localization import DropoutSplit, LocalizationChoice
 from rlsdrive.analysis.seed_results import seed_figures
 from rlsdrive.analysis.stats import Estimate
 from rlsdrive.analysis.summary import Comparison
@@ -248,7 +248,7 @@ def localization_table(choices: Sequence[LocalizationChoice], surface: str, mark
             [
                 str(choice.method),
                 format_estimate(choice.baseline_error, 4),
-                str(choice.best),
+                "its own filter" if choice.method.spec.localizer is not None else choice.best,
                 format_estimate(choice.best_error, 4),
                 "—" if gain is None else f"{gain:.2f}x",
                 format_estimate(choice.best_duration, 0),
@@ -257,3 +257,18 @@ def localization_table(choices: Sequence[LocalizationChoice], surface: str, mark
         )
     header = ["method", f"{baseline} [m]", "best", "its error [m]", "gain", "time [s]", "motor [J]"]
     return _render(header, rows, markdown)
+
+
+def dropout_table(splits: Sequence[DropoutSplit], markdown: bool = False) -> str:
+    """True mean position error at the waypoints inside the dropout zones, outside, and their ratio."""
+    rows = [
+        [
+            split.surface,
+            str(split.method),
+            format_estimate(split.inside, 4),
+            format_estimate(split.outside, 4),
+            "—" if split.ratio is None else f"{split.ratio:.2f}",
+        ]
+        for split in splits
+    ]
+    return _render(["floor", "method", "inside [m]", "outside [m]", "ratio"], rows, markdown)

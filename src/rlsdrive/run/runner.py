@@ -16,7 +16,7 @@ from pathlib import Path as FilePath
 from typing import Any
 
 from rlsdrive.clock import WALL_CLOCK
-from rlsdrive.control.heading_hold import hold_heading
+from rlsdrive.control.heading_hold import HeadingHold
 from rlsdrive.datatypes import (
     X80PRO,
     DriveCommand,
@@ -466,16 +466,21 @@ class _Loop:
             return command
         slices = max(math.ceil(command.duration / self.config.track_period - 1e-9), 1)
         dt = command.duration / slices
-        params = planned.params or current
+        hold = (
+            HeadingHold(
+                command.wheels,
+                planned.heading,
+                planned.params or current,
+                self.geometry,
+                self.config.heading_gain,
+            )
+            if holding and planned.heading is not None
+            else None
+        )
         right = left = 0.0
         for _ in range(slices):
             estimate = self.localizer.track()
-            wheels = command.wheels
-            if holding:
-                assert planned.heading is not None
-                wheels = hold_heading(
-                    command.wheels, planned.heading, estimate, params, self.geometry, self.config.heading_gain
-                )
+            wheels = command.wheels if hold is None else hold.steer(estimate, dt)
             self.steer.hold(DriveCommand(wheels, dt))
             right, left = right + wheels.right, left + wheels.left
         self.steer.come_to_rest()

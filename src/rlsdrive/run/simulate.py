@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+from dataclasses import replace
 from pathlib import Path as FilePath
 from typing import Any
 
@@ -11,10 +13,10 @@ from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
 from rlsdrive.run.record import FloorResistance, RunRecord
 from rlsdrive.run.runner import run_experiment
-from rlsdrive.sim.models import Floor, Surface
+from rlsdrive.sim.models import Floor, SensorModel, Surface
 from rlsdrive.sim.robot import SimulatedRobot
 
-__all__ = ["floor_resistance", "simulate"]
+__all__ = ["floor_resistance", "sensor_noise", "simulate"]
 
 
 def floor_resistance(floor: Floor) -> FloorResistance:
@@ -22,6 +24,24 @@ def floor_resistance(floor: Floor) -> FloorResistance:
     if isinstance(floor, Surface):
         return FloorResistance((floor.rolling_resistance,))
     return FloorResistance(tuple(s.rolling_resistance for s in floor.surfaces), floor.band)
+
+
+def sensor_noise(config: ExperimentConfig, sensors: SensorModel) -> ExperimentConfig:
+    """`config` with the filters told the simulated sensors' noise (their tuning kept).
+
+    The filter treats each reading as independent: a position coordinate's
+    smooth error and jitter together, sqrt(bias^2 + noise^2); a heading's
+    noise and deviation curve (a sine of amplitude A has the RMS A / sqrt 2)
+    together, the constant bias being a state of its own; the positions'
+    latency as it is.
+    """
+    ekf = replace(
+        config.ekf,
+        position_sigma=math.hypot(sensors.position_bias, sensors.position_noise),
+        heading_sigma=math.hypot(sensors.heading_noise, sensors.heading_deviation / math.sqrt(2.0)),
+        position_latency=sensors.position_latency,
+    )
+    return replace(config, ekf=ekf)
 
 
 def simulate(

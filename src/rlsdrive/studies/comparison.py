@@ -19,6 +19,7 @@ from rlsdrive.paths import Path, thesis_path
 from rlsdrive.run.batch import RunSpec, parallel_map, run_batch
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import DEFAULT_METHODS, Method, method_spec
+from rlsdrive.run.simulate import sensor_noise
 from rlsdrive.sim.models import SENSORS, Floor, SensorModel, get_surface
 from rlsdrive.studies.umbmark import simulate_umbmark
 
@@ -66,8 +67,8 @@ def comparison_size(
 
 def compare_localizations(
     localizations: Sequence[Localization | str], config: ExperimentConfig | None = None, **options: Any
-) -> dict[Localization, Comparison]:
-    """`compare` once per localization, the same seeds and options; keyed in the order given.
+) -> dict[str, Comparison]:
+    """`compare` once per localization, the same seeds and options; keyed by name, in the order given.
 
     The first is the baseline the report sets each method's best beside
     (`rlsdrive.analysis.localization.best_localizations`).
@@ -76,7 +77,7 @@ def compare_localizations(
     if not chosen:
         raise ValueError("give at least one localization")
     config = config or ExperimentConfig()
-    return {loc: compare(config=replace(config, localization=loc), **options) for loc in chosen}
+    return {str(loc): compare(config=replace(config, localization=loc), **options) for loc in chosen}
 
 
 def compare(
@@ -109,7 +110,8 @@ def compare(
     correction: the static calibration gone stale. `umbmark_correction`
     chooses how the squares are solved (see `UmbmarkSettings.correction`).
     `sensors` is the simulated positioning system and compass of the runs
-    (`SENSOR_MODELS`; the calibrations keep the thesis's). `progress` is called
+    (`SENSOR_MODELS`; the calibrations keep the thesis's); the filters are
+    told their noise (`rlsdrive.run.simulate.sensor_noise`). `progress` is called
     once per calibration and once per run (`comparison_size` times).
     """
     if runs < 1:
@@ -119,7 +121,7 @@ def compare(
     if not surfaces or not chosen:
         raise ValueError("give at least one surface and one method")
     path = path or thesis_path()
-    config = config or ExperimentConfig()
+    config = sensor_noise(config or ExperimentConfig(), sensors)
     correction = UmbmarkSettings(correction=Correction(umbmark_correction)).correction  # before any run
     calibrated_on = {name: umbmark_floor or name for name in surfaces}
     if umbmark_floor is not None:
