@@ -18,6 +18,12 @@ from rlsdrive.cli import main
         (["run", "--method", "fly"], "unknown method 'fly'"),
         (["paths", "show", "nowhere"], "unknown path 'nowhere'"),
         (["frobnicate"], "invalid choice"),
+        (["compare", "--localization", "raw,kalman"], "unknown localization 'kalman'; choose from raw"),
+        (["compare", "--localization", "raw,raw"], "each localization once"),
+        (["run", "--localization", "raw,ekf"], "--localization: run takes one, got 2"),
+        (["compare", "--arrival-tolerance", "-0.01"], "--arrival-tolerance"),
+        (["compare", "--min-move-duration", "60"], "--min-move-duration"),
+        (["compare", "--max-corrections", "0"], "--max-corrections: must be at least 1"),
     ],
 )
 def test_bad_input_gives_one_line_and_status_2(
@@ -253,3 +259,18 @@ def test_runs_with_white_sensors_say_so_in_their_records(tmp_path: FilePath) -> 
     assert record.header.metadata["sensors"]["position_bias"] == 0.0
     assert main(["run", "--sensors", "white", "--out", str(tmp_path / "r")]) == 0
     assert RunRecord.load(tmp_path / "r" / "record.jsonl").header.metadata["sensors"]["heading_bias"] == 0.0
+
+
+def test_compare_over_several_localizations_reports_each_methods_best(
+    tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
+) -> None:
+    argv = ["compare", "--runs", "2", "--surfaces", "cement", "--methods", "feedback,ekf-joint"]
+    argv += ["--localization", "raw,ekf", "--heading-hold", "--no-records", "--out", str(tmp_path)]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    table = (tmp_path / "localization.md").read_text()
+    assert "cement: localization" in out and "cement: localization" in table
+    assert "its own filter" in table  # ekf-joint localizes with its filter whatever the option
+    assert "smooth error alone averages 0.0125 m" in table
+    rows = json.loads((tmp_path / "results.json").read_text())["rows"]
+    assert [r["method"] for r in rows] == ["feedback", "ekf-joint"]  # the files are the first localization's

@@ -15,7 +15,7 @@ from rlsdrive.datatypes import DriveCommand, WheelSpeeds
 from rlsdrive.fakes.x80 import FakeX80
 from rlsdrive.hw import x80_protocol as x80
 from rlsdrive.hw.x80 import HaltedError, LinkLostError, X80DriveBase, X80Settings
-from rlsdrive.ports import DriveBase
+from rlsdrive.ports import DriveBase, SteeredDrive
 
 COUNT = 2 * math.pi / 756  # rad/s per count/s
 
@@ -160,3 +160,21 @@ def test_encoders_read_the_wheels_rotation_in_their_own_directions() -> None:
 )
 def test_encoder_steps_cross_the_wrap_the_short_way(old: int, new: int, step: int) -> None:
     assert x80.encoder_delta(old, new) == step
+
+
+def test_hold_keeps_the_wheels_turning_between_slices_and_come_to_rest_stops_them() -> None:
+    with FakeX80() as fake, _base(fake, command_mode="position") as base:
+        assert isinstance(base, SteeredDrive)
+        start = time.monotonic()
+        for right in (100.0, 120.0, 140.0):  # three slices of a steered leg, in position mode too
+            base.hold(DriveCommand(WheelSpeeds(right * COUNT, 100.0 * COUNT), 0.15))
+        time.sleep(0.05)
+        sent = [v for _, v in _velocities(fake, start)]
+        sent = sent[next(i for i, v in enumerate(sent) if v != (0, 0)) :]  # from the first slice on
+        assert (0, 0) not in sent  # no stop between the slices: velocity commands only
+        assert [left for left, _ in sent] == [100] * len(sent)
+        assert {-100, -120, -140} <= {right for _, right in sent}  # the right wheel is inverted by default
+        assert not _positions(fake, start)  # a slice has no position target
+        base.come_to_rest()
+        time.sleep(0.05)
+        assert [v for _, v in _velocities(fake, start)[-3:]] == [(0, 0)] * 3

@@ -43,7 +43,8 @@ class Script:
 
     def run(self, ekf: PoseEKF) -> None:
         """One poll per scripted step (`track`), time advancing by STEP."""
-        for self.index in range(len(self.readings)):
+        for index in range(len(self.readings)):
+            self.index = index
             ekf.track()
             self.time += STEP
 
@@ -200,12 +201,12 @@ def test_settings_refuse_impossible_values() -> None:
 
 def _mean_nees(settings: EkfSettings, runs: int) -> float:
     """NEES of (x, y, theta) at the last waypoint, one per run, on the white sensors."""
+    original = PoseEKF.locate
     white = SENSOR_MODELS["white"]
     config = ExperimentConfig(localization="ekf", ekf=settings)
     values = []
     for seed in range(runs):
         captured: list[PoseEKF] = []
-        original = PoseEKF.locate
 
         def locate(self: PoseEKF, captured: list[PoseEKF] = captured) -> Pose:
             pose = original(self)
@@ -216,9 +217,7 @@ def _mean_nees(settings: EkfSettings, runs: int) -> float:
 
         PoseEKF.locate = locate  # type: ignore[method-assign]
         try:
-            record, robot = simulate(
-                "rls-robust", "cement", seed, config=config, robot_options={"sensors": white}
-            )
+            _, robot = simulate("rls-robust", "cement", seed, config=config, robot_options={"sensors": white})
         finally:
             PoseEKF.locate = original  # type: ignore[method-assign]
         ekf, truth = captured[-1], robot.true_pose()

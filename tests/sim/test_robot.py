@@ -173,3 +173,17 @@ def test_in_a_dropout_zone_no_position_arrives_and_the_last_one_stays() -> None:
     seen = SimulatedRobot("cement", 1)
     seen.place(Pose(2.0, 1.5, 0.0))
     assert seen.read_pose().y == pytest.approx(1.5, abs=0.05)
+
+
+def test_holding_in_slices_drives_the_same_as_one_command() -> None:
+    # The count dither carries over between holds of the same speeds: 0.05 s slices are the driver's
+    # own 20 Hz re-sends, so the trajectory is the one command's, bit for bit.
+    command = DriveCommand(WheelSpeeds(5.37, 5.11), 2.0)
+    whole, sliced = SimulatedRobot("cement", 4), SimulatedRobot("cement", 4)
+    whole.drive(command)
+    for _ in range(40):
+        sliced.hold(DriveCommand(command.wheels, 0.05))
+    assert not sliced.plant.at_rest  # still rolling between slices
+    sliced.come_to_rest()
+    assert sliced.true_pose() == whole.true_pose()
+    assert sliced.read_encoders() == whole.read_encoders()

@@ -73,11 +73,14 @@ def localization_lines(
     """Each method's best localization beside the first, per floor, and the floor the sensors set."""
     floor = sensor_floor(sensors)
     kind = choices[0].kind if choices else "true"
-    lines = [
-        f"\nlocalization: each method's best ({kind} mean position error, 95 % CI); the positioning "
-        f"system's smooth error alone averages {floor:.4f} m (sigma {sensors.position_bias:g} m per "
-        "coordinate, sigma sqrt(pi/2)): no localization at rest goes under it"
-    ]
+    bound = (
+        f"the positioning system's smooth error alone averages {floor:.4f} m (sigma "
+        f"{sensors.position_bias:g} m per coordinate, sigma sqrt(pi/2)): "
+        "no localization at rest goes under it"
+        if floor > 0.0
+        else "the positioning system has no smooth error: its readings average out"
+    )
+    lines = [f"\nlocalization: each method's best ({kind} mean position error, 95 % CI); {bound}"]
     for surface in surfaces:
         lines += [f"\n{surface}: localization", localization_table(choices, surface)]
     return lines
