@@ -11,6 +11,7 @@ from rlsdrive.hw.serial_sensors import CombinedPoseSensor, CompassBridge, Marvel
 from rlsdrive.hw.watchdog import Watchdog
 from rlsdrive.hw.x80 import X80DriveBase, X80Settings
 from rlsdrive.paths import Path
+from rlsdrive.run.config import ExperimentConfig
 
 
 def test_a_run_through_the_real_drivers_follows_the_path(tmp_path) -> None:  # type: ignore[no-untyped-def]
@@ -29,3 +30,21 @@ def test_a_run_through_the_real_drivers_follows_the_path(tmp_path) -> None:  # t
     assert math.hypot(final.x - 0.5, final.y - 0.5) < 0.08
     metrics = evaluate(record).measured
     assert metrics.final_position_error_m < 0.08
+
+
+def test_the_filter_and_steered_legs_run_through_the_real_drivers() -> None:
+    # The X80's encoders (its motor-sensor packets) feed the filter, its velocity slices steer the leg.
+    path = Path("ell", (Point(0.0, 0.0), Point(0.5, 0.0), Point(0.5, 0.5)), 0.0)
+    config = ExperimentConfig(
+        localization="ekf", heading_hold=True, arrival_tolerance=0.01, min_move_duration=0.5
+    )
+    with FakeBench("cement", 0) as bench:
+        position = MarvelmindSensor(open_serial(bench.marvelmind_device, 500_000))
+        compass = CompassBridge(open_serial(bench.compass_device, 115_200))
+        sensor = CombinedPoseSensor(position, compass, max_age=0.3, heading_offset=math.pi / 2)
+        sensor.wait_ready()
+        with X80DriveBase(X80Settings(host="127.0.0.1", port=bench.x80.port)) as base, Watchdog(base, sensor):
+            record = run_experiment("rls-robust", base, sensor, path, config=config)
+        final = bench.pose()
+    assert record.end == "completed" and [w.index for w in record.waypoints] == [0, 1, 2]
+    assert math.hypot(final.x - 0.5, final.y - 0.5) < 0.03  # the true pose, within a few cm
