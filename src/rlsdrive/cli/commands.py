@@ -94,7 +94,8 @@ def _failed(error: BaseException, where: str = "") -> int:
 def _config(args: argparse.Namespace, several: bool = False) -> ExperimentConfig:
     """The experiment's settings; with several localizations (compare), the first's."""
     if len(args.localization) > 1 and not several:
-        raise UsageError(f"--localization: {args.command} takes one, got {len(args.localization)}")
+        where = f"{args.command} --bench" if getattr(args, "bench", None) is not None else args.command
+        raise UsageError(f"--localization: {where} takes one, got {len(args.localization)}")
     try:
         return ExperimentConfig(
             lam=args.lam,

@@ -76,13 +76,13 @@ def localization_lines(
     bound = (
         f"the positioning system's smooth error alone averages {floor:.4f} m (sigma "
         f"{sensors.position_bias:g} m per coordinate, sigma sqrt(pi/2)): "
-        "no localization at rest goes under it"
+        "no localization at rest goes under it; '/ floor' is each best error over it"
         if floor > 0.0
         else "the positioning system has no smooth error: its readings average out"
     )
     lines = [f"\nlocalization: each method's best ({kind} mean position error, 95 % CI); {bound}"]
     for surface in surfaces:
-        lines += [f"\n{surface}: localization", localization_table(choices, surface)]
+        lines += [f"\n{surface}: localization", localization_table(choices, surface, floor)]
     return lines
 
 

@@ -235,8 +235,13 @@ def umbmark_lines(comparison: Comparison) -> list[str]:
     return lines
 
 
-def localization_table(choices: Sequence[LocalizationChoice], surface: str, markdown: bool = False) -> str:
-    """Per method on `surface`: mean position error with the first localization, and with its best."""
+def localization_table(
+    choices: Sequence[LocalizationChoice], surface: str, floor: float = 0.0, markdown: bool = False
+) -> str:
+    """Per method on `surface`: mean position error with the first localization, and with its best.
+
+    With the sensors' `floor` (m, > 0), the best error is also given as a multiple of it.
+    """
     rows = []
     baseline = "first"
     for choice in choices:
@@ -251,11 +256,17 @@ def localization_table(choices: Sequence[LocalizationChoice], surface: str, mark
                 "its own filter" if choice.method.spec.localizer is not None else choice.best,
                 format_estimate(choice.best_error, 4),
                 "—" if gain is None else f"{gain:.2f}x",
+                *(
+                    [f"{choice.best_error.mean / floor:.2f}" if choice.best_error else "—"]
+                    if floor > 0.0
+                    else []
+                ),
                 format_estimate(choice.best_duration, 0),
                 format_estimate(choice.best_motor_energy, 1),
             ]
         )
-    header = ["method", f"{baseline} [m]", "best", "its error [m]", "gain", "time [s]", "motor [J]"]
+    header = ["method", f"{baseline} [m]", "best", "its error [m]", "gain"]
+    header += [*(["/ floor"] if floor > 0.0 else []), "time [s]", "motor [J]"]
     return _render(header, rows, markdown)
 
 
