@@ -279,18 +279,25 @@ def run_experiment(
         metadata=dict(metadata or {}),
     )
 
-    loop = _Loop(spec, config, geometry, drive, steer, located, truth, clock, estimator, initial)
+    loop = _Loop(spec, config, geometry, drive, steer, located, truth, clock, estimator, current)
     return loop.run(controller or spec.build_controller(path, geometry, config), _Recorder(header, journal))
 
 
 @dataclass(slots=True)
 class _Current:
-    """The run's current kinematic parameters, as the filters' odometry reads them."""
+    """The run's current kinematic parameters, as the filters' odometry reads them.
+
+    Those the segment being driven was planned with (the navigator's guard
+    keeps them plausible), else the estimator's, else the initial ones.
+    """
 
     initial: KinematicParams
     estimator: Estimator | None = None
+    planned: KinematicParams | None = None
 
     def params(self) -> KinematicParams:
+        if self.planned is not None:
+            return self.planned
         return self.estimator.params if self.estimator is not None else self.initial
 
 
@@ -350,7 +357,7 @@ class _Loop:
     truth: TruthSource | None
     clock: Clock
     estimator: Estimator | None
-    initial: KinematicParams
+    current: _Current
 
     def run(self, controller: Controller, recorder: _Recorder) -> RunRecord:
         """Read the pose, plan, drive, read, update, record; until the controller is done.
@@ -364,8 +371,9 @@ class _Loop:
             recorder.waypoint(WaypointRecord(0, self.clock.now(), pose, true_pose))
             arrived: WaypointRecord | None = None
             while True:
-                current = self.estimator.params if self.estimator else self.initial
+                current = self.estimator.params if self.estimator else self.current.initial
                 planned = controller.next_segment(pose, current)
+                self.current.planned = planned.params if planned is not None else None
                 if arrived is not None and (planned is None or not planned.corrective):
                     recorder.waypoint(arrived)
                     arrived = None
