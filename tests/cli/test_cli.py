@@ -270,7 +270,7 @@ def test_compare_over_several_localizations_reports_each_methods_best(
     out = capsys.readouterr().out
     table = (tmp_path / "localization.md").read_text()
     assert "cement: localization" in out and "cement: localization" in table
-    assert "its own filter" in table  # ekf-joint localizes with its filter whatever the option
+    assert "(own filter)" in table  # ekf-joint localizes with its filter whatever the option
     assert "smooth error alone averages 0.0125 m" in table
     rows = json.loads((tmp_path / "results.json").read_text())["rows"]
     assert [r["method"] for r in rows] == ["feedback", "ekf-joint"]  # the files are the first localization's

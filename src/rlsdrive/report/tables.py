@@ -253,7 +253,7 @@ def localization_table(
             [
                 str(choice.method),
                 format_estimate(choice.baseline_error, 4),
-                "its own filter" if choice.method.spec.localizer is not None else choice.best,
+                f"{choice.best} (own filter)" if choice.method.spec.localizer is not None else choice.best,
                 format_estimate(choice.best_error, 4),
                 "—" if gain is None else f"{gain:.2f}x",
                 *(
