@@ -56,12 +56,16 @@ from rlsdrive.paths import (
 from rlsdrive.ports import PlannedSegment
 
 __all__ = [
+    "ARRIVAL_HEADING_TOLERANCE",
     "MIN_NORMALISED_DETERMINANT",
     "TurnAndGoNavigator",
     "drive_command",
     "plausible",
     "stretched",
 ]
+
+ARRIVAL_HEADING_TOLERANCE = math.radians(0.3)
+"""rad: with arrival correction, a waypoint reached but turned by more than this gets a rotation back."""
 
 MIN_NORMALISED_DETERMINANT = 0.1
 """Smallest (alpha psi + beta gamma) / (|alpha psi| + |beta gamma|) the navigator accepts."""
@@ -155,7 +159,7 @@ class TurnAndGoNavigator:
         arrival_tolerance: float = 0.0,
         max_corrections: int = 2,
         min_move_duration: float = 0.0,
-        heading_tolerance: float = math.radians(0.3),
+        heading_tolerance: float = ARRIVAL_HEADING_TOLERANCE,
     ) -> None:
         if not (min_rotation >= 0.0 and math.isfinite(min_rotation)):
             raise ValueError(f"min_rotation must be >= 0, got {min_rotation!r} rad")

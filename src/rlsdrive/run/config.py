@@ -7,6 +7,7 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 from rlsdrive import checks
+from rlsdrive.control.turn_and_go import ARRIVAL_HEADING_TOLERANCE
 from rlsdrive.estimation.measurement import SpeedMeasure
 from rlsdrive.localization import EkfSettings, Localization
 from rlsdrive.paths import THESIS_ANGULAR_SPEED, THESIS_LINEAR_SPEED
@@ -74,9 +75,10 @@ class ExperimentConfig:
         `SegmentTooLongError`: it means the estimates have diverged, so the
         inverse kinematics asks for wheel speeds far beyond the limit.
     localization : Localization
-        How the robot is localized at each stop: ``raw`` (one reading, the
-        seed's way) or ``rest-average`` (the readings of `rest_window` s
-        averaged).
+        How the robot is localized: ``raw`` (one reading at each stop, the
+        seed's way), ``rest-average`` (the readings of `rest_window` s
+        averaged) or ``ekf`` (the Kalman filter over odometry, positions and
+        compass, docs/localization.md).
     rest_window : float
         The rest window of ``rest-average`` and ``ekf``, in s.
     ekf : EkfSettings
@@ -127,7 +129,7 @@ class ExperimentConfig:
     track_period: float = 0.05
     arrival_tolerance: float = 0.0
     max_corrections: int = 2
-    heading_tolerance: float = math.radians(0.3)
+    heading_tolerance: float = ARRIVAL_HEADING_TOLERANCE
     min_move_duration: float = 0.0
 
     def __post_init__(self) -> None:
