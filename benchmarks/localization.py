@@ -95,11 +95,18 @@ def _verdict(ok: bool) -> str:
     return "reached" if ok else "NOT reached"
 
 
-def thesis(runs: int, jobs: int | None) -> None:
-    sensors = SENSOR_MODELS["thesis"]
+def _localization_tables(
+    sensors: SensorModel, runs: int, jobs: int | None
+) -> tuple[dict[str, Comparison], list[LocalizationChoice]]:
+    """Every configuration on `sensors`; each method's best printed as `compare` prints it."""
     comparisons = _runs(sensors, _configs(), runs, jobs)
     choices = best_localizations(comparisons)
     print("\n".join(localization_lines(choices, FLOORS, sensors)))
+    return comparisons, choices
+
+
+def thesis(runs: int, jobs: int | None) -> None:
+    comparisons, choices = _localization_tables(SENSOR_MODELS["thesis"], runs, jobs)
     print("\ngoals (thesis sensors): the best method and configuration of each floor")
     for floor, c in _best_per_floor(choices).items():
         r = comparisons[c.best].result(floor, c.method)
@@ -117,10 +124,7 @@ def thesis(runs: int, jobs: int | None) -> None:
 
 
 def white(runs: int, jobs: int | None) -> None:
-    sensors = SENSOR_MODELS["white"]
-    comparisons = _runs(sensors, _configs(), runs, jobs)
-    choices = best_localizations(comparisons)
-    print("\n".join(localization_lines(choices, FLOORS, sensors)))
+    comparisons, choices = _localization_tables(SENSOR_MODELS["white"], runs, jobs)
     print("\ngoal (white sensors): the best method >= 2x better than raw feedback, true mean position error")
     for floor, c in _best_per_floor(choices).items():
         raw = comparisons["raw"].result(floor, Method.FEEDBACK).true["mean_position_error_m"]

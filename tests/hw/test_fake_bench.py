@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
+from contextlib import contextmanager
 
 from rlsdrive import evaluate, run_experiment
 from rlsdrive.datatypes import Point
@@ -13,16 +15,24 @@ from rlsdrive.hw.x80 import X80DriveBase, X80Settings
 from rlsdrive.paths import Path
 from rlsdrive.run.config import ExperimentConfig
 
+PATH = Path("ell", (Point(0.0, 0.0), Point(0.5, 0.0), Point(0.5, 0.5)), 0.0)
+
+
+@contextmanager
+def _drivers(bench: FakeBench) -> Iterator[tuple[X80DriveBase, CombinedPoseSensor]]:
+    """The real drivers on the fake bench's devices, the watchdog armed."""
+    position = MarvelmindSensor(open_serial(bench.marvelmind_device, 500_000))
+    compass = CompassBridge(open_serial(bench.compass_device, 115_200))
+    sensor = CombinedPoseSensor(position, compass, max_age=0.3, heading_offset=math.pi / 2)
+    sensor.wait_ready()
+    with X80DriveBase(X80Settings(host="127.0.0.1", port=bench.x80.port)) as base, Watchdog(base, sensor):
+        yield base, sensor
+
 
 def test_a_run_through_the_real_drivers_follows_the_path(tmp_path) -> None:  # type: ignore[no-untyped-def]
-    path = Path("ell", (Point(0.0, 0.0), Point(0.5, 0.0), Point(0.5, 0.5)), 0.0)
     with FakeBench("cement", 0) as bench:
-        position = MarvelmindSensor(open_serial(bench.marvelmind_device, 500_000))
-        compass = CompassBridge(open_serial(bench.compass_device, 115_200))
-        sensor = CombinedPoseSensor(position, compass, max_age=0.3, heading_offset=math.pi / 2)
-        sensor.wait_ready()
-        with X80DriveBase(X80Settings(host="127.0.0.1", port=bench.x80.port)) as base, Watchdog(base, sensor):
-            record = run_experiment("rls", base, sensor, path, journal=tmp_path / "bench.jsonl")
+        with _drivers(bench) as (base, sensor):
+            record = run_experiment("rls", base, sensor, PATH, journal=tmp_path / "bench.jsonl")
         final = bench.pose()
     assert record.end == "completed"
     assert len(record.waypoints) == 3
@@ -34,17 +44,12 @@ def test_a_run_through_the_real_drivers_follows_the_path(tmp_path) -> None:  # t
 
 def test_the_filter_and_steered_legs_run_through_the_real_drivers() -> None:
     # The X80's encoders (its motor-sensor packets) feed the filter, its velocity slices steer the leg.
-    path = Path("ell", (Point(0.0, 0.0), Point(0.5, 0.0), Point(0.5, 0.5)), 0.0)
     config = ExperimentConfig(
         localization="ekf", heading_hold=True, arrival_tolerance=0.01, min_move_duration=0.5
     )
     with FakeBench("cement", 0) as bench:
-        position = MarvelmindSensor(open_serial(bench.marvelmind_device, 500_000))
-        compass = CompassBridge(open_serial(bench.compass_device, 115_200))
-        sensor = CombinedPoseSensor(position, compass, max_age=0.3, heading_offset=math.pi / 2)
-        sensor.wait_ready()
-        with X80DriveBase(X80Settings(host="127.0.0.1", port=bench.x80.port)) as base, Watchdog(base, sensor):
-            record = run_experiment("rls-robust", base, sensor, path, config=config)
+        with _drivers(bench) as (base, sensor):
+            record = run_experiment("rls-robust", base, sensor, PATH, config=config)
         final = bench.pose()
     assert record.end == "completed" and [w.index for w in record.waypoints] == [0, 1, 2]
     assert math.hypot(final.x - 0.5, final.y - 0.5) < 0.03  # the true pose, within a few cm

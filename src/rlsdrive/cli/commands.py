@@ -156,6 +156,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
             raise UsageError("--umbmark-floor and --sensors are for the simulator; a bench has its own")
         return _bench_comparison(args, config, _load_bench(args.bench))
     config = _config(args, several=True)
+    sensors = SENSOR_MODELS[args.sensors]
     runs = args.runs or DEFAULT_RUNS
     output_file(args.json, "--json")
     out = output_folder(args)
@@ -173,14 +174,12 @@ def cmd_compare(args: argparse.Namespace) -> int:
             progress=progress,
             umbmark_correction=args.umbmark_correction,
             umbmark_floor=args.umbmark_floor,
-            sensors=SENSOR_MODELS[args.sensors],
+            sensors=sensors,
         )
     comparison = comparisons[args.localization[0]]
     status = _report(comparison, args, out, records=not args.no_records)
     if len(comparisons) > 1:
-        lines = console.localization_lines(
-            best_localizations(comparisons), comparison.surfaces, SENSOR_MODELS[args.sensors]
-        )
+        lines = console.localization_lines(best_localizations(comparisons), comparison.surfaces, sensors)
         _print(lines)
         print(f"wrote {write_localization(lines, out)} (the other files: {args.localization[0]} only)")
     return status
@@ -240,7 +239,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     journal = out / "record.jsonl"  # written line by line: a killed run leaves what it drove
     try:
         if bench is None:
-            floor = get_surface(surface)
+            floor, sensors = get_surface(surface), SENSOR_MODELS[args.sensors]
             calibration = umbmark_calibration(floor, args.seed) if method.spec.calibrated else None
             params = method.spec.start.params(calibration)
             record, robot = simulate(
@@ -248,9 +247,9 @@ def cmd_run(args: argparse.Namespace) -> int:
                 floor,
                 args.seed,
                 args.path,
-                config=sensor_noise(experiment, SENSOR_MODELS[args.sensors]),
+                config=sensor_noise(experiment, sensors),
                 params=params,
-                robot_options={"sensors": SENSOR_MODELS[args.sensors]},
+                robot_options={"sensors": sensors},
                 journal=journal,
             )
             trajectory: tuple[list[float], list[float]] | None = robot.trajectory[1:3]

@@ -56,6 +56,7 @@ from scipy.stats import chi2
 from rlsdrive import checks
 from rlsdrive.angles import angle_diff, wrap_angle
 from rlsdrive.datatypes import PLAUSIBLE_PARAMS, KinematicParams, MotionSample, Pose, RobotGeometry
+from rlsdrive.localization.window import REST_POLL_PERIOD, REST_WINDOW, poll_window
 from rlsdrive.ports import Clock, WheelOdometry
 
 __all__ = ["EkfSettings", "JointEKF", "PoseEKF"]
@@ -197,8 +198,8 @@ class PoseEKF:
         geometry: RobotGeometry,
         params: Callable[[], KinematicParams],
         settings: EkfSettings | None = None,
-        window: float = 1.0,
-        period: float = 1.0 / 32.0,
+        window: float = REST_WINDOW,
+        period: float = REST_POLL_PERIOD,
     ) -> None:
         checks.positive("PoseEKF", "window", window, "s")
         checks.positive("PoseEKF", "period", period, "s")
@@ -228,11 +229,7 @@ class PoseEKF:
 
     def locate(self) -> Pose:
         """Fold in the readings of a rest window; the estimate after it."""
-        start = self._clock.now()
-        self._poll()
-        while self._clock.now() - start < self._window - 1e-9:
-            self._clock.sleep(self._period)
-            self._poll()
+        poll_window(self._clock, self._window, self._period, self._poll)
         return self.pose
 
     def track(self) -> Pose:
@@ -426,8 +423,8 @@ class JointEKF(PoseEKF):
         geometry: RobotGeometry,
         initial: KinematicParams,
         settings: EkfSettings | None = None,
-        window: float = 1.0,
-        period: float = 1.0 / 32.0,
+        window: float = REST_WINDOW,
+        period: float = REST_POLL_PERIOD,
     ) -> None:
         self._initial = initial
         super().__init__(read, encoders, clock, geometry, self._state_params, settings, window, period)

@@ -27,6 +27,7 @@ from types import MappingProxyType
 from rlsdrive import checks
 from rlsdrive.datatypes import KinematicParams, Pose, RobotGeometry
 from rlsdrive.localization.ekf import EkfSettings, JointEKF, PoseEKF
+from rlsdrive.localization.window import REST_POLL_PERIOD, REST_WINDOW, poll_window
 from rlsdrive.ports import Clock, Localizer, WheelOdometry
 
 __all__ = [
@@ -88,8 +89,8 @@ class RestAverage:
 
     read: Callable[[], Pose]
     clock: Clock
-    window: float = 1.0
-    period: float = 1.0 / 32.0
+    window: float = REST_WINDOW
+    period: float = REST_POLL_PERIOD
     follows_motion = False
 
     def __post_init__(self) -> None:
@@ -98,11 +99,7 @@ class RestAverage:
 
     def locate(self) -> Pose:
         """The mean pose over the window, the robot standing still."""
-        start = self.clock.now()
-        readings = [self.read()]
-        while self.clock.now() - start < self.window - 1e-9:
-            self.clock.sleep(self.period)
-            readings.append(self.read())
+        readings = poll_window(self.clock, self.window, self.period, self.read)
         count = len(readings)
         # Circular mean of the headings: atan2(mean sin theta, mean cos theta).
         heading = math.atan2(
@@ -145,7 +142,7 @@ class LocalizerInputs:
 
     read: Callable[[], Pose]
     clock: Clock
-    window: float = 1.0
+    window: float = REST_WINDOW
     encoders: WheelOdometry | None = None
     geometry: RobotGeometry | None = None
     params: Callable[[], KinematicParams] = _nominal

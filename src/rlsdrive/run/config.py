@@ -10,6 +10,7 @@ from rlsdrive import checks
 from rlsdrive.control.turn_and_go import ARRIVAL_HEADING_TOLERANCE
 from rlsdrive.estimation.measurement import SpeedMeasure
 from rlsdrive.localization import EkfSettings, Localization
+from rlsdrive.localization.window import REST_WINDOW
 from rlsdrive.paths import THESIS_ANGULAR_SPEED, THESIS_LINEAR_SPEED
 
 __all__ = [
@@ -122,7 +123,7 @@ class ExperimentConfig:
     max_segment_duration: float = 30.0
     guard_kinematics: bool = True
     localization: Localization = Localization.RAW
-    rest_window: float = 1.0
+    rest_window: float = REST_WINDOW
     ekf: EkfSettings = field(default_factory=EkfSettings)
     heading_hold: bool = False
     heading_gain: float = 2.0

@@ -233,7 +233,8 @@ def run_experiment(
         raise ValueError(f"sensor_timeout must be > 0 s or None, got {sensor_timeout!r}")
     spec = method_spec(method)
     steer = drive if isinstance(drive, SteeredDrive) else None
-    if config is not None and config.heading_hold and steer is None:
+    config = config or ExperimentConfig()
+    if config.heading_hold and steer is None:
         raise ValueError(
             f"heading hold needs a drive base that changes speeds on the move (hold(), "
             f"rlsdrive.ports.SteeredDrive); {type(drive).__name__} has none"
@@ -243,7 +244,6 @@ def run_experiment(
             f"{spec.method} navigation needs the calibrated parameters: pass params=result.params"
         )
     path = path or thesis_path()
-    config = config or ExperimentConfig()
     initial = params or KinematicParams.nominal()
     current = _Current(initial)
 
@@ -295,10 +295,12 @@ class _Current:
     estimator: Estimator | None = None
     planned: KinematicParams | None = None
 
-    def params(self) -> KinematicParams:
-        if self.planned is not None:
-            return self.planned
+    def estimate(self) -> KinematicParams:
+        """The estimator's parameters, or the initial ones when the method does not adapt."""
         return self.estimator.params if self.estimator is not None else self.initial
+
+    def params(self) -> KinematicParams:
+        return self.planned if self.planned is not None else self.estimate()
 
 
 def _localizer(
@@ -371,7 +373,7 @@ class _Loop:
             recorder.waypoint(WaypointRecord(0, self.clock.now(), pose, true_pose))
             arrived: WaypointRecord | None = None
             while True:
-                current = self.estimator.params if self.estimator else self.current.initial
+                current = self.current.estimate()
                 planned = controller.next_segment(pose, current)
                 self.current.planned = planned.params if planned is not None else None
                 if arrived is not None and (planned is None or not planned.corrective):
@@ -464,26 +466,20 @@ class _Loop:
         Returns what was driven: the slices' mean wheel speeds (the estimator's
         sample) and the total duration.
         """
-        holding = (
-            self.config.heading_hold
-            and planned.kind is SegmentKind.TRANSLATION
-            and planned.heading is not None
+        held = (
+            planned.heading if self.config.heading_hold and planned.kind is SegmentKind.TRANSLATION else None
         )
-        if self.steer is None or not (holding or self.localizer.follows_motion):
+        if self.steer is None or not (held is not None or self.localizer.follows_motion):
             self.drive.drive(command)
             return command
         slices = max(math.ceil(command.duration / self.config.track_period - 1e-9), 1)
         dt = command.duration / slices
         hold = (
-            HeadingHold(
-                command.wheels,
-                planned.heading,
-                planned.params or current,
-                self.geometry,
-                self.config.heading_gain,
+            None
+            if held is None
+            else HeadingHold(
+                command.wheels, held, planned.params or current, self.geometry, self.config.heading_gain
             )
-            if holding and planned.heading is not None
-            else None
         )
         right = left = 0.0
         for _ in range(slices):
