@@ -25,6 +25,7 @@ __all__ = [
     "evaluate",
     "kinetic_energy",
     "motor_energy",
+    "pose_error",
 ]
 
 SCALAR_METRICS = (
@@ -84,9 +85,16 @@ class RunMetrics:
     true: ErrorMetrics | None
 
 
+def pose_error(pose: Pose, reference: Pose) -> tuple[float, float]:
+    """E_i and the orientation error at one waypoint: distance to the reference (m), |wrapped heading
+    difference| (rad)."""
+    return pose.point.distance_to(reference.point), abs(angle_diff(pose.theta, reference.theta))
+
+
 def _errors(poses: list[Pose], references: tuple[Pose, ...], energy: float, motor: float) -> ErrorMetrics:
-    position = tuple(p.point.distance_to(r.point) for p, r in zip(poses, references, strict=True))
-    orientation = tuple(abs(angle_diff(p.theta, r.theta)) for p, r in zip(poses, references, strict=True))
+    errors = [pose_error(p, r) for p, r in zip(poses, references, strict=True)]
+    position = tuple(e[0] for e in errors)
+    orientation = tuple(e[1] for e in errors)
     count = len(position)
     return ErrorMetrics(
         position_errors=position,

@@ -25,7 +25,7 @@ from rlsdrive.bench.config import BenchConfig, BenchFileError, load_bench_config
 from rlsdrive.bench.runs import BENCH_RUNS, BenchHaltedError, bench_compare, bench_run
 from rlsdrive.bench.session import BenchSession, fake_bench, fake_config, open_bench
 from rlsdrive.calibration import UmbmarkSettings
-from rlsdrive.cli.edge import UsageError, output_file, output_folder, read_json
+from rlsdrive.cli.edge import UsageError, output_file, output_folder, read_json, writable_folder
 from rlsdrive.cli.types import DEFAULT_SENSORS
 from rlsdrive.datatypes import X80PRO, KinematicParams
 from rlsdrive.estimation.measurement import SpeedMeasure
@@ -38,10 +38,12 @@ from rlsdrive.report.export import (
     write_comparison,
     write_json,
     write_localization,
+    write_mcap_folder,
     write_paper,
     write_run,
     write_umbmark,
 )
+from rlsdrive.report.mcap import write_mcap
 from rlsdrive.ros2 import diff_drive_yaml, ros2_multipliers
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.record import RecordFormatError, RunRecord
@@ -63,6 +65,7 @@ __all__ = [
     "cmd_bench_check",
     "cmd_compare",
     "cmd_compass_calibrate",
+    "cmd_convert",
     "cmd_export",
     "cmd_paper",
     "cmd_paths_show",
@@ -136,11 +139,17 @@ def _print(lines: Sequence[str]) -> None:
         print(line)
 
 
+def _mcap_folder(args: argparse.Namespace) -> FilePath | None:
+    return None if args.mcap is None else writable_folder(args.mcap, "--mcap")
+
+
 def _report(comparison: Comparison, args: argparse.Namespace, out: FilePath, records: bool) -> int:
     _print(console.comparison_lines(comparison))
     files = write_comparison(comparison, out, records=records)
     if args.json:  # its folder was checked and made before the runs (`output_file`)
         write_json(comparison, args.json)
+    if args.mcap:  # made before the runs (`_mcap_folder`)
+        print(f"wrote {len(write_mcap_folder(comparison, args.mcap))} MCAP files into {args.mcap}/")
     print(
         f"\nwrote {out}/: report.md, results.json, results.csv, results.xlsx, figures/"
         + (", records/" if records else "")
@@ -159,6 +168,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     sensors = SENSOR_MODELS[args.sensors]
     runs = args.runs or DEFAULT_RUNS
     output_file(args.json, "--json")
+    _mcap_folder(args)
     out = output_folder(args)
     size = comparison_size(args.surfaces, args.methods, runs, args.umbmark_floor) * len(args.localization)
     with _bar(size, "run") as progress:
@@ -198,6 +208,7 @@ def _bench_comparison(
         return open_bench(config)
 
     output_file(args.json, "--json")
+    _mcap_folder(args)
     runs, out = args.runs or BENCH_RUNS, output_folder(args)
     total = comparison_size(args.surfaces, args.methods, runs)
     where = "the fake bench (loopback, simulated robot, real time)" if config is None else config.source
@@ -235,6 +246,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.bench is not None and args.sensors != DEFAULT_SENSORS:
         raise UsageError("--sensors is for the simulator; a bench has its own")
     bench = None if args.bench is None else _load_bench(args.bench)
+    mcap = output_file(args.mcap, "--mcap")
     out = output_folder(args)
     journal = out / "record.jsonl"  # written line by line: a killed run leaves what it drove
     try:
@@ -264,6 +276,21 @@ def cmd_run(args: argparse.Namespace) -> int:
     _print(console.run_lines(record, evaluate(record), where, simulated=trajectory is not None))
     names = write_run(record, out, trajectory, save_record=False)
     print(f"wrote {out}/: {', '.join(['record.jsonl', *names])}")
+    if mcap:
+        write_mcap(record, mcap)
+        print(f"wrote {mcap}")
+    return 0
+
+
+def cmd_convert(args: argparse.Namespace) -> int:
+    try:
+        record = RunRecord.load(args.record)
+    except (OSError, RecordFormatError) as error:
+        raise UsageError(f"cannot read the record: {error}") from None
+    target = output_file(args.mcap, "--mcap")
+    assert target is not None  # a required option
+    write_mcap(record, target)
+    print(f"wrote {target}: {len(record.waypoints)} waypoints, {len(record.segments)} segments")
     return 0
 
 

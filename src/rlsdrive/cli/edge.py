@@ -11,7 +11,7 @@ from typing import Any
 
 from rlsdrive import checks
 
-__all__ = ["MAX_INPUT_BYTES", "UsageError", "output_file", "output_folder", "read_json"]
+__all__ = ["MAX_INPUT_BYTES", "UsageError", "output_file", "output_folder", "read_json", "writable_folder"]
 
 
 class UsageError(Exception):
@@ -24,15 +24,19 @@ MAX_INPUT_BYTES = 1 << 20
 
 def output_folder(args: argparse.Namespace) -> FilePath:
     """The output folder, created now, before any work: refused if it cannot be written."""
-    out: FilePath = args.out or FilePath("runs") / datetime.now().strftime("%Y%m%d-%H%M%S")
+    return writable_folder(args.out or FilePath("runs") / datetime.now().strftime("%Y%m%d-%H%M%S"), "--out")
+
+
+def writable_folder(out: FilePath, option: str) -> FilePath:
+    """A folder given with `option`, created now, before any work: refused if it cannot be written."""
     if out.exists() and not out.is_dir():
-        raise UsageError(f"--out {out}: exists and is not a folder")
+        raise UsageError(f"{option} {out}: exists and is not a folder")
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as error:
-        raise UsageError(f"--out {out}: cannot create the folder: {error.strerror or error}") from None
+        raise UsageError(f"{option} {out}: cannot create the folder: {error.strerror or error}") from None
     if not os.access(out, os.W_OK | os.X_OK):
-        raise UsageError(f"--out {out}: the folder is not writable")
+        raise UsageError(f"{option} {out}: the folder is not writable")
     return out
 
 

@@ -153,6 +153,14 @@ def _add_outputs(parser: argparse.ArgumentParser, json_help: str | None = None) 
 def _add_comparison_outputs(parser: argparse.ArgumentParser) -> None:
     _add_outputs(parser, "also write results.json here")
     parser.add_argument("--no-records", action="store_true", help="do not write one record file per run")
+    parser.add_argument(
+        "--mcap",
+        type=FilePath,
+        default=None,
+        metavar="DIR",
+        help="also write every run as an MCAP file for Foxglove into this folder, one file per run, "
+        "named as its record (<floor>_<method>_seed<N>.mcap)",
+    )
 
 
 def _add_umbmark_square_arguments(parser: argparse.ArgumentParser, fake: bool = False) -> None:
@@ -244,6 +252,13 @@ def _run_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     run.add_argument("--surface", type=types.surfaces, default=["carpet"], help="floor (default: carpet)")
     _add_seed_and_path(run, "simulator seed (default: 0)")
     _add_outputs(run)
+    run.add_argument(
+        "--mcap",
+        type=FilePath,
+        default=None,
+        metavar="FILE",
+        help="also write the run as an MCAP file for Foxglove",
+    )
     _add_bench_file(run)
     _add_sensors(run)
     _add_config_arguments(run)
@@ -371,6 +386,13 @@ def _tool_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
     )
     ros2.add_argument("--controller", default="diff_drive_controller", help="controller name in the YAML")
     ros2.add_argument("--out", type=FilePath, default=None, help="write the YAML here (default: print it)")
+
+    convert = commands.add_parser("convert", help="a run record as an MCAP file for Foxglove")
+    convert.set_defaults(handler=handlers.cmd_convert)
+    convert.add_argument(
+        "record", type=FilePath, help="a record (record.jsonl) written by run, compare or bench"
+    )
+    convert.add_argument("--mcap", type=FilePath, required=True, metavar="OUT", help="the MCAP file to write")
 
     paths = commands.add_parser("paths", help="show paths")
     paths_commands = paths.add_subparsers(dest="paths_command", required=True, parser_class=_Parser)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import csv
 import json
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path as FilePath
 from typing import Any
 
@@ -18,6 +18,7 @@ from rlsdrive.analysis.summary import METRICS, Comparison
 from rlsdrive.calibration import UmbmarkRecord
 from rlsdrive.paths import reference_poses
 from rlsdrive.report import plots
+from rlsdrive.report.mcap import write_mcap
 from rlsdrive.report.tables import (
     adaptation_verdicts,
     adaptive_discussion,
@@ -35,6 +36,7 @@ __all__ = [
     "write_csv",
     "write_json",
     "write_localization",
+    "write_mcap_folder",
     "write_paper",
     "write_report",
     "write_run",
@@ -269,9 +271,8 @@ def write_comparison(
     if records:
         record_dir = directory / "records"
         record_dir.mkdir(exist_ok=True)
-        for (surface, method), result in comparison.results.items():
-            for record in result.records:
-                record.save(record_dir / f"{surface}_{method}_seed{record.header.seed}.jsonl")
+        for name, record in _named_records(comparison):
+            record.save(record_dir / f"{name}.jsonl")
     files = {
         "json": directory / "results.json",
         "csv": directory / "results.csv",
@@ -281,6 +282,23 @@ def write_comparison(
     write_csv(comparison, files["csv"])
     write_xlsx(comparison, files["xlsx"])
     files["report"] = write_report(comparison, directory, figures)
+    return files
+
+
+def _named_records(comparison: Comparison) -> Iterator[tuple[str, RunRecord]]:
+    """Every completed run with its file name (without suffix): ``<floor>_<method>_seed<N>``."""
+    for (surface, method), result in comparison.results.items():
+        for record in result.records:
+            yield f"{surface}_{method}_seed{record.header.seed}", record
+
+
+def write_mcap_folder(comparison: Comparison, folder: FilePath) -> list[FilePath]:
+    """Every completed run of `comparison` as an MCAP file in `folder`, named as its record."""
+    folder.mkdir(parents=True, exist_ok=True)
+    files = []
+    for name, record in _named_records(comparison):
+        files.append(folder / f"{name}.mcap")
+        write_mcap(record, files[-1])
     return files
 
 

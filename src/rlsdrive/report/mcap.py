@@ -1,0 +1,244 @@
+"""A run record as an MCAP file that Foxglove opens (docs/dashboard.md, "MCAP").
+
+Written with Foxglove's own SDK (`foxglove-sdk`): it carries the well-known
+schemas (``foxglove.PoseInFrame``, ``foxglove.SceneUpdate``, ``foxglove.Log``)
+as typed Python messages and encodes them as Foxglove expects, so no schema is
+written here by hand; the numbers without a well-known schema (wheel
+commands, estimates, errors) go on JSON channels with their JSON Schema. The
+`mcap` library reads the files back in the tests.
+
+Topics (frame ``world``, log times = the record's start time + run time):
+
+========================  =======================  ==============================================
+topic                     schema                   one message
+========================  =======================  ==============================================
+``/pose/measured``        foxglove.PoseInFrame     every waypoint and segment end (measured)
+``/pose/true``            foxglove.PoseInFrame     the same, true (simulation)
+``/scene``                foxglove.SceneUpdate     the path at the start; the trajectories so far
+                                                   (``trajectory/measured``, ``trajectory/true``)
+                                                   at every segment end
+``/wheels/command``       JSON                     every segment's start: right, left (rad/s), s
+``/estimate``             JSON                     every applied update: alpha..psi
+``/params/true``          JSON                     every segment end (simulation)
+``/errors``               JSON                     every waypoint 1..l: position (m), heading (deg)
+``/log``                  foxglove.Log             every segment (kind, target, update) and the end
+========================  =======================  ==============================================
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass
+from datetime import datetime
+from pathlib import Path as FilePath
+from typing import Any
+
+import foxglove
+from foxglove.channels import LogChannel, PoseInFrameChannel, SceneUpdateChannel
+from foxglove.messages import (
+    Color,
+    LinePrimitive,
+    Log,
+    LogLevel,
+    Point3,
+    PoseInFrame,
+    Quaternion,
+    SceneEntity,
+    SceneUpdate,
+    Timestamp,
+    Vector3,
+)
+from foxglove.messages import Pose as FoxglovePose
+
+from rlsdrive.analysis.metrics import pose_error
+from rlsdrive.datatypes import Pose
+from rlsdrive.paths import reference_poses
+from rlsdrive.run.record import RunRecord
+
+__all__ = ["FRAME", "JSON_SCHEMAS", "TOPICS", "write_mcap"]
+
+FRAME = "world"
+"""The frame every pose and scene entity is in: the path's (x, y) plane, z up."""
+
+_NUMBER = {"type": "number"}
+JSON_SCHEMAS: dict[str, dict[str, Any]] = {
+    "/wheels/command": {
+        "title": "rlsdrive.WheelCommand",
+        "type": "object",
+        "properties": {
+            "segment": {"type": "integer"},
+            "right": _NUMBER,
+            "left": _NUMBER,
+            "duration": _NUMBER,
+        },
+    },
+    "/estimate": {
+        "title": "rlsdrive.Estimate",
+        "type": "object",
+        "properties": {"alpha": _NUMBER, "beta": _NUMBER, "gamma": _NUMBER, "psi": _NUMBER},
+    },
+    "/params/true": {
+        "title": "rlsdrive.TrueParams",
+        "type": "object",
+        "properties": {"alpha": _NUMBER, "beta": _NUMBER, "gamma": _NUMBER, "psi": _NUMBER},
+    },
+    "/errors": {
+        "title": "rlsdrive.WaypointErrors",
+        "type": "object",
+        "properties": {
+            "waypoint": {"type": "integer"},
+            "position_m": _NUMBER,
+            "heading_deg": _NUMBER,
+            "true_position_m": _NUMBER,
+            "true_heading_deg": _NUMBER,
+        },
+    },
+}
+"""The JSON channels' schemas (units: rad/s, s, m, deg; the parameters have none)."""
+
+TOPICS = ("/pose/measured", "/pose/true", "/scene", "/log", *JSON_SCHEMAS)
+
+_PATH_COLOR = Color(r=0.5, g=0.5, b=0.5, a=1.0)
+_TRAJECTORY_COLORS = {
+    "measured": Color(r=0.12, g=0.47, b=0.71, a=1.0),
+    "true": Color(r=0.84, g=0.15, b=0.16, a=1.0),
+}
+
+
+def _stamp(ns: int) -> Timestamp:
+    return Timestamp(sec=ns // 1_000_000_000, nsec=ns % 1_000_000_000)
+
+
+def _pose(pose: Pose) -> FoxglovePose:
+    # A yaw theta about z as a unit quaternion: (0, 0, sin(theta / 2), cos(theta / 2)).
+    return FoxglovePose(
+        position=Vector3(x=pose.x, y=pose.y, z=0.0),
+        orientation=Quaternion(x=0.0, y=0.0, z=math.sin(pose.theta / 2.0), w=math.cos(pose.theta / 2.0)),
+    )
+
+
+def _line(entity: str, ns: int, poses: list[Pose], color: Color) -> SceneEntity:
+    points = [Point3(x=p.x, y=p.y, z=0.0) for p in poses]
+    return SceneEntity(
+        timestamp=_stamp(ns),
+        frame_id=FRAME,
+        id=entity,
+        lines=[LinePrimitive(thickness=0.02, points=points, color=color)],
+    )
+
+
+def _params(params: Any) -> dict[str, float]:
+    return {"alpha": params.alpha, "beta": params.beta, "gamma": params.gamma, "psi": params.psi}
+
+
+@dataclass(frozen=True, slots=True)
+class _Message:
+    topic: str
+    log_time: int
+    message: Any
+
+
+def _start_ns(record: RunRecord) -> int:
+    """The record's start as ns since the epoch (its header's ``started_at``; 0 if unreadable)."""
+    try:
+        return int(datetime.fromisoformat(record.header.started_at).timestamp()) * 1_000_000_000
+    except ValueError:
+        return 0
+
+
+def _messages(record: RunRecord) -> Iterator[_Message]:
+    """Every message of the file, in time order within each topic."""
+    start = _start_ns(record)
+
+    def ns(t: float) -> int:
+        return start + round(t * 1e9)
+
+    references = reference_poses(record.header.path)
+    yield _Message(
+        "/scene", ns(0.0), SceneUpdate(entities=[_line("path", ns(0.0), list(references), _PATH_COLOR)])
+    )
+    measured: list[Pose] = []
+    true: list[Pose] = []
+    events = sorted(
+        [(w.time, 0, i) for i, w in enumerate(record.waypoints)]
+        + [(s.t_end, 1, i) for i, s in enumerate(record.segments)]
+    )
+    for t, kind, i in events:
+        stamp = _stamp(ns(t))
+        if kind == 0:
+            w = record.waypoints[i]
+            poses = [("measured", w.measured), ("true", w.true)]
+            if w.index >= 1:
+                position, heading = pose_error(w.measured, references[w.index])
+                errors: dict[str, Any] = {
+                    "waypoint": w.index,
+                    "position_m": position,
+                    "heading_deg": math.degrees(heading),
+                }
+                if w.true is not None:
+                    true_position, true_heading = pose_error(w.true, references[w.index])
+                    errors |= {
+                        "true_position_m": true_position,
+                        "true_heading_deg": math.degrees(true_heading),
+                    }
+                yield _Message("/errors", ns(t), errors)
+        else:
+            s = record.segments[i]
+            yield _Message(
+                "/wheels/command",
+                ns(s.t_start),
+                {
+                    "segment": s.index,
+                    "right": s.command.wheels.right,
+                    "left": s.command.wheels.left,
+                    "duration": s.command.duration,
+                },
+            )
+            poses = [("measured", s.after), ("true", s.true_after)]
+            if s.estimate is not None:
+                yield _Message("/estimate", ns(t), _params(s.estimate))
+            if s.true_params is not None:
+                yield _Message("/params/true", ns(t), _params(s.true_params))
+            text = f"segment {s.index}: {s.kind} towards waypoint {s.target}, update {s.update}"
+            yield _Message(
+                "/log", ns(t), Log(timestamp=stamp, level=LogLevel.Info, message=text, name="rlsdrive")
+            )
+        for which, pose in poses:
+            if pose is not None:
+                yield _Message(
+                    f"/pose/{which}", ns(t), PoseInFrame(timestamp=stamp, frame_id=FRAME, pose=_pose(pose))
+                )
+                (measured if which == "measured" else true).append(pose)
+        if kind == 1:
+            lines = [
+                _line(f"trajectory/{which}", ns(t), trace, _TRAJECTORY_COLORS[which])
+                for which, trace in (("measured", measured), ("true", true))
+                if trace
+            ]
+            yield _Message("/scene", ns(t), SceneUpdate(entities=lines))
+    end = ns(record.segments[-1].t_end if record.segments else 0.0)
+    level = LogLevel.Info if record.end == "completed" else LogLevel.Error
+    yield _Message(
+        "/log",
+        end,
+        Log(timestamp=_stamp(end), level=level, message=f"run ended: {record.end}", name="rlsdrive"),
+    )
+
+
+def write_mcap(record: RunRecord, file: FilePath) -> None:
+    """Write `record` to `file` as MCAP (the topics of this module's docstring), replacing it."""
+    context = foxglove.Context()
+    with foxglove.open_mcap(file, allow_overwrite=True, context=context):
+        channels: dict[str, Any] = {
+            "/pose/measured": PoseInFrameChannel("/pose/measured", context=context),
+            "/pose/true": PoseInFrameChannel("/pose/true", context=context),
+            "/scene": SceneUpdateChannel("/scene", context=context),
+            "/log": LogChannel("/log", context=context),
+        }
+        channels |= {
+            topic: foxglove.Channel(topic, schema=schema, context=context)
+            for topic, schema in JSON_SCHEMAS.items()
+        }
+        for message in _messages(record):
+            channels[message.topic].log(message.message, log_time=message.log_time)
