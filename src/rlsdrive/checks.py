@@ -12,7 +12,10 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-__all__ = ["file_problem", "finite", "in_range", "non_negative", "positive"]
+__all__ = ["MAX_SEED", "file_problem", "finite", "in_range", "non_negative", "positive"]
+
+MAX_SEED = 2**63 - 1
+"""Seeds are whole numbers in [0, 2^63 - 1] (numpy's SeedSequence takes any, the records keep them)."""
 
 
 def _unit(unit: str) -> str:

@@ -47,6 +47,7 @@ __all__ = [
     "command_series",
     "get_path",
     "load_path",
+    "parse_path",
     "plan_leg",
     "reference_poses",
     "thesis_path",
@@ -297,17 +298,32 @@ def load_path(file: str | FilePath) -> Path:
         problem = checks.file_problem(file, MAX_PATH_FILE_BYTES)
         if problem:
             raise PathFileError(f"{file}: {problem}")
-        text = file.read_text(encoding="utf-8")
+        data = file.read_bytes()
     except OSError as error:
         raise PathFileError(f"{file}: cannot read path file: {error.strerror or error}") from error
+    return parse_path(data, file)
+
+
+def parse_path(data: bytes, file: str | FilePath) -> Path:
+    """A path from the bytes of a path file named `file` (its suffix says CSV or TOML): an upload, say.
+
+    Raises
+    ------
+    PathFileError
+        As `load_path`, with the same words, naming `file`.
+    """
+    file = FilePath(file)
+    if len(data) > MAX_PATH_FILE_BYTES:
+        raise PathFileError(f"{file}: larger than {MAX_PATH_FILE_BYTES} bytes")
+    try:
+        text = data.decode("utf-8")
     except UnicodeDecodeError as error:
         raise PathFileError(f"{file}: not UTF-8 text (byte {error.start})") from error
+    parsers = {".csv": _parse_csv, ".toml": _parse_toml}
     suffix = file.suffix.lower()
-    if suffix == ".csv":
-        return _parse_csv(file, text)
-    if suffix == ".toml":
-        return _parse_toml(file, text)
-    raise PathFileError(f"{file}: unknown path file type {suffix!r} (use .csv or .toml)")
+    if suffix not in parsers:
+        raise PathFileError(f"{file}: unknown path file type {suffix!r} (use .csv or .toml)")
+    return parsers[suffix](file, text)
 
 
 MAX_PATH_FILE_BYTES = 1 << 20

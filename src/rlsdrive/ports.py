@@ -19,6 +19,8 @@ __all__ = [
     "Controller",
     "DriveBase",
     "Estimator",
+    "Haltable",
+    "HaltedError",
     "Localizer",
     "PlannedSegment",
     "PoseLike",
@@ -93,6 +95,26 @@ class DriveBase(Protocol):
 
     def stop(self) -> None:
         """Stop the wheels now."""
+        ...
+
+
+class HaltedError(RuntimeError):
+    """The drive base was halted (by a watchdog, a signal, an operator) and is latched."""
+
+
+@runtime_checkable
+class Haltable(Protocol):
+    """A drive base with an emergency halt that latches (the watchdog's, the operator's Stop)."""
+
+    halted: str | None
+    """Why the base is halted, or None."""
+
+    def halt(self, reason: str) -> None:
+        """Stop and latch, from any thread: every later motion raises `HaltedError` until `rearm`."""
+        ...
+
+    def rearm(self) -> None:
+        """Clear the latch (an explicit operator decision)."""
         ...
 
 

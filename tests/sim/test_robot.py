@@ -1,10 +1,12 @@
 import math
+import threading
+import time
 
 import numpy as np
 import pytest
 
 from rlsdrive.datatypes import DriveCommand, Pose, WheelSpeeds
-from rlsdrive.ports import DriveBase, PoseSensor, TruthSource
+from rlsdrive.ports import DriveBase, HaltedError, PoseSensor, TruthSource
 from rlsdrive.run.simulate import simulate
 from rlsdrive.sim import SimulatedRobot, surface_names
 from rlsdrive.sim.models import SENSORS, get_surface
@@ -187,3 +189,73 @@ def test_holding_in_slices_drives_the_same_as_one_command() -> None:
     sliced.come_to_rest()
     assert sliced.true_pose() == whole.true_pose()
     assert sliced.read_encoders() == whole.read_encoders()
+
+
+def _long_drive() -> DriveCommand:
+    return DriveCommand(WheelSpeeds(6.0, 6.0), 5.0)
+
+
+def test_a_halt_stops_the_wheels_within_one_slice_and_latches() -> None:
+    """Halted at a known simulated time (from the slice hook, as a dashboard's Stop lands), the wheels
+    are commanded to zero at the next slice, the robot comes to rest, and only `rearm` lets it drive."""
+    asked: list[float] = []
+
+    def stop_after_one_second(robot: SimulatedRobot) -> None:
+        if robot.now() >= 1.0 and not asked:
+            asked.append(robot.now())
+            robot.halt("operator stop")
+
+    robot = SimulatedRobot("cement", 3, on_slice=stop_after_one_second)
+    with pytest.raises(HaltedError, match="operator stop"):
+        robot.drive(_long_drive())
+    assert robot.halted_at is not None
+    assert 0.0 <= robot.halted_at - asked[0] <= 1.0 / 20.0 + 1e-9  # one re-send at 20 Hz
+    robot.stop()  # the runner's `finally`
+    assert robot.plant.at_rest
+    x = robot.true_pose().x
+    with pytest.raises(HaltedError):
+        robot.drive(_long_drive())
+    with pytest.raises(HaltedError):
+        robot.sleep(1.0)
+    assert robot.true_pose().x == x  # latched: nothing moved
+    robot.rearm()
+    robot.drive(DriveCommand(WheelSpeeds(6.0, 6.0), 0.5))
+    assert robot.true_pose().x > x + 0.1
+
+
+def test_a_halt_from_another_thread_stops_a_drive() -> None:
+    robot = SimulatedRobot("carpet", 1)
+    errors: list[BaseException] = []
+
+    def drive() -> None:
+        try:
+            robot.drive(DriveCommand(WheelSpeeds(6.0, 6.0), 1e4))  # hours of simulated time
+        except HaltedError as error:
+            errors.append(error)
+
+    thread = threading.Thread(target=drive)
+    thread.start()
+    time.sleep(0.2)
+    robot.halt("from the web server")
+    thread.join(5.0)
+    assert not thread.is_alive() and len(errors) == 1
+    assert robot.halted_at is not None and robot.halted_at < 1e4
+
+
+def test_reading_the_monitor_changes_no_run() -> None:
+    """A display reads its own listener at every slice: the run is the same, bit for bit. Negative
+    control: the same reads through the run's own sensor change the run."""
+    plain = simulate("rls", get_surface("plywood"), 5)[0]
+    seen: list[Pose] = []
+    watched = simulate(
+        "rls", get_surface("plywood"), 5, robot_options={"on_slice": lambda r: seen.append(r.read_monitor())}
+    )[0]
+    assert list(watched.to_lines())[1:] == list(plain.to_lines())[1:]
+    assert len(seen) > 100
+    true_final = plain.waypoints[-1].true
+    assert true_final is not None
+    assert math.hypot(seen[-1].x - true_final.x, seen[-1].y - true_final.y) < 0.1  # a reading of the robot
+    intrusive = simulate(
+        "rls", get_surface("plywood"), 5, robot_options={"on_slice": lambda r: r.read_pose()}
+    )[0]
+    assert list(intrusive.to_lines())[1:] != list(plain.to_lines())[1:]

@@ -17,9 +17,10 @@ from rlsdrive.bench.session import BenchSession
 from rlsdrive.calibration import UmbmarkRecord, UmbmarkSettings
 from rlsdrive.datatypes import KinematicParams
 from rlsdrive.hw.serial_sensors import StaleSensorError
-from rlsdrive.hw.x80 import HaltedError, LinkLostError
+from rlsdrive.hw.x80 import LinkLostError
 from rlsdrive.kinematics import SingularKinematicsError
 from rlsdrive.paths import Path
+from rlsdrive.ports import HaltedError
 from rlsdrive.run.batch import RunFailure
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method, method_spec

@@ -31,8 +31,9 @@ from rlsdrive.datatypes import X80PRO, KinematicParams
 from rlsdrive.estimation.measurement import SpeedMeasure
 from rlsdrive.fakes.bench import FakeBench
 from rlsdrive.hw.serial_sensors import StaleSensorError
-from rlsdrive.hw.x80 import HaltedError, LinkLostError
+from rlsdrive.hw.x80 import LinkLostError
 from rlsdrive.paths import thesis_path
+from rlsdrive.ports import HaltedError
 from rlsdrive.report import console
 from rlsdrive.report.export import (
     write_comparison,

@@ -6,6 +6,7 @@ import argparse
 import math
 from collections.abc import Callable
 
+from rlsdrive.checks import MAX_SEED
 from rlsdrive.localization import Localization
 from rlsdrive.paths import Path, PathFileError, get_path
 from rlsdrive.run.methods import Method, method_spec
@@ -38,9 +39,6 @@ MAX_JOBS = 256
 
 DEFAULT_SENSORS = "thesis"
 """The simulated sensors unless told otherwise: the thesis's (`rlsdrive.sim.models.SENSOR_MODELS`)."""
-
-MAX_SEED = 2**63 - 1
-"""Seeds are whole numbers in [0, 2^63 - 1] (numpy's SeedSequence takes any, the records keep them)."""
 
 
 def _whole(text: str, low: int, high: int) -> int:

@@ -40,16 +40,13 @@ from rlsdrive import checks
 from rlsdrive.datatypes import DriveCommand, EncoderReading
 from rlsdrive.dither import CountDither
 from rlsdrive.hw import x80_protocol as x80
+from rlsdrive.ports import HaltedError
 
 __all__ = ["HaltedError", "LinkLostError", "X80DriveBase", "X80Settings"]
 
 
 class LinkLostError(RuntimeError):
     """The robot stopped answering (no datagram within the link timeout)."""
-
-
-class HaltedError(RuntimeError):
-    """The drive base was halted (by a watchdog, a signal, an operator) and is latched."""
 
 
 @dataclass(frozen=True, slots=True)

@@ -39,10 +39,10 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path as FilePath
-from typing import Any
+from typing import Any, Protocol
 
 from rlsdrive import checks
 from rlsdrive.datatypes import (
@@ -63,9 +63,11 @@ __all__ = [
     "RecordFormatError",
     "RecordJournal",
     "RunHeader",
+    "RunListener",
     "RunRecord",
     "SegmentRecord",
     "WaypointRecord",
+    "as_line",
 ]
 
 SCHEMA = 1
@@ -265,8 +267,26 @@ class RunRecord:
         )
 
 
+class RunListener(Protocol):
+    """Told of a run as it goes: its header, each waypoint and segment as recorded, how it ended."""
+
+    def header(self, header: RunHeader) -> None: ...
+
+    def waypoint(self, waypoint: WaypointRecord) -> None: ...
+
+    def segment(self, segment: SegmentRecord) -> None: ...
+
+    def close(self, reason: str) -> None: ...
+
+
+def as_line(item: RunHeader | WaypointRecord | SegmentRecord) -> dict[str, Any]:
+    """A header, waypoint or segment as its line of the record file (a JSON object)."""
+    return _LINES[type(item)](item)
+
+
 class RecordJournal:
-    """Writes a run's record line by line as it happens, flushed, so a killed run leaves it readable.
+    """A `RunListener` that writes the record line by line as the run goes, flushed: a killed run leaves
+    it readable.
 
     The file is the record format above; the last line, ``{"type": "end",
     "reason": ...}``, says how the run ended (``completed`` or the error). A
@@ -454,3 +474,10 @@ def _segment_from_dict(d: dict[str, Any]) -> SegmentRecord:
         fallback=bool(d.get("fallback", False)),
         true_params=_load_params(d.get("true_params")),
     )
+
+
+_LINES: dict[type, Callable[[Any], dict[str, Any]]] = {
+    RunHeader: _header_to_dict,
+    WaypointRecord: _waypoint_to_dict,
+    SegmentRecord: _segment_to_dict,
+}

@@ -49,6 +49,7 @@ from rlsdrive.run.record import (
     FloorResistance,
     RecordJournal,
     RunHeader,
+    RunListener,
     RunRecord,
     SegmentRecord,
     WaypointRecord,
@@ -154,6 +155,7 @@ def run_experiment(
     floor_resistance: FloorResistance | None = None,
     metadata: dict[str, Any] | None = None,
     journal: str | FilePath | None = None,
+    listener: RunListener | None = None,
     sensor_timeout: float | None = DEFAULT_SENSOR_TIMEOUT,
 ) -> RunRecord:
     """Navigate `path` with `method` and record everything.
@@ -208,6 +210,9 @@ def run_experiment(
         Also write the record to this file line by line as the run goes
         (`RecordJournal`), ending with how it ended: readable even if the
         process is killed.
+    listener : RunListener, optional
+        Told of the header, each waypoint and segment as they are recorded,
+        and how the run ended (a dashboard's live view).
     sensor_timeout : float or None
         Seconds `sensor` may take to answer; beyond, the robot is stopped and
         the run ends with `SensorTimeoutError`. None reads without a limit
@@ -280,7 +285,9 @@ def run_experiment(
     )
 
     loop = _Loop(spec, config, geometry, drive, steer, located, truth, clock, estimator, current)
-    return loop.run(controller or spec.build_controller(path, geometry, config), _Recorder(header, journal))
+    listeners = [RecordJournal(journal)] if journal is not None else []
+    recorder = _Recorder(header, [*listeners, *([listener] if listener else [])])
+    return loop.run(controller or spec.build_controller(path, geometry, config), recorder)
 
 
 @dataclass(slots=True)
@@ -320,29 +327,29 @@ def _localizer(
 
 
 class _Recorder:
-    """Collects the record, and writes it line by line to the journal when there is one."""
+    """Collects the record and tells the listeners (the journal, a live view) as it goes."""
 
-    def __init__(self, header: RunHeader, journal: str | FilePath | None) -> None:
+    def __init__(self, header: RunHeader, listeners: list[RunListener]) -> None:
         self.header = header
         self.waypoints: list[WaypointRecord] = []
         self.segments: list[SegmentRecord] = []
-        self._journal = RecordJournal(journal) if journal is not None else None
-        if self._journal:
-            self._journal.header(header)
+        self._listeners = listeners
+        for listener in listeners:
+            listener.header(header)
 
     def waypoint(self, waypoint: WaypointRecord) -> None:
         self.waypoints.append(waypoint)
-        if self._journal:
-            self._journal.waypoint(waypoint)
+        for listener in self._listeners:
+            listener.waypoint(waypoint)
 
     def segment(self, segment: SegmentRecord) -> None:
         self.segments.append(segment)
-        if self._journal:
-            self._journal.segment(segment)
+        for listener in self._listeners:
+            listener.segment(segment)
 
     def close(self, end: str) -> RunRecord:
-        if self._journal:
-            self._journal.close(end)
+        for listener in self._listeners:
+            listener.close(end)
         return RunRecord(self.header, tuple(self.waypoints), tuple(self.segments), end)
 
 

@@ -11,7 +11,7 @@ from rlsdrive.datatypes import KinematicParams
 from rlsdrive.paths import Path, reference_poses, thesis_path
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
-from rlsdrive.run.record import FloorResistance, RunRecord
+from rlsdrive.run.record import FloorResistance, RunListener, RunRecord
 from rlsdrive.run.runner import run_experiment
 from rlsdrive.sim.models import Floor, SensorModel, Surface
 from rlsdrive.sim.robot import SimulatedRobot
@@ -54,13 +54,15 @@ def simulate(
     params: KinematicParams | None = None,
     robot_options: dict[str, Any] | None = None,
     journal: str | FilePath | None = None,
+    listener: RunListener | None = None,
 ) -> tuple[RunRecord, SimulatedRobot]:
     """One run of `method` on a simulated floor; returns the record and the robot.
 
     The robot starts at the path's first reference pose. The robot is
     returned so its true trajectory can be plotted; the record holds the true
     poses and parameters along the way. With `journal`, the record is also
-    written there line by line as the run goes (`run_experiment`).
+    written there line by line as the run goes (`run_experiment`); `listener`
+    is told of it as it goes.
     """
     path = path or thesis_path()
     robot = SimulatedRobot(floor, seed, start=reference_poses(path)[0], **(robot_options or {}))
@@ -80,5 +82,6 @@ def simulate(
         metadata={"sensors": robot.sensors.to_dict()},
         sensor_timeout=None,  # the simulated sensors answer at once, in this thread
         journal=journal,
+        listener=listener,
     )
     return record, robot

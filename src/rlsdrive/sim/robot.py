@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import replace
 
 import numpy as np
 
 from rlsdrive.datatypes import DriveCommand, EncoderReading, KinematicParams, Pose, WheelSpeeds
 from rlsdrive.dither import CountDither
+from rlsdrive.ports import HaltedError
 from rlsdrive.sim.floor import FloorField
 from rlsdrive.sim.models import (
     SENSORS,
@@ -37,9 +39,10 @@ def _rigid(floor: Floor) -> Floor:
 class SimulatedRobot:
     """An X80Pro on a simulated floor, with a positioning system and a compass.
 
-    Implements `rlsdrive.ports.DriveBase`, `SteeredDrive`, `PoseSensor`, `WheelOdometry`,
-    `TruthSource` and `Clock` (simulated time).
-    The same seed gives the same run, bit for bit.
+    Implements `rlsdrive.ports.DriveBase`, `SteeredDrive`, `Haltable`, `PoseSensor`,
+    `WheelOdometry`, `TruthSource` and `Clock` (simulated time).
+    The same seed gives the same run, bit for bit, whatever `on_slice` does
+    (short of halting it).
 
     Parameters
     ----------
@@ -66,6 +69,11 @@ class SimulatedRobot:
         only the loaded radii, the wheelbase and the motors remain.
     command_rate : float
         Rate at which the driver re-sends velocity commands, in Hz (dithering).
+    on_slice : callable, optional
+        Called with the robot after every slice of simulated time: each
+        command re-send (1 / `command_rate` s), each rest and each stop's
+        dwell. A dashboard paces the simulation to the wall clock here and
+        samples the live pose; it must not drive the robot.
     """
 
     def __init__(
@@ -81,12 +89,16 @@ class SimulatedRobot:
         ideal: bool = False,
         slip: bool = True,
         command_rate: float = 20.0,
+        on_slice: Callable[[SimulatedRobot], None] | None = None,
     ) -> None:
         if not (dwell >= 0.0 and math.isfinite(dwell)):
             raise ValueError(f"dwell must be >= 0, got {dwell!r} s")
         if not (command_rate > 0.0 and math.isfinite(command_rate)):
             raise ValueError(f"command_rate must be > 0, got {command_rate!r} Hz")
         self._command_rate = command_rate
+        self.on_slice = on_slice
+        self.halted: str | None = None
+        self.halted_at: float | None = None
         self._dither: tuple[WheelSpeeds, CountDither, CountDither] | None = None
         self.surface = get_surface(surface)
         if not slip:
@@ -104,14 +116,16 @@ class SimulatedRobot:
                 heading_deviation=0.0,
             )
         self.sensors = sensors
-        floor_rng, position_rng, heading_rng = (
-            np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(3)
+        # Children 0-2 feed the run; child 3 only the monitor (`read_monitor`), so watching changes nothing.
+        floor_rng, position_rng, heading_rng, self._monitor_rng = (
+            np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(4)
         )
         floor = None if ideal else FloorField(self.surface.correlation_length, floor_rng)
         self.plant = Plant(physics, self.surface, floor, start or Pose(0.0, 0.0, 0.0), step)
         self._dwell = dwell
         self._position = PositioningSystem(self.plant, sensors, position_rng)
         self._compass = Compass(self.plant, sensors, heading_rng)
+        self._monitor: tuple[PositioningSystem, Compass] | None = None
 
     def drive(self, command: DriveCommand) -> None:
         """Hold the wheel speeds for the duration, stop, and stand still for `dwell` s."""
@@ -140,9 +154,35 @@ class SimulatedRobot:
         _, right, left = self._dither
         done = 0
         while done < total:
+            self._check_halt()
             n = min(per_slice, total - done)
             self.plant.hold(WheelSpeeds(right.next(n) * quantum, left.next(n) * quantum), n * tick)
             done += n
+            self._slice()
+        self._check_halt()
+
+    def halt(self, reason: str) -> None:
+        """Latch a halt, from any thread: the wheels stop at the next slice (<= 1 / `command_rate` s of
+        driving), and every later `drive`, `hold` or `sleep` raises `HaltedError` until `rearm`."""
+        self.halted = self.halted or reason
+
+    def rearm(self) -> None:
+        """Clear the latch (an explicit operator decision)."""
+        self.halted = None
+        self.halted_at = None
+
+    def _check_halt(self) -> None:
+        if self.halted is None:
+            return
+        if self.halted_at is None:
+            self._dither = None
+            self.halted_at = self.plant.time  # the wheels commanded to zero; the plant then comes to rest
+            self.plant.stop()
+        raise HaltedError(f"halted: {self.halted}")
+
+    def _slice(self) -> None:
+        if self.on_slice is not None:
+            self.on_slice(self)
 
     def come_to_rest(self) -> None:
         """`stop`: the simulated robot's stop waits until it is at rest."""
@@ -154,11 +194,24 @@ class SimulatedRobot:
         if not self.plant.at_rest:
             self.plant.stop()
             self.plant.wait(self._dwell)
+            self._slice()
 
     def read_pose(self) -> Pose:
         """Measured pose: positioning-system position and compass heading."""
         x, y = self._position.read()
         return Pose(x, y, self._compass.read())
+
+    def read_monitor(self) -> Pose:
+        """A reading for a display, from a second listener of the same sensors: the same positioning
+        error field, compass bias and deviation, its own jitter; reading it changes no run."""
+        if self._monitor is None:
+            self._monitor = (
+                self._position.listener(self._monitor_rng),
+                self._compass.listener(self._monitor_rng),
+            )
+        position, compass = self._monitor
+        x, y = position.read()
+        return Pose(x, y, compass.read())
 
     def true_pose(self) -> Pose:
         """True pose now."""
@@ -179,7 +232,9 @@ class SimulatedRobot:
 
     def sleep(self, duration: float) -> None:
         """Let `duration` s of simulated time pass, the robot standing still (a rest window)."""
+        self._check_halt()
         self.plant.wait(duration)
+        self._slice()
 
     def now(self) -> float:
         """Simulated time, in s."""

@@ -7,7 +7,9 @@ sample read twice reads the same.
 
 from __future__ import annotations
 
+import copy
 import math
+from typing import Self
 
 import numpy as np
 
@@ -25,6 +27,14 @@ class _Sampled:
         self._phase = float(rng.uniform(0.0, self._period))
         self._rng = rng
         self._cache: tuple[int, tuple[float, ...]] | None = None
+
+    def listener(self, rng: np.random.Generator) -> Self:
+        """A second reader of this sensor: the same sampling and systematic errors, its own jitter from
+        `rng` (drawing from it leaves this sensor's readings unchanged)."""
+        other = copy.copy(self)
+        other._rng = rng
+        other._cache = None
+        return other
 
     def _sample_index(self, now: float) -> int:
         return math.floor((now - self._latency - self._phase) / self._period)
