@@ -141,6 +141,20 @@ CASES: dict[str, list[list[str]]] = {
         ["ros2-control"],
         ["ros2-control", "--record", "{m}/record-garbage.jsonl", "--with-scale"],
     ],
+    "dashboard": [
+        *[["--port", v] for v in ("-1", "65536", "abc", "1e3")],
+        *[["--speed", v] for v in ("0", "-1", "nan", "inf", "1e9")],
+        ["--host"],
+        ["--surface", "mud"],
+        ["--surface", "carpet,cement"],
+        ["--bench", "{t}/defaults.toml", "--fake-bench"],
+        ["--fake-bench", "--speed", "2"],
+        ["--fake-bench", "--sensors", "white"],
+        *[["--bench", f"{{m}}/{name}"] for name in BAD_BENCHES],
+        ["--out", "{t}/a-file"],
+        ["--lam", "0"],
+        ["--localization", "raw,ekf"],
+    ],
     "convert": [
         *[[f"{{m}}/{name}", "--mcap", "{t}/run.mcap"] for name in BAD_RECORDS],
         ["{t}/absent.jsonl", "--mcap", "{t}/run.mcap"],
@@ -190,7 +204,11 @@ def test_malformed_input_is_refused_in_one_line_before_any_work(
     command: str, args: list[str], workspace: FilePath, capsys: pytest.CaptureFixture[str]
 ) -> None:
     argv = [command, *(a.replace("{m}", str(CORPUS)).replace("{t}", str(workspace)) for a in args)]
-    if command in ("compare", "run", "umbmark", "bench") and "--out" not in args and "check" not in args:
+    if (
+        command in ("compare", "run", "umbmark", "bench", "dashboard")
+        and "--out" not in args
+        and "check" not in args
+    ):
         argv += ["--out", str(workspace / "out")]
     before = sorted(p.name for p in workspace.iterdir())
     assert main(argv) == 2

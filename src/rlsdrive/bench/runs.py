@@ -24,7 +24,7 @@ from rlsdrive.ports import HaltedError
 from rlsdrive.run.batch import RunFailure
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method, method_spec
-from rlsdrive.run.record import RunRecord
+from rlsdrive.run.record import RunListener, RunRecord
 from rlsdrive.run.runner import SegmentTooLongError, SensorError, run_experiment
 from rlsdrive.studies.comparison import needs_calibration
 from rlsdrive.studies.umbmark import drive_squares
@@ -75,8 +75,9 @@ def bench_run(
     surface: str | None = None,
     seed: int | None = None,
     journal: str | FilePath | None = None,
+    listener: RunListener | None = None,
 ) -> RunRecord:
-    """One run from the start pose (the robot is put there first)."""
+    """One run from the start pose (the robot is put there first); `listener` is told as it goes."""
     session.to_start(str(method), seed or 0)
     return run_experiment(
         method,
@@ -91,6 +92,7 @@ def bench_run(
         seed=seed,
         floor_resistance=session.floor_resistance,
         journal=journal,
+        listener=listener,
     )
 
 

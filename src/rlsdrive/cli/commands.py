@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import threading
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import AbstractContextManager, ExitStack, contextmanager
 from importlib import resources
@@ -27,6 +28,8 @@ from rlsdrive.bench.session import BenchSession, fake_bench, fake_config, open_b
 from rlsdrive.calibration import UmbmarkSettings
 from rlsdrive.cli.edge import UsageError, output_file, output_folder, read_json, writable_folder
 from rlsdrive.cli.types import DEFAULT_SENSORS
+from rlsdrive.dashboard.app import Dashboard, Server, new_token
+from rlsdrive.dashboard.targets import BenchTarget, SimulatorTarget, Target
 from rlsdrive.datatypes import X80PRO, KinematicParams
 from rlsdrive.estimation.measurement import SpeedMeasure
 from rlsdrive.fakes.bench import FakeBench
@@ -49,16 +52,15 @@ from rlsdrive.ros2 import diff_drive_yaml, ros2_multipliers
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.record import RecordFormatError, RunRecord
 from rlsdrive.run.runner import SegmentTooLongError, SensorError
-from rlsdrive.run.simulate import sensor_noise, simulate
-from rlsdrive.sim.models import SENSOR_MODELS, get_surface, surfaces
+from rlsdrive.sim.models import SENSOR_MODELS, surfaces
 from rlsdrive.studies.comparison import (
     DEFAULT_RUNS,
     compare_localizations,
     comparison_size,
-    umbmark_calibration,
 )
 from rlsdrive.studies.floor_calibration import calibrate_floor, write_calibration
 from rlsdrive.studies.paper import PaperSettings, reproduce
+from rlsdrive.studies.single_run import simulated_run
 from rlsdrive.studies.umbmark import check_transfer, simulate_umbmark
 
 __all__ = [
@@ -67,6 +69,7 @@ __all__ = [
     "cmd_compare",
     "cmd_compass_calibrate",
     "cmd_convert",
+    "cmd_dashboard",
     "cmd_export",
     "cmd_paper",
     "cmd_paths_show",
@@ -252,18 +255,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     journal = out / "record.jsonl"  # written line by line: a killed run leaves what it drove
     try:
         if bench is None:
-            floor, sensors = get_surface(surface), SENSOR_MODELS[args.sensors]
-            calibration = umbmark_calibration(floor, args.seed) if method.spec.calibrated else None
-            params = method.spec.start.params(calibration)
-            record, robot = simulate(
-                method,
-                floor,
-                args.seed,
-                args.path,
-                config=sensor_noise(experiment, sensors),
-                params=params,
-                robot_options={"sensors": sensors},
-                journal=journal,
+            sensors = SENSOR_MODELS[args.sensors]
+            record, robot = simulated_run(
+                method, surface, args.seed, args.path, experiment, sensors, journal=journal
             )
             trajectory: tuple[list[float], list[float]] | None = robot.trajectory[1:3]
             where = f"{surface}, seed {args.seed}"
@@ -292,6 +286,48 @@ def cmd_convert(args: argparse.Namespace) -> int:
     assert target is not None  # a required option
     write_mcap(record, target)
     print(f"wrote {target}: {len(record.waypoints)} waypoints, {len(record.segments)} segments")
+    return 0
+
+
+def _dashboard_target(
+    args: argparse.Namespace, experiment: ExperimentConfig, bench: BenchConfig | None, stack: ExitStack
+) -> Target:
+    """What the dashboard drives: the simulator, the fake bench, or the bench of a file (opened now)."""
+    if bench is not None:
+        # The operator puts the robot at the start before pressing Start: the page is the confirmation.
+        session = stack.enter_context(open_bench(bench, reset=lambda label, index: None, signals=False))
+        return BenchTarget(session, args.surface, experiment, f"the bench ({bench.source})")
+    if args.fake_bench:
+        session = stack.enter_context(fake_bench(args.surface, 0, signals=False))
+        return BenchTarget(session, args.surface, experiment, "the fake bench (loopback drivers, real time)")
+    return SimulatorTarget(args.speed, experiment, SENSOR_MODELS[args.sensors])
+
+
+def cmd_dashboard(args: argparse.Namespace) -> int:
+    experiment = _config(args)
+    on_bench = args.bench is not None or args.fake_bench
+    if on_bench and (args.speed != 1.0 or args.sensors != DEFAULT_SENSORS):
+        raise UsageError("--speed and --sensors are for the simulator; a bench has its own, in real time")
+    bench = None if args.bench is None else _load_bench(args.bench)
+    out = output_folder(args)
+    with ExitStack() as stack:
+        try:
+            target = _dashboard_target(args, experiment, bench, stack)
+        except _FAILURES as error:
+            return _failed(error)
+        dashboard = Dashboard(target, out, new_token())
+        try:
+            server = stack.enter_context(Server(dashboard, args.host, args.port))
+        except OSError as error:
+            where = f"{args.host}:{args.port}"
+            print(f"rlsdrive: cannot serve the dashboard on {where}: {error}", file=sys.stderr)
+            return 1
+        print(f"rlsdrive dashboard driving {target.description}; runs are written to {out}/")
+        if args.host not in ("127.0.0.1", "localhost", "::1"):
+            print(f"warning: listening on {args.host}: whoever reaches it with the token can drive the robot")
+        print(f"open {server.url}", flush=True)
+        print("Ctrl-C ends the dashboard (a running robot is halted first)", flush=True)
+        threading.Event().wait()
     return 0
 
 

@@ -14,6 +14,7 @@ from rlsdrive.calibration import CORRECTIONS, MAX_UMBMARK_RUNS, UMBMARK_SIDES, C
 from rlsdrive.cli import commands as handlers
 from rlsdrive.cli import types
 from rlsdrive.cli.edge import UsageError
+from rlsdrive.dashboard.targets import MAX_SPEED
 from rlsdrive.datatypes import X80PRO
 from rlsdrive.estimation.measurement import SpeedMeasure
 from rlsdrive.localization import Localization
@@ -264,6 +265,39 @@ def _run_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     _add_config_arguments(run)
 
 
+def _dashboard_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
+    dashboard = commands.add_parser(
+        "dashboard", help="the operator's screen in a browser: live pose, Start, Stop (docs/dashboard.md)"
+    )
+    dashboard.set_defaults(handler=handlers.cmd_dashboard)
+    dashboard.add_argument(
+        "--host", default="127.0.0.1", help="address to listen on (default: 127.0.0.1, this machine only)"
+    )
+    dashboard.add_argument(
+        "--port", type=types.port, default=8765, help="port to listen on; 0 takes a free one (default: 8765)"
+    )
+    dashboard.add_argument(
+        "--speed",
+        type=types.within(0.0, MAX_SPEED, "x", low_open=True),
+        default=1.0,
+        help=f"the simulator's pace, in times real time, in (0, {MAX_SPEED:g}] (default: 1)",
+    )
+    where = dashboard.add_mutually_exclusive_group()
+    where.add_argument("--bench", type=FilePath, default=None, help="drive the real bench of this bench file")
+    where.add_argument(
+        "--fake-bench", action="store_true", help="drive the loopback fakes through the drivers"
+    )
+    dashboard.add_argument(
+        "--surface",
+        type=types.one_surface,
+        default="cement",
+        help="the fake bench's simulated floor (default: cement); on the real bench, its label",
+    )
+    _add_outputs(dashboard)
+    _add_sensors(dashboard)
+    _add_config_arguments(dashboard)
+
+
 def _bench_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     bench = commands.add_parser(
         "bench", help="the comparison through the hardware drivers, on the fake bench"
@@ -434,6 +468,7 @@ def build_parser() -> _Parser:
     _compare_parser(commands)
     _run_parser(commands)
     _bench_parser(commands)
+    _dashboard_parser(commands)
     _study_parsers(commands)
     _tool_parsers(commands)
     return parser

@@ -24,6 +24,7 @@ __all__ = [
     "methods",
     "one_surface",
     "path_spec",
+    "port",
     "runs",
     "seed",
     "surfaces",
@@ -62,6 +63,11 @@ def count(high: int) -> Callable[[str], int]:
         return _whole(text, 1, high)
 
     return parse
+
+
+def port(text: str) -> int:
+    """A TCP port in [0, 65535] (0: any free one)."""
+    return _whole(text, 0, 65535)
 
 
 def seed(text: str) -> int:

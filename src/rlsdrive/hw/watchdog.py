@@ -18,7 +18,10 @@ from contextlib import contextmanager
 from types import FrameType, TracebackType
 from typing import Protocol
 
-__all__ = ["Watchdog"]
+__all__ = ["LINK_TIMEOUT", "Watchdog"]
+
+LINK_TIMEOUT = 1.0
+"""s without a datagram from the robot before its link counts as lost (the watchdog's default window)."""
 
 
 class _Halting(Protocol):
@@ -60,7 +63,7 @@ class Watchdog:
         self,
         base: _Halting,
         sensor: _Aged | None = None,
-        link_timeout: float = 1.0,
+        link_timeout: float = LINK_TIMEOUT,
         period: float = 0.02,
         signals: bool = True,
         clock: Callable[[], float] = time.monotonic,

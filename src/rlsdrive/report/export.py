@@ -14,7 +14,7 @@ from openpyxl.cell import WriteOnlyCell
 from openpyxl.styles import Font
 
 from rlsdrive.analysis.metrics import SCALAR_METRICS
-from rlsdrive.analysis.summary import METRICS, Comparison
+from rlsdrive.analysis.summary import METRICS, Comparison, summarise
 from rlsdrive.calibration import UmbmarkRecord
 from rlsdrive.paths import reference_poses
 from rlsdrive.report import plots
@@ -40,6 +40,7 @@ __all__ = [
     "write_paper",
     "write_report",
     "write_run",
+    "write_run_files",
     "write_umbmark",
     "write_xlsx",
 ]
@@ -321,6 +322,31 @@ def write_run(
         plots.estimates_figure(record, record.true_params_along).savefig(directory / "estimates.png", dpi=110)
         names += ["errors.png", "estimates.png"]
     return names
+
+
+def write_run_files(
+    record: RunRecord,
+    directory: FilePath,
+    true_trajectory: tuple[Sequence[float], Sequence[float]] | None = None,
+) -> list[str]:
+    """A finished run's downloads beside its record: its MCAP file, and, when it reached every
+    waypoint, its figures and a workbook as `compare` writes one (else only the trajectory)."""
+    write_mcap(record, directory / "run.mcap")
+    names = ["run.mcap"]
+    try:
+        comparison = summarise(
+            record.header.path,
+            1,
+            record.header.seed or 0,
+            [record.header.surface or "floor"],
+            [record.header.method],
+            [record],
+        )
+    except ValueError:  # an incomplete run (stopped): no errors at every waypoint
+        plots.trajectory_figure(record, true_trajectory).savefig(directory / "trajectory.png", dpi=110)
+        return [*names, "trajectory.png"]
+    write_xlsx(comparison, directory / "run.xlsx")
+    return [*names, "run.xlsx", *write_run(record, directory, true_trajectory, save_record=False)]
 
 
 def umbmark_json(before: UmbmarkRecord, after: UmbmarkRecord, surface: str) -> str:

@@ -1,0 +1,240 @@
+"""The operator's console behind the page: one run at a time, Stop, re-arm, and the dead-man heartbeat.
+
+Framework-free (the web layer, `rlsdrive.dashboard.app`, only carries
+messages): everything the page can do is a method here, and everything it
+is shown is an event dict handed to `publish` (docs/dashboard.md lists them).
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+import traceback
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path as FilePath
+from typing import Any
+
+from rlsdrive.analysis.metrics import evaluate, pose_error
+from rlsdrive.dashboard.settings import RefusedError, Uploads, run_request
+from rlsdrive.dashboard.targets import RunRequest, Sample, Target
+from rlsdrive.datatypes import Pose
+from rlsdrive.hw.watchdog import LINK_TIMEOUT
+from rlsdrive.paths import reference_poses
+from rlsdrive.report.export import write_run_files
+from rlsdrive.run.record import RunHeader, RunRecord, SegmentRecord, WaypointRecord, as_line
+
+__all__ = ["HEARTBEAT_TIMEOUT", "STOP_REASON", "Operator", "RunFiles"]
+
+HEARTBEAT_TIMEOUT = LINK_TIMEOUT
+"""s: the page that started a run must be heard from this often, or the robot is halted (the
+watchdog's window for a lost robot link)."""
+
+STOP_REASON = "operator stop"
+
+_HEARTBEAT_CHECK = 0.05
+"""s between two checks of the starting page's heartbeat."""
+
+Event = dict[str, Any]
+
+
+def _pose(pose: Pose | None) -> dict[str, float] | None:
+    return None if pose is None else {"x": pose.x, "y": pose.y, "theta": pose.theta}
+
+
+@dataclass(frozen=True, slots=True)
+class RunFiles:
+    """A finished run's folder and the files in it the page may download."""
+
+    folder: FilePath
+    names: tuple[str, ...]
+
+
+class _Live:
+    """The run's `RunListener`: each record line as an event, with the waypoint's errors."""
+
+    def __init__(self, publish: Callable[[Event], None]) -> None:
+        self._publish = publish
+        self._references: tuple[Pose, ...] = ()
+
+    def header(self, header: RunHeader) -> None:
+        self._references = reference_poses(header.path)
+        references = [_pose(p) for p in self._references]
+        self._publish({"type": "header", "line": as_line(header), "references": references})
+
+    def waypoint(self, waypoint: WaypointRecord) -> None:
+        errors: dict[str, float] = {}
+        for kind, pose in (("measured", waypoint.measured), ("true", waypoint.true)):
+            if pose is not None and waypoint.index >= 1:
+                errors[f"{kind}_position_m"], errors[f"{kind}_heading_rad"] = pose_error(
+                    pose, self._references[waypoint.index]
+                )
+        self._publish({"type": "waypoint", "line": as_line(waypoint), "errors": errors})
+
+    def segment(self, segment: SegmentRecord) -> None:
+        self._publish({"type": "segment", "line": as_line(segment)})
+
+    def close(self, reason: str) -> None:
+        """The end is published with the metrics and files, once they are written."""
+
+
+class Operator:
+    """Drives `target` for the page.
+
+    Parameters
+    ----------
+    target : Target
+        The simulator or a bench.
+    out : Path
+        Where each run's folder (``run-<n>``) is written.
+    publish : callable
+        Takes every event for the pages (from any thread).
+    clock : callable
+        Wall time for the heartbeat, in s.
+    """
+
+    def __init__(
+        self,
+        target: Target,
+        out: FilePath,
+        publish: Callable[[Event], None],
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
+        self.target = target
+        self.out = out
+        self.uploads = Uploads()
+        self.runs: dict[int, RunFiles] = {}
+        self._publish = publish
+        self._clock = clock
+        self._lock = threading.Lock()
+        self._thread: threading.Thread | None = None
+        self._owner: str | None = None
+        self._active = False
+        self._heard: dict[str, float] = {}
+        self._count = 0
+
+    # -- what the page sees ------------------------------------------------------------------
+
+    def state(self) -> Event:
+        """Whether a run goes, whether the robot is halted, and what can be chosen."""
+        return {
+            "type": "state",
+            "target": self.target.description,
+            "running": self.running,
+            "run": self._count if self.running else None,
+            "halted": self.target.halted,
+            "methods": [str(m) for m in self.target.methods],
+            "floors": list(self.target.floors),
+        }
+
+    @property
+    def running(self) -> bool:
+        """Whether a run is going (until its files are written and its end published)."""
+        return self._active
+
+    # -- what the page does ------------------------------------------------------------------
+
+    def start(self, data: dict[str, Any], page: str) -> int:
+        """Start the run `data` asks for, owned by `page`; its number. `RefusedError` if a run goes, the
+        robot is halted, or a setting is not one this target offers."""
+        with self._lock:
+            if self.running:
+                raise RefusedError(f"run {self._count} is going: wait for its end, or Stop it")
+            if self.target.halted is not None:
+                raise RefusedError(f"the robot is halted ({self.target.halted}): re-arm it first")
+            request = run_request(data, self.target.methods, self.target.floors, self.uploads)
+            self._count += 1
+            number = self._count
+            folder = self.out / f"run-{number}"
+            folder.mkdir(parents=True, exist_ok=True)
+            self._owner = page
+            self._active = True
+            self._heard[page] = self._clock()
+            self._thread = threading.Thread(
+                target=self._run, args=(number, request, folder), name=f"dashboard-run-{number}", daemon=True
+            )
+            self._thread.start()
+            threading.Thread(target=self._watch_heartbeat, args=(number,), daemon=True).start()
+        self._publish(self.state())
+        return number
+
+    def stop(self, reason: str = STOP_REASON) -> None:
+        """The drive base's latched halt, now (whether or not a run goes)."""
+        self.target.halt(reason)
+        self._publish(self.state())
+
+    def rearm(self) -> None:
+        """Clear the latch; refused while a run goes (it is ending)."""
+        if self.running:
+            raise RefusedError("the stopped run is still ending: re-arm once it has")
+        self.target.rearm()
+        self._publish(self.state())
+
+    def heartbeat(self, page: str) -> None:
+        self._heard[page] = self._clock()
+
+    def disconnected(self, page: str) -> None:
+        """A page went away: if it started the running run, the robot is halted now."""
+        self._heard.pop(page, None)
+        if self.running and self._owner == page:
+            self.stop("the operator's page closed")
+
+    def wait(self, timeout: float | None = None) -> None:
+        """Block until the running run (if any) has ended and its files are written."""
+        thread = self._thread
+        if thread is not None:
+            thread.join(timeout)
+
+    # -- the run -------------------------------------------------------------------------------
+
+    def _watch_heartbeat(self, number: int) -> None:
+        while self.running and self._count == number:
+            owner = self._owner
+            heard = self._heard.get(owner, -float("inf")) if owner else -float("inf")
+            if self._clock() - heard > HEARTBEAT_TIMEOUT:
+                self.stop(f"no heartbeat from the operator's page for {HEARTBEAT_TIMEOUT:g} s")
+                return
+            time.sleep(_HEARTBEAT_CHECK)
+
+    def _sample(self, sample: Sample) -> None:
+        self._publish(
+            {"type": "pose", "t": sample.time, "measured": _pose(sample.measured), "true": _pose(sample.true)}
+        )
+
+    def _run(self, number: int, request: RunRequest, folder: FilePath) -> None:
+        journal = folder / "record.jsonl"
+        end: Event = {"type": "end", "run": number, "metrics": None, "files": [], "reason": "completed"}
+        try:
+            record, trajectory = self.target.run(request, journal, _Live(self._publish), self._sample)
+            end |= self._finish(number, record, trajectory, folder)
+        except Exception as error:  # the run's end is the page's to show, whatever it was
+            end["reason"] = f"{type(error).__name__}: {error}"
+            if journal.exists():
+                try:
+                    end |= self._finish(number, RunRecord.load(journal), None, folder)
+                except Exception:
+                    traceback.print_exc()
+        finally:
+            self._owner = None
+            self._active = False
+        self._publish(end)
+        self._publish(self.state())
+
+    def _finish(
+        self,
+        number: int,
+        record: RunRecord,
+        trajectory: tuple[list[float], list[float]] | None,
+        folder: FilePath,
+    ) -> Event:
+        names = ("record.jsonl", *write_run_files(record, folder, trajectory))
+        self.runs[number] = RunFiles(folder, names)
+        metrics = None
+        if record.end == "completed":
+            evaluated = evaluate(record)
+            metrics = {
+                kind: m.scalars()
+                for kind, m in (("measured", evaluated.measured), ("true", evaluated.true))
+                if m is not None
+            }
+        return {"metrics": metrics, "files": [f"/runs/{number}/{name}" for name in names]}
