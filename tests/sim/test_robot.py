@@ -259,3 +259,24 @@ def test_reading_the_monitor_changes_no_run() -> None:
         "rls", get_surface("plywood"), 5, robot_options={"on_slice": lambda r: r.read_pose()}
     )[0]
     assert list(intrusive.to_lines())[1:] != list(plain.to_lines())[1:]
+
+
+def test_a_halt_while_standing_still_is_immediate() -> None:
+    """No speed commanded (between moves): the halt's time is now, and the next move is refused
+    before it starts. Negative control: a robot mid-hold (steered legs) is not already stopped."""
+    robot = SimulatedRobot("cement", 2)
+    robot.drive(DriveCommand(WheelSpeeds(6.0, 6.0), 0.5))
+    robot.halt("operator stop")
+    assert robot.halted_at == robot.now()
+    x = robot.true_pose().x
+    with pytest.raises(HaltedError):
+        robot.hold(DriveCommand(WheelSpeeds(6.0, 6.0), 0.5))
+    assert robot.true_pose().x == x
+    moving = SimulatedRobot("cement", 2)
+    moving.hold(DriveCommand(WheelSpeeds(6.0, 6.0), 0.5))  # returns with the wheels turning
+    moving.halt("operator stop")
+    assert moving.halted_at is None
+    with pytest.raises(HaltedError):
+        moving.hold(DriveCommand(WheelSpeeds(6.0, 6.0), 0.5))
+    assert moving.halted_at == pytest.approx(0.5, abs=1e-9)  # zeroed where the hold had left it
+    assert moving.plant.at_rest

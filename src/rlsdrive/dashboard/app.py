@@ -99,6 +99,14 @@ class _Page:
     name: str
     queue: asyncio.Queue[dict[str, Any]] = field(default_factory=lambda: asyncio.Queue(_QUEUE))
 
+    def put(self, event: dict[str, Any]) -> None:
+        """Queue `event`; when the page is this far behind, a live pose is dropped, else the oldest."""
+        if self.queue.full():
+            if event["type"] == "pose":
+                return
+            self.queue.get_nowait()
+        self.queue.put_nowait(event)
+
 
 class Dashboard:
     """The app around one `Operator`: `app` is the ASGI application.
@@ -146,11 +154,7 @@ class Dashboard:
 
     def _deliver(self, event: dict[str, Any]) -> None:
         for page in list(self._pages.values()):
-            if page.queue.full() and event["type"] == "pose":
-                continue  # a slow page skips live poses
-            if page.queue.full():
-                page.queue.get_nowait()
-            page.queue.put_nowait(event)
+            page.put(event)
 
     # -- HTTP ----------------------------------------------------------------------------------------
 
@@ -188,14 +192,14 @@ class Dashboard:
         await socket.accept()
         page = _Page(f"page-{next(self._ids)}")
         self._pages[page.name] = page
-        page.queue.put_nowait(self.operator.state() | {"page": page.name})
+        page.put(self.operator.state() | {"page": page.name})
         sender = asyncio.create_task(self._send(socket, page))
         try:
             while True:
                 text = await socket.receive_text()
                 reply = await self._command(text, page.name)
                 if reply is not None:
-                    page.queue.put_nowait(reply)
+                    page.put(reply)
         except WebSocketDisconnect:
             pass
         finally:

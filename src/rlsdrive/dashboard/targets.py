@@ -154,6 +154,7 @@ class SimulatorTarget:
         self.methods: tuple[Method, ...] = tuple(METHODS)
         self._pacer: _Pacer | None = None
         self._pending: str | None = None
+        self._halted_still: float | None = None
         self._lock = threading.Lock()
 
     def run(
@@ -200,12 +201,15 @@ class SimulatorTarget:
             robot = self._robot()
             if robot is None:
                 self._pending = self._pending or reason
-            else:
-                robot.halt(reason)
+                return
+            robot.halt(reason)
+            if self._halted_still is None and robot.halted_at is not None:
+                self._halted_still = time.monotonic()  # no speed was commanded: stopped now
 
     def rearm(self) -> None:
         with self._lock:
             self._pending = None
+            self._halted_still = None
             robot = self._robot()
             if robot is not None:
                 robot.rearm()
@@ -214,6 +218,8 @@ class SimulatorTarget:
         robot = self._robot()
         if robot is None or robot.halted_at is None or self._pacer is None:
             return None
+        if self._halted_still is not None:
+            return self._halted_still
         return self._pacer.last_slice  # the wheels are zeroed right after the slice hook returns
 
 

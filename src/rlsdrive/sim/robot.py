@@ -163,8 +163,14 @@ class SimulatedRobot:
 
     def halt(self, reason: str) -> None:
         """Latch a halt, from any thread: the wheels stop at the next slice (<= 1 / `command_rate` s of
-        driving), and every later `drive`, `hold` or `sleep` raises `HaltedError` until `rearm`."""
+        driving), and every later `drive`, `hold` or `sleep` raises `HaltedError` until `rearm`.
+
+        `halted_at` is the simulated time the wheels were commanded to zero for it: now, if no
+        speed is commanded (stopping, standing still).
+        """
         self.halted = self.halted or reason
+        if self._dither is None and self.halted_at is None:
+            self.halted_at = self.plant.time  # before a hold sets a speed, its first check raises
 
     def rearm(self) -> None:
         """Clear the latch (an explicit operator decision)."""
