@@ -27,6 +27,7 @@ RIGID_FLOOR = replace(
     compression_stiffness=1e15,
     contact_spread=0.0,
     lateral_compliance=0.0,
+    friction=1e12,
 )
 
 
@@ -95,7 +96,7 @@ def test_rolling_resistance_makes_the_robot_fall_short() -> None:
         floor = replace(RIGID_FLOOR, rolling_resistance=c_rr, slip_stiffness=5.0)
         distances.append(_run(Plant(IDEAL_ROBOT, floor, None, Pose(0, 0, 0)), WheelSpeeds(6, 6), 1.0).x)
     assert distances[0] > distances[1] > distances[2]
-    assert distances[2] == pytest.approx(distances[0] * (1 - 0.1 / 5.0), rel=2e-3)  # s = c_rr / C_s
+    assert distances[2] == pytest.approx(distances[0] * (1 - 0.1 / (5.0 + 0.1)), rel=2e-3)  # eq. T.2
 
 
 def test_turn_resistance_makes_the_robot_under_rotate() -> None:
@@ -104,7 +105,7 @@ def test_turn_resistance_makes_the_robot_under_rotate() -> None:
         floor = replace(RIGID_FLOOR, turn_resistance=scrub, slip_stiffness=5.0)
         angles.append(_run(Plant(IDEAL_ROBOT, floor, None, Pose(0, 0, 0)), WheelSpeeds(5, -5), 0.5).theta)
     assert angles[1] < angles[0]
-    assert angles[1] == pytest.approx(angles[0] * (1 - 0.2 / 5.0), rel=0.02)
+    assert angles[1] == pytest.approx(angles[0] * (1 - 0.2 / (5.0 + 0.2)), rel=0.02)  # eq. T.2
 
 
 def test_softer_floors_shrink_the_wheels() -> None:

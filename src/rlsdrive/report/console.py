@@ -208,9 +208,9 @@ def path_lines(path: Path, config: ExperimentConfig) -> list[str]:
 
 
 def surfaces_lines(presets: Mapping[str, Floor]) -> list[str]:
-    """The uniform presets' parameters side by side, then a line on every preset."""
+    """The uniform presets' numbers side by side, then a line on every preset, its soil and sources."""
     uniform = {n: f for n, f in presets.items() if isinstance(f, Surface)}
-    params = [f.name for f in fields(Surface) if f.name not in ("name", "description")]
+    params = [f.name for f in fields(Surface) if f.type in ("float", float)]
     width = max(len(p) for p in params)
     lines = [f"{'':{width}}  " + "  ".join(f"{n:>10}" for n in uniform)]
     for p in params:
@@ -218,6 +218,17 @@ def surfaces_lines(presets: Mapping[str, Floor]) -> list[str]:
             f"{p:{width}}  " + "  ".join(f"{getattr(floor, p):>10.4g}" for floor in uniform.values())
         )
     lines += [f"{n}: {floor.description}" for n, floor in presets.items()]
+    for name, floor in uniform.items():
+        soil = floor.soil
+        if soil is not None:
+            lines.append(
+                f"{name} soil: n = {soil.n:g}, k_c = {soil.k_c:g} N/m^(n+1), "
+                f"k_phi = {soil.k_phi:g} N/m^(n+2), c = {soil.cohesion:g} Pa, "
+                f"phi = {math.degrees(soil.friction_angle):g} deg, "
+                f"K = {soil.shear_modulus:g} m"
+            )
+        if floor.sources:
+            lines.append(f"{name} sources: {floor.sources}")
     return lines
 
 

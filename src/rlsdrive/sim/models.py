@@ -19,10 +19,13 @@ from typing import Any
 
 from rlsdrive import checks
 from rlsdrive.datatypes import GRAVITY, X80PRO, RobotGeometry
+from rlsdrive.sim.tyre import BekkerSoil
 
 __all__ = [
     "CALIBRATED_FIELDS",
     "DROPOUT_SENSORS",
+    "DRY_SAND",
+    "ICE_FRICTION",
     "SENSORS",
     "SENSOR_MODELS",
     "WHITE_SENSORS",
@@ -77,6 +80,8 @@ class RobotPhysics:
         Encoder counts per wheel revolution; speed commands are whole counts/s.
     timer_resolution : float
         Resolution of the motor board's timed commands, in s.
+    wheel_width : float
+        Width of a drive wheel's contact, in m (it carries the load on soft ground).
     """
 
     geometry: RobotGeometry
@@ -90,9 +95,10 @@ class RobotPhysics:
     max_wheel_acceleration: float
     encoder_counts: int
     timer_resolution: float
+    wheel_width: float
 
     def __post_init__(self) -> None:
-        _check(self, ("motor_time_constant", "max_wheel_acceleration", "timer_resolution"))
+        _check(self, ("motor_time_constant", "max_wheel_acceleration", "timer_resolution", "wheel_width"))
         checks.in_range("RobotPhysics", "caster_load_share", self.caster_load_share, 0.0, 1.0, high_open=True)
         checks.in_range(
             "RobotPhysics", "load_imbalance", self.load_imbalance, -1.0, 1.0, low_open=True, high_open=True
@@ -142,6 +148,15 @@ class Surface:
         (the same patches, whose grip varies less than their resistance).
     correlation_length : float
         Length scale of those irregularities, in m.
+    friction : float
+        Peak tyre-floor friction coefficient mu: no wheel passes more than mu
+        times its load (Dugoff's slip curve, `rlsdrive.sim.tyre`). On a soil,
+        the soil's shear strength takes its place.
+    soil : BekkerSoil or None
+        A deformable floor's soil (`rlsdrive.sim.tyre.BekkerSoil`): sinkage,
+        compaction resistance and shear traction instead of a tyre on a rigid floor.
+    sources : str
+        Where the friction and soil values come from.
     """
 
     name: str
@@ -156,9 +171,12 @@ class Surface:
     irregularity: float
     grip_irregularity: float
     correlation_length: float
+    friction: float
+    soil: BekkerSoil | None = None
+    sources: str = ""
 
     def __post_init__(self) -> None:
-        _check(self, ("slip_stiffness", "compression_stiffness", "correlation_length"))
+        _check(self, ("slip_stiffness", "compression_stiffness", "correlation_length", "friction"))
         checks.in_range(
             "Surface", "tyre_asymmetry", self.tyre_asymmetry, -0.5, 0.5, low_open=True, high_open=True
         )
@@ -296,6 +314,7 @@ X80_PHYSICS = RobotPhysics(
     max_wheel_acceleration=25.0,
     encoder_counts=756,
     timer_resolution=0.001,
+    wheel_width=0.035,  # not in the seed: the X80Pro's rubber tyres, about 3.5 cm wide
 )
 """The simulated X80Pro.
 
@@ -343,6 +362,27 @@ SENSOR_MODELS: Mapping[str, SensorModel] = MappingProxyType(
 """The simulated positioning system and compass, by name (`rlsdrive compare --sensors`)."""
 
 
+WONG = "J. Y. Wong, Theory of Ground Vehicles, 4th ed., Wiley, 2008"
+
+PLYWOOD_FRICTION = 0.8
+"""Assumed; chosen so that the calibrated open-loop row holds (docs/simulation.md)."""
+
+ICE_FRICTION = 0.1
+"""Peak friction coefficient of a rubber tyre on ice (Wong 2008, table 1.3: peak 0.1, sliding 0.07)."""
+
+DRY_SAND = BekkerSoil(
+    n=1.1,
+    k_c=0.99e3,
+    k_phi=1528.43e3,
+    cohesion=1.04e3,
+    friction_angle=math.radians(28.0),
+    shear_modulus=0.01,
+    source="dry sand of the Land Locomotion Laboratory: n = 1.1, k_c = 0.99 kN/m^(n+1), "
+    f"k_phi = 1528.43 kN/m^(n+2), c = 1.04 kPa, phi = 28 deg ({WONG}, table 2.3); "
+    "K = 1 cm, assumed: the order Wong gives for sand (ch. 2.4)",
+)
+"""The `sand` preset's soil."""
+
 # Values before calibration; `calibration.json` overrides the calibrated fields.
 _BASE_SURFACES = {
     "carpet": Surface(
@@ -358,6 +398,8 @@ _BASE_SURFACES = {
         irregularity=0.1,
         grip_irregularity=0.025,
         correlation_length=0.4,
+        friction=0.9,
+        sources="mu assumed (a grippy pile; no rubber-on-carpet figure in Wong 2008)",
     ),
     "cement": Surface(
         name="cement",
@@ -372,6 +414,8 @@ _BASE_SURFACES = {
         irregularity=0.15,
         grip_irregularity=0.04,
         correlation_length=0.3,
+        friction=0.85,
+        sources=f"mu: dry concrete, peak 0.8 to 0.9 ({WONG}, table 1.3)",
     ),
     "plywood": Surface(
         name="plywood",
@@ -386,13 +430,15 @@ _BASE_SURFACES = {
         irregularity=0.2,
         grip_irregularity=0.05,
         correlation_length=0.3,
+        friction=PLYWOOD_FRICTION,
+        sources="mu assumed (varnished wood: no figure in Wong 2008, whose dry concrete is 0.8 to 0.9)",
     ),
     "ice": Surface(
         name="ice",
-        description="ice-like: very low grip (the seed's perspective; extrapolated, not calibrated)",
+        description="ice: a rubber tyre grips at most a tenth of its load (not calibrated: no thesis data)",
         rolling_resistance=0.01,
-        slip_stiffness=1.5,
-        turn_resistance=0.12,
+        slip_stiffness=4.0,
+        turn_resistance=0.05,
         tyre_asymmetry=0.05,
         compression_stiffness=5.0e5,
         contact_spread=0.0,
@@ -400,13 +446,16 @@ _BASE_SURFACES = {
         irregularity=0.4,
         grip_irregularity=0.1,
         correlation_length=0.5,
+        friction=ICE_FRICTION,
+        sources=f"mu: ice, peak 0.1 (sliding 0.07) ({WONG}, table 1.3); "
+        "slip stiffness: the tyre's own, as on plywood; turn scrub: at most mu (it is friction)",
     ),
     "sand": Surface(
         name="sand",
-        description="sand-like: deformable, high rolling resistance (extrapolated, not calibrated)",
-        rolling_resistance=0.15,
+        description="dry loose sand: the wheels sink, compact it and shear it (not calibrated)",
+        rolling_resistance=0.01,
         slip_stiffness=3.0,
-        turn_resistance=0.45,
+        turn_resistance=0.2,
         tyre_asymmetry=0.05,
         compression_stiffness=8.0e3,
         contact_spread=0.04,
@@ -414,6 +463,10 @@ _BASE_SURFACES = {
         irregularity=0.3,
         grip_irregularity=0.075,
         correlation_length=0.3,
+        friction=math.tan(DRY_SAND.friction_angle),
+        soil=DRY_SAND,
+        sources=f"soil: {DRY_SAND.source}; rolling_resistance: the tyre's own losses, the soil's compaction "
+        "resistance (Bekker) comes on top; turn scrub assumed, below the soil's shear strength",
     ),
 }
 

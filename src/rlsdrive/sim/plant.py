@@ -10,9 +10,14 @@ State: pose (x, y, theta) and wheel speeds (omega_R, omega_L). Every step dt:
 3. Longitudinal force each wheel must transmit: rolling resistance, the
    inertia of its share of the robot, and the scrubbing resistance of a turn:
    F_i = c_rr,i N_i sgn(u_i) + (m/2) du_i/dt +/- c_turn N_i tanh(w_kin / w_0).
-4. Slip ratio s_i = F_i / (C_s,i N_i) (linear tyre), ground speed
-   v_i = u_i - s_i |u_i|. The floor field f scales c_rr by (1 + sigma f) and
-   C_s by (1 - sigma_grip f) under each wheel.
+   On a soil, c_rr,i adds the wheel's compaction resistance R_c(N_i) / N_i
+   (Bekker: `rlsdrive.sim.tyre`).
+4. The slip that passes F_i on the contact's curve (Dugoff's tyre on a rigid
+   floor, friction-limited at mu N_i; the soil's shear traction on sand),
+   ground speed v_i = u_i - s_i |u_i|. Beyond the curve's limit the wheel
+   slides: it passes the limit and the ground speed follows the robot's
+   dynamics until it grips again (`wheel_step`). The floor field f scales c_rr
+   by (1 + sigma f) and the grip (C_s, mu) by (1 - sigma_grip f) under each wheel.
 5. Body motion on the effective wheelbase b_e = b (1 + spread):
    V = (v_R + v_L) / 2, w = (v_R - v_L) / b_e, plus a lateral skid velocity
    -k_lat (V w + d_cm dw/dt) from the lateral acceleration at the axle.
@@ -31,13 +36,14 @@ from rlsdrive.datatypes import KinematicParams, Pose, WheelSpeeds
 from rlsdrive.kinematics import arc_displacement
 from rlsdrive.sim.floor import FloorField
 from rlsdrive.sim.models import Floor, RobotPhysics, Surface
+from rlsdrive.sim.tyre import SoilContact, WheelState, dugoff_slip, wheel_step
 
 __all__ = ["Plant"]
 
 _SETTLED = 0.01  # rad/s: a wheel slower than this after a stop is at rest
 _MAX_SETTLE = 5.0  # s: a stop that takes longer than this is a simulator fault
 _TURN_RATE_SCALE = 0.2  # rad/s: yaw rate at which the turn scrub is fully developed
-_MAX_SLIP = 0.9
+_GRIPPING = WheelState(0.0, False, 0.0, 0.0)
 
 
 class Plant:
@@ -73,6 +79,8 @@ class Plant:
         self._step = step
         self._loads = physics.wheel_loads()
         self._geometry_cache: dict[int, tuple[float, float, float]] = {}
+        self._soil_cache: dict[int, tuple[SoilContact, SoilContact] | None] = {}
+        self._contact_right = self._contact_left = _GRIPPING
         self._quantum = 2.0 * math.pi / physics.encoder_counts  # rad/s per count/s
         self._x, self._y, self._theta = start.x, start.y, start.theta
         self._w_right = 0.0
@@ -107,6 +115,38 @@ class Plant:
             self._geometry_cache[key] = cached
         return cached
 
+    def soil_contacts(self, surface: Surface) -> tuple[SoilContact, SoilContact] | None:
+        """The drive wheels' contacts (right, left) with `surface`'s soil under their static loads."""
+        key = id(surface)
+        if key not in self._soil_cache:
+            soil, p = surface.soil, self.physics
+            diameter = 2.0 * p.geometry.wheel_radius_right
+            self._soil_cache[key] = (
+                None
+                if soil is None
+                else (
+                    SoilContact(soil, diameter, p.wheel_width, self._loads[0]),
+                    SoilContact(soil, diameter, p.wheel_width, self._loads[1]),
+                )
+            )
+        return self._soil_cache[key]
+
+    def steady_slips(self, surface: Surface, demand: float) -> tuple[float, float]:
+        """The slips (right, left) that pass a steady force per unit load `demand` on `surface` (on a
+        soil, its compaction resistance at rest added); the largest slip where none passes it."""
+        stiff_r = surface.slip_stiffness * (1.0 - surface.tyre_asymmetry)
+        stiff_l = surface.slip_stiffness * (1.0 + surface.tyre_asymmetry)
+        soil = self.soil_contacts(surface)
+        if soil is None:
+            slips = (
+                dugoff_slip(demand, stiff_r, surface.friction),
+                dugoff_slip(demand, stiff_l, surface.friction),
+            )
+        else:
+            slips = tuple(c.slip(demand + c.compaction) for c in soil)  # type: ignore[assignment]
+        right, left = (1.0 if s is None else s for s in slips)
+        return right, left
+
     def effective_params(self, surface: Surface) -> KinematicParams:
         """The kinematic parameters this robot shows on `surface` in steady motion.
 
@@ -119,14 +159,14 @@ class Plant:
         rho_r, rho_l, b_e = self.wheel_geometry(surface)
         g = self.physics.geometry
         c, k = surface.rolling_resistance, surface.turn_resistance
-        stiff_r = surface.slip_stiffness * (1.0 - surface.tyre_asymmetry)
-        stiff_l = surface.slip_stiffness * (1.0 + surface.tyre_asymmetry)
+        straight_r, straight_l = self.steady_slips(surface, c)
+        turn_r, turn_l = self.steady_slips(surface, c + k)
         turning = g.wheelbase / b_e
         return KinematicParams(
-            alpha=rho_r * (1.0 - c / stiff_r) / g.wheel_radius_right,
-            beta=rho_l * (1.0 - c / stiff_l) / g.wheel_radius_left,
-            gamma=rho_r * (1.0 - (c + k) / stiff_r) / g.wheel_radius_right * turning,
-            psi=rho_l * (1.0 - (c + k) / stiff_l) / g.wheel_radius_left * turning,
+            alpha=rho_r * (1.0 - straight_r) / g.wheel_radius_right,
+            beta=rho_l * (1.0 - straight_l) / g.wheel_radius_left,
+            gamma=rho_r * (1.0 - turn_r) / g.wheel_radius_right * turning,
+            psi=rho_l * (1.0 - turn_l) / g.wheel_radius_left * turning,
         )
 
     @property
@@ -157,8 +197,13 @@ class Plant:
 
     @property
     def at_rest(self) -> bool:
-        """True when both wheels are stopped."""
-        return self._w_right == 0.0 and self._w_left == 0.0
+        """True when both wheels are stopped and neither slides (on ice, the robot may coast)."""
+        return (
+            self._w_right == 0.0
+            and self._w_left == 0.0
+            and self._contact_right.ground_speed == 0.0
+            and self._contact_left.ground_speed == 0.0
+        )
 
     def quantise(self, wheels: WheelSpeeds) -> WheelSpeeds:
         """The speeds the motor board really runs: whole encoder counts per second, at most the top speed."""
@@ -280,25 +325,46 @@ class Plant:
         c_rr_r = c_rr_l = s.rolling_resistance
         stiff_r = s.slip_stiffness * (1.0 - s.tyre_asymmetry)
         stiff_l = s.slip_stiffness * (1.0 + s.tyre_asymmetry)
+        grip_r = grip_l = 1.0
         if self._floor is not None:
             half = 0.5 * b_e
             sin_t, cos_t = math.sin(self._theta), math.cos(self._theta)
             f_r = self._floor(self._x + half * sin_t, self._y - half * cos_t)
             f_l = self._floor(self._x - half * sin_t, self._y + half * cos_t)
-            c_rr_r *= max(0.0, 1.0 + s.irregularity * f_r)
-            c_rr_l *= max(0.0, 1.0 + s.irregularity * f_l)
-            stiff_r *= max(0.2, 1.0 - s.grip_irregularity * f_r)
-            stiff_l *= max(0.2, 1.0 - s.grip_irregularity * f_l)
+            rough_r = max(0.0, 1.0 + s.irregularity * f_r)
+            rough_l = max(0.0, 1.0 + s.irregularity * f_l)
+            grip_r = max(0.2, 1.0 - s.grip_irregularity * f_r)
+            grip_l = max(0.2, 1.0 - s.grip_irregularity * f_l)
+        else:
+            rough_r = rough_l = 1.0
+        soil = self.soil_contacts(s)
+        if soil is not None:  # the sinkage's compaction resistance (Bekker, eq. T.4)
+            c_rr_r += soil[0].compaction
+            c_rr_l += soil[1].compaction
+        c_rr_r *= rough_r
+        c_rr_l *= rough_l
 
-        # Longitudinal force each wheel transmits.
+        # Force per unit load each wheel must transmit: resistance, and its share's inertia.
         scrub = s.turn_resistance * math.tanh((u_r - u_l) / b_e / _TURN_RATE_SCALE)
-        force_r = _sign(u_r) * c_rr_r * n_r + half_mass * a_r + scrub * n_r
-        force_l = _sign(u_l) * c_rr_l * n_l + half_mass * a_l - scrub * n_l
-        # Linear tyre: slip ratio s = F / (C_s N); ground speed v = u - s |u|.
-        slip_r = max(-_MAX_SLIP, min(_MAX_SLIP, force_r / (stiff_r * n_r)))
-        slip_l = max(-_MAX_SLIP, min(_MAX_SLIP, force_l / (stiff_l * n_l)))
-        v_r = u_r - slip_r * abs(u_r)
-        v_l = u_l - slip_l * abs(u_l)
+        resist_r = _sign(u_r) * c_rr_r + scrub
+        resist_l = _sign(u_l) * c_rr_l - scrub
+        inertia_r = half_mass * a_r / n_r
+        inertia_l = half_mass * a_l / n_l
+        if soil is None:  # Dugoff's tyre, friction-limited (eq. T.2)
+            limit_r, limit_l = s.friction * grip_r, s.friction * grip_l
+            slip_r = dugoff_slip(resist_r + inertia_r, stiff_r * grip_r, limit_r)
+            slip_l = dugoff_slip(resist_l + inertia_l, stiff_l * grip_l, limit_l)
+        else:  # the soil's shear traction (eq. T.5), its strength varying as the grip
+            limit_r, limit_l = soil[0].limit * grip_r, soil[1].limit * grip_l
+            slip_r = soil[0].slip((resist_r + inertia_r) / grip_r)
+            slip_l = soil[1].slip((resist_l + inertia_l) / grip_l)
+        self._contact_right = wheel_step(
+            u_r, self._contact_right, resist_r, inertia_r, limit_r, slip_r, n_r / half_mass, dt
+        )
+        self._contact_left = wheel_step(
+            u_l, self._contact_left, resist_l, inertia_l, limit_l, slip_l, n_l / half_mass, dt
+        )
+        v_r, v_l = self._contact_right.ground_speed, self._contact_left.ground_speed
 
         linear = 0.5 * (v_r + v_l)
         yaw_rate = (v_r - v_l) / b_e

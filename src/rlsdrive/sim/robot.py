@@ -31,7 +31,7 @@ _RIGID = 1e12  # slip stiffness of a tyre that does not slip
 
 def _rigid(floor: Floor) -> Floor:
     def rigid(surface: Surface) -> Surface:
-        return replace(surface, slip_stiffness=_RIGID, lateral_compliance=0.0)
+        return replace(surface, slip_stiffness=_RIGID, lateral_compliance=0.0, friction=_RIGID, soil=None)
 
     return rigid(floor) if isinstance(floor, Surface) else floor.map(rigid)
 

@@ -1,0 +1,290 @@
+"""Friction-limited tyres and deformable ground: the force a wheel can pass to the floor.
+
+Two slip curves, both monotone in the slip ratio s = (u - v) / |u| (u the
+rim speed, v the ground speed; s > 0 drives, s < 0 brakes), both bounded:
+
+`DugoffTyre` — a rubber tyre on a rigid floor (Dugoff, Fancher & Segel,
+"An analysis of tire traction properties and their influence on vehicle
+dynamic performance", SAE 700377, 1970), longitudinal only. With C the slip
+stiffness per unit load and mu the floor's friction coefficient::
+
+    F / N = C s / (1 - |s|) f(lam),  lam = mu (1 - |s|) / (2 C |s|),        (T.1)
+    f = 1 for lam >= 1 (linear), (2 - lam) lam below (saturating)
+
+so F / N is linear up to mu / 2 and tends to mu at full slip. Its inverse,
+the slip that passes a force demand f = F / N, is closed-form::
+
+    s = f / (C + |f|)                          for |f| <= mu / 2            (T.2)
+    s = sgn(f) mu^2 / (4 C (mu - |f|) + mu^2)  for mu / 2 < |f| < mu
+
+and no slip passes |f| >= mu: the wheel spins (or locks) and slides.
+
+`SoilContact` — a rigid wheel on deformable soil with Bekker's parameters
+(Bekker, "Theory of Land Locomotion", 1956; Wong, "Theory of Ground
+Vehicles", 4th ed., 2008, ch. 2). Static sinkage and compaction resistance
+of a wheel of diameter D and width b under a load W (Bekker)::
+
+    z0  = (3 W / ((3 - n) (k_c + b k_phi) sqrt(D)))^(2 / (2n + 1))          (T.3)
+    R_c = (3 W / sqrt(D))^((2n + 2)/(2n + 1))
+          / ((3 - n)^((2n + 2)/(2n + 1)) (n + 1) (k_c + b k_phi)^(1/(2n + 1)))  (T.4)
+
+so R_c / W grows as W^(1 / (2n + 1)): the more loaded wheel rolls harder.
+(Slip sinkage, the wheel digging itself in as it spins, is left out: with
+Lyasko's law the X80's wheels bury themselves at the first start-up.) Traction from the soil's shear strength
+(Mohr-Coulomb, c + p tan phi) developed along the contact length
+l = sqrt(D z) with Janosi and Hanamoto's shear-displacement law (shear
+modulus K)::
+
+    F(s) = (A c + W tan phi) (1 - K / (s l) (1 - exp(-s l / K))),  A = b l   (T.5)
+
+whose inverse is found on a table (monotone in s).
+"""
+
+from __future__ import annotations
+
+import math
+from bisect import bisect_left
+from dataclasses import dataclass
+from functools import cached_property
+
+from rlsdrive import checks
+
+__all__ = [
+    "MAX_SLIP",
+    "BekkerSoil",
+    "DugoffTyre",
+    "SoilContact",
+    "WheelState",
+    "dugoff_force",
+    "dugoff_slip",
+    "wheel_step",
+]
+
+MAX_SLIP = 0.999
+"""|s| at most: a wheel turning with the ground still (s = 1) is sliding, handled as such."""
+
+
+@dataclass(frozen=True, slots=True)
+class DugoffTyre:
+    """A tyre on a rigid floor: slip stiffness C (per unit load) and the floor's friction mu."""
+
+    stiffness: float
+    friction: float
+
+    def __post_init__(self) -> None:
+        checks.positive("DugoffTyre", "stiffness", self.stiffness)
+        checks.positive("DugoffTyre", "friction", self.friction)
+
+    @property
+    def limit(self) -> float:
+        """The largest force per unit load it passes (at full slip): mu."""
+        return self.friction
+
+    def force(self, slip: float) -> float:
+        """F / N at slip ratio `slip` (eq. T.1)."""
+        return dugoff_force(slip, self.stiffness, self.friction)
+
+    def slip(self, demand: float) -> float | None:
+        """The slip ratio that passes `demand` = F / N (eq. T.2); None if beyond the friction limit."""
+        return dugoff_slip(demand, self.stiffness, self.friction)
+
+
+def dugoff_force(slip: float, stiffness: float, friction: float) -> float:
+    """Dugoff's F / N at slip ratio `slip`, slip stiffness C and friction mu (eq. T.1)."""
+    s = max(-MAX_SLIP, min(MAX_SLIP, slip))
+    if s == 0.0:
+        return 0.0
+    lam = friction * (1.0 - abs(s)) / (2.0 * stiffness * abs(s))
+    shape = 1.0 if lam >= 1.0 else (2.0 - lam) * lam
+    return stiffness * s / (1.0 - abs(s)) * shape
+
+
+def dugoff_slip(demand: float, stiffness: float, friction: float) -> float | None:
+    """The slip ratio passing `demand` = F / N on Dugoff's curve (eq. T.2); None at or beyond mu."""
+    f, mu = abs(demand), friction
+    if f >= mu:
+        return None
+    s = f / (stiffness + f) if f <= 0.5 * mu else mu * mu / (4.0 * stiffness * (mu - f) + mu * mu)
+    return math.copysign(s, demand)
+
+
+@dataclass(frozen=True, slots=True)
+class BekkerSoil:
+    """A deformable soil's Bekker and shear parameters (SI units), and where they come from.
+
+    Attributes
+    ----------
+    n : float
+        Sinkage exponent.
+    k_c, k_phi : float
+        Cohesive and frictional moduli of deformation, in N/m^(n+1) and N/m^(n+2).
+    cohesion : float
+        c, in Pa.
+    friction_angle : float
+        phi, in rad.
+    shear_modulus : float
+        Janosi-Hanamoto K, in m.
+    source : str
+        The table the values are from.
+    """
+
+    n: float
+    k_c: float
+    k_phi: float
+    cohesion: float
+    friction_angle: float
+    shear_modulus: float
+    source: str
+
+    def __post_init__(self) -> None:
+        checks.in_range("BekkerSoil", "n", self.n, 0.0, 3.0, low_open=True, high_open=True)
+        for name in ("k_c", "cohesion"):
+            checks.non_negative("BekkerSoil", name, getattr(self, name))
+        checks.positive("BekkerSoil", "k_phi", self.k_phi)
+        checks.in_range("BekkerSoil", "friction_angle", self.friction_angle, 0.0, math.pi / 2, high_open=True)
+        checks.positive("BekkerSoil", "shear_modulus", self.shear_modulus, "m")
+
+
+_TABLE_POINTS = 400
+
+
+@dataclass(frozen=True)
+class SoilContact:
+    """A rigid wheel (diameter, width in m) on `soil` under a static load (N): eqs. T.3 to T.5."""
+
+    soil: BekkerSoil
+    diameter: float
+    width: float
+    load: float
+
+    def __post_init__(self) -> None:
+        checks.positive("SoilContact", "diameter", self.diameter, "m")
+        checks.positive("SoilContact", "width", self.width, "m")
+        checks.positive("SoilContact", "load", self.load, "N")
+
+    @cached_property
+    def _modulus(self) -> float:
+        return self.soil.k_c + self.width * self.soil.k_phi
+
+    @cached_property
+    def sinkage(self) -> float:
+        """z0 at rest, in m (eq. T.3)."""
+        n = self.soil.n
+        base = 3.0 * self.load / ((3.0 - n) * self._modulus * math.sqrt(self.diameter))
+        return float(base ** (2.0 / (2.0 * n + 1.0)))
+
+    @cached_property
+    def compaction(self) -> float:
+        """R_c / W at rest (eq. T.4): the rolling-resistance coefficient of the sinkage."""
+        n = self.soil.n
+        power = (2.0 * n + 2.0) / (2.0 * n + 1.0)
+        resistance = (3.0 * self.load / math.sqrt(self.diameter)) ** power / (
+            (3.0 - n) ** power * (n + 1.0) * self._modulus ** (1.0 / (2.0 * n + 1.0))
+        )
+        return float(resistance / self.load)
+
+    @cached_property
+    def _strength(self) -> tuple[float, float]:
+        """(A c + W tan phi) / W and s l / K at s = 1."""
+        length = math.sqrt(self.diameter * self.sinkage)
+        area = self.width * length
+        strength = (area * self.soil.cohesion + self.load * math.tan(self.soil.friction_angle)) / self.load
+        return strength, length / self.soil.shear_modulus
+
+    def _shape(self, x: float) -> float:
+        # 1 - (1 - e^-x) / x, written to keep its precision as x -> 0 (where it is x / 2).
+        if x < 1e-6:
+            return max(0.0, 0.5 * x)
+        return 1.0 + math.expm1(-x) / x
+
+    @property
+    def limit(self) -> float:
+        """The largest traction per unit load, at full slip (eq. T.5 at s = 1)."""
+        strength, scale = self._strength
+        return strength * self._shape(scale)
+
+    def force(self, slip: float) -> float:
+        """Traction per unit load at slip ratio `slip` (eq. T.5; odd in s)."""
+        strength, scale = self._strength
+        s = max(-1.0, min(1.0, slip))
+        return math.copysign(strength * self._shape(abs(s) * scale), s)
+
+    @cached_property
+    def _table(self) -> tuple[list[float], list[float]]:
+        slips = [(k / _TABLE_POINTS) ** 2 for k in range(_TABLE_POINTS + 1)]  # dense at small slip
+        return slips, [self.force(s) for s in slips]
+
+    def slip(self, demand: float) -> float | None:
+        """The slip ratio that passes `demand` = F / W; None at or beyond the limit."""
+        f = abs(demand)
+        slips, forces = self._table
+        if f >= forces[-1]:
+            return None
+        k = max(bisect_left(forces, f), 1)
+        share = (f - forces[k - 1]) / (forces[k] - forces[k - 1])
+        return math.copysign(slips[k - 1] + share * (slips[k] - slips[k - 1]), demand)
+
+
+@dataclass(frozen=True, slots=True)
+class WheelState:
+    """One wheel's contact after a step: ground speed (m/s), whether it slides, the force per unit
+    load it passed to the floor, and its slip ratio."""
+
+    ground_speed: float
+    sliding: bool
+    force: float
+    slip: float
+
+
+def wheel_step(
+    rim: float,
+    previous: WheelState,
+    resistance: float,
+    inertia: float,
+    limit: float,
+    slip_for: float | None,
+    accel_per_force: float,
+    dt: float,
+) -> WheelState:
+    """Where one wheel's contact point goes over `dt` s.
+
+    Parameters
+    ----------
+    rim : float
+        The rim speed u over the step, in m/s.
+    previous : WheelState
+        The contact after the previous step.
+    resistance : float
+        The resisting force per unit load (rolling, compaction, turn scrub), signed against motion.
+    inertia : float
+        The force per unit load the robot's share needs to follow the rim's acceleration.
+    limit : float
+        The contact's largest force per unit load (mu, or the soil's traction at full slip).
+    slip_for : float or None
+        The slip that passes resistance + inertia (the curve's inverse), None if beyond the limit.
+    accel_per_force : float
+        Ground acceleration per unit of force per load: N / (m / 2), in m/s^2.
+
+    Gripping, the ground speed is u - s |u| (the quasi-static tyre: the seed's plant). Beyond the
+    limit, or while sliding, the contact passes +/- `limit` against the slip and the ground speed
+    follows the robot's dynamics, (m / 2) dv/dt = N (F - resistance), until it has caught up with
+    the gripping solution. The contact never gives energy: F (u - v) >= 0.
+    """
+    demand = resistance + inertia
+    gripping = slip_for is not None
+    if gripping and not previous.sliding:
+        assert slip_for is not None
+        return WheelState(rim - slip_for * abs(rim), False, demand, slip_for)
+    v = previous.ground_speed
+    target = rim - (slip_for if slip_for is not None else math.copysign(MAX_SLIP, demand)) * abs(rim)
+    force = math.copysign(limit, rim - v) if rim != v else 0.0
+    moved = v + dt * accel_per_force * force
+    # The resistance brakes the ground motion; it cannot reverse it.
+    moved = math.copysign(max(0.0, abs(moved) - dt * accel_per_force * abs(resistance)), moved)
+    if (rim - moved) * (rim - v) < 0.0:
+        moved = rim  # kinetic friction ends the sliding; it does not reverse it
+    if gripping and (moved - target) * (v - target) <= 0.0:
+        assert slip_for is not None
+        return WheelState(target, False, demand, slip_for)  # caught up: grips again
+    slip = 0.0 if rim == 0.0 else max(-1.0, min(1.0, (rim - moved) / abs(rim)))
+    return WheelState(moved, True, force, slip)

@@ -1,0 +1,46 @@
+"""On ice and sand, where slip is large, every method either finishes or stops itself with a named
+error: no runaway command, no estimate that is not a number, the robot's speed within what it can do."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from rlsdrive.datatypes import X80PRO
+from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.run.methods import METHODS, Method
+from rlsdrive.run.runner import SegmentTooLongError
+from rlsdrive.sim.models import SENSORS
+from rlsdrive.studies.single_run import simulated_run
+
+CHEAP = [m for m, spec in METHODS.items() if not spec.calibrated] + [Method.UMBMARK]
+
+
+@pytest.mark.parametrize("surface", ["ice", "sand"])
+@pytest.mark.parametrize("method", CHEAP, ids=str)
+def test_large_slip_gives_no_runaway(surface: str, method: Method) -> None:
+    completed = 0
+    for seed in (0, 1):
+        try:
+            record, robot = simulated_run(method, surface, seed, None, ExperimentConfig(), SENSORS)
+        except SegmentTooLongError:
+            continue  # the guard's refusal: named, the robot stopped (tests/run/test_runner.py)
+        assert record.end == "completed"
+        completed += 1
+        top = X80PRO.max_wheel_speed * (1 + 1e-9)
+        for segment in record.segments:
+            wheels = segment.command.wheels
+            assert abs(wheels.right) <= top and abs(wheels.left) <= top
+            assert math.isfinite(segment.measured_velocity.linear)
+            assert math.isfinite(segment.measured_velocity.angular)
+            if segment.estimate is not None:
+                assert all(math.isfinite(v) for v in segment.estimate.as_tuple())
+        times, xs, ys = robot.plant.times, robot.plant.xs, robot.plant.ys
+        fastest = max(
+            math.hypot(x1 - x0, y1 - y0) / (t1 - t0)
+            for t0, t1, x0, x1, y0, y1 in zip(times, times[1:], xs, xs[1:], ys, ys[1:], strict=False)
+            if t1 > t0
+        )
+        assert fastest <= X80PRO.max_wheel_speed * 0.0855 * 1.05  # never faster than its rims can drive it
+    assert completed >= 1, "no run was checked"
