@@ -157,3 +157,20 @@ def test_on_ice_the_wheels_spin_and_the_robot_accelerates_at_the_friction_limit(
     robot.hold(DriveCommand(WheelSpeeds(8.0, 8.0), 0.3))
     contact = robot.plant._contact_right
     assert contact.sliding and contact.ground_speed < 0.5 * 8.0 * 0.0855  # spinning
+
+
+@pytest.mark.parametrize("surface", ["sand", "cement", "ice"])
+def test_after_a_start_up_both_wheels_grip_at_the_steady_slip(surface: str) -> None:
+    """However the start-up went (spinning on ice, near the soil's limit on sand), a wheel held at a
+    steady speed ends gripping at the slip its resistance needs (`Plant.steady_slips`)."""
+    robot = SimulatedRobot(surface, 0, ideal=True)
+    robot.hold(DriveCommand(WheelSpeeds(6.0, 6.0), 4.0))
+    plant = robot.plant
+    wheels = plant.wheel_speeds
+    rims = [rho * w for rho, w in zip(plant.loaded_radii, (wheels.right, wheels.left), strict=True)]
+    slips = plant.steady_slips(plant.surface_at(0.0, 0.0), plant.surface_at(0.0, 0.0).rolling_resistance)
+    for contact, rim, slip in zip((plant._contact_right, plant._contact_left), rims, slips, strict=True):
+        assert not contact.sliding
+        assert contact.ground_speed == pytest.approx(
+            rim * (1.0 - slip), rel=5e-3
+        )  # the rims differ: a little scrub

@@ -271,20 +271,20 @@ def wheel_step(
     the gripping solution. The contact never gives energy: F (u - v) >= 0.
     """
     demand = resistance + inertia
-    gripping = slip_for is not None
-    if gripping and not previous.sliding:
-        assert slip_for is not None
-        return WheelState(rim - slip_for * abs(rim), False, demand, slip_for)
     v = previous.ground_speed
-    target = rim - (slip_for if slip_for is not None else math.copysign(MAX_SLIP, demand)) * abs(rim)
+    target = None if slip_for is None else rim - slip_for * abs(rim)
+    if slip_for is not None and target is not None:
+        # Grips if it did, or if the ground is on the rim's side of the gripping solution: the contact,
+        # below its limit there, passes what the demand needs.
+        if not previous.sliding or (v - target) * (rim - target) >= 0.0:
+            return WheelState(target, False, demand, slip_for)
     force = math.copysign(limit, rim - v) if rim != v else 0.0
     moved = v + dt * accel_per_force * force
     # The resistance brakes the ground motion; it cannot reverse it.
     moved = math.copysign(max(0.0, abs(moved) - dt * accel_per_force * abs(resistance)), moved)
     if (rim - moved) * (rim - v) < 0.0:
         moved = rim  # kinetic friction ends the sliding; it does not reverse it
-    if gripping and (moved - target) * (v - target) <= 0.0:
-        assert slip_for is not None
+    if slip_for is not None and target is not None and (moved - target) * (v - target) <= 0.0:
         return WheelState(target, False, demand, slip_for)  # caught up: grips again
     slip = 0.0 if rim == 0.0 else max(-1.0, min(1.0, (rim - moved) / abs(rim)))
     return WheelState(moved, True, force, slip)
