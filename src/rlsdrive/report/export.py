@@ -26,6 +26,7 @@ from rlsdrive.report.tables import (
     energy_table,
     error_table,
     failure_notes,
+    feedback_verdicts,
     umbmark_lines,
 )
 from rlsdrive.run.record import RunRecord
@@ -236,6 +237,24 @@ def write_report(comparison: Comparison, directory: FilePath, figures: dict[str,
             "floor; better or worse only where the 95 % intervals are apart.",
             "",
             *[f"- {v}" for v in verdicts],
+            "",
+        ]
+    against_feedback = [
+        v
+        for s in comparison.surfaces
+        for k in ("true", "measured")
+        for v in feedback_verdicts(comparison, s, k)
+    ]
+    if against_feedback:
+        lines += [
+            "## Adaptation against plain feedback",
+            "",
+            "Each adaptive method against `feedback`, which re-plans from every reading with the nominal "
+            "model: what the estimated parameters add to the same feedback; better or worse only where the "
+            "95 % intervals are apart. On ice and sand, where one move's effective parameters depend on its "
+            'length (docs/simulation.md, "Sand and ice"), this is where adaptation can lose.',
+            "",
+            *[f"- {v}" for v in against_feedback],
             "",
         ]
     lines += adaptive_discussion(comparison)

@@ -17,6 +17,7 @@ __all__ = [
     "energy_table",
     "error_table",
     "failure_notes",
+    "feedback_verdicts",
     "format_estimate",
     "umbmark_lines",
 ]
@@ -178,18 +179,34 @@ def adaptation_verdicts(comparison: Comparison, surface: str, kind: str = "true"
     with it on the mean position error (`kind`: ``true`` or ``measured``),
     and called better or worse only when the 95 % intervals are apart.
     """
-    stats = {
+    stats = _position_stats(comparison, surface, kind)
+    static = [m for m in comparison.methods if _static(m) and stats[m] is not None]
+    if not static:
+        return []
+    return _verdicts(stats, min(static, key=lambda m: stats[m].mean), surface, kind)  # type: ignore[union-attr]
+
+
+def feedback_verdicts(comparison: Comparison, surface: str, kind: str = "true") -> list[str]:
+    """Against plain feedback (the nominal model, re-planned from every reading), what each adaptive
+    method gains on this floor: adaptation's own share, with the same feedback around it."""
+    stats = _position_stats(comparison, surface, kind)
+    if stats.get(Method.FEEDBACK) is None:
+        return []
+    return _verdicts(stats, Method.FEEDBACK, surface, kind)
+
+
+def _position_stats(comparison: Comparison, surface: str, kind: str) -> dict[Method, Estimate | None]:
+    return {
         m: getattr(comparison.result(surface, m), kind)["mean_position_error_m"] for m in comparison.methods
     }
-    static = [m for m in comparison.methods if _static(m) and stats[m] is not None]
-    adaptive = [m for m in comparison.methods if m.spec.adapts and stats[m] is not None]
-    if not static or not adaptive:
-        return []
-    best = min(static, key=lambda m: stats[m].mean)
+
+
+def _verdicts(stats: dict[Method, Estimate | None], best: Method, surface: str, kind: str) -> list[str]:
+    """Each adaptive method against `best`: better or worse only when the 95 % intervals are apart."""
     base = stats[best]
     assert base is not None
     verdicts = []
-    for method in adaptive:
+    for method in [m for m in stats if m.spec.adapts and stats[m] is not None]:
         ours = stats[method]
         assert ours is not None
         change = (ours.mean - base.mean) / base.mean * 100.0

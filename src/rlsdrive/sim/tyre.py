@@ -273,11 +273,14 @@ def wheel_step(
     demand = resistance + inertia
     v = previous.ground_speed
     target = None if slip_for is None else rim - slip_for * abs(rim)
-    if slip_for is not None and target is not None:
-        # Grips if it did, or if the ground is on the rim's side of the gripping solution: the contact,
-        # below its limit there, passes what the demand needs.
-        if not previous.sliding or (v - target) * (rim - target) >= 0.0:
-            return WheelState(target, False, demand, slip_for)
+    # Grips if it did, or if the ground is on the rim's side of the gripping solution: the contact,
+    # below its limit there, passes what the demand needs.
+    if (
+        slip_for is not None
+        and target is not None
+        and (not previous.sliding or (v - target) * (rim - target) >= 0.0)
+    ):
+        return WheelState(target, False, demand, slip_for)
     force = math.copysign(limit, rim - v) if rim != v else 0.0
     moved = v + dt * accel_per_force * force
     # The resistance brakes the ground motion; it cannot reverse it.
