@@ -266,21 +266,28 @@ def wheel_step(
         Ground acceleration per unit of force per load: N / (m / 2), in m/s^2.
 
     Gripping, the ground speed is u - s |u| (the quasi-static tyre: the seed's plant). Beyond the
-    limit, or while sliding, the contact passes +/- `limit` against the slip and the ground speed
-    follows the robot's dynamics, (m / 2) dv/dt = N (F - resistance), until it has caught up with
-    the gripping solution. The contact never gives energy: F (u - v) >= 0.
+    limit, while sliding, or where the gripping solution is farther than friction can move the
+    ground in one step (near the curve's flat top, where a small change of force moves the slip
+    far), the contact passes +/- `limit` against the slip and the ground speed follows the robot's
+    dynamics, (m / 2) dv/dt = N (F - resistance), until it has caught up with the gripping
+    solution. The contact never gives energy: F (u - v) >= 0.
     """
     demand = resistance + inertia
     v = previous.ground_speed
     target = None if slip_for is None else rim - slip_for * abs(rim)
-    # Grips if it did, or if the ground is on the rim's side of the gripping solution: the contact,
-    # below its limit there, passes what the demand needs.
-    if (
-        slip_for is not None
-        and target is not None
-        and (not previous.sliding or (v - target) * (rim - target) >= 0.0)
-    ):
-        return WheelState(target, False, demand, slip_for)
+    # The ground's speed is continuous: friction and resistance together change it by at most `reach`.
+    reach = dt * accel_per_force * (limit + abs(resistance))
+    # Grips if it did, or if the ground is between the rim and the gripping solution (less slip than
+    # the demand needs: the contact, below its limit there, passes what the demand needs), and the
+    # gripping solution is within reach.
+    if slip_for is not None and target is not None:
+        between = min(rim, target) <= v <= max(rim, target)
+        if abs(target - v) <= reach and (not previous.sliding or between):
+            return WheelState(target, False, demand, slip_for)
+        if between:  # less slip than the demand needs: the ground falls back towards it, continuously
+            moved = v + math.copysign(reach, target - v)
+            slip = 0.0 if rim == 0.0 else (rim - moved) / abs(rim)
+            return WheelState(moved, True, max(-limit, min(limit, demand)), slip)
     force = math.copysign(limit, rim - v) if rim != v else 0.0
     moved = v + dt * accel_per_force * force
     # The resistance brakes the ground motion; it cannot reverse it.
