@@ -337,7 +337,7 @@ class Plant:
             grip_l = max(0.2, 1.0 - s.grip_irregularity * f_l)
         else:
             rough_r = rough_l = 1.0
-        soil = self.soil_contacts(s)
+        soil = None if s.soil is None else self.soil_contacts(s)
         if soil is not None:  # the sinkage's compaction resistance (Bekker, eq. T.4)
             c_rr_r += soil[0].compaction
             c_rr_l += soil[1].compaction

@@ -46,6 +46,7 @@ import math
 from bisect import bisect_left
 from dataclasses import dataclass
 from functools import cached_property
+from typing import NamedTuple
 
 from rlsdrive import checks
 
@@ -225,10 +226,9 @@ class SoilContact:
         return math.copysign(slips[k - 1] + share * (slips[k] - slips[k - 1]), demand)
 
 
-@dataclass(frozen=True, slots=True)
-class WheelState:
+class WheelState(NamedTuple):
     """One wheel's contact after a step: ground speed (m/s), whether it slides, the force per unit
-    load it passed to the floor, and its slip ratio."""
+    load it passed to the floor, and its slip ratio. (A named tuple: the plant makes two a step.)"""
 
     ground_speed: float
     sliding: bool
