@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from rlsdrive.datatypes import DriveCommand, WheelSpeeds
 from rlsdrive.sim.models import DRY_SAND, ICE_FRICTION, X80_PHYSICS
 from rlsdrive.sim.robot import SimulatedRobot
-from rlsdrive.sim.tyre import DugoffTyre, SoilContact, WheelState, dugoff_force, dugoff_slip, wheel_step
+from rlsdrive.sim.tyre import SoilContact, WheelState, dugoff_force, dugoff_slip, wheel_step
 
 stiffness = st.floats(0.5, 50.0)
 friction = st.floats(0.02, 1.5)
@@ -46,10 +46,9 @@ def test_no_slip_passes_more_than_the_friction_limit(excess: float, c: float, mu
 
 
 def test_dugoff_is_linear_below_half_the_limit() -> None:
-    tyre = DugoffTyre(stiffness=10.0, friction=0.8)
     for s in (0.001, 0.01, 0.03):
-        assert tyre.force(s) == pytest.approx(10.0 * s / (1.0 - s), rel=1e-12)
-    assert tyre.force(0.2) < 10.0 * 0.2 / 0.8  # saturating beyond
+        assert dugoff_force(s, 10.0, 0.8) == pytest.approx(10.0 * s / (1.0 - s), rel=1e-12)
+    assert dugoff_force(0.2, 10.0, 0.8) < 10.0 * 0.2 / 0.8  # saturating beyond
 
 
 def _contact(load: float = 13.0) -> SoilContact:

@@ -172,7 +172,7 @@ class Dashboard:
         async for chunk in request.stream():
             body += chunk
             if len(body) > MAX_PATH_FILE_BYTES:
-                return JSONResponse({"error": f"{name}: larger than {MAX_PATH_FILE_BYTES} bytes"}, 400)
+                break  # read no further: `parse_path` refuses it, in its words
         try:
             key, path = self.operator.uploads.add(name, bytes(body))
         except RefusedError as error:

@@ -22,7 +22,7 @@ from rlsdrive.datatypes import Pose
 from rlsdrive.hw.watchdog import LINK_TIMEOUT
 from rlsdrive.paths import reference_poses
 from rlsdrive.report.export import write_run_files
-from rlsdrive.run.record import RunHeader, RunRecord, SegmentRecord, WaypointRecord, as_line
+from rlsdrive.run.record import RunHeader, RunRecord, SegmentRecord, WaypointRecord, as_line, pose_line
 
 __all__ = ["HEARTBEAT_TIMEOUT", "STOP_REASON", "Operator", "RunFiles"]
 
@@ -36,10 +36,6 @@ _HEARTBEAT_CHECK = 0.05
 """s between two checks of the starting page's heartbeat."""
 
 Event = dict[str, Any]
-
-
-def _pose(pose: Pose | None) -> dict[str, float] | None:
-    return None if pose is None else {"x": pose.x, "y": pose.y, "theta": pose.theta}
 
 
 @dataclass(frozen=True, slots=True)
@@ -59,7 +55,7 @@ class _Live:
 
     def header(self, header: RunHeader) -> None:
         self._references = reference_poses(header.path)
-        references = [_pose(p) for p in self._references]
+        references = [pose_line(p) for p in self._references]
         self._publish({"type": "header", "line": as_line(header), "references": references})
 
     def waypoint(self, waypoint: WaypointRecord) -> None:
@@ -198,7 +194,12 @@ class Operator:
 
     def _sample(self, sample: Sample) -> None:
         self._publish(
-            {"type": "pose", "t": sample.time, "measured": _pose(sample.measured), "true": _pose(sample.true)}
+            {
+                "type": "pose",
+                "t": sample.time,
+                "measured": pose_line(sample.measured),
+                "true": pose_line(sample.true),
+            }
         )
 
     def _run(self, number: int, request: RunRequest, folder: FilePath) -> None:

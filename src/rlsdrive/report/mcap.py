@@ -128,10 +128,6 @@ def _line(entity: str, ns: int, poses: list[Pose], color: Color) -> SceneEntity:
     )
 
 
-def _params(params: Any) -> dict[str, float]:
-    return {"alpha": params.alpha, "beta": params.beta, "gamma": params.gamma, "psi": params.psi}
-
-
 @dataclass(frozen=True, slots=True)
 class _Message:
     topic: str
@@ -197,9 +193,9 @@ def _messages(record: RunRecord) -> Iterator[_Message]:
             )
             poses = [("measured", s.after), ("true", s.true_after)]
             if s.estimate is not None:
-                yield _Message("/estimate", ns(t), _params(s.estimate))
+                yield _Message("/estimate", ns(t), s.estimate.to_dict())
             if s.true_params is not None:
-                yield _Message("/params/true", ns(t), _params(s.true_params))
+                yield _Message("/params/true", ns(t), s.true_params.to_dict())
             text = f"segment {s.index}: {s.kind} towards waypoint {s.target}, update {s.update}"
             yield _Message(
                 "/log", ns(t), Log(timestamp=stamp, level=LogLevel.Info, message=text, name="rlsdrive")

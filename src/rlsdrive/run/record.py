@@ -68,6 +68,7 @@ __all__ = [
     "SegmentRecord",
     "WaypointRecord",
     "as_line",
+    "pose_line",
 ]
 
 SCHEMA = 1
@@ -323,7 +324,8 @@ def _dump(data: dict[str, Any]) -> str:
     return json.dumps(data, allow_nan=False, separators=(",", ":"))
 
 
-def _pose(p: Pose | None) -> dict[str, float] | None:
+def pose_line(p: Pose | None) -> dict[str, float] | None:
+    """A pose as the record's lines hold it: ``{"x", "y", "theta"}`` in m and rad, or None."""
     return None if p is None else {"x": p.x, "y": p.y, "theta": p.theta}
 
 
@@ -407,8 +409,8 @@ def _waypoint_to_dict(w: WaypointRecord) -> dict[str, Any]:
         "type": "waypoint",
         "index": w.index,
         "time": w.time,
-        "measured": _pose(w.measured),
-        "true": _pose(w.true),
+        "measured": pose_line(w.measured),
+        "true": pose_line(w.true),
     }
 
 
@@ -434,10 +436,10 @@ def _segment_to_dict(s: SegmentRecord) -> dict[str, Any]:
         },
         "t_start": s.t_start,
         "t_end": s.t_end,
-        "before": _pose(s.before),
-        "after": _pose(s.after),
-        "true_before": _pose(s.true_before),
-        "true_after": _pose(s.true_after),
+        "before": pose_line(s.before),
+        "after": pose_line(s.after),
+        "true_before": pose_line(s.true_before),
+        "true_after": pose_line(s.true_after),
         "measured_velocity": {
             "linear": s.measured_velocity.linear,
             "angular": s.measured_velocity.angular,

@@ -3,7 +3,7 @@
 Two slip curves, both monotone in the slip ratio s = (u - v) / |u| (u the
 rim speed, v the ground speed; s > 0 drives, s < 0 brakes), both bounded:
 
-`DugoffTyre` — a rubber tyre on a rigid floor (Dugoff, Fancher & Segel,
+`dugoff_force`, `dugoff_slip` — a rubber tyre on a rigid floor (Dugoff, Fancher & Segel,
 "An analysis of tire traction properties and their influence on vehicle
 dynamic performance", SAE 700377, 1970), longitudinal only. With C the slip
 stiffness per unit load and mu the floor's friction coefficient::
@@ -53,7 +53,6 @@ from rlsdrive import checks
 __all__ = [
     "MAX_SLIP",
     "BekkerSoil",
-    "DugoffTyre",
     "SoilContact",
     "WheelState",
     "dugoff_force",
@@ -63,31 +62,6 @@ __all__ = [
 
 MAX_SLIP = 0.999
 """|s| at most: a wheel turning with the ground still (s = 1) is sliding, handled as such."""
-
-
-@dataclass(frozen=True, slots=True)
-class DugoffTyre:
-    """A tyre on a rigid floor: slip stiffness C (per unit load) and the floor's friction mu."""
-
-    stiffness: float
-    friction: float
-
-    def __post_init__(self) -> None:
-        checks.positive("DugoffTyre", "stiffness", self.stiffness)
-        checks.positive("DugoffTyre", "friction", self.friction)
-
-    @property
-    def limit(self) -> float:
-        """The largest force per unit load it passes (at full slip): mu."""
-        return self.friction
-
-    def force(self, slip: float) -> float:
-        """F / N at slip ratio `slip` (eq. T.1)."""
-        return dugoff_force(slip, self.stiffness, self.friction)
-
-    def slip(self, demand: float) -> float | None:
-        """The slip ratio that passes `demand` = F / N (eq. T.2); None if beyond the friction limit."""
-        return dugoff_slip(demand, self.stiffness, self.friction)
 
 
 def dugoff_force(slip: float, stiffness: float, friction: float) -> float:
@@ -198,7 +172,7 @@ class SoilContact:
             return max(0.0, 0.5 * x)
         return 1.0 + math.expm1(-x) / x
 
-    @property
+    @cached_property
     def limit(self) -> float:
         """The largest traction per unit load, at full slip (eq. T.5 at s = 1)."""
         strength, scale = self._strength
