@@ -134,8 +134,7 @@ class Plant:
     def steady_slips(self, surface: Surface, demand: float) -> tuple[float, float]:
         """The slips (right, left) that pass a steady force per unit load `demand` on `surface` (on a
         soil, its compaction resistance at rest added); the largest slip where none passes it."""
-        stiff_r = surface.slip_stiffness * (1.0 - surface.tyre_asymmetry)
-        stiff_l = surface.slip_stiffness * (1.0 + surface.tyre_asymmetry)
+        stiff_r, stiff_l = _stiffnesses(surface)
         soil = self.soil_contacts(surface)
         if soil is None:
             slips = (
@@ -323,8 +322,7 @@ class Plant:
 
         # Floor under each wheel.
         c_rr_r = c_rr_l = s.rolling_resistance
-        stiff_r = s.slip_stiffness * (1.0 - s.tyre_asymmetry)
-        stiff_l = s.slip_stiffness * (1.0 + s.tyre_asymmetry)
+        stiff_r, stiff_l = _stiffnesses(s)
         grip_r = grip_l = 1.0
         if self._floor is not None:
             half = 0.5 * b_e
@@ -385,6 +383,13 @@ class Plant:
         self._theta = wrap_angle(theta + turn)
         self.time += dt
         self._log()
+
+
+def _stiffnesses(surface: Surface) -> tuple[float, float]:
+    """The tyres' slip stiffnesses (right, left) on `surface`: C_s (1 - a) and C_s (1 + a)."""
+    return surface.slip_stiffness * (1.0 - surface.tyre_asymmetry), surface.slip_stiffness * (
+        1.0 + surface.tyre_asymmetry
+    )
 
 
 def _sign(value: float) -> float:
