@@ -10,9 +10,20 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from rlsdrive.datatypes import DriveCommand, WheelSpeeds
+from rlsdrive.run.simulate import floor_resistance
 from rlsdrive.sim.models import DRY_SAND, ICE_FRICTION, X80_PHYSICS
 from rlsdrive.sim.robot import SimulatedRobot
-from rlsdrive.sim.tyre import SoilContact, WheelState, dugoff_force, dugoff_slip, wheel_step
+from rlsdrive.sim.tyre import (
+    SkidState,
+    SoilContact,
+    WheelState,
+    dugoff_force,
+    dugoff_slip,
+    skid_force,
+    skid_slip,
+    skid_step,
+    wheel_step,
+)
 
 stiffness = st.floats(0.5, 50.0)
 friction = st.floats(0.02, 1.5)
@@ -161,15 +172,155 @@ def test_on_ice_the_wheels_spin_and_the_robot_accelerates_at_the_friction_limit(
 @pytest.mark.parametrize("surface", ["sand", "cement", "ice"])
 def test_after_a_start_up_both_wheels_grip_at_the_steady_slip(surface: str) -> None:
     """However the start-up went (spinning on ice, near the soil's limit on sand), a wheel held at a
-    steady speed ends gripping at the slip its resistance needs (`Plant.steady_slips`)."""
+    steady speed ends gripping at the slip its resistance needs at that speed (`Plant.steady_slips`)."""
     robot = SimulatedRobot(surface, 0, ideal=True)
     robot.hold(DriveCommand(WheelSpeeds(6.0, 6.0), 4.0))
     plant = robot.plant
     wheels = plant.wheel_speeds
     rims = [rho * w for rho, w in zip(plant.loaded_radii, (wheels.right, wheels.left), strict=True)]
-    slips = plant.steady_slips(plant.surface_at(0.0, 0.0), plant.surface_at(0.0, 0.0).rolling_resistance)
+    floor = plant.surface_at(0.0, 0.0)
+    speed = 0.5 * (plant._contact_right.ground_speed + plant._contact_left.ground_speed)
+    slips = plant.steady_slips(floor, floor.rolling_resistance, speed)
     for contact, rim, slip in zip((plant._contact_right, plant._contact_left), rims, slips, strict=True):
         assert not contact.sliding
         assert contact.ground_speed == pytest.approx(
             rim * (1.0 - slip), rel=5e-3
         )  # the rims differ: a little scrub
+
+
+compliance = st.floats(0.001, 0.1)
+capacity = st.floats(0.05, 10.0)
+
+
+@given(st.floats(-5.0, 5.0), compliance, capacity)
+def test_the_side_force_is_bounded_odd_and_against_the_skid(v: float, k: float, a: float) -> None:
+    force = skid_force(v, k, a)
+    assert abs(force) <= a
+    assert force * v <= 0.0
+    assert skid_force(-v, k, a) == -force
+
+
+@given(st.floats(-5.0, 5.0), st.floats(-5.0, 5.0), compliance, capacity)
+def test_the_side_force_grows_with_the_skid(v: float, w: float, k: float, a: float) -> None:
+    low, high = sorted((v, w))
+    assert skid_force(low, k, a) >= skid_force(high, k, a)
+
+
+@given(st.floats(-0.999, 0.999), compliance, capacity)
+def test_skid_slip_inverts_the_side_force(share: float, k: float, a: float) -> None:
+    v = skid_slip(share * a, k, a)
+    assert v is not None
+    assert skid_force(v, k, a) == pytest.approx(share * a, abs=1e-9 * a)
+
+
+def test_the_side_force_is_the_seeds_linear_skid_below_half_the_capacity() -> None:
+    """The seed's plant: skid velocity -k a. Beyond the capacity, no skid passes the demand."""
+    for demand in (-0.49, -0.1, 0.0, 0.2, 0.5):
+        assert skid_slip(demand, 0.01, 1.0) == -0.01 * demand
+    assert skid_slip(1.0, 0.01, 1.0) is None
+    assert skid_slip(-1.3, 0.01, 1.0) is None
+
+
+skids = st.builds(SkidState, st.floats(-2.0, 2.0), st.booleans(), st.floats(-1.0, 1.0))
+
+
+@given(skids, st.floats(-20.0, 20.0), compliance, st.floats(0.0, 10.0))
+def test_a_skid_step_never_passes_more_than_the_capacity_nor_creates_energy(
+    previous: SkidState, demand: float, k: float, a: float
+) -> None:
+    """Gripping or sliding, the tyres' side force is within the capacity (what friction leaves) and
+    against the skid velocity: their power is never positive."""
+    state = skid_step(previous, demand, k, a, 0.005)
+    assert math.isfinite(state.velocity)
+    assert abs(state.force) <= a * (1.0 + 1e-12)
+    assert state.force * state.velocity <= 1e-15
+
+
+@given(st.floats(0.1, 5.0), compliance, st.floats(1.01, 3.0))
+def test_beyond_the_capacity_the_body_slides_at_the_friction_deficit(
+    a: float, k: float, excess: float
+) -> None:
+    """dv/dt = A - demand while the tyres pass their capacity A (Newton, independently)."""
+    state = SkidState(-0.1, True, a)
+    demand = excess * a
+    after = skid_step(state, demand, k, a, 0.01)
+    assert after.sliding
+    assert after.velocity == pytest.approx(-0.1 + 0.01 * (a - demand), rel=1e-12)
+
+
+def _arc(floor: str) -> tuple[SkidState, float]:
+    """3 s on an arc (wheels 9 and 3 rad/s), ideal floor: the body's skid, and the linear skid -k a."""
+    robot = SimulatedRobot(floor, 0, ideal=True)
+    robot.hold(DriveCommand(WheelSpeeds(9.0, 3.0), 3.0))
+    plant = robot.plant
+    times, thetas = plant.times[-2:], plant.thetas[-2:]
+    yaw_rate = (thetas[1] - thetas[0]) / (times[1] - times[0])
+    wheels = plant._contact_right.ground_speed, plant._contact_left.ground_speed
+    linear = 0.5 * sum(wheels)
+    return plant._skid, -plant.surface_at(0.0, 0.0).lateral_compliance * linear * yaw_rate
+
+
+def test_on_ice_a_fast_curve_slides_sideways_where_cement_holds_the_linear_skid() -> None:
+    """A 0.5 m/s arc needs about 0.9 m/s^2 sideways; ice gives at most mu g x 0.7 = 0.69: the robot
+    slides outwards, far beyond the linear skid. On cement (the control) it grips at -k a."""
+    ice, linear_ice = _arc("ice")
+    cement, linear_cement = _arc("cement")
+    assert ice.sliding and ice.velocity < 5.0 * linear_ice < 0.0
+    assert ice.force <= ICE_FRICTION * (1.0 - X80_PHYSICS.caster_load_share) * 9.81 * (1 + 1e-9)
+    assert not cement.sliding
+    assert cement.velocity == pytest.approx(linear_cement, rel=0.02)
+
+
+def test_spinning_wheels_keep_little_side_grip() -> None:
+    """Coulomb: a sliding contact's friction is against its slip velocity. At a start-up on ice the
+    wheels spin far faster than the body skids sideways, so nearly all their friction drives forward
+    and the body slides at the slightest yaw; on cement (the control) it grips."""
+    side = ICE_FRICTION * (1.0 - X80_PHYSICS.caster_load_share) * 9.81
+    for floor, sliding in (("ice", True), ("cement", False)):
+        robot = SimulatedRobot(floor, 0, ideal=True)
+        robot.hold(DriveCommand(WheelSpeeds(8.0, 8.0), 0.2))
+        plant = robot.plant
+        assert plant._skid.sliding is sliding
+        if sliding:
+            assert plant._contact_right.sliding and plant._contact_right.force > 0.99 * ICE_FRICTION
+            assert abs(plant._skid.force) < 0.01 * side
+
+
+def _cruise(floor: str, wheel_speed: float) -> tuple[float, float, float]:
+    """(ground speed, rim speed, static load) of the right wheel after 4 s straight at `wheel_speed`."""
+    robot = SimulatedRobot(floor, 0, ideal=True)
+    robot.hold(DriveCommand(WheelSpeeds(wheel_speed, wheel_speed), 4.0))
+    plant = robot.plant
+    return plant._contact_right.ground_speed, plant.loaded_radii[0] * wheel_speed, plant._loads[0]
+
+
+def test_on_sand_the_wheels_slip_more_the_faster_they_go() -> None:
+    """Bulldozing's inertia (eq. T.6): the steady slip at 8 rad/s is the one that passes the
+    compaction plus rho b z0 v^2 / W, recomputed here; at 2 rad/s it is smaller. On cement (the
+    control) the slip barely depends on speed."""
+    ratios = {}
+    for floor in ("sand", "cement"):
+        for speed in (2.0, 8.0):
+            ground, rim, _ = _cruise(floor, speed)
+            ratios[floor, speed] = ground / rim
+    sand = ratios["sand", 2.0] - ratios["sand", 8.0]
+    cement = abs(ratios["cement", 2.0] - ratios["cement", 8.0])  # the rims' difference: a little scrub
+    assert sand > 0.002
+    assert sand > 10.0 * cement
+    ground, rim, load = _cruise("sand", 8.0)
+    contact = _contact(load)
+    extra = DRY_SAND.density * X80_PHYSICS.wheel_width * contact.sinkage * ground**2 / load
+    slip = contact.slip(0.01 + contact.compaction + extra)  # the sand preset's tyre losses: 0.01
+    assert slip is not None
+    assert ground == pytest.approx(rim * (1.0 - slip), rel=5e-3)
+
+
+def test_the_motor_energy_on_sand_counts_the_compaction() -> None:
+    """The record's rolling resistance on sand is the tyres' own plus both wheels' compaction
+    resistance, load-weighted; on cement it is the preset's."""
+    sand = SimulatedRobot("sand", 0)
+    right, left = sand.plant._loads
+    expected = 0.01 + (right * _contact(right).compaction + left * _contact(left).compaction) / (right + left)
+    assert floor_resistance(sand).values == pytest.approx((expected,), rel=1e-12)
+    cement = SimulatedRobot("cement", 0)
+    assert floor_resistance(cement).values == (cement.surface.rolling_resistance,)

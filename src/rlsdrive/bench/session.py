@@ -190,6 +190,6 @@ def fake_bench(
 
         with open_bench(fake_config(bench, config), reset, signals=signals) as session:
             session.truth = bench
-            session.floor_resistance = floor_resistance(bench.robot.surface)
+            session.floor_resistance = floor_resistance(bench.robot)
             session.fake = bench
             yield session

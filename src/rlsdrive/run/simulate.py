@@ -19,11 +19,13 @@ from rlsdrive.sim.robot import SimulatedRobot
 __all__ = ["floor_resistance", "sensor_noise", "simulate"]
 
 
-def floor_resistance(floor: Floor) -> FloorResistance:
-    """The rolling resistance of a simulated floor, as the record keeps it."""
+def floor_resistance(robot: SimulatedRobot) -> FloorResistance:
+    """The rolling resistance of the simulated robot's floor, as the record keeps it (on sand, with
+    the sinkage's compaction resistance)."""
+    floor, plant = robot.surface, robot.plant
     if isinstance(floor, Surface):
-        return FloorResistance((floor.rolling_resistance,))
-    return FloorResistance(tuple(s.rolling_resistance for s in floor.surfaces), floor.band)
+        return FloorResistance((plant.static_resistance(floor),))
+    return FloorResistance(tuple(plant.static_resistance(s) for s in floor.surfaces), floor.band)
 
 
 def sensor_noise(config: ExperimentConfig, sensors: SensorModel) -> ExperimentConfig:
@@ -78,7 +80,7 @@ def simulate(
         clock=robot,
         surface=robot.surface.name,
         seed=seed,
-        floor_resistance=floor_resistance(robot.surface),
+        floor_resistance=floor_resistance(robot),
         metadata={"sensors": robot.sensors.to_dict()},
         sensor_timeout=None,  # the simulated sensors answer at once, in this thread
         journal=journal,

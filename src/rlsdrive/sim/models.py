@@ -377,9 +377,11 @@ DRY_SAND = BekkerSoil(
     cohesion=1.04e3,
     friction_angle=math.radians(28.0),
     shear_modulus=0.01,
+    density=1600.0,
     source="dry sand of the Land Locomotion Laboratory: n = 1.1, k_c = 0.99 kN/m^(n+1), "
     f"k_phi = 1528.43 kN/m^(n+2), c = 1.04 kPa, phi = 28 deg ({WONG}, table 2.3); "
-    "K = 1 cm, assumed: the order Wong gives for sand (ch. 2.4)",
+    "K = 1 cm, assumed: the order Wong gives for sand (ch. 2.4); "
+    "bulk density 1600 kg/m^3, assumed (dry sand is 1400 to 1700)",
 )
 """The `sand` preset's soil."""
 

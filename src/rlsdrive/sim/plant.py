@@ -11,7 +11,7 @@ State: pose (x, y, theta) and wheel speeds (omega_R, omega_L). Every step dt:
    inertia of its share of the robot, and the scrubbing resistance of a turn:
    F_i = c_rr,i N_i sgn(u_i) + (m/2) du_i/dt +/- c_turn N_i tanh(w_kin / w_0).
    On a soil, c_rr,i adds the wheel's compaction resistance R_c(N_i) / N_i
-   (Bekker: `rlsdrive.sim.tyre`).
+   (Bekker) and the bulldozed sand's inertia R_v(v_i) / N_i (`rlsdrive.sim.tyre`).
 4. The slip that passes F_i on the contact's curve (Dugoff's tyre on a rigid
    floor, friction-limited at mu N_i; the soil's shear traction on sand),
    ground speed v_i = u_i - s_i |u_i|. Beyond the curve's limit the wheel
@@ -20,7 +20,10 @@ State: pose (x, y, theta) and wheel speeds (omega_R, omega_L). Every step dt:
    by (1 + sigma f) and the grip (C_s, mu) by (1 - sigma_grip f) under each wheel.
 5. Body motion on the effective wheelbase b_e = b (1 + spread):
    V = (v_R + v_L) / 2, w = (v_R - v_L) / b_e, plus a lateral skid velocity
-   -k_lat (V w + d_cm dw/dt) from the lateral acceleration at the axle.
+   from the lateral acceleration a = V w + d_cm dw/dt at the axle: -k_lat a
+   while the tyres grip (the seed's plant), saturating on Dugoff's shape at
+   the side force friction leaves after the driving forces, sliding beyond
+   (`skid_step`).
 6. Exact-arc integration of the pose over dt.
 
 See `docs/simulation.md` for the derivation and the preset values.
@@ -36,7 +39,15 @@ from rlsdrive.datatypes import KinematicParams, Pose, WheelSpeeds
 from rlsdrive.kinematics import arc_displacement
 from rlsdrive.sim.floor import FloorField
 from rlsdrive.sim.models import Floor, RobotPhysics, Surface
-from rlsdrive.sim.tyre import SoilContact, WheelState, dugoff_slip, wheel_step
+from rlsdrive.sim.tyre import (
+    SKID_AT_REST,
+    SkidState,
+    SoilContact,
+    WheelState,
+    dugoff_slip,
+    skid_step,
+    wheel_step,
+)
 
 __all__ = ["Plant"]
 
@@ -44,6 +55,7 @@ _SETTLED = 0.01  # rad/s: a wheel slower than this after a stop is at rest
 _MAX_SETTLE = 5.0  # s: a stop that takes longer than this is a simulator fault
 _TURN_RATE_SCALE = 0.2  # rad/s: yaw rate at which the turn scrub is fully developed
 _GRIPPING = WheelState(0.0, False, 0.0, 0.0)
+_SLIP_FLOOR = 1e-6  # m/s: a slip velocity below this has no direction; the friction circle holds
 
 
 class Plant:
@@ -81,6 +93,9 @@ class Plant:
         self._geometry_cache: dict[int, tuple[float, float, float]] = {}
         self._soil_cache: dict[int, tuple[SoilContact, SoilContact] | None] = {}
         self._contact_right = self._contact_left = _GRIPPING
+        self._skid = SKID_AT_REST
+        mass = physics.geometry.mass
+        self._side_share = (self._loads[0] / mass, self._loads[1] / mass)  # side force per unit mu, m/s^2
         self._quantum = 2.0 * math.pi / physics.encoder_counts  # rad/s per count/s
         self._x, self._y, self._theta = start.x, start.y, start.theta
         self._w_right = 0.0
@@ -131,9 +146,21 @@ class Plant:
             )
         return self._soil_cache[key]
 
-    def steady_slips(self, surface: Surface, demand: float) -> tuple[float, float]:
+    def static_resistance(self, surface: Surface) -> float:
+        """The rolling-resistance coefficient of `surface` for this robot at rest: the tyres' own and,
+        on a soil, the compaction resistance of both wheels' sinkage (Bekker, eq. T.4), load-weighted."""
+        soil = self.soil_contacts(surface)
+        if soil is None:
+            return surface.rolling_resistance
+        right, left = self._loads
+        return surface.rolling_resistance + (right * soil[0].compaction + left * soil[1].compaction) / (
+            right + left
+        )
+
+    def steady_slips(self, surface: Surface, demand: float, speed: float = 0.0) -> tuple[float, float]:
         """The slips (right, left) that pass a steady force per unit load `demand` on `surface` (on a
-        soil, its compaction resistance at rest added); the largest slip where none passes it."""
+        soil, its compaction resistance added, and the bulldozed sand's at the wheels' ground speed
+        `speed`, m/s); the largest slip where none passes it."""
         stiff_r, stiff_l = _stiffnesses(surface)
         soil = self.soil_contacts(surface)
         if soil is None:
@@ -142,24 +169,26 @@ class Plant:
                 dugoff_slip(demand, stiff_l, surface.friction),
             )
         else:
-            slips = tuple(c.slip(demand + c.compaction) for c in soil)  # type: ignore[assignment]
+            slips = tuple(c.slip(demand + c.compaction + c.bulldozing(speed)) for c in soil)  # type: ignore[assignment]
         right, left = (1.0 if s is None else s for s in slips)
         return right, left
 
-    def effective_params(self, surface: Surface) -> KinematicParams:
+    def effective_params(self, surface: Surface, speed: float = 0.0) -> KinematicParams:
         """The kinematic parameters this robot shows on `surface` in steady motion.
 
         alpha, beta from straight driving, gamma, psi from turning on the
         spot (the four-parameter model cannot hold both exactly): loaded
         radii, steady slip from rolling resistance (and turn scrub in turns),
         effective wheelbase; the floor's irregularities average out and
-        acceleration transients are left aside.
+        acceleration transients are left aside. `speed` is the wheels' ground
+        speed, in m/s (only sand's bulldozing depends on it; the records'
+        truth is at 0, the slow limit).
         """
         rho_r, rho_l, b_e = self.wheel_geometry(surface)
         g = self.physics.geometry
         c, k = surface.rolling_resistance, surface.turn_resistance
-        straight_r, straight_l = self.steady_slips(surface, c)
-        turn_r, turn_l = self.steady_slips(surface, c + k)
+        straight_r, straight_l = self.steady_slips(surface, c, speed)
+        turn_r, turn_l = self.steady_slips(surface, c + k, speed)
         turning = g.wheelbase / b_e
         return KinematicParams(
             alpha=rho_r * (1.0 - straight_r) / g.wheel_radius_right,
@@ -196,9 +225,11 @@ class Plant:
 
     @property
     def at_rest(self) -> bool:
-        """True when both wheels are stopped and neither slides (on ice, the robot may coast)."""
+        """True when both wheels are stopped and neither they nor the body slide (on ice, the robot
+        may coast)."""
         return (
-            self._w_right == 0.0
+            self._skid.velocity == 0.0
+            and self._w_right == 0.0
             and self._w_left == 0.0
             and self._contact_right.ground_speed == 0.0
             and self._contact_left.ground_speed == 0.0
@@ -336,9 +367,9 @@ class Plant:
         else:
             rough_r = rough_l = 1.0
         soil = None if s.soil is None else self.soil_contacts(s)
-        if soil is not None:  # the sinkage's compaction resistance (Bekker, eq. T.4)
-            c_rr_r += soil[0].compaction
-            c_rr_l += soil[1].compaction
+        if soil is not None:  # the sinkage's compaction (Bekker, eq. T.4) and the sand's inertia (T.6)
+            c_rr_r += soil[0].compaction + soil[0].bulldozing(self._contact_right.ground_speed)
+            c_rr_l += soil[1].compaction + soil[1].bulldozing(self._contact_left.ground_speed)
         c_rr_r *= rough_r
         c_rr_l *= rough_l
 
@@ -346,8 +377,9 @@ class Plant:
         scrub = s.turn_resistance * math.tanh((u_r - u_l) / b_e / _TURN_RATE_SCALE)
         resist_r = _sign(u_r) * c_rr_r + scrub
         resist_l = _sign(u_l) * c_rr_l - scrub
-        inertia_r = half_mass * a_r / n_r
-        inertia_l = half_mass * a_l / n_l
+        carried = self._yaw_rate * self._skid.velocity  # the side slip turned forward: w v_y
+        inertia_r = half_mass * (a_r - carried) / n_r
+        inertia_l = half_mass * (a_l - carried) / n_l
         if soil is None:  # Dugoff's tyre, friction-limited (eq. T.2)
             limit_r, limit_l = s.friction * grip_r, s.friction * grip_l
             slip_r = dugoff_slip(resist_r + inertia_r, stiff_r * grip_r, limit_r)
@@ -356,11 +388,32 @@ class Plant:
             limit_r, limit_l = soil[0].limit * grip_r, soil[1].limit * grip_l
             slip_r = soil[0].slip((resist_r + inertia_r) / grip_r)
             slip_l = soil[1].slip((resist_l + inertia_l) / grip_l)
+        # A sliding contact's friction is against its slip velocity (Coulomb): forward and sideways
+        # shares of the limit from the last step's slip; a gripping one's side force is what the
+        # friction circle leaves after its forward force.
+        split_r = _sliding_split(u_r, self._contact_right, self._skid)
+        split_l = _sliding_split(u_l, self._contact_left, self._skid)
         self._contact_right = wheel_step(
-            u_r, self._contact_right, resist_r, inertia_r, limit_r, slip_r, n_r / half_mass, dt
+            u_r,
+            self._contact_right,
+            resist_r,
+            inertia_r,
+            limit_r if split_r is None else limit_r * split_r[0],
+            slip_r,
+            n_r / half_mass,
+            dt,
+            carried,
         )
         self._contact_left = wheel_step(
-            u_l, self._contact_left, resist_l, inertia_l, limit_l, slip_l, n_l / half_mass, dt
+            u_l,
+            self._contact_left,
+            resist_l,
+            inertia_l,
+            limit_l if split_l is None else limit_l * split_l[0],
+            slip_l,
+            n_l / half_mass,
+            dt,
+            carried,
         )
         v_r, v_l = self._contact_right.ground_speed, self._contact_left.ground_speed
 
@@ -368,8 +421,14 @@ class Plant:
         yaw_rate = (v_r - v_l) / b_e
         yaw_accel = (yaw_rate - self._yaw_rate) / dt
         self._yaw_rate = yaw_rate
-        # Lateral skid from the lateral acceleration at the axle.
-        lateral = -s.lateral_compliance * (linear * yaw_rate + self.physics.com_offset * yaw_accel)
+        # Lateral skid from the lateral acceleration at the axle (eq. T.7), on what friction leaves.
+        side_r, side_l = self._side_share
+        capacity = side_r * _side_limit(limit_r, self._contact_right, split_r) + side_l * _side_limit(
+            limit_l, self._contact_left, split_l
+        )
+        demand = linear * yaw_rate + self.physics.com_offset * yaw_accel
+        self._skid = skid_step(self._skid, demand, s.lateral_compliance, capacity, dt)
+        lateral = self._skid.velocity
 
         # Exact arc for the forward motion, lateral skid along the mid heading.
         turn = yaw_rate * dt
@@ -383,6 +442,26 @@ class Plant:
         self._theta = wrap_angle(theta + turn)
         self.time += dt
         self._log()
+
+
+def _sliding_split(rim: float, contact: WheelState, skid: SkidState) -> tuple[float, float] | None:
+    """(forward, sideways) shares of a sliding contact's friction: its slip velocity's direction
+    cosines (rim - ground speed, side slip); None while it grips both ways."""
+    if not (contact.sliding or skid.sliding):
+        return None
+    forward, sideways = rim - contact.ground_speed, skid.velocity
+    norm = math.hypot(forward, sideways)
+    if norm < _SLIP_FLOOR:
+        return None
+    return abs(forward) / norm, abs(sideways) / norm
+
+
+def _side_limit(limit: float, contact: WheelState, split: tuple[float, float] | None) -> float:
+    """The side force per unit load a contact can give: its share if it slides, else the friction
+    circle's remainder after its forward force."""
+    if split is not None:
+        return limit * split[1]
+    return math.sqrt(max(0.0, limit * limit - contact.force * contact.force))
 
 
 def _stiffnesses(surface: Surface) -> tuple[float, float]:

@@ -30,7 +30,14 @@ of a wheel of diameter D and width b under a load W (Bekker)::
 
 so R_c / W grows as W^(1 / (2n + 1)): the more loaded wheel rolls harder.
 (Slip sinkage, the wheel digging itself in as it spins, is left out: with
-Lyasko's law the X80's wheels bury themselves at the first start-up.) Traction from the soil's shear strength
+Lyasko's law the X80's wheels bury themselves at the first start-up.) The
+speed term: the sand ahead of the rut, of cross-section b z0 and bulk
+density rho, is set moving at the wheel's speed v, which takes the momentum
+flux (a first-principles estimate of bulldozing's inertia, not from a table)::
+
+    R_v = rho b z0 v^2                                                      (T.6)
+
+Traction from the soil's shear strength
 (Mohr-Coulomb, c + p tan phi) developed along the contact length
 l = sqrt(D z) with Janosi and Hanamoto's shear-displacement law (shear
 modulus K)::
@@ -38,6 +45,21 @@ modulus K)::
     F(s) = (A c + W tan phi) (1 - K / (s l) (1 - exp(-s l / K))),  A = b l   (T.5)
 
 whose inverse is found on a table (monotone in s).
+
+`skid_slip`, `skid_step` — the lateral skid. The body's lateral slip
+velocity v at the axle against the lateral acceleration a the tyres must
+give it (centripetal and yaw start-up, a = V w + d dw/dt), with a lateral
+compliance k (s) and the tyres' lateral capacity A (m/s^2), Dugoff's shape
+again, in slip velocity (its linear part is the seed's plant, v = -k a)::
+
+    a = -v / k                              for |v| <= k A / 2              (T.7)
+    a = -sgn(v) (A - A^2 k / (4 |v|))       beyond, tending to A
+
+The capacity is what friction leaves after the wheels' driving forces (the
+friction circle, per wheel: A_i = g_i sqrt(mu_i^2 - f_i^2), g_i = N_i / m
+scaled by the drive wheels' share of the weight; the caster swivels and
+carries no side force). Beyond it the robot slides sideways:
+dv/dt = -sgn(v) A - a, until v meets the gripping solution again.
 """
 
 from __future__ import annotations
@@ -52,11 +74,16 @@ from rlsdrive import checks
 
 __all__ = [
     "MAX_SLIP",
+    "SKID_AT_REST",
     "BekkerSoil",
+    "SkidState",
     "SoilContact",
     "WheelState",
     "dugoff_force",
     "dugoff_slip",
+    "skid_force",
+    "skid_slip",
+    "skid_step",
     "wheel_step",
 ]
 
@@ -99,6 +126,8 @@ class BekkerSoil:
         phi, in rad.
     shear_modulus : float
         Janosi-Hanamoto K, in m.
+    density : float
+        Bulk density, in kg/m^3 (the bulldozed sand's inertia, eq. T.6).
     source : str
         The table the values are from.
     """
@@ -109,6 +138,7 @@ class BekkerSoil:
     cohesion: float
     friction_angle: float
     shear_modulus: float
+    density: float
     source: str
 
     def __post_init__(self) -> None:
@@ -118,6 +148,7 @@ class BekkerSoil:
         checks.positive("BekkerSoil", "k_phi", self.k_phi)
         checks.in_range("BekkerSoil", "friction_angle", self.friction_angle, 0.0, math.pi / 2, high_open=True)
         checks.positive("BekkerSoil", "shear_modulus", self.shear_modulus, "m")
+        checks.positive("BekkerSoil", "density", self.density, "kg/m^3")
 
 
 _TABLE_POINTS = 400
@@ -157,6 +188,10 @@ class SoilContact:
             (3.0 - n) ** power * (n + 1.0) * self._modulus ** (1.0 / (2.0 * n + 1.0))
         )
         return float(resistance / self.load)
+
+    def bulldozing(self, speed: float) -> float:
+        """R_v / W at ground speed `speed` (m/s), eq. T.6: the resistance the sand's inertia adds."""
+        return self.soil.density * self.width * self.sinkage * speed * speed / self.load
 
     @cached_property
     def _strength(self) -> tuple[float, float]:
@@ -219,6 +254,7 @@ def wheel_step(
     slip_for: float | None,
     accel_per_force: float,
     dt: float,
+    carried: float = 0.0,
 ) -> WheelState:
     """Where one wheel's contact point goes over `dt` s.
 
@@ -238,19 +274,24 @@ def wheel_step(
         The slip that passes resistance + inertia (the curve's inverse), None if beyond the limit.
     accel_per_force : float
         Ground acceleration per unit of force per load: N / (m / 2), in m/s^2.
+    dt : float
+        The step, in s.
+    carried : float
+        The body's rotation turning its side slip into the wheel's direction, w v_y, in m/s^2 (the
+        robot's share needs `inertia` less this; sliding, the ground speed gains it).
 
     Gripping, the ground speed is u - s |u| (the quasi-static tyre: the seed's plant). Beyond the
     limit, while sliding, or where the gripping solution is farther than friction can move the
     ground in one step (near the curve's flat top, where a small change of force moves the slip
     far), the contact passes +/- `limit` against the slip and the ground speed follows the robot's
-    dynamics, (m / 2) dv/dt = N (F - resistance), until it has caught up with the gripping
+    dynamics, (m / 2) (dv/dt - w v_y) = N (F - resistance), until it has caught up with the gripping
     solution. The contact never gives energy: F (u - v) >= 0.
     """
     demand = resistance + inertia
     v = previous.ground_speed
     target = None if slip_for is None else rim - slip_for * abs(rim)
     # The ground's speed is continuous: friction and resistance together change it by at most `reach`.
-    reach = dt * accel_per_force * (limit + abs(resistance))
+    reach = dt * (accel_per_force * (limit + abs(resistance)) + abs(carried))
     # Grips if it did, or if the ground is between the rim and the gripping solution (less slip than
     # the demand needs: the contact, below its limit there, passes what the demand needs), and the
     # gripping solution is within reach.
@@ -263,12 +304,87 @@ def wheel_step(
             slip = 0.0 if rim == 0.0 else (rim - moved) / abs(rim)
             return WheelState(moved, True, max(-limit, min(limit, demand)), slip)
     force = math.copysign(limit, rim - v) if rim != v else 0.0
-    moved = v + dt * accel_per_force * force
+    moved = v + dt * (accel_per_force * force + carried)
     # The resistance brakes the ground motion; it cannot reverse it.
     moved = math.copysign(max(0.0, abs(moved) - dt * accel_per_force * abs(resistance)), moved)
-    if (rim - moved) * (rim - v) < 0.0:
+    if _opposite(rim - moved, rim - v):
         moved = rim  # kinetic friction ends the sliding; it does not reverse it
     if slip_for is not None and target is not None and (moved - target) * (v - target) <= 0.0:
         return WheelState(target, False, demand, slip_for)  # caught up: grips again
     slip = 0.0 if rim == 0.0 else max(-1.0, min(1.0, (rim - moved) / abs(rim)))
     return WheelState(moved, True, force, slip)
+
+
+def skid_force(velocity: float, compliance: float, capacity: float) -> float:
+    """The lateral acceleration (m/s^2) the tyres give at lateral slip velocity `velocity` (eq. T.7)."""
+    if velocity == 0.0:
+        return 0.0
+    knee = 0.5 * compliance * capacity
+    if abs(velocity) <= knee:
+        return -velocity / compliance
+    return -math.copysign(capacity - capacity * capacity * compliance / (4.0 * abs(velocity)), velocity)
+
+
+def skid_slip(demand: float, compliance: float, capacity: float) -> float | None:
+    """The lateral slip velocity (m/s) at which the tyres give `demand` (m/s^2), eq. T.7's inverse;
+    None at or beyond the capacity."""
+    a = abs(demand)
+    if a >= capacity:
+        return None
+    if a <= 0.5 * capacity:
+        return -compliance * demand
+    return -math.copysign(capacity * capacity * compliance / (4.0 * (capacity - a)), demand)
+
+
+class SkidState(NamedTuple):
+    """The body's lateral skid after a step: slip velocity at the axle (m/s, + to the left), whether
+    it slides, and the lateral acceleration (m/s^2) the tyres gave."""
+
+    velocity: float
+    sliding: bool
+    force: float
+
+
+SKID_AT_REST = SkidState(0.0, False, 0.0)
+
+
+def skid_step(previous: SkidState, demand: float, compliance: float, capacity: float, dt: float) -> SkidState:
+    """The lateral skid over `dt` s when the body needs the lateral acceleration `demand` (m/s^2).
+
+    Gripping, the slip velocity is the curve's (quasi-static: the seed's
+    plant on its linear part). Beyond the capacity, or where the gripping
+    solution is farther than the tyres can move the body in one step, it
+    slides: the tyres give -sgn(v) A and dv/dt = -sgn(v) A - demand, until
+    v meets the gripping solution. The tyres never give energy: their force
+    is against the slip velocity.
+    """
+    v = previous.velocity
+    target = skid_slip(demand, compliance, capacity)
+    reach = dt * (capacity + abs(demand))
+    if target is not None:
+        # Less skid than the demand needs (between 0 and the solution): the tyres give less than
+        # needed and the skid grows towards the solution, continuously.
+        between = min(0.0, target) <= v <= max(0.0, target)
+        if abs(target - v) <= reach and (not previous.sliding or between):
+            return SkidState(target, False, demand)
+        if between:
+            moved = v + math.copysign(reach, target - v)
+            return SkidState(moved, True, skid_force(moved, compliance, capacity))
+    force = -math.copysign(capacity, v) if v != 0.0 else math.copysign(capacity, demand)
+    moved = v + dt * (force - demand)
+    if target is not None and (moved - target) * (v - target) <= 0.0:
+        return SkidState(target, False, demand)  # caught up: grips
+    if _opposite(moved, v):  # through zero: the friction turns with the skid
+        rest = dt - v / (demand - force)
+        if target is None:  # the demand beyond the capacity: sliding on, the other way
+            force = math.copysign(capacity, demand)
+            moved = rest * (force - demand)
+        else:  # now less skid than the demand needs: it grows towards the solution
+            moved = math.copysign(min(abs(target), rest * abs(demand)), target)
+            force = skid_force(moved, compliance, capacity)
+    return SkidState(moved, True, force)
+
+
+def _opposite(a: float, b: float) -> bool:
+    """Whether a and b have strictly opposite signs (a product would underflow for tiny values)."""
+    return (a > 0.0 and b < 0.0) or (a < 0.0 and b > 0.0)
