@@ -20,7 +20,7 @@ def test_simulated_robot_implements_the_ports() -> None:
 
 
 def test_presets_exist() -> None:
-    assert {"carpet", "cement", "plywood", "ice", "sand"} <= set(surface_names())
+    assert {"carpet", "cement", "plywood", "ice", "gravel", "sand"} <= set(surface_names())
     with pytest.raises(ValueError, match="unknown surface 'lava'"):
         SimulatedRobot("lava", 0)
 

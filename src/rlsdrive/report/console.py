@@ -225,7 +225,7 @@ def surfaces_lines(presets: Mapping[str, Floor]) -> list[str]:
                 f"{name} soil: n = {soil.n:g}, k_c = {soil.k_c:g} N/m^(n+1), "
                 f"k_phi = {soil.k_phi:g} N/m^(n+2), c = {soil.cohesion:g} Pa, "
                 f"phi = {math.degrees(soil.friction_angle):g} deg, "
-                f"K = {soil.shear_modulus:g} m"
+                f"K = {soil.shear_modulus:g} m, rho = {soil.density:g} kg/m^3"
             )
         if floor.sources:
             lines.append(f"{name} sources: {floor.sources}")

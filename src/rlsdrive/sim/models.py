@@ -25,6 +25,7 @@ __all__ = [
     "CALIBRATED_FIELDS",
     "DROPOUT_SENSORS",
     "DRY_SAND",
+    "GRAVEL_FRICTION",
     "ICE_FRICTION",
     "SENSORS",
     "SENSOR_MODELS",
@@ -370,6 +371,9 @@ PLYWOOD_FRICTION = 0.8
 ICE_FRICTION = 0.1
 """Peak friction coefficient of a rubber tyre on ice (Wong 2008, table 1.3: peak 0.1, sliding 0.07)."""
 
+GRAVEL_FRICTION = 0.6
+"""Peak friction coefficient of a tyre on gravel (Wong 2008, table 1.3: peak 0.6, sliding 0.55)."""
+
 DRY_SAND = BekkerSoil(
     n=1.1,
     k_c=0.99e3,
@@ -452,6 +456,23 @@ _BASE_SURFACES = {
         sources=f"mu: ice, peak 0.1 (sliding 0.07) ({WONG}, table 1.3); "
         "slip stiffness: the tyre's own, as on plywood; turn scrub: at most mu (it is friction)",
     ),
+    "gravel": Surface(
+        name="gravel",
+        description="compacted gravel: a rigid, stony contact of middling grip (not calibrated)",
+        rolling_resistance=0.03,
+        slip_stiffness=5.0,
+        turn_resistance=0.35,
+        tyre_asymmetry=0.05,
+        compression_stiffness=3.0e4,
+        contact_spread=0.02,
+        lateral_compliance=0.02,
+        irregularity=0.4,
+        grip_irregularity=0.1,
+        correlation_length=0.1,
+        friction=GRAVEL_FRICTION,
+        sources=f"mu: gravel, peak 0.6 (sliding 0.55) ({WONG}, table 1.3); the rest assumed, as cement "
+        "with a rougher, stonier field (loose gravel's ruts are not modelled)",
+    ),
     "sand": Surface(
         name="sand",
         description="dry loose sand: the wheels sink, compact it and shear it (not calibrated)",
@@ -488,7 +509,7 @@ def load_calibration() -> dict[str, Any]:
 
 @cache
 def surfaces() -> Mapping[str, Floor]:
-    """Floor presets by name: carpet, cement, plywood (calibrated), ice and sand
+    """Floor presets by name: carpet, cement, plywood (calibrated), ice, gravel and sand
     (extrapolated), and mixed (bands of the three calibrated floors).
 
     The calibration file is read on the first call, not at import.
