@@ -125,7 +125,7 @@ def test_bad_toml_names_the_line(tmp_path: FilePath, text: str, message: str) ->
 
 
 def test_unknown_path_name_lists_the_builtins() -> None:
-    with pytest.raises(PathFileError, match="built-in paths are thesis"):
+    with pytest.raises(PathFileError, match="built-in paths are figure-eight, thesis, warehouse"):
         get_path("nope")
 
 

@@ -44,6 +44,7 @@ __all__ = [
     "SegmentKind",
     "SpeedCommand",
     "builtin_paths",
+    "closest_on_segment",
     "command_series",
     "get_path",
     "load_path",
@@ -96,12 +97,28 @@ class Path:
         """Total length of the polyline, in m."""
         return sum(a.distance_to(b) for a, b in zip(self.waypoints, self.waypoints[1:], strict=False))
 
+    def distance_to(self, point: Point) -> float:
+        """The cross-track error of `point`: its distance to the polyline's nearest piece, in m."""
+        return min(closest_on_segment(point, a, b)[0] for a, b in itertools.pairwise(self.waypoints))
+
+
+def closest_on_segment(point: Point, a: Point, b: Point) -> tuple[float, float]:
+    """Distance from `point` to the segment a-b (m), and where along it (0 at a, 1 at b) the closest
+    point lies."""
+    ex, ey = b.x - a.x, b.y - a.y
+    length_sq = ex * ex + ey * ey
+    share = 0.0
+    if length_sq > 0.0:
+        share = max(0.0, min(1.0, ((point.x - a.x) * ex + (point.y - a.y) * ey) / length_sq))
+    return math.hypot(point.x - (a.x + share * ex), point.y - (a.y + share * ey)), share
+
 
 class SegmentKind(StrEnum):
-    """The two motions of the turn-and-go scheme."""
+    """The two motions of the turn-and-go scheme, and a window of continuous tracking."""
 
     ROTATION = "rotation"
     TRANSLATION = "translation"
+    TRACKING = "tracking"
 
 
 @dataclass(frozen=True, slots=True)
@@ -259,9 +276,38 @@ def warehouse_path(loops: int = 2, aisle: float = 30.0, spacing: float = 5.0, st
     return Path("warehouse", tuple(points), 0.0)
 
 
+EIGHT_CENTRE = (0.5, 1.5)
+"""m: where the built-in figure eight is centred: its right lobe's tip (x = 2 m) then runs through the
+blind strip of the ``dropouts`` sensors (x 1.7 to 2.3 m), a curve followed on odometry alone."""
+
+
+def figure_eight_path(
+    size: float = 1.5, points: int = 48, centre: tuple[float, float] = EIGHT_CENTRE
+) -> Path:
+    """A figure eight for continuous tracking: arcs turning both ways, crossing at the start.
+
+    The lemniscate of Gerono x = c_x + a sin t, y = c_y + a sin t cos t
+    (a = `size`, in m), t from 0 to 2 pi, sampled at `points` + 1 evenly
+    spaced t: 2a wide, a tall, about 6.1 a long (9.1 m); curvature up to
+    2 / a at the lobes' tips. It starts at the crossing heading 45 degrees,
+    runs the right lobe counter-clockwise and the left one clockwise, and
+    ends where it began.
+    """
+    if not size > 0.0:
+        raise ValueError(f"size must be > 0 m, got {size!r}")
+    if points < 8:
+        raise ValueError(f"points must be >= 8, got {points!r}")
+    cx, cy = centre
+    coordinates = [
+        (cx + size * math.sin(t), cy + size * math.sin(t) * math.cos(t))
+        for t in (2.0 * math.pi * k / points for k in range(points + 1))
+    ]
+    return Path("figure-eight", tuple(Point(x, y) for x, y in coordinates), math.atan2(1.0, 1.0))
+
+
 def builtin_paths() -> dict[str, Path]:
     """The built-in paths, by name."""
-    return {"thesis": thesis_path(), "warehouse": warehouse_path()}
+    return {"thesis": thesis_path(), "warehouse": warehouse_path(), "figure-eight": figure_eight_path()}
 
 
 def get_path(spec: str) -> Path:

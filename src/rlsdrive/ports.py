@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
-from rlsdrive.datatypes import DriveCommand, EncoderReading, KinematicParams, MotionSample, Pose
+from rlsdrive.datatypes import DriveCommand, EncoderReading, KinematicParams, MotionSample, Pose, WheelSpeeds
 from rlsdrive.paths import SegmentKind, SpeedCommand
 
 __all__ = [
@@ -27,6 +27,7 @@ __all__ = [
     "PoseSensor",
     "SteeredDrive",
     "TruthSource",
+    "VelocityDrive",
     "WheelOdometry",
 ]
 
@@ -128,6 +129,26 @@ class SteeredDrive(Protocol):
 
     def come_to_rest(self) -> None:
         """Stop the wheels and return once the robot stands still (as `DriveBase.drive` ends)."""
+        ...
+
+
+@runtime_checkable
+class VelocityDrive(Protocol):
+    """A drive base that takes wheel speeds as a stream (continuous tracking, at a control rate).
+
+    `set_wheels` commands speeds now and returns; the base holds them (re-sending
+    them as its link needs) until the next call or `stop`, while the run's
+    `Clock` lets time pass (on the simulator, `sleep` advances the plant with
+    them held). A halted base (watchdog, signal, operator) stops the wheels at
+    once and every later `set_wheels` raises `HaltedError`.
+    """
+
+    def set_wheels(self, wheels: WheelSpeeds) -> None:
+        """Command `wheels` (rad/s) now, held until the next call or `stop`."""
+        ...
+
+    def stop(self) -> None:
+        """Stop the wheels (the stream ends)."""
         ...
 
 

@@ -54,7 +54,7 @@ def test_the_installed_command_reports_bad_input_without_a_traceback() -> None:
     assert "Traceback" not in result.stderr
     assert result.stderr.strip().splitlines() == [
         "rlsdrive: error: argument --surfaces: unknown surface "
-        "'mud'; choose from carpet, cement, plywood, ice, sand, mixed"
+        "'mud'; choose from carpet, cement, plywood, ice, gravel, sand, mixed"
     ]
 
 

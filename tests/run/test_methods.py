@@ -39,9 +39,30 @@ def test_the_rows_say_what_the_thesis_says() -> None:
         Method.RLS_UMBMARK,
         Method.RLS_ROBUST_UMBMARK,
         Method.EKF_JOINT,
+        Method.PURSUIT_RLS,
+        Method.PURSUIT_RLS_ROBUST,
+        Method.PURSUIT_EKF_JOINT,
     ]
-    assert [m for m in Method if m.spec.localizer is not None] == [Method.EKF_JOINT]
-    assert [m for m in Method if m.spec.gated] == [Method.RLS, Method.RLS_INCREMENTS, Method.RLS_UMBMARK]
+    assert [m for m in Method if m.spec.localizer is not None] == [Method.EKF_JOINT, Method.PURSUIT_EKF_JOINT]
+    assert [m for m in Method if m.spec.gated] == [
+        Method.RLS,
+        Method.RLS_INCREMENTS,
+        Method.RLS_UMBMARK,
+        Method.PURSUIT_RLS,
+    ]
+    assert [m for m in Method if m.spec.tracks] == [
+        Method.PURSUIT,
+        Method.PURSUIT_RLS,
+        Method.PURSUIT_RLS_ROBUST,
+        Method.PURSUIT_EKF_JOINT,
+    ]
+    # The four trackers differ only in the model: the same estimators as their turn-and-go twins.
+    for tracker, twin in (
+        (Method.PURSUIT_RLS, Method.RLS),
+        (Method.PURSUIT_RLS_ROBUST, Method.RLS_ROBUST),
+        (Method.PURSUIT_EKF_JOINT, Method.EKF_JOINT),
+    ):
+        assert tracker.spec.estimator is twin.spec.estimator and tracker.spec.localizer is twin.spec.localizer
     assert {m: m.spec.start for m in Method if m.spec.calibrated} == {
         Method.UMBMARK: Start.UMBMARK,
         Method.UMBMARK_SCALED: Start.UMBMARK_SCALED,

@@ -4,6 +4,7 @@ from pathlib import Path as FilePath
 import pytest
 from openpyxl import load_workbook
 
+from rlsdrive.analysis.metrics import TRACKING_METRICS
 from rlsdrive.analysis.summary import METRICS
 from rlsdrive.report.export import write_comparison
 from rlsdrive.report.tables import convergence_table, error_table, failure_notes
@@ -34,8 +35,10 @@ def test_results_json_contract(comparison, tmp_path: FilePath) -> None:  # type:
         for kind in ("measured", "true"):
             assert list(row[kind]) == list(METRICS)
             for name, value in row[kind].items():
-                if row["method"] == "open-loop" and name.startswith("convergence"):
-                    assert value is None
+                if (
+                    row["method"] == "open-loop" and name.startswith("convergence")
+                ) or name in TRACKING_METRICS:
+                    assert value is None  # no reference for open loop; no control ticks in turn-and-go
                 else:
                     assert set(value) == {"mean", "ci95"}
                     lo, hi = value["ci95"]

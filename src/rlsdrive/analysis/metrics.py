@@ -15,11 +15,13 @@ from rlsdrive.angles import angle_diff
 from rlsdrive.datatypes import GRAVITY, Pose
 from rlsdrive.estimation.measurement import SpeedMeasure, measure_velocity
 from rlsdrive.kinematics import body_velocity, rim_speeds
-from rlsdrive.paths import reference_poses
+from rlsdrive.paths import SegmentKind, reference_poses
 from rlsdrive.run.record import RunRecord, SegmentRecord
 
 __all__ = [
+    "RUN_METRICS",
     "SCALAR_METRICS",
+    "TRACKING_METRICS",
     "ErrorMetrics",
     "RunMetrics",
     "evaluate",
@@ -35,8 +37,15 @@ SCALAR_METRICS = (
     "final_orientation_error_deg",
     "kinetic_energy_j",
     "motor_energy_j",
+    "duration_s",
 )
 """The scalar metrics of one run, by their results.json names."""
+
+TRACKING_METRICS = ("cross_track_rms_m", "cross_track_max_m")
+"""The metrics only a continuously tracked run has (its control ticks' distance to the path)."""
+
+RUN_METRICS = (*SCALAR_METRICS, *TRACKING_METRICS)
+"""Every per-run metric, in the order of the per-run tables."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -58,8 +67,13 @@ class ErrorMetrics:
     motor_energy_j : float
         Energy the motors spend over the run (`motor_energy`, from the
         commands: the same measured and true), in J.
+    duration_s : float
+        Time from the start to the last waypoint's record, in s.
     poses : tuple of Pose
         The poses compared (waypoints 1..l).
+    cross_track_rms_m, cross_track_max_m : float or None
+        A continuously tracked run's distance from the path (`Path.distance_to`)
+        at every control tick, RMS and largest, in m; None for turn-and-go.
     """
 
     position_errors: tuple[float, ...]
@@ -70,11 +84,23 @@ class ErrorMetrics:
     final_orientation_error_deg: float
     kinetic_energy_j: float
     motor_energy_j: float
+    duration_s: float
     poses: tuple[Pose, ...]
+    cross_track_rms_m: float | None = None
+    cross_track_max_m: float | None = None
 
     def scalars(self) -> dict[str, float]:
-        """The scalar metrics by their results.json names."""
-        return {name: float(getattr(self, name)) for name in SCALAR_METRICS}
+        """The scalar metrics by their results.json names (the tracking ones where the run has them)."""
+        out = {name: float(getattr(self, name)) for name in SCALAR_METRICS}
+        for name in TRACKING_METRICS:
+            value = getattr(self, name)
+            if value is not None:
+                out[name] = float(value)
+        return out
+
+    def row(self) -> list[float | None]:
+        """Every metric of `RUN_METRICS`, None where the run has none (a per-run table's row)."""
+        return [getattr(self, name) for name in RUN_METRICS]
 
 
 @dataclass(frozen=True, slots=True)
@@ -91,7 +117,26 @@ def pose_error(pose: Pose, reference: Pose) -> tuple[float, float]:
     return pose.point.distance_to(reference.point), abs(angle_diff(pose.theta, reference.theta))
 
 
-def _errors(poses: list[Pose], references: tuple[Pose, ...], energy: float, motor: float) -> ErrorMetrics:
+def _cross_track(record: RunRecord, true: bool) -> tuple[float | None, float | None]:
+    """RMS and largest distance from the path over a tracked run's control ticks (None, None if untracked)."""
+    path = record.header.path
+    poses = [t.true if true else t.measured for s in record.segments for t in s.track]
+    if not poses:
+        return None, None
+    if any(p is None for p in poses):
+        raise ValueError("the record has no true poses")
+    errors = [path.distance_to(p.point) for p in poses if p is not None]
+    return math.sqrt(sum(e * e for e in errors) / len(errors)), max(errors)
+
+
+def _errors(
+    poses: list[Pose],
+    references: tuple[Pose, ...],
+    energy: float,
+    motor: float,
+    duration: float,
+    cross_track: tuple[float | None, float | None],
+) -> ErrorMetrics:
     errors = [pose_error(p, r) for p, r in zip(poses, references, strict=True)]
     position = tuple(e[0] for e in errors)
     orientation = tuple(e[1] for e in errors)
@@ -106,7 +151,10 @@ def _errors(poses: list[Pose], references: tuple[Pose, ...], energy: float, moto
         final_orientation_error_deg=math.degrees(orientation[-1]),
         kinetic_energy_j=energy,
         motor_energy_j=motor,
+        duration_s=duration,
         poses=tuple(poses),
+        cross_track_rms_m=cross_track[0],
+        cross_track_max_m=cross_track[1],
     )
 
 
@@ -129,13 +177,15 @@ def motor_energy(record: RunRecord) -> float:
     duration — plus the work of bringing the robot from rest to the
     segment's speed, m V^2 / 2 + I thetadot^2 / 2 with I = m (b/2)^2, spent
     again at every segment since turn-and-go stops after each (no
-    regeneration).
+    regeneration). A tracked run's windows follow one another without
+    stopping: each pays only what its kinetic energy gains on the last.
     """
     geometry = record.header.geometry
     mass = geometry.mass
     inertia = mass * (0.5 * geometry.wheelbase) ** 2
     floor = record.header.floor_resistance
     total = 0.0
+    moving = 0.0  # the kinetic energy the previous tracking window left the robot with
     for segment in record.segments:
         command = segment.command
         right, left = rim_speeds(command.wheels, geometry)
@@ -143,7 +193,13 @@ def motor_energy(record: RunRecord) -> float:
         rolling = 0.0 if floor is None else floor.at(segment.before.x, segment.before.y)
         total += rolling * mass * GRAVITY / 2.0 * rolled
         velocity = body_velocity(command.wheels, geometry)
-        total += 0.5 * mass * velocity.linear**2 + 0.5 * inertia * velocity.angular**2
+        kinetic = 0.5 * mass * velocity.linear**2 + 0.5 * inertia * velocity.angular**2
+        if segment.kind is SegmentKind.TRACKING:
+            total += max(0.0, kinetic - moving)
+            moving = kinetic
+        else:
+            total += kinetic
+            moving = 0.0
     return total
 
 
@@ -181,13 +237,25 @@ def evaluate(record: RunRecord) -> RunMetrics:
             f"the record reaches waypoints {[w.index for w in reached]}, "
             f"expected 1..{len(references)}: the run is incomplete"
         )
+    motor = motor_energy(record)
+    duration = record.waypoints[-1].time - record.waypoints[0].time
     measured = _errors(
-        [w.measured for w in reached], references, kinetic_energy(record), motor_energy(record)
+        [w.measured for w in reached],
+        references,
+        kinetic_energy(record),
+        motor,
+        duration,
+        _cross_track(record, true=False),
     )
     true_metrics = None
     if record.has_truth:
         true_poses = [w.true for w in reached if w.true is not None]
         true_metrics = _errors(
-            true_poses, references, kinetic_energy(record, true=True), motor_energy(record)
+            true_poses,
+            references,
+            kinetic_energy(record, true=True),
+            motor,
+            duration,
+            _cross_track(record, true=True),
         )
     return RunMetrics(measured, true_metrics)

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from rlsdrive.analysis.metrics import SCALAR_METRICS, ErrorMetrics, RunMetrics, evaluate
+from rlsdrive.analysis.metrics import SCALAR_METRICS, TRACKING_METRICS, ErrorMetrics, RunMetrics, evaluate
 from rlsdrive.analysis.stats import Estimate, bootstrap_ci, mean_ci
 from rlsdrive.calibration import UmbmarkRecord
 from rlsdrive.paths import Path
@@ -34,8 +34,10 @@ METRICS = (
     "convergence_orientation_pct",
     "kinetic_energy_j",
     "motor_energy_j",
+    "duration_s",
+    *TRACKING_METRICS,
 )
-"""The metric names of results.json, in order."""
+"""The metric names of results.json, in order (the tracking ones null for turn-and-go methods)."""
 
 _CONVERGENCE = {
     "convergence_position_pct": "final_position_error_m",
@@ -130,8 +132,12 @@ def _statistics(
     out: dict[str, Estimate | None] = dict.fromkeys(METRICS)
     if not metrics:
         return out
+    scalars = [m.scalars() for m in metrics.values()]
     for name in SCALAR_METRICS:
-        out[name] = mean_ci([m.scalars()[name] for m in metrics.values()])
+        out[name] = mean_ci([v[name] for v in scalars])
+    for name in TRACKING_METRICS:
+        if all(name in v for v in scalars):
+            out[name] = mean_ci([v[name] for v in scalars])
     if reference is None:
         return out
     common = sorted(set(metrics) & set(reference))

@@ -18,6 +18,9 @@ class SpeedMeasure(StrEnum):
     """Projection of the displacement on the segment's mean heading (default)."""
     UNSIGNED = "unsigned"
     """The seed's Euclidean norm of the displacement, always >= 0."""
+    ARC = "arc"
+    """The signed projection over sinc(turn / 2): the speed along a constant-curvature arc, whose
+    chord is shorter than the arc (continuous tracking's windows turn while they move)."""
 
 
 def measure_velocity(
@@ -39,6 +42,8 @@ def measure_velocity(
         which is unbiased when the robot barely moves (rotations) and negative
         when it backs up. ``unsigned``: the seed's norm, whose noise floor is
         positive, so a rotation in place reads as a small forward speed.
+        ``arc``: ``signed`` over sinc(turn / 2), the arc's length rather than
+        its chord's (exact on a constant-curvature arc).
 
     Returns
     -------
@@ -50,10 +55,13 @@ def measure_velocity(
     dx = after.x - before.x
     dy = after.y - before.y
     turn = angle_diff(after.theta, before.theta)
-    if measure is SpeedMeasure.SIGNED:
+    if measure is SpeedMeasure.UNSIGNED:
+        distance = math.hypot(dx, dy)
+    else:
         mean_heading = before.theta + 0.5 * turn
         distance = dx * math.cos(mean_heading) + dy * math.sin(mean_heading)
-    else:
-        distance = math.hypot(dx, dy)
+        if measure is SpeedMeasure.ARC and turn != 0.0:
+            # chord = arc sinc(turn / 2) on an arc of constant curvature
+            distance /= math.sin(0.5 * turn) / (0.5 * turn)
     # V_m = distance / dt,  thetadot_m = heading change / dt
     return BodyVelocity(distance / duration, turn / duration)

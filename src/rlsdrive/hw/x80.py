@@ -37,7 +37,7 @@ from dataclasses import dataclass
 from types import TracebackType
 
 from rlsdrive import checks
-from rlsdrive.datatypes import DriveCommand, EncoderReading
+from rlsdrive.datatypes import DriveCommand, EncoderReading, WheelSpeeds
 from rlsdrive.dither import CountDither
 from rlsdrive.hw import x80_protocol as x80
 from rlsdrive.ports import HaltedError
@@ -173,7 +173,10 @@ class X80DriveBase:
         self.packets = 0
         self.halted: str | None = None
         self.link_lost_at: float | None = None
-        self._lock = threading.Lock()
+        self._lock = threading.RLock()  # halt() stops under it
+        self._stream: Callable[[float], bytes] | None = None  # set_wheels' dithered re-sends
+        self._streamer: threading.Thread | None = None
+        self._stream_error: str | None = None
         self._rx_lock = threading.Lock()  # the watchdog polls too, from its thread
 
     def open(self) -> None:
@@ -360,6 +363,43 @@ class X80DriveBase:
             self._sleep(0.01)
         self._sleep(self.settings.dwell)
 
+    def set_wheels(self, wheels: WheelSpeeds) -> None:
+        """Stream `wheels` (rad/s): sent now, then re-sent by a thread every 1 / `command_rate` s,
+        dithered in whole counts as `hold` does, until the next call or `stop` (`ports.VelocityDrive`).
+
+        The thread stops the wheels itself when the link falls silent for `link_timeout` s; the
+        next call then raises `LinkLostError`. Halted, it raises `HaltedError`.
+        """
+        right, left = self.counts(wheels.right, wheels.left)
+        with self._lock:
+            if self.halted is not None:
+                raise HaltedError(f"halted: {self.halted}")
+            if self._stream_error is not None:
+                error, self._stream_error = self._stream_error, None
+                raise LinkLostError(error)
+            self._stream = self._velocity_ticks(right, left)
+            self._send(self._stream(0.0))
+            if self._streamer is None or not self._streamer.is_alive():
+                self._streamer = threading.Thread(target=self._resend, name="x80-stream", daemon=True)
+                self._streamer.start()
+
+    def _resend(self) -> None:
+        """The stream's thread: re-send the held speeds until `stop`, a halt, or a silent link."""
+        period = 1.0 / self.settings.command_rate
+        while True:
+            time.sleep(period)
+            self.poll()
+            now = self._clock()
+            with self._lock:
+                if self._stream is None or self.halted is not None:
+                    return
+                if now - self.last_heard > self.settings.link_timeout:
+                    self.link_lost_at = now
+                    self._stream_error = f"no datagram from {self._remote} for {now - self.last_heard:.2f} s"
+                    self.stop()
+                    return
+                self._send(self._stream(0.0))
+
     def halt(self, reason: str) -> None:
         """Stop now and latch: every later `drive` raises `HaltedError` until `rearm`."""
         with self._lock:
@@ -374,6 +414,8 @@ class X80DriveBase:
     def stop(self) -> None:
         """Zero velocity on both wheels: `stop_repeats` datagrams at once, then `stop_followups`
         more, `stop_spacing` apart (against a burst of losses)."""
+        with self._lock:
+            self._stream = None  # the stream's thread ends at its next beat, sending nothing more
         stop = x80.velocity_all(0, 0)
         for _ in range(self.settings.stop_repeats):
             self._send(stop)

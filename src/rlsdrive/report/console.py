@@ -19,6 +19,8 @@ from rlsdrive.report.tables import (
     failure_notes,
     format_estimate,
     localization_table,
+    tracking_table,
+    tracking_verdicts,
     umbmark_lines,
 )
 from rlsdrive.ros2 import Ros2Multipliers
@@ -61,6 +63,12 @@ def comparison_lines(comparison: Comparison) -> list[str]:
             f"\n{surface}: energy, kinetic (mean m V^2 / 2) and spent by the motors",
             energy_table(comparison, surface),
         ]
+        if any(m.spec.tracks for m in comparison.methods):
+            lines += [
+                f"\n{surface}: continuous tracking, distance from the path at every control tick",
+                tracking_table(comparison, surface),
+                *tracking_verdicts(comparison, surface),
+            ]
         verdicts = adaptation_verdicts(comparison, surface)
         if verdicts:
             lines += ["", *verdicts]

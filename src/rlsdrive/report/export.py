@@ -13,7 +13,7 @@ from openpyxl import Workbook
 from openpyxl.cell import WriteOnlyCell
 from openpyxl.styles import Font
 
-from rlsdrive.analysis.metrics import SCALAR_METRICS
+from rlsdrive.analysis.metrics import RUN_METRICS
 from rlsdrive.analysis.summary import METRICS, Comparison, summarise
 from rlsdrive.calibration import UmbmarkRecord
 from rlsdrive.paths import reference_poses
@@ -27,6 +27,8 @@ from rlsdrive.report.tables import (
     error_table,
     failure_notes,
     feedback_verdicts,
+    tracking_table,
+    tracking_verdicts,
     umbmark_lines,
 )
 from rlsdrive.run.record import RunRecord
@@ -121,10 +123,8 @@ def _run_rows(comparison: Comparison) -> tuple[list[list[object]], list[list[obj
             result = comparison.result(surface, method)
             for record, metrics in zip(result.records, result.metrics, strict=True):
                 cell: list[object] = [surface, str(method), record.header.seed]
-                true_values = (
-                    list(metrics.true.scalars().values()) if metrics.true else [None] * len(SCALAR_METRICS)
-                )
-                runs.append([*cell, *metrics.measured.scalars().values(), *true_values])
+                true_values = metrics.true.row() if metrics.true else [None] * len(RUN_METRICS)
+                runs.append([*cell, *metrics.measured.row(), *true_values])
                 refs = reference_poses(record.header.path)
                 for w in record.waypoints[1:]:
                     ref, t = refs[w.index], w.true
@@ -160,8 +160,8 @@ def write_xlsx(comparison: Comparison, file: FilePath) -> None:
         "surface",
         "method",
         "seed",
-        *[f"measured_{n}" for n in SCALAR_METRICS],
-        *[f"true_{n}" for n in SCALAR_METRICS],
+        *[f"measured_{n}" for n in RUN_METRICS],
+        *[f"true_{n}" for n in RUN_METRICS],
     ]
     for title, columns, content in (
         ("summary", header, rows),
@@ -218,6 +218,14 @@ def write_report(comparison: Comparison, directory: FilePath, figures: dict[str,
             ]
         lines += ["Energy: kinetic (mean m V² / 2) and spent by the motors (docs/estimation.md)", ""]
         lines += [energy_table(comparison, surface, True), ""]
+        if any(m.spec.tracks for m in comparison.methods):
+            lines += [
+                "Continuous tracking: distance from the path at every control tick (docs/control.md)",
+                "",
+            ]
+            lines += [tracking_table(comparison, surface, True), ""]
+            lines += [f"- {v}" for v in tracking_verdicts(comparison, surface)]
+            lines.append("")
         for name in figures.get(surface, []):
             lines += [f"![{surface} {name}](figures/{name})", ""]
     verdicts = [

@@ -4,11 +4,14 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+import numpy as np
+from numpy.typing import NDArray
+
 from rlsdrive.analysis.localization import DropoutSplit, LocalizationChoice
 from rlsdrive.analysis.seed_results import seed_figures
-from rlsdrive.analysis.stats import Estimate
+from rlsdrive.analysis.stats import Estimate, bootstrap_ci
 from rlsdrive.analysis.summary import Comparison
-from rlsdrive.run.methods import REFERENCE_METHOD, Method
+from rlsdrive.run.methods import REFERENCE_METHOD, TRACKING_REFERENCE, Method
 
 __all__ = [
     "adaptation_verdicts",
@@ -19,6 +22,8 @@ __all__ = [
     "failure_notes",
     "feedback_verdicts",
     "format_estimate",
+    "tracking_table",
+    "tracking_verdicts",
     "umbmark_lines",
 ]
 
@@ -106,6 +111,71 @@ def energy_table(comparison: Comparison, surface: str, markdown: bool = False) -
             ]
         )
     return _render(header, rows, markdown)
+
+
+def _tracking_methods(comparison: Comparison) -> list[Method]:
+    return [m for m in comparison.methods if m.spec.tracks]
+
+
+def tracking_table(comparison: Comparison, surface: str, markdown: bool = False) -> str:
+    """The tracking methods' cross-track error (RMS, largest), time to finish and motor energy."""
+    header = ["method", "cross-track RMS [m] true", "measured", "largest [m] true", "time [s]", "motor [J]"]
+    rows = []
+    for method in _tracking_methods(comparison):
+        r = comparison.result(surface, method)
+        rows.append(
+            [
+                str(method),
+                format_estimate(r.true["cross_track_rms_m"], 4),
+                format_estimate(r.measured["cross_track_rms_m"], 4),
+                format_estimate(r.true["cross_track_max_m"], 3),
+                format_estimate(r.measured["duration_s"], 1),
+                format_estimate(r.measured["motor_energy_j"], 2),
+            ]
+        )
+    return _render(header, rows, markdown)
+
+
+def _per_seed(comparison: Comparison, surface: str, method: Method, metric: str) -> dict[int, float]:
+    result = comparison.result(surface, method)
+    out = {}
+    for record, metrics in zip(result.records, result.metrics, strict=True):
+        value = None if metrics.true is None else metrics.true.scalars().get(metric)
+        if value is not None and record.header.seed is not None:
+            out[record.header.seed] = value
+    return out
+
+
+def tracking_verdicts(comparison: Comparison, surface: str) -> list[str]:
+    """Each adapted tracker's true cross-track RMS against the nominal tracker's on the same seeds: the
+    ratio nominal / adapted of the means (> 1: adaptation helps), with a paired bootstrap 95 % CI."""
+    if TRACKING_REFERENCE not in comparison.methods:
+        return []
+    nominal = _per_seed(comparison, surface, TRACKING_REFERENCE, "cross_track_rms_m")
+    lines = []
+    for method in _tracking_methods(comparison):
+        if method is TRACKING_REFERENCE:
+            continue
+        ours = _per_seed(comparison, surface, method, "cross_track_rms_m")
+        common = sorted(set(ours) & set(nominal))
+        if not common:
+            continue
+        mine = np.array([ours[k] for k in common])
+        theirs = np.array([nominal[k] for k in common])
+
+        def ratio(
+            idx: NDArray[np.intp], mine: NDArray[np.float64] = mine, theirs: NDArray[np.float64] = theirs
+        ) -> float:
+            return float(theirs[idx].mean()) / float(mine[idx].mean())
+
+        e = bootstrap_ci(ratio, len(common))
+        lo, hi = e.ci95
+        verdict = "smaller" if lo > 1.0 else ("larger" if hi < 1.0 else "not different")
+        lines.append(
+            f"{surface}: {method}'s true cross-track RMS is {e.mean:.2f}x [{lo:.2f}, {hi:.2f}] smaller than "
+            f"{TRACKING_REFERENCE}'s ({verdict}; {len(common)} paired seeds)"
+        )
+    return lines
 
 
 def _final_estimate_gaps(comparison: Comparison, surface: str) -> list[float]:

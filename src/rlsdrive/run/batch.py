@@ -25,6 +25,7 @@ from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
 from rlsdrive.run.record import RunRecord
 from rlsdrive.run.runner import SegmentTooLongError, SensorError
+from rlsdrive.run.tracking import TrackingTimeoutError
 from rlsdrive.run.simulate import simulate
 from rlsdrive.sim.models import SENSORS, Floor, SensorModel
 
@@ -49,7 +50,7 @@ class RunSpec:
 
 @dataclass(frozen=True, slots=True)
 class RunFailure:
-    """A run that had to be abandoned: its estimates diverged, or its pose sensor failed."""
+    """A run that had to be abandoned: its estimates diverged, its pose sensor failed, or its tracker stalled."""
 
     method: Method
     seed: int
@@ -68,7 +69,7 @@ def run_one(spec: RunSpec) -> RunRecord | RunFailure:
             params=spec.params,
             robot_options={"sensors": spec.sensors},
         )
-    except (SegmentTooLongError, SingularKinematicsError, SensorError) as error:
+    except (SegmentTooLongError, TrackingTimeoutError, SingularKinematicsError, SensorError) as error:
         return RunFailure(spec.method, spec.seed, f"{type(error).__name__}: {error}")
     return record
 

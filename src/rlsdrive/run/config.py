@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import MISSING, asdict, dataclass, field, fields
 from typing import Any
 
 from rlsdrive import checks
+from rlsdrive.control.pursuit import PursuitSettings
 from rlsdrive.control.turn_and_go import ARRIVAL_HEADING_TOLERANCE
 from rlsdrive.estimation.measurement import SpeedMeasure
 from rlsdrive.localization import EkfSettings, Localization
@@ -17,10 +18,12 @@ __all__ = [
     "DELTA_RANGE",
     "LAM_RANGE",
     "MAX_ARRIVAL_TOLERANCE",
+    "MAX_CONTROL_RATE",
     "MAX_CORRECTIONS",
     "MAX_MOVE_DURATION",
     "MAX_REST_WINDOW",
     "MAX_UPDATE_DURATION",
+    "MAX_UPDATE_WINDOW",
     "ExperimentConfig",
 ]
 
@@ -42,6 +45,13 @@ MAX_ARRIVAL_TOLERANCE = 1.0
 
 MAX_CORRECTIONS = 10
 """The most corrective moves per waypoint."""
+
+MAX_CONTROL_RATE = 200.0
+"""Hz: the fastest control rate of continuous tracking (the simulated driver re-sends at 20 Hz; a real
+link carries a few hundred datagrams a second at most)."""
+
+MAX_UPDATE_WINDOW = 5.0
+"""s: the longest estimation window of continuous tracking (longer windows average the curvature away)."""
 
 MAX_UPDATE_DURATION = 10.0
 """s: a duration gate longer than any segment of a path would switch the estimator off."""
@@ -111,6 +121,13 @@ class ExperimentConfig:
         record) when the estimate leaves `PLAUSIBLE_PARAMS` or nears a singular
         inverse kinematics. False reproduces the seed, which used whatever
         the estimator gave.
+    control_rate : float
+        Continuous tracking (the ``pursuit`` methods): control ticks per second, in Hz.
+    update_window : float
+        Continuous tracking: the estimator is updated once per window of this
+        many seconds, from the positions and encoders at its ends, in s.
+    pursuit : PursuitSettings
+        Continuous tracking: regulated pure pursuit's parameters (Nav2's names).
     """
 
     linear_speed: float = THESIS_LINEAR_SPEED
@@ -132,6 +149,9 @@ class ExperimentConfig:
     max_corrections: int = 2
     heading_tolerance: float = ARRIVAL_HEADING_TOLERANCE
     min_move_duration: float = 0.0
+    control_rate: float = 20.0
+    update_window: float = 0.5
+    pursuit: PursuitSettings = field(default_factory=PursuitSettings)
 
     def __post_init__(self) -> None:
         checks.positive("ExperimentConfig", "linear_speed", self.linear_speed, "m/s")
@@ -164,6 +184,23 @@ class ExperimentConfig:
         checks.in_range(
             "ExperimentConfig", "min_move_duration", self.min_move_duration, 0.0, MAX_MOVE_DURATION, "s"
         )
+        checks.in_range(
+            "ExperimentConfig", "control_rate", self.control_rate, 0.0, MAX_CONTROL_RATE, "Hz", low_open=True
+        )
+        checks.in_range(
+            "ExperimentConfig",
+            "update_window",
+            self.update_window,
+            0.0,
+            MAX_UPDATE_WINDOW,
+            "s",
+            low_open=True,
+        )
+        if self.update_window * self.control_rate < 1.0 - 1e-9:
+            raise ValueError(
+                f"ExperimentConfig.update_window ({self.update_window} s) must hold at least one "
+                f"control tick (1 / control_rate = {1.0 / self.control_rate:g} s)"
+            )
         object.__setattr__(self, "speed_measure", SpeedMeasure(self.speed_measure))
         object.__setattr__(self, "localization", Localization(self.localization))
 
@@ -173,12 +210,20 @@ class ExperimentConfig:
         data["speed_measure"] = str(self.speed_measure)
         data["localization"] = str(self.localization)
         data["ekf"] = self.ekf.to_dict()
+        data["pursuit"] = self.pursuit.to_dict()
         return data
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> ExperimentConfig:
         """Inverse of `to_dict` (records written before a field existed get its default)."""
         data = dict(data)
-        if "ekf" in data:
-            data["ekf"] = EkfSettings.from_dict(data["ekf"])
+        for name, settings in _NESTED.items():
+            if name in data:
+                data[name] = settings.from_dict(data[name])
         return cls(**data)
+
+
+_NESTED: dict[str, type[EkfSettings] | type[PursuitSettings]] = {
+    f.name: type(f.default_factory()) for f in fields(ExperimentConfig) if f.default_factory is not MISSING
+}
+"""The config's nested settings by field name, each read back by its own ``from_dict``."""

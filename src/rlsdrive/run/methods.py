@@ -21,6 +21,7 @@ from enum import StrEnum
 from types import MappingProxyType
 
 from rlsdrive.calibration import UmbmarkRecord
+from rlsdrive.control.pursuit import RegulatedPurePursuit
 from rlsdrive.control.turn_and_go import TurnAndGoNavigator
 from rlsdrive.datatypes import KinematicParams, RobotGeometry
 from rlsdrive.estimation.increments import IncrementRLS
@@ -35,6 +36,7 @@ __all__ = [
     "DEFAULT_METHODS",
     "METHODS",
     "REFERENCE_METHOD",
+    "TRACKING_REFERENCE",
     "ControllerFactory",
     "EstimatorFactory",
     "LocalizerFactory",
@@ -59,6 +61,10 @@ class Method(StrEnum):
     RLS_UMBMARK = "rls-umbmark"
     RLS_ROBUST_UMBMARK = "rls-robust-umbmark"
     EKF_JOINT = "ekf-joint"
+    PURSUIT = "pursuit"
+    PURSUIT_RLS = "pursuit-rls"
+    PURSUIT_RLS_ROBUST = "pursuit-rls-robust"
+    PURSUIT_EKF_JOINT = "pursuit-ekf-joint"
 
     @property
     def spec(self) -> MethodSpec:
@@ -181,6 +187,9 @@ class MethodSpec:
     localizer : LocalizerFactory or None
         Its own localizer, in place of the run's localization (``ekf-joint``);
         None: the run's.
+    tracks : bool
+        Follows the path continuously (regulated pure pursuit at the control
+        rate, `rlsdrive.run.tracking`) instead of turn-and-go; `controller` unused.
     """
 
     method: Method
@@ -192,6 +201,7 @@ class MethodSpec:
     start: Start = Start.NOMINAL
     controller: ControllerFactory = turn_and_go
     localizer: LocalizerFactory | None = None
+    tracks: bool = False
 
     def __post_init__(self) -> None:
         if self.gated and self.estimator is None:
@@ -210,6 +220,10 @@ class MethodSpec:
     def build_controller(self, path: Path, geometry: RobotGeometry, config: ExperimentConfig) -> Controller:
         """This method's controller for one run along `path`."""
         return self.controller(path, geometry, config, self.replans)
+
+    def build_tracker(self, path: Path, config: ExperimentConfig) -> RegulatedPurePursuit:
+        """This method's path tracker for one run along `path` (the tracking methods)."""
+        return RegulatedPurePursuit(path, config.pursuit)
 
     def build_estimator(
         self,
@@ -299,6 +313,39 @@ METHODS: Mapping[Method, MethodSpec] = MappingProxyType(
                 joint_estimator,
                 localizer=joint_filter,
             ),
+            MethodSpec(
+                Method.PURSUIT,
+                "continuous tracking: regulated pure pursuit, wheel speeds from the nominal model",
+                "darkgreen",
+                True,
+                tracks=True,
+            ),
+            MethodSpec(
+                Method.PURSUIT_RLS,
+                "regulated pure pursuit, wheel speeds from the seed's RLS (updated per window)",
+                "navy",
+                True,
+                seed_rls,
+                gated=True,
+                tracks=True,
+            ),
+            MethodSpec(
+                Method.PURSUIT_RLS_ROBUST,
+                "regulated pure pursuit, wheel speeds from the robust RLS (updated per window)",
+                "indigo",
+                True,
+                robust_rls,
+                tracks=True,
+            ),
+            MethodSpec(
+                Method.PURSUIT_EKF_JOINT,
+                "regulated pure pursuit, wheel speeds and pose from the joint Kalman filter",
+                "darkgoldenrod",
+                True,
+                joint_estimator,
+                localizer=joint_filter,
+                tracks=True,
+            ),
         )
     }
 )
@@ -316,6 +363,9 @@ DEFAULT_METHODS = (
 
 REFERENCE_METHOD = Method.OPEN_LOOP
 """The method convergence %C is measured against (eq. 4.2)."""
+
+TRACKING_REFERENCE = Method.PURSUIT
+"""The tracker the adapted trackers are measured against: the same pursuit with the nominal model."""
 
 
 def method_spec(method: Method | str) -> MethodSpec:

@@ -66,6 +66,7 @@ __all__ = [
     "RunListener",
     "RunRecord",
     "SegmentRecord",
+    "TrackSample",
     "WaypointRecord",
     "as_line",
     "pose_line",
@@ -141,8 +142,22 @@ class WaypointRecord:
 
 
 @dataclass(frozen=True, slots=True)
+class TrackSample:
+    """One control tick of a continuous run: when, the localizer's pose, and (simulation) the true one."""
+
+    time: float
+    measured: Pose
+    true: Pose | None
+
+
+@dataclass(frozen=True, slots=True)
 class SegmentRecord:
-    """One driven segment with its measurements and the estimate after it."""
+    """One driven segment with its measurements and the estimate after it.
+
+    A continuous run (path tracking) records its estimation windows as
+    segments of kind ``tracking``, each with the control ticks it holds
+    (`track`); a turn-and-go segment has none.
+    """
 
     index: int
     kind: SegmentKind
@@ -161,6 +176,7 @@ class SegmentRecord:
     estimate: KinematicParams | None
     fallback: bool = False
     true_params: KinematicParams | None = None
+    track: tuple[TrackSample, ...] = ()
 
 
 @dataclass(frozen=True, slots=True)
@@ -448,7 +464,24 @@ def _segment_to_dict(s: SegmentRecord) -> dict[str, Any]:
         "estimate": _params(s.estimate),
         "fallback": s.fallback,
         "true_params": _params(s.true_params),
+        **({"track": [_track_line(t) for t in s.track]} if s.track else {}),
     }
+
+
+def _track_line(t: TrackSample) -> list[float]:
+    """A control tick as [t, x, y, theta, true x, true y, true theta] (the truth left out if none)."""
+    line = [t.time, t.measured.x, t.measured.y, t.measured.theta]
+    if t.true is not None:
+        line += [t.true.x, t.true.y, t.true.theta]
+    return line
+
+
+def _load_track(line: list[Any]) -> TrackSample:
+    if len(line) not in (4, 7):
+        raise ValueError(f"a track tick has 4 or 7 numbers, got {len(line)}")
+    values = [float(v) for v in line]
+    true = Pose(*values[4:7]) if len(values) == 7 else None
+    return TrackSample(values[0], Pose(*values[1:4]), true)
 
 
 def _segment_from_dict(d: dict[str, Any]) -> SegmentRecord:
@@ -475,6 +508,7 @@ def _segment_from_dict(d: dict[str, Any]) -> SegmentRecord:
         estimate=_load_params(d["estimate"]),
         fallback=bool(d.get("fallback", False)),
         true_params=_load_params(d.get("true_params")),
+        track=tuple(_load_track(t) for t in d.get("track", ())),
     )
 
 

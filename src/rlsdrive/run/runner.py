@@ -41,6 +41,7 @@ from rlsdrive.ports import (
     PoseSensor,
     SteeredDrive,
     TruthSource,
+    VelocityDrive,
     WheelOdometry,
 )
 from rlsdrive.run.config import ExperimentConfig
@@ -54,6 +55,7 @@ from rlsdrive.run.record import (
     SegmentRecord,
     WaypointRecord,
 )
+from rlsdrive.run.tracking import TrackingLoop
 
 __all__ = [
     "DEFAULT_SENSOR_TIMEOUT",
@@ -238,6 +240,14 @@ def run_experiment(
         raise ValueError(f"sensor_timeout must be > 0 s or None, got {sensor_timeout!r}")
     spec = method_spec(method)
     steer = drive if isinstance(drive, SteeredDrive) else None
+    stream = drive if isinstance(drive, VelocityDrive) else None
+    if spec.tracks and stream is None:
+        raise ValueError(
+            f"{spec.method} tracks the path continuously and needs a drive base that takes streamed wheel "
+            f"speeds (set_wheels(), rlsdrive.ports.VelocityDrive); {type(drive).__name__} has none"
+        )
+    if spec.tracks and controller is not None:
+        raise ValueError(f"{spec.method} follows the path with its own tracker: pass no controller")
     config = config or ExperimentConfig()
     if config.heading_hold and steer is None:
         raise ValueError(
@@ -284,9 +294,15 @@ def run_experiment(
         metadata=dict(metadata or {}),
     )
 
-    loop = _Loop(spec, config, geometry, drive, steer, located, truth, clock, estimator, current)
     listeners = [RecordJournal(journal)] if journal is not None else []
     recorder = _Recorder(header, [*listeners, *([listener] if listener else [])])
+    if spec.tracks:
+        assert stream is not None  # refused above
+        tracking = TrackingLoop(
+            config, geometry, stream, read, located, truth, clock, estimator, current, inputs.encoders
+        )
+        return tracking.run(spec.build_tracker(path, config), recorder)
+    loop = _Loop(spec, config, geometry, drive, steer, located, truth, clock, estimator, current)
     return loop.run(controller or spec.build_controller(path, geometry, config), recorder)
 
 

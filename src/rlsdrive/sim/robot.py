@@ -39,8 +39,9 @@ def _rigid(floor: Floor) -> Floor:
 class SimulatedRobot:
     """An X80Pro on a simulated floor, with a positioning system and a compass.
 
-    Implements `rlsdrive.ports.DriveBase`, `SteeredDrive`, `Haltable`, `PoseSensor`,
-    `WheelOdometry`, `TruthSource` and `Clock` (simulated time).
+    Implements `rlsdrive.ports.DriveBase`, `SteeredDrive`, `VelocityDrive`, `Haltable`,
+    `PoseSensor`, `WheelOdometry`, `TruthSource` and `Clock` (simulated time: with speeds
+    streamed by `set_wheels`, `sleep` drives the plant with them held).
     The same seed gives the same run, bit for bit, whatever `on_slice` does
     (short of halting it).
 
@@ -100,6 +101,7 @@ class SimulatedRobot:
         self.halted: str | None = None
         self.halted_at: float | None = None
         self._dither: tuple[WheelSpeeds, CountDither, CountDither] | None = None
+        self._streamed: WheelSpeeds | None = None
         self.surface = get_surface(surface)
         if not slip:
             self.surface = _rigid(self.surface)
@@ -161,6 +163,11 @@ class SimulatedRobot:
             self._slice()
         self._check_halt()
 
+    def set_wheels(self, wheels: WheelSpeeds) -> None:
+        """Stream `wheels` (rad/s): held from now, through every `sleep`, until the next call or `stop`."""
+        self._check_halt()
+        self._streamed = wheels
+
     def halt(self, reason: str) -> None:
         """Latch a halt, from any thread: the wheels stop at the next slice (<= 1 / `command_rate` s of
         driving), and every later `drive`, `hold` or `sleep` raises `HaltedError` until `rearm`.
@@ -182,6 +189,7 @@ class SimulatedRobot:
             return
         if self.halted_at is None:
             self._dither = None
+            self._streamed = None
             self.halted_at = self.plant.time  # the wheels commanded to zero; the plant then comes to rest
             self.plant.stop()
         raise HaltedError(f"halted: {self.halted}")
@@ -195,8 +203,9 @@ class SimulatedRobot:
         self.stop()
 
     def stop(self) -> None:
-        """Stop the wheels and wait until the robot is at rest."""
+        """Stop the wheels (ending a stream) and wait until the robot is at rest."""
         self._dither = None
+        self._streamed = None
         if not self.plant.at_rest:
             self.plant.stop()
             self.plant.wait(self._dwell)
@@ -237,8 +246,12 @@ class SimulatedRobot:
         return self.plant.effective_params(self.plant.surface_at(pose.x, pose.y))
 
     def sleep(self, duration: float) -> None:
-        """Let `duration` s of simulated time pass, the robot standing still (a rest window)."""
+        """Let `duration` s of simulated time pass: driving the streamed speeds (`set_wheels`), or
+        the robot standing still (a rest window)."""
         self._check_halt()
+        if self._streamed is not None:
+            self.hold(DriveCommand(self._streamed, duration))
+            return
         self.plant.wait(duration)
         self._slice()
 

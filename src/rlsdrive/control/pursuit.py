@@ -1,0 +1,281 @@
+"""Regulated pure pursuit (Macenski et al., Nav2), for continuous path tracking.
+
+Every control tick, from the robot's pose (x, y, theta) and the path's
+polyline:
+
+1. Progress: the closest point of the path to the robot, searched forward
+   from the last one (at most `max_robot_pose_search_dist` along the path),
+   so a path that crosses itself is followed in order.
+2. Lookahead distance L: `lookahead_dist`, or, with
+   `use_velocity_scaled_lookahead_dist`, |v| `lookahead_time` clamped to
+   [`min_lookahead_dist`, `max_lookahead_dist`] (v: the last command).
+3. The carrot: the first point of the path ahead of the progress point at
+   distance L from the robot (the circle-polyline intersection,
+   `use_interpolation`), or the path's end. In the robot's frame (x_c, y_c)::
+
+       kappa = 2 y_c / (x_c^2 + y_c^2)                               (P.1)
+
+4. Rotate to heading: if the carrot is more than `rotate_to_heading_min_angle`
+   off the heading (at the start, and at corners sharper than that), turn on
+   the spot towards it at `rotate_to_heading_angular_vel`, its change limited
+   by `max_angular_accel`.
+5. Otherwise the linear speed is `desired_linear_vel`, regulated:
+   - by curvature (`use_regulated_linear_velocity_scaling`): on a turning
+     radius R = 1 / |kappa| below `regulated_linear_scaling_min_radius`,
+     v = v_d R / R_min, but not below `regulated_linear_scaling_min_speed`; (P.2)
+   - on the approach: within `approach_velocity_scaling_dist` of the path's
+     end, v scaled by the remaining distance over that distance, but not
+     below `min_approach_linear_velocity`;                            (P.3)
+   and w = v kappa.                                                   (P.4)
+6. Done when the robot is within `goal_tolerance` of the path's end, the
+   progress point on the path's last `approach_velocity_scaling_dist`.
+
+Nav2's collision and costmap heuristics have no place here (no map); the
+names and defaults of the rest are Nav2's (Jazzy configuration guide), and
+`goal_tolerance` is its simple goal checker's `xy_goal_tolerance` made
+tighter, since these runs are measured in centimetres.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass, fields
+from typing import Any
+
+from rlsdrive import checks
+from rlsdrive.datatypes import BodyVelocity, Point, Pose
+from rlsdrive.paths import Path, closest_on_segment
+
+__all__ = ["PursuitSettings", "RegulatedPurePursuit"]
+
+
+@dataclass(frozen=True, slots=True)
+class PursuitSettings:
+    """Regulated pure pursuit's parameters, named and defaulted as Nav2 names them.
+
+    Attributes
+    ----------
+    desired_linear_vel : float
+        The linear speed wanted on a straight, in m/s.
+    lookahead_dist : float
+        L when the lookahead is not scaled by speed, in m.
+    min_lookahead_dist, max_lookahead_dist : float
+        L's bounds when it is, in m.
+    lookahead_time : float
+        L = |v| lookahead_time when scaled by speed, in s.
+    use_velocity_scaled_lookahead_dist : bool
+        Scale L with the speed.
+    min_approach_linear_velocity : float
+        The approach's lowest speed, in m/s.
+    approach_velocity_scaling_dist : float
+        Remaining path length below which the robot slows for the goal, in m.
+    use_regulated_linear_velocity_scaling : bool
+        Slow down on tight curvature.
+    regulated_linear_scaling_min_radius : float
+        Turning radius below which the speed is scaled down, in m.
+    regulated_linear_scaling_min_speed : float
+        The curvature regulation's lowest speed, in m/s.
+    use_rotate_to_heading : bool
+        Turn on the spot when the carrot is far off the heading.
+    rotate_to_heading_min_angle : float
+        How far off, in rad.
+    rotate_to_heading_angular_vel : float
+        The turn's rate, in rad/s.
+    max_angular_accel : float
+        The turn's acceleration limit, in rad/s^2.
+    max_robot_pose_search_dist : float
+        How far along the path the progress point is searched, in m (Nav2
+        derives it from its local costmap; here 1.5 m, shorter than any loop
+        of the built-in paths, so a path crossing itself is followed in order).
+    goal_tolerance : float
+        Distance to the path's end at which the tracking is done, in m.
+    """
+
+    desired_linear_vel: float = 0.5
+    lookahead_dist: float = 0.6
+    min_lookahead_dist: float = 0.3
+    max_lookahead_dist: float = 0.9
+    lookahead_time: float = 1.5
+    use_velocity_scaled_lookahead_dist: bool = False
+    min_approach_linear_velocity: float = 0.05
+    approach_velocity_scaling_dist: float = 0.6
+    use_regulated_linear_velocity_scaling: bool = True
+    regulated_linear_scaling_min_radius: float = 0.9
+    regulated_linear_scaling_min_speed: float = 0.25
+    use_rotate_to_heading: bool = True
+    rotate_to_heading_min_angle: float = 0.785
+    rotate_to_heading_angular_vel: float = 1.8
+    max_angular_accel: float = 3.2
+    max_robot_pose_search_dist: float = 1.5
+    goal_tolerance: float = 0.03
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if not isinstance(value, bool):
+                checks.positive("PursuitSettings", f.name, value)
+        if self.rotate_to_heading_min_angle >= math.pi:
+            raise ValueError(
+                "PursuitSettings.rotate_to_heading_min_angle must be < pi rad, "
+                f"got {self.rotate_to_heading_min_angle}"
+            )
+        if self.min_lookahead_dist > self.max_lookahead_dist:
+            raise ValueError(
+                f"PursuitSettings.min_lookahead_dist ({self.min_lookahead_dist} m) must not exceed "
+                f"max_lookahead_dist ({self.max_lookahead_dist} m)"
+            )
+
+    def to_dict(self) -> dict[str, float | bool]:
+        """Plain JSON-ready dict (a record's header keeps it)."""
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> PursuitSettings:
+        """Inverse of `to_dict` (records written before a field existed get its default)."""
+        return cls(**data)
+
+
+class RegulatedPurePursuit:
+    """Follows a path's polyline: `command(pose, dt)` each control tick, None once at the goal.
+
+    Parameters
+    ----------
+    path : Path
+        The path; its waypoints are the polyline's vertices.
+    settings : PursuitSettings
+        The controller's parameters.
+    """
+
+    def __init__(self, path: Path, settings: PursuitSettings | None = None) -> None:
+        self.path = path
+        self.settings = settings or PursuitSettings()
+        points = path.waypoints
+        self._points = points
+        # Cumulative length at each vertex.
+        self._along = [0.0]
+        for a, b in itertools.pairwise(points):
+            self._along.append(self._along[-1] + a.distance_to(b))
+        self._progress = 0.0  # path length to the progress point, in m
+        self._last = BodyVelocity(0.0, 0.0)
+        self.rotating = False
+        self.finished = False
+
+    @property
+    def vertices(self) -> tuple[float, ...]:
+        """Path length from the start to each waypoint, in m."""
+        return tuple(self._along)
+
+    @property
+    def progress(self) -> float:
+        """Path length up to the closest point found so far, in m."""
+        return self._progress
+
+    @property
+    def remaining(self) -> float:
+        """Path length from the progress point to the end, in m."""
+        return self._along[-1] - self._progress
+
+    def command(self, pose: Pose, dt: float) -> BodyVelocity | None:
+        """The body velocity to hold for the next `dt` s; None once the goal is reached."""
+        s = self.settings
+        if self.finished:
+            return None
+        end = self._points[-1]
+        self._advance(pose.point)
+        if (
+            self.remaining <= s.approach_velocity_scaling_dist
+            and pose.point.distance_to(end) <= s.goal_tolerance
+        ):
+            self.finished = True
+            self._last = BodyVelocity(0.0, 0.0)
+            return None
+        lookahead = s.lookahead_dist
+        if s.use_velocity_scaled_lookahead_dist:
+            lookahead = min(
+                max(abs(self._last.linear) * s.lookahead_time, s.min_lookahead_dist), s.max_lookahead_dist
+            )
+        carrot = self._carrot(pose.point, lookahead)
+        # The carrot in the robot's frame.
+        dx, dy = carrot.x - pose.x, carrot.y - pose.y
+        cos_t, sin_t = math.cos(pose.theta), math.sin(pose.theta)
+        x_c, y_c = cos_t * dx + sin_t * dy, -sin_t * dx + cos_t * dy
+        distance_sq = x_c * x_c + y_c * y_c
+        if distance_sq == 0.0:
+            self._last = BodyVelocity(0.0, 0.0)
+            return self._last
+        bearing = math.atan2(y_c, x_c)
+        if s.use_rotate_to_heading and abs(bearing) > s.rotate_to_heading_min_angle:
+            self.rotating = True
+            self._last = BodyVelocity(0.0, self._rotate(bearing, dt))
+            return self._last
+        self.rotating = False
+        curvature = 2.0 * y_c / distance_sq  # (P.1)
+        speed = s.desired_linear_vel
+        if s.use_regulated_linear_velocity_scaling and curvature != 0.0:
+            radius = 1.0 / abs(curvature)
+            if radius < s.regulated_linear_scaling_min_radius:  # (P.2)
+                speed = max(
+                    speed * radius / s.regulated_linear_scaling_min_radius,
+                    s.regulated_linear_scaling_min_speed,
+                )
+        left = self.remaining
+        if left < s.approach_velocity_scaling_dist:  # (P.3)
+            speed = max(speed * left / s.approach_velocity_scaling_dist, s.min_approach_linear_velocity)
+            speed = min(speed, s.desired_linear_vel)
+        self._last = BodyVelocity(speed, speed * curvature)  # (P.4)
+        return self._last
+
+    def _rotate(self, bearing: float, dt: float) -> float:
+        """The turn-on-the-spot rate towards `bearing`, its change limited by max_angular_accel."""
+        s = self.settings
+        wanted = math.copysign(s.rotate_to_heading_angular_vel, bearing)
+        step = s.max_angular_accel * dt
+        previous = self._last.angular
+        return max(previous - step, min(previous + step, wanted))
+
+    def _advance(self, point: Point) -> None:
+        """Move the progress point to the closest point within the search distance ahead."""
+        limit = self._progress + self.settings.max_robot_pose_search_dist
+        best_distance, best_along = math.inf, self._progress
+        for i in range(len(self._points) - 1):
+            start, stop = self._along[i], self._along[i + 1]
+            if stop < self._progress:
+                continue
+            if start > limit:
+                break
+            distance, share = closest_on_segment(point, self._points[i], self._points[i + 1])
+            along = max(start + share * (stop - start), self._progress)
+            if along > limit:
+                continue
+            if distance < best_distance - 1e-12:
+                best_distance, best_along = distance, along
+        self._progress = best_along
+
+    def _carrot(self, point: Point, lookahead: float) -> Point:
+        """The first point ahead of the progress point at `lookahead` from `point`, or the path's end."""
+        for i in range(len(self._points) - 1):
+            if self._along[i + 1] < self._progress:
+                continue
+            a, b = self._points[i], self._points[i + 1]
+            if self._along[i] < self._progress:
+                share = (self._progress - self._along[i]) / (self._along[i + 1] - self._along[i])
+                a = Point(a.x + share * (b.x - a.x), a.y + share * (b.y - a.y))
+            if b.distance_to(point) >= lookahead:
+                return _circle_exit(point, lookahead, a, b)
+        return self._points[-1]
+
+
+def _circle_exit(centre: Point, radius: float, a: Point, b: Point) -> Point:
+    """Where the segment a-b (b outside the circle) leaves the circle around `centre`; b's side."""
+    ex, ey = b.x - a.x, b.y - a.y
+    fx, fy = a.x - centre.x, a.y - centre.y
+    qa = ex * ex + ey * ey
+    if qa == 0.0:
+        return b
+    qb = 2.0 * (fx * ex + fy * ey)
+    qc = fx * fx + fy * fy - radius * radius
+    disc = max(0.0, qb * qb - 4.0 * qa * qc)
+    t = (-qb + math.sqrt(disc)) / (2.0 * qa)
+    t = max(0.0, min(1.0, t))
+    return Point(a.x + t * ex, a.y + t * ey)
