@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from rlsdrive.datatypes import X80PRO, DriveCommand, KinematicParams, Pose, RobotGeometry
+from rlsdrive.datatypes import X80PRO, DriveCommand, KinematicParams, Pose, RobotGeometry, WheelSpeeds
 from rlsdrive.kinematics import body_velocity, integrate_pose
 
 
@@ -28,6 +28,7 @@ class KinematicRobot:
     time: float = 0.0
     commands: list[DriveCommand] = field(default_factory=list)
     stops: int = 0
+    streamed: WheelSpeeds | None = None
 
     def __post_init__(self) -> None:
         self._rng = np.random.default_rng(self.seed)
@@ -40,6 +41,11 @@ class KinematicRobot:
 
     def stop(self) -> None:
         self.stops += 1
+        self.streamed = None
+
+    # ports.VelocityDrive: speeds held while the clock sleeps.
+    def set_wheels(self, wheels: WheelSpeeds) -> None:
+        self.streamed = wheels
 
     # ports.SteeredDrive: the same motion, without a stop between slices.
     def hold(self, command: DriveCommand) -> None:
@@ -63,7 +69,10 @@ class KinematicRobot:
         return self.time
 
     def sleep(self, duration: float) -> None:
-        self.time += duration
+        if self.streamed is not None:
+            self.drive(DriveCommand(self.streamed, duration))
+        else:
+            self.time += duration
 
 
 class FrozenEstimator:

@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Iterator
 from contextlib import contextmanager
+
+import pytest
 
 from rlsdrive import evaluate, run_experiment
 from rlsdrive.datatypes import Point
@@ -53,3 +56,21 @@ def test_the_filter_and_steered_legs_run_through_the_real_drivers() -> None:
         final = bench.pose()
     assert record.end == "completed" and [w.index for w in record.waypoints] == [0, 1, 2]
     assert math.hypot(final.x - 0.5, final.y - 0.5) < 0.03  # the true pose, within a few cm
+
+
+def test_continuous_tracking_runs_through_the_real_drivers() -> None:
+    """pursuit-rls-robust streams wheel speeds to the UDP driver at 20 Hz (its re-send thread keeps
+    them alive) from the filter on the encoders and serial sensors, in real time, to the path's end."""
+    config = ExperimentConfig(localization="ekf")
+    with FakeBench("cement", 0) as bench:
+        with _drivers(bench) as (base, sensor):
+            record = run_experiment("pursuit-rls-robust", base, sensor, PATH, config=config)
+        final = bench.pose()
+    assert record.end == "completed" and [w.index for w in record.waypoints] == [0, 1, 2]
+    ticks = [t for s in record.segments for t in s.track]
+    assert len(ticks) > 20 and all(s.kind == "tracking" for s in record.segments)
+    gaps = [b.time - a.time for a, b in itertools.pairwise(ticks)]
+    assert sorted(gaps)[len(gaps) // 2] == pytest.approx(
+        0.05, abs=0.01
+    )  # the control rate, on the wall clock
+    assert math.hypot(final.x - 0.5, final.y - 0.5) < 0.05  # the true pose at the goal

@@ -15,7 +15,7 @@ from rlsdrive.datatypes import DriveCommand, WheelSpeeds
 from rlsdrive.fakes.x80 import FakeX80
 from rlsdrive.hw import x80_protocol as x80
 from rlsdrive.hw.x80 import HaltedError, LinkLostError, X80DriveBase, X80Settings
-from rlsdrive.ports import DriveBase, SteeredDrive
+from rlsdrive.ports import DriveBase, SteeredDrive, VelocityDrive
 
 COUNT = 2 * math.pi / 756  # rad/s per count/s
 
@@ -178,3 +178,56 @@ def test_hold_keeps_the_wheels_turning_between_slices_and_come_to_rest_stops_the
         base.come_to_rest()
         time.sleep(0.05)
         assert [v for _, v in _velocities(fake, start)[-3:]] == [(0, 0)] * 3
+
+
+def test_streamed_speeds_are_resent_until_the_next_call_and_stop_ends_them() -> None:
+    """`set_wheels` returns at once; a thread re-sends the speeds at the command rate (dithered) while
+    the caller does something else, the next call changes them, `stop` ends the stream with stops only."""
+    with FakeX80() as fake, _base(fake) as base:
+        assert isinstance(base, VelocityDrive)
+        start = time.monotonic()
+        base.set_wheels(WheelSpeeds(150.5 * COUNT, 100.0 * COUNT))
+        assert time.monotonic() - start < 0.05  # it returned: the caller keeps the time
+        time.sleep(0.5)
+        first = [v for t, v in _velocities(fake, start) if v != (0, 0)]
+        assert 7 <= len(first) <= 13  # 20 Hz for 0.5 s, and the first send at once
+        assert {left for left, _ in first} == {100}
+        assert statistics.mean(right for _, right in first) == pytest.approx(-150.5, abs=0.2)
+        changed = time.monotonic()
+        base.set_wheels(WheelSpeeds(80.0 * COUNT, 80.0 * COUNT))
+        time.sleep(0.3)
+        assert {v for _, v in _velocities(fake, changed)} == {(80, -80)}
+        stopped = time.monotonic()
+        base.stop()
+        time.sleep(0.3)  # several beats of the stream's thread
+        assert {v for _, v in _velocities(fake, stopped)} == {(0, 0)}
+        assert fake.positions[0] > 0
+
+
+def test_a_halt_ends_the_stream_and_latches() -> None:
+    with FakeX80() as fake, _base(fake) as base:
+        base.set_wheels(WheelSpeeds(5.0, 5.0))
+        time.sleep(0.2)
+        halted = time.monotonic()
+        base.halt("operator")
+        time.sleep(0.3)
+        assert {v for _, v in _velocities(fake, halted)} == {(0, 0)}
+        with pytest.raises(HaltedError, match="operator"):
+            base.set_wheels(WheelSpeeds(1.0, 1.0))
+        time.sleep(0.1)
+        assert {v for _, v in _velocities(fake, halted)} == {(0, 0)}
+
+
+def test_a_silent_robot_stops_the_stream_and_the_next_call_says_so() -> None:
+    """The control loop may be busy elsewhere: the stream's own thread watches the link."""
+    with FakeX80() as fake, _base(fake) as base:
+        base.set_wheels(WheelSpeeds(5.0, 5.0))
+        time.sleep(0.1)
+        fake.silent = True
+        silenced = time.monotonic()
+        time.sleep(0.8)  # link_timeout 0.3 s
+        sent = _velocities(fake, silenced)
+        assert [v for _, v in sent[-3:]] == [(0, 0)] * 3
+        assert all(v == (0, 0) for t, v in sent if t > silenced + 0.45)
+        with pytest.raises(LinkLostError, match="no datagram"):
+            base.set_wheels(WheelSpeeds(5.0, 5.0))

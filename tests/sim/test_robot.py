@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from rlsdrive.datatypes import DriveCommand, Pose, WheelSpeeds
-from rlsdrive.ports import DriveBase, HaltedError, PoseSensor, TruthSource
+from rlsdrive.ports import DriveBase, HaltedError, PoseSensor, TruthSource, VelocityDrive
 from rlsdrive.run.simulate import simulate
 from rlsdrive.sim import SimulatedRobot, surface_names
 from rlsdrive.sim.models import SENSORS, get_surface
@@ -280,3 +280,35 @@ def test_a_halt_while_standing_still_is_immediate() -> None:
         moving.hold(DriveCommand(WheelSpeeds(6.0, 6.0), 0.5))
     assert moving.halted_at == pytest.approx(0.5, abs=1e-9)  # zeroed where the hold had left it
     assert moving.plant.at_rest
+
+
+def test_streamed_speeds_drive_the_plant_while_the_clock_sleeps_as_hold_does() -> None:
+    """`set_wheels` then `sleep` is `hold` of the same speeds, bit for bit (the same dithered slices),
+    tick after tick; after `stop` the clock's sleeps leave the robot standing."""
+    streamed, held = SimulatedRobot("cement", 3), SimulatedRobot("cement", 3)
+    assert isinstance(streamed, VelocityDrive)
+    for right, left in ((5.0, 4.0), (5.0, 4.0), (3.3, 6.1)):
+        streamed.set_wheels(WheelSpeeds(right, left))
+        streamed.sleep(0.05)
+        held.hold(DriveCommand(WheelSpeeds(right, left), 0.05))
+    assert streamed.true_pose() == held.true_pose() and streamed.true_pose().x > 0.0
+    streamed.stop()
+    at_rest = streamed.true_pose()
+    streamed.sleep(1.0)
+    assert streamed.true_pose() == at_rest
+
+
+def test_a_halt_stops_a_stream_and_latches() -> None:
+    robot = SimulatedRobot("cement", 0)
+    robot.set_wheels(WheelSpeeds(6.0, 6.0))
+    robot.sleep(0.5)
+    robot.halt("operator")
+    with pytest.raises(HaltedError, match="operator"):
+        robot.sleep(0.05)
+    assert robot.plant.at_rest
+    with pytest.raises(HaltedError):
+        robot.set_wheels(WheelSpeeds(1.0, 1.0))
+    robot.rearm()
+    stopped = robot.true_pose()
+    robot.sleep(0.5)  # the stream ended with the halt: re-arming does not restart it
+    assert robot.true_pose() == stopped

@@ -244,10 +244,13 @@ class RegulatedPurePursuit:
                 continue
             if start > limit:
                 break
-            distance, share = closest_on_segment(point, self._points[i], self._points[i + 1])
+            a, b = self._points[i], self._points[i + 1]
+            distance, share = closest_on_segment(point, a, b)
             along = max(start + share * (stop - start), self._progress)
-            if along > limit:
-                continue
+            if along > limit:  # beyond the search window: the window's end is as far as it goes
+                along = limit
+                cut = (limit - start) / (stop - start)
+                distance = point.distance_to(Point(a.x + cut * (b.x - a.x), a.y + cut * (b.y - a.y)))
             if distance < best_distance - 1e-12:
                 best_distance, best_along = distance, along
         self._progress = best_along
