@@ -116,7 +116,9 @@ def test_a_drive_base_that_cannot_stream_is_refused_before_it_moves() -> None:
             pass
 
     robot = KinematicRobot()
-    with pytest.raises(ValueError, match=r"pursuit tracks the path continuously.*VelocityDrive\); OnlyLegs has none"):
+    with pytest.raises(
+        ValueError, match=r"pursuit tracks the path continuously.*VelocityDrive\); OnlyLegs has none"
+    ):
         run_experiment("pursuit", OnlyLegs(), robot, clock=robot)  # type: ignore[arg-type]
 
 

@@ -25,8 +25,8 @@ from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
 from rlsdrive.run.record import RunRecord
 from rlsdrive.run.runner import SegmentTooLongError, SensorError
-from rlsdrive.run.tracking import TrackingTimeoutError
 from rlsdrive.run.simulate import simulate
+from rlsdrive.run.tracking import TrackingTimeoutError
 from rlsdrive.sim.models import SENSORS, Floor, SensorModel
 
 __all__ = ["RunFailure", "RunSpec", "default_jobs", "parallel_map", "run_batch", "run_one"]
