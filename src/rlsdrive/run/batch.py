@@ -50,7 +50,7 @@ class RunSpec:
 
 @dataclass(frozen=True, slots=True)
 class RunFailure:
-    """A run that had to be abandoned: its estimates diverged, its pose sensor failed, or its tracker stalled."""
+    """A run that had to be abandoned: its estimates diverged, its sensor failed, or its tracker stalled."""
 
     method: Method
     seed: int
