@@ -288,8 +288,8 @@ def figure_eight_path(
 
     The lemniscate of Gerono x = c_x + a sin t, y = c_y + a sin t cos t
     (a = `size`, in m), t from 0 to 2 pi, sampled at `points` + 1 evenly
-    spaced t: 2a wide, a tall, about 6.1 a long (9.1 m); curvature up to
-    2 / a at the lobes' tips. It starts at the crossing heading 45 degrees,
+    spaced t: 2a wide, a tall, about 6.1 a long (9.1 m); its turning radius
+    falls to 0.21 a (0.31 m) at the lobes' tips. It starts at the crossing heading 45 degrees,
     runs the right lobe counter-clockwise and the left one clockwise, and
     ends where it began.
     """

@@ -13,11 +13,13 @@ body velocity from the raw position and compass readings at its ends, its
 speed along the arc (`SpeedMeasure.ARC`). Everything is referred to the
 positions' age (`EkfSettings.position_latency`): the encoders' and the
 compass's window are shifted back by it, so wheels, heading and position
-describe the same stretch of motion. A
-window whose positions did not change (a dropout: stale readings) or jumped
-farther than the robot can drive is skipped. The window is recorded as a
-segment of kind ``tracking`` holding its ticks' poses (for the cross-track
-error). A waypoint is recorded when the tracker's progress passes it; the
+describe the same stretch of motion. A window is skipped where the model
+cannot read it: a position at either end stale (unchanged for `STALE_AFTER`
+s: a dropout keeps the last one readable), positions that jumped farther
+than the robot can drive, or wheel speeds changing by more than
+`STEADY_CHANGE` of the largest (a transient: the model has no dynamics).
+The window is recorded as a segment of kind ``tracking`` holding its ticks'
+poses (for the cross-track error). A waypoint is recorded when the tracker's progress passes it; the
 last one once the robot has come to rest at the goal.
 """
 
@@ -51,6 +53,7 @@ from rlsdrive.run.record import RunRecord, SegmentRecord, TrackSample, WaypointR
 __all__ = [
     "PROGRESS_RADIUS",
     "PROGRESS_TIME",
+    "STALE_AFTER",
     "STEADY_CHANGE",
     "TrackingLoop",
     "TrackingTimeoutError",
@@ -66,6 +69,10 @@ PROGRESS_RADIUS = 0.5
 
 PROGRESS_TIME = 10.0
 """s: ... within this long, or the run is abandoned as stalled (`movement_time_allowance`)."""
+
+STALE_AFTER = 0.2
+"""s: a position reading unchanged for longer than this is stale (a dropout keeps the last one
+readable); a window with a stale end does not update the estimator (Marvelmind sends 16 a second)."""
 
 _STALL = 30.0
 """s: the time allowance of a tracking run beyond ten times its path's length at the desired speed."""
@@ -102,6 +109,7 @@ class _Window:
     t_start: float
     before: Pose
     true_before: Pose | None
+    fresh: bool = True
     ticks: list[TrackSample] = field(default_factory=list)
     right: float = 0.0
     left: float = 0.0
@@ -139,6 +147,7 @@ class TrackingLoop:
     _last_good: KinematicParams = field(default_factory=KinematicParams.nominal)
     _odometry: list[EncoderReading] = field(default_factory=list)
     _readings: list[tuple[float, Pose]] = field(default_factory=list)
+    _changed_at: float = 0.0
 
     def run(self, tracker: RegulatedPurePursuit, recorder: _Recorder) -> RunRecord:
         """Track the path to its end; the record (the drive base stopped on any error)."""
@@ -224,10 +233,17 @@ class TrackingLoop:
         """Log the encoders and the raw reading at this tick (the windows' shifted ends)."""
         if self.encoders is not None:
             self._odometry.append(self.encoders.read_encoders())
-        self._readings.append((self.clock.now(), self.read()))
+        now, reading = self.clock.now(), self.read()
+        if not self._readings or (reading.x, reading.y) != (self._readings[-1][1].x, self._readings[-1][1].y):
+            self._changed_at = now
+        self._readings.append((now, reading))
+
+    def _fresh(self) -> bool:
+        """Whether the position reading changed lately (not a dropout's stale last position)."""
+        return self.clock.now() - self._changed_at <= STALE_AFTER
 
     def _open_window(self) -> _Window:
-        return _Window(self.clock.now(), self._reading(), self._true())
+        return _Window(self.clock.now(), self._reading(), self._true(), self._fresh())
 
     def _reading(self) -> Pose:
         """The newest position with the compass's heading of one position age ago (from the log)."""
@@ -289,7 +305,7 @@ class TrackingLoop:
     def _skip(self, window: _Window, after: Pose, duration: float) -> str:
         """Why the window cannot update the estimator ('' if it can)."""
         before = window.before
-        if before.x == after.x and before.y == after.y:
+        if not (window.fresh and self._fresh()):
             return "skipped: no fresh position"
         lag = self.config.ekf.position_latency
         first, last = window.first, window.last
