@@ -21,6 +21,7 @@ __all__ = [
     "arc_displacement",
     "body_velocity",
     "integrate_pose",
+    "inverse",
     "rim_speeds",
     "saturate",
     "wheel_speeds",
@@ -101,20 +102,49 @@ def wheel_speeds(
         If D = alpha*psi + beta*gamma is zero relative to its terms.
     """
     p = params or KinematicParams.nominal()
-    determinant = p.alpha * p.psi + p.beta * p.gamma
-    scale = abs(p.alpha * p.psi) + abs(p.beta * p.gamma)
+    right, left = inverse(
+        velocity.linear,
+        velocity.angular,
+        p.alpha,
+        p.beta,
+        p.gamma,
+        p.psi,
+        geometry.wheel_radius_right,
+        geometry.wheel_radius_left,
+        geometry.wheelbase,
+    )
+    return WheelSpeeds(right, left)
+
+
+def inverse(
+    v: float,
+    w: float,
+    alpha: float,
+    beta: float,
+    gamma: float,
+    psi: float,
+    r_right: float,
+    r_left: float,
+    b: float,
+) -> tuple[float, float]:
+    """`wheel_speeds` in plain floats: (phi_R, phi_L) in rad/s for V (m/s) and thetadot (rad/s).
+
+    The one place eq. 3.27-3.28 are written (the fast estimator step calls it
+    without building records). Raises `SingularKinematicsError` as `wheel_speeds` does.
+    """
+    determinant = alpha * psi + beta * gamma
+    scale = abs(alpha * psi) + abs(beta * gamma)
     if scale == 0.0 or abs(determinant) <= SINGULAR_TOLERANCE * scale:
         raise SingularKinematicsError(
             "inverse kinematics is singular: alpha*psi + beta*gamma = "
-            f"{determinant:.3g} for (alpha, beta, gamma, psi) = {p.as_tuple()}"
+            f"{determinant:.3g} for (alpha, beta, gamma, psi) = {(alpha, beta, gamma, psi)}"
         )
-    b = geometry.wheelbase
-    v, w = velocity.linear, velocity.angular
     # phi_R = (2 V psi + beta b thetadot) / (r D)  (eq. 3.27)
-    right = (2.0 * v * p.psi + p.beta * b * w) / (geometry.wheel_radius_right * determinant)
     # phi_L = (2 V gamma - alpha b thetadot) / (r D)  (eq. 3.28)
-    left = (2.0 * v * p.gamma - p.alpha * b * w) / (geometry.wheel_radius_left * determinant)
-    return WheelSpeeds(right, left)
+    return (
+        (2.0 * v * psi + beta * b * w) / (r_right * determinant),
+        (2.0 * v * gamma - alpha * b * w) / (r_left * determinant),
+    )
 
 
 def saturate(wheels: WheelSpeeds, max_wheel_speed: float) -> WheelSpeeds:

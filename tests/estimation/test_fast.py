@@ -1,0 +1,65 @@
+"""The closed-form 2x2 step against the general RLS and the inverse kinematics it replaces."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from rlsdrive.datatypes import X80PRO, BodyVelocity, KinematicParams, MotionSample, WheelSpeeds
+from rlsdrive.estimation.fast import FastKinematicStep, Rls2
+from rlsdrive.estimation.kinematic_rls import KinematicRLS
+from rlsdrive.estimation.rls import RecursiveLeastSquares
+from rlsdrive.kinematics import SingularKinematicsError, wheel_speeds
+
+
+@settings(max_examples=50)
+@given(st.floats(0.5, 1.0), st.floats(1e-4, 10.0), st.integers(0, 2**32 - 1))
+def test_rls2_equals_the_general_rls(lam: float, delta: float, seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    general = RecursiveLeastSquares([1.0, -1.0], lam, delta)
+    fast = Rls2(1.0, -1.0, lam, delta)
+    for _ in range(300):
+        u = rng.normal(0.0, 0.3, 2)
+        y = float(u @ [1.05, -0.93] + rng.normal(0.0, 0.01))
+        general.update(u, y)
+        fast.update(float(u[0]), float(u[1]), y)
+    scale = max(1.0, float(np.abs(general.P).max()))
+    assert (fast.w0, fast.w1) == pytest.approx(tuple(general.w), abs=1e-12)
+    assert (fast.p00, fast.p01, fast.p11) == pytest.approx(
+        (general.P[0, 0], general.P[0, 1], general.P[1, 1]), abs=1e-12 * scale
+    )
+
+
+def test_the_step_equals_the_seeds_estimator_and_the_inverse_kinematics() -> None:
+    rng = np.random.default_rng(7)
+    seed_rls = KinematicRLS(X80PRO, 0.99, 0.01)
+    fast = FastKinematicStep(X80PRO, 0.99, 0.01)
+    truth = KinematicParams(1.03, 0.98, 0.95, 0.97)
+    for _ in range(500):
+        wheels = WheelSpeeds(*rng.uniform(-8.0, 8.0, 2))
+        right, left = X80PRO.wheel_radius_right * wheels.right, X80PRO.wheel_radius_left * wheels.left
+        measured = BodyVelocity(
+            0.5 * (truth.alpha * right + truth.beta * left) + rng.normal(0.0, 0.005),
+            (truth.gamma * right - truth.psi * left) / X80PRO.wheelbase + rng.normal(0.0, 0.02),
+        )
+        wanted = BodyVelocity(*rng.uniform(-0.5, 0.5, 2))
+        expected = wheel_speeds(wanted, X80PRO, seed_rls.update(MotionSample(wheels, 1.0, measured)))
+        got = fast.step(wheels, measured, wanted)
+        assert (got.right, got.left) == pytest.approx((expected.right, expected.left), abs=1e-12)
+    assert fast.params.as_tuple() == pytest.approx(seed_rls.params.as_tuple(), abs=1e-12)
+    assert fast.params.as_tuple() == pytest.approx(truth.as_tuple(), abs=0.01)  # and it found the truth
+
+
+def test_a_singular_estimate_is_refused_as_the_inverse_kinematics_refuses_it() -> None:
+    fast = FastKinematicStep(X80PRO, initial=KinematicParams(1.0, 1.0, 1.0, -1.0))
+    with pytest.raises(SingularKinematicsError):
+        fast.step(WheelSpeeds(0.0, 0.0), BodyVelocity(0.0, 0.0), BodyVelocity(0.3, 0.0))
+
+
+def test_bad_settings_are_refused() -> None:
+    with pytest.raises(ValueError, match="lam"):
+        Rls2(1.0, 1.0, 1.5, 0.01)
+    with pytest.raises(ValueError, match="delta"):
+        Rls2(1.0, 1.0, 0.99, 0.0)
