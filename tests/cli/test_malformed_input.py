@@ -155,6 +155,23 @@ CASES: dict[str, list[list[str]]] = {
         ["--lam", "0"],
         ["--localization", "raw,ekf"],
     ],
+    "sweep": [
+        [],
+        ["--grid", "lam=0.9"],
+        *[
+            ["--grid", g, "--out", "{t}/s"]
+            for g in ("lam=3", "speed=1", "lam", "lam=", "method=umbmark", "floor=mud")
+        ],
+        ["--grid", "lam=0.9,0.9", "--out", "{t}/s"],
+        ["--grid", "lam=0.9", "--grid", "lam=0.95", "--out", "{t}/s"],
+        ["--grid", "noise-scale=0", "--out", "{t}/s"],
+        ["--grid", "lam=0.9", "--heatmap", "lam,delta", "--out", "{t}/s"],
+        ["--grid", "lam=0.9", "--heatmap", "lam,lam", "--out", "{t}/s"],
+        ["--grid", "lam=0.9", "--metric", "speed", "--out", "{t}/s"],
+        ["--grid", "lam=0.9", "--runs", "0", "--out", "{t}/s"],
+        ["--grid", "lam=0.9", "--path", "nowhere", "--out", "{t}/s"],
+        ["--grid", "lam=0.9", "--out", "{t}/a-file"],
+    ],
     "convert": [
         *[[f"{{m}}/{name}", "--mcap", "{t}/run.mcap"] for name in BAD_RECORDS],
         ["{t}/absent.jsonl", "--mcap", "{t}/run.mcap"],

@@ -48,6 +48,7 @@ from rlsdrive.report.export import (
     write_umbmark,
 )
 from rlsdrive.report.mcap import write_mcap
+from rlsdrive.report.sweep import heatmap, write_table
 from rlsdrive.ros2 import diff_drive_yaml, ros2_multipliers
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.record import RecordFormatError, RunRecord
@@ -61,6 +62,7 @@ from rlsdrive.studies.comparison import (
 from rlsdrive.studies.floor_calibration import calibrate_floor, write_calibration
 from rlsdrive.studies.paper import PaperSettings, reproduce
 from rlsdrive.studies.single_run import simulated_run
+from rlsdrive.studies.sweep import Sweep, SweepError
 from rlsdrive.studies.umbmark import check_transfer, simulate_umbmark
 
 __all__ = [
@@ -197,6 +199,41 @@ def cmd_compare(args: argparse.Namespace) -> int:
         _print(lines)
         print(f"wrote {write_localization(lines, out)} (the other files: {args.localization[0]} only)")
     return status
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    grid = dict(args.grid)
+    if len(grid) != len(args.grid):
+        raise UsageError("--grid: a knob is given twice")
+    for pair in args.heatmap:
+        missing = [str(k) for k in pair if k not in grid]
+        if missing:
+            raise UsageError(
+                f"--heatmap {','.join(map(str, pair))}: {', '.join(missing)} is not a knob of the grid"
+            )
+    path, sensors = args.path or thesis_path(), SENSOR_MODELS[args.sensors]
+    try:
+        sweep = Sweep(grid, args.out, args.runs, args.seed, path, sensors=sensors)  # every cell checked first
+        out = writable_folder(args.out, "--out")
+        pending = sweep.prepare()
+    except SweepError as error:
+        raise UsageError(str(error)) from None
+    done = len(sweep.cells) - len(pending)
+    print(
+        f"sweep: {len(sweep.cells)} cells x {sweep.runs} runs"
+        + (f"; {done} cells already written, resuming" if done else "")
+    )
+    with _bar(len(pending) * sweep.runs, "run") as progress:
+        for index in pending:
+            sweep.run_cell(index, args.jobs, progress)
+    _print(console.sweep_lines(sweep))
+    files = write_table(sweep)
+    files += [
+        heatmap(sweep, args.metric, pair, out / f"heatmap-{args.metric}-{pair[0]}-{pair[1]}.png")
+        for pair in args.heatmap
+    ]
+    print(f"wrote {out}/: " + ", ".join(f.name for f in files))
+    return 0
 
 
 def _bench_comparison(

@@ -33,6 +33,7 @@ from rlsdrive.sim.models import SENSOR_MODELS
 from rlsdrive.studies.comparison import DEFAULT_RUNS
 from rlsdrive.studies.floor_calibration import CALIBRATION_RUNS
 from rlsdrive.studies.paper import PAPER_RUNS
+from rlsdrive.studies.sweep import METRIC_COLUMNS, SWEEP_RUNS, Knob
 
 __all__ = ["build_parser"]
 
@@ -239,6 +240,42 @@ def _compare_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
         "(default: each floor its own)",
     )
     _add_config_arguments(compare)
+
+
+def _sweep_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
+    sweep = commands.add_parser(
+        "sweep", help="a grid over estimator and scenario knobs, seeded runs per cell (resumable)"
+    )
+    sweep.set_defaults(handler=handlers.cmd_sweep)
+    sweep.add_argument(
+        "--grid",
+        type=types.grid_item,
+        action="append",
+        required=True,
+        help=f"knob=v1,v2,... (repeat for each knob; knobs: {', '.join(Knob)}); every combination is a cell",
+    )
+    sweep.add_argument(
+        "--runs", type=types.runs, default=SWEEP_RUNS, help=f"seeded runs per cell (default: {SWEEP_RUNS})"
+    )
+    _add_sensors(sweep)
+    _add_seed_and_path(sweep, "seed of run 0 of every cell; run k uses seed+k (default: 0)")
+    sweep.add_argument(
+        "--out", type=FilePath, required=True, help="the sweep's folder; the same command again resumes it"
+    )
+    sweep.add_argument(
+        "--heatmap",
+        type=types.knob_pair,
+        action="append",
+        default=[],
+        help="x,y: also draw the metric's cell means over these two knobs (repeatable)",
+    )
+    sweep.add_argument(
+        "--metric",
+        choices=METRIC_COLUMNS,
+        default="true_mean_position_error_m",
+        help="the heat maps' metric (default: true_mean_position_error_m)",
+    )
+    sweep.add_argument("--jobs", type=types.jobs, default=None, help="worker processes (default: all CPUs)")
 
 
 def _run_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
@@ -466,6 +503,7 @@ def build_parser() -> _Parser:
     )
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     _compare_parser(commands)
+    _sweep_parser(commands)
     _run_parser(commands)
     _bench_parser(commands)
     _dashboard_parser(commands)

@@ -11,6 +11,7 @@ from rlsdrive.localization import Localization
 from rlsdrive.paths import Path, PathFileError, get_path
 from rlsdrive.run.methods import Method, method_spec
 from rlsdrive.sim.models import get_surface, uniform_surface_names
+from rlsdrive.studies.sweep import Knob, SweepError, parse_grid
 
 __all__ = [
     "DEFAULT_SENSORS",
@@ -20,7 +21,9 @@ __all__ = [
     "count",
     "decay",
     "finite_number",
+    "grid_item",
     "jobs",
+    "knob_pair",
     "methods",
     "one_surface",
     "path_spec",
@@ -166,3 +169,26 @@ def path_spec(text: str) -> Path:
         return get_path(text)
     except PathFileError as error:
         raise argparse.ArgumentTypeError(str(error)) from None
+
+
+def grid_item(text: str) -> tuple[Knob, tuple[str, ...]]:
+    """``knob=v1,v2,...``: one knob of a sweep's grid and its values (checked when the grid is built)."""
+    try:
+        ((knob, values),) = parse_grid([text]).items()
+    except SweepError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
+    return knob, values
+
+
+def knob_pair(text: str) -> tuple[Knob, Knob]:
+    """``x,y``: the two knobs of a heat map."""
+    names = [n.strip() for n in text.split(",")]
+    try:
+        x, y = (Knob(n) for n in names)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected two knobs, as lam,delta (knobs: {', '.join(Knob)}), got {text!r}"
+        ) from None
+    if x is y:
+        raise argparse.ArgumentTypeError(f"a heat map needs two different knobs, got {text!r}")
+    return x, y

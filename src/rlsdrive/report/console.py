@@ -8,6 +8,7 @@ from dataclasses import fields
 
 from rlsdrive.analysis.localization import LocalizationChoice, sensor_floor
 from rlsdrive.analysis.metrics import RunMetrics
+from rlsdrive.analysis.stats import mean_ci
 from rlsdrive.analysis.summary import Comparison
 from rlsdrive.calibration import Correction, UmbmarkRecord
 from rlsdrive.paths import Path, command_series, reference_poses
@@ -29,6 +30,7 @@ from rlsdrive.run.record import RunRecord
 from rlsdrive.sim.models import Floor, SensorModel, Surface
 from rlsdrive.studies.floor_calibration import FloorCalibration
 from rlsdrive.studies.paper import PAPER_TABLE_II, PaperResult
+from rlsdrive.studies.sweep import Sweep
 from rlsdrive.studies.umbmark import TransferCheck
 
 __all__ = [
@@ -39,6 +41,7 @@ __all__ = [
     "ros2_residual_line",
     "run_lines",
     "surfaces_lines",
+    "sweep_lines",
     "transfer_lines",
     "umbmark_result_lines",
 ]
@@ -263,3 +266,24 @@ def ros2_residual_line(multipliers: Ros2Multipliers, wanted: Sequence[float]) ->
         f"{tuple(round(v, 6) for v in multipliers.represented.as_tuple())} for "
         f"{tuple(round(v, 6) for v in wanted)}"
     )
+
+
+def sweep_lines(sweep: Sweep) -> list[str]:
+    """One line per cell: its knobs, runs completed, and the true mean position error's mean [95 % CI]."""
+    by_cell: dict[tuple[str, ...], list[float]] = {}
+    completed: dict[tuple[str, ...], int] = {}
+    knobs = [str(k) for k in sweep.grid]
+    for row in sweep.table():
+        key = tuple(f"{k}={row[k]:g}" if isinstance(row[k], float) else f"{k}={row[k]}" for k in knobs)
+        by_cell.setdefault(key, [])
+        completed[key] = completed.get(key, 0) + bool(row["completed"])
+        value = row.get("true_mean_position_error_m")
+        if isinstance(value, float):
+            by_cell[key].append(value)
+    lines = [
+        f"true mean position error (eq. 4.1) per cell, mean [95 % CI], {sweep.runs} seeds from {sweep.seed}"
+    ]
+    for key, values in by_cell.items():
+        estimate = format_estimate(mean_ci(values), 3) if values else "—"
+        lines.append(f"  {'  '.join(key)}: {estimate} m ({completed[key]}/{sweep.runs} completed)")
+    return lines

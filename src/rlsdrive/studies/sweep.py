@@ -1,0 +1,300 @@
+"""Parameter sweeps: a grid over estimator and scenario knobs, N seeds per cell, resumable.
+
+Every cell of the grid (the product of the knobs' values, in the order the
+knobs were given) runs `runs` seeded simulations (seeds ``seed .. seed +
+runs - 1``, the same in every cell: common random numbers); each finished
+cell is written at once, atomically, to ``<out>/cells/<index>.csv``. A
+sweep started again with the same grid skips the cells already written, so
+a killed sweep loses only the cell in flight; a different grid in the same
+folder is refused. At the end the cells are joined into one tidy table,
+one row per run (``sweep.csv``, and ``sweep.parquet`` through pyarrow).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import itertools
+import json
+import math
+import os
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from enum import StrEnum
+from pathlib import Path as FilePath
+from types import MappingProxyType
+from typing import Any
+
+from rlsdrive.analysis.metrics import RUN_METRICS, evaluate
+from rlsdrive.localization import Localization
+from rlsdrive.paths import Path, thesis_path
+from rlsdrive.run.batch import RunFailure, RunSpec, run_batch
+from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.run.methods import Method, method_spec
+from rlsdrive.run.simulate import sensor_noise
+from rlsdrive.sim.models import SENSORS, SensorModel, get_surface
+
+__all__ = [
+    "KNOBS",
+    "METRIC_COLUMNS",
+    "SWEEP_RUNS",
+    "Cell",
+    "Knob",
+    "KnobSpec",
+    "Sweep",
+    "SweepError",
+    "columns",
+    "parse_grid",
+]
+
+
+class SweepError(ValueError):
+    """A sweep that cannot start: a bad knob or value, or an output folder holding another sweep."""
+
+
+class Knob(StrEnum):
+    """What a sweep can vary (its value is the name given on the command line)."""
+
+    LAM = "lam"
+    DELTA = "delta"
+    MIN_UPDATE_DURATION = "min-update-duration"
+    FLOOR = "floor"
+    NOISE_SCALE = "noise-scale"
+    METHOD = "method"
+    LOCALIZATION = "localization"
+
+
+@dataclass(frozen=True, slots=True)
+class Cell:
+    """What one cell of the grid runs: its knobs' values, and the method, floor, config and sensors."""
+
+    values: tuple[tuple[Knob, str], ...]
+    method: Method = Method.RLS
+    floor: str = "carpet"
+    config: ExperimentConfig = field(default_factory=ExperimentConfig)
+    noise_scale: float = 1.0
+
+
+def _scaled(sensors: SensorModel, scale: float) -> SensorModel:
+    """The sensors with every error (jitter, smooth field, bias, deviation) scaled by `scale`."""
+    return replace(
+        sensors,
+        position_noise=sensors.position_noise * scale,
+        position_bias=sensors.position_bias * scale,
+        heading_noise=sensors.heading_noise * scale,
+        heading_bias=sensors.heading_bias * scale,
+        heading_deviation=sensors.heading_deviation * scale,
+    )
+
+
+def _method(cell: Cell, text: str) -> Cell:
+    spec = method_spec(text)
+    if spec.calibrated:
+        raise SweepError(
+            f"method {text!r} needs a UMBmark calibration first; sweep runs uncalibrated methods only"
+        )
+    return replace(cell, method=spec.method)
+
+
+def _floor(cell: Cell, text: str) -> Cell:
+    get_surface(text)  # an unknown floor is refused here, with the choices
+    return replace(cell, floor=text)
+
+
+def _noise(cell: Cell, text: str) -> Cell:
+    scale = float(text)
+    if not (scale > 0.0 and math.isfinite(scale)):  # 0 would leave the filters a noise model of zero
+        raise SweepError(f"noise-scale must be a finite number > 0, got {text!r}")
+    return replace(cell, noise_scale=scale)
+
+
+def _config_field(name: str, kind: Callable[[str], Any]) -> Callable[[Cell, str], Cell]:
+    def apply(cell: Cell, text: str) -> Cell:
+        return replace(
+            cell, config=replace(cell.config, **{name: kind(text)})
+        )  # validated by ExperimentConfig
+
+    return apply
+
+
+@dataclass(frozen=True, slots=True)
+class KnobSpec:
+    """How a knob's value (as typed) changes a cell, and whether it is a number (for the heat maps)."""
+
+    apply: Callable[[Cell, str], Cell]
+    numeric: bool
+
+
+KNOBS: Mapping[Knob, KnobSpec] = MappingProxyType(
+    {
+        Knob.LAM: KnobSpec(_config_field("lam", float), True),
+        Knob.DELTA: KnobSpec(_config_field("delta", float), True),
+        Knob.MIN_UPDATE_DURATION: KnobSpec(_config_field("min_update_duration", float), True),
+        Knob.FLOOR: KnobSpec(_floor, False),
+        Knob.NOISE_SCALE: KnobSpec(_noise, True),
+        Knob.METHOD: KnobSpec(_method, False),
+        Knob.LOCALIZATION: KnobSpec(_config_field("localization", Localization), False),
+    }
+)
+"""Every knob's row."""
+
+
+def parse_grid(items: Sequence[str]) -> dict[Knob, tuple[str, ...]]:
+    """``knob=v1,v2,...`` items as the grid (knobs in the order given); bad items raise `SweepError`."""
+    grid: dict[Knob, tuple[str, ...]] = {}
+    for item in items:
+        name, sep, values = item.partition("=")
+        try:
+            knob = Knob(name.strip())
+        except ValueError:
+            raise SweepError(f"unknown knob {name.strip()!r}; choose from {', '.join(Knob)}") from None
+        chosen = tuple(v.strip() for v in values.split(",") if v.strip())
+        if not sep or not chosen:
+            raise SweepError(f"--grid {item!r}: give the knob and its values, as {knob}=a,b,c")
+        if knob in grid:
+            raise SweepError(f"knob {knob} given twice")
+        if len(set(chosen)) != len(chosen):
+            raise SweepError(f"--grid {item!r}: a value is repeated")
+        grid[knob] = chosen
+    if not grid:
+        raise SweepError("give at least one --grid knob=values")
+    return grid
+
+
+def _cells(grid: Mapping[Knob, tuple[str, ...]], base: ExperimentConfig) -> list[Cell]:
+    """Every cell, checked: a value its knob refuses raises `SweepError` naming it, before any run."""
+    cells = []
+    for combination in itertools.product(*grid.values()):
+        values = tuple(zip(grid, combination, strict=True))
+        cell = Cell(values, config=base)
+        for knob, text in values:
+            try:
+                cell = KNOBS[knob].apply(cell, text)
+            except SweepError:
+                raise
+            except ValueError as error:
+                raise SweepError(f"{knob}={text}: {error}") from None
+        cells.append(cell)
+    return cells
+
+
+METRIC_COLUMNS = (*(f"measured_{m}" for m in RUN_METRICS), *(f"true_{m}" for m in RUN_METRICS))
+"""The tidy table's metric columns (`RUN_METRICS`, measured and true)."""
+
+SWEEP_RUNS = 10
+"""Seeded runs per cell unless told otherwise."""
+
+
+def columns() -> list[str]:
+    """The tidy table's columns after the knobs: seed, whether it completed, why not, the metrics."""
+    return ["seed", "completed", "failure", *METRIC_COLUMNS]
+
+
+@dataclass
+class Sweep:
+    """One sweep: the grid, `runs` seeds per cell from `seed`, along `path`, written under `out`."""
+
+    grid: dict[Knob, tuple[str, ...]]
+    out: FilePath
+    runs: int = SWEEP_RUNS
+    seed: int = 0
+    path: Path = field(default_factory=thesis_path)
+    base: ExperimentConfig = field(default_factory=ExperimentConfig)
+    sensors: SensorModel = SENSORS
+
+    def __post_init__(self) -> None:
+        if self.runs < 1:
+            raise SweepError(f"runs must be >= 1, got {self.runs}")
+        self.cells = _cells(self.grid, self.base)
+
+    @property
+    def description(self) -> dict[str, Any]:
+        """What `sweep.json` holds: the same description means the same sweep (so it may resume)."""
+        return {
+            "grid": {str(k): list(v) for k, v in self.grid.items()},
+            "runs": self.runs,
+            "seed": self.seed,
+            "path": self.path.name,
+            "waypoints": [[p.x, p.y] for p in self.path.waypoints],
+            "config": self.base.to_dict(),
+            "sensors": self.sensors.to_dict(),
+        }
+
+    def prepare(self) -> list[int]:
+        """Create or check the output folder; the indices of the cells still to run."""
+        manifest = self.out / "sweep.json"
+        if manifest.exists():
+            if json.loads(manifest.read_text(encoding="utf-8")) != self.description:
+                raise SweepError(f"{self.out} holds another sweep (sweep.json differs): choose another --out")
+        else:
+            (self.out / "cells").mkdir(parents=True, exist_ok=True)
+            _write_atomically(manifest, json.dumps(self.description, indent=2) + "\n")
+        (self.out / "cells").mkdir(exist_ok=True)
+        return [i for i in range(len(self.cells)) if not self.cell_file(i).exists()]
+
+    def cell_file(self, index: int) -> FilePath:
+        """Where cell `index`'s rows are written."""
+        return self.out / "cells" / f"{index:05d}.csv"
+
+    def run_cell(self, index: int, jobs: int | None, progress: Callable[[], None] | None) -> None:
+        """Run one cell's seeds and write its rows (atomically)."""
+        cell = self.cells[index]
+        sensors = _scaled(self.sensors, cell.noise_scale)
+        config = sensor_noise(cell.config, sensors)
+        floor = get_surface(cell.floor)
+        specs = [
+            RunSpec(cell.method, floor, self.seed + k, self.path, config, None, sensors)
+            for k in range(self.runs)
+        ]
+        rows = [
+            self._row(cell, spec.seed, outcome)
+            for spec, outcome in zip(specs, run_batch(specs, jobs, progress), strict=True)
+        ]
+        header = [str(k) for k in self.grid] + columns()
+        _write_atomically(self.cell_file(index), _csv_text(header, rows))
+
+    def _row(self, cell: Cell, seed: int, outcome: object) -> list[object]:
+        knobs: list[object] = [value for _, value in cell.values]
+        if isinstance(outcome, RunFailure):
+            return [*knobs, seed, False, outcome.reason, *([None] * (2 * len(RUN_METRICS)))]
+        metrics = evaluate(outcome)  # type: ignore[arg-type]
+        true = metrics.true.row() if metrics.true is not None else [None] * len(RUN_METRICS)
+        return [*knobs, seed, True, "", *metrics.measured.row(), *true]
+
+    def table(self) -> Iterator[dict[str, object]]:
+        """Every run of every written cell, in cell order, typed: numeric knobs and metrics as floats
+        (None where a run has none), the seed as an int, `completed` as a bool."""
+        numeric = {str(k) for k in self.grid if KNOBS[k].numeric}
+        metrics = set(METRIC_COLUMNS)
+        for index in range(len(self.cells)):
+            with self.cell_file(index).open(newline="", encoding="utf-8") as stream:
+                for raw in csv.DictReader(stream):
+                    row: dict[str, object] = {}
+                    for name, text in raw.items():
+                        if name in numeric:
+                            row[name] = float(text)
+                        elif name in metrics:
+                            row[name] = float(text) if text else None
+                        elif name == "seed":
+                            row[name] = int(text)
+                        elif name == "completed":
+                            row[name] = text == "True"
+                        else:
+                            row[name] = text
+                    yield row
+
+
+def _csv_text(header: list[str], rows: list[list[object]]) -> str:
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(header)
+    for row in rows:
+        writer.writerow(["" if v is None else v for v in row])
+    return buffer.getvalue()
+
+
+def _write_atomically(file: FilePath, text: str) -> None:
+    """Write `file` whole or not at all: a temporary file beside it, then renamed over it."""
+    temporary = file.with_name(file.name + ".part")
+    temporary.write_text(text, encoding="utf-8")
+    os.replace(temporary, file)
