@@ -51,6 +51,7 @@ from rlsdrive.report.mcap import write_mcap
 from rlsdrive.report.sweep import heatmap, write_table
 from rlsdrive.ros2 import diff_drive_yaml, ros2_multipliers
 from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.run.executors import DaskExecutor, Executor, ExecutorKind
 from rlsdrive.run.record import RecordFormatError, RunRecord
 from rlsdrive.run.runner import SegmentTooLongError, SensorError
 from rlsdrive.sim.models import SENSOR_MODELS, surfaces
@@ -169,6 +170,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
         config = _config(args)
         if args.umbmark_floor is not None or args.sensors != DEFAULT_SENSORS:
             raise UsageError("--umbmark-floor and --sensors are for the simulator; a bench has its own")
+        if ExecutorKind(args.executor) is not ExecutorKind.LOCAL:
+            raise UsageError("--executor is for the simulator; a bench drives one robot")
         return _bench_comparison(args, config, _load_bench(args.bench))
     config = _config(args, several=True)
     sensors = SENSOR_MODELS[args.sensors]
@@ -177,7 +180,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     _mcap_folder(args)
     out = output_folder(args)
     size = comparison_size(args.surfaces, args.methods, runs, args.umbmark_floor) * len(args.localization)
-    with _bar(size, "run") as progress:
+    with _executor(args) as executor, _bar(size, "run") as progress:
         comparisons = compare_localizations(
             args.localization,
             config,
@@ -191,6 +194,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
             umbmark_correction=args.umbmark_correction,
             umbmark_floor=args.umbmark_floor,
             sensors=sensors,
+            executor=executor,
         )
     comparison = comparisons[args.localization[0]]
     status = _report(comparison, args, out, records=not args.no_records)
@@ -199,6 +203,30 @@ def cmd_compare(args: argparse.Namespace) -> int:
         _print(lines)
         print(f"wrote {write_localization(lines, out)} (the other files: {args.localization[0]} only)")
     return status
+
+
+@contextmanager
+def _executor(args: argparse.Namespace) -> Iterator[Executor | None]:
+    """The runs' executor of `--executor` / `--scheduler`: None for local processes, or a Dask cluster
+    reached (or started) now, before any run."""
+    if ExecutorKind(args.executor) is ExecutorKind.LOCAL:
+        if args.scheduler is not None:
+            raise UsageError("--scheduler is for --executor dask")
+        yield None
+        return
+    try:
+        import distributed  # noqa: F401  (only to say what is missing)
+    except ImportError:
+        raise UsageError("--executor dask needs Dask: pip install 'rlsdrive[dask]'") from None
+    executor = DaskExecutor(args.scheduler, args.jobs)
+    try:
+        executor.__enter__()
+    except (OSError, TimeoutError, ValueError) as error:
+        raise UsageError(f"--scheduler {args.scheduler}: cannot reach the Dask scheduler: {error}") from None
+    try:
+        yield executor
+    finally:
+        executor.__exit__(None, None, None)
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
@@ -223,9 +251,9 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         f"sweep: {len(sweep.cells)} cells x {sweep.runs} runs"
         + (f"; {done} cells already written, resuming" if done else "")
     )
-    with _bar(len(pending) * sweep.runs, "run") as progress:
+    with _executor(args) as executor, _bar(len(pending) * sweep.runs, "run") as progress:
         for index in pending:
-            sweep.run_cell(index, args.jobs, progress)
+            sweep.run_cell(index, args.jobs, progress, executor)
     _print(console.sweep_lines(sweep))
     files = write_table(sweep)
     files += [

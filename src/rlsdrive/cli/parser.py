@@ -28,6 +28,7 @@ from rlsdrive.run.config import (
     MAX_UPDATE_DURATION,
     ExperimentConfig,
 )
+from rlsdrive.run.executors import ExecutorKind
 from rlsdrive.run.methods import DEFAULT_METHODS, METHODS, Method
 from rlsdrive.sim.models import SENSOR_MODELS
 from rlsdrive.studies.comparison import DEFAULT_RUNS
@@ -210,6 +211,22 @@ def _add_bench_file(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def _add_executor(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--executor",
+        choices=[str(k) for k in ExecutorKind],
+        default=str(ExecutorKind.LOCAL),
+        help="where the runs are done: local worker processes, or a Dask cluster (pip install "
+        "'rlsdrive[dask]'); the results are the same (default: local)",
+    )
+    parser.add_argument(
+        "--scheduler",
+        default=None,
+        help="with --executor dask: the scheduler's address (tcp://host:8786); default: a local "
+        "cluster of --jobs workers",
+    )
+
+
 def _compare_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     compare = commands.add_parser("compare", help="the seed's comparison on the simulated robot")
     compare.set_defaults(handler=handlers.cmd_compare)
@@ -226,6 +243,7 @@ def _compare_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     _add_seed_and_path(compare, "seed of run 0; run k uses seed+k (default: 0)")
     _add_comparison_outputs(compare)
     compare.add_argument("--jobs", type=types.jobs, default=None, help="worker processes (default: all CPUs)")
+    _add_executor(compare)
     compare.add_argument(
         "--umbmark-correction",
         choices=[str(c) for c in CORRECTIONS],
@@ -276,6 +294,7 @@ def _sweep_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
         help="the heat maps' metric (default: true_mean_position_error_m)",
     )
     sweep.add_argument("--jobs", type=types.jobs, default=None, help="worker processes (default: all CPUs)")
+    _add_executor(sweep)
 
 
 def _run_parser(commands: argparse._SubParsersAction[_Parser]) -> None:

@@ -16,7 +16,7 @@ import signal
 import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import TypeVar
+from typing import TYPE_CHECKING, TypeVar
 
 from rlsdrive.datatypes import KinematicParams
 from rlsdrive.kinematics import SingularKinematicsError
@@ -28,6 +28,9 @@ from rlsdrive.run.runner import SegmentTooLongError, SensorError
 from rlsdrive.run.simulate import simulate
 from rlsdrive.run.tracking import TrackingTimeoutError
 from rlsdrive.sim.models import SENSORS, Floor, SensorModel
+
+if TYPE_CHECKING:
+    from rlsdrive.run.executors import Executor
 
 __all__ = ["RunFailure", "RunSpec", "default_jobs", "parallel_map", "run_batch", "run_one"]
 
@@ -136,6 +139,13 @@ def run_batch(
     specs: Sequence[RunSpec],
     jobs: int | None = None,
     progress: Callable[[], None] | None = None,
+    executor: Executor | None = None,
 ) -> list[RunRecord | RunFailure]:
-    """Run every spec; the records (or failures) come back in the order of `specs`."""
+    """Run every spec; the records (or failures) come back in the order of `specs`.
+
+    On `executor` (`rlsdrive.run.executors`: a Dask cluster, say) when given, else on `jobs` local
+    worker processes.
+    """
+    if executor is not None:
+        return executor.map(run_one, specs, progress)
     return parallel_map(run_one, specs, jobs, progress)

@@ -18,6 +18,7 @@ from rlsdrive.localization import Localization
 from rlsdrive.paths import Path, thesis_path
 from rlsdrive.run.batch import RunSpec, parallel_map, run_batch
 from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.run.executors import Executor
 from rlsdrive.run.methods import DEFAULT_METHODS, Method, method_spec
 from rlsdrive.run.simulate import sensor_noise
 from rlsdrive.sim.models import SENSORS, Floor, SensorModel, get_surface
@@ -92,6 +93,7 @@ def compare(
     umbmark_correction: Correction | str = Correction.EXACT,
     umbmark_floor: str | None = None,
     sensors: SensorModel = SENSORS,
+    executor: Executor | None = None,
 ) -> Comparison:
     """Run every method on every floor `runs` times and summarise.
 
@@ -112,7 +114,9 @@ def compare(
     `sensors` is the simulated positioning system and compass of the runs
     (`SENSOR_MODELS`; the calibrations keep the thesis's); the filters are
     told their noise (`rlsdrive.run.simulate.sensor_noise`). `progress` is called
-    once per calibration and once per run (`comparison_size` times).
+    once per calibration and once per run (`comparison_size` times). With
+    `executor` (`rlsdrive.run.executors`) the calibrations and runs are done
+    there instead of on `jobs` local processes; the results are the same.
     """
     if runs < 1:
         raise ValueError(f"runs must be >= 1, got {runs}")
@@ -130,7 +134,12 @@ def compare(
     if needs_calibration(chosen):
         where = list(dict.fromkeys(calibrated_on.values()))  # each calibration floor once, in order
         tasks = [(get_surface(name), seed, correction) for name in where]
-        umbmark = dict(zip(where, parallel_map(_calibrate, tasks, jobs, progress), strict=True))
+        calibrated = (
+            executor.map(_calibrate, tasks, progress)
+            if executor
+            else parallel_map(_calibrate, tasks, jobs, progress)
+        )
+        umbmark = dict(zip(where, calibrated, strict=True))
     specs = [
         RunSpec(
             m, floors[s], seed + k, path, config, m.spec.start.params(umbmark.get(calibrated_on[s])), sensors
@@ -139,6 +148,6 @@ def compare(
         for m in chosen
         for k in range(runs)
     ]
-    outcomes = run_batch(specs, jobs, progress)
+    outcomes = run_batch(specs, jobs, progress, executor)
     comparison = summarise(path, runs, seed, surfaces, chosen, outcomes, umbmark)
     return replace(comparison, umbmark_floor=umbmark_floor)

@@ -30,6 +30,7 @@ from rlsdrive.localization import Localization
 from rlsdrive.paths import Path, thesis_path
 from rlsdrive.run.batch import RunFailure, RunSpec, run_batch
 from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.run.executors import Executor
 from rlsdrive.run.methods import Method, method_spec
 from rlsdrive.run.simulate import sensor_noise
 from rlsdrive.sim.models import SENSORS, SensorModel, get_surface
@@ -236,8 +237,15 @@ class Sweep:
         """Where cell `index`'s rows are written."""
         return self.out / "cells" / f"{index:05d}.csv"
 
-    def run_cell(self, index: int, jobs: int | None, progress: Callable[[], None] | None) -> None:
-        """Run one cell's seeds and write its rows (atomically)."""
+    def run_cell(
+        self,
+        index: int,
+        jobs: int | None,
+        progress: Callable[[], None] | None,
+        executor: Executor | None = None,
+    ) -> None:
+        """Run one cell's seeds (on `executor` if given, else `jobs` local processes) and write its
+        rows (atomically)."""
         cell = self.cells[index]
         sensors = _scaled(self.sensors, cell.noise_scale)
         config = sensor_noise(cell.config, sensors)
@@ -248,7 +256,7 @@ class Sweep:
         ]
         rows = [
             self._row(cell, spec.seed, outcome)
-            for spec, outcome in zip(specs, run_batch(specs, jobs, progress), strict=True)
+            for spec, outcome in zip(specs, run_batch(specs, jobs, progress, executor), strict=True)
         ]
         header = [str(k) for k in self.grid] + columns()
         _write_atomically(self.cell_file(index), _csv_text(header, rows))
