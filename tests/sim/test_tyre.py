@@ -324,3 +324,30 @@ def test_the_motor_energy_on_sand_counts_the_compaction() -> None:
     assert floor_resistance(sand).values == pytest.approx((expected,), rel=1e-12)
     cement = SimulatedRobot("cement", 0)
     assert floor_resistance(cement).values == (cement.surface.rolling_resistance,)
+
+
+def test_the_tyres_together_never_pass_more_than_friction_allows() -> None:
+    """On ice, a straight then hard turns, step by step: the drive wheels' forward forces and the side
+    force together stay within mu times their load: each wheel's friction circle, summed (by the
+    triangle inequality sqrt((sum |F_x,i|)^2 + F_y^2) <= sum sqrt(F_x,i^2 + F_y,i^2) <= mu sum N_i,
+    F_y = m a_y the skid's)."""
+    robot = SimulatedRobot("ice", 0, ideal=True)
+    plant = robot.plant
+    loads = plant._loads
+    mass = X80_PHYSICS.geometry.mass
+    worst = [0.0]
+    advance = plant._advance
+
+    def checked(right: float, left: float, dt: float) -> None:
+        advance(right, left, dt)
+        forward = loads[0] * abs(plant._contact_right.force) + loads[1] * abs(plant._contact_left.force)
+        side = mass * plant._skid.force
+        worst[0] = max(worst[0], math.hypot(forward, side) / (ICE_FRICTION * (loads[0] + loads[1])))
+
+    plant._advance = checked  # type: ignore[method-assign]
+    top = X80_PHYSICS.geometry.max_wheel_speed
+    robot.hold(DriveCommand(WheelSpeeds(0.6 * top, 0.6 * top), 2.0))
+    for _ in range(3):
+        robot.hold(DriveCommand(WheelSpeeds(top, -0.2 * top), 1.0))
+        robot.hold(DriveCommand(WheelSpeeds(-0.2 * top, top), 1.0))
+    assert 0.5 < worst[0] <= 1.0 + 1e-9

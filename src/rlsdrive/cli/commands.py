@@ -222,7 +222,9 @@ def _executor(args: argparse.Namespace) -> Iterator[Executor | None]:
     try:
         executor.__enter__()
     except (OSError, TimeoutError, ValueError) as error:
-        raise UsageError(f"--scheduler {args.scheduler}: cannot reach the Dask scheduler: {error}") from None
+        executor.__exit__(None, None, None)
+        where = f"--scheduler {args.scheduler}" if args.scheduler else "--executor dask (a local cluster)"
+        raise UsageError(f"{where}: cannot reach the Dask scheduler: {error}") from None
     try:
         yield executor
     finally:

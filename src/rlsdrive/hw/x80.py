@@ -315,6 +315,8 @@ class X80DriveBase:
         self._settle()
 
     def _play(self, command: DriveCommand, position: bool, keep_going: bool) -> None:
+        with self._lock:
+            self._stream = None  # a timed command replaces a stream: one sender at a time
         right, left = self.counts(command.wheels.right, command.wheels.left)
         period = 1.0 / self.settings.command_rate
         start = self._clock()
@@ -379,7 +381,7 @@ class X80DriveBase:
                 raise LinkLostError(error)
             self._stream = self._velocity_ticks(right, left)
             self._send(self._stream(0.0))
-            if self._streamer is None or not self._streamer.is_alive():
+            if self._streamer is None:  # the thread clears it, under this lock, as it ends
                 self._streamer = threading.Thread(target=self._resend, name="x80-stream", daemon=True)
                 self._streamer.start()
 
@@ -392,11 +394,13 @@ class X80DriveBase:
             now = self._clock()
             with self._lock:
                 if self._stream is None or self.halted is not None:
+                    self._streamer = None
                     return
                 if now - self.last_heard > self.settings.link_timeout:
                     self.link_lost_at = now
                     self._stream_error = f"no datagram from {self._remote} for {now - self.last_heard:.2f} s"
                     self.stop()
+                    self._streamer = None
                     return
                 self._send(self._stream(0.0))
 

@@ -61,7 +61,7 @@ class DaskExecutor:
 
     def __init__(self, scheduler: str | None = None, workers: int | None = None, retries: int = 2) -> None:
         if workers is not None and workers < 1:
-            raise ValueError(f"workers must be >= 1, got {workers!r}")
+            raise ValueError(f"DaskExecutor.workers must be >= 1, got {workers!r}")
         self.scheduler = scheduler
         self.workers = workers
         self.retries = retries
@@ -78,7 +78,7 @@ class DaskExecutor:
                 processes=True,
                 dashboard_address=None,
             )
-            self.client = Client(self._cluster)
+            self.client = Client(self._cluster)  # a failure here: the caller's __exit__ closes the cluster
         else:
             self.client = Client(self.scheduler, timeout=5)
         return self
@@ -86,6 +86,7 @@ class DaskExecutor:
     def __exit__(
         self, kind: type[BaseException] | None, error: BaseException | None, trace: TracebackType | None
     ) -> None:
+        """Close the client and, if it was started here, the local cluster (also after a failed start)."""
         if self.client is not None:
             self.client.close()
         if self._cluster is not None:

@@ -202,9 +202,9 @@ class TrackingLoop:
                     recorder.segment(self._close(window, index, passed))
                     index += 1
                     window = self._open_window()
-            self.drive.stop()
-            if window.ticks:
+            if window.ticks:  # closed at the last tick, before the stop: its time is the ticks'
                 recorder.segment(self._close(window, index, passed))
+            self.drive.stop()
             final = self.localizer.locate()
             for k in range(passed, len(along)):
                 recorder.waypoint(WaypointRecord(k, self.clock.now(), final, self._true()))

@@ -56,6 +56,7 @@ _MAX_SETTLE = 5.0  # s: a stop that takes longer than this is a simulator fault
 _TURN_RATE_SCALE = 0.2  # rad/s: yaw rate at which the turn scrub is fully developed
 _GRIPPING = WheelState(0.0, False, 0.0, 0.0)
 _SLIP_FLOOR = 1e-6  # m/s: a slip velocity below this has no direction; the friction circle holds
+_NO_SHARE = 1e-9  # a sliding contact whose forward share is below this passes no forward force
 
 
 class Plant:
@@ -219,6 +220,11 @@ class Plant:
         return self._turned_right, self._turned_left
 
     @property
+    def ground_speed(self) -> float:
+        """The drive wheels' mean ground speed now, |v_R| and |v_L| averaged, in m/s."""
+        return 0.5 * (abs(self._contact_right.ground_speed) + abs(self._contact_left.ground_speed))
+
+    @property
     def wheel_speeds(self) -> WheelSpeeds:
         """The true wheel speeds now, in rad/s."""
         return WheelSpeeds(self._w_right, self._w_left)
@@ -380,25 +386,28 @@ class Plant:
         carried = self._yaw_rate * self._skid.velocity  # the side slip turned forward: w v_y
         inertia_r = half_mass * (a_r - carried) / n_r
         inertia_l = half_mass * (a_l - carried) / n_l
-        if soil is None:  # Dugoff's tyre, friction-limited (eq. T.2)
-            limit_r, limit_l = s.friction * grip_r, s.friction * grip_l
-            slip_r = dugoff_slip(resist_r + inertia_r, stiff_r * grip_r, limit_r)
-            slip_l = dugoff_slip(resist_l + inertia_l, stiff_l * grip_l, limit_l)
-        else:  # the soil's shear traction (eq. T.5), its strength varying as the grip
-            limit_r, limit_l = soil[0].limit * grip_r, soil[1].limit * grip_l
-            slip_r = soil[0].slip((resist_r + inertia_r) / grip_r)
-            slip_l = soil[1].slip((resist_l + inertia_l) / grip_l)
-        # A sliding contact's friction is against its slip velocity (Coulomb): forward and sideways
-        # shares of the limit from the last step's slip; a gripping one's side force is what the
-        # friction circle leaves after its forward force.
+        # A sliding contact's friction is against its slip velocity (Coulomb): its forward and
+        # sideways shares of the limit from the last step's slip; a gripping one's side force is
+        # what the friction circle leaves after its forward force.
         split_r = _sliding_split(u_r, self._contact_right, self._skid)
         split_l = _sliding_split(u_l, self._contact_left, self._skid)
+        ahead_r = 1.0 if split_r is None else split_r[0]
+        ahead_l = 1.0 if split_l is None else split_l[0]
+        demand_r, demand_l = resist_r + inertia_r, resist_l + inertia_l
+        if soil is None:  # Dugoff's tyre, friction-limited (eq. T.2), on the forward share of mu
+            limit_r, limit_l = s.friction * grip_r, s.friction * grip_l
+            slip_r = dugoff_slip(demand_r, stiff_r * grip_r, limit_r * ahead_r)
+            slip_l = dugoff_slip(demand_l, stiff_l * grip_l, limit_l * ahead_l)
+        else:  # the soil's shear traction (eq. T.5), its strength varying as the grip (and the share)
+            limit_r, limit_l = soil[0].limit * grip_r, soil[1].limit * grip_l
+            slip_r = None if ahead_r < _NO_SHARE else soil[0].slip(demand_r / (grip_r * ahead_r))
+            slip_l = None if ahead_l < _NO_SHARE else soil[1].slip(demand_l / (grip_l * ahead_l))
         self._contact_right = wheel_step(
             u_r,
             self._contact_right,
             resist_r,
             inertia_r,
-            limit_r if split_r is None else limit_r * split_r[0],
+            limit_r * ahead_r,
             slip_r,
             n_r / half_mass,
             dt,
@@ -409,7 +418,7 @@ class Plant:
             self._contact_left,
             resist_l,
             inertia_l,
-            limit_l if split_l is None else limit_l * split_l[0],
+            limit_l * ahead_l,
             slip_l,
             n_l / half_mass,
             dt,
@@ -446,8 +455,8 @@ class Plant:
 
 def _sliding_split(rim: float, contact: WheelState, skid: SkidState) -> tuple[float, float] | None:
     """(forward, sideways) shares of a sliding contact's friction: its slip velocity's direction
-    cosines (rim - ground speed, side slip); None while it grips both ways."""
-    if not (contact.sliding or skid.sliding):
+    cosines (rim - ground speed, side slip); None while it grips lengthwise."""
+    if not contact.sliding:  # gripping lengthwise: the friction circle applies, whatever the skid does
         return None
     forward, sideways = rim - contact.ground_speed, skid.velocity
     norm = math.hypot(forward, sideways)

@@ -176,6 +176,7 @@ class SimulatedRobot:
         speed is commanded (stopping, standing still).
         """
         self.halted = self.halted or reason
+        self._streamed = None  # a stream ends with the halt (re-arming does not restart it)
         if self._dither is None and self.halted_at is None:
             self.halted_at = self.plant.time  # before a hold sets a speed, its first check raises
 
@@ -241,9 +242,10 @@ class SimulatedRobot:
         )
 
     def true_params(self) -> KinematicParams:
-        """The floor's true effective parameters under the robot now (`Plant.effective_params`)."""
+        """The floor's true effective parameters under the robot now, at its wheels' mean ground speed
+        (`Plant.effective_params`: at rest after a turn-and-go segment, on the move when tracking)."""
         pose = self.plant.pose
-        return self.plant.effective_params(self.plant.surface_at(pose.x, pose.y))
+        return self.plant.effective_params(self.plant.surface_at(pose.x, pose.y), self.plant.ground_speed)
 
     def sleep(self, duration: float) -> None:
         """Let `duration` s of simulated time pass: driving the streamed speeds (`set_wheels`), or
