@@ -28,6 +28,7 @@ def _sweep(out: FilePath, **grid: str) -> Sweep:
         (["lam"], "give the knob and its values"),
         (["lam=0.9", "lam=0.95"], "knob lam given twice"),
         (["lam=0.9,0.9"], "a value is repeated"),
+        (["lam=0.9,0.90"], "a value is repeated"),
         ([], "at least one"),
     ],
 )

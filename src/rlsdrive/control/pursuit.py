@@ -49,6 +49,8 @@ from rlsdrive.paths import Path, closest_on_segment
 
 __all__ = ["PursuitSettings", "RegulatedPurePursuit"]
 
+_BEHIND = 0.2  # rad: a carrot within this of straight behind keeps the turn's direction
+
 
 @dataclass(frozen=True, slots=True)
 class PursuitSettings:
@@ -229,9 +231,11 @@ class RegulatedPurePursuit:
     def _rotate(self, bearing: float, dt: float) -> float:
         """The turn-on-the-spot rate towards `bearing`, its change limited by max_angular_accel."""
         s = self.settings
-        wanted = math.copysign(s.rotate_to_heading_angular_vel, bearing)
-        step = s.max_angular_accel * dt
         previous = self._last.angular
+        # A carrot nearly behind: keep turning the way the turn started (noise flips its side).
+        direction = previous if previous != 0.0 and abs(bearing) > math.pi - _BEHIND else bearing
+        wanted = math.copysign(s.rotate_to_heading_angular_vel, direction)
+        step = s.max_angular_accel * dt
         return max(previous - step, min(previous + step, wanted))
 
     def _advance(self, point: Point) -> None:

@@ -33,7 +33,7 @@ from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.executors import Executor
 from rlsdrive.run.methods import Method, method_spec
 from rlsdrive.run.simulate import sensor_noise
-from rlsdrive.sim.models import SENSORS, SensorModel, get_surface
+from rlsdrive.sim.models import SENSORS, Floor, SensorModel, get_surface
 
 __all__ = [
     "KNOBS",
@@ -71,7 +71,7 @@ class Cell:
 
     values: tuple[tuple[Knob, str], ...]
     method: Method = Method.RLS
-    floor: str = "carpet"
+    floor: Floor = field(default_factory=lambda: get_surface("carpet"))
     config: ExperimentConfig = field(default_factory=ExperimentConfig)
     noise_scale: float = 1.0
 
@@ -98,8 +98,7 @@ def _method(cell: Cell, text: str) -> Cell:
 
 
 def _floor(cell: Cell, text: str) -> Cell:
-    get_surface(text)  # an unknown floor is refused here, with the choices
-    return replace(cell, floor=text)
+    return replace(cell, floor=get_surface(text))  # an unknown floor is refused here, with the choices
 
 
 def _noise(cell: Cell, text: str) -> Cell:
@@ -154,12 +153,23 @@ def parse_grid(items: Sequence[str]) -> dict[Knob, tuple[str, ...]]:
             raise SweepError(f"--grid {item!r}: give the knob and its values, as {knob}=a,b,c")
         if knob in grid:
             raise SweepError(f"knob {knob} given twice")
-        if len(set(chosen)) != len(chosen):
+        spelled = [_normal(knob, v) for v in chosen]
+        if len(set(spelled)) != len(spelled):
             raise SweepError(f"--grid {item!r}: a value is repeated")
         grid[knob] = chosen
     if not grid:
         raise SweepError("give at least one --grid knob=values")
     return grid
+
+
+def _normal(knob: Knob, text: str) -> str:
+    """A value as compared for repeats: numbers by value (0.9 and 0.90 are one), names as spelled."""
+    if not KNOBS[knob].numeric:
+        return text
+    try:
+        return repr(float(text))
+    except ValueError:
+        return text  # refused when the cells are built, by the knob's own check
 
 
 def _cells(grid: Mapping[Knob, tuple[str, ...]], base: ExperimentConfig) -> list[Cell]:
