@@ -22,6 +22,7 @@ beside them and padasip's `FilterRLS`.
 from __future__ import annotations
 
 from rlsdrive.datatypes import BodyVelocity, KinematicParams, RobotGeometry, WheelSpeeds
+from rlsdrive.estimation.rls import check_settings
 from rlsdrive.kinematics import inverse
 
 __all__ = ["FastKinematicStep", "Rls2"]
@@ -33,10 +34,7 @@ class Rls2:
     __slots__ = ("lam", "p00", "p01", "p11", "w0", "w1")
 
     def __init__(self, w0: float, w1: float, lam: float, delta: float) -> None:
-        if not (0.0 < lam <= 1.0):
-            raise ValueError(f"lam (forgetting factor) must be in (0, 1], got {lam!r}")
-        if not delta > 0.0:
-            raise ValueError(f"delta (regularisation) must be > 0, got {delta!r}")
+        check_settings(lam, delta)
         self.w0, self.w1, self.lam = float(w0), float(w1), float(lam)
         self.p00, self.p01, self.p11 = 1.0 / delta, 0.0, 1.0 / delta
 

@@ -12,9 +12,17 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["RecursiveLeastSquares"]
+__all__ = ["RecursiveLeastSquares", "check_settings"]
 
 FloatArray = NDArray[np.float64]
+
+
+def check_settings(lam: float, delta: float) -> None:
+    """Refuse a forgetting factor outside (0, 1] or a regularisation that is not > 0, by name."""
+    if not (0.0 < lam <= 1.0):
+        raise ValueError(f"lam (forgetting factor) must be in (0, 1], got {lam!r}")
+    if not (delta > 0.0 and math.isfinite(delta)):
+        raise ValueError(f"delta (regularisation) must be > 0, got {delta!r}")
 
 
 class RecursiveLeastSquares:
@@ -37,10 +45,7 @@ class RecursiveLeastSquares:
         w0 = np.array(initial, dtype=np.float64).reshape(-1)
         if w0.size == 0 or not np.all(np.isfinite(w0)):
             raise ValueError(f"initial parameters must be a non-empty finite vector, got {w0!r}")
-        if not (0.0 < lam <= 1.0):
-            raise ValueError(f"lam (forgetting factor) must be in (0, 1], got {lam!r}")
-        if not (delta > 0.0 and math.isfinite(delta)):
-            raise ValueError(f"delta (regularisation) must be > 0, got {delta!r}")
+        check_settings(lam, delta)
         self._w = w0
         self._P = np.eye(w0.size) / delta
         self._lam = float(lam)

@@ -40,6 +40,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path as FilePath
 from typing import Any, Protocol
@@ -69,6 +70,7 @@ __all__ = [
     "TrackSample",
     "WaypointRecord",
     "as_line",
+    "ending",
     "pose_line",
 ]
 
@@ -517,3 +519,20 @@ _LINES: dict[type, Callable[[Any], dict[str, Any]]] = {
     WaypointRecord: _waypoint_to_dict,
     SegmentRecord: _segment_to_dict,
 }
+
+
+@contextmanager
+def ending(close: Callable[[str], RunRecord], stop: Callable[[], None]) -> Iterator[list[RunRecord]]:
+    """How every run ends, however it ends: the drive base stopped, then the record closed with
+    ``completed`` or the error that ended it (re-raised). The closed record is appended to the list
+    the block receives."""
+    closed: list[RunRecord] = []
+    end = "completed"
+    try:
+        yield closed
+    except BaseException as error:
+        end = f"{type(error).__name__}: {error}"
+        raise
+    finally:
+        stop()
+        closed.append(close(end))

@@ -54,6 +54,7 @@ from rlsdrive.run.record import (
     RunRecord,
     SegmentRecord,
     WaypointRecord,
+    ending,
 )
 from rlsdrive.run.tracking import TrackingLoop
 
@@ -390,8 +391,7 @@ class _Loop:
         A waypoint is recorded when the controller leaves it: after its
         translation, or after the last corrective move towards it.
         """
-        end = "completed"
-        try:
+        with ending(recorder.close, self.drive.stop) as closed:
             pose, true_pose = self._observe()
             recorder.waypoint(WaypointRecord(0, self.clock.now(), pose, true_pose))
             arrived: WaypointRecord | None = None
@@ -410,13 +410,7 @@ class _Loop:
                     pose, true_pose = segment.after, segment.true_after
                 if planned.arrives or planned.corrective:
                     arrived = WaypointRecord(planned.target, self.clock.now(), pose, true_pose)
-        except BaseException as error:
-            end = f"{type(error).__name__}: {error}"
-            raise
-        finally:
-            self.drive.stop()
-            record = recorder.close(end)
-        return record
+        return closed[0]
 
     def _observe(self) -> tuple[Pose, Pose | None]:
         measured = self.localizer.locate()

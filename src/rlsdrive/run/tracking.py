@@ -48,7 +48,7 @@ from rlsdrive.kinematics import saturate, wheel_speeds
 from rlsdrive.paths import SegmentKind
 from rlsdrive.ports import Clock, Estimator, Localizer, TruthSource, VelocityDrive, WheelOdometry
 from rlsdrive.run.config import ExperimentConfig
-from rlsdrive.run.record import RunRecord, SegmentRecord, TrackSample, WaypointRecord
+from rlsdrive.run.record import RunRecord, SegmentRecord, TrackSample, WaypointRecord, ending
 
 __all__ = [
     "PROGRESS_RADIUS",
@@ -155,8 +155,7 @@ class TrackingLoop:
         per_window = max(1, round(self.config.update_window * self.config.control_rate))
         along = tracker.vertices
         limit = tracking_time_limit(along[-1], self.config)
-        end = "completed"
-        try:
+        with ending(recorder.close, self.drive.stop) as closed:
             pose = self.localizer.locate()
             start = self.clock.now()
             recorder.waypoint(WaypointRecord(0, start, pose, self._true()))
@@ -208,13 +207,7 @@ class TrackingLoop:
             final = self.localizer.locate()
             for k in range(passed, len(along)):
                 recorder.waypoint(WaypointRecord(k, self.clock.now(), final, self._true()))
-        except BaseException as error:
-            end = f"{type(error).__name__}: {error}"
-            raise
-        finally:
-            self.drive.stop()
-            record = recorder.close(end)
-        return record
+        return closed[0]
 
     def _true(self) -> Pose | None:
         if self.truth is None:
