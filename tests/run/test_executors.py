@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import contextlib
 import os
-import subprocess
-import sys
 from collections.abc import Iterator
+from pathlib import Path as FilePath
 
 import pytest
 
 distributed = pytest.importorskip("distributed")
 
+from rlsdrive.cli import main  # noqa: E402
 from rlsdrive.paths import thesis_path  # noqa: E402
 from rlsdrive.run.batch import RunSpec, run_batch  # noqa: E402
 from rlsdrive.run.config import ExperimentConfig  # noqa: E402
@@ -65,25 +65,10 @@ def _lines(outcome: object) -> list[str]:
     return list(outcome.to_lines())[1:]  # type: ignore[attr-defined]
 
 
-def test_an_unreachable_scheduler_is_refused_before_any_run() -> None:
-    done = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "rlsdrive.cli",
-            "compare",
-            "--executor",
-            "dask",
-            "--scheduler",
-            "tcp://127.0.0.1:9",
-            "--runs",
-            "1",
-            "--no-records",
-        ],
-        capture_output=True,
-        text=True,
-        check=False,
-        timeout=120,
-    )
-    assert done.returncode == 2
-    assert "cannot reach the Dask scheduler" in done.stderr and "Traceback" not in done.stderr
+def test_an_unreachable_scheduler_is_refused_before_any_run(
+    tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
+) -> None:
+    argv = ["compare", "--executor", "dask", "--scheduler", "tcp://127.0.0.1:9", "--runs", "1"]
+    assert main([*argv, "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert "cannot reach the Dask scheduler" in err and err.count("\n") == 1

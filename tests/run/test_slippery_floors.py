@@ -17,7 +17,11 @@ from rlsdrive.run.tracking import TrackingTimeoutError
 from rlsdrive.sim.models import SENSORS
 from rlsdrive.studies.single_run import simulated_run
 
-CHEAP = [m for m, spec in METHODS.items() if not spec.calibrated] + [Method.UMBMARK]
+CHEAP = [m for m, spec in METHODS.items() if not spec.calibrated and not spec.tracks] + [
+    Method.UMBMARK,
+    Method.PURSUIT,  # the trackers: the nominal one and the joint filter's (the two ends of the model)
+    Method.PURSUIT_EKF_JOINT,
+]
 
 
 def _check_commands(record: RunRecord) -> None:

@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import csv
-import subprocess
-import sys
 from pathlib import Path as FilePath
 
 import pytest
 
 from rlsdrive.analysis.metrics import evaluate
+from rlsdrive.cli import main
 from rlsdrive.report.sweep import heatmap, write_table
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.simulate import sensor_noise, simulate
@@ -119,17 +118,15 @@ def test_the_tidy_table_and_a_heat_map_are_written(tmp_path: FilePath) -> None:
     assert image.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_the_command_refuses_bad_input_in_one_line(tmp_path: FilePath) -> None:
+def test_the_command_refuses_bad_input_in_one_line(
+    tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
+) -> None:
     for arguments, message in (
         (["--grid", "lam=3"], "ExperimentConfig.lam"),
         (["--grid", "lam=0.9", "--heatmap", "lam,delta"], "delta is not a knob of the grid"),
         (["--grid", "speed=1"], "unknown knob 'speed'"),
     ):
-        done = subprocess.run(
-            [sys.executable, "-m", "rlsdrive.cli", "sweep", *arguments, "--out", str(tmp_path / "x")],
-            capture_output=True,
-            text=True,
-            check=False,
-        )
-        assert done.returncode == 2, done.stderr
-        assert message in done.stderr and len(done.stderr.strip().splitlines()) <= 2
+        assert main(["sweep", *arguments, "--out", str(tmp_path / "x")]) == 2
+        err = capsys.readouterr().err
+        assert message in err and err.count("\n") == 1
+        assert not (tmp_path / "x").exists()
