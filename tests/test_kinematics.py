@@ -1,4 +1,5 @@
 import math
+import sys
 
 import pytest
 from hypothesis import assume, given
@@ -123,7 +124,10 @@ def test_integration_composes(v: float, w: float, t1: float, t2: float) -> None:
     velocity = BodyVelocity(v, w)
     once = integrate_pose(start, velocity, t1 + t2)
     twice = integrate_pose(integrate_pose(start, velocity, t1), velocity, t2)
-    assert (twice.x, twice.y) == pytest.approx((once.x, once.y), abs=1e-9)
+    # The exact arc, (sin(theta + w t) - sin(theta)) V / w, loses eps V / |w| to cancellation just
+    # above the small-turn threshold (w t = 1e-9 rad: 2e-7 m): the bound the composition is held to.
+    rounding = 0.0 if w == 0.0 else 8.0 * sys.float_info.epsilon * abs(v) / abs(w)
+    assert (twice.x, twice.y) == pytest.approx((once.x, once.y), abs=1e-9 + rounding)
     assert math.cos(twice.theta - once.theta) == pytest.approx(1.0, abs=1e-12)
 
 
