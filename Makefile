@@ -22,8 +22,8 @@ $(DEV_STAMP): pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[dev]'
 	touch $@ $(STAMP)
 
-## demo: install and run the seed's comparison on the simulated robot (30 runs per cell, to stay within a minute)
-DEMO_RUNS ?= 30
+## demo: install and run the seed's comparison on the simulated robot (25 runs per cell, to stay within a minute)
+DEMO_RUNS ?= 25
 demo: $(STAMP)
 	$(BIN)/rlsdrive compare --runs $(DEMO_RUNS)
 
