@@ -63,7 +63,7 @@ from rlsdrive.studies.comparison import (
 from rlsdrive.studies.floor_calibration import calibrate_floor, write_calibration
 from rlsdrive.studies.paper import PaperSettings, reproduce
 from rlsdrive.studies.single_run import simulated_run
-from rlsdrive.studies.sweep import Sweep, SweepError
+from rlsdrive.studies.sweep import Sweep, SweepError, parse_grid
 from rlsdrive.studies.umbmark import check_transfer, simulate_umbmark
 
 __all__ = [
@@ -232,18 +232,12 @@ def _executor(args: argparse.Namespace) -> Iterator[Executor | None]:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    grid = dict(args.grid)
-    if len(grid) != len(args.grid):
-        raise UsageError("--grid: a knob is given twice")
-    for pair in args.heatmap:
-        missing = [str(k) for k in pair if k not in grid]
-        if missing:
-            raise UsageError(
-                f"--heatmap {','.join(map(str, pair))}: {', '.join(missing)} is not a knob of the grid"
-            )
     path, sensors = args.path or thesis_path(), SENSOR_MODELS[args.sensors]
     try:
+        grid = parse_grid(args.grid)
         sweep = Sweep(grid, args.out, args.runs, args.seed, path, sensors=sensors)  # every cell checked first
+        for pair in args.heatmap:
+            sweep.check_heatmap(pair)
         out = writable_folder(args.out, "--out")
         pending = sweep.prepare()
     except SweepError as error:

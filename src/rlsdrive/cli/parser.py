@@ -267,7 +267,6 @@ def _sweep_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     sweep.set_defaults(handler=handlers.cmd_sweep)
     sweep.add_argument(
         "--grid",
-        type=types.grid_item,
         action="append",
         required=True,
         help=f"knob=v1,v2,... (repeat for each knob; knobs: {', '.join(Knob)}); every combination is a cell",

@@ -11,7 +11,7 @@ from rlsdrive.localization import Localization
 from rlsdrive.paths import Path, PathFileError, get_path
 from rlsdrive.run.methods import Method, method_spec
 from rlsdrive.sim.models import get_surface, uniform_surface_names
-from rlsdrive.studies.sweep import Knob, SweepError, parse_grid
+from rlsdrive.studies.sweep import Knob
 
 __all__ = [
     "DEFAULT_SENSORS",
@@ -21,7 +21,6 @@ __all__ = [
     "count",
     "decay",
     "finite_number",
-    "grid_item",
     "jobs",
     "knob_pair",
     "methods",
@@ -169,15 +168,6 @@ def path_spec(text: str) -> Path:
         return get_path(text)
     except PathFileError as error:
         raise argparse.ArgumentTypeError(str(error)) from None
-
-
-def grid_item(text: str) -> tuple[Knob, tuple[str, ...]]:
-    """``knob=v1,v2,...``: one knob of a sweep's grid and its values (checked when the grid is built)."""
-    try:
-        ((knob, values),) = parse_grid([text]).items()
-    except SweepError as error:
-        raise argparse.ArgumentTypeError(str(error)) from None
-    return knob, values
 
 
 def knob_pair(text: str) -> tuple[Knob, Knob]:

@@ -231,6 +231,13 @@ class Sweep:
             "sensors": self.sensors.to_dict(),
         }
 
+    def check_heatmap(self, knobs: Sequence[Knob]) -> None:
+        """Refuse a heat map over a knob the grid does not vary."""
+        missing = [str(k) for k in knobs if k not in self.grid]
+        if missing:
+            named = ",".join(map(str, knobs))
+            raise SweepError(f"--heatmap {named}: {', '.join(missing)} is not a knob of the grid")
+
     def prepare(self) -> list[int]:
         """Create or check the output folder; the indices of the cells still to run."""
         manifest = self.out / "sweep.json"
