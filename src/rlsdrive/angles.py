@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["angle_diff", "wrap_angle"]
+__all__ = ["angle_diff", "wrap_angle", "wrap_finite"]
 
 _TWO_PI = 2.0 * math.pi
 
@@ -33,6 +33,11 @@ def wrap_angle(angle: float) -> float:
     """
     if not math.isfinite(angle):
         raise ValueError(f"angle must be finite, got {angle!r} rad")
+    return wrap_finite(angle)
+
+
+def wrap_finite(angle: float) -> float:
+    """`wrap_angle` of a finite angle, unchecked (for the compiled plant)."""
     wrapped = math.fmod(angle, _TWO_PI)
     if wrapped <= -math.pi:
         wrapped += _TWO_PI

@@ -165,7 +165,7 @@ def test_on_ice_the_wheels_spin_and_the_robot_accelerates_at_the_friction_limit(
     assert cement > 3.0 * bound
     robot = SimulatedRobot("ice", 0, ideal=True)
     robot.hold(DriveCommand(WheelSpeeds(8.0, 8.0), 0.3))
-    contact = robot.plant._contact_right
+    contact = robot.plant.state.right
     assert contact.sliding and contact.ground_speed < 0.5 * 8.0 * 0.0855  # spinning
 
 
@@ -179,9 +179,9 @@ def test_after_a_start_up_both_wheels_grip_at_the_steady_slip(surface: str) -> N
     wheels = plant.wheel_speeds
     rims = [rho * w for rho, w in zip(plant.loaded_radii, (wheels.right, wheels.left), strict=True)]
     floor = plant.surface_at(0.0, 0.0)
-    speed = 0.5 * (plant._contact_right.ground_speed + plant._contact_left.ground_speed)
+    speed = 0.5 * (plant.state.right.ground_speed + plant.state.left.ground_speed)
     slips = plant.steady_slips(floor, floor.rolling_resistance, speed)
-    for contact, rim, slip in zip((plant._contact_right, plant._contact_left), rims, slips, strict=True):
+    for contact, rim, slip in zip((plant.state.right, plant.state.left), rims, slips, strict=True):
         assert not contact.sliding
         assert contact.ground_speed == pytest.approx(
             rim * (1.0 - slip), rel=5e-3
@@ -255,9 +255,9 @@ def _arc(floor: str) -> tuple[SkidState, float]:
     plant = robot.plant
     times, thetas = plant.times[-2:], plant.thetas[-2:]
     yaw_rate = (thetas[1] - thetas[0]) / (times[1] - times[0])
-    wheels = plant._contact_right.ground_speed, plant._contact_left.ground_speed
+    wheels = plant.state.right.ground_speed, plant.state.left.ground_speed
     linear = 0.5 * sum(wheels)
-    return plant._skid, -plant.surface_at(0.0, 0.0).lateral_compliance * linear * yaw_rate
+    return plant.state.skid, -plant.surface_at(0.0, 0.0).lateral_compliance * linear * yaw_rate
 
 
 def test_on_ice_a_fast_curve_slides_sideways_where_cement_holds_the_linear_skid() -> None:
@@ -280,10 +280,10 @@ def test_spinning_wheels_keep_little_side_grip() -> None:
         robot = SimulatedRobot(floor, 0, ideal=True)
         robot.hold(DriveCommand(WheelSpeeds(8.0, 8.0), 0.2))
         plant = robot.plant
-        assert plant._skid.sliding is sliding
+        assert plant.state.skid.sliding is sliding
         if sliding:
-            assert plant._contact_right.sliding and plant._contact_right.force > 0.99 * ICE_FRICTION
-            assert abs(plant._skid.force) < 0.01 * side
+            assert plant.state.right.sliding and plant.state.right.force > 0.99 * ICE_FRICTION
+            assert abs(plant.state.skid.force) < 0.01 * side
 
 
 def _cruise(floor: str, wheel_speed: float) -> tuple[float, float, float]:
@@ -291,7 +291,7 @@ def _cruise(floor: str, wheel_speed: float) -> tuple[float, float, float]:
     robot = SimulatedRobot(floor, 0, ideal=True)
     robot.hold(DriveCommand(WheelSpeeds(wheel_speed, wheel_speed), 4.0))
     plant = robot.plant
-    return plant._contact_right.ground_speed, plant.loaded_radii[0] * wheel_speed, plant._loads[0]
+    return plant.state.right.ground_speed, plant.loaded_radii[0] * wheel_speed, plant._loads[0]
 
 
 def test_on_sand_the_wheels_slip_more_the_faster_they_go() -> None:
@@ -340,8 +340,8 @@ def test_the_tyres_together_never_pass_more_than_friction_allows() -> None:
 
     def checked(right: float, left: float, dt: float) -> None:
         advance(right, left, dt)
-        forward = loads[0] * abs(plant._contact_right.force) + loads[1] * abs(plant._contact_left.force)
-        side = mass * plant._skid.force
+        forward = loads[0] * abs(plant.state.right.force) + loads[1] * abs(plant.state.left.force)
+        side = mass * plant.state.skid.force
         worst[0] = max(worst[0], math.hypot(forward, side) / (ICE_FRICTION * (loads[0] + loads[1])))
 
     plant._advance = checked  # type: ignore[method-assign]

@@ -3,10 +3,14 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
-__all__ = ["FloorField"]
+__all__ = ["FloorField", "wave_sum"]
+
+Waves = tuple[tuple[float, float, float], ...]
+"""Planar waves (k_x in rad/m, k_y in rad/m, phase in rad)."""
 
 
 class FloorField:
@@ -34,10 +38,18 @@ class FloorField:
             raise ValueError(f"waves must be >= 1, got {waves!r}")
         k = rng.normal(0.0, 1.0 / correlation_length, size=(waves, 2))
         phase = rng.uniform(0.0, 2.0 * math.pi, size=waves)
-        self._waves = [(float(a), float(b), float(c)) for (a, b), c in zip(k, phase, strict=True)]
-        self._scale = math.sqrt(2.0 / waves)
+        self.waves: Waves = tuple((float(a), float(b), float(c)) for (a, b), c in zip(k, phase, strict=True))
+        self.scale = math.sqrt(2.0 / waves)
 
     def __call__(self, x: float, y: float) -> float:
         """The field's value at (x, y) in m (dimensionless)."""
-        cos = math.cos
-        return self._scale * sum(cos(kx * x + ky * y + phase) for kx, ky, phase in self._waves)
+        return wave_sum(self.waves, self.scale, x, y)
+
+
+def wave_sum(waves: Sequence[Sequence[float]], scale: float, x: float, y: float) -> float:
+    """scale * sum of cos(k . (x, y) + phase) over `waves`, at (x, y) in m (a numpy array of rows, too)."""
+    total = 0.0
+    for i in range(len(waves)):
+        wave = waves[i]
+        total += math.cos(wave[0] * x + wave[1] * y + wave[2])
+    return scale * total

@@ -36,6 +36,7 @@ __all__ = [
     "SensorModel",
     "Surface",
     "ZonedSurface",
+    "band_index",
     "get_surface",
     "get_uniform_surface",
     "load_calibration",
@@ -221,7 +222,7 @@ class ZonedSurface:
 
     def surface_at(self, x: float, y: float) -> Surface:
         """The surface under the point (x, y), in m."""
-        return self.surfaces[math.floor(x / self.band) % len(self.surfaces)]
+        return self.surfaces[band_index(x, self.band, len(self.surfaces))]
 
     @property
     def correlation_length(self) -> float:
@@ -235,6 +236,12 @@ class ZonedSurface:
 
 Floor = Surface | ZonedSurface
 """A uniform surface or a floor of bands."""
+
+
+def band_index(x: float, band: float, count: int) -> int:
+    """Which of `count` bands `band` m wide, repeating along x, covers x (m); a uniform floor is one
+    band of infinite width."""
+    return math.floor(x / band) % count
 
 
 @dataclass(frozen=True, slots=True)

@@ -26,6 +26,11 @@ State: pose (x, y, theta) and wheel speeds (omega_R, omega_L). Every step dt:
    (`skid_step`).
 6. Exact-arc integration of the pose over dt.
 
+One step is `advance`, a pure function of the state (`PlantState`), the
+robot's and the floor's constants (`Chassis`, `Ground`) and the command:
+`Plant` runs it in Python, the readable reference; `rlsdrive.sim.compiled`
+compiles the same function with numba for campaigns.
+
 See `docs/simulation.md` for the derivation and the preset values.
 """
 
@@ -33,30 +38,95 @@ from __future__ import annotations
 
 import math
 from bisect import bisect_right
+from collections.abc import Sequence
+from typing import NamedTuple
 
 from rlsdrive.angles import angle_diff, wrap_angle
 from rlsdrive.datatypes import KinematicParams, Pose, WheelSpeeds
 from rlsdrive.kinematics import arc_displacement
-from rlsdrive.sim.floor import FloorField
-from rlsdrive.sim.models import Floor, RobotPhysics, Surface
+from rlsdrive.sim.floor import FloorField, wave_sum
+from rlsdrive.sim.models import Floor, RobotPhysics, Surface, ZonedSurface, band_index
 from rlsdrive.sim.tyre import (
     SKID_AT_REST,
     SkidState,
     SoilContact,
     WheelState,
+    bulldozing,
     dugoff_slip,
     skid_step,
+    table_slip,
     wheel_step,
 )
 
-__all__ = ["Plant"]
+__all__ = ["Chassis", "Ground", "Plant", "PlantState", "advance", "is_at_rest", "motor_step"]
 
 _SETTLED = 0.01  # rad/s: a wheel slower than this after a stop is at rest
-_MAX_SETTLE = 5.0  # s: a stop that takes longer than this is a simulator fault
+MAX_SETTLE = 5.0  # s: a stop that takes longer than this is a simulator fault
 _TURN_RATE_SCALE = 0.2  # rad/s: yaw rate at which the turn scrub is fully developed
 _GRIPPING = WheelState(0.0, False, 0.0, 0.0)
 _SLIP_FLOOR = 1e-6  # m/s: a slip velocity below this has no direction; the friction circle holds
 _NO_SHARE = 1e-9  # a sliding contact whose forward share is below this passes no forward force
+
+
+class PlantState(NamedTuple):
+    """The plant's state after a step: pose (m, rad), wheel speeds (rad/s), wheel rotations since the
+    start (rad), yaw rate (rad/s), both contacts and the lateral skid."""
+
+    x: float
+    y: float
+    theta: float
+    w_right: float
+    w_left: float
+    turned_right: float
+    turned_left: float
+    yaw_rate: float
+    right: WheelState
+    left: WheelState
+    skid: SkidState
+
+
+class Chassis(NamedTuple):
+    """The robot's constants one step needs: static wheel loads (N), half its mass (kg), the motors'
+    lag (s) and acceleration limit (rad/s^2), the centre of mass ahead of the axle (m), and each drive
+    wheel's share of the side force per unit mu (N_i / m, m/s^2)."""
+
+    load_right: float
+    load_left: float
+    half_mass: float
+    time_constant: float
+    max_acceleration: float
+    com_offset: float
+    side_share_right: float
+    side_share_left: float
+
+
+class Ground(NamedTuple):
+    """One surface as this robot's wheels meet it: loaded radii and effective wheelbase (m), the
+    surface's coefficients (`Surface`), the tyres' slip stiffnesses, and on a soil (`soil`) each
+    wheel's compaction (R_c / W), sand inertia (rho b z0, kg/m^2), traction limit and slip table."""
+
+    rho_right: float
+    rho_left: float
+    wheelbase: float
+    rolling_resistance: float
+    stiffness_right: float
+    stiffness_left: float
+    friction: float
+    irregularity: float
+    grip_irregularity: float
+    turn_resistance: float
+    lateral_compliance: float
+    soil: bool
+    compaction_right: float
+    compaction_left: float
+    sand_inertia_right: float
+    sand_inertia_left: float
+    soil_limit_right: float
+    soil_limit_left: float
+    slips_right: Sequence[float]
+    forces_right: Sequence[float]
+    slips_left: Sequence[float]
+    forces_left: Sequence[float]
 
 
 class Plant:
@@ -88,22 +158,30 @@ class Plant:
             raise ValueError(f"step must be > 0, got {step!r} s")
         self.physics = physics
         self.surface = surface
-        self._floor = floor
         self._step = step
         self._loads = physics.wheel_loads()
         self._geometry_cache: dict[int, tuple[float, float, float]] = {}
         self._soil_cache: dict[int, tuple[SoilContact, SoilContact] | None] = {}
-        self._contact_right = self._contact_left = _GRIPPING
-        self._skid = SKID_AT_REST
         mass = physics.geometry.mass
-        self._side_share = (self._loads[0] / mass, self._loads[1] / mass)  # side force per unit mu, m/s^2
+        self._chassis = Chassis(
+            self._loads[0],
+            self._loads[1],
+            0.5 * mass,
+            physics.motor_time_constant,
+            physics.max_wheel_acceleration,
+            physics.com_offset,
+            self._loads[0] / mass,
+            self._loads[1] / mass,
+        )
+        self._surfaces = surface.surfaces if isinstance(surface, ZonedSurface) else (surface,)
+        self._band = surface.band if isinstance(surface, ZonedSurface) else math.inf
+        self._grounds = tuple(self.ground(s) for s in self._surfaces)
+        self._waves = () if floor is None else floor.waves
+        self._wave_scale = 0.0 if floor is None else floor.scale
         self._quantum = 2.0 * math.pi / physics.encoder_counts  # rad/s per count/s
-        self._x, self._y, self._theta = start.x, start.y, start.theta
-        self._w_right = 0.0
-        self._turned_right = 0.0
-        self._turned_left = 0.0
-        self._w_left = 0.0
-        self._yaw_rate = 0.0
+        self._state = PlantState(
+            start.x, start.y, start.theta, 0.0, 0.0, 0.0, 0.0, 0.0, _GRIPPING, _GRIPPING, SKID_AT_REST
+        )
         self.time = 0.0
         self.times: list[float] = [0.0]
         self.xs: list[float] = [start.x]
@@ -112,8 +190,7 @@ class Plant:
 
     def surface_at(self, x: float, y: float) -> Surface:
         """The surface under the point (x, y), in m."""
-        floor = self.surface
-        return floor if isinstance(floor, Surface) else floor.surface_at(x, y)
+        return self._surfaces[band_index(x, self._band, len(self._surfaces))]
 
     def wheel_geometry(self, surface: Surface) -> tuple[float, float, float]:
         """Loaded radii (right, left) and effective wheelbase on `surface`, in m."""
@@ -146,6 +223,37 @@ class Plant:
                 )
             )
         return self._soil_cache[key]
+
+    def ground(self, surface: Surface) -> Ground:
+        """`surface` as this robot's wheels meet it: the constants `advance` needs there."""
+        rho_r, rho_l, b_e = self.wheel_geometry(surface)
+        stiff_r, stiff_l = _stiffnesses(surface)
+        soil = self.soil_contacts(surface)
+        right, left = (_NO_SOIL, _NO_SOIL) if soil is None else (_soil_terms(soil[0]), _soil_terms(soil[1]))
+        return Ground(
+            rho_r,
+            rho_l,
+            b_e,
+            surface.rolling_resistance,
+            stiff_r,
+            stiff_l,
+            surface.friction,
+            surface.irregularity,
+            surface.grip_irregularity,
+            surface.turn_resistance,
+            surface.lateral_compliance,
+            soil is not None,
+            right[0],
+            left[0],
+            right[1],
+            left[1],
+            right[2],
+            left[2],
+            right[3],
+            right[4],
+            left[3],
+            left[4],
+        )
 
     def static_resistance(self, surface: Surface) -> float:
         """The rolling-resistance coefficient of `surface` for this robot at rest: the tyres' own and,
@@ -199,47 +307,52 @@ class Plant:
         )
 
     @property
+    def state(self) -> PlantState:
+        """The state now."""
+        return self._state
+
+    @property
     def loaded_radii(self) -> tuple[float, float]:
         """Loaded radii (right, left) of the wheels where the robot stands, in m."""
-        right, left, _ = self.wheel_geometry(self.surface_at(self._x, self._y))
+        state = self._state
+        right, left, _ = self.wheel_geometry(self.surface_at(state.x, state.y))
         return right, left
 
     @property
     def effective_wheelbase(self) -> float:
         """Effective wheelbase where the robot stands, in m."""
-        return self.wheel_geometry(self.surface_at(self._x, self._y))[2]
+        state = self._state
+        return self.wheel_geometry(self.surface_at(state.x, state.y))[2]
 
     @property
     def pose(self) -> Pose:
         """The true pose now."""
-        return Pose(self._x, self._y, self._theta)
+        state = self._state
+        return Pose(state.x, state.y, state.theta)
 
     @property
     def wheel_rotation(self) -> tuple[float, float]:
         """(right, left) rotation of the wheels since the start, in rad (not the ground's distance)."""
-        return self._turned_right, self._turned_left
+        state = self._state
+        return state.turned_right, state.turned_left
 
     @property
     def ground_speed(self) -> float:
         """The drive wheels' mean ground speed now, |v_R| and |v_L| averaged, in m/s."""
-        return 0.5 * (abs(self._contact_right.ground_speed) + abs(self._contact_left.ground_speed))
+        state = self._state
+        return 0.5 * (abs(state.right.ground_speed) + abs(state.left.ground_speed))
 
     @property
     def wheel_speeds(self) -> WheelSpeeds:
         """The true wheel speeds now, in rad/s."""
-        return WheelSpeeds(self._w_right, self._w_left)
+        state = self._state
+        return WheelSpeeds(state.w_right, state.w_left)
 
     @property
     def at_rest(self) -> bool:
         """True when both wheels are stopped and neither they nor the body slide (on ice, the robot
         may coast)."""
-        return (
-            self._skid.velocity == 0.0
-            and self._w_right == 0.0
-            and self._w_left == 0.0
-            and self._contact_right.ground_speed == 0.0
-            and self._contact_left.ground_speed == 0.0
-        )
+        return is_at_rest(self._state)
 
     def quantise(self, wheels: WheelSpeeds) -> WheelSpeeds:
         """The speeds the motor board really runs: whole encoder counts per second, at most the top speed."""
@@ -252,12 +365,8 @@ class Plant:
     def hold(self, wheels: WheelSpeeds, duration: float) -> None:
         """Command `wheels` (rad/s) for `duration` s (the board's timer resolution)."""
         tick = self.physics.timer_resolution
-        remaining = max(round(duration / tick), 1) * tick
         target = self.quantise(wheels)
-        while remaining > 1e-12:
-            dt = min(self._step, remaining)
-            self._advance(target.right, target.left, dt)
-            remaining -= dt
+        self._drive(target.right, target.left, max(round(duration / tick), 1) * tick)
 
     def step(self, wheels: WheelSpeeds, dt: float) -> None:
         """Integrate `dt` s (any length, in steps of at most `step`) with the wheels commanded as given.
@@ -265,11 +374,7 @@ class Plant:
         For a plant driven in real time by a fake device; `wheels` is used as
         the board's command (no quantisation here: the device sends counts).
         """
-        remaining = dt
-        while remaining > 1e-12:
-            piece = min(self._step, remaining)
-            self._advance(wheels.right, wheels.left, piece)
-            remaining -= piece
+        self._drive(wheels.right, wheels.left, dt)
 
     def stop(self) -> None:
         """Command zero and integrate until both wheels are at rest."""
@@ -277,8 +382,8 @@ class Plant:
         while not self.at_rest:
             self._advance(0.0, 0.0, self._step)
             elapsed += self._step
-            if elapsed > _MAX_SETTLE:
-                raise RuntimeError("the simulated wheels did not stop within 5 s")
+            if elapsed > MAX_SETTLE:
+                raise RuntimeError(f"the simulated wheels did not stop within {MAX_SETTLE:g} s")
 
     def wait(self, duration: float) -> None:
         """Let time pass with the robot at rest."""
@@ -291,7 +396,7 @@ class Plant:
         """Put the (stopped) robot at `pose`, as an operator would."""
         if not self.at_rest:
             raise RuntimeError("place() needs the robot at rest; call stop() first")
-        self._x, self._y, self._theta = pose.x, pose.y, pose.theta
+        self._state = self._state._replace(x=pose.x, y=pose.y, theta=pose.theta)
         self._log()
 
     def pose_at(self, t: float) -> Pose:
@@ -313,163 +418,206 @@ class Plant:
         )
 
     def _log(self) -> None:
+        state = self._state
         self.times.append(self.time)
-        self.xs.append(self._x)
-        self.ys.append(self._y)
-        self.thetas.append(self._theta)
+        self.xs.append(state.x)
+        self.ys.append(state.y)
+        self.thetas.append(state.theta)
 
-    def _motor(self, speed: float, command: float, dt: float) -> float:
-        tau = self.physics.motor_time_constant
-        limit = self.physics.max_wheel_acceleration
-        error = command - speed
-        if abs(error) > limit * tau:
-            # Rate-limited: ramp at the acceleration limit without passing the lag's knee.
-            ramp = limit * dt
-            knee = error - math.copysign(limit * tau, error)
-            if abs(knee) >= ramp:
-                return speed + math.copysign(ramp, error)
-            used = abs(knee) / limit
-            speed += knee
-            dt -= used
-            error = command - speed
-        # First-order lag, integrated exactly.
-        speed = command - error * math.exp(-dt / tau)
-        if command == 0.0 and abs(speed) < _SETTLED:
-            speed = 0.0
-        return speed
+    def _drive(self, command_right: float, command_left: float, duration: float) -> None:
+        """Integrate `duration` s with the board commanded as given, in steps of at most `step`."""
+        remaining = duration
+        while remaining > 1e-12:
+            dt = min(self._step, remaining)
+            self._advance(command_right, command_left, dt)
+            remaining -= dt
 
     def _advance(self, command_right: float, command_left: float, dt: float) -> None:
-        s = self.surface_at(self._x, self._y)
-        rho_r, rho_l, b_e = self.wheel_geometry(s)
-        n_r, n_l = self._loads
-        half_mass = 0.5 * self.physics.geometry.mass
-
-        w_r0, w_l0 = self._w_right, self._w_left
-        w_r1 = self._motor(w_r0, command_right, dt)
-        w_l1 = self._motor(w_l0, command_left, dt)
-        self._w_right, self._w_left = w_r1, w_l1
-        # Wheel rotation (what an encoder counts), whatever the ground does.
-        self._turned_right += 0.5 * (w_r0 + w_r1) * dt
-        self._turned_left += 0.5 * (w_l0 + w_l1) * dt
-        # Mean rim speeds over the step and rim accelerations.
-        u_r = 0.5 * rho_r * (w_r0 + w_r1)
-        u_l = 0.5 * rho_l * (w_l0 + w_l1)
-        a_r = rho_r * (w_r1 - w_r0) / dt
-        a_l = rho_l * (w_l1 - w_l0) / dt
-
-        # Floor under each wheel.
-        c_rr_r = c_rr_l = s.rolling_resistance
-        stiff_r, stiff_l = _stiffnesses(s)
-        grip_r = grip_l = 1.0
-        if self._floor is not None:
-            half = 0.5 * b_e
-            sin_t, cos_t = math.sin(self._theta), math.cos(self._theta)
-            f_r = self._floor(self._x + half * sin_t, self._y - half * cos_t)
-            f_l = self._floor(self._x - half * sin_t, self._y + half * cos_t)
-            rough_r = max(0.0, 1.0 + s.irregularity * f_r)
-            rough_l = max(0.0, 1.0 + s.irregularity * f_l)
-            grip_r = max(0.2, 1.0 - s.grip_irregularity * f_r)
-            grip_l = max(0.2, 1.0 - s.grip_irregularity * f_l)
-        else:
-            rough_r = rough_l = 1.0
-        soil = None if s.soil is None else self.soil_contacts(s)
-        if soil is not None:  # the sinkage's compaction (Bekker, eq. T.4) and the sand's inertia (T.6)
-            c_rr_r += soil[0].compaction + soil[0].bulldozing(self._contact_right.ground_speed)
-            c_rr_l += soil[1].compaction + soil[1].bulldozing(self._contact_left.ground_speed)
-        c_rr_r *= rough_r
-        c_rr_l *= rough_l
-
-        # Force per unit load each wheel must transmit: resistance, and its share's inertia.
-        scrub = s.turn_resistance * math.tanh((u_r - u_l) / b_e / _TURN_RATE_SCALE)
-        resist_r = _sign(u_r) * c_rr_r + scrub
-        resist_l = _sign(u_l) * c_rr_l - scrub
-        carried = self._yaw_rate * self._skid.velocity  # the side slip turned forward: w v_y
-        inertia_r = half_mass * (a_r - carried) / n_r
-        inertia_l = half_mass * (a_l - carried) / n_l
-        # A sliding contact's friction is against its slip velocity (Coulomb): its forward and
-        # sideways shares of the limit from the last step's slip; a gripping one's side force is
-        # what the friction circle leaves after its forward force.
-        split_r = _sliding_split(u_r, self._contact_right, self._skid)
-        split_l = _sliding_split(u_l, self._contact_left, self._skid)
-        ahead_r = 1.0 if split_r is None else split_r[0]
-        ahead_l = 1.0 if split_l is None else split_l[0]
-        demand_r, demand_l = resist_r + inertia_r, resist_l + inertia_l
-        if soil is None:  # Dugoff's tyre, friction-limited (eq. T.2), on the forward share of mu
-            limit_r, limit_l = s.friction * grip_r, s.friction * grip_l
-            slip_r = dugoff_slip(demand_r, stiff_r * grip_r, limit_r * ahead_r)
-            slip_l = dugoff_slip(demand_l, stiff_l * grip_l, limit_l * ahead_l)
-        else:  # the soil's shear traction (eq. T.5), its strength varying as the grip (and the share)
-            limit_r, limit_l = soil[0].limit * grip_r, soil[1].limit * grip_l
-            slip_r = None if ahead_r < _NO_SHARE else soil[0].slip(demand_r / (grip_r * ahead_r))
-            slip_l = None if ahead_l < _NO_SHARE else soil[1].slip(demand_l / (grip_l * ahead_l))
-        self._contact_right = wheel_step(
-            u_r,
-            self._contact_right,
-            resist_r,
-            inertia_r,
-            limit_r * ahead_r,
-            slip_r,
-            n_r / half_mass,
+        state = self._state
+        self._state = advance(
+            state,
+            self._chassis,
+            self._grounds[band_index(state.x, self._band, len(self._grounds))],
+            self._waves,
+            self._wave_scale,
+            command_right,
+            command_left,
             dt,
-            carried,
         )
-        self._contact_left = wheel_step(
-            u_l,
-            self._contact_left,
-            resist_l,
-            inertia_l,
-            limit_l * ahead_l,
-            slip_l,
-            n_l / half_mass,
-            dt,
-            carried,
-        )
-        v_r, v_l = self._contact_right.ground_speed, self._contact_left.ground_speed
-
-        linear = 0.5 * (v_r + v_l)
-        yaw_rate = (v_r - v_l) / b_e
-        yaw_accel = (yaw_rate - self._yaw_rate) / dt
-        self._yaw_rate = yaw_rate
-        # Lateral skid from the lateral acceleration at the axle (eq. T.7), on what friction leaves.
-        side_r, side_l = self._side_share
-        capacity = side_r * _side_limit(limit_r, self._contact_right, split_r) + side_l * _side_limit(
-            limit_l, self._contact_left, split_l
-        )
-        demand = linear * yaw_rate + self.physics.com_offset * yaw_accel
-        self._skid = skid_step(self._skid, demand, s.lateral_compliance, capacity, dt)
-        lateral = self._skid.velocity
-
-        # Exact arc for the forward motion, lateral skid along the mid heading.
-        turn = yaw_rate * dt
-        theta = self._theta
-        mid = theta + 0.5 * turn
-        dx, dy = arc_displacement(theta, linear, yaw_rate, dt)
-        dx -= lateral * dt * math.sin(mid)
-        dy += lateral * dt * math.cos(mid)
-        self._x += dx
-        self._y += dy
-        self._theta = wrap_angle(theta + turn)
         self.time += dt
         self._log()
 
 
-def _sliding_split(rim: float, contact: WheelState, skid: SkidState) -> tuple[float, float] | None:
-    """(forward, sideways) shares of a sliding contact's friction: its slip velocity's direction
-    cosines (rim - ground speed, side slip); None while it grips lengthwise."""
+def is_at_rest(state: PlantState) -> bool:
+    """Both wheels stopped and neither they nor the body sliding."""
+    return (
+        state.skid.velocity == 0.0
+        and state.w_right == 0.0
+        and state.w_left == 0.0
+        and state.right.ground_speed == 0.0
+        and state.left.ground_speed == 0.0
+    )
+
+
+def motor_step(speed: float, command: float, dt: float, tau: float, limit: float) -> float:
+    """A wheel's speed (rad/s) `dt` s on, tracking `command` with the lag `tau` (s), its rate clipped
+    at `limit` (rad/s^2)."""
+    error = command - speed
+    if abs(error) > limit * tau:
+        # Rate-limited: ramp at the acceleration limit without passing the lag's knee.
+        ramp = limit * dt
+        knee = error - math.copysign(limit * tau, error)
+        if abs(knee) >= ramp:
+            return speed + math.copysign(ramp, error)
+        used = abs(knee) / limit
+        speed += knee
+        dt -= used
+        error = command - speed
+    # First-order lag, integrated exactly.
+    speed = command - error * math.exp(-dt / tau)
+    if command == 0.0 and abs(speed) < _SETTLED:
+        speed = 0.0
+    return speed
+
+
+def advance(
+    state: PlantState,
+    chassis: Chassis,
+    ground: Ground,
+    waves: Sequence[Sequence[float]],
+    wave_scale: float,
+    command_right: float,
+    command_left: float,
+    dt: float,
+) -> PlantState:
+    """The state `dt` s on, the board commanded as given (rad/s), on `ground` (the surface under the
+    robot at the step's start) with the floor's irregularities `waves` (`FloorField`; none: uniform)."""
+    rho_r, rho_l, b_e = ground.rho_right, ground.rho_left, ground.wheelbase
+    n_r, n_l = chassis.load_right, chassis.load_left
+    half_mass = chassis.half_mass
+    x, y, theta = state.x, state.y, state.theta
+    contact_r, contact_l, skid = state.right, state.left, state.skid
+
+    w_r0, w_l0 = state.w_right, state.w_left
+    w_r1 = motor_step(w_r0, command_right, dt, chassis.time_constant, chassis.max_acceleration)
+    w_l1 = motor_step(w_l0, command_left, dt, chassis.time_constant, chassis.max_acceleration)
+    # Wheel rotation (what an encoder counts), whatever the ground does.
+    turned_r = state.turned_right + 0.5 * (w_r0 + w_r1) * dt
+    turned_l = state.turned_left + 0.5 * (w_l0 + w_l1) * dt
+    # Mean rim speeds over the step and rim accelerations.
+    u_r = 0.5 * rho_r * (w_r0 + w_r1)
+    u_l = 0.5 * rho_l * (w_l0 + w_l1)
+    a_r = rho_r * (w_r1 - w_r0) / dt
+    a_l = rho_l * (w_l1 - w_l0) / dt
+
+    # Floor under each wheel.
+    c_rr_r = c_rr_l = ground.rolling_resistance
+    stiff_r, stiff_l = ground.stiffness_right, ground.stiffness_left
+    grip_r = grip_l = 1.0
+    if len(waves) > 0:
+        half = 0.5 * b_e
+        sin_t, cos_t = math.sin(theta), math.cos(theta)
+        f_r = wave_sum(waves, wave_scale, x + half * sin_t, y - half * cos_t)
+        f_l = wave_sum(waves, wave_scale, x - half * sin_t, y + half * cos_t)
+        rough_r = max(0.0, 1.0 + ground.irregularity * f_r)
+        rough_l = max(0.0, 1.0 + ground.irregularity * f_l)
+        grip_r = max(0.2, 1.0 - ground.grip_irregularity * f_r)
+        grip_l = max(0.2, 1.0 - ground.grip_irregularity * f_l)
+    else:
+        rough_r = rough_l = 1.0
+    if ground.soil:  # the sinkage's compaction (Bekker, eq. T.4) and the sand's inertia (T.6)
+        c_rr_r += ground.compaction_right + bulldozing(ground.sand_inertia_right, contact_r.ground_speed, n_r)
+        c_rr_l += ground.compaction_left + bulldozing(ground.sand_inertia_left, contact_l.ground_speed, n_l)
+    c_rr_r *= rough_r
+    c_rr_l *= rough_l
+
+    # Force per unit load each wheel must transmit: resistance, and its share's inertia.
+    scrub = ground.turn_resistance * math.tanh((u_r - u_l) / b_e / _TURN_RATE_SCALE)
+    resist_r = _sign(u_r) * c_rr_r + scrub
+    resist_l = _sign(u_l) * c_rr_l - scrub
+    carried = state.yaw_rate * skid.velocity  # the side slip turned forward: w v_y
+    inertia_r = half_mass * (a_r - carried) / n_r
+    inertia_l = half_mass * (a_l - carried) / n_l
+    # A sliding contact's friction is against its slip velocity (Coulomb): its forward and
+    # sideways shares of the limit from the last step's slip; a gripping one's side force is
+    # what the friction circle leaves after its forward force.
+    split_r, ahead_r, aside_r = _sliding_split(u_r, contact_r, skid)
+    split_l, ahead_l, aside_l = _sliding_split(u_l, contact_l, skid)
+    demand_r, demand_l = resist_r + inertia_r, resist_l + inertia_l
+    if not ground.soil:  # Dugoff's tyre, friction-limited (eq. T.2), on the forward share of mu
+        limit_r, limit_l = ground.friction * grip_r, ground.friction * grip_l
+        slip_r = dugoff_slip(demand_r, stiff_r * grip_r, limit_r * ahead_r)
+        slip_l = dugoff_slip(demand_l, stiff_l * grip_l, limit_l * ahead_l)
+    else:  # the soil's shear traction (eq. T.5), its strength varying as the grip (and the share)
+        limit_r, limit_l = ground.soil_limit_right * grip_r, ground.soil_limit_left * grip_l
+        slip_r = (
+            None
+            if ahead_r < _NO_SHARE
+            else table_slip(ground.slips_right, ground.forces_right, demand_r / (grip_r * ahead_r))
+        )
+        slip_l = (
+            None
+            if ahead_l < _NO_SHARE
+            else table_slip(ground.slips_left, ground.forces_left, demand_l / (grip_l * ahead_l))
+        )
+    contact_r = wheel_step(
+        u_r, contact_r, resist_r, inertia_r, limit_r * ahead_r, slip_r, n_r / half_mass, dt, carried
+    )
+    contact_l = wheel_step(
+        u_l, contact_l, resist_l, inertia_l, limit_l * ahead_l, slip_l, n_l / half_mass, dt, carried
+    )
+    v_r, v_l = contact_r.ground_speed, contact_l.ground_speed
+
+    linear = 0.5 * (v_r + v_l)
+    yaw_rate = (v_r - v_l) / b_e
+    yaw_accel = (yaw_rate - state.yaw_rate) / dt
+    # Lateral skid from the lateral acceleration at the axle (eq. T.7), on what friction leaves.
+    capacity = chassis.side_share_right * _side_limit(
+        limit_r, contact_r, split_r, aside_r
+    ) + chassis.side_share_left * _side_limit(limit_l, contact_l, split_l, aside_l)
+    demand = linear * yaw_rate + chassis.com_offset * yaw_accel
+    skid = skid_step(skid, demand, ground.lateral_compliance, capacity, dt)
+    lateral = skid.velocity
+
+    # Exact arc for the forward motion, lateral skid along the mid heading.
+    turn = yaw_rate * dt
+    mid = theta + 0.5 * turn
+    dx, dy = arc_displacement(theta, linear, yaw_rate, dt)
+    dx -= lateral * dt * math.sin(mid)
+    dy += lateral * dt * math.cos(mid)
+    return PlantState(
+        x + dx,
+        y + dy,
+        wrap_angle(theta + turn),
+        w_r1,
+        w_l1,
+        turned_r,
+        turned_l,
+        yaw_rate,
+        contact_r,
+        contact_l,
+        skid,
+    )
+
+
+def _sliding_split(rim: float, contact: WheelState, skid: SkidState) -> tuple[bool, float, float]:
+    """Whether a contact slides, and its friction's (forward, sideways) shares if it does: its slip
+    velocity's direction cosines (rim - ground speed, side slip); (False, 1, 0) while it grips
+    lengthwise."""
     if not contact.sliding:  # gripping lengthwise: the friction circle applies, whatever the skid does
-        return None
+        return False, 1.0, 0.0
     forward, sideways = rim - contact.ground_speed, skid.velocity
     norm = math.hypot(forward, sideways)
     if norm < _SLIP_FLOOR:
-        return None
-    return abs(forward) / norm, abs(sideways) / norm
+        return False, 1.0, 0.0
+    return True, abs(forward) / norm, abs(sideways) / norm
 
 
-def _side_limit(limit: float, contact: WheelState, split: tuple[float, float] | None) -> float:
-    """The side force per unit load a contact can give: its share if it slides, else the friction
-    circle's remainder after its forward force."""
-    if split is not None:
-        return limit * split[1]
+def _side_limit(limit: float, contact: WheelState, split: bool, sideways: float) -> float:
+    """The side force per unit load a contact can give: its sideways share if it slides (`split`),
+    else the friction circle's remainder after its forward force."""
+    if split:
+        return limit * sideways
     return math.sqrt(max(0.0, limit * limit - contact.force * contact.force))
 
 
@@ -478,6 +626,15 @@ def _stiffnesses(surface: Surface) -> tuple[float, float]:
     return surface.slip_stiffness * (1.0 - surface.tyre_asymmetry), surface.slip_stiffness * (
         1.0 + surface.tyre_asymmetry
     )
+
+
+def _soil_terms(contact: SoilContact) -> tuple[float, float, float, list[float], list[float]]:
+    """A soil contact's compaction, sand inertia, traction limit and slip table, for `Ground`."""
+    slips, forces = contact.table
+    return contact.compaction, contact.sand_inertia, contact.limit, slips, forces
+
+
+_NO_SOIL: tuple[float, float, float, list[float], list[float]] = (0.0, 0.0, 0.0, [0.0], [0.0])
 
 
 def _sign(value: float) -> float:

@@ -66,6 +66,7 @@ from __future__ import annotations
 
 import math
 from bisect import bisect_left
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from typing import NamedTuple
@@ -79,11 +80,13 @@ __all__ = [
     "SkidState",
     "SoilContact",
     "WheelState",
+    "bulldozing",
     "dugoff_force",
     "dugoff_slip",
     "skid_force",
     "skid_slip",
     "skid_step",
+    "table_slip",
     "wheel_step",
 ]
 
@@ -189,9 +192,14 @@ class SoilContact:
         )
         return float(resistance / self.load)
 
+    @cached_property
+    def sand_inertia(self) -> float:
+        """rho b z0, in kg/m^2: the bulldozed sand's mass per metre driven and metre of speed (eq. T.6)."""
+        return self.soil.density * self.width * self.sinkage
+
     def bulldozing(self, speed: float) -> float:
         """R_v / W at ground speed `speed` (m/s), eq. T.6: the resistance the sand's inertia adds."""
-        return self.soil.density * self.width * self.sinkage * speed * speed / self.load
+        return bulldozing(self.sand_inertia, speed, self.load)
 
     @cached_property
     def _strength(self) -> tuple[float, float]:
@@ -220,19 +228,32 @@ class SoilContact:
         return math.copysign(strength * self._shape(abs(s) * scale), s)
 
     @cached_property
-    def _table(self) -> tuple[list[float], list[float]]:
-        slips = [(k / _TABLE_POINTS) ** 2 for k in range(_TABLE_POINTS + 1)]  # dense at small slip
+    def table(self) -> tuple[list[float], list[float]]:
+        """(slips, forces): eq. T.5 tabulated, dense at small slip, for `table_slip`."""
+        slips = [(k / _TABLE_POINTS) ** 2 for k in range(_TABLE_POINTS + 1)]
         return slips, [self.force(s) for s in slips]
 
     def slip(self, demand: float) -> float | None:
         """The slip ratio that passes `demand` = F / W; None at or beyond the limit."""
-        f = abs(demand)
-        slips, forces = self._table
-        if f >= forces[-1]:
-            return None
-        k = max(bisect_left(forces, f), 1)
-        share = (f - forces[k - 1]) / (forces[k] - forces[k - 1])
-        return math.copysign(slips[k - 1] + share * (slips[k] - slips[k - 1]), demand)
+        slips, forces = self.table
+        return table_slip(slips, forces, demand)
+
+
+def bulldozing(sand_inertia: float, speed: float, load: float) -> float:
+    """R_v / W (eq. T.6) from rho b z0 (`SoilContact.sand_inertia`), ground speed (m/s) and load (N)."""
+    return sand_inertia * speed * speed / load
+
+
+def table_slip(slips: Sequence[float], forces: Sequence[float], demand: float) -> float | None:
+    """The slip passing `demand` = F / W on a tabulated monotone curve (linear between points); None at
+    or beyond its last force."""
+    f = abs(demand)
+    last = len(forces) - 1
+    if f >= forces[last]:
+        return None
+    k = max(bisect_left(forces, f), 1)
+    share = (f - forces[k - 1]) / (forces[k] - forces[k - 1])
+    return math.copysign(slips[k - 1] + share * (slips[k] - slips[k - 1]), demand)
 
 
 class WheelState(NamedTuple):
