@@ -38,6 +38,8 @@ def wrap_angle(angle: float) -> float:
 
 def wrap_finite(angle: float) -> float:
     """`wrap_angle` of a finite angle, unchecked (for the compiled plant)."""
+    if -math.pi < angle <= math.pi:
+        return angle  # what fmod and the two tests below leave unchanged, without the division
     wrapped = math.fmod(angle, _TWO_PI)
     if wrapped <= -math.pi:
         wrapped += _TWO_PI

@@ -46,14 +46,14 @@ def test_dugoff_slip_inverts_the_force(share: float, c: float, mu: float) -> Non
     """The closed-form inverse (eq. T.2) against the forward curve (eq. T.1), both halves of it."""
     demand = 0.999 * share * mu
     s = dugoff_slip(demand, c, mu)
-    assert s is not None and abs(s) < 1.0
+    assert not math.isnan(s) and abs(s) < 1.0
     assert dugoff_force(s, c, mu) == pytest.approx(demand, abs=1e-9)
 
 
 @given(st.floats(1.0, 3.0), stiffness, friction)
 def test_no_slip_passes_more_than_the_friction_limit(excess: float, c: float, mu: float) -> None:
-    assert dugoff_slip(excess * mu, c, mu) is None
-    assert dugoff_slip(-excess * mu, c, mu) is None
+    assert math.isnan(dugoff_slip(excess * mu, c, mu))
+    assert math.isnan(dugoff_slip(-excess * mu, c, mu))
 
 
 def test_dugoff_is_linear_below_half_the_limit() -> None:
@@ -106,7 +106,7 @@ def test_soil_traction_is_bounded_odd_and_invertible(s: float) -> None:
     assert contact.force(-s) == pytest.approx(-f, abs=1e-15)
     inverse = contact.slip(f)
     if abs(f) < contact.limit * 0.999:
-        assert inverse is not None
+        assert not math.isnan(inverse)
         assert contact.force(inverse) == pytest.approx(f, abs=2e-3 * contact.limit)
 
 
@@ -114,7 +114,7 @@ def test_soil_traction_grows_with_slip() -> None:
     contact = _contact()
     forces = [contact.force(k / 100) for k in range(101)]
     assert all(a < b for a, b in itertools.pairwise(forces))
-    assert contact.slip(contact.limit * 1.01) is None
+    assert math.isnan(contact.slip(contact.limit * 1.01))
 
 
 states = st.builds(
@@ -209,7 +209,7 @@ def test_the_side_force_grows_with_the_skid(v: float, w: float, k: float, a: flo
 @given(st.floats(-0.999, 0.999), compliance, capacity)
 def test_skid_slip_inverts_the_side_force(share: float, k: float, a: float) -> None:
     v = skid_slip(share * a, k, a)
-    assert v is not None
+    assert not math.isnan(v)
     assert skid_force(v, k, a) == pytest.approx(share * a, abs=1e-9 * a)
 
 
@@ -217,8 +217,8 @@ def test_the_side_force_is_the_seeds_linear_skid_below_half_the_capacity() -> No
     """The seed's plant: skid velocity -k a. Beyond the capacity, no skid passes the demand."""
     for demand in (-0.49, -0.1, 0.0, 0.2, 0.5):
         assert skid_slip(demand, 0.01, 1.0) == -0.01 * demand
-    assert skid_slip(1.0, 0.01, 1.0) is None
-    assert skid_slip(-1.3, 0.01, 1.0) is None
+    assert math.isnan(skid_slip(1.0, 0.01, 1.0))
+    assert math.isnan(skid_slip(-1.3, 0.01, 1.0))
 
 
 skids = st.builds(SkidState, st.floats(-2.0, 2.0), st.booleans(), st.floats(-1.0, 1.0))
@@ -330,8 +330,8 @@ def test_the_tyres_together_never_pass_more_than_friction_allows() -> None:
     """On ice, a straight then hard turns, step by step: the drive wheels' forward forces and the side
     force together stay within mu times their load: each wheel's friction circle, summed (by the
     triangle inequality sqrt((sum |F_x,i|)^2 + F_y^2) <= sum sqrt(F_x,i^2 + F_y,i^2) <= mu sum N_i,
-    F_y = m a_y the skid's)."""
-    robot = SimulatedRobot("ice", 0, ideal=True)
+    F_y = m a_y the skid's). On the reference plant: the check looks at every step it takes."""
+    robot = SimulatedRobot("ice", 0, ideal=True, plant="reference")
     plant = robot.plant
     loads = plant._loads
     mass = X80_PHYSICS.geometry.mass

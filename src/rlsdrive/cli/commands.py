@@ -320,7 +320,7 @@ def cmd_run(args: argparse.Namespace) -> int:
             record, robot = simulated_run(
                 method, surface, args.seed, args.path, experiment, sensors, journal=journal
             )
-            trajectory: tuple[list[float], list[float]] | None = robot.trajectory[1:3]
+            trajectory: tuple[Sequence[float], Sequence[float]] | None = robot.trajectory[1:3]
             where = f"{surface}, seed {args.seed}"
         else:
             with open_bench(bench) as session:

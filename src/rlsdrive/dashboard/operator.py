@@ -10,7 +10,7 @@ from __future__ import annotations
 import threading
 import time
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path as FilePath
 from typing import Any
@@ -225,7 +225,7 @@ class Operator:
         self,
         number: int,
         record: RunRecord,
-        trajectory: tuple[list[float], list[float]] | None,
+        trajectory: tuple[Sequence[float], Sequence[float]] | None,
         folder: FilePath,
     ) -> Event:
         names = ("record.jsonl", *write_run_files(record, folder, trajectory))

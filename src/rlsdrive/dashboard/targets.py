@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path as FilePath
 from typing import Protocol
@@ -80,7 +80,7 @@ class Target(Protocol):
         journal: FilePath,
         listener: RunListener,
         on_sample: Callable[[Sample], None],
-    ) -> tuple[RunRecord, tuple[list[float], list[float]] | None]:
+    ) -> tuple[RunRecord, tuple[Sequence[float], Sequence[float]] | None]:
         """Drive `request` (blocks); the record and, in simulation, the true trajectory (x, y)."""
         ...
 
@@ -163,7 +163,7 @@ class SimulatorTarget:
         journal: FilePath,
         listener: RunListener,
         on_sample: Callable[[Sample], None],
-    ) -> tuple[RunRecord, tuple[list[float], list[float]] | None]:
+    ) -> tuple[RunRecord, tuple[Sequence[float], Sequence[float]] | None]:
         pacer = _Pacer(self.speed, on_sample)
 
         def on_slice(robot: SimulatedRobot) -> None:
@@ -243,7 +243,7 @@ class BenchTarget:
         journal: FilePath,
         listener: RunListener,
         on_sample: Callable[[Sample], None],
-    ) -> tuple[RunRecord, tuple[list[float], list[float]] | None]:
+    ) -> tuple[RunRecord, tuple[Sequence[float], Sequence[float]] | None]:
         done = threading.Event()
         start = time.monotonic()
 

@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 
 import numpy as np
+
+from rlsdrive.sim.arrays import Rows
 
 __all__ = ["FloorField", "wave_sum"]
 
@@ -46,7 +47,7 @@ class FloorField:
         return wave_sum(self.waves, self.scale, x, y)
 
 
-def wave_sum(waves: Sequence[Sequence[float]], scale: float, x: float, y: float) -> float:
+def wave_sum(waves: Rows, scale: float, x: float, y: float) -> float:
     """scale * sum of cos(k . (x, y) + phase) over `waves`, at (x, y) in m (a numpy array of rows, too)."""
     total = 0.0
     for i in range(len(waves)):

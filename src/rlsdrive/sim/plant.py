@@ -44,6 +44,7 @@ from typing import NamedTuple
 from rlsdrive.angles import angle_diff, wrap_angle
 from rlsdrive.datatypes import KinematicParams, Pose, WheelSpeeds
 from rlsdrive.kinematics import arc_displacement
+from rlsdrive.sim.arrays import Floats, Rows
 from rlsdrive.sim.floor import FloorField, wave_sum
 from rlsdrive.sim.models import Floor, RobotPhysics, Surface, ZonedSurface, band_index
 from rlsdrive.sim.tyre import (
@@ -58,7 +59,17 @@ from rlsdrive.sim.tyre import (
     wheel_step,
 )
 
-__all__ = ["Chassis", "Ground", "Plant", "PlantState", "advance", "is_at_rest", "motor_step"]
+__all__ = [
+    "Chassis",
+    "Ground",
+    "Plant",
+    "PlantState",
+    "advance",
+    "is_at_rest",
+    "motor_step",
+    "quantised",
+    "ticks",
+]
 
 _SETTLED = 0.01  # rad/s: a wheel slower than this after a stop is at rest
 MAX_SETTLE = 5.0  # s: a stop that takes longer than this is a simulator fault
@@ -123,10 +134,10 @@ class Ground(NamedTuple):
     sand_inertia_left: float
     soil_limit_right: float
     soil_limit_left: float
-    slips_right: Sequence[float]
-    forces_right: Sequence[float]
-    slips_left: Sequence[float]
-    forces_left: Sequence[float]
+    slips_right: Floats
+    forces_right: Floats
+    slips_left: Floats
+    forces_left: Floats
 
 
 class Plant:
@@ -183,10 +194,7 @@ class Plant:
             start.x, start.y, start.theta, 0.0, 0.0, 0.0, 0.0, 0.0, _GRIPPING, _GRIPPING, SKID_AT_REST
         )
         self.time = 0.0
-        self.times: list[float] = [0.0]
-        self.xs: list[float] = [start.x]
-        self.ys: list[float] = [start.y]
-        self.thetas: list[float] = [start.theta]
+        self._times, self._xs, self._ys, self._thetas = [0.0], [start.x], [start.y], [start.theta]
 
     def surface_at(self, x: float, y: float) -> Surface:
         """The surface under the point (x, y), in m."""
@@ -279,7 +287,7 @@ class Plant:
             )
         else:
             slips = tuple(c.slip(demand + c.compaction + c.bulldozing(speed)) for c in soil)  # type: ignore[assignment]
-        right, left = (1.0 if s is None else s for s in slips)
+        right, left = (1.0 if math.isnan(s) else s for s in slips)
         return right, left
 
     def effective_params(self, surface: Surface, speed: float = 0.0) -> KinematicParams:
@@ -356,17 +364,18 @@ class Plant:
 
     def quantise(self, wheels: WheelSpeeds) -> WheelSpeeds:
         """The speeds the motor board really runs: whole encoder counts per second, at most the top speed."""
-        q = self._quantum
-        top = self.physics.geometry.max_wheel_speed
-        right = max(-top, min(top, round(wheels.right / q) * q))
-        left = max(-top, min(top, round(wheels.left / q) * q))
-        return WheelSpeeds(right, left)
+        q, top = self._quantum, self.physics.geometry.max_wheel_speed
+        return WheelSpeeds(quantised(wheels.right, q, top), quantised(wheels.left, q, top))
 
     def hold(self, wheels: WheelSpeeds, duration: float) -> None:
         """Command `wheels` (rad/s) for `duration` s (the board's timer resolution)."""
-        tick = self.physics.timer_resolution
         target = self.quantise(wheels)
-        self._drive(target.right, target.left, max(round(duration / tick), 1) * tick)
+        self._drive(target.right, target.left, ticks(duration, self.physics.timer_resolution))
+
+    def hold_slices(self, slices: Sequence[tuple[float, float, float]]) -> None:
+        """`hold` each (right, left in rad/s, duration in s) of `slices` in turn."""
+        for right, left, duration in slices:
+            self.hold(WheelSpeeds(right, left), duration)
 
     def step(self, wheels: WheelSpeeds, dt: float) -> None:
         """Integrate `dt` s (any length, in steps of at most `step`) with the wheels commanded as given.
@@ -399,30 +408,50 @@ class Plant:
         self._state = self._state._replace(x=pose.x, y=pose.y, theta=pose.theta)
         self._log()
 
+    @property
+    def times(self) -> Sequence[float]:
+        """The log's times since the start, in s: after every step, wait and placement."""
+        return self._times
+
+    @property
+    def xs(self) -> Sequence[float]:
+        """The true x at each of `times`, in m."""
+        return self._xs
+
+    @property
+    def ys(self) -> Sequence[float]:
+        """The true y at each of `times`, in m."""
+        return self._ys
+
+    @property
+    def thetas(self) -> Sequence[float]:
+        """The true heading at each of `times`, in rad."""
+        return self._thetas
+
     def pose_at(self, t: float) -> Pose:
         """True pose at time `t` (s) from the log, linearly interpolated."""
-        times = self.times
+        times, xs, ys, thetas = self._trace()
         i = bisect_right(times, t)
         if i == 0:
-            return Pose(self.xs[0], self.ys[0], self.thetas[0])
+            return Pose(xs[0], ys[0], thetas[0])
         if i >= len(times):
             return self.pose
         t0, t1 = times[i - 1], times[i]
         a = 0.0 if t1 <= t0 else (t - t0) / (t1 - t0)
-        th0, th1 = self.thetas[i - 1], self.thetas[i]
+        th0, th1 = thetas[i - 1], thetas[i]
         dth = angle_diff(th1, th0)
-        return Pose(
-            self.xs[i - 1] + a * (self.xs[i] - self.xs[i - 1]),
-            self.ys[i - 1] + a * (self.ys[i] - self.ys[i - 1]),
-            th0 + a * dth,
-        )
+        return Pose(xs[i - 1] + a * (xs[i] - xs[i - 1]), ys[i - 1] + a * (ys[i] - ys[i - 1]), th0 + a * dth)
+
+    def _trace(self) -> tuple[Sequence[float], Sequence[float], Sequence[float], Sequence[float]]:
+        """The log as it is kept: times, x, y, theta."""
+        return self._times, self._xs, self._ys, self._thetas
 
     def _log(self) -> None:
         state = self._state
-        self.times.append(self.time)
-        self.xs.append(state.x)
-        self.ys.append(state.y)
-        self.thetas.append(state.theta)
+        self._times.append(self.time)
+        self._xs.append(state.x)
+        self._ys.append(state.y)
+        self._thetas.append(state.theta)
 
     def _drive(self, command_right: float, command_left: float, duration: float) -> None:
         """Integrate `duration` s with the board commanded as given, in steps of at most `step`."""
@@ -446,6 +475,16 @@ class Plant:
         )
         self.time += dt
         self._log()
+
+
+def quantised(speed: float, quantum: float, top: float) -> float:
+    """`speed` (rad/s) in whole `quantum`s (one encoder count per second), within +/- `top`."""
+    return max(-top, min(top, round(speed / quantum) * quantum))
+
+
+def ticks(duration: float, tick: float) -> float:
+    """`duration` (s) in whole timer ticks of `tick` s, at least one."""
+    return max(round(duration / tick), 1) * tick
 
 
 def is_at_rest(state: PlantState) -> bool:
@@ -484,7 +523,7 @@ def advance(
     state: PlantState,
     chassis: Chassis,
     ground: Ground,
-    waves: Sequence[Sequence[float]],
+    waves: Rows,
     wave_scale: float,
     command_right: float,
     command_left: float,
@@ -551,12 +590,12 @@ def advance(
     else:  # the soil's shear traction (eq. T.5), its strength varying as the grip (and the share)
         limit_r, limit_l = ground.soil_limit_right * grip_r, ground.soil_limit_left * grip_l
         slip_r = (
-            None
+            math.nan
             if ahead_r < _NO_SHARE
             else table_slip(ground.slips_right, ground.forces_right, demand_r / (grip_r * ahead_r))
         )
         slip_l = (
-            None
+            math.nan
             if ahead_l < _NO_SHARE
             else table_slip(ground.slips_left, ground.forces_left, demand_l / (grip_l * ahead_l))
         )

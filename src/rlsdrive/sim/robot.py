@@ -3,14 +3,16 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import replace
+from enum import StrEnum
 
 import numpy as np
 
 from rlsdrive.datatypes import DriveCommand, EncoderReading, KinematicParams, Pose, WheelSpeeds
 from rlsdrive.dither import CountDither
 from rlsdrive.ports import HaltedError
+from rlsdrive.sim.compiled import CompiledPlant
 from rlsdrive.sim.floor import FloorField
 from rlsdrive.sim.models import (
     SENSORS,
@@ -24,7 +26,30 @@ from rlsdrive.sim.models import (
 from rlsdrive.sim.plant import Plant
 from rlsdrive.sim.sensors import Compass, PositioningSystem
 
-__all__ = ["SimulatedRobot"]
+__all__ = ["PlantKind", "SimulatedRobot"]
+
+
+class PlantKind(StrEnum):
+    """Which integrator runs the plant: the Python reference, or the same step compiled (numba)."""
+
+    REFERENCE = "reference"
+    COMPILED = "compiled"
+
+    @property
+    def plant_class(self) -> type[Plant]:
+        """The class that integrates this kind."""
+        return _PLANTS[self]
+
+    @classmethod
+    def parse(cls, name: str) -> PlantKind:
+        """The kind named `name`, or a ValueError that lists the kinds."""
+        try:
+            return cls(name)
+        except ValueError:
+            raise ValueError(f"plant must be one of {', '.join(cls)}, got {name!r}") from None
+
+
+_PLANTS: dict[PlantKind, type[Plant]] = {PlantKind.REFERENCE: Plant, PlantKind.COMPILED: CompiledPlant}
 
 _RIGID = 1e12  # slip stiffness of a tyre that does not slip
 
@@ -70,6 +95,9 @@ class SimulatedRobot:
         only the loaded radii, the wheelbase and the motors remain.
     command_rate : float
         Rate at which the driver re-sends velocity commands, in Hz (dithering).
+    plant : PlantKind or str
+        ``compiled`` (the default: `rlsdrive.sim.compiled`) or ``reference`` (`rlsdrive.sim.plant`,
+        pure Python, the same results within round-off).
     on_slice : callable, optional
         Called with the robot after every slice of simulated time: each
         command re-send (1 / `command_rate` s), each rest and each stop's
@@ -90,6 +118,7 @@ class SimulatedRobot:
         ideal: bool = False,
         slip: bool = True,
         command_rate: float = 20.0,
+        plant: PlantKind | str = PlantKind.COMPILED,
         on_slice: Callable[[SimulatedRobot], None] | None = None,
     ) -> None:
         if not (dwell >= 0.0 and math.isfinite(dwell)):
@@ -123,7 +152,9 @@ class SimulatedRobot:
             np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(4)
         )
         floor = None if ideal else FloorField(self.surface.correlation_length, floor_rng)
-        self.plant = Plant(physics, self.surface, floor, start or Pose(0.0, 0.0, 0.0), step)
+        self.plant = PlantKind.parse(plant).plant_class(
+            physics, self.surface, floor, start or Pose(0.0, 0.0, 0.0), step
+        )
         self._dwell = dwell
         self._position = PositioningSystem(self.plant, sensors, position_rng)
         self._compass = Compass(self.plant, sensors, heading_rng)
@@ -154,12 +185,18 @@ class SimulatedRobot:
                 CountDither(command.wheels.left / quantum),
             )
         _, right, left = self._dither
+        # With nothing to call between slices, up to a second of them goes to the plant at once (a
+        # halt from another thread lands at the next call, as it would at a later slice).
+        batch = 1 if self.on_slice is not None else max(round(self._command_rate), 1)
         done = 0
         while done < total:
             self._check_halt()
-            n = min(per_slice, total - done)
-            self.plant.hold(WheelSpeeds(right.next(n) * quantum, left.next(n) * quantum), n * tick)
-            done += n
+            slices: list[tuple[float, float, float]] = []
+            while done < total and len(slices) < batch:
+                n = min(per_slice, total - done)
+                slices.append((right.next(n) * quantum, left.next(n) * quantum, n * tick))
+                done += n
+            self.plant.hold_slices(slices)
             self._slice()
         self._check_halt()
 
@@ -270,7 +307,7 @@ class SimulatedRobot:
         self.plant.wait(duration)
 
     @property
-    def trajectory(self) -> tuple[list[float], list[float], list[float], list[float]]:
+    def trajectory(self) -> tuple[Sequence[float], Sequence[float], Sequence[float], Sequence[float]]:
         """The true trajectory so far: times (s), x (m), y (m), theta (rad)."""
         p = self.plant
         return p.times, p.xs, p.ys, p.thetas

@@ -17,7 +17,9 @@ the slip that passes a force demand f = F / N, is closed-form::
     s = f / (C + |f|)                          for |f| <= mu / 2            (T.2)
     s = sgn(f) mu^2 / (4 C (mu - |f|) + mu^2)  for mu / 2 < |f| < mu
 
-and no slip passes |f| >= mu: the wheel spins (or locks) and slides.
+and no slip passes |f| >= mu: the wheel spins (or locks) and slides. The
+inverses here return nan where no slip passes the demand (a float, not
+None: numba compiles this code, `rlsdrive.sim.compiled`).
 
 `SoilContact` — a rigid wheel on deformable soil with Bekker's parameters
 (Bekker, "Theory of Land Locomotion", 1956; Wong, "Theory of Ground
@@ -66,12 +68,12 @@ from __future__ import annotations
 
 import math
 from bisect import bisect_left
-from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from typing import NamedTuple
 
 from rlsdrive import checks
+from rlsdrive.sim.arrays import Floats
 
 __all__ = [
     "MAX_SLIP",
@@ -104,11 +106,11 @@ def dugoff_force(slip: float, stiffness: float, friction: float) -> float:
     return stiffness * s / (1.0 - abs(s)) * shape
 
 
-def dugoff_slip(demand: float, stiffness: float, friction: float) -> float | None:
-    """The slip ratio passing `demand` = F / N on Dugoff's curve (eq. T.2); None at or beyond mu."""
+def dugoff_slip(demand: float, stiffness: float, friction: float) -> float:
+    """The slip ratio passing `demand` = F / N on Dugoff's curve (eq. T.2); nan at or beyond mu."""
     f, mu = abs(demand), friction
     if f >= mu:
-        return None
+        return math.nan
     s = f / (stiffness + f) if f <= 0.5 * mu else mu * mu / (4.0 * stiffness * (mu - f) + mu * mu)
     return math.copysign(s, demand)
 
@@ -233,8 +235,8 @@ class SoilContact:
         slips = [(k / _TABLE_POINTS) ** 2 for k in range(_TABLE_POINTS + 1)]
         return slips, [self.force(s) for s in slips]
 
-    def slip(self, demand: float) -> float | None:
-        """The slip ratio that passes `demand` = F / W; None at or beyond the limit."""
+    def slip(self, demand: float) -> float:
+        """The slip ratio that passes `demand` = F / W; nan at or beyond the limit."""
         slips, forces = self.table
         return table_slip(slips, forces, demand)
 
@@ -244,13 +246,13 @@ def bulldozing(sand_inertia: float, speed: float, load: float) -> float:
     return sand_inertia * speed * speed / load
 
 
-def table_slip(slips: Sequence[float], forces: Sequence[float], demand: float) -> float | None:
-    """The slip passing `demand` = F / W on a tabulated monotone curve (linear between points); None at
+def table_slip(slips: Floats, forces: Floats, demand: float) -> float:
+    """The slip passing `demand` = F / W on a tabulated monotone curve (linear between points); nan at
     or beyond its last force."""
     f = abs(demand)
     last = len(forces) - 1
     if f >= forces[last]:
-        return None
+        return math.nan
     k = max(bisect_left(forces, f), 1)
     share = (f - forces[k - 1]) / (forces[k] - forces[k - 1])
     return math.copysign(slips[k - 1] + share * (slips[k] - slips[k - 1]), demand)
@@ -272,7 +274,7 @@ def wheel_step(
     resistance: float,
     inertia: float,
     limit: float,
-    slip_for: float | None,
+    slip_for: float,
     accel_per_force: float,
     dt: float,
     carried: float = 0.0,
@@ -291,8 +293,8 @@ def wheel_step(
         The force per unit load the robot's share needs to follow the rim's acceleration.
     limit : float
         The contact's largest force per unit load (mu, or the soil's traction at full slip).
-    slip_for : float or None
-        The slip that passes resistance + inertia (the curve's inverse), None if beyond the limit.
+    slip_for : float
+        The slip that passes resistance + inertia (the curve's inverse), nan if beyond the limit.
     accel_per_force : float
         Ground acceleration per unit of force per load: N / (m / 2), in m/s^2.
     dt : float
@@ -310,13 +312,14 @@ def wheel_step(
     """
     demand = resistance + inertia
     v = previous.ground_speed
-    target = None if slip_for is None else rim - slip_for * abs(rim)
+    grips = not math.isnan(slip_for)  # some slip passes the demand
+    target = rim - slip_for * abs(rim)  # the gripping solution (nan if none)
     # The ground's speed is continuous: friction and resistance together change it by at most `reach`.
     reach = dt * (accel_per_force * (limit + abs(resistance)) + abs(carried))
     # Grips if it did, or if the ground is between the rim and the gripping solution (less slip than
     # the demand needs: the contact, below its limit there, passes what the demand needs), and the
     # gripping solution is within reach.
-    if slip_for is not None and target is not None:
+    if grips:
         between = min(rim, target) <= v <= max(rim, target)
         if abs(target - v) <= reach and (not previous.sliding or between):
             return WheelState(target, False, demand, slip_for)
@@ -330,7 +333,7 @@ def wheel_step(
     moved = math.copysign(max(0.0, abs(moved) - dt * accel_per_force * abs(resistance)), moved)
     if _opposite(rim - moved, rim - v):
         moved = rim  # kinetic friction ends the sliding; it does not reverse it
-    if slip_for is not None and target is not None and (moved - target) * (v - target) <= 0.0:
+    if grips and (moved - target) * (v - target) <= 0.0:
         return WheelState(target, False, demand, slip_for)  # caught up: grips again
     slip = 0.0 if rim == 0.0 else max(-1.0, min(1.0, (rim - moved) / abs(rim)))
     return WheelState(moved, True, force, slip)
@@ -346,12 +349,12 @@ def skid_force(velocity: float, compliance: float, capacity: float) -> float:
     return -math.copysign(capacity - capacity * capacity * compliance / (4.0 * abs(velocity)), velocity)
 
 
-def skid_slip(demand: float, compliance: float, capacity: float) -> float | None:
+def skid_slip(demand: float, compliance: float, capacity: float) -> float:
     """The lateral slip velocity (m/s) at which the tyres give `demand` (m/s^2), eq. T.7's inverse;
-    None at or beyond the capacity."""
+    nan at or beyond the capacity."""
     a = abs(demand)
     if a >= capacity:
-        return None
+        return math.nan
     if a <= 0.5 * capacity:
         return -compliance * demand
     return -math.copysign(capacity * capacity * compliance / (4.0 * (capacity - a)), demand)
@@ -381,8 +384,9 @@ def skid_step(previous: SkidState, demand: float, compliance: float, capacity: f
     """
     v = previous.velocity
     target = skid_slip(demand, compliance, capacity)
+    grips = not math.isnan(target)  # the tyres can give the demand
     reach = dt * (capacity + abs(demand))
-    if target is not None:
+    if grips:
         # Less skid than the demand needs (between 0 and the solution): the tyres give less than
         # needed and the skid grows towards the solution, continuously.
         between = min(0.0, target) <= v <= max(0.0, target)
@@ -393,11 +397,11 @@ def skid_step(previous: SkidState, demand: float, compliance: float, capacity: f
             return SkidState(moved, True, skid_force(moved, compliance, capacity))
     force = -math.copysign(capacity, v) if v != 0.0 else math.copysign(capacity, demand)
     moved = v + dt * (force - demand)
-    if target is not None and (moved - target) * (v - target) <= 0.0:
+    if grips and (moved - target) * (v - target) <= 0.0:
         return SkidState(target, False, demand)  # caught up: grips
     if _opposite(moved, v):  # through zero: the friction turns with the skid
         rest = dt - v / (demand - force)
-        if target is None:  # the demand beyond the capacity: sliding on, the other way
+        if not grips:  # the demand beyond the capacity: sliding on, the other way
             force = math.copysign(capacity, demand)
             moved = rest * (force - demand)
         else:  # now less skid than the demand needs: it grows towards the solution

@@ -1,0 +1,449 @@
+"""The plant compiled: the reference's own step, run by numba for campaigns.
+
+`CompiledPlant` is a `Plant` whose integration loops (`hold`, `step`,
+`stop`) run in machine code. Nothing of the physics is written here: the
+loops below call `rlsdrive.sim.plant.advance` and the functions it calls
+(the tyre, the soil table, the floor's waves, the arc), which numba compiles
+from their Python source, unchanged. Only the state, the robot's and the
+floors' constants cross the boundary, as flat float arrays (numba unboxes a
+named tuple in microseconds, an array in a fraction of one); `unpack_state`,
+`pack_state`, `chassis_from` and `ground_from` lay them out, and run as they
+are in Python too.
+
+Three substitutions, where numba cannot compile the Python source:
+`wrap_angle`'s check of a non-finite angle raises with a fixed message,
+`math.fmod` is numpy's `fmod` (both C's fmod, which is exact), and
+`bisect_left` on a table is numpy's `searchsorted` (side ``left``: the same
+index).
+
+numba caches the machine code on disk, keyed by the source of every module
+the step reads (numba alone would watch this file only, and keep a stale
+step after a change to the tyre), under ``$NUMBA_CACHE_DIR`` or
+``~/.cache/rlsdrive``: the first plant of a new version compiles for about
+ten seconds, the next processes load it in a fraction of one.
+`tests/sim/test_compiled.py` holds it equal to `Plant` within 1e-9 along
+whole runs; `benchmarks/bench_simulation.py` times both.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import os
+import warnings
+from bisect import bisect_left
+from collections.abc import Callable, Sequence
+from functools import cache
+from pathlib import Path
+from types import ModuleType
+from typing import Any, NamedTuple
+
+import numpy as np
+import numpy.typing as npt
+
+from rlsdrive import angles, kinematics
+from rlsdrive.angles import wrap_angle, wrap_finite
+from rlsdrive.datatypes import Pose, WheelSpeeds
+from rlsdrive.kinematics import arc_displacement
+from rlsdrive.sim import floor as floor_module
+from rlsdrive.sim import models, plant, tyre
+from rlsdrive.sim.arrays import Floats, Rows
+from rlsdrive.sim.floor import FloorField, wave_sum
+from rlsdrive.sim.models import Floor, RobotPhysics, band_index
+from rlsdrive.sim.plant import (
+    MAX_SETTLE,
+    Chassis,
+    Ground,
+    Plant,
+    PlantState,
+    advance,
+    is_at_rest,
+    quantised,
+    ticks,
+)
+from rlsdrive.sim.tyre import SkidState, WheelState
+
+__all__ = ["CompiledPlant", "chassis_from", "ground_from", "pack_state", "unpack_state"]
+
+Array = npt.NDArray[np.float64]
+
+STATE_SIZE = 19
+"""Floats in a packed `PlantState`: eight scalars, two `WheelState` of four, a `SkidState` of three."""
+_GROUND_SCALARS = 18  # `Ground`'s fields before its four slip tables
+_SOURCES: tuple[ModuleType, ...] = (angles, kinematics, floor_module, models, plant, tyre)
+
+
+def unpack_state(values: Floats) -> PlantState:
+    """The `PlantState` laid out in `values` (`pack_state`'s order)."""
+    return PlantState(
+        values[0],
+        values[1],
+        values[2],
+        values[3],
+        values[4],
+        values[5],
+        values[6],
+        values[7],
+        WheelState(values[8], values[9] != 0.0, values[10], values[11]),
+        WheelState(values[12], values[13] != 0.0, values[14], values[15]),
+        SkidState(values[16], values[17] != 0.0, values[18]),
+    )
+
+
+def pack_state(state: PlantState, out: Array) -> None:
+    """Write `state` into `out` (`STATE_SIZE` floats; a flag as 1 or 0)."""
+    out[0], out[1], out[2], out[3] = state.x, state.y, state.theta, state.w_right
+    out[4], out[5], out[6], out[7] = state.w_left, state.turned_right, state.turned_left, state.yaw_rate
+    for base, contact in ((8, state.right), (12, state.left)):
+        out[base] = contact.ground_speed
+        out[base + 1] = 1.0 if contact.sliding else 0.0
+        out[base + 2] = contact.force
+        out[base + 3] = contact.slip
+    out[16], out[17], out[18] = state.skid.velocity, 1.0 if state.skid.sliding else 0.0, state.skid.force
+
+
+def chassis_from(values: Floats) -> Chassis:
+    """The `Chassis` laid out in `values`, in its fields' order."""
+    return Chassis(values[0], values[1], values[2], values[3], values[4], values[5], values[6], values[7])
+
+
+def ground_from(scalars: Floats, tables: Rows) -> Ground:
+    """The `Ground` laid out in `scalars` (its first 18 fields, in order; `soil` as 1 or 0) and
+    `tables` (its slips and forces, right then left, one per row)."""
+    s = scalars
+    return Ground(
+        s[0],
+        s[1],
+        s[2],
+        s[3],
+        s[4],
+        s[5],
+        s[6],
+        s[7],
+        s[8],
+        s[9],
+        s[10],
+        s[11] != 0.0,
+        s[12],
+        s[13],
+        s[14],
+        s[15],
+        s[16],
+        s[17],
+        tables[0],
+        tables[1],
+        tables[2],
+        tables[3],
+    )
+
+
+def _drive(
+    values: Array,
+    time: float,
+    chassis_values: Array,
+    grounds: Array,
+    tables: Array,
+    band: float,
+    waves: Array,
+    wave_scale: float,
+    slices: Array,
+    board: Array,
+    step: float,
+    log: Array,
+    count: int,
+) -> tuple[Array, int, float]:
+    """`Plant.hold_slices` on packed values: each row (right, left in rad/s, duration in s) of `slices`
+    held in turn, quantised as the board does (`board`: the speed quantum in rad/s, the top speed,
+    the timer tick in s), in steps of at most `step`. The new state goes into `values`, each step's
+    (time, x, y, theta) into `log`'s columns after its first `count`. Returns the log (a larger copy
+    when it had no room), its new count and the time."""
+    quantum, top, tick = board[0], board[1], board[2]
+    steps = 0
+    for k in range(len(slices)):
+        steps += math.ceil(ticks(slices[k, 2], tick) / step) + 1
+    log = _room(log, count, steps)
+    state = unpack_state(values)
+    chassis = chassis_from(chassis_values)
+    bands = len(grounds)
+    current = band_index(state.x, band, bands)
+    ground = ground_from(grounds[current], tables[current])
+    for k in range(len(slices)):
+        right, left = quantised(slices[k, 0], quantum, top), quantised(slices[k, 1], quantum, top)
+        remaining = ticks(slices[k, 2], tick)
+        while remaining > 1e-12:
+            dt = min(step, remaining)
+            i = band_index(state.x, band, bands)
+            if i != current:  # onto another band
+                current, ground = i, ground_from(grounds[i], tables[i])
+            state = advance(state, chassis, ground, waves, wave_scale, right, left, dt)
+            time += dt
+            log[0, count], log[1, count], log[2, count], log[3, count] = time, state.x, state.y, state.theta
+            count += 1
+            remaining -= dt
+    pack_state(state, values)
+    return log, count, time
+
+
+def _settle(
+    values: Array,
+    time: float,
+    chassis_values: Array,
+    grounds: Array,
+    tables: Array,
+    band: float,
+    waves: Array,
+    wave_scale: float,
+    step: float,
+    log: Array,
+    count: int,
+) -> tuple[Array, int, float, bool]:
+    """`Plant.stop` on packed values: zero commanded until at rest. Returns the log, its count and the
+    time (as `_drive`), and whether it came to rest within `MAX_SETTLE` s."""
+    log = _room(log, count, math.ceil(MAX_SETTLE / step) + 2)
+    state = unpack_state(values)
+    chassis = chassis_from(chassis_values)
+    bands = len(grounds)
+    current = band_index(state.x, band, bands)
+    ground = ground_from(grounds[current], tables[current])
+    elapsed = 0.0
+    settled = True
+    while not is_at_rest(state):
+        i = band_index(state.x, band, bands)
+        if i != current:  # onto another band
+            current, ground = i, ground_from(grounds[i], tables[i])
+        state = advance(state, chassis, ground, waves, wave_scale, 0.0, 0.0, step)
+        time += step
+        log[0, count], log[1, count], log[2, count], log[3, count] = time, state.x, state.y, state.theta
+        count += 1
+        elapsed += step
+        if elapsed > MAX_SETTLE:
+            settled = False
+            break
+    pack_state(state, values)
+    return log, count, time, settled
+
+
+def _room(log: Array, count: int, more: int) -> Array:
+    """`log`, or a copy twice as large as needed when its columns after `count` are fewer than `more`."""
+    if count + more <= log.shape[1]:
+        return log
+    larger = np.empty((4, 2 * (count + more)))
+    larger[:, :count] = log[:, :count]
+    return larger
+
+
+_SHARED: tuple[Callable[..., Any], ...] = (
+    advance,
+    is_at_rest,
+    plant.motor_step,
+    plant._sliding_split,
+    plant._side_limit,
+    plant._sign,
+    wave_sum,
+    band_index,
+    arc_displacement,
+    wrap_finite,
+    tyre.bulldozing,
+    tyre.table_slip,
+    quantised,
+    ticks,
+    tyre.dugoff_slip,
+    tyre.wheel_step,
+    tyre.skid_step,
+    tyre.skid_slip,
+    tyre.skid_force,
+    tyre._opposite,
+    unpack_state,
+    pack_state,
+    chassis_from,
+    ground_from,
+    _room,
+)
+
+
+def _source_digest() -> str:
+    """A digest of every module the compiled step is made of (a change to any compiles it anew)."""
+    digest = hashlib.sha256()
+    for module in (*_SOURCES, __import__(__name__, fromlist=["_"])):
+        digest.update(Path(str(module.__file__)).read_bytes())
+    return digest.hexdigest()[:16]
+
+
+def cache_directory() -> Path:
+    """Where the machine code is kept: ``$NUMBA_CACHE_DIR`` or ``~/.cache/rlsdrive``, by source digest."""
+    base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "rlsdrive"
+    )
+    return Path(base) / f"plant-{_source_digest()}"
+
+
+class _Kernels(NamedTuple):
+    drive: Callable[..., tuple[Array, int, float]]
+    settle: Callable[..., tuple[Array, int, float, bool]]
+
+
+@cache
+def _kernels() -> _Kernels:
+    """Compile (or load) the loops, once per process; numba is imported here, not with this module."""
+    import numba
+    from numba.core import config
+    from numba.core.errors import NumbaIRAssumptionWarning
+    from numba.extending import overload, register_jitable
+
+    for function in _SHARED:
+        # The step inlined into the loops: passing its state and constants through a call costs more
+        # than its arithmetic (2x the speed on the thesis path); the rest compiled as functions.
+        register_jitable(inline="always" if function is advance else "never")(function)
+
+    @overload(wrap_angle)
+    def _wrap_angle(angle: float) -> Callable[[float], float]:
+        def checked(angle: float) -> float:
+            if not math.isfinite(angle):
+                raise ValueError("angle must be finite")
+            return wrap_finite(angle)
+
+        return checked
+
+    @overload(math.fmod)
+    def _fmod(a: float, b: float) -> Callable[[float, float], float]:
+        def remainder(a: float, b: float) -> float:
+            return float(np.fmod(a, b))
+
+        return remainder
+
+    @overload(bisect_left)
+    def _bisect_left(table: Array, value: float) -> Callable[[Array, float], int]:
+        def search(table: Array, value: float) -> int:
+            return int(np.searchsorted(table, value, side="left"))
+
+        return search
+
+    t = numba.types
+    vector, matrix, cube = t.float64[::1], t.float64[:, ::1], t.float64[:, :, ::1]
+    floors = (vector, t.float64, vector, matrix, cube, t.float64, matrix, t.float64)  # values .. wave_scale
+    drive = t.Tuple((matrix, t.int64, t.float64))(*floors, matrix, vector, t.float64, matrix, t.int64)  # type: ignore[no-untyped-call]
+    settle = t.Tuple((matrix, t.int64, t.float64, t.boolean))(*floors, t.float64, matrix, t.int64)  # type: ignore[no-untyped-call]
+    kept = config.CACHE_DIR  # type: ignore[attr-defined]
+    config.CACHE_DIR = str(cache_directory())  # type: ignore[attr-defined]
+    try:
+        with warnings.catch_warnings():
+            # numba's inliner trips its own pedantic scope check on the inlined step (harmless)
+            warnings.simplefilter("ignore", NumbaIRAssumptionWarning)
+            return _Kernels(
+                numba.njit(drive, cache=True, nogil=True)(_drive),
+                numba.njit(settle, cache=True, nogil=True)(_settle),
+            )
+    finally:
+        config.CACHE_DIR = kept  # type: ignore[attr-defined]
+
+
+class CompiledPlant(Plant):
+    """`Plant`, its integration loops compiled (module docstring); the same results within round-off.
+
+    Parameters are `Plant`'s.
+    """
+
+    def __init__(
+        self,
+        physics: RobotPhysics,
+        surface: Floor,
+        floor: FloorField | None,
+        start: Pose,
+        step: float = 0.005,
+    ) -> None:
+        self._values = np.zeros(STATE_SIZE)
+        self._columns = np.empty((4, 4096))  # the log: time, x, y, theta, one column a step
+        self._columns[:, 0] = (0.0, start.x, start.y, start.theta)
+        self._count = 1
+        super().__init__(physics, surface, floor, start, step)
+        self._kernels = _kernels()
+        self._chassis_values = np.array(self._chassis, dtype=float)
+        rows = [(g.slips_right, g.forces_right, g.slips_left, g.forces_left) for g in self._grounds]
+        tables = np.zeros((len(rows), 4, max(len(table) for four in rows for table in four)))
+        for k, four in enumerate(rows):
+            for row, table in enumerate(four):
+                tables[k, row, : len(table)] = np.asarray(table)
+        self._ground_values = np.array([g[:_GROUND_SCALARS] for g in self._grounds], dtype=float)
+        self._tables = tables
+        self._wave_values = np.array(self._waves, dtype=float).reshape(-1, 3)
+        self._board = np.array([self._quantum, physics.geometry.max_wheel_speed, physics.timer_resolution])
+
+    @property
+    def _state(self) -> PlantState:
+        return unpack_state(self._values.tolist())
+
+    @_state.setter
+    def _state(self, state: PlantState) -> None:
+        pack_state(state, self._values)
+
+    @property
+    def times(self) -> Sequence[float]:
+        """The log's times since the start, in s (a copy)."""
+        return self._columns[0, : self._count].tolist()  # type: ignore[no-any-return]
+
+    @property
+    def xs(self) -> Sequence[float]:
+        """The true x at each of `times`, in m (a copy)."""
+        return self._columns[1, : self._count].tolist()  # type: ignore[no-any-return]
+
+    @property
+    def ys(self) -> Sequence[float]:
+        """The true y at each of `times`, in m (a copy)."""
+        return self._columns[2, : self._count].tolist()  # type: ignore[no-any-return]
+
+    @property
+    def thetas(self) -> Sequence[float]:
+        """The true heading at each of `times`, in rad (a copy)."""
+        return self._columns[3, : self._count].tolist()  # type: ignore[no-any-return]
+
+    def _trace(self) -> tuple[Sequence[float], Sequence[float], Sequence[float], Sequence[float]]:
+        n, log = self._count, self._columns
+        return log[0, :n], log[1, :n], log[2, :n], log[3, :n]  # type: ignore[return-value]
+
+    def _log(self) -> None:
+        self._columns = _room(self._columns, self._count, 1)
+        self._columns[:, self._count] = (self.time, self._values[0], self._values[1], self._values[2])
+        self._count += 1
+
+    def hold(self, wheels: WheelSpeeds, duration: float) -> None:
+        """Command `wheels` (rad/s) for `duration` s (the board's timer resolution)."""
+        self._run(np.array([[wheels.right, wheels.left, duration]]))
+
+    def hold_slices(self, slices: Sequence[tuple[float, float, float]]) -> None:
+        """`hold` each (right, left in rad/s, duration in s) of `slices` in turn, in one compiled call."""
+        self._run(np.array(slices, dtype=float).reshape(-1, 3))
+
+    def _run(self, slices: Array) -> None:
+        self._columns, self._count, self.time = self._kernels.drive(
+            self._values,
+            self.time,
+            self._chassis_values,
+            self._ground_values,
+            self._tables,
+            self._band,
+            self._wave_values,
+            self._wave_scale,
+            slices,
+            self._board,
+            self._step,
+            self._columns,
+            self._count,
+        )
+
+    def stop(self) -> None:
+        """Command zero and integrate until both wheels are at rest."""
+        self._columns, self._count, self.time, settled = self._kernels.settle(
+            self._values,
+            self.time,
+            self._chassis_values,
+            self._ground_values,
+            self._tables,
+            self._band,
+            self._wave_values,
+            self._wave_scale,
+            self._step,
+            self._columns,
+            self._count,
+        )
+        if not settled:
+            raise RuntimeError(f"the simulated wheels did not stop within {MAX_SETTLE:g} s")
