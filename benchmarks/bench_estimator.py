@@ -9,7 +9,9 @@ velocity. Timed over the same `--steps` random segments (wheels uniform in
 +/- 8 rad/s, speeds from fixed parameters plus noise), best of `--repeat`,
 in microseconds per step, side by side in one run:
 
-- ``fast``: `FastKinematicStep.step` (plain floats, `rlsdrive.estimation.fast`);
+- ``compiled``: `FastKinematicStep.step` with ``compiled=True`` (`kinematic_step` compiled by numba,
+  called from Python once a step, as a run calls it);
+- ``fast``: `FastKinematicStep.step` (the same `kinematic_step` in Python);
 - ``general``: `KinematicRLS.update` + `kinematics.wheel_speeds` (numpy);
 - ``padasip``: two `padasip.FilterRLS(n=2)` `adapt` calls (no inverse kinematics).
 
@@ -22,6 +24,7 @@ from __future__ import annotations
 import argparse
 import statistics
 import timeit
+from collections.abc import Callable
 
 import numpy as np
 import padasip
@@ -63,11 +66,14 @@ def main() -> None:
     inputs = [(regressors(w, X80PRO), m) for w, m in zip(wheels, measured, strict=True)]
     finals: dict[str, tuple[float, ...]] = {}
 
-    def fast() -> None:
-        step = FastKinematicStep(X80PRO, LAM, DELTA)
-        for w, m in zip(wheels, measured, strict=True):
-            step.step(w, m, WANTED)
-        finals["fast"] = step.params.as_tuple()
+    def stepper(name: str, compiled: bool) -> Callable[[], None]:
+        def run() -> None:
+            step = FastKinematicStep(X80PRO, LAM, DELTA, compiled=compiled)
+            for w, m in zip(wheels, measured, strict=True):
+                step.step(w, m, WANTED)
+            finals[name] = step.params.as_tuple()
+
+        return run
 
     def general() -> None:
         estimator = KinematicRLS(X80PRO, LAM, DELTA)
@@ -85,19 +91,29 @@ def main() -> None:
 
     print(f"the seed's estimator step, {args.steps} segments, best of {args.repeat} (microseconds per step)")
     results = {}
-    for name, run in (("fast", fast), ("general", general), ("padasip", padasip_rls)):
+    FastKinematicStep(X80PRO, compiled=True)  # compile (or load) before timing
+    runs = (
+        ("compiled", stepper("compiled", True)),
+        ("fast", stepper("fast", False)),
+        ("general", general),
+        ("padasip", padasip_rls),
+    )
+    for name, run in runs:
         times = timeit.repeat(run, number=1, repeat=args.repeat)
         results[name] = min(times) / args.steps * 1e6
         print(
             f"  {name:8s} {results[name]:7.2f} us  (median {statistics.median(times) / args.steps * 1e6:.2f})"
         )
-    print(
-        f"  fast is {results['general'] / results['fast']:.1f}x the general RLS and "
-        f"{results['padasip'] / results['fast']:.1f}x padasip (which does no inverse kinematics)"
-    )
-    gap_general = max(abs(a - b) for a, b in zip(finals["fast"], finals["general"], strict=True))
-    gap_padasip = max(abs(a - b) for a, b in zip(finals["fast"], finals["padasip"], strict=True))
-    print(f"  final estimates: fast - general {gap_general:.1e}, fast - padasip {gap_padasip:.1e}")
+    for name in ("compiled", "fast"):
+        print(
+            f"  {name} is {results['general'] / results[name]:.1f}x the general RLS and "
+            f"{results['padasip'] / results[name]:.1f}x padasip (which does no inverse kinematics)"
+        )
+    gaps = {
+        other: max(abs(a - b) for a, b in zip(finals["compiled"], finals[other], strict=True))
+        for other in ("fast", "general", "padasip")
+    }
+    print("  final estimates: " + ", ".join(f"compiled - {k} {v:.1e}" for k, v in gaps.items()))
 
 
 if __name__ == "__main__":

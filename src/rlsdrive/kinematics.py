@@ -22,8 +22,10 @@ __all__ = [
     "body_velocity",
     "integrate_pose",
     "inverse",
+    "inverse_unchecked",
     "rim_speeds",
     "saturate",
+    "singular",
     "wheel_speeds",
 ]
 
@@ -132,13 +134,34 @@ def inverse(
     The one place eq. 3.27-3.28 are written (the fast estimator step calls it
     without building records). Raises `SingularKinematicsError` as `wheel_speeds` does.
     """
-    determinant = alpha * psi + beta * gamma
-    scale = abs(alpha * psi) + abs(beta * gamma)
-    if scale == 0.0 or abs(determinant) <= SINGULAR_TOLERANCE * scale:
+    if singular(alpha, beta, gamma, psi):
         raise SingularKinematicsError(
             "inverse kinematics is singular: alpha*psi + beta*gamma = "
-            f"{determinant:.3g} for (alpha, beta, gamma, psi) = {(alpha, beta, gamma, psi)}"
+            f"{alpha * psi + beta * gamma:.3g} for (alpha, beta, gamma, psi) = {(alpha, beta, gamma, psi)}"
         )
+    return inverse_unchecked(v, w, alpha, beta, gamma, psi, r_right, r_left, b)
+
+
+def singular(alpha: float, beta: float, gamma: float, psi: float) -> bool:
+    """Whether D = alpha psi + beta gamma is too close to 0 to invert (`SINGULAR_TOLERANCE`)."""
+    determinant = alpha * psi + beta * gamma
+    scale = abs(alpha * psi) + abs(beta * gamma)
+    return scale == 0.0 or abs(determinant) <= SINGULAR_TOLERANCE * scale
+
+
+def inverse_unchecked(
+    v: float,
+    w: float,
+    alpha: float,
+    beta: float,
+    gamma: float,
+    psi: float,
+    r_right: float,
+    r_left: float,
+    b: float,
+) -> tuple[float, float]:
+    """`inverse` where `singular` is known false (the compiled estimator step checks it first)."""
+    determinant = alpha * psi + beta * gamma
     # phi_R = (2 V psi + beta b thetadot) / (r D)  (eq. 3.27)
     # phi_L = (2 V gamma - alpha b thetadot) / (r D)  (eq. 3.28)
     return (

@@ -32,10 +32,12 @@ def test_rls2_equals_the_general_rls(lam: float, delta: float, seed: int) -> Non
     )
 
 
-def test_the_step_equals_the_seeds_estimator_and_the_inverse_kinematics() -> None:
+@pytest.mark.parametrize("compiled", [False, True])
+def test_the_step_equals_the_seeds_estimator_and_the_inverse_kinematics(compiled: bool) -> None:
+    """Interpreted and compiled (numba, from the same source): the general RLS and eq. 3.27-3.28."""
     rng = np.random.default_rng(7)
     seed_rls = KinematicRLS(X80PRO, 0.99, 0.01)
-    fast = FastKinematicStep(X80PRO, 0.99, 0.01)
+    fast = FastKinematicStep(X80PRO, 0.99, 0.01, compiled=compiled)
     truth = KinematicParams(1.03, 0.98, 0.95, 0.97)
     for _ in range(500):
         wheels = WheelSpeeds(*rng.uniform(-8.0, 8.0, 2))
@@ -52,10 +54,24 @@ def test_the_step_equals_the_seeds_estimator_and_the_inverse_kinematics() -> Non
     assert fast.params.as_tuple() == pytest.approx(truth.as_tuple(), abs=0.01)  # and it found the truth
 
 
-def test_a_singular_estimate_is_refused_as_the_inverse_kinematics_refuses_it() -> None:
-    fast = FastKinematicStep(X80PRO, initial=KinematicParams(1.0, 1.0, 1.0, -1.0))
-    with pytest.raises(SingularKinematicsError):
+@pytest.mark.parametrize("compiled", [False, True])
+def test_a_singular_estimate_is_refused_as_the_inverse_kinematics_refuses_it(compiled: bool) -> None:
+    fast = FastKinematicStep(X80PRO, initial=KinematicParams(1.0, 1.0, 1.0, -1.0), compiled=compiled)
+    with pytest.raises(SingularKinematicsError, match="singular"):
         fast.step(WheelSpeeds(0.0, 0.0), BodyVelocity(0.0, 0.0), BodyVelocity(0.3, 0.0))
+
+
+def test_a_broken_step_fails_the_comparison() -> None:
+    """Negative control: the same comparison finds a step whose forgetting factor is off by 1e-9."""
+    rng = np.random.default_rng(7)
+    seed_rls = KinematicRLS(X80PRO, 0.99, 0.01)
+    broken = FastKinematicStep(X80PRO, 0.99 + 1e-9, 0.01, compiled=True)
+    for _ in range(500):
+        wheels = WheelSpeeds(*rng.uniform(-8.0, 8.0, 2))
+        measured = BodyVelocity(*rng.normal(0.0, 0.3, 2))
+        seed_rls.update(MotionSample(wheels, 1.0, measured))
+        broken.step(wheels, measured, BodyVelocity(0.3, 0.1))
+    assert broken.params.as_tuple() != pytest.approx(seed_rls.params.as_tuple(), abs=1e-12)
 
 
 def test_bad_settings_are_refused() -> None:
@@ -63,3 +79,5 @@ def test_bad_settings_are_refused() -> None:
         Rls2(1.0, 1.0, 1.5, 0.01)
     with pytest.raises(ValueError, match="delta"):
         Rls2(1.0, 1.0, 0.99, 0.0)
+    with pytest.raises(ValueError, match="lam"):
+        FastKinematicStep(X80PRO, 1.5, 0.01, compiled=True)

@@ -10,28 +10,18 @@ named tuple in microseconds, an array in a fraction of one); `unpack_state`,
 `pack_state`, `chassis_from` and `ground_from` lay them out, and run as they
 are in Python too.
 
-Three substitutions, where numba cannot compile the Python source:
-`wrap_angle`'s check of a non-finite angle raises with a fixed message,
-`math.fmod` is numpy's `fmod` (both C's fmod, which is exact), and
-`bisect_left` on a table is numpy's `searchsorted` (side ``left``: the same
-index).
-
-numba caches the machine code on disk, keyed by the source of every module
-the step reads (numba alone would watch this file only, and keep a stale
-step after a change to the tyre), under ``$NUMBA_CACHE_DIR`` or
-``~/.cache/rlsdrive``: the first plant of a new version compiles for about
-ten seconds, the next processes load it in a fraction of one.
+`rlsdrive.jit` compiles them (and stands in for the three constructs numba
+cannot compile) and caches the machine code on disk, keyed by the source of
+every module the step reads: the first plant of a new version compiles for
+about ten seconds, the next processes load it in about one.
 `tests/sim/test_compiled.py` holds it equal to `Plant` within 1e-9 along
 whole runs; `benchmarks/bench_simulation.py` times both.
 """
 
 from __future__ import annotations
 
-import hashlib
 import math
-import os
-import warnings
-from bisect import bisect_left
+import sys
 from collections.abc import Callable, Sequence
 from functools import cache
 from pathlib import Path
@@ -41,8 +31,7 @@ from typing import Any, NamedTuple
 import numpy as np
 import numpy.typing as npt
 
-from rlsdrive import angles, kinematics
-from rlsdrive.angles import wrap_angle, wrap_finite
+from rlsdrive import angles, jit, kinematics
 from rlsdrive.datatypes import Pose, WheelSpeeds
 from rlsdrive.kinematics import arc_displacement
 from rlsdrive.sim import floor as floor_module
@@ -242,7 +231,6 @@ _SHARED: tuple[Callable[..., Any], ...] = (
     wave_sum,
     band_index,
     arc_displacement,
-    wrap_finite,
     tyre.bulldozing,
     tyre.table_slip,
     quantised,
@@ -261,20 +249,9 @@ _SHARED: tuple[Callable[..., Any], ...] = (
 )
 
 
-def _source_digest() -> str:
-    """A digest of every module the compiled step is made of (a change to any compiles it anew)."""
-    digest = hashlib.sha256()
-    for module in (*_SOURCES, __import__(__name__, fromlist=["_"])):
-        digest.update(Path(str(module.__file__)).read_bytes())
-    return digest.hexdigest()[:16]
-
-
 def cache_directory() -> Path:
-    """Where the machine code is kept: ``$NUMBA_CACHE_DIR`` or ``~/.cache/rlsdrive``, by source digest."""
-    base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
-        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "rlsdrive"
-    )
-    return Path(base) / f"plant-{_source_digest()}"
+    """Where the loops' machine code is kept (`rlsdrive.jit.cache_directory`)."""
+    return jit.cache_directory("plant", (*_SOURCES, sys.modules[__name__]))
 
 
 class _Kernels(NamedTuple):
@@ -285,56 +262,19 @@ class _Kernels(NamedTuple):
 @cache
 def _kernels() -> _Kernels:
     """Compile (or load) the loops, once per process; numba is imported here, not with this module."""
-    import numba
-    from numba.core import config
-    from numba.core.errors import NumbaIRAssumptionWarning
-    from numba.extending import overload, register_jitable
+    from numba import types as t
 
-    for function in _SHARED:
-        # The step inlined into the loops: passing its state and constants through a call costs more
-        # than its arithmetic (2x the speed on the thesis path); the rest compiled as functions.
-        register_jitable(inline="always" if function is advance else "never")(function)
-
-    @overload(wrap_angle)
-    def _wrap_angle(angle: float) -> Callable[[float], float]:
-        def checked(angle: float) -> float:
-            if not math.isfinite(angle):
-                raise ValueError("angle must be finite")
-            return wrap_finite(angle)
-
-        return checked
-
-    @overload(math.fmod)
-    def _fmod(a: float, b: float) -> Callable[[float, float], float]:
-        def remainder(a: float, b: float) -> float:
-            return float(np.fmod(a, b))
-
-        return remainder
-
-    @overload(bisect_left)
-    def _bisect_left(table: Array, value: float) -> Callable[[Array, float], int]:
-        def search(table: Array, value: float) -> int:
-            return int(np.searchsorted(table, value, side="left"))
-
-        return search
-
-    t = numba.types
+    # The step inlined into the loops: passing its state and constants through a call costs more
+    # than its arithmetic (2x the speed on the thesis path); the rest compiled as functions.
+    jit.share(_SHARED, inline=(advance,))
     vector, matrix, cube = t.float64[::1], t.float64[:, ::1], t.float64[:, :, ::1]
     floors = (vector, t.float64, vector, matrix, cube, t.float64, matrix, t.float64)  # values .. wave_scale
     drive = t.Tuple((matrix, t.int64, t.float64))(*floors, matrix, vector, t.float64, matrix, t.int64)  # type: ignore[no-untyped-call]
     settle = t.Tuple((matrix, t.int64, t.float64, t.boolean))(*floors, t.float64, matrix, t.int64)  # type: ignore[no-untyped-call]
-    kept = config.CACHE_DIR  # type: ignore[attr-defined]
-    config.CACHE_DIR = str(cache_directory())  # type: ignore[attr-defined]
-    try:
-        with warnings.catch_warnings():
-            # numba's inliner trips its own pedantic scope check on the inlined step (harmless)
-            warnings.simplefilter("ignore", NumbaIRAssumptionWarning)
-            return _Kernels(
-                numba.njit(drive, cache=True, nogil=True)(_drive),
-                numba.njit(settle, cache=True, nogil=True)(_settle),
-            )
-    finally:
-        config.CACHE_DIR = kept  # type: ignore[attr-defined]
+    directory = cache_directory()
+    return _Kernels(
+        jit.compile_kernel(_drive, drive, directory), jit.compile_kernel(_settle, settle, directory)
+    )
 
 
 class CompiledPlant(Plant):
