@@ -292,6 +292,7 @@ class CompiledPlant(Plant):
         step: float = 0.005,
     ) -> None:
         self._values = np.zeros(STATE_SIZE)
+        self._unpacked: PlantState | None = None  # `_values` as a PlantState, once asked for
         self._columns = np.empty((4, 4096))  # the log: time, x, y, theta, one column a step
         self._columns[:, 0] = (0.0, start.x, start.y, start.theta)
         self._count = 1
@@ -310,11 +311,14 @@ class CompiledPlant(Plant):
 
     @property
     def _state(self) -> PlantState:
-        return unpack_state(self._values.tolist())
+        if self._unpacked is None:  # read once between two compiled calls
+            self._unpacked = unpack_state(self._values.tolist())
+        return self._unpacked
 
     @_state.setter
     def _state(self, state: PlantState) -> None:
         pack_state(state, self._values)
+        self._unpacked = state
 
     @property
     def times(self) -> Sequence[float]:
@@ -354,6 +358,7 @@ class CompiledPlant(Plant):
         self._run(np.array(slices, dtype=float).reshape(-1, 3))
 
     def _run(self, slices: Array) -> None:
+        self._unpacked = None
         self._columns, self._count, self.time = self._kernels.drive(
             self._values,
             self.time,
@@ -372,6 +377,7 @@ class CompiledPlant(Plant):
 
     def stop(self) -> None:
         """Command zero and integrate until both wheels are at rest."""
+        self._unpacked = None
         self._columns, self._count, self.time, settled = self._kernels.settle(
             self._values,
             self.time,
