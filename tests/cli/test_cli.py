@@ -261,6 +261,20 @@ def test_runs_with_white_sensors_say_so_in_their_records(tmp_path: FilePath) -> 
     assert RunRecord.load(tmp_path / "r" / "record.jsonl").header.metadata["sensors"]["heading_bias"] == 0.0
 
 
+def test_the_reference_plant_gives_the_compiled_plants_results(tmp_path: FilePath) -> None:
+    """`--plant reference` integrates with the Python plant: the same tables (results.json) as the
+    compiled default, a UMBmark calibration included."""
+    argv = ["compare", "--methods", "umbmark,rls", "--surfaces", "cement", "--runs", "2", "--no-records"]
+    assert main([*argv, "--out", str(tmp_path / "compiled")]) == 0
+    assert main([*argv, "--plant", "reference", "--out", str(tmp_path / "reference")]) == 0
+    results = [
+        json.loads((tmp_path / kind / "results.json").read_text()) for kind in ("compiled", "reference")
+    ]
+    for result in results:
+        result.pop("header", None)
+    assert results[0] == results[1]
+
+
 def test_compare_over_several_localizations_reports_each_methods_best(
     tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -70,6 +70,8 @@ CASES: dict[str, list[list[str]]] = {
         ["--bench", "{t}/defaults.toml", "--umbmark-floor", "carpet"],
         ["--bench", "{t}/defaults.toml", "--sensors", "white"],
         ["--sensors", "perfect"],
+        ["--plant", "fast"],
+        ["--bench", "{t}/defaults.toml", "--plant", "reference"],
         ["--umbmark-runs", "0"],
         ["--frobnicate"],
     ],

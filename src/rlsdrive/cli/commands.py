@@ -55,6 +55,7 @@ from rlsdrive.run.executors import DaskExecutor, Executor, ExecutorKind
 from rlsdrive.run.record import RecordFormatError, RunRecord
 from rlsdrive.run.runner import SegmentTooLongError, SensorError
 from rlsdrive.sim.models import SENSOR_MODELS, surfaces
+from rlsdrive.sim.robot import PlantKind
 from rlsdrive.studies.comparison import (
     DEFAULT_RUNS,
     compare_localizations,
@@ -168,8 +169,14 @@ def _report(comparison: Comparison, args: argparse.Namespace, out: FilePath, rec
 def cmd_compare(args: argparse.Namespace) -> int:
     if args.bench is not None:
         config = _config(args)
-        if args.umbmark_floor is not None or args.sensors != DEFAULT_SENSORS:
-            raise UsageError("--umbmark-floor and --sensors are for the simulator; a bench has its own")
+        if (
+            args.umbmark_floor is not None
+            or args.sensors != DEFAULT_SENSORS
+            or PlantKind(args.plant) is not PlantKind.COMPILED
+        ):
+            raise UsageError(
+                "--umbmark-floor, --sensors and --plant are for the simulator; a bench has its own"
+            )
         if ExecutorKind(args.executor) is not ExecutorKind.LOCAL:
             raise UsageError("--executor is for the simulator; a bench drives one robot")
         return _bench_comparison(args, config, _load_bench(args.bench))
@@ -195,6 +202,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
             umbmark_floor=args.umbmark_floor,
             sensors=sensors,
             executor=executor,
+            plant=PlantKind(args.plant),
         )
     comparison = comparisons[args.localization[0]]
     status = _report(comparison, args, out, records=not args.no_records)

@@ -31,6 +31,7 @@ from rlsdrive.run.config import (
 from rlsdrive.run.executors import ExecutorKind
 from rlsdrive.run.methods import DEFAULT_METHODS, METHODS, Method
 from rlsdrive.sim.models import SENSOR_MODELS
+from rlsdrive.sim.robot import PlantKind
 from rlsdrive.studies.comparison import DEFAULT_RUNS
 from rlsdrive.studies.floor_calibration import CALIBRATION_RUNS
 from rlsdrive.studies.paper import PAPER_RUNS
@@ -239,6 +240,13 @@ def _compare_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     )
     _add_bench_file(compare)
     _add_sensors(compare)
+    compare.add_argument(
+        "--plant",
+        choices=[str(kind) for kind in PlantKind],
+        default=str(PlantKind.COMPILED),
+        help="what integrates the simulated robot: compiled (numba) or reference (the Python plant, "
+        "the same results within round-off, about 20x slower; docs/simulation.md) (default: compiled)",
+    )
     _add_umbmark_square_arguments(compare)
     _add_seed_and_path(compare, "seed of run 0; run k uses seed+k (default: 0)")
     _add_comparison_outputs(compare)

@@ -28,6 +28,7 @@ from rlsdrive.run.runner import SegmentTooLongError, SensorError
 from rlsdrive.run.simulate import simulate
 from rlsdrive.run.tracking import TrackingTimeoutError
 from rlsdrive.sim.models import SENSORS, Floor, SensorModel
+from rlsdrive.sim.robot import PlantKind
 
 if TYPE_CHECKING:
     from rlsdrive.run.executors import Executor
@@ -49,6 +50,7 @@ class RunSpec:
     config: ExperimentConfig
     params: KinematicParams | None = None
     sensors: SensorModel = SENSORS
+    plant: PlantKind = PlantKind.COMPILED
 
 
 @dataclass(frozen=True, slots=True)
@@ -70,7 +72,7 @@ def run_one(spec: RunSpec) -> RunRecord | RunFailure:
             spec.path,
             config=spec.config,
             params=spec.params,
-            robot_options={"sensors": spec.sensors},
+            robot_options={"sensors": spec.sensors, "plant": spec.plant},
         )
     except (SegmentTooLongError, TrackingTimeoutError, SingularKinematicsError, SensorError) as error:
         return RunFailure(spec.method, spec.seed, f"{type(error).__name__}: {error}")

@@ -22,6 +22,7 @@ from rlsdrive.run.executors import Executor
 from rlsdrive.run.methods import DEFAULT_METHODS, Method, method_spec
 from rlsdrive.run.simulate import sensor_noise
 from rlsdrive.sim.models import SENSORS, Floor, SensorModel, get_surface
+from rlsdrive.sim.robot import PlantKind
 from rlsdrive.studies.umbmark import simulate_umbmark
 
 __all__ = [
@@ -41,15 +42,23 @@ UMBMARK_SEED = 2_000_000
 """UMBmark calibrations in `compare` use simulator seed UMBMARK_SEED + seed."""
 
 
-def umbmark_calibration(floor: Floor, seed: int, correction: Correction = Correction.EXACT) -> UmbmarkRecord:
+def umbmark_calibration(
+    floor: Floor, seed: int, correction: Correction = Correction.EXACT, plant: PlantKind = PlantKind.COMPILED
+) -> UmbmarkRecord:
     """The UMBmark calibration a method that needs one drives with, for run seeds from `seed`.
 
-    On the simulated robot, with its own seed ``UMBMARK_SEED + seed`` (disjoint from the runs').
+    On the simulated robot (its plant integrated by `plant`), with its own seed ``UMBMARK_SEED + seed``
+    (disjoint from the runs').
     """
-    return simulate_umbmark(floor, UMBMARK_SEED + seed, settings=UmbmarkSettings(correction=correction))
+    return simulate_umbmark(
+        floor,
+        UMBMARK_SEED + seed,
+        settings=UmbmarkSettings(correction=correction),
+        robot_options={"plant": plant},
+    )
 
 
-def _calibrate(task: tuple[Floor, int, Correction]) -> UmbmarkRecord:
+def _calibrate(task: tuple[Floor, int, Correction, PlantKind]) -> UmbmarkRecord:
     return umbmark_calibration(*task)
 
 
@@ -94,6 +103,7 @@ def compare(
     umbmark_floor: str | None = None,
     sensors: SensorModel = SENSORS,
     executor: Executor | None = None,
+    plant: PlantKind = PlantKind.COMPILED,
 ) -> Comparison:
     """Run every method on every floor `runs` times and summarise.
 
@@ -117,6 +127,8 @@ def compare(
     once per calibration and once per run (`comparison_size` times). With
     `executor` (`rlsdrive.run.executors`) the calibrations and runs are done
     there instead of on `jobs` local processes; the results are the same.
+    `plant` integrates the simulated robots (`PlantKind`: compiled, or the
+    Python reference, the same results within round-off).
     """
     if runs < 1:
         raise ValueError(f"runs must be >= 1, got {runs}")
@@ -133,7 +145,7 @@ def compare(
     umbmark: dict[str, UmbmarkRecord] = {}
     if needs_calibration(chosen):
         where = list(dict.fromkeys(calibrated_on.values()))  # each calibration floor once, in order
-        tasks = [(get_surface(name), seed, correction) for name in where]
+        tasks = [(get_surface(name), seed, correction, plant) for name in where]
         calibrated = (
             executor.map(_calibrate, tasks, progress)
             if executor
@@ -142,7 +154,14 @@ def compare(
         umbmark = dict(zip(where, calibrated, strict=True))
     specs = [
         RunSpec(
-            m, floors[s], seed + k, path, config, m.spec.start.params(umbmark.get(calibrated_on[s])), sensors
+            m,
+            floors[s],
+            seed + k,
+            path,
+            config,
+            m.spec.start.params(umbmark.get(calibrated_on[s])),
+            sensors,
+            plant,
         )
         for s in surfaces
         for m in chosen
