@@ -94,17 +94,24 @@ def cache_directory(tag: str, modules: Iterable[ModuleType]) -> Path:
 
 
 def compile_kernel(function: Callable[..., Any], signature: Any, directory: Path) -> Any:
-    """`function` compiled by numba for `signature` (a numba signature), cached in `directory`."""
+    """`function` compiled by numba for `signature` (a numba signature), cached in `directory`; not
+    cached where that directory cannot be written (numba would fall back to a cache beside the
+    source, which does not see a change to the functions it calls)."""
     import numba
     from numba.core import config
     from numba.core.errors import NumbaIRAssumptionWarning
 
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+        cached = os.access(directory, os.W_OK)
+    except OSError:
+        cached = False
     kept = config.CACHE_DIR  # type: ignore[attr-defined]
     config.CACHE_DIR = str(directory)  # type: ignore[attr-defined]
     try:
         with warnings.catch_warnings():
             # numba's inliner trips its own pedantic scope check on inlined functions (harmless)
             warnings.simplefilter("ignore", NumbaIRAssumptionWarning)
-            return numba.njit(signature, cache=True, nogil=True)(function)
+            return numba.njit(signature, cache=cached, nogil=True)(function)
     finally:
         config.CACHE_DIR = kept  # type: ignore[attr-defined]

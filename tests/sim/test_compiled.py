@@ -154,3 +154,22 @@ def test_a_robot_says_which_plants_it_knows() -> None:
         SimulatedRobot("cement", 0, plant="fast")
     assert isinstance(SimulatedRobot("cement", 0).plant, CompiledPlant)
     assert type(SimulatedRobot("cement", 0, plant="reference").plant) is Plant
+
+
+def test_an_unwritable_cache_compiles_without_caching(tmp_path: Path) -> None:
+    """Where the digest's directory cannot be made, nothing is cached (not beside the source either,
+    where a change to the tyre would go unseen) and the kernel still runs."""
+    from numba import types as t
+
+    from rlsdrive import jit
+
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    kernel = jit.compile_kernel(_double, t.float64(t.float64), blocker / "cache")  # type: ignore[no-untyped-call]
+    assert kernel(2.5) == 5.0
+    assert not (blocker.parent / "cache").exists()
+    assert not any(Path(__file__).parent.glob("__pycache__/*.nbi"))
+
+
+def _double(x: float) -> float:
+    return 2.0 * x

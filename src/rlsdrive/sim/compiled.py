@@ -151,11 +151,7 @@ def _drive(
     for k in range(len(slices)):
         steps += math.ceil(ticks(slices[k, 2], tick) / step) + 1
     log = _room(log, count, steps)
-    state = unpack_state(values)
-    chassis = chassis_from(chassis_values)
-    bands = len(grounds)
-    current = band_index(state.x, band, bands)
-    ground = ground_from(grounds[current], tables[current])
+    state, chassis, bands, current, ground = _begin(values, chassis_values, grounds, tables, band)
     for k in range(len(slices)):
         right, left = quantised(slices[k, 0], quantum, top), quantised(slices[k, 1], quantum, top)
         remaining = ticks(slices[k, 2], tick)
@@ -189,11 +185,7 @@ def _settle(
     """`Plant.stop` on packed values: zero commanded until at rest. Returns the log, its count and the
     time (as `_drive`), and whether it came to rest within `MAX_SETTLE` s."""
     log = _room(log, count, math.ceil(MAX_SETTLE / step) + 2)
-    state = unpack_state(values)
-    chassis = chassis_from(chassis_values)
-    bands = len(grounds)
-    current = band_index(state.x, band, bands)
-    ground = ground_from(grounds[current], tables[current])
+    state, chassis, bands, current, ground = _begin(values, chassis_values, grounds, tables, band)
     elapsed = 0.0
     settled = True
     while not is_at_rest(state):
@@ -210,6 +202,16 @@ def _settle(
             break
     pack_state(state, values)
     return log, count, time, settled
+
+
+def _begin(
+    values: Array, chassis_values: Array, grounds: Array, tables: Array, band: float
+) -> tuple[PlantState, Chassis, int, int, Ground]:
+    """A loop's start: the state, the chassis, how many bands, the band under the robot and its ground."""
+    state = unpack_state(values)
+    bands = len(grounds)
+    current = band_index(state.x, band, bands)
+    return state, chassis_from(chassis_values), bands, current, ground_from(grounds[current], tables[current])
 
 
 def _room(log: Array, count: int, more: int) -> Array:
@@ -245,6 +247,7 @@ _SHARED: tuple[Callable[..., Any], ...] = (
     pack_state,
     chassis_from,
     ground_from,
+    _begin,
     _room,
 )
 
@@ -320,25 +323,8 @@ class CompiledPlant(Plant):
         pack_state(state, self._values)
         self._unpacked = state
 
-    @property
-    def times(self) -> Sequence[float]:
-        """The log's times since the start, in s (a copy)."""
-        return self._columns[0, : self._count].tolist()  # type: ignore[no-any-return]
-
-    @property
-    def xs(self) -> Sequence[float]:
-        """The true x at each of `times`, in m (a copy)."""
-        return self._columns[1, : self._count].tolist()  # type: ignore[no-any-return]
-
-    @property
-    def ys(self) -> Sequence[float]:
-        """The true y at each of `times`, in m (a copy)."""
-        return self._columns[2, : self._count].tolist()  # type: ignore[no-any-return]
-
-    @property
-    def thetas(self) -> Sequence[float]:
-        """The true heading at each of `times`, in rad (a copy)."""
-        return self._columns[3, : self._count].tolist()  # type: ignore[no-any-return]
+    def _column(self, index: int) -> Sequence[float]:
+        return self._columns[index, : self._count].tolist()  # type: ignore[no-any-return]
 
     def _trace(self) -> tuple[Sequence[float], Sequence[float], Sequence[float], Sequence[float]]:
         n, log = self._count, self._columns

@@ -411,22 +411,22 @@ class Plant:
     @property
     def times(self) -> Sequence[float]:
         """The log's times since the start, in s: after every step, wait and placement."""
-        return self._times
+        return self._column(0)
 
     @property
     def xs(self) -> Sequence[float]:
         """The true x at each of `times`, in m."""
-        return self._xs
+        return self._column(1)
 
     @property
     def ys(self) -> Sequence[float]:
         """The true y at each of `times`, in m."""
-        return self._ys
+        return self._column(2)
 
     @property
     def thetas(self) -> Sequence[float]:
         """The true heading at each of `times`, in rad."""
-        return self._thetas
+        return self._column(3)
 
     def pose_at(self, t: float) -> Pose:
         """True pose at time `t` (s) from the log, linearly interpolated."""
@@ -445,6 +445,10 @@ class Plant:
     def _trace(self) -> tuple[Sequence[float], Sequence[float], Sequence[float], Sequence[float]]:
         """The log as it is kept: times, x, y, theta."""
         return self._times, self._xs, self._ys, self._thetas
+
+    def _column(self, index: int) -> Sequence[float]:
+        """One of the log's columns (`_trace`'s order), as a list."""
+        return self._trace()[index]
 
     def _log(self) -> None:
         state = self._state
