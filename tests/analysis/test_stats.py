@@ -26,9 +26,21 @@ def test_single_value_has_no_spread() -> None:
 def test_bootstrap_is_reproducible_and_brackets_the_estimate() -> None:
     data = np.random.default_rng(1).normal(5, 1, 30)
 
-    def stat(idx: np.ndarray) -> float:
-        return float(data[idx].mean())
+    def stat(idx: np.ndarray) -> np.ndarray:
+        return data[idx].mean(axis=-1)  # type: ignore[no-any-return]
 
     a, b = bootstrap_ci(stat, 30, seed=3), bootstrap_ci(stat, 30, seed=3)
     assert a == b
     assert a.ci95[0] < a.mean < a.ci95[1]
+
+
+def test_the_bootstrap_resamples_as_drawn_one_at_a_time() -> None:
+    """Every resample at once gives the interval that drawing them in turn gives (the same draws, the
+    same means): an independent loop over resamples, percentiles by numpy."""
+    data = np.random.default_rng(2).lognormal(0.0, 0.5, 40)
+    rng = np.random.default_rng(9)
+    one_by_one = [data[rng.integers(0, 40, 40)].mean() for _ in range(500)]
+    low, high = np.quantile(one_by_one, [0.025, 0.975])
+    got = bootstrap_ci(lambda idx: data[idx].mean(axis=-1), 40, resamples=500, seed=9)
+    assert got.ci95 == (float(low), float(high))
+    assert got.mean == float(data.mean())

@@ -41,7 +41,7 @@ def mean_ci(values: Sequence[float], level: float = 0.95) -> Estimate:
 
 
 def bootstrap_ci(
-    statistic: Callable[[NDArray[np.intp]], float],
+    statistic: Callable[[NDArray[np.intp]], NDArray[np.float64] | float],
     runs: int,
     resamples: int = 2000,
     seed: int = 0,
@@ -52,7 +52,9 @@ def bootstrap_ci(
     Parameters
     ----------
     statistic : callable
-        Maps an array of run indices (with repetitions) to the statistic.
+        Maps run indices (with repetitions) along the last axis to the statistic: a vector of
+        indices to a number, a matrix of them (one resample a row) to one number a row, as
+        ``data[idx].mean(axis=-1)`` does (every resample at once: a thousand times fewer calls).
     runs : int
         Number of runs; ``statistic(arange(runs))`` is the point estimate.
     resamples : int
@@ -62,11 +64,11 @@ def bootstrap_ci(
     """
     if runs < 1:
         raise ValueError("no runs to resample")
-    point = statistic(np.arange(runs))
+    point = float(statistic(np.arange(runs)))
     if runs == 1:
         return Estimate(point, (point, point))
-    rng = np.random.default_rng(seed)
-    samples = np.array([statistic(rng.integers(0, runs, runs)) for _ in range(resamples)])
+    # The same draws as `resamples` vectors of `runs` drawn in turn, one a row.
+    samples = np.asarray(statistic(np.random.default_rng(seed).integers(0, runs, (resamples, runs))))
     alpha = (1.0 - level) / 2.0
     low, high = np.quantile(samples, [alpha, 1.0 - alpha])
     return Estimate(point, (float(low), float(high)))

@@ -149,10 +149,10 @@ def _statistics(
 
         def convergence(
             idx: NDArray[np.intp], ours: NDArray[np.float64] = ours, theirs: NDArray[np.float64] = theirs
-        ) -> float:
+        ) -> NDArray[np.float64]:
             # %C = (E_f(open loop) - E_f(method)) / E_f(open loop) * 100  (eq. 4.2)
-            base = float(theirs[idx].mean())
-            return (base - float(ours[idx].mean())) / base * 100.0
+            base = theirs[idx].mean(axis=-1)
+            return (base - ours[idx].mean(axis=-1)) / base * 100.0  # type: ignore[no-any-return]
 
         out[name] = bootstrap_ci(convergence, len(common))
     return out

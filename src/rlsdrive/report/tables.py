@@ -165,8 +165,8 @@ def tracking_verdicts(comparison: Comparison, surface: str) -> list[str]:
 
         def ratio(
             idx: NDArray[np.intp], mine: NDArray[np.float64] = mine, theirs: NDArray[np.float64] = theirs
-        ) -> float:
-            return float(theirs[idx].mean()) / float(mine[idx].mean())
+        ) -> NDArray[np.float64]:
+            return theirs[idx].mean(axis=-1) / mine[idx].mean(axis=-1)  # type: ignore[no-any-return]
 
         e = bootstrap_ci(ratio, len(common))
         lo, hi = e.ci95
