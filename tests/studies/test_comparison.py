@@ -60,6 +60,29 @@ def test_results_do_not_depend_on_the_number_of_workers(comparison) -> None:  # 
     assert parallel.to_json_dict() == comparison.to_json_dict()
 
 
+def test_a_table_longer_than_a_sheet_goes_on_in_the_next(  # type: ignore[no-untyped-def]
+    comparison, tmp_path: FilePath, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Excel's sheet holds 1,048,576 rows: the waypoints of a large campaign go on in ``waypoints 2``
+    and on, each with the header, every row once and in order (here with sheets of 50 rows)."""
+    from rlsdrive.report import export
+
+    whole = tmp_path / "whole.xlsx"
+    export.write_xlsx(comparison, whole)
+    monkeypatch.setattr(export, "EXCEL_ROWS", 50)
+    split = tmp_path / "split.xlsx"
+    export.write_xlsx(comparison, split)
+    expected = list(load_workbook(whole)["waypoints"].iter_rows(values_only=True))
+    book = load_workbook(split)
+    assert book.sheetnames == ["summary", "runs", "waypoints", "waypoints 2", "waypoints 3", "waypoints 4"]
+    got: list[tuple[object, ...]] = []
+    for name in book.sheetnames[2:]:
+        rows = list(book[name].iter_rows(values_only=True))
+        assert len(rows) <= 50 and rows[0] == expected[0]
+        got += rows[1:]
+    assert got == expected[1:]
+
+
 def test_written_files(comparison, tmp_path: FilePath) -> None:  # type: ignore[no-untyped-def]
     files = write_comparison(comparison, tmp_path)
     assert json.loads(files["json"].read_text()) == comparison.to_json_dict()

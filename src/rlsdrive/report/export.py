@@ -35,6 +35,7 @@ from rlsdrive.run.record import RunRecord
 from rlsdrive.studies.paper import PAPER_TABLE_II, PaperResult
 
 __all__ = [
+    "EXCEL_ROWS",
     "write_comparison",
     "write_csv",
     "write_json",
@@ -148,10 +149,16 @@ def _run_rows(comparison: Comparison) -> tuple[list[list[object]], list[list[obj
     return runs, waypoints
 
 
+EXCEL_ROWS = 1_048_576
+"""Rows in an Excel sheet, its header included: a longer table goes on in a sheet named ``<name> 2``."""
+
+
 def write_xlsx(comparison: Comparison, file: FilePath) -> None:
     """An Excel workbook: summary, one row per run, one row per waypoint of every run.
 
     Written in openpyxl's write-only mode (streamed, several times faster on the demo's 22,000 rows).
+    A table longer than a sheet (`EXCEL_ROWS`: the waypoints of some 3,800 runs per cell of the
+    default comparison) goes on in further sheets, ``waypoints 2`` and on, each with the header.
     """
     book = Workbook(write_only=True)
     header, rows = _summary_rows(comparison)
@@ -163,11 +170,16 @@ def write_xlsx(comparison: Comparison, file: FilePath) -> None:
         *[f"measured_{n}" for n in RUN_METRICS],
         *[f"true_{n}" for n in RUN_METRICS],
     ]
-    for title, columns, content in (
-        ("summary", header, rows),
-        ("runs", run_header, run_rows),
-        ("waypoints", list(_WAYPOINT_COLUMNS), waypoint_rows),
-    ):
+    sheets = [
+        (f"{title} {k // (EXCEL_ROWS - 1) + 1}" if k else title, columns, content[k : k + EXCEL_ROWS - 1])
+        for title, columns, content in (
+            ("summary", header, rows),
+            ("runs", run_header, run_rows),
+            ("waypoints", list(_WAYPOINT_COLUMNS), waypoint_rows),
+        )
+        for k in range(0, max(len(content), 1), EXCEL_ROWS - 1)
+    ]
+    for title, columns, content in sheets:
         sheet = book.create_sheet(title)
         sheet.freeze_panes = "A2"
         bold = []
