@@ -79,6 +79,8 @@ CASES: dict[str, list[list[str]]] = {
         ["--method", "fly"],
         ["--method", "rls,feedback"],
         ["--surface", "carpet,cement"],
+        ["--plant", "fast"],
+        ["--bench", "{t}/defaults.toml", "--plant", "reference"],
         ["--seed", "-1"],
         ["--out", "/proc/rlsdrive-out"],
         ["--out", "{t}/a-file"],

@@ -22,8 +22,10 @@ def _long_path(folder: FilePath, waypoints: int = 2000) -> FilePath:
 
 
 def _start(*args: str) -> subprocess.Popen[str]:
+    """The command, on the Python plant: runs slow enough to be caught in the middle (compiled, a
+    2000-waypoint run drives in about a second and the kill lands on the figures)."""
     return subprocess.Popen(
-        [sys.executable, "-m", "rlsdrive.cli", *args],
+        [sys.executable, "-m", "rlsdrive.cli", *args, "--plant", "reference"],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,

@@ -316,8 +316,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     method, surface, experiment = args.method[0], args.surface[0], _config(args)
     if args.bench is not None and method.spec.calibrated:
         raise UsageError(f"the {method} method needs a calibration: use compare --bench with it")
-    if args.bench is not None and args.sensors != DEFAULT_SENSORS:
-        raise UsageError("--sensors is for the simulator; a bench has its own")
+    if args.bench is not None and (
+        args.sensors != DEFAULT_SENSORS or PlantKind(args.plant) is not PlantKind.COMPILED
+    ):
+        raise UsageError("--sensors and --plant are for the simulator; a bench has its own")
     bench = None if args.bench is None else _load_bench(args.bench)
     mcap = output_file(args.mcap, "--mcap")
     out = output_folder(args)
@@ -326,7 +328,14 @@ def cmd_run(args: argparse.Namespace) -> int:
         if bench is None:
             sensors = SENSOR_MODELS[args.sensors]
             record, robot = simulated_run(
-                method, surface, args.seed, args.path, experiment, sensors, journal=journal
+                method,
+                surface,
+                args.seed,
+                args.path,
+                experiment,
+                sensors,
+                journal=journal,
+                robot_options={"plant": PlantKind(args.plant)},
             )
             trajectory: tuple[Sequence[float], Sequence[float]] | None = robot.trajectory[1:3]
             where = f"{surface}, seed {args.seed}"

@@ -192,6 +192,16 @@ def _add_seed_and_path(parser: argparse.ArgumentParser, seed_help: str) -> None:
     )
 
 
+def _add_plant(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--plant",
+        choices=[str(kind) for kind in PlantKind],
+        default=str(PlantKind.COMPILED),
+        help="what integrates the simulated robot: compiled (numba) or reference (the Python plant, "
+        "the same results within round-off, about 20x slower; docs/simulation.md) (default: compiled)",
+    )
+
+
 def _add_sensors(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--sensors",
@@ -240,13 +250,7 @@ def _compare_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     )
     _add_bench_file(compare)
     _add_sensors(compare)
-    compare.add_argument(
-        "--plant",
-        choices=[str(kind) for kind in PlantKind],
-        default=str(PlantKind.COMPILED),
-        help="what integrates the simulated robot: compiled (numba) or reference (the Python plant, "
-        "the same results within round-off, about 20x slower; docs/simulation.md) (default: compiled)",
-    )
+    _add_plant(compare)
     _add_umbmark_square_arguments(compare)
     _add_seed_and_path(compare, "seed of run 0; run k uses seed+k (default: 0)")
     _add_comparison_outputs(compare)
@@ -325,6 +329,7 @@ def _run_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     )
     _add_bench_file(run)
     _add_sensors(run)
+    _add_plant(run)
     _add_config_arguments(run)
 
 
