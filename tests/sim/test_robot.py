@@ -191,6 +191,22 @@ def test_holding_in_slices_drives_the_same_as_one_command() -> None:
     assert sliced.read_encoders() == whole.read_encoders()
 
 
+@pytest.mark.parametrize("plant", ["compiled", "reference"])
+def test_a_watched_robot_drives_as_an_unwatched_one(plant: str) -> None:
+    """Unwatched (no `on_slice`), a second of slices goes to the plant at once; watched, one slice a
+    call, the hook between them: the same trajectory, bit for bit, on either plant (and the hook is
+    called once a slice)."""
+    calls: list[float] = []
+    watched = SimulatedRobot("ice", 6, plant=plant, on_slice=lambda robot: calls.append(robot.now()))
+    unwatched = SimulatedRobot("ice", 6, plant=plant)
+    for robot in (watched, unwatched):
+        robot.drive(DriveCommand(WheelSpeeds(7.3, 6.1), 2.47))
+        robot.drive(DriveCommand(WheelSpeeds(-4.0, 4.2), 0.83))
+    assert watched.plant.times == unwatched.plant.times
+    assert (watched.plant.xs, watched.plant.thetas) == (unwatched.plant.xs, unwatched.plant.thetas)
+    assert len(calls) >= (2.47 + 0.83) * 20  # a 20 Hz re-send each, and the stops' dwell
+
+
 def _long_drive() -> DriveCommand:
     return DriveCommand(WheelSpeeds(6.0, 6.0), 5.0)
 
