@@ -10,9 +10,10 @@ same index). `compile_kernel` compiles a
 kernel for one signature, with its machine code cached on disk in a directory
 named by a digest of the source of every module the kernel reads (numba
 alone watches only the kernel's own file, and would keep a stale kernel after
-a change to a function it calls): under ``$NUMBA_CACHE_DIR`` or
-``~/.cache/rlsdrive``. numba is imported by these functions, never with this
-module.
+a change to a function it calls; this module's own source is in every
+digest): under ``$NUMBA_CACHE_DIR``, else ``$XDG_CACHE_HOME/rlsdrive`` or
+``~/.cache/rlsdrive``; not cached where that cannot be written. numba is
+imported by these functions, never with this module.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from __future__ import annotations
 import hashlib
 import math
 import os
+import sys
 import warnings
 from bisect import bisect_left
 from collections.abc import Callable, Iterable
@@ -28,6 +30,7 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any
 
+from rlsdrive import angles
 from rlsdrive.angles import wrap_angle, wrap_finite
 
 __all__ = ["cache_directory", "compile_kernel", "share"]
@@ -83,9 +86,10 @@ def _substitutes() -> None:
 
 
 def cache_directory(tag: str, modules: Iterable[ModuleType]) -> Path:
-    """Where a kernel made of `modules` keeps its machine code: by `tag` and a digest of their source."""
+    """Where a kernel made of `modules` keeps its machine code: by `tag` and a digest of their source
+    and of this module's and `rlsdrive.angles`' (the stand-ins every kernel is compiled with)."""
     digest = hashlib.sha256()
-    for module in modules:
+    for module in (sys.modules[__name__], angles, *modules):
         digest.update(Path(str(module.__file__)).read_bytes())
     base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
         os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "rlsdrive"

@@ -44,3 +44,10 @@ def test_the_bootstrap_resamples_as_drawn_one_at_a_time() -> None:
     got = bootstrap_ci(lambda idx: data[idx].mean(axis=-1), 40, resamples=500, seed=9)
     assert got.ci95 == (float(low), float(high))
     assert got.mean == float(data.mean())
+
+
+def test_a_statistic_that_does_not_reduce_the_last_axis_is_refused() -> None:
+    """One number for the whole matrix of resamples would give an interval of zero width: refused."""
+    data = np.random.default_rng(3).normal(0.0, 1.0, 20)
+    with pytest.raises(ValueError, match="last axis"):
+        bootstrap_ci(lambda idx: float(data[idx].mean()), 20)

@@ -136,14 +136,18 @@ def test_the_packed_layouts_round_trip() -> None:
         assert list(mine) == list(theirs)
 
 
-def test_the_machine_code_is_kept_per_source(monkeypatch: pytest.MonkeyPatch) -> None:
-    """A change to any module the step is made of (the tyre, say) moves the cache: no stale step."""
+@pytest.mark.parametrize("module", ["tyre", "jit"])
+def test_the_machine_code_is_kept_per_source(monkeypatch: pytest.MonkeyPatch, module: str) -> None:
+    """A change to any module the step is made of (the tyre; the stand-ins `rlsdrive.jit` compiles
+    it with) moves the cache: no stale step."""
+    from rlsdrive import jit
+
     before = compiled.cache_directory()
-    tyre_file = Path(compiled.tyre.__file__)
+    edited_file = Path({"tyre": compiled.tyre, "jit": jit}[module].__file__)
     original = Path.read_bytes
 
     def edited(self: Path) -> bytes:
-        return original(self) + (b"# edited" if self == tyre_file else b"")
+        return original(self) + (b"# edited" if self == edited_file else b"")
 
     monkeypatch.setattr(Path, "read_bytes", edited)
     assert compiled.cache_directory() != before
@@ -173,3 +177,38 @@ def test_an_unwritable_cache_compiles_without_caching(tmp_path: Path) -> None:
 
 def _double(x: float) -> float:
     return 2.0 * x
+
+
+def test_the_compiled_plant_refuses_what_the_reference_refuses() -> None:
+    """Speeds the reference's `WheelSpeeds` refuses are refused by the compiled `hold_slices` too, and
+    an absurd speed is clipped at the top speed as the reference clips it (no 64-bit overflow)."""
+    plants = [
+        kind(X80_PHYSICS, get_surface("cement"), None, Pose(0, 0, 0)) for kind in (Plant, CompiledPlant)
+    ]
+    for plant in plants:
+        with pytest.raises(ValueError, match="finite"):
+            plant.hold_slices([(math.nan, 1.0, 0.1)])
+        plant.hold(WheelSpeeds(1e17, 1e17), 0.5)
+    assert plants[1].wheel_speeds == plants[0].wheel_speeds
+    assert plants[0].wheel_speeds.right > 0.0
+
+
+def test_a_reader_between_compiled_calls_sees_the_new_state() -> None:
+    """The kernels run without the GIL: a pose read while one runs must not stay cached after it."""
+    import threading
+
+    plant = CompiledPlant(X80_PHYSICS, get_surface("cement"), None, Pose(0, 0, 0))
+    reading = threading.Event()
+
+    def read() -> None:
+        while not reading.is_set():
+            _ = plant.pose
+
+    reader = threading.Thread(target=read)
+    reader.start()
+    try:
+        plant.hold(WheelSpeeds(8.0, 8.0), 60.0)
+    finally:
+        reading.set()
+        reader.join()
+    assert plant.pose.x == plant.xs[-1] > 30.0

@@ -69,6 +69,11 @@ def bootstrap_ci(
         return Estimate(point, (point, point))
     # The same draws as `resamples` vectors of `runs` drawn in turn, one a row.
     samples = np.asarray(statistic(np.random.default_rng(seed).integers(0, runs, (resamples, runs))))
+    if samples.shape != (resamples,):
+        raise ValueError(
+            f"bootstrap_ci: the statistic must reduce the last axis (one value per resample, "
+            f"{resamples}), got shape {samples.shape}"
+        )
     alpha = (1.0 - level) / 2.0
     low, high = np.quantile(samples, [alpha, 1.0 - alpha])
     return Estimate(point, (float(low), float(high)))

@@ -198,7 +198,8 @@ def _add_plant(parser: argparse.ArgumentParser) -> None:
         choices=[str(kind) for kind in PlantKind],
         default=str(PlantKind.COMPILED),
         help="what integrates the simulated robot: compiled (numba) or reference (the Python plant, "
-        "the same results within round-off, about 20x slower; docs/simulation.md) (default: compiled)",
+        "the same results within round-off; the plant about 20x, a whole run about 8x slower; "
+        "docs/simulation.md) (default: compiled)",
     )
 
 

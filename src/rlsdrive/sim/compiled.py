@@ -1,7 +1,8 @@
 """The plant compiled: the reference's own step, run by numba for campaigns.
 
-`CompiledPlant` is a `Plant` whose integration loops (`hold`, `step`,
-`stop`) run in machine code. Nothing of the physics is written here: the
+`CompiledPlant` is a `Plant` whose integration loops (`hold`,
+`hold_slices`, `stop`) run in machine code (`step`, for a fake device
+driven in real time, stays in Python). Nothing of the physics is written here: the
 loops below call `rlsdrive.sim.plant.advance` and the functions it calls
 (the tyre, the soil table, the floor's waves, the arc), which numba compiles
 from their Python source, unchanged. Only the state, the robot's and the
@@ -31,7 +32,7 @@ from typing import Any, NamedTuple
 import numpy as np
 import numpy.typing as npt
 
-from rlsdrive import angles, jit, kinematics
+from rlsdrive import jit, kinematics
 from rlsdrive.datatypes import Pose, WheelSpeeds
 from rlsdrive.kinematics import arc_displacement
 from rlsdrive.sim import floor as floor_module
@@ -59,7 +60,7 @@ Array = npt.NDArray[np.float64]
 STATE_SIZE = 19
 """Floats in a packed `PlantState`: eight scalars, two `WheelState` of four, a `SkidState` of three."""
 _GROUND_SCALARS = 18  # `Ground`'s fields before its four slip tables
-_SOURCES: tuple[ModuleType, ...] = (angles, kinematics, floor_module, models, plant, tyre)
+_SOURCES: tuple[ModuleType, ...] = (kinematics, floor_module, models, plant, tyre)  # and jit's own
 
 
 def unpack_state(values: Floats) -> PlantState:
@@ -303,10 +304,11 @@ class CompiledPlant(Plant):
         self._kernels = _kernels()
         self._chassis_values = np.array(self._chassis, dtype=float)
         rows = [(g.slips_right, g.forces_right, g.slips_left, g.forces_left) for g in self._grounds]
-        tables = np.zeros((len(rows), 4, max(len(table) for four in rows for table in four)))
-        for k, four in enumerate(rows):
-            for row, table in enumerate(four):
-                tables[k, row, : len(table)] = np.asarray(table)
+        width = max(len(table) for four in rows for table in four)
+        # Padded with each table's last entry: `table_slip` reads a table's last force as its limit.
+        tables = np.array(
+            [[np.pad(np.asarray(t, dtype=float), (0, width - len(t)), "edge") for t in four] for four in rows]
+        )
         self._ground_values = np.array([g[:_GROUND_SCALARS] for g in self._grounds], dtype=float)
         self._tables = tables
         self._wave_values = np.array(self._waves, dtype=float).reshape(-1, 3)
@@ -340,12 +342,16 @@ class CompiledPlant(Plant):
         self._run(np.array([[wheels.right, wheels.left, duration]]))
 
     def hold_slices(self, slices: Sequence[tuple[float, float, float]]) -> None:
-        """`hold` each (right, left in rad/s, duration in s) of `slices` in turn, in one compiled call."""
-        self._run(np.array(slices, dtype=float).reshape(-1, 3))
+        """`hold` each (right, left in rad/s, duration in s) of `slices` in turn, in one compiled call;
+        refused, as `WheelSpeeds` refuses them, where a speed or duration is not finite."""
+        values = np.array(slices, dtype=float).reshape(-1, 3)
+        if not np.isfinite(values).all():
+            raise ValueError(f"hold_slices: speeds (rad/s) and durations (s) must be finite, got {slices!r}")
+        self._run(values)
 
     def _run(self, slices: Array) -> None:
         self._unpacked = None
-        self._columns, self._count, self.time = self._kernels.drive(
+        self._columns, self._count, time = self._kernels.drive(
             self._values,
             self.time,
             self._chassis_values,
@@ -360,11 +366,13 @@ class CompiledPlant(Plant):
             self._columns,
             self._count,
         )
+        self.time = time
+        self._unpacked = None  # the kernel runs without the GIL: a reader may have cached the old state
 
     def stop(self) -> None:
         """Command zero and integrate until both wheels are at rest."""
         self._unpacked = None
-        self._columns, self._count, self.time, settled = self._kernels.settle(
+        self._columns, self._count, time, settled = self._kernels.settle(
             self._values,
             self.time,
             self._chassis_values,
@@ -377,5 +385,7 @@ class CompiledPlant(Plant):
             self._columns,
             self._count,
         )
+        self.time = time
+        self._unpacked = None  # as in `_run`
         if not settled:
             raise RuntimeError(f"the simulated wheels did not stop within {MAX_SETTLE:g} s")

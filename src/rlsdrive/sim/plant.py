@@ -483,6 +483,8 @@ class Plant:
 
 def quantised(speed: float, quantum: float, top: float) -> float:
     """`speed` (rad/s) in whole `quantum`s (one encoder count per second), within +/- `top`."""
+    if abs(speed) > 2.0 * top:  # clipped either way; first, so that the count fits 64 bits compiled
+        speed = math.copysign(2.0 * top, speed)
     return max(-top, min(top, round(speed / quantum) * quantum))
 
 

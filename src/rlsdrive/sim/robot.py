@@ -207,7 +207,9 @@ class SimulatedRobot:
 
     def halt(self, reason: str) -> None:
         """Latch a halt, from any thread: the wheels stop at the next slice (<= 1 / `command_rate` s of
-        driving), and every later `drive`, `hold` or `sleep` raises `HaltedError` until `rearm`.
+        driving) with an `on_slice` hook (a dashboard's), at the next second of slices without one
+        (<= 1 s of simulated driving, about a millisecond of wall time: the plant is handed that much
+        at once), and every later `drive`, `hold` or `sleep` raises `HaltedError` until `rearm`.
 
         `halted_at` is the simulated time the wheels were commanded to zero for it: now, if no
         speed is commanded (stopping, standing still).
