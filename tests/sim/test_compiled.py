@@ -96,13 +96,13 @@ def test_the_comparison_can_fail() -> None:
     assert _gap(reference, broken) > TOLERANCE
 
 
-@pytest.mark.parametrize("method", ["rls", "feedback"])
-def test_a_closed_loop_run_is_the_same_on_both_plants(method: str) -> None:
+@pytest.mark.parametrize(("method", "floor"), [("rls", "plywood"), ("feedback", "plywood"), ("rls", "sand")])
+def test_a_closed_loop_run_is_the_same_on_both_plants(method: str, floor: str) -> None:
     """A whole thesis run, the controller reacting to what the plant does: the same true path and the
-    same measured errors (any difference would be amplified by the feedback, not damped)."""
+    same measured errors (any difference would be amplified by the feedback, not damped: on sand, where
+    the wheels slide, one bit of a hypotenuse once made it another run)."""
     runs = {
-        kind: simulate(method, get_surface("plywood"), 11, robot_options={"plant": kind})
-        for kind in PlantKind
+        kind: simulate(method, get_surface(floor), 3, robot_options={"plant": kind}) for kind in PlantKind
     }
     (record_r, robot_r), (record_f, robot_f) = runs[PlantKind.REFERENCE], runs[PlantKind.COMPILED]
     assert _gap(robot_r.plant, robot_f.plant) <= TOLERANCE

@@ -652,7 +652,9 @@ def _sliding_split(rim: float, contact: WheelState, skid: SkidState) -> tuple[bo
     if not contact.sliding:  # gripping lengthwise: the friction circle applies, whatever the skid does
         return False, 1.0, 0.0
     forward, sideways = rim - contact.ground_speed, skid.velocity
-    norm = math.hypot(forward, sideways)
+    # Not math.hypot: CPython's and C's (numba's) differ in the last bit now and then, which a closed
+    # loop on a sliding floor amplifies into another run; the square root is correctly rounded in both.
+    norm = math.sqrt(forward * forward + sideways * sideways)
     if norm < _SLIP_FLOOR:
         return False, 1.0, 0.0
     return True, abs(forward) / norm, abs(sideways) / norm
