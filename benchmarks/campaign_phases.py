@@ -1,10 +1,12 @@
 """Where a comparison's time goes: UMBmark calibrations, runs, summary (runs per second).
 
-    .venv/bin/python benchmarks/campaign_phases.py [--runs 100] [--jobs 2] [--before REV]
+    .venv/bin/python benchmarks/campaign_phases.py [--runs 100] [--jobs 2] [--before REV] [--write DIR]
 
 Runs `rlsdrive.studies.comparison.compare` (compare's default methods and
 floors, `--runs` seeds each) and prints the wall time of each phase and the
-runs per second. With `--before REV` it first does the same with the code of
+runs per second; with `--write DIR` also the outputs `rlsdrive compare`
+writes (`write_comparison`: the workbook, the records, the figures and the
+rest). With `--before REV` it first does the same with the code of
 an earlier git revision (checked out in a temporary worktree, imported from
 there), so both are measured side by side on the same machine.
 """
@@ -24,8 +26,10 @@ from typing import Any
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def measure(runs: int, jobs: int) -> dict[str, float]:
-    """Wall seconds of each phase of one comparison, and the runs done."""
+def measure(runs: int, jobs: int, write: Path | None = None) -> dict[str, float]:
+    """Wall seconds of each phase of one comparison (and of its outputs, into `write`), and the runs."""
+    from rlsdrive.report import export
+    from rlsdrive.run.record import RunRecord
     from rlsdrive.studies import comparison
 
     marks: dict[str, float] = {}
@@ -47,6 +51,12 @@ def measure(runs: int, jobs: int) -> dict[str, float]:
     result = comparison.compare(runs=runs, jobs=jobs)
     marks["total"] = time.perf_counter() - start
     marks["count"] = float(sum(len(r.records) + len(r.failures) for r in result.results.values()))
+    if write is not None:
+        export.write_xlsx = timed("workbook", export.write_xlsx)  # type: ignore[assignment]
+        RunRecord.save = timed("records", RunRecord.save)  # type: ignore[method-assign]
+        start = time.perf_counter()
+        export.write_comparison(result, write)
+        marks["outputs"] = time.perf_counter() - start
     return marks
 
 
@@ -54,6 +64,12 @@ def _print(label: str, marks: dict[str, float]) -> None:
     phases = ", ".join(f"{k} {marks.get(k, 0.0):.2f} s" for k in ("calibrations", "runs", "summary", "total"))
     rate = marks["count"] / marks["runs"]
     print(f"  {label:10s} {phases}; {marks['count']:.0f} runs, {rate:.1f} runs/s")
+    if "outputs" in marks:
+        rest = marks["outputs"] - marks["workbook"] - marks["records"]
+        print(
+            f"  {'':10s} outputs {marks['outputs']:.2f} s: workbook {marks['workbook']:.2f} s, "
+            f"records {marks['records']:.2f} s, figures and the rest {rest:.2f} s"
+        )
 
 
 def main() -> None:
@@ -61,6 +77,7 @@ def main() -> None:
     parser.add_argument("--runs", type=int, default=100)
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--before", help="an earlier git revision, measured first")
+    parser.add_argument("--write", type=Path, help="also time the outputs, written into this folder")
     parser.add_argument("--json", action="store_true", help=argparse.SUPPRESS)  # the child's output
     args = parser.parse_args()
     if args.runs < 1 or args.jobs < 1:
@@ -90,7 +107,9 @@ def main() -> None:
                     ["git", "-C", str(ROOT), "worktree", "remove", "--force", str(tree)], check=True
                 )
         _print(args.before, json.loads(out.strip().splitlines()[-1]))
-    _print("now", measure(args.runs, args.jobs))
+    if args.write is not None:
+        args.write.mkdir(parents=True, exist_ok=True)
+    _print("now", measure(args.runs, args.jobs, args.write))
 
 
 if __name__ == "__main__":
