@@ -305,6 +305,17 @@ class SensorModel:
         data["dropouts"] = [list(zone) for zone in self.dropouts]
         return data
 
+    def scaled(self, scale: float) -> SensorModel:
+        """These sensors with every error (jitter, smooth field, bias, deviation) multiplied by `scale`."""
+        return replace(
+            self,
+            position_noise=self.position_noise * scale,
+            position_bias=self.position_bias * scale,
+            heading_noise=self.heading_noise * scale,
+            heading_bias=self.heading_bias * scale,
+            heading_deviation=self.heading_deviation * scale,
+        )
+
     def sees(self, x: float, y: float) -> bool:
         """Whether the positioning system sees a robot at (x, y), in m (outside every dropout zone)."""
         return not any(x0 <= x <= x1 and y0 <= y <= y1 for x0, y0, x1, y1 in self.dropouts)

@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Iterator
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
@@ -193,14 +193,7 @@ def simulated_mission(
         raise ValueError(f"noise_scale must be finite and >= 0, got {noise_scale!r}")
     if not 0.0 <= jump_rate <= 1.0:
         raise ValueError(f"jump_rate must be in [0, 1], got {jump_rate!r}")
-    sensors = replace(
-        SENSORS,
-        position_noise=SENSORS.position_noise * noise_scale,
-        position_bias=SENSORS.position_bias * noise_scale,
-        heading_noise=SENSORS.heading_noise * noise_scale,
-        heading_bias=SENSORS.heading_bias * noise_scale,
-        heading_deviation=SENSORS.heading_deviation * noise_scale,
-    )
+    sensors = SENSORS.scaled(noise_scale)
     robot = SimulatedRobot(floor, seed, sensors=sensors)
     geometry = robot.physics.geometry
     rng = np.random.default_rng(np.random.SeedSequence([seed, 7]))

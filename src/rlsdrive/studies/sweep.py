@@ -76,18 +76,6 @@ class Cell:
     noise_scale: float = 1.0
 
 
-def _scaled(sensors: SensorModel, scale: float) -> SensorModel:
-    """The sensors with every error (jitter, smooth field, bias, deviation) scaled by `scale`."""
-    return replace(
-        sensors,
-        position_noise=sensors.position_noise * scale,
-        position_bias=sensors.position_bias * scale,
-        heading_noise=sensors.heading_noise * scale,
-        heading_bias=sensors.heading_bias * scale,
-        heading_deviation=sensors.heading_deviation * scale,
-    )
-
-
 def _method(cell: Cell, text: str) -> Cell:
     spec = method_spec(text)
     if spec.calibrated:
@@ -264,7 +252,7 @@ class Sweep:
         """Run one cell's seeds (on `executor` if given, else `jobs` local processes) and write its
         rows (atomically)."""
         cell = self.cells[index]
-        sensors = _scaled(self.sensors, cell.noise_scale)
+        sensors = self.sensors.scaled(cell.noise_scale)
         config = sensor_noise(cell.config, sensors)
         floor = get_surface(cell.floor)
         specs = [
