@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from rlsdrive.datatypes import X80PRO, BodyVelocity, KinematicParams, MotionSample, WheelSpeeds
-from rlsdrive.estimation.fast import FastKinematicStep, Rls2
+from rlsdrive.estimation.fast import FastKinematicStep, rls2_update
 from rlsdrive.estimation.kinematic_rls import KinematicRLS
 from rlsdrive.estimation.rls import RecursiveLeastSquares
 from rlsdrive.kinematics import SingularKinematicsError, wheel_speeds
@@ -16,18 +16,18 @@ from rlsdrive.kinematics import SingularKinematicsError, wheel_speeds
 
 @settings(max_examples=50)
 @given(st.floats(0.5, 1.0), st.floats(1e-4, 10.0), st.integers(0, 2**32 - 1))
-def test_rls2_equals_the_general_rls(lam: float, delta: float, seed: int) -> None:
+def test_rls2_update_equals_the_general_rls(lam: float, delta: float, seed: int) -> None:
     rng = np.random.default_rng(seed)
     general = RecursiveLeastSquares([1.0, -1.0], lam, delta)
-    fast = Rls2(1.0, -1.0, lam, delta)
+    w0, w1, p00, p01, p11 = 1.0, -1.0, 1.0 / delta, 0.0, 1.0 / delta
     for _ in range(300):
         u = rng.normal(0.0, 0.3, 2)
         y = float(u @ [1.05, -0.93] + rng.normal(0.0, 0.01))
         general.update(u, y)
-        fast.update(float(u[0]), float(u[1]), y)
+        w0, w1, p00, p01, p11 = rls2_update(w0, w1, p00, p01, p11, lam, float(u[0]), float(u[1]), y)
     scale = max(1.0, float(np.abs(general.P).max()))
-    assert (fast.w0, fast.w1) == pytest.approx(tuple(general.w), abs=1e-12)
-    assert (fast.p00, fast.p01, fast.p11) == pytest.approx(
+    assert (w0, w1) == pytest.approx(tuple(general.w), abs=1e-12)
+    assert (p00, p01, p11) == pytest.approx(
         (general.P[0, 0], general.P[0, 1], general.P[1, 1]), abs=1e-12 * scale
     )
 
@@ -76,8 +76,8 @@ def test_a_broken_step_fails_the_comparison() -> None:
 
 def test_bad_settings_are_refused() -> None:
     with pytest.raises(ValueError, match="lam"):
-        Rls2(1.0, 1.0, 1.5, 0.01)
+        FastKinematicStep(X80PRO, 1.5, 0.01)
     with pytest.raises(ValueError, match="delta"):
-        Rls2(1.0, 1.0, 0.99, 0.0)
+        FastKinematicStep(X80PRO, 0.99, 0.0)
     with pytest.raises(ValueError, match="lam"):
         FastKinematicStep(X80PRO, 1.5, 0.01, compiled=True)

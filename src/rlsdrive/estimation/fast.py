@@ -35,7 +35,7 @@ from rlsdrive.datatypes import BodyVelocity, KinematicParams, RobotGeometry, Whe
 from rlsdrive.estimation.rls import check_settings
 from rlsdrive.kinematics import inverse, inverse_unchecked, singular
 
-__all__ = ["STATE_SIZE", "FastKinematicStep", "Rls2", "kinematic_step", "rls2_update"]
+__all__ = ["STATE_SIZE", "FastKinematicStep", "kinematic_step", "rls2_update"]
 
 STATE_SIZE = 14
 """`kinematic_step`'s state: (w0, w1, p00, p01, p11) of the linear estimator (alpha, beta), the same of
@@ -58,23 +58,6 @@ def rls2_update(
         0.5 * ((p01 - g0 * pu1) / lam + (p01 - g1 * pu0) / lam),
         (p11 - g1 * pu1) / lam,
     )
-
-
-class Rls2:
-    """Exponentially-weighted RLS for y = w0 u0 + w1 u1, in plain floats (`rls2_update`)."""
-
-    __slots__ = ("lam", "p00", "p01", "p11", "w0", "w1")
-
-    def __init__(self, w0: float, w1: float, lam: float, delta: float) -> None:
-        check_settings(lam, delta)
-        self.w0, self.w1, self.lam = float(w0), float(w1), float(lam)
-        self.p00, self.p01, self.p11 = 1.0 / delta, 0.0, 1.0 / delta
-
-    def update(self, u0: float, u1: float, y: float) -> None:
-        """Fold in one observation y = w . u."""
-        self.w0, self.w1, self.p00, self.p01, self.p11 = rls2_update(
-            self.w0, self.w1, self.p00, self.p01, self.p11, self.lam, u0, u1, y
-        )
 
 
 def kinematic_step(
