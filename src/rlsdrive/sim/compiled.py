@@ -349,9 +349,9 @@ class CompiledPlant(Plant):
             raise ValueError(f"hold_slices: speeds (rad/s) and durations (s) must be finite, got {slices!r}")
         self._run(values)
 
-    def _run(self, slices: Array) -> None:
-        self._unpacked = None
-        self._columns, self._count, time = self._kernels.drive(
+    def _constants(self) -> tuple[Any, ...]:
+        """What every kernel call passes first: the state, the time and the robot's and floor's constants."""
+        return (
             self._values,
             self.time,
             self._chassis_values,
@@ -360,11 +360,12 @@ class CompiledPlant(Plant):
             self._band,
             self._wave_values,
             self._wave_scale,
-            slices,
-            self._board,
-            self._step,
-            self._columns,
-            self._count,
+        )
+
+    def _run(self, slices: Array) -> None:
+        self._unpacked = None
+        self._columns, self._count, time = self._kernels.drive(
+            *self._constants(), slices, self._board, self._step, self._columns, self._count
         )
         self.time = time
         self._unpacked = None  # the kernel runs without the GIL: a reader may have cached the old state
@@ -373,17 +374,7 @@ class CompiledPlant(Plant):
         """Command zero and integrate until both wheels are at rest."""
         self._unpacked = None
         self._columns, self._count, time, settled = self._kernels.settle(
-            self._values,
-            self.time,
-            self._chassis_values,
-            self._ground_values,
-            self._tables,
-            self._band,
-            self._wave_values,
-            self._wave_scale,
-            self._step,
-            self._columns,
-            self._count,
+            *self._constants(), self._step, self._columns, self._count
         )
         self.time = time
         self._unpacked = None  # as in `_run`
