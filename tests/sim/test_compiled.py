@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from rlsdrive.datatypes import Pose, WheelSpeeds
+from rlsdrive.dither import dither_state
 from rlsdrive.run.simulate import simulate
 from rlsdrive.sim import compiled
 from rlsdrive.sim.compiled import CompiledPlant, chassis_from, ground_from, pack_state, unpack_state
@@ -23,7 +24,8 @@ TOLERANCE = 1e-9  # m and rad, the issue's bound along the whole path
 
 def _commands(seed: int) -> list[tuple[str, tuple[object, ...]]]:
     """A seeded mix of what drivers ask of a plant: slices at random speeds (past the top speed,
-    spinning on the spot, reversing), single holds, raw steps, stops, waits, a placement."""
+    spinning on the spot, reversing), single holds, raw steps, dithered holds, stops, waits, a
+    placement."""
     rng = np.random.default_rng(seed)
     calls: list[tuple[str, tuple[object, ...]]] = []
     for k in range(14):
@@ -34,6 +36,9 @@ def _commands(seed: int) -> list[tuple[str, tuple[object, ...]]]:
         calls.append(("hold_slices", (slices,)))
         calls.append(("hold", (WheelSpeeds(*rng.uniform(-9.0, 9.0, 2)), float(rng.uniform(0.001, 0.4)))))
         calls.append(("step", (WheelSpeeds(*rng.uniform(-6.0, 6.0, 2)), float(rng.uniform(0.001, 0.05)))))
+        # A driver's dithered re-sends, one wheel on a half count (a tie for the rounding).
+        wanted = dither_state(float(rng.uniform(-700.0, 700.0)), 0.5 + int(rng.integers(-3, 4)))
+        calls.append(("hold_dithered", (wanted, int(rng.integers(1, 400)), int(rng.integers(1, 80)))))
         if k % 3 == 2:
             calls += [("stop", ()), ("wait", (0.2,))]
         if k == 7:

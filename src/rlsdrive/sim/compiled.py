@@ -32,8 +32,9 @@ from typing import Any, NamedTuple
 import numpy as np
 import numpy.typing as npt
 
-from rlsdrive import jit, kinematics
+from rlsdrive import dither, jit, kinematics
 from rlsdrive.datatypes import Pose, WheelSpeeds
+from rlsdrive.dither import DitherState, dither_counts, dither_slices
 from rlsdrive.kinematics import arc_displacement
 from rlsdrive.sim import floor as floor_module
 from rlsdrive.sim import models, plant, tyre
@@ -60,7 +61,7 @@ Array = npt.NDArray[np.float64]
 STATE_SIZE = 19
 """Floats in a packed `PlantState`: eight scalars, two `WheelState` of four, a `SkidState` of three."""
 _GROUND_SCALARS = 18  # `Ground`'s fields before its four slip tables
-_SOURCES: tuple[ModuleType, ...] = (kinematics, floor_module, models, plant, tyre)  # and jit's own
+_SOURCES: tuple[ModuleType, ...] = (dither, kinematics, floor_module, models, plant, tyre)  # and jit's own
 
 
 def unpack_state(values: Floats) -> PlantState:
@@ -170,6 +171,43 @@ def _drive(
     return log, count, time
 
 
+def _hold_dithered(
+    values: Array,
+    time: float,
+    chassis_values: Array,
+    grounds: Array,
+    tables: Array,
+    band: float,
+    waves: Array,
+    wave_scale: float,
+    dither: Array,
+    ticks: int,
+    per_slice: int,
+    board: Array,
+    step: float,
+    log: Array,
+    count: int,
+) -> tuple[Array, int, float]:
+    """`Plant.hold_dithered` on packed values: `_drive` of the `dither_slices` (`dither` carried on in
+    place)."""
+    slices = dither_slices(dither, ticks, per_slice, board[0], board[2])
+    return _drive(
+        values,
+        time,
+        chassis_values,
+        grounds,
+        tables,
+        band,
+        waves,
+        wave_scale,
+        slices,
+        board,
+        step,
+        log,
+        count,
+    )
+
+
 def _settle(
     values: Array,
     time: float,
@@ -226,6 +264,9 @@ def _room(log: Array, count: int, more: int) -> Array:
 
 _SHARED: tuple[Callable[..., Any], ...] = (
     advance,
+    _drive,
+    dither_slices,
+    dither_counts,
     is_at_rest,
     plant.motor_step,
     plant._sliding_split,
@@ -260,6 +301,7 @@ def cache_directory() -> Path:
 
 class _Kernels(NamedTuple):
     drive: Callable[..., tuple[Array, int, float]]
+    hold_dithered: Callable[..., tuple[Array, int, float]]
     settle: Callable[..., tuple[Array, int, float, bool]]
 
 
@@ -274,10 +316,15 @@ def _kernels() -> _Kernels:
     vector, matrix, cube = t.float64[::1], t.float64[:, ::1], t.float64[:, :, ::1]
     floors = (vector, t.float64, vector, matrix, cube, t.float64, matrix, t.float64)  # values .. wave_scale
     drive = t.Tuple((matrix, t.int64, t.float64))(*floors, matrix, vector, t.float64, matrix, t.int64)  # type: ignore[no-untyped-call]
+    dithered = t.Tuple((matrix, t.int64, t.float64))(
+        *floors, vector, t.int64, t.int64, vector, t.float64, matrix, t.int64
+    )  # type: ignore[no-untyped-call]
     settle = t.Tuple((matrix, t.int64, t.float64, t.boolean))(*floors, t.float64, matrix, t.int64)  # type: ignore[no-untyped-call]
     directory = cache_directory()
     return _Kernels(
-        jit.compile_kernel(_drive, drive, directory), jit.compile_kernel(_settle, settle, directory)
+        jit.compile_kernel(_drive, drive, directory),
+        jit.compile_kernel(_hold_dithered, dithered, directory),
+        jit.compile_kernel(_settle, settle, directory),
     )
 
 
@@ -328,9 +375,15 @@ class CompiledPlant(Plant):
     def _column(self, index: int) -> Sequence[float]:
         return self._columns[index, : self._count].tolist()  # type: ignore[no-any-return]
 
-    def _trace(self) -> tuple[Sequence[float], Sequence[float], Sequence[float], Sequence[float]]:
-        n, log = self._count, self._columns
-        return log[0, :n], log[1, :n], log[2, :n], log[3, :n]  # type: ignore[return-value]
+    def _logged(self) -> int:
+        return self._count
+
+    def _logged_until(self, t: float) -> int:
+        return int(np.searchsorted(self._columns[0, : self._count], t, side="right"))
+
+    def _entry(self, i: int) -> tuple[float, float, float, float]:
+        t, x, y, theta = self._columns[:, i].tolist()
+        return t, x, y, theta
 
     def _log(self) -> None:
         self._columns = _room(self._columns, self._count, 1)
@@ -349,6 +402,10 @@ class CompiledPlant(Plant):
             raise ValueError(f"hold_slices: speeds (rad/s) and durations (s) must be finite, got {slices!r}")
         self._run(values)
 
+    def hold_dithered(self, dither: DitherState, ticks: int, per_slice: int) -> None:
+        """`Plant.hold_dithered`, the slices made and held in one compiled call."""
+        self._integrate(self._kernels.hold_dithered, dither, ticks, per_slice)
+
     def _constants(self) -> tuple[Any, ...]:
         """What every kernel call passes first: the state, the time and the robot's and floor's constants."""
         return (
@@ -363,9 +420,13 @@ class CompiledPlant(Plant):
         )
 
     def _run(self, slices: Array) -> None:
+        self._integrate(self._kernels.drive, slices)
+
+    def _integrate(self, kernel: Callable[..., tuple[Array, int, float]], *arguments: Any) -> None:
+        """Call a driving kernel with `arguments` between the constants and the board's and the log's."""
         self._unpacked = None
-        self._columns, self._count, time = self._kernels.drive(
-            *self._constants(), slices, self._board, self._step, self._columns, self._count
+        self._columns, self._count, time = kernel(
+            *self._constants(), *arguments, self._board, self._step, self._columns, self._count
         )
         self.time = time
         self._unpacked = None  # the kernel runs without the GIL: a reader may have cached the old state

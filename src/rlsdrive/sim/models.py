@@ -107,6 +107,11 @@ class RobotPhysics:
         )
         checks.positive("RobotPhysics", "encoder_counts", self.encoder_counts)
 
+    @property
+    def count_quantum(self) -> float:
+        """One encoder count, in rad: the step of the board's speed commands in rad/s (one count/s)."""
+        return 2.0 * math.pi / self.encoder_counts
+
     def wheel_loads(self) -> tuple[float, float]:
         """Static normal loads (N_R, N_L) on the drive wheels, in N."""
         drive = self.geometry.mass * GRAVITY * (1.0 - self.caster_load_share)

@@ -43,6 +43,7 @@ from typing import NamedTuple
 
 from rlsdrive.angles import angle_diff, wrap_angle
 from rlsdrive.datatypes import KinematicParams, Pose, WheelSpeeds
+from rlsdrive.dither import DitherState, dither_slices
 from rlsdrive.kinematics import arc_displacement
 from rlsdrive.sim.arrays import Floats, Rows
 from rlsdrive.sim.floor import FloorField, wave_sum
@@ -189,7 +190,7 @@ class Plant:
         self._grounds = tuple(self.ground(s) for s in self._surfaces)
         self._waves = () if floor is None else floor.waves
         self._wave_scale = 0.0 if floor is None else floor.scale
-        self._quantum = 2.0 * math.pi / physics.encoder_counts  # rad/s per count/s
+        self._quantum = physics.count_quantum  # rad/s per count/s
         self._state = PlantState(
             start.x, start.y, start.theta, 0.0, 0.0, 0.0, 0.0, 0.0, _GRIPPING, _GRIPPING, SKID_AT_REST
         )
@@ -377,6 +378,12 @@ class Plant:
         for right, left, duration in slices:
             self.hold(WheelSpeeds(right, left), duration)
 
+    def hold_dithered(self, dither: DitherState, ticks: int, per_slice: int) -> None:
+        """Hold both wheels' dithered speeds for `ticks` timer ticks in slices of `per_slice` ticks:
+        `hold_slices` of `rlsdrive.dither.dither_slices`, which carries `dither` on in place."""
+        slices = dither_slices(dither, ticks, per_slice, self._quantum, self.physics.timer_resolution)
+        self.hold_slices(slices.tolist())
+
     def step(self, wheels: WheelSpeeds, dt: float) -> None:
         """Integrate `dt` s (any length, in steps of at most `step`) with the wheels commanded as given.
 
@@ -430,25 +437,31 @@ class Plant:
 
     def pose_at(self, t: float) -> Pose:
         """True pose at time `t` (s) from the log, linearly interpolated."""
-        times, xs, ys, thetas = self._trace()
-        i = bisect_right(times, t)
+        i = self._logged_until(t)
         if i == 0:
-            return Pose(xs[0], ys[0], thetas[0])
-        if i >= len(times):
+            return Pose(*self._entry(0)[1:])
+        if i >= self._logged():
             return self.pose
-        t0, t1 = times[i - 1], times[i]
+        t0, x0, y0, th0 = self._entry(i - 1)
+        t1, x1, y1, th1 = self._entry(i)
         a = 0.0 if t1 <= t0 else (t - t0) / (t1 - t0)
-        th0, th1 = thetas[i - 1], thetas[i]
-        dth = angle_diff(th1, th0)
-        return Pose(xs[i - 1] + a * (xs[i] - xs[i - 1]), ys[i - 1] + a * (ys[i] - ys[i - 1]), th0 + a * dth)
+        return Pose(x0 + a * (x1 - x0), y0 + a * (y1 - y0), th0 + a * angle_diff(th1, th0))
 
-    def _trace(self) -> tuple[Sequence[float], Sequence[float], Sequence[float], Sequence[float]]:
-        """The log as it is kept: times, x, y, theta."""
-        return self._times, self._xs, self._ys, self._thetas
+    def _logged(self) -> int:
+        """How many entries the log holds."""
+        return len(self._times)
+
+    def _logged_until(self, t: float) -> int:
+        """How many of the log's entries are at or before `t` (s)."""
+        return bisect_right(self._times, t)
+
+    def _entry(self, i: int) -> tuple[float, float, float, float]:
+        """The log's entry `i`: time (s), x, y (m), theta (rad)."""
+        return self._times[i], self._xs[i], self._ys[i], self._thetas[i]
 
     def _column(self, index: int) -> Sequence[float]:
-        """One of the log's columns (`_trace`'s order), as a list."""
-        return self._trace()[index]
+        """One of the log's columns (time, x, y, theta), as a list."""
+        return (self._times, self._xs, self._ys, self._thetas)[index]
 
     def _log(self) -> None:
         state = self._state

@@ -10,7 +10,7 @@ from enum import StrEnum
 import numpy as np
 
 from rlsdrive.datatypes import DriveCommand, EncoderReading, KinematicParams, Pose, WheelSpeeds
-from rlsdrive.dither import CountDither
+from rlsdrive.dither import DitherState, dither_state
 from rlsdrive.ports import HaltedError
 from rlsdrive.sim.compiled import CompiledPlant
 from rlsdrive.sim.floor import FloorField
@@ -129,7 +129,7 @@ class SimulatedRobot:
         self.on_slice = on_slice
         self.halted: str | None = None
         self.halted_at: float | None = None
-        self._dither: tuple[WheelSpeeds, CountDither, CountDither] | None = None
+        self._dither: tuple[WheelSpeeds, DitherState] | None = None
         self._streamed: WheelSpeeds | None = None
         self.surface = get_surface(surface)
         if not slip:
@@ -177,26 +177,20 @@ class SimulatedRobot:
         tick = self.physics.timer_resolution
         total = max(round(command.duration / tick), 1)
         per_slice = max(round(1.0 / (self._command_rate * tick)), 1)
-        quantum = 2.0 * math.pi / self.physics.encoder_counts
+        quantum = self.physics.count_quantum
         if self._dither is None or self._dither[0] != command.wheels:
-            self._dither = (
-                command.wheels,
-                CountDither(command.wheels.right / quantum),
-                CountDither(command.wheels.left / quantum),
-            )
-        _, right, left = self._dither
+            wanted = dither_state(command.wheels.right / quantum, command.wheels.left / quantum)
+            self._dither = (command.wheels, wanted)
+        dither = self._dither[1]
         # With nothing to call between slices, up to a second of them goes to the plant at once (a
         # halt from another thread lands at the next call, as it would at a later slice).
-        batch = 1 if self.on_slice is not None else max(round(self._command_rate), 1)
+        batch = per_slice * (1 if self.on_slice is not None else max(round(self._command_rate), 1))
         done = 0
         while done < total:
             self._check_halt()
-            slices: list[tuple[float, float, float]] = []
-            while done < total and len(slices) < batch:
-                n = min(per_slice, total - done)
-                slices.append((right.next(n) * quantum, left.next(n) * quantum, n * tick))
-                done += n
-            self.plant.hold_slices(slices)
+            ticks = min(batch, total - done)
+            self.plant.hold_dithered(dither, ticks, per_slice)
+            done += ticks
             self._slice()
         self._check_halt()
 
@@ -274,7 +268,7 @@ class SimulatedRobot:
 
     def read_encoders(self) -> EncoderReading:
         """The wheels' rotation in whole encoder counts (`RobotPhysics.encoder_counts` a turn), in rad."""
-        quantum = 2.0 * math.pi / self.physics.encoder_counts
+        quantum = self.physics.count_quantum
         right, left = self.plant.wheel_rotation
         return EncoderReading(
             math.floor(right / quantum) * quantum, math.floor(left / quantum) * quantum, self.plant.time
