@@ -9,9 +9,7 @@ from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path as FilePath
 from typing import Any
 
-from openpyxl import Workbook
-from openpyxl.cell import WriteOnlyCell
-from openpyxl.styles import Font
+from xlsxwriter import Workbook
 
 from rlsdrive.analysis.metrics import RUN_METRICS
 from rlsdrive.analysis.summary import METRICS, Comparison, summarise
@@ -156,11 +154,12 @@ EXCEL_ROWS = 1_048_576
 def write_xlsx(comparison: Comparison, file: FilePath) -> None:
     """An Excel workbook: summary, one row per run, one row per waypoint of every run.
 
-    Written in openpyxl's write-only mode (streamed, several times faster on the demo's 22,000 rows).
+    Written by XlsxWriter row by row (its constant-memory mode: about twice as fast as openpyxl's
+    write-only mode on a large comparison's waypoints, `benchmarks/campaign_phases.py --write`).
     A table longer than a sheet (`EXCEL_ROWS`: the waypoints of some 3,800 runs per cell of the
-    default comparison) goes on in further sheets, ``waypoints 2`` and on, each with the header.
+    default comparison) goes on in further sheets, ``waypoints 2`` and on, each with the header. A
+    value that is not a finite number is written as Excel's #NUM! error.
     """
-    book = Workbook(write_only=True)
     header, rows = _summary_rows(comparison)
     run_rows, waypoint_rows = _run_rows(comparison)
     run_header = [
@@ -179,18 +178,15 @@ def write_xlsx(comparison: Comparison, file: FilePath) -> None:
         )
         for k in range(0, max(len(content), 1), EXCEL_ROWS - 1)
     ]
+    book = Workbook(str(file), {"constant_memory": True, "nan_inf_to_errors": True})
+    bold = book.add_format({"bold": True})
     for title, columns, content in sheets:
-        sheet = book.create_sheet(title)
-        sheet.freeze_panes = "A2"
-        bold = []
-        for name in columns:
-            cell = WriteOnlyCell(sheet, value=name)
-            cell.font = Font(bold=True)
-            bold.append(cell)
-        sheet.append(bold)
-        for row in content:
-            sheet.append(row)
-    book.save(file)
+        sheet = book.add_worksheet(title)
+        sheet.freeze_panes(1, 0)
+        sheet.write_row(0, 0, columns, bold)
+        for number, row in enumerate(content, start=1):
+            sheet.write_row(number, 0, row)
+    book.close()
 
 
 def write_report(comparison: Comparison, directory: FilePath, figures: dict[str, list[str]]) -> FilePath:

@@ -315,10 +315,9 @@ def _kernels() -> _Kernels:
     jit.share(_SHARED, inline=(advance,))
     vector, matrix, cube = t.float64[::1], t.float64[:, ::1], t.float64[:, :, ::1]
     floors = (vector, t.float64, vector, matrix, cube, t.float64, matrix, t.float64)  # values .. wave_scale
-    drive = t.Tuple((matrix, t.int64, t.float64))(*floors, matrix, vector, t.float64, matrix, t.int64)  # type: ignore[no-untyped-call]
-    dithered = t.Tuple((matrix, t.int64, t.float64))(
-        *floors, vector, t.int64, t.int64, vector, t.float64, matrix, t.int64
-    )  # type: ignore[no-untyped-call]
+    driving = t.Tuple((matrix, t.int64, t.float64))  # type: ignore[no-untyped-call]  # log, count, time
+    drive = driving(*floors, matrix, vector, t.float64, matrix, t.int64)
+    dithered = driving(*floors, vector, t.int64, t.int64, vector, t.float64, matrix, t.int64)
     settle = t.Tuple((matrix, t.int64, t.float64, t.boolean))(*floors, t.float64, matrix, t.int64)  # type: ignore[no-untyped-call]
     directory = cache_directory()
     return _Kernels(
