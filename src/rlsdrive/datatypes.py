@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 from rlsdrive.angles import wrap_angle
 from rlsdrive.checks import finite, positive
+from rlsdrive.values import Frozen
 
 __all__ = [
     "GRAVITY",
@@ -38,7 +39,7 @@ and the robust estimator's projection both keep to it."""
 
 
 @dataclass(frozen=True, slots=True)
-class Point:
+class Point(Frozen):
     """A position in the world frame.
 
     Attributes
@@ -64,7 +65,7 @@ class Point:
 
 
 @dataclass(frozen=True, slots=True)
-class Pose:
+class Pose(Frozen):
     """A planar pose in the world frame.
 
     Attributes
@@ -92,7 +93,7 @@ class Pose:
 
 
 @dataclass(frozen=True, slots=True)
-class WheelSpeeds:
+class WheelSpeeds(Frozen):
     """Wheel angular speeds; positive drives the robot forward.
 
     Attributes
@@ -115,7 +116,7 @@ class WheelSpeeds:
 
 
 @dataclass(frozen=True, slots=True)
-class BodyVelocity:
+class BodyVelocity(Frozen):
     """The robot's body velocity (the seed's V and thetadot).
 
     Attributes
@@ -135,7 +136,7 @@ class BodyVelocity:
 
 
 @dataclass(frozen=True, slots=True)
-class DriveCommand:
+class DriveCommand(Frozen):
     """Constant wheel speeds held for a duration, then a stop.
 
     Attributes
@@ -154,7 +155,7 @@ class DriveCommand:
 
 
 @dataclass(frozen=True, slots=True)
-class EncoderReading:
+class EncoderReading(Frozen):
     """How far each wheel has turned, as its encoder counts it: rotation, not ground distance.
 
     Attributes
@@ -176,7 +177,7 @@ class EncoderReading:
 
 
 @dataclass(frozen=True, slots=True)
-class RobotGeometry:
+class RobotGeometry(Frozen):
     """Nominal geometry and limits of a differential-drive robot.
 
     Attributes
@@ -227,7 +228,7 @@ X80PRO = RobotGeometry(
 
 
 @dataclass(frozen=True, slots=True)
-class KinematicParams:
+class KinematicParams(Frozen):
     """The seed's kinematic parameters {alpha, beta, gamma, psi}.
 
     All equal to 1 is the classic model. alpha and beta scale the right and left
@@ -272,7 +273,7 @@ class KinematicParams:
 
 
 @dataclass(frozen=True, slots=True)
-class MotionSample:
+class MotionSample(Frozen):
     """One measured segment, the input of a kinematic estimator.
 
     Attributes

@@ -34,6 +34,7 @@ from pathlib import Path as FilePath
 from rlsdrive import checks
 from rlsdrive.angles import angle_diff
 from rlsdrive.datatypes import BodyVelocity, Point, Pose
+from rlsdrive.values import Frozen
 
 __all__ = [
     "MAX_COORDINATE",
@@ -67,7 +68,7 @@ class PathFileError(ValueError):
 
 
 @dataclass(frozen=True, slots=True)
-class Path:
+class Path(Frozen):
     """A planned path: waypoints p_0..p_n and the start heading theta_0.
 
     Attributes
@@ -122,7 +123,7 @@ class SegmentKind(StrEnum):
 
 
 @dataclass(frozen=True, slots=True)
-class SpeedCommand:
+class SpeedCommand(Frozen):
     """One element (V_i, thetadot_i, dt_i) of the command series C_vit (eq. 3.10).
 
     Attributes

@@ -46,6 +46,7 @@ from typing import Any
 from rlsdrive import checks
 from rlsdrive.datatypes import BodyVelocity, Point, Pose
 from rlsdrive.paths import Path, closest_on_segment
+from rlsdrive.values import Frozen
 
 __all__ = ["PursuitSettings", "RegulatedPurePursuit"]
 
@@ -53,7 +54,7 @@ _BEHIND = 0.2  # rad: a carrot within this of straight behind keeps the turn's d
 
 
 @dataclass(frozen=True, slots=True)
-class PursuitSettings:
+class PursuitSettings(Frozen):
     """Regulated pure pursuit's parameters, named and defaulted as Nav2 names them.
 
     Attributes

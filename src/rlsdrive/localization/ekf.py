@@ -58,6 +58,7 @@ from rlsdrive.angles import angle_diff, wrap_angle
 from rlsdrive.datatypes import PLAUSIBLE_PARAMS, KinematicParams, MotionSample, Pose, RobotGeometry
 from rlsdrive.localization.window import REST_POLL_PERIOD, REST_WINDOW, poll_window
 from rlsdrive.ports import Clock, WheelOdometry
+from rlsdrive.values import Frozen
 
 __all__ = ["EkfSettings", "JointEKF", "PoseEKF"]
 
@@ -71,7 +72,7 @@ JOINT_STATES = POSE_STATES + 4
 
 
 @dataclass(frozen=True, slots=True)
-class EkfSettings:
+class EkfSettings(Frozen):
     """Noise model and bookkeeping of the pose filter (defaults: the thesis's Marvelmind and HMC5883L).
 
     Attributes

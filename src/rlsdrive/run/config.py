@@ -13,6 +13,7 @@ from rlsdrive.estimation.measurement import SpeedMeasure
 from rlsdrive.localization import EkfSettings, Localization
 from rlsdrive.localization.window import REST_WINDOW
 from rlsdrive.paths import THESIS_ANGULAR_SPEED, THESIS_LINEAR_SPEED
+from rlsdrive.values import Frozen
 
 __all__ = [
     "DELTA_RANGE",
@@ -58,7 +59,7 @@ MAX_UPDATE_DURATION = 10.0
 
 
 @dataclass(frozen=True, slots=True)
-class ExperimentConfig:
+class ExperimentConfig(Frozen):
     """Parameters of the navigator and the estimator (defaults: the seed's table 4.1).
 
     Attributes

@@ -58,6 +58,7 @@ from rlsdrive.datatypes import (
 from rlsdrive.paths import Path, SegmentKind
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
+from rlsdrive.values import Frozen
 
 __all__ = [
     "SCHEMA",
@@ -82,7 +83,7 @@ class RecordFormatError(ValueError):
 
 
 @dataclass(frozen=True, slots=True)
-class FloorResistance:
+class FloorResistance(Frozen):
     """The rolling-resistance coefficient c_rr (force / normal load) of the floor a run drove on.
 
     One value (``band`` None), or bands of width ``band`` m across x: band k,
@@ -118,7 +119,7 @@ class FloorResistance:
 
 
 @dataclass(frozen=True, slots=True)
-class RunHeader:
+class RunHeader(Frozen):
     """What was run, on what, with which settings."""
 
     method: Method
@@ -134,7 +135,7 @@ class RunHeader:
 
 
 @dataclass(frozen=True, slots=True)
-class WaypointRecord:
+class WaypointRecord(Frozen):
     """The pose measured (and, in simulation, true) on reaching a waypoint."""
 
     index: int
@@ -144,7 +145,7 @@ class WaypointRecord:
 
 
 @dataclass(frozen=True, slots=True)
-class TrackSample:
+class TrackSample(Frozen):
     """One control tick of a continuous run: when, the localizer's pose, and (simulation) the true one."""
 
     time: float
@@ -153,7 +154,7 @@ class TrackSample:
 
 
 @dataclass(frozen=True, slots=True)
-class SegmentRecord:
+class SegmentRecord(Frozen):
     """One driven segment with its measurements and the estimate after it.
 
     A continuous run (path tracking) records its estimation windows as
@@ -182,7 +183,7 @@ class SegmentRecord:
 
 
 @dataclass(frozen=True, slots=True)
-class RunRecord:
+class RunRecord(Frozen):
     """A whole run: header, waypoint poses (0 = start) and driven segments."""
 
     header: RunHeader
