@@ -1,3 +1,5 @@
+import dataclasses
+import math
 from pathlib import Path as FilePath
 
 import pytest
@@ -38,3 +40,18 @@ def test_broken_record_names_the_line(record: RunRecord, tmp_path: FilePath) -> 
         RunRecord.from_lines(lines[1:], source="bad.jsonl")
     with pytest.raises(RecordFormatError, match="schema"):
         RunRecord.from_lines([lines[0].replace('"schema":1', '"schema":9')], source="bad.jsonl")
+
+
+def test_a_record_holds_no_number_json_cannot_carry(record: RunRecord) -> None:
+    """Every float of a record is checked where it is made: a NaN time or metadata is refused (the
+    writer would otherwise have nothing but null for it)."""
+    waypoint, segment = record.waypoints[1], record.segments[0]
+    with pytest.raises(ValueError, match=r"WaypointRecord\.time must be finite"):
+        dataclasses.replace(waypoint, time=math.nan)
+    with pytest.raises(ValueError, match=r"SegmentRecord\.t_end must be finite"):
+        dataclasses.replace(segment, t_end=math.inf)
+    with pytest.raises(ValueError, match=r"RunHeader\.metadata\.run\.gain must hold finite numbers"):
+        dataclasses.replace(record.header, metadata={"run": {"gain": [1.0, math.nan]}})
+    kept = dataclasses.replace(record.header, metadata={"run": {"gain": [1.0, 2.5]}, "note": "ok"})
+    again = RunRecord.from_lines(list(dataclasses.replace(record, header=kept).to_lines()))
+    assert again.header.metadata == {"run": {"gain": [1.0, 2.5]}, "note": "ok"}

@@ -113,7 +113,8 @@ def parallel_map(
             if progress:
                 progress()
         return results
-    chunk = max(1, len(items) // (jobs * 8))
+    # Chunks small enough that no worker waits long for the last one, large enough to cost nothing.
+    chunk = max(1, min(_MAX_CHUNK, len(items) // (jobs * 8)))
     workers = min(jobs, len(items))
     # Leaving the block for any reason terminates the workers (Pool.__exit__).
     with multiprocessing.Pool(workers, initializer=_die_with_parent, initargs=(os.getpid(),)) as pool:
@@ -123,6 +124,9 @@ def parallel_map(
                 progress()
     return results
 
+
+_MAX_CHUNK = 32
+"""Items a worker process is handed at once, at most."""
 
 _PR_SET_PDEATHSIG = 1  # linux/prctl.h
 
@@ -150,4 +154,6 @@ def run_batch(
     """
     if executor is not None:
         return executor.map(run_one, specs, progress)
+    for plant in {spec.plant for spec in specs}:
+        plant.prepare()  # before the workers are forked: they share it
     return parallel_map(run_one, specs, jobs, progress)

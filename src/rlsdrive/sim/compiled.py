@@ -360,6 +360,12 @@ class CompiledPlant(Plant):
         self._wave_values = np.array(self._waves, dtype=float).reshape(-1, 3)
         self._board = np.array([self._quantum, physics.geometry.max_wheel_speed, physics.timer_resolution])
 
+    @classmethod
+    def prepare(cls) -> None:
+        """Compile or load the loops in this process now: worker processes forked after it share them
+        instead of each loading them again (about a second each)."""
+        _kernels()
+
     @property
     def _state(self) -> PlantState:
         if self._unpacked is None:  # read once between two compiled calls

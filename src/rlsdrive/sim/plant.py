@@ -197,6 +197,10 @@ class Plant:
         self.time = 0.0
         self._times, self._xs, self._ys, self._thetas = [0.0], [start.x], [start.y], [start.theta]
 
+    @classmethod
+    def prepare(cls) -> None:
+        """Make ready in this process what every plant of this class runs on (nothing, in Python)."""
+
     def surface_at(self, x: float, y: float) -> Surface:
         """The surface under the point (x, y), in m."""
         return self._surfaces[band_index(x, self._band, len(self._surfaces))]

@@ -40,6 +40,10 @@ class PlantKind(StrEnum):
         """The class that integrates this kind."""
         return _PLANTS[self]
 
+    def prepare(self) -> None:
+        """Make this kind ready in this process (`Plant.prepare`: the compiled loops loaded)."""
+        self.plant_class.prepare()
+
     @classmethod
     def parse(cls, name: str) -> PlantKind:
         """The kind named `name`, or a ValueError that lists the kinds."""
