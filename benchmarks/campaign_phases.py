@@ -5,10 +5,11 @@
 Runs `rlsdrive.studies.comparison.compare` (compare's default methods and
 floors, `--runs` seeds each) and prints the wall time of each phase and the
 runs per second; with `--write DIR` also the outputs `rlsdrive compare`
-writes (`write_comparison`: the workbook, the records, the figures and the
-rest). With `--before REV` it first does the same with the code of
-an earlier git revision (checked out in a temporary worktree, imported from
-there), so both are measured side by side on the same machine.
+writes (`write_comparison`: the records, the figures and the rest, while the
+workbook is written alongside in a process of its own). With `--before REV`
+it first does the same with the code of an earlier git revision (checked out
+in a temporary worktree, imported from there), so both are measured side by
+side on the same machine.
 """
 
 from __future__ import annotations
@@ -52,7 +53,6 @@ def measure(runs: int, jobs: int, write: Path | None = None) -> dict[str, float]
     marks["total"] = time.perf_counter() - start
     marks["count"] = float(sum(len(r.records) + len(r.failures) for r in result.results.values()))
     if write is not None:
-        export.write_xlsx = timed("workbook", export.write_xlsx)  # type: ignore[assignment]
         RunRecord.save = timed("records", RunRecord.save)  # type: ignore[method-assign]
         start = time.perf_counter()
         export.write_comparison(result, write)
@@ -65,10 +65,10 @@ def _print(label: str, marks: dict[str, float]) -> None:
     rate = marks["count"] / marks["runs"]
     print(f"  {label:10s} {phases}; {marks['count']:.0f} runs, {rate:.1f} runs/s")
     if "outputs" in marks:
-        rest = marks["outputs"] - marks["workbook"] - marks["records"]
+        rest = marks["outputs"] - marks["records"]
         print(
-            f"  {'':10s} outputs {marks['outputs']:.2f} s: workbook {marks['workbook']:.2f} s, "
-            f"records {marks['records']:.2f} s, figures and the rest {rest:.2f} s"
+            f"  {'':10s} outputs {marks['outputs']:.2f} s: records {marks['records']:.2f} s, figures and the "
+            f"rest {rest:.2f} s, the workbook alongside in its own process"
         )
 
 

@@ -100,6 +100,35 @@ def test_written_files(comparison, tmp_path: FilePath) -> None:  # type: ignore[
     assert len(list((tmp_path / "records").glob("*.jsonl"))) == 12
 
 
+def test_a_workbook_that_fails_in_its_process_fails_the_outputs(  # type: ignore[no-untyped-def]
+    comparison, tmp_path: FilePath, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The workbook is written in a process of its own: its failure is the call's, and a failure of
+    the rest ends that process too."""
+    from rlsdrive.report import export
+
+    def broken(*_: object) -> None:
+        raise OSError("disk full")
+
+    monkeypatch.setattr(export, "write_xlsx", broken)
+    with pytest.raises(RuntimeError, match=r"writing results\.xlsx failed in its own process \(exit code 1"):
+        write_comparison(comparison, tmp_path / "a", records=False)
+    monkeypatch.undo()
+
+    def stuck(*_: object) -> None:
+        import time
+
+        time.sleep(60)
+
+    monkeypatch.setattr(export, "write_xlsx", stuck)
+    monkeypatch.setattr(export, "write_json", broken)
+    with pytest.raises(OSError, match="disk full"):
+        write_comparison(comparison, tmp_path / "b", records=False)
+    assert not [
+        p for p in __import__("multiprocessing").active_children() if p.name == "writing results.xlsx"
+    ]
+
+
 def test_tables_show_the_seeds_figures(comparison) -> None:  # type: ignore[no-untyped-def]
     table = error_table(comparison, "carpet")
     assert "0.119" in table and "2.43" in table and "0.016" in table and "0.47" in table

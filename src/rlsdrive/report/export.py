@@ -5,7 +5,8 @@ from __future__ import annotations
 import csv
 import json
 import math
-from collections.abc import Iterator, Mapping, Sequence
+import multiprocessing
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path as FilePath
 from typing import Any
 
@@ -286,39 +287,79 @@ def write_report(comparison: Comparison, directory: FilePath, figures: dict[str,
 def write_comparison(
     comparison: Comparison, directory: FilePath, records: bool = True
 ) -> dict[str, FilePath]:
-    """Write every output of a comparison into `directory`; returns the main files."""
+    """Write every output of a comparison into `directory`; returns the main files.
+
+    The workbook, the longest to write, is written alongside the rest in a process of its own
+    (forked: it reads the comparison without a copy being sent), where the platform forks.
+    """
     directory.mkdir(parents=True, exist_ok=True)
     figure_dir = directory / "figures"
     figure_dir.mkdir(exist_ok=True)
-    figures: dict[str, list[str]] = {}
-    for surface in comparison.surfaces:
-        figures[surface] = []
-        for name, make in _FIGURES.items():
-            file_name = f"{surface}_{name}.png"
-            make(comparison, surface).savefig(figure_dir / file_name, dpi=110)
-            figures[surface].append(file_name)
-        for method in comparison.methods:
-            completed = comparison.result(surface, method).records
-            if completed and completed[0].estimates:
-                file_name = f"{surface}_{method}_estimates.png"
-                figure = plots.estimates_figure(completed[0], completed[0].true_params_along)
-                figure.savefig(figure_dir / file_name, dpi=110)
-                figures[surface].append(file_name)
-    if records:
-        record_dir = directory / "records"
-        record_dir.mkdir(exist_ok=True)
-        for name, record in _named_records(comparison):
-            record.save(record_dir / f"{name}.jsonl")
     files = {
         "json": directory / "results.json",
         "csv": directory / "results.csv",
         "xlsx": directory / "results.xlsx",
     }
-    write_json(comparison, files["json"])
-    write_csv(comparison, files["csv"])
-    write_xlsx(comparison, files["xlsx"])
-    files["report"] = write_report(comparison, directory, figures)
+    workbook = _Alongside(f"writing {files['xlsx'].name}", write_xlsx, comparison, files["xlsx"])
+    try:
+        figures: dict[str, list[str]] = {}
+        for surface in comparison.surfaces:
+            figures[surface] = []
+            for name, make in _FIGURES.items():
+                file_name = f"{surface}_{name}.png"
+                make(comparison, surface).savefig(figure_dir / file_name, dpi=110)
+                figures[surface].append(file_name)
+            for method in comparison.methods:
+                completed = comparison.result(surface, method).records
+                if completed and completed[0].estimates:
+                    file_name = f"{surface}_{method}_estimates.png"
+                    figure = plots.estimates_figure(completed[0], completed[0].true_params_along)
+                    figure.savefig(figure_dir / file_name, dpi=110)
+                    figures[surface].append(file_name)
+        if records:
+            record_dir = directory / "records"
+            record_dir.mkdir(exist_ok=True)
+            for name, record in _named_records(comparison):
+                record.save(record_dir / f"{name}.jsonl")
+        write_json(comparison, files["json"])
+        write_csv(comparison, files["csv"])
+        files["report"] = write_report(comparison, directory, figures)
+    except BaseException:
+        workbook.cancel()
+        raise
+    workbook.wait()
     return files
+
+
+class _Alongside:
+    """``function(*arguments)`` (doing `what`) in a forked process, while this one goes on (here and
+    now, where the platform cannot fork); `wait` raises if it failed, `cancel` ends it."""
+
+    def __init__(self, what: str, function: Callable[..., None], *arguments: Any) -> None:
+        self._what = what
+        self._process = None
+        if "fork" not in multiprocessing.get_all_start_methods():
+            function(*arguments)
+            return
+        self._process = multiprocessing.get_context("fork").Process(
+            target=function, args=arguments, name=what, daemon=True
+        )
+        self._process.start()
+
+    def wait(self) -> None:
+        if self._process is None:
+            return
+        self._process.join()
+        if self._process.exitcode != 0:
+            raise RuntimeError(
+                f"{self._what} failed in its own process (exit code {self._process.exitcode}; its traceback "
+                "is above)"
+            )
+
+    def cancel(self) -> None:
+        if self._process is not None:
+            self._process.terminate()
+            self._process.join()
 
 
 def _named_records(comparison: Comparison) -> Iterator[tuple[str, RunRecord]]:
