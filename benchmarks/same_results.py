@@ -58,7 +58,18 @@ def _workbook(file: Path) -> dict[str, list[tuple[Any, ...]]]:
     from openpyxl import load_workbook
 
     book = load_workbook(file, read_only=True)
-    return {sheet.title: list(sheet.iter_rows(values_only=True)) for sheet in book.worksheets}
+    return {
+        sheet.title: [_trimmed(row) for row in sheet.iter_rows(values_only=True)] for sheet in book.worksheets
+    }
+
+
+def _trimmed(row: tuple[Any, ...]) -> tuple[Any, ...]:
+    """A row without its trailing empty cells (a reader pads rows to the sheet's width, which the
+    writers set differently)."""
+    end = len(row)
+    while end and row[end - 1] is None:
+        end -= 1
+    return row[:end]
 
 
 def main() -> int:

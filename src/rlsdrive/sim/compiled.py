@@ -24,7 +24,7 @@ from __future__ import annotations
 import math
 import sys
 from collections.abc import Callable, Sequence
-from functools import cache
+from functools import cache, lru_cache
 from pathlib import Path
 from types import ModuleType
 from typing import Any, NamedTuple
@@ -254,11 +254,13 @@ def _begin(
 
 
 def _room(log: Array, count: int, more: int) -> Array:
-    """`log`, or a copy twice as large as needed when its columns after `count` are fewer than `more`."""
+    """`log`, or a copy twice as large as needed when its columns after `count` are fewer than `more`
+    (its times past the count infinite, as the log's are kept)."""
     if count + more <= log.shape[1]:
         return log
     larger = np.empty((4, 2 * (count + more)))
     larger[:, :count] = log[:, :count]
+    larger[0, count:] = math.inf
     return larger
 
 
@@ -327,6 +329,26 @@ def _kernels() -> _Kernels:
     )
 
 
+@lru_cache(maxsize=32)
+def _packed(physics: RobotPhysics, surface: Floor) -> tuple[Array, Array, Array, Array]:
+    """What the kernels read of `physics` on `surface`: the chassis, the grounds' scalars and tables
+    (one per band), the board (speed quantum, top speed, timer tick); the same for every plant of
+    that robot on that floor, so packed once (the kernels only read them)."""
+    plant = Plant(physics, surface, None, Pose(0.0, 0.0, 0.0))
+    rows = [(g.slips_right, g.forces_right, g.slips_left, g.forces_left) for g in plant._grounds]
+    width = max(len(table) for four in rows for table in four)
+    # Padded with each table's last entry: `table_slip` reads a table's last force as its limit.
+    tables = np.array(
+        [[np.pad(np.asarray(t, dtype=float), (0, width - len(t)), "edge") for t in four] for four in rows]
+    )
+    return (
+        np.array(plant._chassis, dtype=float),
+        np.array([g[:_GROUND_SCALARS] for g in plant._grounds], dtype=float),
+        tables,
+        np.array([plant._quantum, physics.geometry.max_wheel_speed, physics.timer_resolution]),
+    )
+
+
 class CompiledPlant(Plant):
     """`Plant`, its integration loops compiled (module docstring); the same results within round-off.
 
@@ -348,17 +370,9 @@ class CompiledPlant(Plant):
         self._count = 1
         super().__init__(physics, surface, floor, start, step)
         self._kernels = _kernels()
-        self._chassis_values = np.array(self._chassis, dtype=float)
-        rows = [(g.slips_right, g.forces_right, g.slips_left, g.forces_left) for g in self._grounds]
-        width = max(len(table) for four in rows for table in four)
-        # Padded with each table's last entry: `table_slip` reads a table's last force as its limit.
-        tables = np.array(
-            [[np.pad(np.asarray(t, dtype=float), (0, width - len(t)), "edge") for t in four] for four in rows]
-        )
-        self._ground_values = np.array([g[:_GROUND_SCALARS] for g in self._grounds], dtype=float)
-        self._tables = tables
+        self._chassis_values, self._ground_values, self._tables, self._board = _packed(physics, surface)
         self._wave_values = np.array(self._waves, dtype=float).reshape(-1, 3)
-        self._board = np.array([self._quantum, physics.geometry.max_wheel_speed, physics.timer_resolution])
+        self._columns[0, 1:] = math.inf  # `_logged_until` searches the whole row: sorted past the count
 
     @classmethod
     def prepare(cls) -> None:
@@ -384,7 +398,7 @@ class CompiledPlant(Plant):
         return self._count
 
     def _logged_until(self, t: float) -> int:
-        return int(np.searchsorted(self._columns[0, : self._count], t, side="right"))
+        return int(self._columns[0].searchsorted(t, side="right"))
 
     def _entry(self, i: int) -> tuple[float, float, float, float]:
         t, x, y, theta = self._columns[:, i].tolist()

@@ -174,6 +174,7 @@ class Plant:
         self._loads = physics.wheel_loads()
         self._geometry_cache: dict[int, tuple[float, float, float]] = {}
         self._soil_cache: dict[int, tuple[SoilContact, SoilContact] | None] = {}
+        self._params_cache: dict[tuple[Surface, float], KinematicParams] = {}  # `effective_params`
         mass = physics.geometry.mass
         self._chassis = Chassis(
             self._loads[0],
@@ -306,6 +307,15 @@ class Plant:
         speed, in m/s (only sand's bulldozing depends on it; the records'
         truth is at 0, the slow limit).
         """
+        key = (surface, speed)
+        known = self._params_cache.get(key)
+        if known is None:
+            if len(self._params_cache) >= _PARAMS_KEPT:
+                self._params_cache.clear()
+            known = self._params_cache[key] = self._effective_params(surface, speed)
+        return known
+
+    def _effective_params(self, surface: Surface, speed: float) -> KinematicParams:
         rho_r, rho_l, b_e = self.wheel_geometry(surface)
         g = self.physics.geometry
         c, k = surface.rolling_resistance, surface.turn_resistance
@@ -496,6 +506,10 @@ class Plant:
         )
         self.time += dt
         self._log()
+
+
+_PARAMS_KEPT = 256
+"""`Plant.effective_params` answers kept (a robot asks at rest, and on the move at many speeds)."""
 
 
 def quantised(speed: float, quantum: float, top: float) -> float:
