@@ -162,7 +162,7 @@ class RobustRLS:
         # Whitening: unit-variance residuals, so information adds up across samples.
         u_k = np.asarray(u, dtype=np.float64).reshape(-1) / sigma
         y_k = float(y) / sigma
-        if not (np.all(np.isfinite(u_k)) and math.isfinite(y_k)):
+        if not (np.isfinite(u_k).all() and math.isfinite(y_k)):
             return "rejected: not finite"
         if float(u_k @ u_k) < s.excitation_gate:
             return "rejected: no excitation"
@@ -182,17 +182,18 @@ class RobustRLS:
         R = self._R0.copy() if changed else self._R
         Ru = R @ u_k
         # Forgetting: only along u (directional), or everywhere (uniform, the seed's).
-        forget = np.outer(Ru, Ru) / float(u_k @ Ru) if s.directional else R
-        R = R - (1.0 - s.lam) * forget + np.outer(u_k, u_k)
+        # (outer products as broadcasts: numpy's `outer` is this product, with more overhead)
+        forget = Ru[:, None] * Ru[None, :] / float(u_k @ Ru) if s.directional else R
+        R = R - (1.0 - s.lam) * forget + u_k[:, None] * u_k[None, :]
         R = 0.5 * (R + R.T)
         if s.bounded:
             values, vectors = np.linalg.eigh(R)
-            R = (vectors * np.clip(values, s.info_min, s.info_max)) @ vectors.T
+            R = (vectors * np.minimum(np.maximum(values, s.info_min), s.info_max)) @ vectors.T  # clipped
             R = 0.5 * (R + R.T)
         # w(k) = w(k-1) + P(k) u(k) xi(k)
         w = np.asarray(self._w + np.linalg.solve(R, u_k) * xi, dtype=np.float64)
         if s.projection and self._bounds is not None:
-            w = np.clip(w, self._bounds[0], self._bounds[1])
+            w = np.minimum(np.maximum(w, self._bounds[0]), self._bounds[1])  # clipped to the box
         self._w, self._R = w, R
         return "applied: change detected" if changed else "applied"
 
