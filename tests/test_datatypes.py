@@ -56,3 +56,9 @@ def test_point_bearing_and_distance() -> None:
     a, b = Point(0.0, 0.0), Point(0.0, 2.0)
     assert a.distance_to(b) == 2.0
     assert a.bearing_to(b) == pytest.approx(math.pi / 2)
+
+
+def test_a_poses_distance_is_its_positions_distance() -> None:
+    a, b = Pose(1.0, -2.0, 0.3), Pose(-0.5, 2.0, -3.0)
+    assert a.distance_to(b) == a.point.distance_to(b.point) == math.hypot(1.5, -4.0)
+    assert a.distance_to(a) == 0.0

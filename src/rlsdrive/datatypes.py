@@ -38,6 +38,11 @@ that rolls at half or one and a half times its nominal rim speed): the navigator
 and the robust estimator's projection both keep to it."""
 
 
+def _distance(x0: float, y0: float, x1: float, y1: float) -> float:
+    """Euclidean distance from (x0, y0) to (x1, y1), in m."""
+    return math.hypot(x1 - x0, y1 - y0)
+
+
 @dataclass(frozen=True, slots=True)
 class Point(Frozen):
     """A position in the world frame.
@@ -57,7 +62,7 @@ class Point(Frozen):
 
     def distance_to(self, other: Point) -> float:
         """Euclidean distance to `other`, in m."""
-        return math.hypot(other.x - self.x, other.y - self.y)
+        return _distance(self.x, self.y, other.x, other.y)
 
     def bearing_to(self, other: Point) -> float:
         """Heading of the straight line from here to `other`, in rad, in (-pi, pi]."""
@@ -90,6 +95,10 @@ class Pose(Frozen):
     def point(self) -> Point:
         """The position part of the pose."""
         return Point(self.x, self.y)
+
+    def distance_to(self, other: Pose) -> float:
+        """Euclidean distance between the two positions, in m (``self.point.distance_to(other.point)``)."""
+        return _distance(self.x, self.y, other.x, other.y)
 
 
 @dataclass(frozen=True, slots=True)

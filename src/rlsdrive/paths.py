@@ -29,6 +29,7 @@ import tomllib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from enum import StrEnum
+from functools import lru_cache
 from pathlib import Path as FilePath
 
 from rlsdrive import checks
@@ -204,11 +205,12 @@ def plan_leg(
     return rotation, translation
 
 
+@lru_cache(maxsize=64)
 def reference_poses(path: Path) -> tuple[Pose, ...]:
     """The reference pose series S_pos (eq. 3.9).
 
     Pose 0 is (p_0, theta_0); pose i >= 1 is p_i with the heading of the
-    segment p_{i-1} -> p_i.
+    segment p_{i-1} -> p_i. (Remembered per path: every run's metrics and rows read it.)
     """
     first = path.waypoints[0]
     poses = [Pose(first.x, first.y, path.start_heading)]

@@ -114,7 +114,7 @@ class RunMetrics:
 def pose_error(pose: Pose, reference: Pose) -> tuple[float, float]:
     """E_i and the orientation error at one waypoint: distance to the reference (m), |wrapped heading
     difference| (rad)."""
-    return pose.point.distance_to(reference.point), abs(angle_diff(pose.theta, reference.theta))
+    return pose.distance_to(reference), abs(angle_diff(pose.theta, reference.theta))
 
 
 def _cross_track(record: RunRecord, true: bool) -> tuple[float | None, float | None]:

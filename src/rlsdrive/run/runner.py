@@ -439,7 +439,7 @@ class _Loop:
         after, true_after = self._observe()
         # No robot covers more than its top speed allows: a longer move is the sensor's fault.
         reach = 2.0 * self.geometry.max_linear_speed * command.duration + JUMP_MARGIN
-        moved = pose.point.distance_to(after.point)
+        moved = pose.distance_to(after)
         if moved > reach:
             raise SensorJumpError(
                 f"the measured pose moved {moved:.2f} m during a {command.duration:.2f} s {planned.kind} "

@@ -168,7 +168,7 @@ class TrackingLoop:
             while True:
                 pose = self.localizer.track()
                 now = self.clock.now()
-                if pose.point.distance_to(anchor.point) >= PROGRESS_RADIUS:
+                if pose.distance_to(anchor) >= PROGRESS_RADIUS:
                     anchor, anchored = pose, now
                 elif now - anchored > PROGRESS_TIME:
                     raise TrackingTimeoutError(
@@ -312,7 +312,7 @@ class TrackingLoop:
             change = max(abs(last.right - first.right), abs(last.left - first.left))
             if change > STEADY_CHANGE * scale:
                 return "skipped: wheels changing"
-        moved = before.point.distance_to(after.point)
+        moved = before.distance_to(after)
         if moved > 2.0 * self.geometry.max_linear_speed * duration:
             return "skipped: position jump"
         return ""
