@@ -10,11 +10,13 @@ the parent itself is killed (``PR_SET_PDEATHSIG``), SIGKILL included.
 from __future__ import annotations
 
 import ctypes
+import gc
 import multiprocessing
 import os
 import signal
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, TypeVar
 
@@ -33,7 +35,7 @@ from rlsdrive.sim.robot import PlantKind
 if TYPE_CHECKING:
     from rlsdrive.run.executors import Executor
 
-__all__ = ["RunFailure", "RunSpec", "default_jobs", "parallel_map", "run_batch", "run_one"]
+__all__ = ["RunFailure", "RunSpec", "default_jobs", "gc_paused", "parallel_map", "run_batch", "run_one"]
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -79,6 +81,24 @@ def run_one(spec: RunSpec) -> RunRecord | RunFailure:
     return record
 
 
+@contextmanager
+def gc_paused() -> Iterator[None]:
+    """No cyclic garbage collection inside the block (reference counting still frees everything).
+
+    A campaign's parent process receives its results by the million objects (a record holds some
+    three hundred values), and every full collection walks all it holds so far: some 12 % of the
+    parent's time at 5,400 runs, taken from the workers on a two-core machine. The results hold no
+    reference cycles; any made inside the block are collected after it.
+    """
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
+
+
 def default_jobs() -> int:
     """Worker processes to use by default: the CPUs this process may run on."""
     return max(1, len(os.sched_getaffinity(0)))
@@ -106,6 +126,13 @@ def parallel_map(
     jobs = default_jobs() if jobs is None else jobs
     if jobs < 1:
         raise ValueError(f"jobs must be >= 1, got {jobs!r}")
+    with gc_paused():
+        return _map(function, items, jobs, progress)
+
+
+def _map(
+    function: Callable[[T], R], items: Sequence[T], jobs: int, progress: Callable[[], None] | None
+) -> list[R]:
     results: list[R] = []
     if jobs == 1 or len(items) <= 1:
         for item in items:
@@ -132,7 +159,9 @@ _PR_SET_PDEATHSIG = 1  # linux/prctl.h
 
 
 def _die_with_parent(parent: int) -> None:
-    """Worker set-up: signals are the parent's business, and the worker ends when the parent does."""
+    """Worker set-up: signals are the parent's business, the worker ends when the parent does, and
+    it collects its garbage (forked from a parent that paused it, `gc_paused`)."""
+    gc.enable()
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     if sys.platform == "linux":

@@ -15,7 +15,7 @@ from enum import StrEnum
 from types import TracebackType
 from typing import Any, Protocol, TypeVar
 
-from rlsdrive.run.batch import default_jobs, parallel_map
+from rlsdrive.run.batch import default_jobs, gc_paused, parallel_map
 
 __all__ = ["DaskExecutor", "Executor", "ExecutorKind", "LocalExecutor"]
 
@@ -102,7 +102,8 @@ class DaskExecutor:
 
         # pure=False: every item is its own task, even two equal ones (no reliance on purity).
         futures = self.client.map(function, list(items), pure=False, retries=self.retries)
-        for _ in as_completed(futures):
-            if progress:
-                progress()
-        return list(self.client.gather(futures))
+        with gc_paused():
+            for _ in as_completed(futures):
+                if progress:
+                    progress()
+            return list(self.client.gather(futures))

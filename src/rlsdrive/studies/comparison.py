@@ -16,7 +16,7 @@ from rlsdrive.analysis.summary import Comparison, summarise
 from rlsdrive.calibration import Correction, UmbmarkRecord, UmbmarkSettings
 from rlsdrive.localization import Localization
 from rlsdrive.paths import Path, thesis_path
-from rlsdrive.run.batch import RunSpec, parallel_map, run_batch
+from rlsdrive.run.batch import RunSpec, gc_paused, parallel_map, run_batch
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.executors import Executor
 from rlsdrive.run.methods import DEFAULT_METHODS, Method, method_spec
@@ -169,5 +169,6 @@ def compare(
         for k in range(runs)
     ]
     outcomes = run_batch(specs, jobs, progress, executor)
-    comparison = summarise(path, runs, seed, surfaces, chosen, outcomes, umbmark)
+    with gc_paused():  # the summary's metrics: as many objects again
+        comparison = summarise(path, runs, seed, surfaces, chosen, outcomes, umbmark)
     return replace(comparison, umbmark_floor=umbmark_floor)
