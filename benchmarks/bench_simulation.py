@@ -30,6 +30,8 @@ from rlsdrive.sim.models import get_surface, uniform_surface_names
 from rlsdrive.sim.plant import Plant
 from rlsdrive.sim.robot import PlantKind, SimulatedRobot
 
+# Not `hold_dithered`: it carries its dither on in place, so the slices it makes (the reference's
+# `hold_slices` calls) are what is recorded and replayed.
 _DRIVING = ("hold_slices", "hold", "step", "stop", "wait", "place")
 
 
