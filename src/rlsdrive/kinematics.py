@@ -19,6 +19,7 @@ from rlsdrive.datatypes import BodyVelocity, KinematicParams, Pose, RobotGeometr
 __all__ = [
     "SingularKinematicsError",
     "arc_displacement",
+    "arc_from_heading",
     "body_velocity",
     "integrate_pose",
     "inverse",
@@ -233,6 +234,13 @@ def arc_displacement(theta: float, linear: float, angular: float, duration: floa
     duration : float
         Step length, in s.
     """
+    return arc_from_heading(theta, math.sin(theta), math.cos(theta), linear, angular, duration)
+
+
+def arc_from_heading(
+    theta: float, sin_theta: float, cos_theta: float, linear: float, angular: float, duration: float
+) -> tuple[float, float]:
+    """`arc_displacement`, given the start heading's sine and cosine too (a caller that has them)."""
     turn = angular * duration
     if abs(turn) < _SMALL_TURN:
         # Chord of a vanishing arc: the midpoint-heading formula is exact to O(turn^2).
@@ -241,6 +249,4 @@ def arc_displacement(theta: float, linear: float, angular: float, duration: floa
         return distance * math.cos(heading), distance * math.sin(heading)
     # Exact arc of radius V/thetadot.
     radius = linear / angular
-    return radius * (math.sin(theta + turn) - math.sin(theta)), -radius * (
-        math.cos(theta + turn) - math.cos(theta)
-    )
+    return radius * (math.sin(theta + turn) - sin_theta), -radius * (math.cos(theta + turn) - cos_theta)

@@ -35,7 +35,7 @@ import numpy.typing as npt
 from rlsdrive import dither, jit, kinematics
 from rlsdrive.datatypes import Pose, WheelSpeeds
 from rlsdrive.dither import DitherState, dither_counts, dither_slices
-from rlsdrive.kinematics import arc_displacement
+from rlsdrive.kinematics import arc_from_heading
 from rlsdrive.sim import floor as floor_module
 from rlsdrive.sim import models, plant, tyre
 from rlsdrive.sim.arrays import Floats, Rows
@@ -276,7 +276,7 @@ _SHARED: tuple[Callable[..., Any], ...] = (
     plant._sign,
     wave_sum,
     band_index,
-    arc_displacement,
+    arc_from_heading,
     tyre.bulldozing,
     tyre.table_slip,
     quantised,

@@ -44,7 +44,7 @@ from typing import NamedTuple
 from rlsdrive.angles import angle_diff, wrap_angle
 from rlsdrive.datatypes import KinematicParams, Pose, WheelSpeeds
 from rlsdrive.dither import DitherState, dither_slices
-from rlsdrive.kinematics import arc_displacement
+from rlsdrive.kinematics import arc_from_heading
 from rlsdrive.sim.arrays import Floats, Rows
 from rlsdrive.sim.floor import FloorField, wave_sum
 from rlsdrive.sim.models import Floor, RobotPhysics, Surface, ZonedSurface, band_index
@@ -535,9 +535,9 @@ def is_at_rest(state: PlantState) -> bool:
     )
 
 
-def motor_step(speed: float, command: float, dt: float, tau: float, limit: float) -> float:
+def motor_step(speed: float, command: float, dt: float, tau: float, limit: float, decay: float) -> float:
     """A wheel's speed (rad/s) `dt` s on, tracking `command` with the lag `tau` (s), its rate clipped
-    at `limit` (rad/s^2)."""
+    at `limit` (rad/s^2); `decay` is exp(-dt / tau), which the step computes once for both wheels."""
     error = command - speed
     if abs(error) > limit * tau:
         # Rate-limited: ramp at the acceleration limit without passing the lag's knee.
@@ -549,8 +549,9 @@ def motor_step(speed: float, command: float, dt: float, tau: float, limit: float
         speed += knee
         dt -= used
         error = command - speed
+        decay = math.exp(-dt / tau)  # over what is left of the step
     # First-order lag, integrated exactly.
-    speed = command - error * math.exp(-dt / tau)
+    speed = command - error * decay
     if command == 0.0 and abs(speed) < _SETTLED:
         speed = 0.0
     return speed
@@ -575,8 +576,10 @@ def advance(
     contact_r, contact_l, skid = state.right, state.left, state.skid
 
     w_r0, w_l0 = state.w_right, state.w_left
-    w_r1 = motor_step(w_r0, command_right, dt, chassis.time_constant, chassis.max_acceleration)
-    w_l1 = motor_step(w_l0, command_left, dt, chassis.time_constant, chassis.max_acceleration)
+    tau, limit = chassis.time_constant, chassis.max_acceleration
+    decay = math.exp(-dt / tau)
+    w_r1 = motor_step(w_r0, command_right, dt, tau, limit, decay)
+    w_l1 = motor_step(w_l0, command_left, dt, tau, limit, decay)
     # Wheel rotation (what an encoder counts), whatever the ground does.
     turned_r = state.turned_right + 0.5 * (w_r0 + w_r1) * dt
     turned_l = state.turned_left + 0.5 * (w_l0 + w_l1) * dt
@@ -590,9 +593,9 @@ def advance(
     c_rr_r = c_rr_l = ground.rolling_resistance
     stiff_r, stiff_l = ground.stiffness_right, ground.stiffness_left
     grip_r = grip_l = 1.0
+    sin_t, cos_t = math.sin(theta), math.cos(theta)  # the wheels' contacts, and the arc
     if len(waves) > 0:
         half = 0.5 * b_e
-        sin_t, cos_t = math.sin(theta), math.cos(theta)
         f_r = wave_sum(waves, wave_scale, x + half * sin_t, y - half * cos_t)
         f_l = wave_sum(waves, wave_scale, x - half * sin_t, y + half * cos_t)
         rough_r = max(0.0, 1.0 + ground.irregularity * f_r)
@@ -658,7 +661,7 @@ def advance(
     # Exact arc for the forward motion, lateral skid along the mid heading.
     turn = yaw_rate * dt
     mid = theta + 0.5 * turn
-    dx, dy = arc_displacement(theta, linear, yaw_rate, dt)
+    dx, dy = arc_from_heading(theta, sin_t, cos_t, linear, yaw_rate, dt)
     dx -= lateral * dt * math.sin(mid)
     dy += lateral * dt * math.cos(mid)
     return PlantState(
