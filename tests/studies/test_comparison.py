@@ -1,4 +1,6 @@
 import json
+import os
+import time
 from pathlib import Path as FilePath
 
 import pytest
@@ -115,18 +117,24 @@ def test_a_workbook_that_fails_in_its_process_fails_the_outputs(  # type: ignore
         write_comparison(comparison, tmp_path / "a", records=False)
     monkeypatch.undo()
 
-    def stuck(*_: object) -> None:
-        import time
+    pid_file = tmp_path / "child"
 
+    def stuck(*_: object) -> None:
+        pid_file.write_text(str(os.getpid()))
         time.sleep(60)
 
+    def broken_once_the_child_runs(*_: object) -> None:
+        deadline = time.monotonic() + 30.0
+        while not pid_file.exists() and time.monotonic() < deadline:
+            time.sleep(0.01)
+        raise OSError("disk full")
+
     monkeypatch.setattr(export, "write_xlsx", stuck)
-    monkeypatch.setattr(export, "write_json", broken)
+    monkeypatch.setattr(export, "write_json", broken_once_the_child_runs)
     with pytest.raises(OSError, match="disk full"):
         write_comparison(comparison, tmp_path / "b", records=False)
-    assert not [
-        p for p in __import__("multiprocessing").active_children() if p.name == "writing results.xlsx"
-    ]
+    with pytest.raises(ProcessLookupError):  # the stuck child was ended and reaped
+        os.kill(int(pid_file.read_text()), 0)
 
 
 def test_tables_show_the_seeds_figures(comparison) -> None:  # type: ignore[no-untyped-def]

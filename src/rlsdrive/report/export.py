@@ -5,7 +5,10 @@ from __future__ import annotations
 import csv
 import json
 import math
-import multiprocessing
+import os
+import signal
+import sys
+import traceback
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path as FilePath
 from typing import Any
@@ -332,34 +335,49 @@ def write_comparison(
 
 
 class _Alongside:
-    """``function(*arguments)`` (doing `what`) in a forked process, while this one goes on (here and
-    now, where the platform cannot fork); `wait` raises if it failed, `cancel` ends it."""
+    """``function(*arguments)`` (doing `what`) in a forked child process, while this one goes on (here
+    and now, where the platform cannot fork); `wait` raises if it failed, `cancel` ends it.
+
+    A bare fork, not `multiprocessing`: the child only writes a file and leaves by ``os._exit``,
+    running none of the parent's exit handlers, and touches none of its standard streams but to
+    print its traceback.
+    """
 
     def __init__(self, what: str, function: Callable[..., None], *arguments: Any) -> None:
         self._what = what
-        self._process = None
-        if "fork" not in multiprocessing.get_all_start_methods():
+        self._child: int | None = None
+        if not hasattr(os, "fork"):
             function(*arguments)
             return
-        self._process = multiprocessing.get_context("fork").Process(
-            target=function, args=arguments, name=what, daemon=True
-        )
-        self._process.start()
+        child = os.fork()
+        if child == 0:  # pragma: no cover - the child's coverage is not collected
+            code = 1
+            try:
+                function(*arguments)
+                code = 0
+            except BaseException:
+                traceback.print_exc()
+                sys.stderr.flush()
+            finally:
+                os._exit(code)
+        self._child = child
 
     def wait(self) -> None:
-        if self._process is None:
+        if self._child is None:
             return
-        self._process.join()
-        if self._process.exitcode != 0:
+        _, status = os.waitpid(self._child, 0)
+        self._child = None
+        code = os.waitstatus_to_exitcode(status)
+        if code != 0:
             raise RuntimeError(
-                f"{self._what} failed in its own process (exit code {self._process.exitcode}; its traceback "
-                "is above)"
+                f"{self._what} failed in its own process (exit code {code}; its traceback is above)"
             )
 
     def cancel(self) -> None:
-        if self._process is not None:
-            self._process.terminate()
-            self._process.join()
+        if self._child is not None:
+            os.kill(self._child, signal.SIGTERM)
+            os.waitpid(self._child, 0)
+            self._child = None
 
 
 def _named_records(comparison: Comparison) -> Iterator[tuple[str, RunRecord]]:
