@@ -181,7 +181,7 @@ def _hold_dithered(
     waves: Array,
     wave_scale: float,
     dither: Array,
-    ticks: int,
+    tick_count: int,
     per_slice: int,
     board: Array,
     step: float,
@@ -190,7 +190,7 @@ def _hold_dithered(
 ) -> tuple[Array, int, float]:
     """`Plant.hold_dithered` on packed values: `_drive` of the `dither_slices` (`dither` carried on in
     place)."""
-    slices = dither_slices(dither, ticks, per_slice, board[0], board[2])
+    slices = dither_slices(dither, tick_count, per_slice, board[0], board[2])
     return _drive(
         values,
         time,
@@ -421,9 +421,9 @@ class CompiledPlant(Plant):
             raise ValueError(f"hold_slices: speeds (rad/s) and durations (s) must be finite, got {slices!r}")
         self._run(values)
 
-    def hold_dithered(self, dither: DitherState, ticks: int, per_slice: int) -> None:
+    def hold_dithered(self, dither: DitherState, tick_count: int, per_slice: int) -> None:
         """`Plant.hold_dithered`, the slices made and held in one compiled call."""
-        self._integrate(self._kernels.hold_dithered, dither, ticks, per_slice)
+        self._integrate(self._kernels.hold_dithered, dither, tick_count, per_slice)
 
     def _constants(self) -> tuple[Any, ...]:
         """What every kernel call passes first: the state, the time and the robot's and floor's constants."""

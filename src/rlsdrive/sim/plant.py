@@ -392,10 +392,10 @@ class Plant:
         for right, left, duration in slices:
             self.hold(WheelSpeeds(right, left), duration)
 
-    def hold_dithered(self, dither: DitherState, ticks: int, per_slice: int) -> None:
-        """Hold both wheels' dithered speeds for `ticks` timer ticks in slices of `per_slice` ticks:
+    def hold_dithered(self, dither: DitherState, tick_count: int, per_slice: int) -> None:
+        """Hold both wheels' dithered speeds for `tick_count` timer ticks in slices of `per_slice` ticks:
         `hold_slices` of `rlsdrive.dither.dither_slices`, which carries `dither` on in place."""
-        slices = dither_slices(dither, ticks, per_slice, self._quantum, self.physics.timer_resolution)
+        slices = dither_slices(dither, tick_count, per_slice, self._quantum, self.physics.timer_resolution)
         self.hold_slices(slices.tolist())
 
     def step(self, wheels: WheelSpeeds, dt: float) -> None:
