@@ -143,7 +143,8 @@ def compare(
     if umbmark_floor is not None:
         get_surface(umbmark_floor)
     umbmark: dict[str, UmbmarkRecord] = {}
-    plant.prepare()  # before any worker is forked: they share it
+    if executor is None:
+        plant.prepare()  # before the calibrations' workers are forked: they share it
     if needs_calibration(chosen):
         where = list(dict.fromkeys(calibrated_on.values()))  # each calibration floor once, in order
         tasks = [(get_surface(name), seed, correction, plant) for name in where]
