@@ -5,8 +5,9 @@
 Runs `rlsdrive.studies.comparison.compare` (compare's default methods and
 floors, `--runs` seeds each) and prints the wall time of each phase and the
 runs per second; with `--write DIR` also the outputs `rlsdrive compare`
-writes (`write_comparison`: the records, the figures and the rest, while the
-workbook is written alongside in a process of its own). With `--before REV`
+writes (`write_comparison`: the figures and the rest, while the workbook and
+the records are each written alongside in a process of their own), then the
+workbook and the records again, each on its own. With `--before REV`
 it first does the same with the code of an earlier git revision (checked out
 in a temporary worktree, imported from there), so both are measured side by
 side on the same machine.
@@ -30,7 +31,6 @@ ROOT = Path(__file__).resolve().parent.parent
 def measure(runs: int, jobs: int, write: Path | None = None) -> dict[str, float]:
     """Wall seconds of each phase of one comparison (and of its outputs, into `write`), and the runs."""
     from rlsdrive.report import export
-    from rlsdrive.run.record import RunRecord
     from rlsdrive.studies import comparison
 
     marks: dict[str, float] = {}
@@ -53,10 +53,14 @@ def measure(runs: int, jobs: int, write: Path | None = None) -> dict[str, float]
     marks["total"] = time.perf_counter() - start
     marks["count"] = float(sum(len(r.records) + len(r.failures) for r in result.results.values()))
     if write is not None:
-        RunRecord.save = timed("records", RunRecord.save)  # type: ignore[method-assign]
         start = time.perf_counter()
         export.write_comparison(result, write)
         marks["outputs"] = time.perf_counter() - start
+        # each of the two written alongside, again on its own in this process, for its share
+        alone = write / "alone"
+        (alone / "records").mkdir(parents=True, exist_ok=True)
+        timed("workbook", export.write_xlsx)(result, alone / "results.xlsx")
+        timed("records", export._write_records)(result, alone / "records")
     return marks
 
 
@@ -65,10 +69,10 @@ def _print(label: str, marks: dict[str, float]) -> None:
     rate = marks["count"] / marks["runs"]
     print(f"  {label:10s} {phases}; {marks['count']:.0f} runs, {rate:.1f} runs/s")
     if "outputs" in marks:
-        rest = marks["outputs"] - marks["records"]
         print(
-            f"  {'':10s} outputs {marks['outputs']:.2f} s: records {marks['records']:.2f} s, figures and the "
-            f"rest {rest:.2f} s, the workbook alongside in its own process"
+            f"  {'':10s} outputs {marks['outputs']:.2f} s, the workbook and the records each alongside in "
+            f"a process of its own (on their own: workbook {marks['workbook']:.2f} s, records "
+            f"{marks['records']:.2f} s)"
         )
 
 

@@ -1,4 +1,5 @@
 import json
+import math
 import os
 import time
 from pathlib import Path as FilePath
@@ -100,6 +101,58 @@ def test_written_files(comparison, tmp_path: FilePath) -> None:  # type: ignore[
             assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
             assert f"figures/{surface}_{kind}.png" in report
     assert len(list((tmp_path / "records").glob("*.jsonl"))) == 12
+
+
+def test_the_workbook_holds_every_value_exactly(  # type: ignore[no-untyped-def]
+    comparison, tmp_path: FilePath, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Read back by openpyxl (an independent reader): each run's waypoints as its record has them, to
+    the last bit; a missing value (open loop's convergence, a record without truth) or one that is
+    not a finite number is an empty cell."""
+    from rlsdrive.report import export
+
+    file = tmp_path / "results.xlsx"
+    export.write_xlsx(comparison, file)
+    book = load_workbook(file, read_only=True)
+    rows = list(book["waypoints"].iter_rows(values_only=True))
+    columns = rows[0]
+    expected = [
+        (surface, method, record.header.seed, w.index, w.measured.x, w.measured.y, w.true.x, w.true.y)
+        for surface in comparison.surfaces
+        for method in comparison.methods
+        for record in comparison.result(surface, method).records
+        for w in record.waypoints[1:]
+        if w.true is not None
+    ]
+    names = ("surface", "method", "seed", "waypoint", "x_measured_m", "y_measured_m", "x_true_m", "y_true_m")
+    picked = [tuple(row[columns.index(n)] for n in names) for row in rows[1:]]
+    assert picked == expected and len(expected) == 4 * 3 * 14
+    summary = list(book["summary"].iter_rows(values_only=True))
+    at = summary[0].index("convergence_position_pct")
+    open_loop = [row for row in summary[1:] if row[1] == "open-loop"]
+    assert comparison.result("carpet", "open-loop").measured["convergence_position_pct"] is None
+    assert open_loop and all(row[at] is None for row in open_loop)
+
+    header, rows_ = export._summary_rows(comparison)
+    odd = [*rows_[0][:4], math.nan, math.inf, -math.inf, None, 1.5]
+    monkeypatch.setattr(export, "_summary_rows", lambda _: (header[: len(odd)], [odd]))
+    export.write_xlsx(comparison, file)
+    written = list(load_workbook(file, read_only=True)["summary"].iter_rows(values_only=True))
+    assert written == [tuple(header[: len(odd)]), (*odd[:4], None, None, None, None, 1.5)]
+
+
+def test_records_that_fail_in_their_process_fail_the_outputs(  # type: ignore[no-untyped-def]
+    comparison, tmp_path: FilePath, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from rlsdrive.report import export
+
+    def broken(*_: object) -> None:
+        raise OSError("disk full")
+
+    monkeypatch.setattr(export, "_write_records", broken)
+    with pytest.raises(RuntimeError, match=r"writing the records failed in its own process \(exit code 1"):
+        write_comparison(comparison, tmp_path)
+    assert not list((tmp_path / "records").iterdir())
 
 
 def test_a_workbook_that_fails_in_its_process_fails_the_outputs(  # type: ignore[no-untyped-def]

@@ -1,1 +1,1 @@
-"""Figures, tables, files and the console text of results (the only layer with matplotlib and xlsxwriter)."""
+"""Figures, tables, files and the console text of results (the only layer with matplotlib and the workbook writer)."""

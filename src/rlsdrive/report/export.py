@@ -3,17 +3,18 @@
 from __future__ import annotations
 
 import csv
+import gc
 import json
 import math
 import os
 import signal
 import sys
 import traceback
-from collections.abc import Callable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from pathlib import Path as FilePath
 from typing import Any
 
-from xlsxwriter import Workbook
+from rustpy_xlsxwriter import write_worksheets
 
 from rlsdrive.analysis.metrics import RUN_METRICS
 from rlsdrive.analysis.summary import METRICS, Comparison, summarise
@@ -158,11 +159,12 @@ EXCEL_ROWS = 1_048_576
 def write_xlsx(comparison: Comparison, file: FilePath) -> None:
     """An Excel workbook: summary, one row per run, one row per waypoint of every run.
 
-    Written by XlsxWriter row by row (its constant-memory mode: about twice as fast as openpyxl's
-    write-only mode on a large comparison's waypoints, `benchmarks/campaign_phases.py --write`).
-    A table longer than a sheet (`EXCEL_ROWS`: the waypoints of some 3,800 runs per cell of the
-    default comparison) goes on in further sheets, ``waypoints 2`` and on, each with the header. A
-    value that is not a finite number is written as Excel's #NUM! error.
+    Written by rust_xlsxwriter (through `rustpy_xlsxwriter`), row by row as the rows are made, in
+    its constant-memory mode: five times as fast as XlsxWriter on a large comparison's waypoints
+    (`benchmarks/campaign_phases.py --write`), and every float written in its shortest form that
+    reads back to the same number. A table longer than a sheet (`EXCEL_ROWS`: the waypoints of some
+    3,800 runs per cell of the default comparison) goes on in further sheets, ``waypoints 2`` and
+    on, each with the header. A value that is missing or not a finite number is an empty cell.
     """
     header, rows = _summary_rows(comparison)
     run_rows, waypoint_rows = _run_rows(comparison)
@@ -173,8 +175,11 @@ def write_xlsx(comparison: Comparison, file: FilePath) -> None:
         *[f"measured_{n}" for n in RUN_METRICS],
         *[f"true_{n}" for n in RUN_METRICS],
     ]
-    sheets = [
-        (f"{title} {k // (EXCEL_ROWS - 1) + 1}" if k else title, columns, content[k : k + EXCEL_ROWS - 1])
+    sheets: list[tuple[str, Iterable[dict[str, Any]]]] = [
+        (
+            f"{title} {k // (EXCEL_ROWS - 1) + 1}" if k else title,
+            _records(columns, content[k : k + EXCEL_ROWS - 1]),
+        )
         for title, columns, content in (
             ("summary", header, rows),
             ("runs", run_header, run_rows),
@@ -182,15 +187,16 @@ def write_xlsx(comparison: Comparison, file: FilePath) -> None:
         )
         for k in range(0, max(len(content), 1), EXCEL_ROWS - 1)
     ]
-    book = Workbook(str(file), {"constant_memory": True, "nan_inf_to_errors": True})
-    bold = book.add_format({"bold": True})
-    for title, columns, content in sheets:
-        sheet = book.add_worksheet(title)
-        sheet.freeze_panes(1, 0)
-        sheet.write_row(0, 0, columns, bold)
-        for number, row in enumerate(content, start=1):
-            sheet.write_row(number, 0, row)
-    book.close()
+    write_worksheets(sheets, str(file), freeze_panes={"general": {"row": 1, "col": 0}}, bold_headers=True)
+
+
+def _records(columns: Sequence[str], rows: Sequence[Sequence[object]]) -> Iterator[dict[str, Any]]:
+    """`rows` as the writer takes them, a mapping of `columns` to values each (made as it reads
+    them); no rows: one of empty cells, so that the sheet still has its header."""
+    if not rows:
+        yield dict.fromkeys(columns)
+    for row in rows:
+        yield dict(zip(columns, row, strict=True))
 
 
 def write_report(comparison: Comparison, directory: FilePath, figures: dict[str, list[str]]) -> FilePath:
@@ -292,8 +298,9 @@ def write_comparison(
 ) -> dict[str, FilePath]:
     """Write every output of a comparison into `directory`; returns the main files.
 
-    The workbook, the longest to write, is written alongside the rest in a process of its own
-    (forked: it reads the comparison without a copy being sent), where the platform forks.
+    The workbook and the run records, the longest to write, are each written alongside the rest in
+    a process of their own (forked: it reads the comparison without a copy being sent), where the
+    platform forks.
     """
     directory.mkdir(parents=True, exist_ok=True)
     figure_dir = directory / "figures"
@@ -303,8 +310,14 @@ def write_comparison(
         "csv": directory / "results.csv",
         "xlsx": directory / "results.xlsx",
     }
-    workbook = _Alongside(f"writing {files['xlsx'].name}", write_xlsx, comparison, files["xlsx"])
+    if records:
+        (directory / "records").mkdir(exist_ok=True)
+    alongside = [_Alongside(f"writing {files['xlsx'].name}", write_xlsx, comparison, files["xlsx"])]
     try:
+        if records:
+            alongside.append(
+                _Alongside("writing the records", _write_records, comparison, directory / "records")
+            )
         figures: dict[str, list[str]] = {}
         for surface in comparison.surfaces:
             figures[surface] = []
@@ -319,28 +332,31 @@ def write_comparison(
                     figure = plots.estimates_figure(completed[0], completed[0].true_params_along)
                     figure.savefig(figure_dir / file_name, dpi=110)
                     figures[surface].append(file_name)
-        if records:
-            record_dir = directory / "records"
-            record_dir.mkdir(exist_ok=True)
-            for name, record in _named_records(comparison):
-                record.save(record_dir / f"{name}.jsonl")
         write_json(comparison, files["json"])
         write_csv(comparison, files["csv"])
         files["report"] = write_report(comparison, directory, figures)
-    except BaseException:
-        workbook.cancel()
-        raise
-    workbook.wait()
+        for process in alongside:
+            process.wait()
+    finally:
+        for process in alongside:  # those not waited for: this failed, or one of them did
+            process.cancel()
     return files
+
+
+def _write_records(comparison: Comparison, folder: FilePath) -> None:
+    """Every completed run's record in `folder`, as ``<floor>_<method>_seed<N>.jsonl``."""
+    for name, record in _named_records(comparison):
+        record.save(folder / f"{name}.jsonl")
 
 
 class _Alongside:
     """``function(*arguments)`` (doing `what`) in a forked child process, while this one goes on (here
     and now, where the platform cannot fork); `wait` raises if it failed, `cancel` ends it.
 
-    A bare fork, not `multiprocessing`: the child only writes a file and leaves by ``os._exit``,
+    A bare fork, not `multiprocessing`: the child only writes files and leaves by ``os._exit``,
     running none of the parent's exit handlers, and touches none of its standard streams but to
-    print its traceback.
+    print its traceback. Its cyclic garbage collector is off: it lives for one task, and a
+    collection would walk (and so copy) the whole heap it shares with the parent.
     """
 
     def __init__(self, what: str, function: Callable[..., None], *arguments: Any) -> None:
@@ -351,6 +367,7 @@ class _Alongside:
             return
         child = os.fork()
         if child == 0:  # pragma: no cover - the child's coverage is not collected
+            gc.disable()
             code = 1
             try:
                 function(*arguments)
