@@ -6,6 +6,7 @@ from pathlib import Path as FilePath
 import pytest
 
 from rlsdrive.cli import main
+from rlsdrive.run.record import RunRecord
 
 
 @pytest.mark.parametrize(
@@ -91,6 +92,13 @@ def test_compare_writes_everything(tmp_path: FilePath, capsys: pytest.CaptureFix
     data = json.loads(extra.read_text())
     assert data == json.loads((out / "results.json").read_text())
     assert data["runs"] == 2 and data["seed"] == 3
+    # the records, written in a process of their own while the rest was made: all of them, whole,
+    # each named by the run it holds
+    names = {f"cement_{row['method']}_seed{seed}.jsonl" for row in data["rows"] for seed in (3, 4)}
+    assert {file.name for file in (out / "records").iterdir()} == names
+    for file in (out / "records").iterdir():
+        header = RunRecord.load(file).header
+        assert file.name == f"{header.surface}_{header.method}_seed{header.seed}.jsonl"
 
 
 def test_run_writes_record_and_figures(tmp_path: FilePath, capsys: pytest.CaptureFixture[str]) -> None:

@@ -155,6 +155,51 @@ def test_records_that_fail_in_their_process_fail_the_outputs(  # type: ignore[no
     assert not list((tmp_path / "records").iterdir())
 
 
+def test_records_written_from_the_runs_alone(  # type: ignore[no-untyped-def]
+    comparison, tmp_path: FilePath, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """`RecordsAlongside` (compare's `collected`) writes the same files as `write_comparison`, in its
+    own process; once only; its failure is the call's; leaving by an exception ends its process."""
+    from rlsdrive.report import export
+    from rlsdrive.report.export import RecordsAlongside
+
+    outcomes = [r for result in comparison.results.values() for r in result.records]
+    write_comparison(comparison, tmp_path / "whole")
+    with RecordsAlongside(tmp_path / "early") as writer:
+        writer(outcomes)
+        with pytest.raises(RuntimeError, match="one comparison"):
+            writer(outcomes)
+    whole = sorted((tmp_path / "whole" / "records").iterdir())
+    early = sorted((tmp_path / "early").iterdir())
+    assert [f.name for f in early] == [f.name for f in whole] and len(early) == 12
+    assert all(a.read_bytes() == b.read_bytes() for a, b in zip(early, whole, strict=True))
+
+    def broken(*_: object) -> None:
+        raise OSError("disk full")
+
+    monkeypatch.setattr(export, "_write_outcomes", broken)
+    writer = RecordsAlongside(tmp_path / "failed")
+    writer(outcomes)
+    with pytest.raises(RuntimeError, match=r"writing the records failed in its own process"):
+        writer.__exit__(None)
+
+    pid_file = tmp_path / "child"
+
+    def stuck(*_: object) -> None:
+        pid_file.write_text(str(os.getpid()))
+        time.sleep(60)
+
+    monkeypatch.setattr(export, "_write_outcomes", stuck)
+    writer = RecordsAlongside(tmp_path / "stopped")
+    writer(outcomes)
+    deadline = time.monotonic() + 30.0
+    while not pid_file.exists() and time.monotonic() < deadline:
+        time.sleep(0.01)
+    writer.__exit__(KeyboardInterrupt)  # left by an exception
+    with pytest.raises(ProcessLookupError):  # the stuck child was ended and reaped
+        os.kill(int(pid_file.read_text()), 0)
+
+
 def test_a_workbook_that_fails_in_its_process_fails_the_outputs(  # type: ignore[no-untyped-def]
     comparison, tmp_path: FilePath, monkeypatch: pytest.MonkeyPatch
 ) -> None:

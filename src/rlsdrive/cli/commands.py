@@ -10,7 +10,7 @@ import argparse
 import sys
 import threading
 from collections.abc import Callable, Iterator, Sequence
-from contextlib import AbstractContextManager, ExitStack, contextmanager
+from contextlib import AbstractContextManager, ExitStack, contextmanager, nullcontext
 from importlib import resources
 from pathlib import Path as FilePath
 
@@ -39,6 +39,7 @@ from rlsdrive.paths import thesis_path
 from rlsdrive.ports import HaltedError
 from rlsdrive.report import console
 from rlsdrive.report.export import (
+    RecordsAlongside,
     write_comparison,
     write_json,
     write_localization,
@@ -151,9 +152,19 @@ def _mcap_folder(args: argparse.Namespace) -> FilePath | None:
     return None if args.mcap is None else writable_folder(args.mcap, "--mcap")
 
 
-def _report(comparison: Comparison, args: argparse.Namespace, out: FilePath, records: bool) -> int:
+def _report(
+    comparison: Comparison,
+    args: argparse.Namespace,
+    out: FilePath,
+    records: bool,
+    writer: RecordsAlongside | None = None,
+) -> int:
+    """Print `comparison` and write its outputs into `out`: its records too when `records`, unless
+    `writer` is writing them (waited for here)."""
     _print(console.comparison_lines(comparison))
-    files = write_comparison(comparison, out, records=records)
+    files = write_comparison(comparison, out, records=records and writer is None)
+    if writer is not None:
+        writer.wait()
     if args.json:  # its folder was checked and made before the runs (`output_file`)
         write_json(comparison, args.json)
     if args.mcap:  # made before the runs (`_mcap_folder`)
@@ -187,29 +198,33 @@ def cmd_compare(args: argparse.Namespace) -> int:
     _mcap_folder(args)
     out = output_folder(args)
     size = comparison_size(args.surfaces, args.methods, runs, args.umbmark_floor) * len(args.localization)
-    with _executor(args) as executor, _bar(size, "run") as progress:
-        comparisons = compare_localizations(
-            args.localization,
-            config,
-            surfaces=args.surfaces,
-            methods=args.methods,
-            runs=runs,
-            seed=args.seed,
-            path=args.path,
-            jobs=args.jobs,
-            progress=progress,
-            umbmark_correction=args.umbmark_correction,
-            umbmark_floor=args.umbmark_floor,
-            sensors=sensors,
-            executor=executor,
-            plant=PlantKind(args.plant),
-        )
-    comparison = comparisons[args.localization[0]]
-    status = _report(comparison, args, out, records=not args.no_records)
-    if len(comparisons) > 1:
-        lines = console.localization_lines(best_localizations(comparisons), comparison.surfaces, sensors)
-        _print(lines)
-        print(f"wrote {write_localization(lines, out)} (the other files: {args.localization[0]} only)")
+    records = not args.no_records
+    # the records written in a process of their own from the moment the runs are in
+    with RecordsAlongside(out / "records") if records else nullcontext() as writer:
+        with _executor(args) as executor, _bar(size, "run") as progress:
+            comparisons = compare_localizations(
+                args.localization,
+                config,
+                collected=writer,
+                surfaces=args.surfaces,
+                methods=args.methods,
+                runs=runs,
+                seed=args.seed,
+                path=args.path,
+                jobs=args.jobs,
+                progress=progress,
+                umbmark_correction=args.umbmark_correction,
+                umbmark_floor=args.umbmark_floor,
+                sensors=sensors,
+                executor=executor,
+                plant=PlantKind(args.plant),
+            )
+        comparison = comparisons[args.localization[0]]
+        status = _report(comparison, args, out, records, writer)
+        if len(comparisons) > 1:
+            lines = console.localization_lines(best_localizations(comparisons), comparison.surfaces, sensors)
+            _print(lines)
+            print(f"wrote {write_localization(lines, out)} (the other files: {args.localization[0]} only)")
     return status
 
 

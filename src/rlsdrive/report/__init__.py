@@ -1,1 +1,2 @@
-"""Figures, tables, files and the console text of results (the only layer with matplotlib and the workbook writer)."""
+"""Figures, tables, files and the console text of results (the only layer with matplotlib and the
+workbook writer)."""

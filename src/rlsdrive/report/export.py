@@ -34,11 +34,14 @@ from rlsdrive.report.tables import (
     tracking_verdicts,
     umbmark_lines,
 )
+from rlsdrive.run.batch import RunFailure
+from rlsdrive.run.methods import Method
 from rlsdrive.run.record import RunRecord
 from rlsdrive.studies.paper import PAPER_TABLE_II, PaperResult
 
 __all__ = [
     "EXCEL_ROWS",
+    "RecordsAlongside",
     "write_comparison",
     "write_csv",
     "write_json",
@@ -349,6 +352,55 @@ def _write_records(comparison: Comparison, folder: FilePath) -> None:
         record.save(folder / f"{name}.jsonl")
 
 
+class RecordsAlongside:
+    """The records of a comparison's runs written into `folder` in a process of their own from the
+    moment the runs are in (this is `compare`'s ``collected``), while the summary and the other
+    outputs are made. A context: leaving it waits for that process (and raises if it failed);
+    leaving it by an exception ends it. Each file is named as `write_comparison` names it, from the
+    record's own floor, method and seed.
+    """
+
+    def __init__(self, folder: FilePath) -> None:
+        self._folder = folder
+        self._process: _Alongside | None = None
+
+    def __call__(self, outcomes: Sequence[RunRecord | RunFailure]) -> None:
+        if self._process is not None:
+            raise RuntimeError("RecordsAlongside writes the records of one comparison, and has")
+        self._folder.mkdir(parents=True, exist_ok=True)
+        self._process = _Alongside("writing the records", _write_outcomes, outcomes, self._folder)
+
+    def wait(self) -> None:
+        """Until the records are written (at once if they are, or were never begun); raises if their
+        process failed."""
+        if self._process is not None:
+            self._process.wait()
+
+    def __enter__(self) -> RecordsAlongside:
+        return self
+
+    def __exit__(self, kind: type[BaseException] | None, *_: object) -> None:
+        if self._process is not None:
+            if kind is None:
+                self._process.wait()
+            else:
+                self._process.cancel()
+
+
+def _write_outcomes(outcomes: Sequence[RunRecord | RunFailure], folder: FilePath) -> None:
+    for record in outcomes:
+        if isinstance(record, RunRecord):
+            header = record.header
+            if header.surface is None or header.seed is None:
+                raise ValueError("a comparison's record names its floor and its seed")
+            record.save(folder / f"{_record_name(header.surface, header.method, header.seed)}.jsonl")
+
+
+def _record_name(surface: str, method: Method, seed: int | None) -> str:
+    """A run's file name (without suffix) among a comparison's outputs."""
+    return f"{surface}_{method}_seed{seed}"
+
+
 class _Alongside:
     """``function(*arguments)`` (doing `what`) in a forked child process, while this one goes on (here
     and now, where the platform cannot fork); `wait` raises if it failed, `cancel` ends it.
@@ -401,7 +453,7 @@ def _named_records(comparison: Comparison) -> Iterator[tuple[str, RunRecord]]:
     """Every completed run with its file name (without suffix): ``<floor>_<method>_seed<N>``."""
     for (surface, method), result in comparison.results.items():
         for record in result.records:
-            yield f"{surface}_{method}_seed{record.header.seed}", record
+            yield _record_name(surface, method, record.header.seed), record
 
 
 def write_mcap_folder(comparison: Comparison, folder: FilePath) -> list[FilePath]:

@@ -16,10 +16,11 @@ from rlsdrive.analysis.summary import Comparison, summarise
 from rlsdrive.calibration import Correction, UmbmarkRecord, UmbmarkSettings
 from rlsdrive.localization import Localization
 from rlsdrive.paths import Path, thesis_path
-from rlsdrive.run.batch import RunSpec, gc_paused, parallel_map, run_batch
+from rlsdrive.run.batch import RunFailure, RunSpec, gc_paused, parallel_map, run_batch
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.executors import Executor
 from rlsdrive.run.methods import DEFAULT_METHODS, Method, method_spec
+from rlsdrive.run.record import RunRecord
 from rlsdrive.run.simulate import sensor_noise
 from rlsdrive.sim.models import SENSORS, Floor, SensorModel, get_surface
 from rlsdrive.sim.robot import PlantKind
@@ -28,6 +29,7 @@ from rlsdrive.studies.umbmark import simulate_umbmark
 __all__ = [
     "DEFAULT_RUNS",
     "UMBMARK_SEED",
+    "Collected",
     "compare",
     "compare_localizations",
     "comparison_size",
@@ -40,6 +42,9 @@ DEFAULT_RUNS = 100
 
 UMBMARK_SEED = 2_000_000
 """UMBmark calibrations in `compare` use simulator seed UMBMARK_SEED + seed."""
+
+Collected = Callable[[Sequence[RunRecord | RunFailure]], None]
+"""What `compare` gives the runs' outcomes to once they are all in, before it summarises them."""
 
 
 def umbmark_calibration(
@@ -76,18 +81,26 @@ def comparison_size(
 
 
 def compare_localizations(
-    localizations: Sequence[Localization | str], config: ExperimentConfig | None = None, **options: Any
+    localizations: Sequence[Localization | str],
+    config: ExperimentConfig | None = None,
+    collected: Collected | None = None,
+    **options: Any,
 ) -> dict[str, Comparison]:
     """`compare` once per localization, the same seeds and options; keyed by name, in the order given.
 
     The first is the baseline the report sets each method's best beside
-    (`rlsdrive.analysis.localization.best_localizations`).
+    (`rlsdrive.analysis.localization.best_localizations`); `collected` is its `compare`'s.
     """
     chosen = [Localization(name) for name in localizations]
     if not chosen:
         raise ValueError("give at least one localization")
     config = config or ExperimentConfig()
-    return {str(loc): compare(config=replace(config, localization=loc), **options) for loc in chosen}
+    return {
+        str(loc): compare(
+            config=replace(config, localization=loc), collected=None if k else collected, **options
+        )
+        for k, loc in enumerate(chosen)
+    }
 
 
 def compare(
@@ -104,6 +117,7 @@ def compare(
     sensors: SensorModel = SENSORS,
     executor: Executor | None = None,
     plant: PlantKind = PlantKind.COMPILED,
+    collected: Collected | None = None,
 ) -> Comparison:
     """Run every method on every floor `runs` times and summarise.
 
@@ -128,7 +142,9 @@ def compare(
     `executor` (`rlsdrive.run.executors`) the calibrations and runs are done
     there instead of on `jobs` local processes; the results are the same.
     `plant` integrates the simulated robots (`PlantKind`: compiled, or the
-    Python reference, the same results within round-off).
+    Python reference, the same results within round-off). `collected` is
+    given the runs' outcomes as soon as they are all in, before the summary
+    (`rlsdrive compare` starts writing the records then).
     """
     if runs < 1:
         raise ValueError(f"runs must be >= 1, got {runs}")
@@ -170,6 +186,8 @@ def compare(
         for k in range(runs)
     ]
     outcomes = run_batch(specs, jobs, progress, executor)
+    if collected is not None:
+        collected(outcomes)
     with gc_paused():  # the summary's metrics: as many objects again
         comparison = summarise(path, runs, seed, surfaces, chosen, outcomes, umbmark)
     return replace(comparison, umbmark_floor=umbmark_floor)
