@@ -59,8 +59,20 @@ def _workbook(file: Path) -> dict[str, list[tuple[Any, ...]]]:
 
     book = load_workbook(file, read_only=True)
     return {
-        sheet.title: [_trimmed(row) for row in sheet.iter_rows(values_only=True)] for sheet in book.worksheets
+        sheet.title: [_trimmed(tuple(_cell(v) for v in row)) for row in sheet.iter_rows(values_only=True)]
+        for sheet in book.worksheets
     }
+
+
+def _cell(value: Any) -> Any:
+    """A workbook's cell as either writer of results.xlsx kept it: a number to 16 significant digits
+    (XlsxWriter's, until 47c286f; rust_xlsxwriter's since are exact), a value that is not a finite
+    number empty (XlsxWriter wrote Excel's errors there)."""
+    if isinstance(value, bool):
+        return value
+    if isinstance(value, int | float):
+        return float(f"{value:.16g}")
+    return None if value in ("#NUM!", "#DIV/0!") else value
 
 
 def _trimmed(row: tuple[Any, ...]) -> tuple[Any, ...]:
