@@ -165,8 +165,8 @@ def _umbmark_ratio(floor: str, seed: int, correction: Correction) -> tuple[Umbma
 
 def umbmark() -> None:
     """docs/calibration.md: UMBmark on each floor (rlsdrive umbmark --surface S [--correction C])."""
-    print("| floor | correction | E_d | E_b | legs [m] | E_max,syst before [m] | smaller by |")
-    print("|---|---|---|---|---|---|---|")
+    print("| floor | correction | E_d | E_b | legs [m] | E_max,syst before [m] | after [m] | smaller by |")
+    print("|---|---|---|---|---|---|---|---|")
     for floor in FLOORS:
         for correction in CORRECTIONS:
             before, ratio = _umbmark_ratio(floor, 0, correction)
@@ -174,7 +174,7 @@ def umbmark() -> None:
             legs = f"{before.leg_length:.4f}" if correction is Correction.EXACT else "—"
             print(
                 f"| {floor} | {correction} | {r.e_d:.6f} | {r.e_b:.6f} | {legs} | {r.e_max_syst:.4f} | "
-                f"{ratio:.1f}x |"
+                f"{r.e_max_syst / ratio:.4f} | {ratio:.1f}x |"
             )
     print("\nseeds 0..19, E_max,syst smaller by: median (min to max)")
     for floor in FLOORS:
