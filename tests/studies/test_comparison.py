@@ -167,7 +167,7 @@ def test_records_written_from_the_runs_alone(  # type: ignore[no-untyped-def]
     write_comparison(comparison, tmp_path / "whole")
     with RecordsAlongside(tmp_path / "early") as writer:
         writer(outcomes)
-        with pytest.raises(RuntimeError, match="one comparison"):
+        with pytest.raises(RuntimeError, match="given them already"):
             writer(outcomes)
     whole = sorted((tmp_path / "whole" / "records").iterdir())
     early = sorted((tmp_path / "early").iterdir())

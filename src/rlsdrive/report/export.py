@@ -366,7 +366,7 @@ class RecordsAlongside:
 
     def __call__(self, outcomes: Sequence[RunRecord | RunFailure]) -> None:
         if self._process is not None:
-            raise RuntimeError("RecordsAlongside writes the records of one comparison, and has")
+            raise RuntimeError("RecordsAlongside writes one comparison's records: it was given them already")
         self._folder.mkdir(parents=True, exist_ok=True)
         self._process = _Alongside("writing the records", _write_outcomes, outcomes, self._folder)
 
@@ -388,6 +388,7 @@ class RecordsAlongside:
 
 
 def _write_outcomes(outcomes: Sequence[RunRecord | RunFailure], folder: FilePath) -> None:
+    """Every completed run of `outcomes` in `folder`, named by its record's floor, method and seed."""
     for record in outcomes:
         if isinstance(record, RunRecord):
             header = record.header
