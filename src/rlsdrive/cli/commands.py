@@ -153,25 +153,21 @@ def _mcap_folder(args: argparse.Namespace) -> FilePath | None:
 
 
 def _report(
-    comparison: Comparison,
-    args: argparse.Namespace,
-    out: FilePath,
-    records: bool,
-    writer: RecordsAlongside | None = None,
+    comparison: Comparison, args: argparse.Namespace, out: FilePath, records: RecordsAlongside | None = None
 ) -> int:
-    """Print `comparison` and write its outputs into `out`: its records too when `records`, unless
-    `writer` is writing them (waited for here)."""
+    """Print `comparison` and write its outputs into `out`; its records are `records`' to write
+    (waited for here), none without it."""
     _print(console.comparison_lines(comparison))
-    files = write_comparison(comparison, out, records=records and writer is None)
-    if writer is not None:
-        writer.wait()
+    files = write_comparison(comparison, out, records=False)
+    if records is not None:
+        records.wait()
     if args.json:  # its folder was checked and made before the runs (`output_file`)
         write_json(comparison, args.json)
     if args.mcap:  # made before the runs (`_mcap_folder`)
         print(f"wrote {len(write_mcap_folder(comparison, args.mcap))} MCAP files into {args.mcap}/")
     print(
         f"\nwrote {out}/: report.md, results.json, results.csv, results.xlsx, figures/"
-        + (", records/" if records else "")
+        + (", records/" if records is not None else "")
     )
     print(f"report: {files['report']}")
     return 0
@@ -198,9 +194,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
     _mcap_folder(args)
     out = output_folder(args)
     size = comparison_size(args.surfaces, args.methods, runs, args.umbmark_floor) * len(args.localization)
-    records = not args.no_records
     # the records written in a process of their own from the moment the runs are in
-    with RecordsAlongside(out / "records") if records else nullcontext() as writer:
+    with nullcontext() if args.no_records else RecordsAlongside(out / "records") as writer:
         with _executor(args) as executor, _bar(size, "run") as progress:
             comparisons = compare_localizations(
                 args.localization,
@@ -220,7 +215,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
                 plant=PlantKind(args.plant),
             )
         comparison = comparisons[args.localization[0]]
-        status = _report(comparison, args, out, records, writer)
+        status = _report(comparison, args, out, writer)
         if len(comparisons) > 1:
             lines = console.localization_lines(best_localizations(comparisons), comparison.surfaces, sensors)
             _print(lines)
@@ -322,7 +317,7 @@ def _bench_comparison(
                 file=sys.stderr,
             )
             return 1
-    return _report(comparison, args, out, records=False)  # the journals are the records
+    return _report(comparison, args, out)  # the journals are the records
 
 
 def cmd_run(args: argparse.Namespace) -> int:
