@@ -5,6 +5,8 @@ from __future__ import annotations
 import json
 import re
 import signal
+import socket as py_socket
+import struct
 import subprocess
 import sys
 import time
@@ -19,7 +21,8 @@ from websockets.exceptions import InvalidStatus
 from websockets.sync.client import ClientConnection, connect
 
 from rlsdrive.cli import main
-from rlsdrive.dashboard.app import Server
+from rlsdrive.dashboard import app
+from rlsdrive.dashboard.app import MAX_CONNECTIONS, Server
 from rlsdrive.dashboard.operator import HEARTBEAT_TIMEOUT
 from tests.cli.test_malformed_input import BAD_PATHS, CORPUS
 from tests.dashboard.browser import served, simulator
@@ -160,22 +163,177 @@ def test_a_message_that_is_no_command_is_refused(server: Server, text: str) -> N
         assert _next(socket, "refused")["reason"].startswith("not a command")
 
 
-def test_a_silent_page_loses_its_run_within_the_heartbeat_window(server: Server) -> None:
-    """A page that starts a run then never beats (a lost network): the robot is halted within the
-    window. The control: a page that keeps beating keeps its run going past the window."""
-    target = server.dashboard.operator.target
+def _wait_for(condition, timeout: float = 30.0) -> None:  # type: ignore[no-untyped-def]
+    """Until `condition()` holds (an event, not a duration: the timeout only ends a hang)."""
+    deadline = time.monotonic() + timeout
+    while not condition():
+        assert time.monotonic() < deadline, "timed out"
+        time.sleep(0.01)
+
+
+def test_a_silent_page_loses_its_run_once_the_window_has_passed_since_its_last_beat(server: Server) -> None:
+    """A page that starts a run, beats, then falls silent (a lost network): the robot is halted for the
+    heartbeat, latched, and never before the window has passed since the last beat sent — the beats
+    moved the deadline (without them it would have come a window after the start). How soon after is
+    the load benchmark's figure (benchmarks/under_load.py), not a test's."""
+    operator = server.dashboard.operator
+    target = operator.target
     with _socket(server) as socket:
         _next(socket, "state")
         socket.send(json.dumps(_GOOD))
-        for _ in range(int(3 * HEARTBEAT_TIMEOUT / 0.2)):
-            time.sleep(0.2)
-            socket.send(json.dumps({"type": "heartbeat"}))
-        assert server.dashboard.operator.running and target.halted is None
+        _next(socket, "header")
         started = time.monotonic()
-        state = _next(socket, "end", timeout=3 * HEARTBEAT_TIMEOUT)
-        waited = time.monotonic() - started
-    assert "HaltedError" in state["reason"] and "heartbeat" in str(target.halted)
-    assert waited < HEARTBEAT_TIMEOUT + 0.5
+        for _ in range(8):
+            time.sleep(0.2)
+            last_beat = time.monotonic()  # before the send: the server hears it no earlier
+            socket.send(json.dumps({"type": "heartbeat"}))
+        end = _next(socket, "end", timeout=60)
+    assert "HaltedError" in end["reason"] and "no heartbeat" in str(target.halted)
+    assert operator.deadman.expired_at is not None
+    assert operator.deadman.expired_at - last_beat >= HEARTBEAT_TIMEOUT
+    assert operator.deadman.expired_at - started >= HEARTBEAT_TIMEOUT + 1.4  # the beats counted
+    assert target.stopped_at() is not None
+    assert target.halted is not None  # latched after the run's end, until Re-arm
+
+
+@pytest.mark.parametrize("how", ["close", "abort"])
+def test_the_page_that_started_the_run_going_away_halts_the_robot(server: Server, how: str) -> None:
+    """A clean WebSocket close (the tab closed) or a dropped connection (the TCP reset of a killed
+    browser): the robot is halted for it, not for the heartbeat's silence, and latched."""
+    target = server.dashboard.operator.target
+    socket = _socket(server)
+    _next(socket, "state")
+    socket.send(json.dumps(_GOOD))
+    _next(socket, "header")
+    if how == "close":
+        socket.close()
+    else:
+        raw = socket.socket
+        raw.setsockopt(py_socket.SOL_SOCKET, py_socket.SO_LINGER, struct.pack("ii", 1, 0))
+        raw.close()  # RST, no close frame
+    _wait_for(lambda: target.halted is not None)
+    assert target.halted == "the operator's page closed"
+    _wait_for(lambda: not server.dashboard.operator.running, timeout=60)
+    assert target.halted == "the operator's page closed"
+    assert server.dashboard.operator.deadman.expired_at is None  # the close, not the silence
+
+
+def test_another_page_going_away_does_not_halt_the_run(server: Server) -> None:
+    """The control of the test above: only the page that pressed Start is the dead-man's."""
+    target = server.dashboard.operator.target
+    with _socket(server) as owner:
+        _next(owner, "state")
+        owner.send(json.dumps(_GOOD))
+        _next(owner, "header")
+        with _socket(server) as watcher:
+            _next(watcher, "state")
+        owner.send(json.dumps({"type": "stop"}))
+        _next(owner, "end", timeout=60)
+    assert target.halted == "operator stop"
+
+
+_ABUSE = {
+    "type a list": '{"type": ["stop"]}',
+    "type an object": '{"type": {"stop": 1}}',
+    "nested 30,000 deep": "[" * 30_000 + "]" * 30_000,
+    "an integer of 5000 digits": '{"type": "start", "seed": ' + "7" * 5000 + "}",
+    "type a number": '{"type": 1e999}',
+}
+
+
+@pytest.mark.parametrize("text", list(_ABUSE.values()), ids=list(_ABUSE))
+def test_a_hostile_message_is_refused_and_the_socket_lives_on(
+    server: Server, text: str, capfd: pytest.CaptureFixture[str]
+) -> None:
+    with _socket(server) as socket:
+        _next(socket, "state")
+        socket.send(text)
+        assert _next(socket, "refused")["reason"].startswith("not a command")
+        socket.send(json.dumps({"type": "stop"}))  # still served: the stop is carried out
+        assert _next(socket, "state")["halted"] == "operator stop"
+    assert "Traceback" not in capfd.readouterr().err
+
+
+def test_a_binary_frame_is_refused_and_the_socket_lives_on(
+    server: Server, capfd: pytest.CaptureFixture[str]
+) -> None:
+    with _socket(server) as socket:
+        _next(socket, "state")
+        socket.send(b'{"type": "stop"}')
+        assert "binary" in _next(socket, "refused")["reason"]
+        assert server.dashboard.operator.target.halted is None  # a binary stop is no stop
+        socket.send(json.dumps({"type": "stop"}))
+        assert _next(socket, "state")["halted"] == "operator stop"
+    assert "Traceback" not in capfd.readouterr().err
+
+
+def _open_idle(server: Server, count: int) -> list[py_socket.socket]:
+    return [py_socket.create_connection(("127.0.0.1", server.port), timeout=10) for _ in range(count)]
+
+
+def test_idle_connections_cannot_keep_the_page_from_being_served(
+    server: Server, capfd: pytest.CaptureFixture[str]
+) -> None:
+    """Four times the connection limit of idle sockets (from any local process, before any token):
+    the page is still served, the server never holds more than its limit, and nothing is logged."""
+    idle = _open_idle(server, 4 * MAX_CONNECTIONS)
+    try:
+        for _ in range(3):
+            assert _get(server.url)[0] == 200
+        open_now = len(server.connections)
+        assert open_now <= MAX_CONNECTIONS
+        closed = sum(1 for s in idle if _closed_by_server(s))
+        assert closed >= len(idle) - MAX_CONNECTIONS  # the oldest idle ones made room
+    finally:
+        for s in idle:
+            s.close()
+    assert "Traceback" not in capfd.readouterr().err
+
+
+def _closed_by_server(sock: py_socket.socket, timeout: float = 0.0) -> bool:
+    sock.settimeout(timeout or None)
+    try:
+        if timeout == 0.0:
+            sock.setblocking(False)
+        return sock.recv(1) == b""
+    except (BlockingIOError, TimeoutError):
+        return False
+    except ConnectionResetError:
+        return True
+
+
+def test_a_connection_that_sends_no_request_is_closed_after_the_request_timeout(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Half-open or silent sockets are reaped; one that has sent its request is not (the control)."""
+    monkeypatch.setattr(app, "REQUEST_TIMEOUT", 0.3)
+    with served(simulator(speed=1.0), tmp_path, TOKEN) as server:
+        silent = _open_idle(server, 3)
+        partial = _open_idle(server, 1)[0]
+        partial.sendall(b"GET / HTTP/1.1\r\nHost: 127.0.0.1\r\n")  # a head never finished
+        with _socket(server) as page:
+            _next(page, "state")
+            for s in [*silent, partial]:
+                assert _closed_by_server(s, timeout=30.0)
+            page.send(json.dumps({"type": "heartbeat"}))
+            page.send(json.dumps({"type": "launch"}))
+            assert _next(page, "refused")["reason"].startswith("not a command")  # the page lives on
+        for s in [*silent, partial]:
+            s.close()
+
+
+def test_a_run_never_writes_into_a_folder_another_dashboard_made(server: Server, tmp_path: Path) -> None:
+    """Two dashboards with one --out: a ``run-1`` already there is left alone; this run is run-2."""
+    (tmp_path / "run-1").mkdir()
+    (tmp_path / "run-1" / "record.jsonl").write_text("the other dashboard's\n")
+    with _socket(server) as socket:
+        _next(socket, "state")
+        socket.send(json.dumps(_GOOD))
+        assert _next(socket, "state")["run"] == 2
+        socket.send(json.dumps({"type": "stop"}))
+        end = _next(socket, "end", timeout=60)
+    assert end["run"] == 2 and (tmp_path / "run-2" / "record.jsonl").exists()
+    assert (tmp_path / "run-1" / "record.jsonl").read_text() == "the other dashboard's\n"
 
 
 def test_the_command_prints_its_address_with_a_token_and_ends_on_ctrl_c(tmp_path: Path) -> None:

@@ -5,6 +5,12 @@ query (``?token=``) or in the cookie the first page sets; WebSocket
 handshakes must also come from the page's own origin. The page's events
 travel on one WebSocket per page; the page sends its commands and a
 heartbeat on the same socket.
+
+The server holds at most `MAX_CONNECTIONS` connections: a connection that has
+not sent a whole request within `REQUEST_TIMEOUT` s is closed, and one over
+the limit closes the oldest such idle connection, or is itself closed when
+none is idle — so idle or half-open sockets from any local process cannot
+use up the file descriptors and keep the page from being served.
 """
 
 from __future__ import annotations
@@ -17,6 +23,7 @@ import json
 import secrets
 import socket
 import threading
+import time
 from collections.abc import AsyncIterator, Awaitable, Callable
 from dataclasses import dataclass, field
 from importlib import resources
@@ -30,18 +37,33 @@ from starlette.responses import FileResponse, JSONResponse, PlainTextResponse, R
 from starlette.routing import Mount, Route, WebSocketRoute
 from starlette.staticfiles import StaticFiles
 from starlette.types import ASGIApp, Receive, Scope, Send
-from starlette.websockets import WebSocket, WebSocketDisconnect
+from starlette.websockets import WebSocket, WebSocketDisconnect, WebSocketState
+from uvicorn.protocols.http.h11_impl import H11Protocol
 
-from rlsdrive.dashboard.operator import Operator
+from rlsdrive.dashboard.operator import HEARTBEAT_TIMEOUT, Operator
 from rlsdrive.dashboard.settings import RefusedError
 from rlsdrive.dashboard.targets import Target
 from rlsdrive.paths import MAX_PATH_FILE_BYTES
 
-__all__ = ["COOKIE", "MAX_MESSAGE_BYTES", "Dashboard", "Server", "new_token"]
+__all__ = [
+    "COOKIE",
+    "MAX_CONNECTIONS",
+    "MAX_MESSAGE_BYTES",
+    "REQUEST_TIMEOUT",
+    "Dashboard",
+    "Server",
+    "new_token",
+]
 
 COOKIE = "rlsdrive_token"
 MAX_MESSAGE_BYTES = 1 << 16
 """A page's WebSocket message is a small JSON object; longer ones close the socket."""
+
+MAX_CONNECTIONS = 64
+"""Connections open at once (pages, downloads, uploads): a few tabs need a handful."""
+
+REQUEST_TIMEOUT = 10.0
+"""s a new connection has to send a whole request head before it is closed."""
 
 _QUEUE = 1024
 """Events buffered per page; a page that falls this far behind loses live poses, never run events."""
@@ -92,6 +114,29 @@ class _TokenGate:
             await PlainTextResponse(reason, status_code=403)(scope, receive, send)
 
 
+class _GuardedH11(H11Protocol):
+    """uvicorn's HTTP/1.1 protocol, with the connection limit and the request timeout (module docstring)."""
+
+    def connection_made(self, transport: asyncio.Transport) -> None:  # type: ignore[override]
+        super().connection_made(transport)
+        self.opened = time.monotonic()
+        if len(self.connections) > MAX_CONNECTIONS:
+            idle = [c for c in self.connections if isinstance(c, _GuardedH11) and c is not self and c.idle]
+            victim = min(idle, key=lambda c: c.opened) if idle else self
+            victim.transport.abort()
+        if not transport.is_closing():
+            asyncio.get_running_loop().call_later(REQUEST_TIMEOUT, self._close_if_idle)
+
+    @property
+    def idle(self) -> bool:
+        """No request head has arrived on this connection yet."""
+        return self.scope is None and not self.transport.is_closing()
+
+    def _close_if_idle(self) -> None:
+        if self.idle and self in self.connections:
+            self.transport.abort()
+
+
 @dataclass
 class _Page:
     """One connected page: its id and the queue of events waiting to be sent to it."""
@@ -119,11 +164,15 @@ class Dashboard:
         The runs' folder.
     token : str
         The access token.
+    heartbeat_timeout : float
+        The dead-man window, in s (`rlsdrive.dashboard.operator.HEARTBEAT_TIMEOUT`).
     """
 
-    def __init__(self, target: Target, out: FilePath, token: str) -> None:
+    def __init__(
+        self, target: Target, out: FilePath, token: str, heartbeat_timeout: float = HEARTBEAT_TIMEOUT
+    ) -> None:
         self.token = token
-        self.operator = Operator(target, out, self._publish)
+        self.operator = Operator(target, out, self._publish, heartbeat_timeout)
         self._pages: dict[str, _Page] = {}
         self._loop: asyncio.AbstractEventLoop | None = None
         self._ids = itertools.count(1)
@@ -196,12 +245,15 @@ class Dashboard:
         sender = asyncio.create_task(self._send(socket, page))
         try:
             while True:
-                text = await socket.receive_text()
-                reply = await self._command(text, page.name)
+                message = await socket.receive()
+                if message["type"] == "websocket.disconnect":
+                    break
+                text = message.get("text")
+                reply = await self._command(text, page.name) if isinstance(text, str) else _NOT_TEXT
                 if reply is not None:
                     page.put(reply)
-        except WebSocketDisconnect:
-            pass
+        except (WebSocketDisconnect, RuntimeError):
+            pass  # the socket is gone (closed, or broken while sending)
         finally:
             sender.cancel()
             del self._pages[page.name]
@@ -210,20 +262,22 @@ class Dashboard:
     @staticmethod
     async def _send(socket: WebSocket, page: _Page) -> None:
         with contextlib.suppress(WebSocketDisconnect, RuntimeError):
-            while True:
+            while socket.application_state is WebSocketState.CONNECTED:
                 await socket.send_text(json.dumps(await page.queue.get()))
 
     async def _command(self, text: str, page: str) -> dict[str, Any] | None:
         """Carry out one message of the page; a refusal to show it, or None."""
         try:
             message = json.loads(text) if len(text) <= MAX_MESSAGE_BYTES else None
-        except ValueError:
+        except (ValueError, RecursionError):  # not JSON, a number past int's digits, or nested too deep
             message = None
-        if not isinstance(message, dict) or message.get("type") not in self._COMMANDS:
-            kinds = ", ".join(self._COMMANDS)
-            return {"type": "refused", "reason": f"not a command: a JSON object whose type is one of {kinds}"}
+        if not isinstance(message, dict):
+            return _NOT_COMMAND
+        kind = message.get("type")
+        if not isinstance(kind, str) or kind not in self._COMMANDS:  # a list or an object is no name
+            return _NOT_COMMAND
         try:
-            await self._COMMANDS[message["type"]](self, message, page)
+            await self._COMMANDS[kind](self, message, page)
         except RefusedError as error:
             return {"type": "refused", "reason": str(error)}
         return None
@@ -248,6 +302,13 @@ class Dashboard:
     }
 
 
+_NOT_COMMAND = {
+    "type": "refused",
+    "reason": f"not a command: a JSON object whose type is one of {', '.join(Dashboard._COMMANDS)}",
+}
+_NOT_TEXT = {"type": "refused", "reason": "not a command: commands are text messages, not binary ones"}
+
+
 class Server:
     """`Dashboard` served by uvicorn in a thread (``with Server(...) as server:``).
 
@@ -262,6 +323,7 @@ class Server:
         self._port = port
         config = uvicorn.Config(
             dashboard.app,
+            http=_GuardedH11,
             log_level="warning",
             ws_max_size=MAX_MESSAGE_BYTES,
             lifespan="on",
@@ -280,6 +342,11 @@ class Server:
     def url(self) -> str:
         host = f"[{self.host}]" if ":" in self.host else self.host
         return f"http://{host}:{self.port}/?token={self.dashboard.token}"
+
+    @property
+    def connections(self) -> tuple[object, ...]:
+        """The connections open now (HTTP and WebSocket), at most `MAX_CONNECTIONS` + 1 for a moment."""
+        return tuple(self._server.server_state.connections)
 
     def __enter__(self) -> Server:
         family = socket.AF_INET6 if ":" in self.host else socket.AF_INET

@@ -16,6 +16,7 @@ from pathlib import Path as FilePath
 from typing import Any
 
 from rlsdrive.analysis.metrics import evaluate, pose_error
+from rlsdrive.dashboard.deadman import DeadMan
 from rlsdrive.dashboard.settings import RefusedError, Uploads, run_request
 from rlsdrive.dashboard.targets import RunRequest, Sample, Target
 from rlsdrive.datatypes import Pose
@@ -31,9 +32,6 @@ HEARTBEAT_TIMEOUT = LINK_TIMEOUT
 watchdog's window for a lost robot link)."""
 
 STOP_REASON = "operator stop"
-
-_HEARTBEAT_CHECK = 0.05
-"""s between two checks of the starting page's heartbeat."""
 
 Event = dict[str, Any]
 
@@ -85,6 +83,8 @@ class Operator:
         Where each run's folder (``run-<n>``) is written.
     publish : callable
         Takes every event for the pages (from any thread).
+    heartbeat_timeout : float
+        The dead-man window, in s (`HEARTBEAT_TIMEOUT`).
     clock : callable
         Wall time for the heartbeat, in s.
     """
@@ -94,6 +94,7 @@ class Operator:
         target: Target,
         out: FilePath,
         publish: Callable[[Event], None],
+        heartbeat_timeout: float = HEARTBEAT_TIMEOUT,
         clock: Callable[[], float] = time.monotonic,
     ) -> None:
         self.target = target
@@ -101,12 +102,11 @@ class Operator:
         self.uploads = Uploads()
         self.runs: dict[int, RunFiles] = {}
         self._publish = publish
-        self._clock = clock
+        self.deadman = DeadMan(heartbeat_timeout, self.stop, clock)
         self._lock = threading.Lock()
         self._thread: threading.Thread | None = None
         self._owner: str | None = None
         self._active = False
-        self._heard: dict[str, float] = {}
         self._count = 0
 
     # -- what the page sees ------------------------------------------------------------------
@@ -139,18 +139,15 @@ class Operator:
             if self.target.halted is not None:
                 raise RefusedError(f"the robot is halted ({self.target.halted}): re-arm it first")
             request = run_request(data, self.target.methods, self.target.floors, self.uploads)
-            self._count += 1
-            number = self._count
-            folder = self.out / f"run-{number}"
-            folder.mkdir(parents=True, exist_ok=True)
+            number, folder = self._new_folder(self._count + 1)
+            self._count = number
             self._owner = page
             self._active = True
-            self._heard[page] = self._clock()
+            self.deadman.arm()
             self._thread = threading.Thread(
                 target=self._run, args=(number, request, folder), name=f"dashboard-run-{number}", daemon=True
             )
             self._thread.start()
-            threading.Thread(target=self._watch_heartbeat, args=(number,), daemon=True).start()
         self._publish(self.state())
         return number
 
@@ -167,11 +164,12 @@ class Operator:
         self._publish(self.state())
 
     def heartbeat(self, page: str) -> None:
-        self._heard[page] = self._clock()
+        """`page` is alive: if it owns the running run, its dead-man deadline moves on."""
+        if self._owner == page:
+            self.deadman.beat()
 
     def disconnected(self, page: str) -> None:
         """A page went away: if it started the running run, the robot is halted now."""
-        self._heard.pop(page, None)
         if self.running and self._owner == page:
             self.stop("the operator's page closed")
 
@@ -183,14 +181,19 @@ class Operator:
 
     # -- the run -------------------------------------------------------------------------------
 
-    def _watch_heartbeat(self, number: int) -> None:
-        while self.running and self._count == number:
-            owner = self._owner
-            heard = self._heard.get(owner, -float("inf")) if owner else -float("inf")
-            if self._clock() - heard > HEARTBEAT_TIMEOUT:
-                self.stop(f"no heartbeat from the operator's page for {HEARTBEAT_TIMEOUT:g} s")
-                return
-            time.sleep(_HEARTBEAT_CHECK)
+    def _new_folder(self, number: int) -> tuple[int, FilePath]:
+        """The first free ``run-<n>`` from `number` on, made now and ours alone (the number and the
+        folder): a folder of that name left by another dashboard, or an earlier one, with the same
+        ``--out`` is never written into."""
+        self.out.mkdir(parents=True, exist_ok=True)
+        while True:
+            folder = self.out / f"run-{number}"
+            try:
+                folder.mkdir()
+            except FileExistsError:
+                number += 1
+            else:
+                return number, folder
 
     def _sample(self, sample: Sample) -> None:
         self._publish(
@@ -216,6 +219,7 @@ class Operator:
                 except Exception:
                     traceback.print_exc()
         finally:
+            self.deadman.disarm()
             self._owner = None
             self._active = False
         self._publish(end)

@@ -25,7 +25,7 @@ from rlsdrive.run.methods import METHODS, Method
 from rlsdrive.run.record import RunListener, RunRecord
 from rlsdrive.run.runner import as_pose
 from rlsdrive.sim.models import SensorModel, surfaces
-from rlsdrive.sim.robot import SimulatedRobot
+from rlsdrive.sim.robot import PlantKind, SimulatedRobot
 from rlsdrive.studies.single_run import simulated_run
 
 __all__ = [
@@ -140,7 +140,9 @@ class SimulatorTarget:
     """The simulated X80Pro, as `rlsdrive run` drives it, paced to `speed` times real time.
 
     A halt asked before the robot exists (during a UMBmark calibration) is
-    applied at its first slice.
+    applied at its first slice. The compiled plant's loops are loaded when the
+    target is made, not in the first run's first slice, where a halt would
+    wait for them (seconds on a busy machine, more on a fresh cache).
     """
 
     def __init__(self, speed: float, config: ExperimentConfig, sensors: SensorModel) -> None:
@@ -156,6 +158,7 @@ class SimulatorTarget:
         self._pending: str | None = None
         self._halted_still: float | None = None
         self._lock = threading.Lock()
+        PlantKind.COMPILED.prepare()
 
     def run(
         self,
