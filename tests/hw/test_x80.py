@@ -14,7 +14,7 @@ import pytest
 from rlsdrive.datatypes import DriveCommand, WheelSpeeds
 from rlsdrive.fakes.x80 import FakeX80
 from rlsdrive.hw import x80_protocol as x80
-from rlsdrive.hw.x80 import HaltedError, LinkLostError, X80DriveBase, X80Settings
+from rlsdrive.hw.x80 import HaltedError, LinkLostError, X80DriveBase, X80Settings, next_beat
 from rlsdrive.ports import DriveBase, SteeredDrive, VelocityDrive
 
 COUNT = 2 * math.pi / 756  # rad/s per count/s
@@ -231,3 +231,16 @@ def test_a_silent_robot_stops_the_stream_and_the_next_call_says_so() -> None:
         assert all(v == (0, 0) for t, v in sent if t > silenced + 0.45)
         with pytest.raises(LinkLostError, match="no datagram"):
             base.set_wheels(WheelSpeeds(5.0, 5.0))
+
+
+def test_the_stream_keeps_a_fixed_rate_schedule() -> None:
+    """`next_beat`: a late wake-up shortens the next wait; a whole period missed is due at once, once."""
+    assert next_beat(1.0, 0.05, now=1.01) == (1.05, False)  # on time: the next beat
+    assert next_beat(1.0, 0.05, now=1.04) == (1.05, False)  # 40 ms late: the next wait is 10 ms
+    assert next_beat(1.0, 0.05, now=1.05) == (1.05, True)  # the next beat is now: missed, due at once
+    assert next_beat(1.0, 0.05, now=1.30) == (1.30, True)  # five missed: one send now, no burst
+    beats, beat = [], 0.0
+    for now in (0.0, 0.07, 0.1, 0.16, 0.2):  # wake-ups 20 and 10 ms late on a 50 ms schedule
+        beat, _ = next_beat(beat, 0.05, now)
+        beats.append(round(beat, 9))
+    assert beats == [0.05, 0.1, 0.15, 0.2, 0.25]  # the schedule does not drift with the lateness

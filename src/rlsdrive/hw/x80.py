@@ -137,6 +137,13 @@ class X80Settings:
         checks.in_range(owner, "dwell", self.dwell, 0.0, 10.0, "s")
 
 
+def next_beat(beat: float, period: float, now: float) -> tuple[float, bool]:
+    """The beat after `beat` on a fixed-rate schedule of `period` s, and whether it was missed: one
+    that `now` has already passed is due at once (`now`), never made up in a burst of sends."""
+    beat += period
+    return (beat, False) if beat > now else (now, True)
+
+
 class X80DriveBase:
     """Drive the X80Pro's wheels over UDP.
 
@@ -170,6 +177,8 @@ class X80DriveBase:
         self._counted_at = 0.0
         self.last_heard = -math.inf
         self.send_errors = 0
+        self.stream_overruns = 0
+        """Re-send beats of a stream missed by a whole period (each sent late, at once)."""
         self.packets = 0
         self.halted: str | None = None
         self.link_lost_at: float | None = None
@@ -326,6 +335,7 @@ class X80DriveBase:
             else self._velocity_ticks(right, left)
         )
         completed = False
+        beat = start  # the schedule's beats, 1 / command_rate apart from the start (as `_resend`'s)
         try:
             while True:
                 now = self._clock()
@@ -340,7 +350,8 @@ class X80DriveBase:
                     if self.halted is not None:
                         raise HaltedError(f"halted: {self.halted}")
                     self._send(tick(now - start))
-                self._sleep(max(0.0, min(period, start + command.duration - self._clock())))
+                beat, _ = next_beat(beat, period, now)
+                self._sleep(max(0.0, min(beat, start + command.duration) - self._clock()))
             completed = True
         finally:
             if not completed:
@@ -386,10 +397,19 @@ class X80DriveBase:
                 self._streamer.start()
 
     def _resend(self) -> None:
-        """The stream's thread: re-send the held speeds until `stop`, a halt, or a silent link."""
+        """The stream's thread: re-send the held speeds until `stop`, a halt, or a silent link.
+
+        On a fixed-rate schedule (beat k at t0 + k / `command_rate`), as ros2_control's loop keeps
+        one: a late wake-up shortens the next wait instead of pushing every later beat back, and a
+        beat missed by a whole period is sent at once and counted in `stream_overruns`, never made
+        up in a burst.
+        """
         period = 1.0 / self.settings.command_rate
+        deadline = self._clock() + period
         while True:
-            time.sleep(period)
+            delay = deadline - self._clock()
+            if delay > 0.0:
+                time.sleep(delay)
             self.poll()
             now = self._clock()
             with self._lock:
@@ -403,6 +423,8 @@ class X80DriveBase:
                     self._streamer = None
                     return
                 self._send(self._stream(0.0))
+            deadline, missed = next_beat(deadline, period, now)
+            self.stream_overruns += missed
 
     def halt(self, reason: str) -> None:
         """Stop now and latch: every later `drive` raises `HaltedError` until `rearm`."""

@@ -3,8 +3,8 @@
 Every control tick (`ExperimentConfig.control_rate`): the localizer's pose;
 the tracker's body velocity (`RegulatedPurePursuit`); the wheel speeds from
 the *current* alpha..psi through the inverse kinematics (eq. 3.27-3.28),
-saturated; streamed to the drive base (`ports.VelocityDrive`) and held while
-the clock lets one period pass. The four pursuit methods differ only in where
+saturated; streamed to the drive base (`ports.VelocityDrive`) and held until
+one period has passed since the tick began. The four pursuit methods differ only in where
 alpha..psi come from.
 
 Every `ExperimentConfig.update_window` s the estimator gets one sample: the
@@ -166,6 +166,7 @@ class TrackingLoop:
             index = 0
             anchor, anchored = pose, start  # the progress check's last checkpoint
             while True:
+                tick = self.clock.now()
                 pose = self.localizer.track()
                 now = self.clock.now()
                 if pose.distance_to(anchor) >= PROGRESS_RADIUS:
@@ -194,7 +195,9 @@ class TrackingLoop:
                     wheel_speeds(velocity, self.geometry, params), self.geometry.max_wheel_speed
                 )
                 self.drive.set_wheels(wheels)
-                self.clock.sleep(period)
+                # The tick's own work is taken from the wait, so a busy machine stretches the period by
+                # the sleep's lateness alone (in simulation no time passes while computing: period).
+                self.clock.sleep(max(period - (self.clock.now() - tick), 0.0))
                 self._log_odometry()
                 window.add(sample, wheels, velocity, fallback)
                 if len(window.ticks) >= per_window:
