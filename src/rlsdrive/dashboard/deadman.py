@@ -6,7 +6,8 @@ not wait for it. `DeadMan` keeps one deadline, pushed forward by each beat,
 and a thread that sleeps until that deadline itself — not a poll, and not a
 task on the loop — and, if no beat has moved it meanwhile, calls `expire`
 once. A beat that arrives late is a beat missed: the halt errs on the safe
-side.
+side. The thread asks for real-time priority (`rlsdrive.realtime`), so that
+busy processes do not delay its waking.
 
 With ``window`` = W, a beat at time b and none after it, the thread wakes at
 b + W (the OS's wake-up latency later) and halts: docs/dashboard.md,
@@ -20,6 +21,8 @@ import math
 import threading
 import time
 from collections.abc import Callable
+
+from rlsdrive.realtime import raise_priority
 
 __all__ = ["DeadMan"]
 
@@ -56,6 +59,8 @@ class DeadMan:
         self._condition = threading.Condition()
         self._deadline = math.inf
         self._generation = 0  # each `arm` starts a new one; a thread serves only its own
+        self.realtime = False
+        """Whether the OS gave the watching thread real-time priority (`rlsdrive.realtime`)."""
         self.expired_at: float | None = None
         """When (on `clock`) the silence was judged too long, for the last arming; None if it was not."""
 
@@ -89,6 +94,7 @@ class DeadMan:
             self._condition.notify_all()
 
     def _watch(self, generation: int) -> None:
+        self.realtime = raise_priority()
         with self._condition:
             while generation == self._generation:
                 remaining = self._deadline - self._clock()

@@ -5,7 +5,7 @@ Every `period` it polls the pose sensor's reading ages, its latched fault
 missing reading, a sensor fault, a lost link, SIGINT or SIGTERM calls
 `X80DriveBase.halt(reason)`: zero velocity sent three times at once and twice more, and
 a latch that only `rearm()` clears. Trips are kept with their time and
-reason.
+reason. Its thread asks for real-time priority (`rlsdrive.realtime`).
 """
 
 from __future__ import annotations
@@ -17,6 +17,8 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from types import FrameType, TracebackType
 from typing import Protocol
+
+from rlsdrive.realtime import raise_priority
 
 __all__ = ["LINK_TIMEOUT", "Watchdog"]
 
@@ -79,6 +81,8 @@ class Watchdog:
         self._previous: dict[int, object] = {}
         self._sensor_checks = True
         self.trips: list[tuple[float, str]] = []
+        self.realtime = False
+        """Whether the OS gave the watching thread real-time priority (`rlsdrive.realtime`)."""
 
     @contextmanager
     def sensors_ignored(self) -> Iterator[None]:
@@ -108,6 +112,7 @@ class Watchdog:
         return None
 
     def _watch(self) -> None:
+        self.realtime = raise_priority()
         while not self._stop.wait(self._period):
             reason = self._check()
             if reason is not None:

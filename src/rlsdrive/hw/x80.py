@@ -41,6 +41,7 @@ from rlsdrive.datatypes import DriveCommand, EncoderReading, WheelSpeeds
 from rlsdrive.dither import CountDither
 from rlsdrive.hw import x80_protocol as x80
 from rlsdrive.ports import HaltedError
+from rlsdrive.realtime import raise_priority
 
 __all__ = ["HaltedError", "LinkLostError", "X80DriveBase", "X80Settings"]
 
@@ -178,6 +179,8 @@ class X80DriveBase:
         self.last_heard = -math.inf
         self.send_errors = 0
         self.stream_overruns = 0
+        self.stream_realtime = False
+        """Whether the OS gave the stream's thread real-time priority (`rlsdrive.realtime`)."""
         """Re-send beats of a stream missed by a whole period (each sent late, at once)."""
         self.packets = 0
         self.halted: str | None = None
@@ -402,8 +405,9 @@ class X80DriveBase:
         On a fixed-rate schedule (beat k at t0 + k / `command_rate`), as ros2_control's loop keeps
         one: a late wake-up shortens the next wait instead of pushing every later beat back, and a
         beat missed by a whole period is sent at once and counted in `stream_overruns`, never made
-        up in a burst.
+        up in a burst. The thread asks for real-time priority (`rlsdrive.realtime`).
         """
+        self.stream_realtime = raise_priority()
         period = 1.0 / self.settings.command_rate
         deadline = self._clock() + period
         while True:
