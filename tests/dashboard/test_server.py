@@ -201,17 +201,17 @@ def test_the_page_that_started_the_run_going_away_halts_the_robot(server: Server
     """A clean WebSocket close (the tab closed) or a dropped connection (the TCP reset of a killed
     browser): the robot is halted for it, not for the heartbeat's silence, and latched."""
     target = server.dashboard.operator.target
-    socket = _socket(server)
-    _next(socket, "state")
-    socket.send(json.dumps(_GOOD))
-    _next(socket, "header")
-    if how == "close":
-        socket.close()
-    else:
-        raw = socket.socket
-        raw.setsockopt(py_socket.SOL_SOCKET, py_socket.SO_LINGER, struct.pack("ii", 1, 0))
-        raw.close()  # RST, no close frame
-    _wait_for(lambda: target.halted is not None)
+    with _socket(server) as socket:
+        _next(socket, "state")
+        socket.send(json.dumps(_GOOD))
+        _next(socket, "header")
+        if how == "close":
+            socket.close()
+        else:
+            raw = socket.socket
+            raw.setsockopt(py_socket.SOL_SOCKET, py_socket.SO_LINGER, struct.pack("ii", 1, 0))
+            raw.close()  # RST, no close frame
+        _wait_for(lambda: target.halted is not None)
     assert target.halted == "the operator's page closed"
     _wait_for(lambda: not server.dashboard.operator.running, timeout=60)
     assert target.halted == "the operator's page closed"

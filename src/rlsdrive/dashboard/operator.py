@@ -152,8 +152,9 @@ class Operator:
         return number
 
     def stop(self, reason: str = STOP_REASON) -> None:
-        """The drive base's latched halt, now (whether or not a run goes)."""
+        """The drive base's latched halt, now (whether or not a run goes); the dead-man has done its part."""
         self.target.halt(reason)
+        self.deadman.disarm()
         self._publish(self.state())
 
     def rearm(self) -> None:
