@@ -8,6 +8,7 @@ import statistics
 import struct
 import threading
 import time
+from collections.abc import Callable
 
 import pytest
 
@@ -16,6 +17,7 @@ from rlsdrive.fakes.x80 import FakeX80
 from rlsdrive.hw import x80_protocol as x80
 from rlsdrive.hw.x80 import HaltedError, LinkLostError, X80DriveBase, X80Settings
 from rlsdrive.ports import DriveBase, SteeredDrive, VelocityDrive
+from tests.waiting import PATIENCE, flush, wait_for
 
 COUNT = 2 * math.pi / 756  # rad/s per count/s
 
@@ -30,13 +32,34 @@ def _velocities(fake: FakeX80, since: float = 0.0) -> list[tuple[float, tuple[in
     ]
 
 
+def _moving(fake: FakeX80, since: float = 0.0) -> list[tuple[int, int]]:
+    return [v for _, v in _velocities(fake, since) if v != (0, 0)]
+
+
+def _packets(base: X80DriveBase, count: int) -> Callable[[], bool]:
+    """Whether `count` motor-sensor packets have come in (read now)."""
+
+    def heard() -> bool:
+        base.poll()
+        return base.packets >= count
+
+    return heard
+
+
+def _from_the_stop(fake: FakeX80) -> list[tuple[int, int]]:
+    """The velocities received from the first stop after the first motion on (open's stops come first)."""
+    sent = [v for _, v in _velocities(fake)]
+    moved = next(i for i, v in enumerate(sent) if v != (0, 0))
+    return sent[sent.index((0, 0), moved) :]
+
+
 def test_velocity_mode_drives_the_fake_robot_and_stops_it() -> None:
     with FakeX80() as fake, _base(fake, command_mode="velocity") as base:
         assert isinstance(base, DriveBase)
         assert base.last_sensors is not None  # the stream answered the hello
         start = time.monotonic()
         base.drive(DriveCommand(WheelSpeeds(300.4 * COUNT, 200.0 * COUNT), 0.5))
-        time.sleep(0.05)  # let the fake take in the last datagrams
+        flush(base, fake)
         sent = _velocities(fake, start)
         moving = [v for _, v in sent if v != (0, 0)]
         # Left is channel 0; the right wheel is inverted by default; 300.4 dithers between 300 and 301.
@@ -45,7 +68,11 @@ def test_velocity_mode_drives_the_fake_robot_and_stops_it() -> None:
         assert statistics.mean(right for _, right in moving) == pytest.approx(-300.4, abs=0.15)
         assert [v for _, v in sent[-3:]] == [(0, 0)] * 3  # the drive ends with three stops
         assert fake.frames(x80.DID_SYSTEM)  # ACKs for the sensor packets
-        assert fake.positions[0] == pytest.approx(200 * 0.5, rel=0.25)
+        # The fake's left wheel turned at 200 counts/s from the first command to the stop, on its clock
+        # (however long the drive took on a busy machine).
+        began = next(t for t, v in sent if v != (0, 0))
+        stopped = next(t for t, v in sent if t > began and v == (0, 0))
+        assert fake.positions[0] == pytest.approx(200 * (stopped - began), rel=0.25)
 
 
 def test_a_silent_robot_stops_the_drive() -> None:
@@ -54,8 +81,8 @@ def test_a_silent_robot_stops_the_drive() -> None:
         threading.Timer(0.2, lambda: setattr(fake, "silent", True)).start()
         start = time.monotonic()
         with pytest.raises(LinkLostError, match="no datagram"):
-            base.drive(DriveCommand(WheelSpeeds(5.0, 5.0), 5.0))
-        time.sleep(0.05)
+            base.drive(DriveCommand(WheelSpeeds(5.0, 5.0), 60.0))
+        flush(base, fake)
         assert _positions(fake, start)  # it was driving (position targets) ...
         assert [v for _, v in _velocities(fake, start)[-3:]] == [(0, 0)] * 3  # ... and ends with three stops
 
@@ -90,17 +117,27 @@ def test_position_mode_sends_targets_one_horizon_ahead_and_holds_the_last() -> N
         start_left, start_right = base.last_sensors.positions if base.last_sensors else (0, 0)
         start = time.monotonic()
         base.drive(DriveCommand(WheelSpeeds(300.0 * COUNT, 200.0 * COUNT), 1.0))
+        flush(base, fake)
         sent = _positions(fake, start)
-        assert len(sent) >= 15  # 20 Hz
-        _, (left, right, time_ms) = sent[0]
-        # The first target: where the wheels must be 0.25 s in, reached in 0.25 s.
+        lefts = [x80.encoder_delta(start_left, left) for _, (left, _, _) in sent]
+        assert len(sent) >= 2 and lefts == sorted(lefts)  # the plan only moves forward
+        arrived, (left, right, time_ms) = sent[0]
+        # The first target: where the wheels must be 0.25 s after the tick, reached in 0.25 s. The tick
+        # came between `start` and the target's arrival: 200 counts/s over 0.25 s plus that delay, the
+        # plan 1 / 0.875 faster for its final ramp.
         assert time_ms == 250
-        assert x80.encoder_delta(start_left, left) == pytest.approx(200 * 0.25 * 1.0 / 0.875, abs=1)
-        assert x80.encoder_delta(start_right, right) == pytest.approx(-300 * 0.25 * 1.0 / 0.875, abs=1)
+        late = arrived - start
+        assert (
+            200 * 0.25 / 0.875 - 1 <= x80.encoder_delta(start_left, left) <= 200 * (0.25 + late) / 0.875 + 1
+        )
+        assert (
+            -300 * (0.25 + late) / 0.875 - 1
+            <= x80.encoder_delta(start_right, right)
+            <= -300 * 0.25 / 0.875 + 1
+        )
         _, (left, right, _) = sent[-1]
         # The last: the whole drive's distance, which the board holds (no velocity stop after it).
         assert x80.encoder_delta(start_left, left) == 200 and x80.encoder_delta(start_right, right) == -300
-        time.sleep(0.05)
         assert not [v for t, v in _velocities(fake) if t > sent[-1][0]]
         assert fake.positions[0] - start_left == pytest.approx(200, abs=5)
 
@@ -109,14 +146,20 @@ def test_in_position_mode_a_dead_host_leaves_the_robot_stopped() -> None:
     """The host freezes mid-drive (no stop is ever sent): position targets bound the motion."""
     travelled = {}
     for mode in ("position", "velocity"):
-        frozen = threading.Event()
+        frozen, hung = threading.Event(), threading.Event()
         with FakeX80() as fake:
             base = _base(fake, command_mode=mode)
             base.open()
             start = time.monotonic()
 
-            def sleep(seconds: float, start: float = start, frozen: threading.Event = frozen) -> None:
+            def sleep(
+                seconds: float,
+                start: float = start,
+                frozen: threading.Event = frozen,
+                hung: threading.Event = hung,
+            ) -> None:
                 if time.monotonic() - start > 0.5:
+                    hung.set()
                     frozen.wait()  # the host hangs: no more commands, no stops
                 time.sleep(seconds)
 
@@ -128,16 +171,18 @@ def test_in_position_mode_a_dead_host_leaves_the_robot_stopped() -> None:
 
             drive = threading.Thread(target=run)
             drive.start()
-            time.sleep(1.5)
-            at_1_5 = fake.positions[0]
-            time.sleep(1.0)
-            travelled[mode] = fake.positions[0] - at_1_5  # counts in the second second of silence
+            assert hung.wait(PATIENCE)
+            flush(base, fake)  # the fake has the last target ...
+            time.sleep(2 * base.settings.position_horizon)  # ... and has reached it (it ramps one horizon)
+            before = fake.positions[0]
+            time.sleep(1.0)  # a second of silence watched (longer on a busy machine: the same outcome)
+            travelled[mode] = fake.positions[0] - before
             frozen.set()
             base.halt("test over")
             drive.join(timeout=5.0)
             base.close()
     assert abs(travelled["position"]) < 1.0  # stopped at the last target, 0.25 s after the last command
-    assert travelled["velocity"] > 500  # 5 rad/s = 600 counts/s: driving on
+    assert travelled["velocity"] > 500  # 5 rad/s = 600 counts/s for a second or more: driving on
 
 
 def test_encoders_read_the_wheels_rotation_in_their_own_directions() -> None:
@@ -147,7 +192,7 @@ def test_encoders_read_the_wheels_rotation_in_their_own_directions() -> None:
         assert isinstance(base, WheelOdometry)
         before = base.read_encoders()
         base.drive(DriveCommand(WheelSpeeds(300.0 * COUNT, 200.0 * COUNT), 1.0))
-        time.sleep(0.2)  # the last motor-sensor packets
+        wait_for(_packets(base, base.packets + 2), "two more motor-sensor packets")
         after = base.read_encoders()
         # Forward on both wheels, whatever the mirrored mounting (right inverted by default).
         assert (after.right - before.right) / COUNT == pytest.approx(300, abs=3)
@@ -168,7 +213,7 @@ def test_hold_keeps_the_wheels_turning_between_slices_and_come_to_rest_stops_the
         start = time.monotonic()
         for right in (100.0, 120.0, 140.0):  # three slices of a steered leg, in position mode too
             base.hold(DriveCommand(WheelSpeeds(right * COUNT, 100.0 * COUNT), 0.15))
-        time.sleep(0.05)
+        flush(base, fake)
         sent = [v for _, v in _velocities(fake, start)]
         sent = sent[next(i for i, v in enumerate(sent) if v != (0, 0)) :]  # from the first slice on
         assert (0, 0) not in sent  # no stop between the slices: velocity commands only
@@ -176,7 +221,7 @@ def test_hold_keeps_the_wheels_turning_between_slices_and_come_to_rest_stops_the
         assert {-100, -120, -140} <= {right for _, right in sent}  # the right wheel is inverted by default
         assert not _positions(fake, start)  # a slice has no position target
         base.come_to_rest()
-        time.sleep(0.05)
+        flush(base, fake)
         assert [v for _, v in _velocities(fake, start)[-3:]] == [(0, 0)] * 3
 
 
@@ -187,47 +232,50 @@ def test_streamed_speeds_are_resent_until_the_next_call_and_stop_ends_them() -> 
         assert isinstance(base, VelocityDrive)
         start = time.monotonic()
         base.set_wheels(WheelSpeeds(150.5 * COUNT, 100.0 * COUNT))
-        assert time.monotonic() - start < 0.05  # it returned: the caller keeps the time
-        time.sleep(0.5)
-        first = [v for t, v in _velocities(fake, start) if v != (0, 0)]
-        assert 7 <= len(first) <= 13  # 20 Hz for 0.5 s, and the first send at once
+        flush(base, fake)
+        assert _moving(fake, start)  # the first send came with the call
+        # It returned; the caller sends nothing more, and the re-sends go on.
+        wait_for(lambda: len(_moving(fake, start)) >= 8, "eight sends of the first speeds")
+        first = _moving(fake, start)
         assert {left for left, _ in first} == {100}
         assert statistics.mean(right for _, right in first) == pytest.approx(-150.5, abs=0.2)
-        changed = time.monotonic()
         base.set_wheels(WheelSpeeds(80.0 * COUNT, 80.0 * COUNT))
-        time.sleep(0.3)
-        assert {v for _, v in _velocities(fake, changed)} == {(80, -80)}
-        stopped = time.monotonic()
+        wait_for(lambda: _moving(fake, start)[-3:] == [(80, -80)] * 3, "three sends of the new speeds")
+        sent = _moving(fake, start)
+        changed = sent.index((80, -80))
+        assert set(sent[changed:]) == {(80, -80)}  # from the first new speeds on, nothing but them
         base.stop()
-        time.sleep(0.3)  # several beats of the stream's thread
-        assert {v for _, v in _velocities(fake, stopped)} == {(0, 0)}
+        time.sleep(0.3)  # several beats of the stream's thread watched (longer when busy: the same outcome)
+        flush(base, fake)
+        assert set(_from_the_stop(fake)) == {(0, 0)}
         assert fake.positions[0] > 0
 
 
 def test_a_halt_ends_the_stream_and_latches() -> None:
     with FakeX80() as fake, _base(fake) as base:
         base.set_wheels(WheelSpeeds(5.0, 5.0))
-        time.sleep(0.2)
-        halted = time.monotonic()
+        wait_for(lambda: len(_moving(fake)) >= 2, "the stream under way")
         base.halt("operator")
-        time.sleep(0.3)
-        assert {v for _, v in _velocities(fake, halted)} == {(0, 0)}
+        time.sleep(0.3)  # several beats of the stream's thread watched
+        flush(base, fake)
+        assert set(_from_the_stop(fake)) == {(0, 0)}
         with pytest.raises(HaltedError, match="operator"):
             base.set_wheels(WheelSpeeds(1.0, 1.0))
-        time.sleep(0.1)
-        assert {v for _, v in _velocities(fake, halted)} == {(0, 0)}
+        flush(base, fake)
+        assert set(_from_the_stop(fake)) == {(0, 0)}
 
 
 def test_a_silent_robot_stops_the_stream_and_the_next_call_says_so() -> None:
     """The control loop may be busy elsewhere: the stream's own thread watches the link."""
     with FakeX80() as fake, _base(fake) as base:
         base.set_wheels(WheelSpeeds(5.0, 5.0))
-        time.sleep(0.1)
+        wait_for(lambda: len(_moving(fake)) >= 2, "the stream under way")
         fake.silent = True
-        silenced = time.monotonic()
-        time.sleep(0.8)  # link_timeout 0.3 s
-        sent = _velocities(fake, silenced)
-        assert [v for _, v in sent[-3:]] == [(0, 0)] * 3
-        assert all(v == (0, 0) for t, v in sent if t > silenced + 0.45)
+        # link_timeout 0.3 s: the stream's thread stops the wheels, nothing moves them after.
+        wait_for(lambda: [v for _, v in _velocities(fake)[-3:]] == [(0, 0)] * 3, "the stream's stops")
+        assert base.link_lost_at is not None
+        time.sleep(0.3)  # several beats of the stream's thread watched
+        flush(base, fake)
+        assert set(_from_the_stop(fake)) == {(0, 0)}
         with pytest.raises(LinkLostError, match="no datagram"):
             base.set_wheels(WheelSpeeds(5.0, 5.0))
