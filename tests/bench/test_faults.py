@@ -24,8 +24,10 @@ from rlsdrive.hw.serial_sensors import StaleSensorError
 from rlsdrive.hw.x80 import HaltedError
 from rlsdrive.paths import Path
 from rlsdrive.run.record import RunRecord
+from tests.waiting import flush, wait_for
 
 MOVE = DriveCommand(WheelSpeeds(2.0, 2.0), 2.0)  # 0.17 m/s straight ahead for 2 s
+HALTED = DriveCommand(WheelSpeeds(2.0, 2.0), 60.0)  # a drive the fault ends, however late on a busy machine
 LEG = Path("leg", (Point(0.0, 0.0), Point(0.4, 0.0)), 0.0)
 
 
@@ -44,9 +46,26 @@ def healthy(session: BenchSession) -> Iterator[None]:
     fake.position_fault = fake.compass_fault = None
     fake.x80.silent = False
     fake.x80.loss = fake.x80.delay = fake.x80.corrupt = fake.x80.truncate = 0.0
-    time.sleep(0.3)
+    _wait_for_the_link(session)
     session.rearm()
     session.to_start("next", 0)
+
+
+def _wait_for_the_link(session: BenchSession) -> None:
+    """Return once the robot is heard again after the faults were cleared."""
+    cleared = time.monotonic()
+    drive = session.drive
+
+    def heard() -> bool:
+        drive.poll()
+        return drive.last_heard > cleared
+
+    wait_for(heard, "a datagram from the fake X80Pro")
+
+
+def _fresh(session: BenchSession) -> bool:
+    """Whether both sensors' readings are fresh (read now)."""
+    return max(session.sensor.ages()) < session.sensor.max_age
 
 
 def _zeros_after(session: BenchSession, since: float) -> list[float]:
@@ -143,14 +162,14 @@ def test_a_sensor_fault_halts_within_the_window(
     assert session.fake is not None
     at = _inject_later(0.3, setattr, session.fake, target, fault)
     with pytest.raises(HaltedError, match=reason):
-        session.drive.drive(MOVE)
-    time.sleep(0.1)
+        session.drive.drive(HALTED)
+    flush(session.drive, session.fake.x80)
     # Order, not timing (benchmarks/bench_stop_latency.py measures how soon): the stops went out
     # after the fault, and nothing moved the robot after them.
     assert len(_zeros_after(session, at[0])) >= 3
     # Latched: the sensor is healthy again, the robot stays stopped until re-armed.
     setattr(session.fake, target, None)
-    time.sleep(0.4)
+    wait_for(lambda: _fresh(session), "fresh readings of both sensors")
     with pytest.raises(HaltedError):
         session.drive.drive(DriveCommand(WheelSpeeds(2.0, 2.0), 0.1))
     assert _moves_after_the_stop(session, at[0]) == []
@@ -160,8 +179,8 @@ def test_a_robot_that_stops_answering_halts(session: BenchSession) -> None:
     assert session.fake is not None
     at = _inject_later(0.3, setattr, session.fake.x80, "silent", True)
     with pytest.raises(HaltedError, match="robot link lost"):
-        session.drive.drive(MOVE)
-    time.sleep(0.1)
+        session.drive.drive(HALTED)
+    flush(session.drive, session.fake.x80)
     assert len(_zeros_after(session, at[0])) >= 3
     with pytest.raises(HaltedError):  # latched
         session.drive.drive(DriveCommand(WheelSpeeds(2.0, 2.0), 0.1))

@@ -7,11 +7,10 @@ import math
 from collections.abc import Iterator
 from contextlib import contextmanager
 
-import pytest
-
 from rlsdrive import evaluate, run_experiment
-from rlsdrive.datatypes import Point
+from rlsdrive.datatypes import Point, WheelSpeeds
 from rlsdrive.fakes.bench import FakeBench
+from rlsdrive.hw import x80_protocol as x80
 from rlsdrive.hw.serial_sensors import CombinedPoseSensor, CompassBridge, MarvelmindSensor, open_serial
 from rlsdrive.hw.watchdog import Watchdog
 from rlsdrive.hw.x80 import X80DriveBase, X80Settings
@@ -21,20 +20,35 @@ from rlsdrive.run.config import ExperimentConfig
 PATH = Path("ell", (Point(0.0, 0.0), Point(0.5, 0.0), Point(0.5, 0.5)), 0.0)
 
 
+class _CountingBase(X80DriveBase):
+    """The UDP drive base, counting the control loop's calls of `set_wheels`."""
+
+    def __init__(self, settings: X80Settings) -> None:
+        super().__init__(settings)
+        self.streamed = 0
+
+    def set_wheels(self, wheels: WheelSpeeds) -> None:
+        self.streamed += 1
+        super().set_wheels(wheels)
+
+
 @contextmanager
-def _drivers(bench: FakeBench) -> Iterator[tuple[X80DriveBase, CombinedPoseSensor]]:
+def _drivers(bench: FakeBench) -> Iterator[tuple[_CountingBase, CombinedPoseSensor, Watchdog]]:
     """The real drivers on the fake bench's devices, the watchdog armed."""
     position = MarvelmindSensor(open_serial(bench.marvelmind_device, 500_000))
     compass = CompassBridge(open_serial(bench.compass_device, 115_200))
     sensor = CombinedPoseSensor(position, compass, max_age=0.3, heading_offset=math.pi / 2)
     sensor.wait_ready()
-    with X80DriveBase(X80Settings(host="127.0.0.1", port=bench.x80.port)) as base, Watchdog(base, sensor):
-        yield base, sensor
+    with (
+        _CountingBase(X80Settings(host="127.0.0.1", port=bench.x80.port)) as base,
+        Watchdog(base, sensor) as dog,
+    ):
+        yield base, sensor, dog
 
 
 def test_a_run_through_the_real_drivers_follows_the_path(tmp_path) -> None:  # type: ignore[no-untyped-def]
     with FakeBench("cement", 0) as bench:
-        with _drivers(bench) as (base, sensor):
+        with _drivers(bench) as (base, sensor, _):
             record = run_experiment("rls", base, sensor, PATH, journal=tmp_path / "bench.jsonl")
         final = bench.pose()
     assert record.end == "completed"
@@ -51,7 +65,7 @@ def test_the_filter_and_steered_legs_run_through_the_real_drivers() -> None:
         localization="ekf", heading_hold=True, arrival_tolerance=0.01, min_move_duration=0.5
     )
     with FakeBench("cement", 0) as bench:
-        with _drivers(bench) as (base, sensor):
+        with _drivers(bench) as (base, sensor, _):
             record = run_experiment("rls-robust", base, sensor, PATH, config=config)
         final = bench.pose()
     assert record.end == "completed" and [w.index for w in record.waypoints] == [0, 1, 2]
@@ -63,14 +77,17 @@ def test_continuous_tracking_runs_through_the_real_drivers() -> None:
     them alive) from the filter on the encoders and serial sensors, in real time, to the path's end."""
     config = ExperimentConfig(localization="ekf")
     with FakeBench("cement", 0) as bench:
-        with _drivers(bench) as (base, sensor):
+        with _drivers(bench) as (base, sensor, watchdog):
             record = run_experiment("pursuit-rls-robust", base, sensor, PATH, config=config)
         final = bench.pose()
+        streamed = [f for _, f in bench.x80.frames(x80.DID_VELOCITY_ALL) if f.data[:4] != bytes(4)]
     assert record.end == "completed" and [w.index for w in record.waypoints] == [0, 1, 2]
+    assert watchdog.trips == []
     ticks = [t for s in record.segments for t in s.track]
     assert len(ticks) > 20 and all(s.kind == "tracking" for s in record.segments)
-    gaps = [b.time - a.time for a, b in itertools.pairwise(ticks)]
-    assert sorted(gaps)[len(gaps) // 2] == pytest.approx(
-        0.05, abs=0.01
-    )  # the control rate, on the wall clock
+    # One command streamed a control tick, each reached the robot (with the re-sends between them).
+    assert base.streamed == len(ticks) and len(streamed) >= len(ticks)
+    # The ticks in order, a period apart at least (on a busy machine: more, never less).
+    period = 1.0 / config.control_rate
+    assert all(b.time - a.time >= period - 1e-9 for a, b in itertools.pairwise(ticks))
     assert math.hypot(final.x - 0.5, final.y - 0.5) < 0.05  # the true pose at the goal

@@ -17,6 +17,7 @@ from rlsdrive.hw.serial_sensors import (
     StaleSensorError,
     open_serial,
 )
+from tests.waiting import wait_for
 
 
 @pytest.fixture
@@ -55,11 +56,13 @@ def _position(x_mm: int, y_mm: int, stamp: int, flags: int = 0x02, address: int 
 
 
 def _wait(sensor: MarvelmindSensor | CompassBridge) -> None:
-    for _ in range(200):
+    """Return once the sensor has a reading (the pseudo-terminal hands bytes on in its own time)."""
+
+    def read() -> bool:
         sensor.poll()
-        if sensor.latest is not None:
-            return
-        os.sched_yield()
+        return sensor.latest is not None
+
+    wait_for(read, f"a reading from the {type(sensor).__name__}")
 
 
 def test_marvelmind_over_a_real_serial_port(pty: tuple[int, str]) -> None:
@@ -108,8 +111,12 @@ def test_compass_bridge_lines(pty: tuple[int, str]) -> None:
     assert bridge.latest is None
     os.write(master, b"0.0\r\nH nan\r\n")
     _wait(bridge)
-    for _ in range(50):
+
+    def both_lines() -> bool:
         bridge.poll()
+        return bridge.rejected >= 2
+
+    wait_for(both_lines, "the NaN line read")
     assert bridge.latest is not None and bridge.latest.heading == pytest.approx(math.pi / 2)
     assert bridge.rejected == 2  # the banner and the NaN
 

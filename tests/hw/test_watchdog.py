@@ -16,8 +16,9 @@ from rlsdrive.fakes.x80 import FakeX80
 from rlsdrive.hw import x80_protocol as x80
 from rlsdrive.hw.watchdog import Watchdog
 from rlsdrive.hw.x80 import HaltedError, X80DriveBase, X80Settings
+from tests.waiting import flush
 
-MOVE = DriveCommand(WheelSpeeds(5.0, 5.0), 3.0)
+MOVE = DriveCommand(WheelSpeeds(5.0, 5.0), 60.0)  # ended by the trip, however late on a busy machine
 
 
 class AgedSensor:
@@ -59,7 +60,7 @@ def test_a_stale_sensor_halts_and_latches_until_rearmed() -> None:
                 base.drive(DriveCommand(WheelSpeeds(5.0, 5.0), 0.1))
             base.rearm()
             base.drive(DriveCommand(WheelSpeeds(5.0, 5.0), 0.1))
-        time.sleep(0.05)
+        flush(base, fake)
         assert len(_zeros_since(fake, watchdog.trips[0][0])) >= 3
 
 
@@ -92,7 +93,7 @@ def test_an_implausible_reading_halts_at_once() -> None:
             threading.Timer(0.2, lambda: setattr(sensor, "latched", "implausible position jump")).start()
             with pytest.raises(HaltedError, match="implausible position jump"):
                 base.drive(MOVE)
-        time.sleep(0.05)
+        flush(base, fake)
         tripped = watchdog.trips[0][0]
         zeros = _zeros_since(fake, tripped)
         # Order, not timing (the stop latency is benchmarks/bench_stop_latency.py's): three stops after

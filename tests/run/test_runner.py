@@ -1,6 +1,5 @@
 import math
 import threading
-import time
 from types import SimpleNamespace
 
 import pytest
@@ -9,6 +8,7 @@ from rlsdrive import KinematicParams, Method, evaluate, run_experiment, thesis_p
 from rlsdrive.datatypes import DriveCommand, Pose
 from rlsdrive.run.config import ExperimentConfig
 from tests.kinematic_robot import FrozenEstimator, KinematicRobot
+from tests.waiting import PATIENCE
 
 
 def test_a_perfect_robot_follows_the_path_exactly() -> None:
@@ -143,12 +143,19 @@ def test_a_journal_cut_mid_line_loads_what_was_whole(tmp_path) -> None:  # type:
 
 
 class _Blocking(KinematicRobot):
-    """Its sensor stops answering after the third reading (a hung serial port)."""
+    """Its sensor does not answer its fourth reading (a hung serial port) until `answer` is set."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.reads = 0
+        self.answer = threading.Event()
+        self.answered = False  # a hung read came back
 
     def read_pose(self):  # type: ignore[no-untyped-def]
-        self.reads = getattr(self, "reads", 0) + 1
-        if self.reads > 3:
-            threading.Event().wait(30.0)
+        self.reads += 1
+        if self.reads == 4:
+            self.answer.wait(PATIENCE)
+            self.answered = True
         return super().read_pose()
 
 
@@ -156,11 +163,14 @@ def test_a_sensor_that_does_not_answer_stops_the_robot_and_ends_the_run() -> Non
     from rlsdrive.run.runner import SensorTimeoutError
 
     robot = _Blocking()
-    started = time.monotonic()
-    with pytest.raises(SensorTimeoutError, match=r"pose sensor _Blocking did not answer within 0\.2 s"):
-        run_experiment("feedback", robot, robot, clock=robot, sensor_timeout=0.2)
-    assert time.monotonic() - started < 5.0
-    assert robot.stops >= 1 and len(robot.commands) == robot.reads - 1  # nothing driven after the hang
+    try:
+        with pytest.raises(SensorTimeoutError, match=r"pose sensor _Blocking did not answer within 0\.2 s"):
+            run_experiment("feedback", robot, robot, clock=robot, sensor_timeout=0.2)
+        # The run ended while the hung read had not come back: it did not wait for the sensor.
+        assert robot.reads == 4 and not robot.answered
+        assert robot.stops >= 1 and len(robot.commands) == robot.reads - 1  # nothing driven after the hang
+    finally:
+        robot.answer.set()
 
 
 @pytest.mark.parametrize("reading", [None, "0,0,0", (0.0, 0.0, 0.0), Pose(0, 0, 0).point])

@@ -1,6 +1,5 @@
 import math
 import threading
-import time
 
 import numpy as np
 import pytest
@@ -10,6 +9,7 @@ from rlsdrive.ports import DriveBase, HaltedError, PoseSensor, TruthSource, Velo
 from rlsdrive.run.simulate import simulate
 from rlsdrive.sim import SimulatedRobot, surface_names
 from rlsdrive.sim.models import SENSORS, get_surface
+from tests.waiting import PATIENCE, wait_for
 
 
 def test_simulated_robot_implements_the_ports() -> None:
@@ -251,9 +251,9 @@ def test_a_halt_from_another_thread_stops_a_drive() -> None:
 
     thread = threading.Thread(target=drive)
     thread.start()
-    time.sleep(0.2)
+    wait_for(lambda: robot.now() > 0.0, "the drive under way")
     robot.halt("from the web server")
-    thread.join(5.0)
+    thread.join(PATIENCE)
     assert not thread.is_alive() and len(errors) == 1
     assert robot.halted_at is not None and robot.halted_at < 1e4
 
