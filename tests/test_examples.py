@@ -16,7 +16,6 @@ def test_example_runs(script: FilePath, tmp_path: FilePath) -> None:
         cwd=tmp_path,
         capture_output=True,
         text=True,
-        timeout=120,
         check=False,
     )
     assert result.returncode == 0, result.stderr

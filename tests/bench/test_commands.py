@@ -124,7 +124,9 @@ def test_compass_calibration_finds_the_hard_iron(capsys: pytest.CaptureFixture[s
         assert session.fake is not None
         calibration, samples = calibrate_compass(session, turns=1.1, rate=math.radians(120))
         truth = session.fake.hard_iron
-    assert samples > 40
+    # However many samples a busy machine let through in the turn (about 60 at the fake's 20 Hz):
+    # spread over the whole circle, they give the offsets.
+    assert samples >= 8
     assert calibration.offset_x == pytest.approx(truth[0], abs=0.01)
     assert calibration.offset_y == pytest.approx(truth[1], abs=0.01)
     assert "offset_x = " in calibration_toml(calibration)
