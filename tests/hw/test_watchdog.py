@@ -65,13 +65,14 @@ def test_a_stale_sensor_halts_and_latches_until_rearmed() -> None:
 
 
 def test_sigint_halts_the_robot() -> None:
+    before = signal.getsignal(signal.SIGINT)  # Python's own, or SIG_IGN in a shell's background job
     with FakeX80() as fake, X80DriveBase(X80Settings(host="127.0.0.1", port=fake.port)) as base:
         with Watchdog(base, None) as watchdog:
             threading.Timer(0.2, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
             with pytest.raises(HaltedError, match="SIGINT"):
                 base.drive(MOVE)
         assert [reason for _, reason in watchdog.trips] == ["SIGINT"]
-        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # restored
+        assert signal.getsignal(signal.SIGINT) is before  # restored
 
 
 def test_a_silent_robot_trips_the_watchdog() -> None:
