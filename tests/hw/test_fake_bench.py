@@ -87,7 +87,9 @@ def test_continuous_tracking_runs_through_the_real_drivers() -> None:
     assert len(ticks) > 20 and all(s.kind == "tracking" for s in record.segments)
     # One command streamed a control tick, each reached the robot (with the re-sends between them).
     assert base.streamed == len(ticks) and len(streamed) >= len(ticks)
-    # The ticks in order, a period apart at least (on a busy machine: more, never less).
+    # The ticks in order, and a period each at least on the whole (each tick's own work is taken from its
+    # wait, so two ticks' poses may be read a little less than a period apart; a busy machine: more).
     period = 1.0 / config.control_rate
-    assert all(b.time - a.time >= period - 1e-9 for a, b in itertools.pairwise(ticks))
+    assert all(b.time > a.time for a, b in itertools.pairwise(ticks))
+    assert ticks[-1].time - ticks[0].time >= (len(ticks) - 1) * period - period
     assert math.hypot(final.x - 0.5, final.y - 0.5) < 0.05  # the true pose at the goal

@@ -7,6 +7,8 @@ a fake compass bridge writes ``H <heading_deg>`` lines to pseudo-terminals,
 from the same plant. The real drivers (`X80DriveBase`, `MarvelmindSensor`,
 `CompassBridge`) talk to them as to the lab's devices.
 
+Each device's thread asks for real-time priority (`rlsdrive.realtime`), as a
+device with a processor of its own is not made late by the host's load.
 The sensors add Gaussian noise to the true pose. Faults, settable while it
 runs: on the X80Pro, those of `FakeX80`; on each sensor (`position_fault`,
 `compass_fault`), ``"silent"`` (nothing more is written), ``"frozen"`` (the
@@ -24,13 +26,26 @@ import random
 import struct
 import threading
 import time
+from collections.abc import Callable
 
 from rlsdrive.datatypes import KinematicParams, Pose, WheelSpeeds
 from rlsdrive.fakes.x80 import FakeX80
 from rlsdrive.hw import marvelmind_protocol as mm
+from rlsdrive.realtime import raise_priority
 from rlsdrive.sim.robot import SimulatedRobot
 
 __all__ = ["FakeBench"]
+
+
+def _as_device(loop: Callable[[], None]) -> Callable[[], None]:
+    """`loop`, run with real-time priority where the OS grants it (`rlsdrive.realtime`): a fake stands in
+    for a device with a processor of its own, which the host's load does not make late."""
+
+    def device() -> None:
+        raise_priority()
+        loop()
+
+    return device
 
 
 class FakeBench:
@@ -151,7 +166,7 @@ class FakeBench:
         self._running = True
         self.x80.start()
         for target in (self._simulate, self._marvelmind, self._compass):
-            thread = threading.Thread(target=target, daemon=True)
+            thread = threading.Thread(target=_as_device(target), daemon=True)
             thread.start()
             self._threads.append(thread)
         return self

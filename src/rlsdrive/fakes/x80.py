@@ -20,6 +20,7 @@ import time
 from collections.abc import Callable
 
 from rlsdrive.hw import x80_protocol as x80
+from rlsdrive.realtime import raise_priority
 
 __all__ = ["FakeX80"]
 
@@ -103,6 +104,7 @@ class FakeX80:
             return [(t, f) for t, f in self.received if f.did == did]
 
     def _serve(self) -> None:
+        raise_priority()  # a stand-in for the robot's own board, which the host's load does not make late
         last = time.monotonic()
         next_packet = last
         while self._running:
