@@ -7,9 +7,10 @@ writes. Bad input raises `UsageError` (one line, exit status 2).
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import threading
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from contextlib import AbstractContextManager, ExitStack, contextmanager, nullcontext
 from importlib import resources
 from pathlib import Path as FilePath
@@ -26,7 +27,16 @@ from rlsdrive.bench.config import BenchConfig, BenchFileError, load_bench_config
 from rlsdrive.bench.runs import BENCH_RUNS, BenchHaltedError, bench_compare, bench_run
 from rlsdrive.bench.session import BenchSession, fake_bench, fake_config, open_bench
 from rlsdrive.calibration import UmbmarkSettings
-from rlsdrive.cli.edge import UsageError, output_file, output_folder, read_json, writable_folder
+from rlsdrive.cli.edge import (
+    UsageError,
+    check_outputs,
+    check_seed_range,
+    locked_folder,
+    output_file,
+    output_folder,
+    read_json,
+    writable_folder,
+)
 from rlsdrive.cli.types import DEFAULT_SENSORS
 from rlsdrive.dashboard.app import Dashboard, Server, new_token
 from rlsdrive.dashboard.targets import BenchTarget, SimulatorTarget, Target
@@ -39,28 +49,38 @@ from rlsdrive.paths import thesis_path
 from rlsdrive.ports import HaltedError
 from rlsdrive.report import console
 from rlsdrive.report.export import (
+    COMPARISON_FILES,
+    RUN_FILES,
+    UMBMARK_FILES,
     RecordsAlongside,
+    comparison_figures,
+    paper_files,
+    record_files,
     write_comparison,
     write_json,
     write_localization,
+    write_mcap_file,
     write_mcap_folder,
     write_paper,
     write_run,
     write_umbmark,
 )
-from rlsdrive.report.mcap import write_mcap
+from rlsdrive.report.files import cannot_write, is_full, write_text
 from rlsdrive.report.sweep import heatmap, write_table
 from rlsdrive.ros2 import diff_drive_yaml, ros2_multipliers
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.executors import DaskExecutor, Executor, ExecutorKind
+from rlsdrive.run.methods import Method
 from rlsdrive.run.record import RecordFormatError, RunRecord
 from rlsdrive.run.runner import SegmentTooLongError, SensorError
-from rlsdrive.sim.models import SENSOR_MODELS, surfaces
+from rlsdrive.sim.models import SENSOR_MODELS, SensorModel, surfaces
 from rlsdrive.sim.robot import PlantKind
 from rlsdrive.studies.comparison import (
     DEFAULT_RUNS,
+    UMBMARK_SEED,
     compare_localizations,
     comparison_size,
+    needs_calibration,
 )
 from rlsdrive.studies.floor_calibration import calibrate_floor, write_calibration
 from rlsdrive.studies.paper import PaperSettings, reproduce
@@ -148,8 +168,37 @@ def _print(lines: Sequence[str]) -> None:
         print(line)
 
 
-def _mcap_folder(args: argparse.Namespace) -> FilePath | None:
-    return None if args.mcap is None else writable_folder(args.mcap, "--mcap")
+def _existing(folder: FilePath, names: Iterable[str]) -> list[str]:
+    """Those of `names` (files of `folder`) already there: the only ones that can be in the way."""
+    try:
+        there = set(os.listdir(folder))
+    except OSError:
+        return []
+    return [name for name in names if name in there] if there else []
+
+
+def _mcap_folder(args: argparse.Namespace, runs: int) -> FilePath | None:
+    """The folder of `--mcap` (made now), its files not in the way."""
+    if args.mcap is None:
+        return None
+    folder = writable_folder(args.mcap, "--mcap")
+    names = record_files(args.surfaces, args.methods, args.seed, runs, ".mcap")
+    check_outputs(folder, "--mcap", files=_existing(folder, names))
+    return folder
+
+
+def _comparison_folder(args: argparse.Namespace, runs: int, records: bool) -> FilePath:
+    """A comparison's output folder, made now: none of the files or folders it will write in the way."""
+    out = output_folder(
+        args,
+        files=COMPARISON_FILES if len(args.localization) > 1 else COMPARISON_FILES[:-1],
+        folders=("figures", "records") if records else ("figures",),
+    )
+    check_outputs(out, "--out", files=comparison_figures(args.surfaces, args.methods))
+    if records and (out / "records").is_dir():
+        names = record_files(args.surfaces, args.methods, args.seed, runs)
+        check_outputs(out / "records", "--out", files=_existing(out / "records", names))
+    return out
 
 
 def _report(
@@ -190,9 +239,19 @@ def cmd_compare(args: argparse.Namespace) -> int:
     config = _config(args, several=True)
     sensors = SENSOR_MODELS[args.sensors]
     runs = args.runs or DEFAULT_RUNS
+    check_seed_range(args.seed, runs)
+    if needs_calibration(args.methods):
+        check_seed_range(args.seed, 1, UMBMARK_SEED, "UMBmark calibration")
     output_file(args.json, "--json")
-    _mcap_folder(args)
-    out = output_folder(args)
+    _mcap_folder(args, runs)
+    out = _comparison_folder(args, runs, records=not args.no_records)
+    with locked_folder(out):
+        return _simulated_comparison(args, config, sensors, runs, out)
+
+
+def _simulated_comparison(
+    args: argparse.Namespace, config: ExperimentConfig, sensors: SensorModel, runs: int, out: FilePath
+) -> int:
     size = comparison_size(args.surfaces, args.methods, runs, args.umbmark_floor) * len(args.localization)
     # the records written in a process of their own from the moment the runs are in
     with nullcontext() if args.no_records else RecordsAlongside(out / "records") as writer:
@@ -256,10 +315,26 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         sweep = Sweep(grid, args.out, args.runs, args.seed, path, sensors=sensors)  # every cell checked first
         for pair in args.heatmap:
             sweep.check_heatmap(pair)
-        out = writable_folder(args.out, "--out")
-        pending = sweep.prepare()
     except SweepError as error:
         raise UsageError(str(error)) from None
+    check_seed_range(args.seed, args.runs)
+    out = writable_folder(args.out, "--out")
+    heatmaps = [out / f"heatmap-{args.metric}-{pair[0]}-{pair[1]}.png" for pair in args.heatmap]
+    check_outputs(
+        out,
+        "--out",
+        files=["sweep.json", "sweep.csv", "sweep.parquet", *(file.name for file in heatmaps)],
+        folders=["cells"],
+    )
+    with locked_folder(out):
+        try:
+            pending = sweep.prepare()
+        except SweepError as error:
+            raise UsageError(str(error)) from None
+        return _sweep(args, sweep, pending, heatmaps)
+
+
+def _sweep(args: argparse.Namespace, sweep: Sweep, pending: list[int], heatmaps: list[FilePath]) -> int:
     done = len(sweep.cells) - len(pending)
     print(
         f"sweep: {len(sweep.cells)} cells x {sweep.runs} runs"
@@ -267,14 +342,18 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     )
     with _executor(args) as executor, _bar(len(pending) * sweep.runs, "run") as progress:
         for index in pending:
-            sweep.run_cell(index, args.jobs, progress, executor)
+            try:
+                sweep.run_cell(index, args.jobs, progress, executor)
+            except OSError as error:
+                if not is_full(error):
+                    raise
+                note = "the cells written before are kept: the same command resumes"
+                raise cannot_write(sweep.cell_file(index), error, note) from None
     _print(console.sweep_lines(sweep))
     files = write_table(sweep)
-    files += [
-        heatmap(sweep, args.metric, pair, out / f"heatmap-{args.metric}-{pair[0]}-{pair[1]}.png")
-        for pair in args.heatmap
-    ]
-    print(f"wrote {out}/: " + ", ".join(f.name for f in files))
+    for pair, file in zip(args.heatmap, heatmaps, strict=True):
+        files.append(heatmap(sweep, args.metric, pair, file))
+    print(f"wrote {sweep.out}/: " + ", ".join(f.name for f in files))
     return 0
 
 
@@ -290,9 +369,22 @@ def _bench_comparison(
             input(f"Put the robot on the {surface} floor, at the start pose, then press Enter: ")
         return open_bench(config)
 
+    runs = args.runs or BENCH_RUNS
     output_file(args.json, "--json")
-    _mcap_folder(args)
-    runs, out = args.runs or BENCH_RUNS, output_folder(args)
+    _mcap_folder(args, runs)
+    out = _comparison_folder(args, runs, records=not args.no_records)
+    with locked_folder(out):
+        return _bench_runs(args, experiment, config, open_session, runs, out)
+
+
+def _bench_runs(
+    args: argparse.Namespace,
+    experiment: ExperimentConfig,
+    config: BenchConfig | None,
+    open_session: Callable[[str], AbstractContextManager[BenchSession]],
+    runs: int,
+    out: FilePath,
+) -> int:
     total = comparison_size(args.surfaces, args.methods, runs)
     where = "the fake bench (loopback, simulated robot, real time)" if config is None else config.source
     print(
@@ -332,7 +424,22 @@ def cmd_run(args: argparse.Namespace) -> int:
         raise UsageError("--sensors and --plant are for the simulator; a bench has its own")
     bench = None if args.bench is None else _load_bench(args.bench)
     mcap = output_file(args.mcap, "--mcap")
-    out = output_folder(args)
+    out = output_folder(args, files=RUN_FILES)
+    if mcap is not None and mcap.resolve() in {(out / name).resolve() for name in RUN_FILES}:
+        raise UsageError(f"--mcap {mcap}: is one of the run's own files in --out {out}")
+    with locked_folder(out):
+        return _run(args, method, surface, experiment, bench, out, mcap)
+
+
+def _run(
+    args: argparse.Namespace,
+    method: Method,
+    surface: str,
+    experiment: ExperimentConfig,
+    bench: BenchConfig | None,
+    out: FilePath,
+    mcap: FilePath | None,
+) -> int:
     journal = out / "record.jsonl"  # written line by line: a killed run leaves what it drove
     try:
         if bench is None:
@@ -355,12 +462,14 @@ def cmd_run(args: argparse.Namespace) -> int:
                 record = bench_run(session, method, path, config=experiment, surface=surface, journal=journal)
             trajectory, where = None, f"the bench ({bench.source})"
     except _FAILURES as error:
+        if isinstance(error, OSError) and is_full(error):  # the journal's write, not a device
+            raise cannot_write(journal, error, "the record keeps the lines written before") from None
         return _failed(error, f"; record: {journal}")
     _print(console.run_lines(record, evaluate(record), where, simulated=trajectory is not None))
     names = write_run(record, out, trajectory, save_record=False)
     print(f"wrote {out}/: {', '.join(['record.jsonl', *names])}")
     if mcap:
-        write_mcap(record, mcap)
+        write_mcap_file(record, mcap)
         print(f"wrote {mcap}")
     return 0
 
@@ -372,7 +481,7 @@ def cmd_convert(args: argparse.Namespace) -> int:
         raise UsageError(f"cannot read the record: {error}") from None
     target = output_file(args.mcap, "--mcap")
     assert target is not None  # a required option
-    write_mcap(record, target)
+    write_mcap_file(record, target)
     print(f"wrote {target}: {len(record.waypoints)} waypoints, {len(record.segments)} segments")
     return 0
 
@@ -399,6 +508,7 @@ def cmd_dashboard(args: argparse.Namespace) -> int:
     bench = None if args.bench is None else _load_bench(args.bench)
     out = output_folder(args)
     with ExitStack() as stack:
+        stack.enter_context(locked_folder(out))  # another dashboard's runs would be mixed with these
         try:
             target = _dashboard_target(args, experiment, bench, stack)
         except _FAILURES as error:
@@ -426,7 +536,14 @@ def cmd_umbmark(args: argparse.Namespace) -> int:
     settings = UmbmarkSettings(
         side=args.side, runs=args.runs, linear_speed=args.speed, correction=args.correction
     )
-    copy, out = output_file(args.json, "--json"), output_folder(args)
+    copy, out = output_file(args.json, "--json"), output_folder(args, files=UMBMARK_FILES)
+    with locked_folder(out):
+        return _umbmark(args, surface, settings, out, copy)
+
+
+def _umbmark(
+    args: argparse.Namespace, surface: str, settings: UmbmarkSettings, out: FilePath, copy: FilePath | None
+) -> int:
     with _bar(4 * args.runs, "square") as progress:
         before = simulate_umbmark(surface, args.seed, settings=settings, progress=progress)
         after = simulate_umbmark(
@@ -443,7 +560,13 @@ def cmd_umbmark(args: argparse.Namespace) -> int:
 
 
 def cmd_paper(args: argparse.Namespace) -> int:
-    out = output_folder(args)
+    check_seed_range(args.seed, args.runs)
+    out = output_folder(args, files=paper_files(args.floors))
+    with locked_folder(out):
+        return _paper(args, out)
+
+
+def _paper(args: argparse.Namespace, out: FilePath) -> int:
     results = {
         floor: reproduce(PaperSettings(alpha=args.alpha, floor=floor), args.runs, args.seed)
         for floor in args.floors
@@ -494,7 +617,7 @@ def cmd_compass_calibrate(args: argparse.Namespace) -> int:
     text = calibration_toml(calibration)
     print(f"# {samples} raw samples; put these keys in the bench file's [compass] table")
     if target:
-        target.write_text(text, encoding="utf-8")
+        write_text(target, text)
         print(f"wrote {target}")
     else:
         print(text, end="")
@@ -531,7 +654,7 @@ def cmd_export(args: argparse.Namespace) -> int:
         raise UsageError(f"cannot read the calibration: {error}") from None
     text = diff_drive_yaml(multipliers, geometry, args.controller, source)
     if target:
-        target.write_text(text, encoding="utf-8")
+        write_text(target, text)
         print(f"wrote {target}", file=sys.stderr)
     else:
         print(text, end="")

@@ -116,13 +116,26 @@ def _names(text: str, what: str) -> list[str]:
     return names
 
 
+def _once(items: list[str], names: list[str], what: str) -> None:
+    """Refuse a list naming one item twice (`items` as resolved, `names` as typed): its runs would be
+    doubled."""
+    seen: dict[str, str] = {}
+    for item, name in zip(items, names, strict=True):
+        if item in seen:
+            again = repr(name) if seen[item] == name else f"{name!r} (as {seen[item]!r})"
+            raise argparse.ArgumentTypeError(f"{what} {again} given twice; each {what} once")
+        seen[item] = name
+
+
 def surfaces(text: str) -> list[str]:
+    """Comma-separated floors, each once."""
     names = _names(text, "surface")
     try:
         for name in names:
             get_surface(name)
     except ValueError as error:
         raise argparse.ArgumentTypeError(str(error)) from None
+    _once(names, names, "surface")
     return names
 
 
@@ -144,10 +157,14 @@ def one_surface(text: str) -> str:
 
 
 def methods(text: str) -> list[Method]:
+    """Comma-separated methods, each once."""
+    names = _names(text, "method")
     try:
-        return [method_spec(name).method for name in _names(text, "method")]
+        chosen = [method_spec(name).method for name in names]
     except ValueError as error:
         raise argparse.ArgumentTypeError(str(error)) from None
+    _once([str(m) for m in chosen], names, "method")
+    return chosen
 
 
 def localizations(text: str) -> list[Localization]:

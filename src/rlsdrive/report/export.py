@@ -21,6 +21,7 @@ from rlsdrive.analysis.summary import METRICS, Comparison, summarise
 from rlsdrive.calibration import UmbmarkRecord
 from rlsdrive.paths import reference_poses
 from rlsdrive.report import plots
+from rlsdrive.report.files import WriteFailures, replacing, save_figure, write_text
 from rlsdrive.report.mcap import write_mcap
 from rlsdrive.report.tables import (
     adaptation_verdicts,
@@ -40,8 +41,14 @@ from rlsdrive.run.record import RunRecord
 from rlsdrive.studies.paper import PAPER_TABLE_II, PaperResult
 
 __all__ = [
+    "COMPARISON_FILES",
     "EXCEL_ROWS",
+    "RUN_FILES",
+    "UMBMARK_FILES",
     "RecordsAlongside",
+    "comparison_figures",
+    "paper_files",
+    "record_files",
     "write_comparison",
     "write_csv",
     "write_json",
@@ -63,15 +70,51 @@ _FIGURES = {
 }
 
 
+COMPARISON_FILES = ("report.md", "results.json", "results.csv", "results.xlsx", "localization.md")
+"""The files `write_comparison` (and `write_localization`) write into a comparison's folder."""
+
+RUN_FILES = ("record.jsonl", "trajectory.png", "errors.png", "estimates.png")
+"""The files of one run's folder (`write_run`; the record a journal or saved)."""
+
+UMBMARK_FILES = ("umbmark.json", "umbmark.png")
+"""The files `write_umbmark` writes into its folder."""
+
+
+def comparison_figures(surfaces: Iterable[str], methods: Iterable[Method | str]) -> Iterator[str]:
+    """The figures `write_comparison` may write in its ``figures/`` folder, as ``figures/<name>``."""
+    chosen = list(methods)
+    for surface in surfaces:
+        yield from (f"figures/{surface}_{name}.png" for name in _FIGURES)
+        yield from (f"figures/{surface}_{method}_estimates.png" for method in chosen)
+
+
+def record_files(
+    surfaces: Iterable[str], methods: Iterable[Method], seed: int, runs: int, suffix: str = ".jsonl"
+) -> Iterator[str]:
+    """The name of every run's file of a comparison (its record, or its MCAP file with `suffix`)."""
+    chosen = list(methods)
+    for surface in surfaces:
+        for method in chosen:
+            for k in range(runs):
+                yield _record_name(surface, method, seed + k) + suffix
+
+
+def paper_files(floors: Iterable[str]) -> Iterator[str]:
+    """The files `write_paper` writes into its folder."""
+    yield "paper.json"
+    for floor in floors:
+        yield from (f"paper-path-{floor}.png", f"paper-errors-{floor}.png")
+
+
 def write_json(comparison: Comparison, file: FilePath) -> None:
-    """The results.json contract (docs/results.md)."""
-    file.write_text(json.dumps(comparison.to_json_dict(), indent=2, allow_nan=False) + "\n", encoding="utf-8")
+    """The results.json contract (docs/results.md), written whole or not at all."""
+    write_text(file, json.dumps(comparison.to_json_dict(), indent=2, allow_nan=False) + "\n")
 
 
 def write_localization(lines: Sequence[str], out: FilePath) -> FilePath:
     """The localization tables (`console.localization_lines`) as ``localization.md`` in `out`."""
     file = out / "localization.md"
-    file.write_text("# Localization\n\n```\n" + "\n".join(lines).strip("\n") + "\n```\n", encoding="utf-8")
+    write_text(file, "# Localization\n\n```\n" + "\n".join(lines).strip("\n") + "\n```\n")
     return file
 
 
@@ -95,7 +138,7 @@ def _summary_rows(comparison: Comparison) -> tuple[list[str], list[list[object]]
 def write_csv(comparison: Comparison, file: FilePath) -> None:
     """One row per (surface, method, measured/true): every metric's mean and 95 % CI."""
     header, rows = _summary_rows(comparison)
-    with file.open("w", newline="", encoding="utf-8") as stream:
+    with replacing(file) as temporary, temporary.open("w", newline="", encoding="utf-8") as stream:
         writer = csv.writer(stream)
         writer.writerow(header)
         for row in rows:
@@ -190,7 +233,10 @@ def write_xlsx(comparison: Comparison, file: FilePath) -> None:
         )
         for k in range(0, max(len(content), 1), EXCEL_ROWS - 1)
     ]
-    write_worksheets(sheets, str(file), freeze_panes={"general": {"row": 1, "col": 0}}, bold_headers=True)
+    with replacing(file) as temporary:
+        write_worksheets(
+            sheets, str(temporary), freeze_panes={"general": {"row": 1, "col": 0}}, bold_headers=True
+        )
 
 
 def _records(columns: Sequence[str], rows: Sequence[Sequence[object]]) -> Iterator[dict[str, Any]]:
@@ -292,7 +338,7 @@ def write_report(comparison: Comparison, directory: FilePath, figures: dict[str,
         "",
     ]
     report = directory / "report.md"
-    report.write_text("\n".join(lines), encoding="utf-8")
+    write_text(report, "\n".join(lines))
     return report
 
 
@@ -315,41 +361,55 @@ def write_comparison(
     }
     if records:
         (directory / "records").mkdir(exist_ok=True)
-    alongside = [_Alongside(f"writing {files['xlsx'].name}", write_xlsx, comparison, files["xlsx"])]
+    reports = [WriteFailures(write_xlsx)]
+    alongside = [_Alongside(f"writing {files['xlsx'].name}", reports[0], comparison, files["xlsx"])]
     try:
         if records:
+            reports.append(WriteFailures(_write_records))
             alongside.append(
-                _Alongside("writing the records", _write_records, comparison, directory / "records")
+                _Alongside("writing the records", reports[-1], comparison, directory / "records")
             )
         figures: dict[str, list[str]] = {}
         for surface in comparison.surfaces:
             figures[surface] = []
             for name, make in _FIGURES.items():
                 file_name = f"{surface}_{name}.png"
-                make(comparison, surface).savefig(figure_dir / file_name, dpi=110)
+                save_figure(make(comparison, surface), figure_dir / file_name)
                 figures[surface].append(file_name)
             for method in comparison.methods:
                 completed = comparison.result(surface, method).records
                 if completed and completed[0].estimates:
                     file_name = f"{surface}_{method}_estimates.png"
                     figure = plots.estimates_figure(completed[0], completed[0].true_params_along)
-                    figure.savefig(figure_dir / file_name, dpi=110)
+                    save_figure(figure, figure_dir / file_name)
                     figures[surface].append(file_name)
         write_json(comparison, files["json"])
         write_csv(comparison, files["csv"])
         files["report"] = write_report(comparison, directory, figures)
-        for process in alongside:
-            process.wait()
+        for process, report in zip(alongside, reports, strict=False):
+            try:
+                process.wait()
+            except RuntimeError:
+                report.raise_reported()  # a file it could not write, in one line; else its traceback
+                raise
     finally:
         for process in alongside:  # those not waited for: this failed, or one of them did
             process.cancel()
+        for report in reports:
+            report.close()
     return files
 
 
 def _write_records(comparison: Comparison, folder: FilePath) -> None:
     """Every completed run's record in `folder`, as ``<floor>_<method>_seed<N>.jsonl``."""
     for name, record in _named_records(comparison):
-        record.save(folder / f"{name}.jsonl")
+        _save(record, folder / f"{name}.jsonl")
+
+
+def _save(record: RunRecord, file: FilePath) -> None:
+    """`record` as `file`, written whole or not at all."""
+    with replacing(file) as temporary:
+        record.save(temporary)
 
 
 class RecordsAlongside:
@@ -363,28 +423,39 @@ class RecordsAlongside:
     def __init__(self, folder: FilePath) -> None:
         self._folder = folder
         self._process: _Alongside | None = None
+        self._report: WriteFailures | None = None
 
     def __call__(self, outcomes: Sequence[RunRecord | RunFailure]) -> None:
         if self._process is not None:
             raise RuntimeError("RecordsAlongside writes one comparison's records: it was given them already")
         self._folder.mkdir(parents=True, exist_ok=True)
-        self._process = _Alongside("writing the records", _write_outcomes, outcomes, self._folder)
+        self._report = WriteFailures(_write_outcomes)
+        self._process = _Alongside("writing the records", self._report, outcomes, self._folder)
 
     def wait(self) -> None:
         """Until the records are written (at once if they are, or were never begun); raises if their
         process failed."""
         if self._process is not None:
-            self._process.wait()
+            try:
+                self._process.wait()
+            except RuntimeError:
+                if self._report is not None:
+                    self._report.raise_reported()  # a record it could not write, in one line
+                raise
 
     def __enter__(self) -> RecordsAlongside:
         return self
 
     def __exit__(self, kind: type[BaseException] | None, *_: object) -> None:
-        if self._process is not None:
-            if kind is None:
-                self._process.wait()
-            else:
-                self._process.cancel()
+        try:
+            if self._process is not None:
+                if kind is None:
+                    self.wait()
+                else:
+                    self._process.cancel()
+        finally:
+            if self._report is not None:
+                self._report.close()
 
 
 def _write_outcomes(outcomes: Sequence[RunRecord | RunFailure], folder: FilePath) -> None:
@@ -394,7 +465,7 @@ def _write_outcomes(outcomes: Sequence[RunRecord | RunFailure], folder: FilePath
             header = record.header
             if header.surface is None or header.seed is None:
                 raise ValueError("a comparison's record names its floor and its seed")
-            record.save(folder / f"{_record_name(header.surface, header.method, header.seed)}.jsonl")
+            _save(record, folder / f"{_record_name(header.surface, header.method, header.seed)}.jsonl")
 
 
 def _record_name(surface: str, method: Method, seed: int | None) -> str:
@@ -463,8 +534,14 @@ def write_mcap_folder(comparison: Comparison, folder: FilePath) -> list[FilePath
     files = []
     for name, record in _named_records(comparison):
         files.append(folder / f"{name}.mcap")
-        write_mcap(record, files[-1])
+        write_mcap_file(record, files[-1])
     return files
+
+
+def write_mcap_file(record: RunRecord, file: FilePath) -> None:
+    """`record` as the MCAP file `file` (`write_mcap`), written whole or not at all."""
+    with replacing(file) as temporary:
+        write_mcap(record, temporary)
 
 
 def write_run(
@@ -477,13 +554,13 @@ def write_run(
     directory.mkdir(parents=True, exist_ok=True)
     names = []
     if save_record:
-        record.save(directory / "record.jsonl")
+        _save(record, directory / "record.jsonl")
         names.append("record.jsonl")
-    plots.trajectory_figure(record, true_trajectory).savefig(directory / "trajectory.png", dpi=110)
+    save_figure(plots.trajectory_figure(record, true_trajectory), directory / "trajectory.png")
     names.append("trajectory.png")
     if true_trajectory is not None:
-        plots.run_errors_figure(record).savefig(directory / "errors.png", dpi=110)
-        plots.estimates_figure(record, record.true_params_along).savefig(directory / "estimates.png", dpi=110)
+        save_figure(plots.run_errors_figure(record), directory / "errors.png")
+        save_figure(plots.estimates_figure(record, record.true_params_along), directory / "estimates.png")
         names += ["errors.png", "estimates.png"]
     return names
 
@@ -495,7 +572,7 @@ def write_run_files(
 ) -> list[str]:
     """A finished run's downloads beside its record: its MCAP file, and, when it reached every
     waypoint, its figures and a workbook as `compare` writes one (else only the trajectory)."""
-    write_mcap(record, directory / "run.mcap")
+    write_mcap_file(record, directory / "run.mcap")
     names = ["run.mcap"]
     try:
         comparison = summarise(
@@ -507,7 +584,7 @@ def write_run_files(
             [record],
         )
     except ValueError:  # an incomplete run (stopped): no errors at every waypoint
-        plots.trajectory_figure(record, true_trajectory).savefig(directory / "trajectory.png", dpi=110)
+        save_figure(plots.trajectory_figure(record, true_trajectory), directory / "trajectory.png")
         return [*names, "trajectory.png"]
     write_xlsx(comparison, directory / "run.xlsx")
     return [*names, "run.xlsx", *write_run(record, directory, true_trajectory, save_record=False)]
@@ -525,11 +602,11 @@ def write_umbmark(
     """umbmark.json (and a copy where asked) and the end-point figure."""
     directory.mkdir(parents=True, exist_ok=True)
     text = umbmark_json(before, after, surface)
-    (directory / "umbmark.json").write_text(text, encoding="utf-8")
-    plots.umbmark_figure(before, after).savefig(directory / "umbmark.png", dpi=110)
+    write_text(directory / "umbmark.json", text)
+    save_figure(plots.umbmark_figure(before, after), directory / "umbmark.png")
     if copy is not None:
         copy.parent.mkdir(parents=True, exist_ok=True)
-        copy.write_text(text, encoding="utf-8")
+        write_text(copy, text)
 
 
 def _paper_dict(results: Mapping[str, PaperResult], runs: int, seed: int, alpha: float) -> dict[str, Any]:
@@ -556,7 +633,7 @@ def write_paper(
     """paper.json and the paper's figures per floor."""
     directory.mkdir(parents=True, exist_ok=True)
     for floor, r in results.items():
-        plots.paper_path_figure(r).savefig(directory / f"paper-path-{floor}.png", dpi=110)
-        plots.paper_errors_figure(r).savefig(directory / f"paper-errors-{floor}.png", dpi=110)
+        save_figure(plots.paper_path_figure(r), directory / f"paper-path-{floor}.png")
+        save_figure(plots.paper_errors_figure(r), directory / f"paper-errors-{floor}.png")
     text = json.dumps(_paper_dict(results, runs, seed, alpha), indent=2) + "\n"
-    (directory / "paper.json").write_text(text, encoding="utf-8")
+    write_text(directory / "paper.json", text)

@@ -10,6 +10,7 @@ from pathlib import Path as FilePath
 
 from matplotlib.figure import Figure
 
+from rlsdrive.report.files import replacing, save_figure
 from rlsdrive.studies.sweep import KNOBS, Knob, Sweep
 
 __all__ = ["heatmap", "write_table"]
@@ -23,7 +24,7 @@ def write_table(sweep: Sweep) -> list[FilePath]:
     rows = list(sweep.table())
     names = list(rows[0]) if rows else []
     written = [sweep.out / "sweep.csv"]
-    with written[0].open("w", newline="", encoding="utf-8") as stream:
+    with replacing(written[0]) as temporary, temporary.open("w", newline="", encoding="utf-8") as stream:
         writer = csv.DictWriter(stream, fieldnames=names, lineterminator="\n")
         writer.writeheader()
         for row in rows:
@@ -34,7 +35,8 @@ def write_table(sweep: Sweep) -> list[FilePath]:
     except ImportError:
         return written
     table = pa.Table.from_pylist(rows)
-    pq.write_table(table, sweep.out / "sweep.parquet")
+    with replacing(sweep.out / "sweep.parquet") as temporary:
+        pq.write_table(table, temporary)
     written.append(sweep.out / "sweep.parquet")
     return written
 
@@ -72,7 +74,7 @@ def heatmap(sweep: Sweep, metric: str, knobs: Sequence[Knob], file: FilePath) ->
     axes.set_title(f"{metric}, mean over {sweep.runs} seeds{averaged}", fontsize=9)
     figure.colorbar(image, ax=axes)
     figure.tight_layout()
-    figure.savefig(file, dpi=110)
+    save_figure(figure, file)
     return file
 
 
