@@ -15,6 +15,7 @@ import sys
 import threading
 from collections.abc import Sequence
 from types import FrameType
+from typing import Any, TextIO
 
 from rlsdrive.cli.edge import UsageError
 from rlsdrive.cli.parser import build_parser
@@ -31,23 +32,46 @@ def _terminate(number: int, frame: FrameType | None) -> None:
     raise Terminated(signal.Signals(number).name)
 
 
-def _drop_stdout() -> bool:
-    """Whether standard output cannot be written (what is still buffered cannot be flushed); if so,
-    it is pointed at the null device, so that the interpreter's own flush at exit finds nothing to
-    fail on (the recipe of the `signal` module's documentation, for a closed pipe)."""
-    try:
-        sys.stdout.flush()
-    except OSError:
-        pass
-    else:
-        return False
+class _StdoutError(Exception):
+    """Standard output could not be written (a full device, a closed file): one line, exit status 1."""
+
+
+class _Stdout:
+    """Standard output as the commands print to it, its write faults told apart from any other file's:
+    they raise `_StdoutError` (a closed pipe stays a `BrokenPipeError`: the reader went away)."""
+
+    def __init__(self, stream: TextIO) -> None:
+        self._stream = stream
+
+    def write(self, text: str) -> int:
+        try:
+            return self._stream.write(text)
+        except BrokenPipeError:
+            raise
+        except OSError as error:
+            raise _StdoutError(error.strerror or str(error)) from None
+
+    def flush(self) -> None:
+        try:
+            self._stream.flush()
+        except BrokenPipeError:
+            raise
+        except OSError as error:
+            raise _StdoutError(error.strerror or str(error)) from None
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._stream, name)
+
+
+def _drop_stdout() -> None:
+    """Point standard output at the null device, so that the interpreter's own flush at exit finds
+    nothing to fail on what could not be written (the recipe of the `signal` module's documentation)."""
     try:
         null = os.open(os.devnull, os.O_WRONLY)
         os.dup2(null, sys.stdout.fileno())
         os.close(null)
-    except (OSError, ValueError, AttributeError):  # not a real file (captured): nothing left to flush
+    except (OSError, ValueError, AttributeError):  # not a real file (captured): nothing to flush at exit
         pass
-    return True
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -55,11 +79,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     main_thread = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGTERM, _terminate) if main_thread else None
+    stdout = sys.stdout
+    sys.stdout = _Stdout(stdout)
     try:
         args = parser.parse_args(argv)
         status: int = args.handler(args)
         sys.stdout.flush()  # here, not at exit: a full standard output is said in one line
         return status
+    except _StdoutError as error:
+        sys.stdout = stdout
+        _drop_stdout()
+        print(f"rlsdrive: cannot write to standard output: {error}", file=sys.stderr)
+        return 1
     except UsageError as error:
         print(f"rlsdrive: error: {error}", file=sys.stderr)
         return 2
@@ -68,14 +99,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 1
     except BrokenPipeError:
         # The reader (head, less) went away: not an error of ours.
+        sys.stdout = stdout
         _drop_stdout()
         sys.stderr.close()
         return 0
-    except OSError as error:
-        if not _drop_stdout():
-            raise
-        print(f"rlsdrive: cannot write to standard output: {error.strerror or error}", file=sys.stderr)
-        return 1
     except Terminated:
         print("rlsdrive: terminated (SIGTERM)", file=sys.stderr)
         return 143
@@ -83,5 +110,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         print("rlsdrive: interrupted", file=sys.stderr)
         return 130
     finally:
+        sys.stdout = stdout
         if main_thread:
             signal.signal(signal.SIGTERM, previous)

@@ -331,6 +331,10 @@ def cmd_sweep(args: argparse.Namespace) -> int:
             pending = sweep.prepare()
         except SweepError as error:
             raise UsageError(str(error)) from None
+        except OSError as error:
+            if not is_full(error):
+                raise
+            raise cannot_write(out / "sweep.json", error) from None
         return _sweep(args, sweep, pending, heatmaps)
 
 

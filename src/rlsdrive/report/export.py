@@ -7,6 +7,7 @@ import gc
 import json
 import math
 import os
+import re
 import signal
 import sys
 import traceback
@@ -21,7 +22,7 @@ from rlsdrive.analysis.summary import METRICS, Comparison, summarise
 from rlsdrive.calibration import UmbmarkRecord
 from rlsdrive.paths import reference_poses
 from rlsdrive.report import plots
-from rlsdrive.report.files import WriteFailures, replacing, save_figure, write_text
+from rlsdrive.report.files import OutputError, WriteFailures, replacing, save_figure, write_text
 from rlsdrive.report.mcap import write_mcap
 from rlsdrive.report.tables import (
     adaptation_verdicts,
@@ -234,9 +235,15 @@ def write_xlsx(comparison: Comparison, file: FilePath) -> None:
         for k in range(0, max(len(content), 1), EXCEL_ROWS - 1)
     ]
     with replacing(file) as temporary:
-        write_worksheets(
-            sheets, str(temporary), freeze_panes={"general": {"row": 1, "col": 0}}, bold_headers=True
-        )
+        try:
+            write_worksheets(
+                sheets, str(temporary), freeze_panes={"general": {"row": 1, "col": 0}}, bold_headers=True
+            )
+        except BaseException as error:  # the writer panics on a failed write: its OS error as ours
+            code = re.search(r"Os \{ code: (\d+)", str(error))
+            if type(error).__name__ != "PanicException" or code is None:
+                raise
+            raise OSError(int(code[1]), os.strerror(int(code[1]))) from None
 
 
 def _records(columns: Sequence[str], rows: Sequence[Sequence[object]]) -> Iterator[dict[str, Any]]:
@@ -541,7 +548,12 @@ def write_mcap_folder(comparison: Comparison, folder: FilePath) -> list[FilePath
 def write_mcap_file(record: RunRecord, file: FilePath) -> None:
     """`record` as the MCAP file `file` (`write_mcap`), written whole or not at all."""
     with replacing(file) as temporary:
-        write_mcap(record, temporary)
+        try:
+            write_mcap(record, temporary)
+        except RuntimeError as error:  # the writer's I/O errors come as its own
+            if not str(error).startswith("FoxgloveError"):
+                raise
+            raise OutputError(f"cannot write {file}: {str(error).removeprefix('FoxgloveError: ')}") from None
 
 
 def write_run(

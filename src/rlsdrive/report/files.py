@@ -12,6 +12,7 @@ from __future__ import annotations
 import errno
 import os
 import sys
+import tempfile
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager, suppress
 from pathlib import Path as FilePath
@@ -85,14 +86,26 @@ class WriteFailures:
         self._read, self._write = os.pipe()
 
     def __call__(self, *arguments: Any) -> None:
-        try:
+        if os.getpid() == self._parent:
             self._function(*arguments)
-        except OutputError as error:
-            if os.getpid() == self._parent:
-                raise
-            os.write(self._write, str(error).encode("utf-8", "replace")[: 4 * 1024])
+            return
+        # In the child: what a library prints on its way to the error (a writer's panic) is kept
+        # aside, and shown only if the error is not a file that could not be written.
+        with tempfile.TemporaryFile() as aside:
+            stderr = os.dup(2)
             sys.stderr.flush()
-            os._exit(1)  # the message is the parent's to print; no traceback
+            os.dup2(aside.fileno(), 2)
+            try:
+                self._function(*arguments)
+            except OutputError as error:
+                os.write(self._write, str(error).encode("utf-8", "replace")[: 4 * 1024])
+                os._exit(1)  # the message is the parent's to print; no traceback
+            finally:
+                sys.stderr.flush()
+                os.dup2(stderr, 2)
+                os.close(stderr)
+                aside.seek(0)
+                sys.stderr.buffer.write(aside.read())
 
     def raise_reported(self) -> None:
         """Raise the `OutputError` the forked process reported, if it did (call after it ended)."""
