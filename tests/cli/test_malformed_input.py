@@ -32,6 +32,12 @@ BAD_PATHS = sorted(
 BAD_BENCHES = sorted(p.name for p in CORPUS.glob("bench-*.toml"))
 BAD_UMBMARKS = sorted(p.name for p in CORPUS.glob("umbmark-*.json"))
 BAD_RECORDS = sorted(p.name for p in CORPUS.glob("record-*.jsonl"))
+LONG_NAME = "n" * 300
+"""A file name past every file system's limit of 255 bytes."""
+LONG_PATH = "/".join(["p" * 200] * 21)
+"""A path past Linux's PATH_MAX of 4096 bytes, no component of it too long."""
+SEED_PAST = [str(MAX_SEED), "--runs", "2"]
+"""The first seed the most a seed can be, the second past it."""
 NUMBERS = ["-1", "0", "nan", "inf", "-inf", "1e308", "1e-300", "1e-320", "abc", "", "1" * 400, "0x10"]
 
 CASES: dict[str, list[list[str]]] = {
@@ -74,6 +80,15 @@ CASES: dict[str, list[list[str]]] = {
         ["--bench", "{t}/defaults.toml", "--plant", "reference"],
         ["--umbmark-runs", "0"],
         ["--frobnicate"],
+        *[[option, f"{{t}}/{name}"] for option in ("--out", "--mcap") for name in (LONG_NAME, LONG_PATH)],
+        *[["--json", f"{{t}}/{name}/r.json"] for name in (LONG_NAME, LONG_PATH)],
+        ["--json", f"{{t}}/{LONG_NAME}.json"],
+        ["--out", "{t}/nul\0here"],
+        ["--surfaces", "carpet,cement,carpet"],
+        ["--methods", "rls,feedback,rls"],
+        ["--seed", *SEED_PAST],
+        ["--seed", str(MAX_SEED - 99), "--runs", "101"],
+        ["--seed", str(MAX_SEED), "--runs", "1", "--methods", "umbmark"],
     ],
     "run": [
         ["--method", "fly"],
@@ -86,6 +101,8 @@ CASES: dict[str, list[list[str]]] = {
         ["--out", "{t}/a-file"],
         ["--mcap", "{t}/folder.csv"],
         ["--mcap", "/proc/rlsdrive/run.mcap"],
+        *[[option, f"{{t}}/{name}"] for option in ("--out", "--mcap") for name in (LONG_NAME, LONG_PATH)],
+        ["--mcap", f"{{t}}/{LONG_NAME}/run.mcap"],
         ["--lam", "1e-300"],
         ["--method", "umbmark", "--bench", "{t}/defaults.toml"],
         ["--sensors", "white", "--bench", "{t}/defaults.toml"],
@@ -102,6 +119,7 @@ CASES: dict[str, list[list[str]]] = {
         ["--surface", "carpet,cement"],
         ["--json", "{t}/folder.csv"],
         ["--out", "/proc/rlsdrive-out"],
+        *[[option, f"{{t}}/{name}"] for option in ("--out", "--json") for name in (LONG_NAME, LONG_PATH)],
     ],
     "paper": [
         ["kachour2017", "--floors", "mixed"],
@@ -110,6 +128,8 @@ CASES: dict[str, list[list[str]]] = {
         ["kachour2017", "--seed", "-1"],
         *[["kachour2017", "--alpha", v] for v in ("0", "nan", "-1", "abc")],
         ["kachour2017", "--out", "{t}/a-file"],
+        *[["kachour2017", "--out", f"{{t}}/{name}"] for name in (LONG_NAME, LONG_PATH)],
+        ["kachour2017", "--seed", *SEED_PAST],
         ["kachour-1999"],
         [],
     ],
@@ -121,6 +141,13 @@ CASES: dict[str, list[list[str]]] = {
         ["--fake", "--out", "/proc/rlsdrive-out"],
         ["--fake", "--json", "{t}/folder.csv"],
         ["--fake", "--umbmark-side", "nan"],
+        *[
+            ["--fake", option, f"{{t}}/{name}"]
+            for option in ("--out", "--json", "--mcap")
+            for name in (LONG_NAME, LONG_PATH)
+        ],
+        ["--fake", "--surfaces", "carpet,carpet"],
+        ["--fake", "--methods", "rls,rls"],
         *[["check", f"{{m}}/{name}"] for name in BAD_BENCHES],
         ["check", "{t}/absent.toml"],
         ["check", "--fake", "--duration", "0"],
@@ -131,6 +158,7 @@ CASES: dict[str, list[list[str]]] = {
         *[["calibrate", "--bench", f"{{m}}/{name}"] for name in BAD_BENCHES],
         ["calibrate", "--fake", "--out", "/proc/rlsdrive/compass.toml"],
         ["calibrate", "--fake", "--out", "{t}/folder.csv"],
+        *[["calibrate", "--fake", "--out", f"{{t}}/{name}"] for name in (LONG_NAME, LONG_PATH)],
         ["calibrate"],
     ],
     "export": [
@@ -144,6 +172,10 @@ CASES: dict[str, list[list[str]]] = {
         ["ros2-control", "--umbmark", "{m}/umbmark-huge.json", "--out", "/proc/rlsdrive/ddc.yaml"],
         ["ros2-control"],
         ["ros2-control", "--record", "{m}/record-garbage.jsonl", "--with-scale"],
+        *[
+            ["ros2-control", "--umbmark", "{m}/umbmark-huge.json", "--out", f"{{t}}/{name}"]
+            for name in (LONG_NAME, LONG_PATH)
+        ],
     ],
     "dashboard": [
         *[["--port", v] for v in ("-1", "65536", "abc", "1e3")],
@@ -156,6 +188,7 @@ CASES: dict[str, list[list[str]]] = {
         ["--fake-bench", "--sensors", "white"],
         *[["--bench", f"{{m}}/{name}"] for name in BAD_BENCHES],
         ["--out", "{t}/a-file"],
+        *[["--out", f"{{t}}/{name}"] for name in (LONG_NAME, LONG_PATH)],
         ["--lam", "0"],
         ["--localization", "raw,ekf"],
     ],
@@ -175,6 +208,9 @@ CASES: dict[str, list[list[str]]] = {
         ["--grid", "lam=0.9", "--runs", "0", "--out", "{t}/s"],
         ["--grid", "lam=0.9", "--path", "nowhere", "--out", "{t}/s"],
         ["--grid", "lam=0.9", "--out", "{t}/a-file"],
+        *[["--grid", "lam=0.9", "--out", f"{{t}}/{name}"] for name in (LONG_NAME, LONG_PATH)],
+        ["--grid", "lam=0.9", "--out", "{t}/s", "--seed", *SEED_PAST],
+        ["--grid", "floor=carpet", "--out", "{t}/s", "--seed", str(MAX_SEED - 8)],
     ],
     "convert": [
         *[[f"{{m}}/{name}", "--mcap", "{t}/run.mcap"] for name in BAD_RECORDS],
@@ -184,6 +220,7 @@ CASES: dict[str, list[list[str]]] = {
         ["{m}/record-garbage.jsonl", "--mcap", "/proc/rlsdrive/run.mcap"],
         ["{m}/record-garbage.jsonl", "--mcap", "{t}/folder.csv"],
         ["{m}/record-garbage.jsonl"],
+        *[["{m}/record-garbage.jsonl", "--mcap", f"{{t}}/{name}"] for name in (LONG_NAME, LONG_PATH)],
     ],
     "paths": [
         *[["show", f"{{m}}/{name}"] for name in BAD_PATHS],
@@ -200,6 +237,8 @@ CASES: dict[str, list[list[str]]] = {
         ["calibrate", "--out", "{t}/folder.csv"],
         ["calibrate", "--out", "/proc/rlsdrive/calibration.json"],
         ["calibrate", "--out", "{t}/c.json", "--into-package"],
+        *[["calibrate", "--out", f"{{t}}/{name}"] for name in (LONG_NAME, LONG_PATH)],
+        ["calibrate", "--surfaces", "carpet,carpet"],
         ["shapes"],
     ],
 }

@@ -479,12 +479,12 @@ def _run(
 
 
 def cmd_convert(args: argparse.Namespace) -> int:
+    target = output_file(args.mcap, "--mcap")
+    assert target is not None  # a required option
     try:
         record = RunRecord.load(args.record)
     except (OSError, RecordFormatError) as error:
         raise UsageError(f"cannot read the record: {error}") from None
-    target = output_file(args.mcap, "--mcap")
-    assert target is not None  # a required option
     write_mcap_file(record, target)
     print(f"wrote {target}: {len(record.waypoints)} waypoints, {len(record.segments)} segments")
     return 0
