@@ -1,21 +1,25 @@
 """The ``rlsdrive`` command line: `parser` says what can be typed, `commands` wires what it does.
 
-Exit status: 0 done; 1 the robot, the bench or a run failed (one line on
-stderr); 2 bad input (one line naming it, before any work); 130 interrupted
-(Ctrl-C); 143 terminated (SIGTERM). Interrupted or terminated, runs in
+Exit status: 0 done; 1 the robot, the bench or a run failed, or an output
+(a file, standard output) could not be written (one line on stderr); 2 bad
+input (one line naming it, before any work); 130 interrupted (Ctrl-C); 143
+terminated (SIGTERM). Interrupted or terminated, runs in
 progress end their journals with the reason and worker processes are stopped.
 """
 
 from __future__ import annotations
 
+import os
 import signal
 import sys
 import threading
 from collections.abc import Sequence
 from types import FrameType
+from typing import Any, TextIO
 
 from rlsdrive.cli.edge import UsageError
 from rlsdrive.cli.parser import build_parser
+from rlsdrive.report.files import OutputError
 
 __all__ = ["Terminated", "main"]
 
@@ -28,20 +32,75 @@ def _terminate(number: int, frame: FrameType | None) -> None:
     raise Terminated(signal.Signals(number).name)
 
 
+class _StdoutError(Exception):
+    """Standard output could not be written (a full device, a closed file): one line, exit status 1."""
+
+
+class _Stdout:
+    """Standard output as the commands print to it, its write faults told apart from any other file's:
+    they raise `_StdoutError` (a closed pipe stays a `BrokenPipeError`: the reader went away)."""
+
+    def __init__(self, stream: TextIO) -> None:
+        self._stream = stream
+
+    def write(self, text: str) -> int:
+        try:
+            return self._stream.write(text)
+        except BrokenPipeError:
+            raise
+        except OSError as error:
+            raise _StdoutError(error.strerror or str(error)) from None
+
+    def flush(self) -> None:
+        try:
+            self._stream.flush()
+        except BrokenPipeError:
+            raise
+        except OSError as error:
+            raise _StdoutError(error.strerror or str(error)) from None
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._stream, name)
+
+
+def _drop_stdout() -> None:
+    """Point standard output at the null device, so that the interpreter's own flush at exit finds
+    nothing to fail on what could not be written (the recipe of the `signal` module's documentation)."""
+    try:
+        null = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(null, sys.stdout.fileno())
+        os.close(null)
+    except (OSError, ValueError, AttributeError):  # not a real file (captured): nothing to flush at exit
+        pass
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``rlsdrive`` command; returns the exit status."""
     parser = build_parser()
     main_thread = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGTERM, _terminate) if main_thread else None
+    stdout = sys.stdout
+    sys.stdout = _Stdout(stdout)
     try:
         args = parser.parse_args(argv)
         status: int = args.handler(args)
+        sys.stdout.flush()  # here, not at exit: a full standard output is said in one line
         return status
+    except _StdoutError as error:
+        sys.stdout = stdout
+        _drop_stdout()
+        print(f"rlsdrive: cannot write to standard output: {error}", file=sys.stderr)
+        return 1
     except UsageError as error:
         print(f"rlsdrive: error: {error}", file=sys.stderr)
         return 2
+    except OutputError as error:
+        print(f"rlsdrive: {error}", file=sys.stderr)
+        return 1
     except BrokenPipeError:
         # The reader (head, less) went away: not an error of ours.
+        sys.stdout = stdout
+        _drop_stdout()
         sys.stderr.close()
         return 0
     except Terminated:
@@ -51,5 +110,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         print("rlsdrive: interrupted", file=sys.stderr)
         return 130
     finally:
+        sys.stdout = stdout
         if main_thread:
             signal.signal(signal.SIGTERM, previous)
