@@ -350,7 +350,10 @@ def test_the_command_prints_its_address_with_a_token_and_ends_on_ctrl_c(tmp_path
         assert _get(url.split("?")[0])[0] == 403
         port = url.split(":")[2].split("/")[0]
         taken = subprocess.run(
-            [*command[:4], "--port", port, "--out", str(tmp_path / "second")], capture_output=True, text=True, timeout=30
+            [*command[:4], "--port", port, "--out", str(tmp_path / "second")],
+            capture_output=True,
+            text=True,
+            timeout=30,
         )
         assert taken.returncode == 1 and taken.stderr.count("\n") == 1, taken.stderr
         assert "cannot serve the dashboard" in taken.stderr
