@@ -11,6 +11,7 @@ import subprocess
 import sys
 import time
 import urllib.error
+import urllib.parse
 import urllib.request
 from collections.abc import Iterator
 from pathlib import Path
@@ -360,3 +361,30 @@ def test_the_command_prints_its_address_with_a_token_and_ends_on_ctrl_c(tmp_path
     finally:
         process.send_signal(signal.SIGINT)
         assert process.wait(15) == 130
+
+
+_HOSTILE_UPLOADS = {
+    "a 5000-digit number.toml": ("waypoints = [[0, 0], [" + "1" * 5000 + ", 0]]\n").encode(),
+    "a 400-digit number.csv": ("0,0\n" + "1" * 400 + ",0\n").encode(),
+    "nested deep.toml": ("x = " + "[" * 5000 + "]" * 5000 + "\n").encode(),
+    "a long field.csv": b"0,0\n" + b"1" * 140_000 + b",0\n",
+    "a NUL.csv": b"0,0\n1\x00,0\n",
+}
+
+
+@pytest.mark.parametrize("name", list(_HOSTILE_UPLOADS))
+def test_a_hostile_upload_is_refused_in_one_line(
+    server: Server, name: str, capfd: pytest.CaptureFixture[str]
+) -> None:
+    request = urllib.request.Request(
+        f"{_base(server)}/api/path?name={urllib.parse.quote(name)}",
+        data=_HOSTILE_UPLOADS[name],
+        headers={"Cookie": f"rlsdrive_token={TOKEN}"},
+        method="POST",
+    )
+    with pytest.raises(urllib.error.HTTPError) as refused:
+        urllib.request.urlopen(request, timeout=30)
+    assert refused.value.code == 400
+    message = json.loads(refused.value.read())["error"]
+    assert message and "\n" not in message
+    assert "Traceback" not in capfd.readouterr().err
