@@ -1,7 +1,9 @@
 """Frozen value types shared by every layer.
 
 Every type validates itself on construction and raises `ValueError` naming the
-offending field and its unit. All quantities are SI (m, s, rad, rad/s, kg).
+offending field and its unit. All quantities are SI (m, s, rad, rad/s, kg). A
+field takes any real number (numpy's floats and integers, as drivers return
+them) and keeps it as a float; a bool is refused (it is no measurement).
 """
 
 from __future__ import annotations
@@ -10,7 +12,7 @@ import math
 from dataclasses import dataclass
 
 from rlsdrive.angles import wrap_angle
-from rlsdrive.checks import finite, positive
+from rlsdrive.checks import positive, real
 from rlsdrive.values import Frozen
 
 __all__ = [
@@ -38,6 +40,15 @@ that rolls at half or one and a half times its nominal rim speed): the navigator
 and the robust estimator's projection both keep to it."""
 
 
+def _reals(value: object, owner: str, *fields: tuple[str, str]) -> None:
+    """Check each (field, unit) of the frozen `value` with `real` and keep it as a float."""
+    for name, unit in fields:
+        given = getattr(value, name)
+        number = real(owner, name, given, unit)
+        if number is not given:
+            object.__setattr__(value, name, number)
+
+
 def _distance(x0: float, y0: float, x1: float, y1: float) -> float:
     """Euclidean distance from (x0, y0) to (x1, y1), in m."""
     return math.hypot(x1 - x0, y1 - y0)
@@ -57,8 +68,7 @@ class Point(Frozen):
     y: float
 
     def __post_init__(self) -> None:
-        finite("Point", "x", self.x, "m")
-        finite("Point", "y", self.y, "m")
+        _reals(self, "Point", ("x", "m"), ("y", "m"))
 
     def distance_to(self, other: Point) -> float:
         """Euclidean distance to `other`, in m."""
@@ -86,10 +96,8 @@ class Pose(Frozen):
     theta: float
 
     def __post_init__(self) -> None:
-        finite("Pose", "x", self.x, "m")
-        finite("Pose", "y", self.y, "m")
-        finite("Pose", "theta", self.theta, "rad")
-        object.__setattr__(self, "theta", wrap_angle(self.theta))
+        _reals(self, "Pose", ("x", "m"), ("y", "m"))
+        object.__setattr__(self, "theta", wrap_angle(real("Pose", "theta", self.theta, "rad")))
 
     @property
     def point(self) -> Point:
@@ -115,8 +123,7 @@ class WheelSpeeds(Frozen):
     left: float
 
     def __post_init__(self) -> None:
-        finite("WheelSpeeds", "right", self.right, "rad/s")
-        finite("WheelSpeeds", "left", self.left, "rad/s")
+        _reals(self, "WheelSpeeds", ("right", "rad/s"), ("left", "rad/s"))
 
     @property
     def largest(self) -> float:
@@ -140,8 +147,7 @@ class BodyVelocity(Frozen):
     angular: float
 
     def __post_init__(self) -> None:
-        finite("BodyVelocity", "linear", self.linear, "m/s")
-        finite("BodyVelocity", "angular", self.angular, "rad/s")
+        _reals(self, "BodyVelocity", ("linear", "m/s"), ("angular", "rad/s"))
 
 
 @dataclass(frozen=True, slots=True)
@@ -160,6 +166,7 @@ class DriveCommand(Frozen):
     duration: float
 
     def __post_init__(self) -> None:
+        _reals(self, "DriveCommand", ("duration", "s"))
         positive("DriveCommand", "duration", self.duration, "s")
 
 
@@ -180,9 +187,7 @@ class EncoderReading(Frozen):
     time: float
 
     def __post_init__(self) -> None:
-        finite("EncoderReading", "right", self.right, "rad")
-        finite("EncoderReading", "left", self.left, "rad")
-        finite("EncoderReading", "time", self.time, "s")
+        _reals(self, "EncoderReading", ("right", "rad"), ("left", "rad"), ("time", "s"))
 
 
 @dataclass(frozen=True, slots=True)
@@ -208,6 +213,7 @@ class RobotGeometry(Frozen):
     mass: float
 
     def __post_init__(self) -> None:
+        _reals(self, "RobotGeometry", *_GEOMETRY_UNITS)
         positive("RobotGeometry", "wheel_radius_right", self.wheel_radius_right, "m")
         positive("RobotGeometry", "wheel_radius_left", self.wheel_radius_left, "m")
         positive("RobotGeometry", "wheelbase", self.wheelbase, "m")
@@ -224,6 +230,14 @@ class RobotGeometry(Frozen):
         """Top forward speed, in m/s, reached with both wheels at the limit."""
         return self.max_wheel_speed * self.wheel_radius
 
+
+_GEOMETRY_UNITS = (
+    ("wheel_radius_right", "m"),
+    ("wheel_radius_left", "m"),
+    ("wheelbase", "m"),
+    ("max_wheel_speed", "rad/s"),
+    ("mass", "kg"),
+)
 
 _X80_RADIUS = 0.0825
 X80PRO = RobotGeometry(
@@ -250,8 +264,7 @@ class KinematicParams(Frozen):
     psi: float
 
     def __post_init__(self) -> None:
-        for name in ("alpha", "beta", "gamma", "psi"):
-            finite("KinematicParams", name, getattr(self, name))
+        _reals(self, "KinematicParams", ("alpha", ""), ("beta", ""), ("gamma", ""), ("psi", ""))
 
     @classmethod
     def nominal(cls) -> KinematicParams:
@@ -278,7 +291,7 @@ class KinematicParams(Frozen):
         values = [data[n] for n in names]
         if not all(isinstance(v, int | float) and not isinstance(v, bool) for v in values):
             raise ValueError(f"kinematic parameters must be numbers, got {values!r}")
-        return cls(*(float(v) for v in values))
+        return cls(*values)
 
 
 @dataclass(frozen=True, slots=True)
@@ -305,4 +318,5 @@ class MotionSample(Frozen):
     after: Pose | None = None
 
     def __post_init__(self) -> None:
+        _reals(self, "MotionSample", ("duration", "s"))
         positive("MotionSample", "duration", self.duration, "s")

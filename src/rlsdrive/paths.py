@@ -25,7 +25,6 @@ import csv
 import itertools
 import math
 import re
-import tomllib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from enum import StrEnum
@@ -75,7 +74,8 @@ class Path(Frozen):
     Attributes
     ----------
     name : str
-        A short name, used in file names and reports.
+        A short name, used in file names and reports: printable text (no
+        newline, tab or other control character).
     waypoints : tuple of Point
         At least two; consecutive waypoints are distinct. Coordinates in m.
     start_heading : float
@@ -87,6 +87,9 @@ class Path(Frozen):
     start_heading: float
 
     def __post_init__(self) -> None:
+        problem = _name_problem(self.name)
+        if problem:
+            raise ValueError(f"Path.name {problem}")
         if len(self.waypoints) < 2:
             raise ValueError(f"Path.waypoints needs at least 2 points, got {len(self.waypoints)}")
         for i in range(1, len(self.waypoints)):
@@ -102,6 +105,15 @@ class Path(Frozen):
     def distance_to(self, point: Point) -> float:
         """The cross-track error of `point`: its distance to the polyline's nearest piece, in m."""
         return min(closest_on_segment(point, a, b)[0] for a, b in itertools.pairwise(self.waypoints))
+
+
+def _name_problem(name: object) -> str | None:
+    """Why `name` cannot name a path (it goes into file names, reports and one-line messages), or None."""
+    if not isinstance(name, str) or not name:
+        return f"must be a non-empty string, got {checks.shown(name)}"
+    if not name.isprintable():
+        return f"must be printable text (no newline or other control character), got {checks.shown(name)}"
+    return None
 
 
 def closest_on_segment(point: Point, a: Point, b: Point) -> tuple[float, float]:
@@ -342,7 +354,7 @@ def load_path(file: str | FilePath) -> Path:
         Naming the file and line: unreadable file, syntax error, fewer than two
         waypoints, repeated consecutive waypoints, non-finite coordinates.
     """
-    file = FilePath(file)
+    file = _named(file)
     try:
         problem = checks.file_problem(file, MAX_PATH_FILE_BYTES)
         if problem:
@@ -361,7 +373,7 @@ def parse_path(data: bytes, file: str | FilePath) -> Path:
     PathFileError
         As `load_path`, with the same words, naming `file`.
     """
-    file = FilePath(file)
+    file = _named(file)
     if len(data) > MAX_PATH_FILE_BYTES:
         raise PathFileError(f"{file}: larger than {MAX_PATH_FILE_BYTES} bytes")
     try:
@@ -373,6 +385,14 @@ def parse_path(data: bytes, file: str | FilePath) -> Path:
     if suffix not in parsers:
         raise PathFileError(f"{file}: unknown path file type {suffix!r} (use .csv or .toml)")
     return parsers[suffix](file, text)
+
+
+def _named(file: str | FilePath) -> FilePath:
+    """`file`, refused if its name is no printable text: it names the path and every message."""
+    file = FilePath(file)
+    if not str(file).isprintable():
+        raise PathFileError(f"{checks.shown(str(file))}: a path file's name must be printable text")
+    return file
 
 
 MAX_PATH_FILE_BYTES = 1 << 20
@@ -399,13 +419,17 @@ def _parse_csv(file: FilePath, text: str) -> Path:
             if match:
                 start_heading = math.radians(_number(file, line_number, match.group(1), "heading"))
             continue
-        fields = next(csv.reader([stripped]))
+        try:
+            fields = next(csv.reader([stripped]))
+        except csv.Error as error:  # a field over the module's limit (131,072 characters), a NUL
+            raise PathFileError(f"{file}:{line_number}: not a CSV line: {error}") from None
         cells = [cell.strip() for cell in fields]
         if not rows and [c.lower() for c in cells] == ["x", "y"]:
             continue
         if len(cells) != 2:
             raise PathFileError(
-                f"{file}:{line_number}: expected 2 values 'x,y' (m), got {len(cells)}: {stripped!r}"
+                f"{file}:{line_number}: expected 2 values 'x,y' (m), "
+                f"got {len(cells)}: {checks.shown(stripped)}"
             )
         rows.append(
             (
@@ -419,9 +443,9 @@ def _parse_csv(file: FilePath, text: str) -> Path:
 
 def _parse_toml(file: FilePath, text: str) -> Path:
     try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as error:
-        raise PathFileError(f"{file}: invalid TOML: {error}") from error
+        data = checks.toml_document(text)
+    except ValueError as error:
+        raise PathFileError(f"{file}: {error}") from None
     raw = data.get("waypoints")
     if not isinstance(raw, list):
         raise PathFileError(f"{file}: missing 'waypoints = [[x, y], ...]' (metres)")
@@ -435,7 +459,7 @@ def _parse_toml(file: FilePath, text: str) -> Path:
             or not all(isinstance(v, int | float) and not isinstance(v, bool) for v in item)
         ):
             raise PathFileError(
-                f"{file}:{line_number}: waypoint {index} must be [x, y] in metres, got {item!r}"
+                f"{file}:{line_number}: waypoint {index} must be [x, y] in metres, got {checks.shown(item)}"
             )
         x, y = (_coordinate(file, line_number, value, name) for value, name in zip(item, "xy", strict=True))
         rows.append((line_number, x, y))
@@ -443,14 +467,14 @@ def _parse_toml(file: FilePath, text: str) -> Path:
     start_heading: float | None = None
     if heading is not None:
         if not isinstance(heading, int | float) or isinstance(heading, bool):
-            raise PathFileError(f"{file}: start_heading_deg must be a number, got {heading!r}")
-        if not math.isfinite(heading):
-            raise PathFileError(f"{file}: start_heading_deg is not finite ({heading!r})")
-        start_heading = math.radians(heading)
-    name = data.get("name", file.stem)
-    if not isinstance(name, str) or not name:
-        raise PathFileError(f"{file}: name must be a non-empty string, got {name!r}")
-    return _build(file, name, rows, start_heading)
+            raise PathFileError(f"{file}: start_heading_deg must be a number, got {checks.shown(heading)}")
+        try:
+            start_heading = math.radians(checks.real("path", "start_heading_deg", heading, "deg"))
+        except ValueError:  # NaN, an infinity, an int beyond the floats
+            raise PathFileError(
+                f"{file}: start_heading_deg is not finite ({checks.shown(heading)})"
+            ) from None
+    return _build(file, data.get("name", file.stem), rows, start_heading)
 
 
 def _toml_element_lines(text: str, count: int) -> list[int]:
@@ -509,10 +533,14 @@ def _coordinate(file: FilePath, line_number: int, value: float, name: str) -> fl
 
 def _build(
     file: FilePath,
-    name: str,
+    name: object,
     rows: Sequence[tuple[int, float, float]],
     start_heading: float | None,
 ) -> Path:
+    problem = _name_problem(name)
+    if problem:  # a TOML file's name, or a file's stem
+        raise PathFileError(f"{file}: name {problem}")
+    assert isinstance(name, str)
     last_line = rows[-1][0] if rows else 0
     if len(rows) > MAX_WAYPOINTS:
         raise PathFileError(f"{file}:{rows[MAX_WAYPOINTS][0]}: more than {MAX_WAYPOINTS} waypoints")

@@ -44,14 +44,14 @@ brackets are the factory settings or the seed's values)::
     max_age = 0.3                # s without a new reading: halt
     link_timeout = 0.3           # s without a datagram from the robot: halt
 
-Unknown keys and values of the wrong type are errors that name the file,
-the table and the key.
+Unknown keys, values of the wrong type, numbers beyond a float, and text
+that is not printable (a NUL, a newline in a host name) are errors that name
+the file, the table and the key.
 """
 
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import MISSING, dataclass, field, fields
 from pathlib import Path as FilePath
 from typing import Any
@@ -189,13 +189,23 @@ def _table(data: dict[str, Any], name: str, kind: type[Any], file: str) -> Any:
         expected = type(default) if default is not MISSING else str
         if (default is None or isinstance(default, tuple)) and isinstance(value, list):
             if not all(isinstance(v, int) and not isinstance(v, bool) for v in value):
-                raise BenchFileError(f"{file}: [{name}] {key} must be a list of integers, got {value!r}")
+                raise BenchFileError(
+                    f"{file}: [{name}] {key} must be a list of integers, got {checks.shown(value)}"
+                )
             value, expected = tuple(value), tuple
         if expected is float and isinstance(value, int) and not isinstance(value, bool):
+            if not checks.in_float_range(value):
+                raise BenchFileError(f"{file}: [{name}] {key} is too large: {checks.shown(value)}")
             value = float(value)
         if type(value) is not expected:
             raise BenchFileError(
-                f"{file}: [{name}] {key} must be {expected.__name__}, got {type(value).__name__} {value!r}"
+                f"{file}: [{name}] {key} must be {expected.__name__}, "
+                f"got {type(value).__name__} {checks.shown(value)}"
+            )
+        if isinstance(value, str) and not value.isprintable():
+            raise BenchFileError(
+                f"{file}: [{name}] {key} must be printable text (no NUL, newline or other control "
+                f"character), got {checks.shown(value)}"
             )
         values[key] = value
     try:
@@ -226,9 +236,9 @@ def load_bench_config(file: str | FilePath) -> BenchConfig:
     except UnicodeDecodeError as error:
         raise BenchFileError(f"{file}: not UTF-8 text (byte {error.start})") from error
     try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as error:
-        raise BenchFileError(f"{file}: invalid TOML: {error}") from error
+        data = checks.toml_document(text)
+    except ValueError as error:
+        raise BenchFileError(f"{file}: {error}") from None
     tables = ("robot", "geometry", "positioning", "compass", "safety")
     for name in data:
         if name not in tables:

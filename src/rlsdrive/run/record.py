@@ -33,6 +33,12 @@ Then, in time order:
 
 Floats are written with Python's shortest round-trip repr, so a record that is
 saved and loaded again compares equal to the original.
+
+A record is read strictly: every number must be a JSON number within a
+float's range (a bool, a string or an integer of 400 digits is refused by its
+field's name), a seed a whole number in [0, 2^63 - 1], and every waypoint line
+one of the header's path, recorded once; a segment's target is a waypoint of
+the path.
 """
 
 from __future__ import annotations
@@ -117,7 +123,8 @@ class FloorResistance(Frozen):
     def from_dict(cls, data: dict[str, Any]) -> FloorResistance:
         """Inverse of `to_dict`."""
         band = data["band_m"]
-        return cls(tuple(float(v) for v in data["values"]), None if band is None else float(band))
+        values = tuple(checks.real("FloorResistance", "values", v) for v in data["values"])
+        return cls(values, None if band is None else checks.real("FloorResistance", "band", band, "m"))
 
 
 @dataclass(frozen=True, slots=True)
@@ -136,14 +143,27 @@ class RunHeader(Frozen):
     metadata: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
+        if not isinstance(self.started_at, str):
+            raise ValueError(
+                f"RunHeader.started_at must be text (ISO 8601), got {checks.shown(self.started_at)}"
+            )
+        if self.surface is not None and not isinstance(self.surface, str):
+            raise ValueError(
+                f"RunHeader.surface must be a floor's name or null, got {checks.shown(self.surface)}"
+            )
+        if self.seed is not None:
+            checks.whole("RunHeader", "seed", self.seed, 0, checks.MAX_SEED)
         _finite_json("RunHeader.metadata", self.metadata)
 
 
 def _finite_json(where: str, value: Any) -> None:
-    """Refuse a non-finite float anywhere in `value` (JSON data: dicts, lists, scalars)."""
+    """Refuse a non-finite float, or an integer the writer cannot carry (past 64 bits), anywhere in
+    `value` (JSON data: dicts, lists, scalars)."""
     if isinstance(value, float):
         if not math.isfinite(value):
             raise ValueError(f"{where} must hold finite numbers, got {value!r}")
+    elif isinstance(value, checks.LongInteger) or (isinstance(value, int) and not -(2**63) <= value < 2**64):
+        raise ValueError(f"{where} must hold numbers of at most 64 bits, got {checks.shown(value)}")
     elif isinstance(value, dict):
         for key, item in value.items():
             _finite_json(f"{where}.{key}", item)
@@ -162,7 +182,8 @@ class WaypointRecord(Frozen):
     true: Pose | None
 
     def __post_init__(self) -> None:
-        checks.finite("WaypointRecord", "time", self.time, "s")
+        checks.whole("WaypointRecord", "index", self.index, 0, checks.MAX_SEED)
+        _seconds(self, "WaypointRecord", "time")
 
 
 @dataclass(frozen=True, slots=True)
@@ -174,7 +195,7 @@ class TrackSample(Frozen):
     true: Pose | None
 
     def __post_init__(self) -> None:
-        checks.finite("TrackSample", "time", self.time, "s")
+        _seconds(self, "TrackSample", "time")
 
 
 @dataclass(frozen=True, slots=True)
@@ -206,8 +227,42 @@ class SegmentRecord(Frozen):
     track: tuple[TrackSample, ...] = ()
 
     def __post_init__(self) -> None:
-        for name in ("wanted_duration", "t_start", "t_end"):
-            checks.finite("SegmentRecord", name, getattr(self, name), "s")
+        checks.whole("SegmentRecord", "index", self.index, 0, checks.MAX_SEED)
+        checks.whole("SegmentRecord", "target", self.target, 0, checks.MAX_SEED)
+        _seconds(self, "SegmentRecord", "wanted_duration", "t_start", "t_end")
+        if not isinstance(self.update, str):
+            raise ValueError(f"SegmentRecord.update must be text, got {checks.shown(self.update)}")
+        for name in ("estimate", "true_params"):
+            _checked_params(self, name)
+
+
+def _seconds(value: object, owner: str, *names: str) -> None:
+    """Check each named time of the frozen `value` (s) with `checks.real` and keep it as a float."""
+    for name in names:
+        given = getattr(value, name)
+        number = checks.real(owner, name, given, "s")
+        if number is not given:
+            object.__setattr__(value, name, number)
+
+
+def _checked_params(segment: SegmentRecord, name: str) -> None:
+    """The segment's `name` (the estimator's or the truth's alpha..psi) as `KinematicParams` whose
+    values check themselves: an estimator that returns NaN, or something else, is refused here, where
+    it arises, with the field's name (the run then ends with this error, its journal readable)."""
+    given = getattr(segment, name)
+    if given is None:
+        return
+    try:
+        values = (given.alpha, given.beta, given.gamma, given.psi)
+        params = KinematicParams(*values)
+    except AttributeError:
+        raise ValueError(
+            f"SegmentRecord.{name} must be kinematic parameters (alpha..psi), got {checks.shown(given)}"
+        ) from None
+    except ValueError as error:
+        raise ValueError(f"SegmentRecord.{name}: {error}") from None
+    if type(given) is not KinematicParams or params != given:
+        object.__setattr__(segment, name, params)
 
 
 @dataclass(frozen=True, slots=True)
@@ -274,34 +329,45 @@ class RunRecord(Frozen):
         waypoints: list[WaypointRecord] = []
         segments: list[SegmentRecord] = []
         end: str | None = None
+        seen: dict[int, int] = {}  # waypoint index: the line that recorded it
         lines = list(lines)
         for number, line in enumerate(lines, start=1):
             if not line.strip():
                 continue
             if number == len(lines) and not line.endswith("\n") and number > 1:
                 try:
-                    json.loads(line)
+                    _json(line)
                 except ValueError:
                     # A journal cut mid-line (the process was killed): keep what was whole.
                     break
             try:
-                data = json.loads(line)
+                data = _json(line)
                 kind = data["type"]
                 if number == 1:
                     if kind != "header":
                         raise RecordFormatError(f"{source}:1: first line must be the header")
                     header = _header_from_dict(data)
                 elif kind == "waypoint":
-                    waypoints.append(_waypoint_from_dict(data))
+                    waypoint = _waypoint_from_dict(data)
+                    _on_path(header, "waypoint", waypoint.index)
+                    first = seen.get(waypoint.index)
+                    if first is not None:
+                        raise ValueError(
+                            f"waypoint {waypoint.index} is recorded twice (first on line {first})"
+                        )
+                    seen[waypoint.index] = number
+                    waypoints.append(waypoint)
                 elif kind == "segment":
-                    segments.append(_segment_from_dict(data))
+                    segment = _segment_from_dict(data)
+                    _on_path(header, "segment's target", segment.target)
+                    segments.append(segment)
                 elif kind == "end":
-                    end = str(data["reason"])
+                    end = _text(data, "reason")
                 else:
-                    raise RecordFormatError(f"{source}:{number}: unknown line type {kind!r}")
+                    raise RecordFormatError(f"{source}:{number}: unknown line type {checks.shown(kind)}")
             except RecordFormatError:
                 raise
-            except (KeyError, TypeError, ValueError) as error:
+            except (KeyError, TypeError, ValueError, ArithmeticError) as error:
                 raise RecordFormatError(f"{source}:{number}: invalid record line: {error}") from error
             except RecursionError:
                 raise RecordFormatError(f"{source}:{number}: nested too deeply to be a record line") from None
@@ -367,6 +433,26 @@ class RecordJournal:
         self._stream.close()
 
 
+def _json(line: str) -> Any:
+    """One line's JSON; an integer too long for Python to read stays a `checks.LongInteger` for its
+    field's check to name."""
+    return json.loads(line, parse_int=checks.json_integer)
+
+
+def _text(data: dict[str, Any], key: str) -> str:
+    value = data[key]
+    if not isinstance(value, str):
+        raise ValueError(f"{key} must be text, got {checks.shown(value)}")
+    return value
+
+
+def _on_path(header: RunHeader | None, what: str, index: int) -> None:
+    """Refuse a waypoint index that is not one of the header's path."""
+    count = 0 if header is None else len(header.path.waypoints)
+    if index >= count:
+        raise ValueError(f"the {what} {index} is past the path's last waypoint ({count - 1})")
+
+
 def _dump(data: dict[str, Any]) -> str:
     # orjson: a campaign writes thousands of records, and the standard library's encoder takes
     # 0.8 ms a record where orjson takes 0.05 ms (the same JSON, floats in their shortest form).
@@ -380,7 +466,7 @@ def pose_line(p: Pose | None) -> dict[str, float] | None:
 
 
 def _load_pose(d: dict[str, float] | None) -> Pose | None:
-    return None if d is None else Pose(float(d["x"]), float(d["y"]), float(d["theta"]))
+    return None if d is None else Pose(d["x"], d["y"], d["theta"])
 
 
 def _need_pose(d: dict[str, float]) -> Pose:
@@ -431,24 +517,23 @@ def _header_from_dict(d: dict[str, Any]) -> RunHeader:
         raise RecordFormatError(f"unsupported record schema {d.get('schema')!r} (expected {SCHEMA})")
     p = d["path"]
     path = Path(
-        str(p["name"]),
-        tuple(Point(float(x), float(y)) for x, y in p["waypoints"]),
-        float(p["start_heading"]),
+        p["name"],
+        tuple(Point(x, y) for x, y in p["waypoints"]),
+        checks.real("Path", "start_heading", p["start_heading"], "rad"),
     )
     initial = _load_params(d["initial_params"])
     if initial is None:
         raise ValueError("missing initial_params")
-    seed = d.get("seed")
     resistance = d.get("floor_resistance")
     return RunHeader(
         method=Method(d["method"]),
         path=path,
-        geometry=RobotGeometry(**{k: float(v) for k, v in d["geometry"].items()}),
+        geometry=RobotGeometry(**d["geometry"]),
         config=ExperimentConfig.from_dict(d["config"]),
         initial_params=initial,
-        started_at=str(d["started_at"]),
+        started_at=d["started_at"],
         surface=d.get("surface"),
-        seed=None if seed is None else int(seed),
+        seed=d.get("seed"),
         floor_resistance=None if resistance is None else FloorResistance.from_dict(resistance),
         metadata=dict(d.get("metadata", {})),
     )
@@ -465,7 +550,7 @@ def _waypoint_to_dict(w: WaypointRecord) -> dict[str, Any]:
 
 
 def _waypoint_from_dict(d: dict[str, Any]) -> WaypointRecord:
-    return WaypointRecord(int(d["index"]), float(d["time"]), _need_pose(d["measured"]), _load_pose(d["true"]))
+    return WaypointRecord(d["index"], d["time"], _need_pose(d["measured"]), _load_pose(d["true"]))
 
 
 def _segment_to_dict(s: SegmentRecord) -> dict[str, Any]:
@@ -513,34 +598,32 @@ def _track_line(t: TrackSample) -> list[float]:
 def _load_track(line: list[Any]) -> TrackSample:
     if len(line) not in (4, 7):
         raise ValueError(f"a track tick has 4 or 7 numbers, got {len(line)}")
-    values = [float(v) for v in line]
-    true = Pose(*values[4:7]) if len(values) == 7 else None
-    return TrackSample(values[0], Pose(*values[1:4]), true)
+    true = Pose(*line[4:7]) if len(line) == 7 else None
+    return TrackSample(line[0], Pose(*line[1:4]), true)
 
 
 def _segment_from_dict(d: dict[str, Any]) -> SegmentRecord:
     wanted, command, velocity = d["wanted"], d["command"], d["measured_velocity"]
-    if not math.isfinite(float(command["duration"])):
-        raise ValueError("command duration is not finite")
+    fallback = d.get("fallback", False)
+    if not isinstance(fallback, bool):
+        raise ValueError(f"fallback must be true or false, got {checks.shown(fallback)}")
     return SegmentRecord(
-        index=int(d["index"]),
+        index=d["index"],
         kind=SegmentKind(d["kind"]),
-        target=int(d["target"]),
-        wanted=BodyVelocity(float(wanted["linear"]), float(wanted["angular"])),
-        wanted_duration=float(wanted["duration"]),
-        command=DriveCommand(
-            WheelSpeeds(float(command["right"]), float(command["left"])), float(command["duration"])
-        ),
-        t_start=float(d["t_start"]),
-        t_end=float(d["t_end"]),
+        target=d["target"],
+        wanted=BodyVelocity(wanted["linear"], wanted["angular"]),
+        wanted_duration=wanted["duration"],
+        command=DriveCommand(WheelSpeeds(command["right"], command["left"]), command["duration"]),
+        t_start=d["t_start"],
+        t_end=d["t_end"],
         before=_need_pose(d["before"]),
         after=_need_pose(d["after"]),
         true_before=_load_pose(d["true_before"]),
         true_after=_load_pose(d["true_after"]),
-        measured_velocity=BodyVelocity(float(velocity["linear"]), float(velocity["angular"])),
-        update=str(d["update"]),
+        measured_velocity=BodyVelocity(velocity["linear"], velocity["angular"]),
+        update=d["update"],
         estimate=_load_params(d["estimate"]),
-        fallback=bool(d.get("fallback", False)),
+        fallback=fallback,
         true_params=_load_params(d.get("true_params")),
         track=tuple(_load_track(t) for t in d.get("track", ())),
     )
