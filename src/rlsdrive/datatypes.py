@@ -12,7 +12,7 @@ import math
 from dataclasses import dataclass
 
 from rlsdrive.angles import wrap_angle
-from rlsdrive.checks import positive, real
+from rlsdrive.checks import positive, real, shown
 from rlsdrive.values import Frozen
 
 __all__ = [
@@ -281,17 +281,17 @@ class KinematicParams(Frozen):
 
     @classmethod
     def from_dict(cls, data: object) -> KinematicParams:
-        """Inverse of `to_dict`; anything else (a list, a missing key, a string) raises `ValueError`."""
+        """Inverse of `to_dict`; anything else (a list, a missing key, a string, a bool, an integer
+        beyond the floats) raises `ValueError` naming the field."""
         if not isinstance(data, dict):
-            raise ValueError(f"kinematic parameters must be a table of alpha, beta, gamma, psi, got {data!r}")
+            raise ValueError(
+                f"kinematic parameters must be a table of alpha, beta, gamma, psi, got {shown(data)}"
+            )
         names = ("alpha", "beta", "gamma", "psi")
         missing = [n for n in names if n not in data]
         if missing:
             raise ValueError(f"kinematic parameters lack {', '.join(missing)}")
-        values = [data[n] for n in names]
-        if not all(isinstance(v, int | float) and not isinstance(v, bool) for v in values):
-            raise ValueError(f"kinematic parameters must be numbers, got {values!r}")
-        return cls(*values)
+        return cls(*(real("KinematicParams", n, data[n]) for n in names))
 
 
 @dataclass(frozen=True, slots=True)

@@ -7,6 +7,7 @@ writes. Bad input raises `UsageError` (one line, exit status 2).
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import threading
 from collections.abc import Callable, Iterator, Sequence
@@ -48,7 +49,7 @@ from rlsdrive.report.export import (
     write_run,
     write_umbmark,
 )
-from rlsdrive.report.mcap import write_mcap
+from rlsdrive.report.mcap import McapRangeError, write_mcap
 from rlsdrive.report.sweep import heatmap, write_table
 from rlsdrive.ros2 import diff_drive_yaml, ros2_multipliers
 from rlsdrive.run.config import ExperimentConfig
@@ -372,7 +373,12 @@ def cmd_convert(args: argparse.Namespace) -> int:
         raise UsageError(f"cannot read the record: {error}") from None
     target = output_file(args.mcap, "--mcap")
     assert target is not None  # a required option
-    write_mcap(record, target)
+    if target.exists() and os.path.samefile(args.record, target):  # the same file, a link to it too
+        raise UsageError(f"--mcap {target}: is the record {args.record} itself: name another file")
+    try:
+        write_mcap(record, target)
+    except McapRangeError as error:
+        raise UsageError(f"cannot convert the record {args.record}: {error}") from None
     print(f"wrote {target}: {len(record.waypoints)} waypoints, {len(record.segments)} segments")
     return 0
 

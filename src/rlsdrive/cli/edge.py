@@ -62,7 +62,7 @@ def read_json(file: FilePath, option: str) -> Any:
         problem = checks.file_problem(file, MAX_INPUT_BYTES) or (None if file.exists() else "no such file")
         if problem:
             raise UsageError(f"{option} {file}: {problem}")
-        return json.loads(file.read_text(encoding="utf-8"))
+        return json.loads(file.read_text(encoding="utf-8"), parse_int=checks.json_integer)
     except (OSError, UnicodeDecodeError, ValueError) as error:
         raise UsageError(f"{option} {file}: not a JSON file: {error}") from None
     except RecursionError:

@@ -23,6 +23,11 @@ topic                     schema                   one message
 ``/errors``               JSON                     every waypoint 1..l: position (m), heading (deg)
 ``/log``                  foxglove.Log             every segment (kind, target, update) and the end
 ========================  =======================  ==============================================
+
+A record whose times fall outside what MCAP holds (ns since 1970, a stamp's
+seconds in 32 bits: up to 2106-02-07) is refused before anything is written
+(`McapRangeError`, naming the field): a ``started_at`` in year 1 or 9999, a
+time of 1e300 s.
 """
 
 from __future__ import annotations
@@ -51,12 +56,13 @@ from foxglove.messages import (
 )
 from foxglove.messages import Pose as FoxglovePose
 
+from rlsdrive import checks
 from rlsdrive.analysis.metrics import pose_error
 from rlsdrive.datatypes import Pose
 from rlsdrive.paths import reference_poses
 from rlsdrive.run.record import RunRecord
 
-__all__ = ["FRAME", "JSON_SCHEMAS", "TOPICS", "write_mcap"]
+__all__ = ["FRAME", "JSON_SCHEMAS", "TOPICS", "McapRangeError", "write_mcap"]
 
 FRAME = "world"
 """The frame every pose and scene entity is in: the path's (x, y) plane, z up."""
@@ -106,6 +112,14 @@ _TRAJECTORY_COLORS = {
 }
 
 
+_END_NS = 2**32 * 1_000_000_000
+"""The first log time past what a file holds: a stamp's seconds are 32 bits (2106-02-07)."""
+
+
+class McapRangeError(ValueError):
+    """A record whose times MCAP cannot hold; the message names the field."""
+
+
 def _stamp(ns: int) -> Timestamp:
     return Timestamp(sec=ns // 1_000_000_000, nsec=ns % 1_000_000_000)
 
@@ -118,8 +132,11 @@ def _pose(pose: Pose) -> FoxglovePose:
     )
 
 
-def _line(entity: str, ns: int, poses: list[Pose], color: Color) -> SceneEntity:
-    points = [Point3(x=p.x, y=p.y, z=0.0) for p in poses]
+def _point(pose: Pose) -> Point3:
+    return Point3(x=pose.x, y=pose.y, z=0.0)
+
+
+def _line(entity: str, ns: int, points: list[Point3], color: Color) -> SceneEntity:
     return SceneEntity(
         timestamp=_stamp(ns),
         frame_id=FRAME,
@@ -136,26 +153,58 @@ class _Message:
 
 
 def _start_ns(record: RunRecord) -> int:
-    """The record's start as ns since the epoch (its header's ``started_at``; 0 if unreadable)."""
+    """The record's start as ns since the epoch (its header's ``started_at``; 0 if no ISO 8601 time).
+
+    Raises
+    ------
+    McapRangeError
+        A time before 1970 or past 2106 (year 1, year 9999).
+    """
+    started_at = record.header.started_at
     try:
-        return int(datetime.fromisoformat(record.header.started_at).timestamp()) * 1_000_000_000
+        moment = datetime.fromisoformat(started_at)
     except ValueError:
         return 0
+    try:
+        start = int(moment.timestamp()) * 1_000_000_000
+    except (ValueError, OverflowError, OSError):  # beyond the platform's time (year 1, naive)
+        start = -1
+    if not 0 <= start < _END_NS:
+        raise McapRangeError(
+            f"started_at {checks.shown(started_at)} is outside the times MCAP holds (1970 to 2106)"
+        )
+    return start
 
 
-def _messages(record: RunRecord) -> Iterator[_Message]:
-    """Every message of the file, in time order within each topic."""
-    start = _start_ns(record)
+def _check_times(record: RunRecord, start: int) -> None:
+    """Refuse a record with a time (s after its start) that falls outside the times MCAP holds."""
+    times = [(f"waypoint {w.index}'s time", w.time) for w in record.waypoints]
+    for s in record.segments:
+        times += [(f"segment {s.index}'s t_start", s.t_start), (f"segment {s.index}'s t_end", s.t_end)]
+    for where, t in times:
+        offset = t * 1e9
+        if not (math.isfinite(offset) and 0 <= start + round(offset) < _END_NS):
+            raise McapRangeError(
+                f"{where}, {t!r} s after started_at {checks.shown(record.header.started_at)}, "
+                "is outside the times MCAP holds (1970 to 2106)"
+            )
+
+
+def _messages(record: RunRecord, start: int) -> Iterator[_Message]:
+    """Every message of the file, in time order within each topic (times from `start`, ns)."""
 
     def ns(t: float) -> int:
         return start + round(t * 1e9)
 
     references = reference_poses(record.header.path)
+    path_points = [_point(p) for p in references]
     yield _Message(
-        "/scene", ns(0.0), SceneUpdate(entities=[_line("path", ns(0.0), list(references), _PATH_COLOR)])
+        "/scene", ns(0.0), SceneUpdate(entities=[_line("path", ns(0.0), path_points, _PATH_COLOR)])
     )
-    measured: list[Pose] = []
-    true: list[Pose] = []
+    # The trajectories so far, each point made once: every /scene message holds them all, and making
+    # its points afresh for each made a record of n segments take n^2 / 2 points (52 s for 4,480).
+    measured: list[Point3] = []
+    true: list[Point3] = []
     events = sorted(
         [(w.time, 0, i) for i, w in enumerate(record.waypoints)]
         + [(s.t_end, 1, i) for i, s in enumerate(record.segments)]
@@ -205,7 +254,7 @@ def _messages(record: RunRecord) -> Iterator[_Message]:
                 yield _Message(
                     f"/pose/{which}", ns(t), PoseInFrame(timestamp=stamp, frame_id=FRAME, pose=_pose(pose))
                 )
-                (measured if which == "measured" else true).append(pose)
+                (measured if which == "measured" else true).append(_point(pose))
         if kind == 1:
             lines = [
                 _line(f"trajectory/{which}", ns(t), trace, _TRAJECTORY_COLORS[which])
@@ -223,7 +272,15 @@ def _messages(record: RunRecord) -> Iterator[_Message]:
 
 
 def write_mcap(record: RunRecord, file: FilePath) -> None:
-    """Write `record` to `file` as MCAP (the topics of this module's docstring), replacing it."""
+    """Write `record` to `file` as MCAP (the topics of this module's docstring), replacing it.
+
+    Raises
+    ------
+    McapRangeError
+        Before anything is written: a time of the record MCAP cannot hold.
+    """
+    start = _start_ns(record)
+    _check_times(record, start)
     context = foxglove.Context()
     with foxglove.open_mcap(file, allow_overwrite=True, context=context):
         channels: dict[str, Any] = {
@@ -236,5 +293,5 @@ def write_mcap(record: RunRecord, file: FilePath) -> None:
             topic: foxglove.Channel(topic, schema=schema, context=context)
             for topic, schema in JSON_SCHEMAS.items()
         }
-        for message in _messages(record):
+        for message in _messages(record, start):
             channels[message.topic].log(message.message, log_time=message.log_time)
