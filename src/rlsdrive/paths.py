@@ -391,7 +391,7 @@ def _named(file: str | FilePath) -> FilePath:
     """`file`, refused if its name is no printable text: it names the path and every message."""
     file = FilePath(file)
     if not str(file).isprintable():
-        raise PathFileError(f"{checks.shown(str(file))}: a path file's name must be printable text")
+        raise PathFileError(f"{str(file)!r}: a path file's name must be printable text")
     return file
 
 

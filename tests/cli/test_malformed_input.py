@@ -32,6 +32,7 @@ BAD_PATHS = sorted(
 BAD_BENCHES = sorted(p.name for p in CORPUS.glob("bench-*.toml"))
 BAD_UMBMARKS = sorted(p.name for p in CORPUS.glob("umbmark-*.json"))
 BAD_RECORDS = sorted(p.name for p in CORPUS.glob("record-*.jsonl"))
+BAD_CONVERTS = sorted(p.name for p in CORPUS.glob("convert-*.jsonl"))  # records MCAP cannot hold
 NUMBERS = ["-1", "0", "nan", "inf", "-inf", "1e308", "1e-300", "1e-320", "abc", "", "1" * 400, "0x10"]
 
 CASES: dict[str, list[list[str]]] = {
@@ -177,7 +178,7 @@ CASES: dict[str, list[list[str]]] = {
         ["--grid", "lam=0.9", "--out", "{t}/a-file"],
     ],
     "convert": [
-        *[[f"{{m}}/{name}", "--mcap", "{t}/run.mcap"] for name in BAD_RECORDS],
+        *[[f"{{m}}/{name}", "--mcap", "{t}/run.mcap"] for name in BAD_RECORDS + BAD_CONVERTS],
         ["{t}/absent.jsonl", "--mcap", "{t}/run.mcap"],
         ["{t}/folder.csv", "--mcap", "{t}/run.mcap"],
         ["{t}/pipe.csv", "--mcap", "{t}/run.mcap"],
