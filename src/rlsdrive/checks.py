@@ -30,6 +30,7 @@ __all__ = [
     "non_negative",
     "positive",
     "real",
+    "reals",
     "shown",
     "toml_document",
     "whole",
@@ -116,6 +117,15 @@ def real(owner: str, name: str, value: object, unit: str = "") -> float:
         if math.isfinite(number):
             return number
     raise ValueError(_not_finite(owner, name, value, unit))
+
+
+def reals(value: object, owner: str, *fields: tuple[str, str]) -> None:
+    """Check each (field, unit) of the frozen dataclass `value` with `real` and keep it as a float."""
+    for name, unit in fields:
+        given = getattr(value, name)
+        number = real(owner, name, given, unit)
+        if number is not given:
+            object.__setattr__(value, name, number)
 
 
 def whole(owner: str, name: str, value: object, low: int, high: int) -> int:

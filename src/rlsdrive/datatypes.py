@@ -12,7 +12,7 @@ import math
 from dataclasses import dataclass
 
 from rlsdrive.angles import wrap_angle
-from rlsdrive.checks import positive, real, shown
+from rlsdrive.checks import positive, real, reals, shown
 from rlsdrive.values import Frozen
 
 __all__ = [
@@ -40,15 +40,6 @@ that rolls at half or one and a half times its nominal rim speed): the navigator
 and the robust estimator's projection both keep to it."""
 
 
-def _reals(value: object, owner: str, *fields: tuple[str, str]) -> None:
-    """Check each (field, unit) of the frozen `value` with `real` and keep it as a float."""
-    for name, unit in fields:
-        given = getattr(value, name)
-        number = real(owner, name, given, unit)
-        if number is not given:
-            object.__setattr__(value, name, number)
-
-
 def _distance(x0: float, y0: float, x1: float, y1: float) -> float:
     """Euclidean distance from (x0, y0) to (x1, y1), in m."""
     return math.hypot(x1 - x0, y1 - y0)
@@ -68,7 +59,7 @@ class Point(Frozen):
     y: float
 
     def __post_init__(self) -> None:
-        _reals(self, "Point", ("x", "m"), ("y", "m"))
+        reals(self, "Point", ("x", "m"), ("y", "m"))
 
     def distance_to(self, other: Point) -> float:
         """Euclidean distance to `other`, in m."""
@@ -96,7 +87,7 @@ class Pose(Frozen):
     theta: float
 
     def __post_init__(self) -> None:
-        _reals(self, "Pose", ("x", "m"), ("y", "m"))
+        reals(self, "Pose", ("x", "m"), ("y", "m"))
         object.__setattr__(self, "theta", wrap_angle(real("Pose", "theta", self.theta, "rad")))
 
     @property
@@ -123,7 +114,7 @@ class WheelSpeeds(Frozen):
     left: float
 
     def __post_init__(self) -> None:
-        _reals(self, "WheelSpeeds", ("right", "rad/s"), ("left", "rad/s"))
+        reals(self, "WheelSpeeds", ("right", "rad/s"), ("left", "rad/s"))
 
     @property
     def largest(self) -> float:
@@ -147,7 +138,7 @@ class BodyVelocity(Frozen):
     angular: float
 
     def __post_init__(self) -> None:
-        _reals(self, "BodyVelocity", ("linear", "m/s"), ("angular", "rad/s"))
+        reals(self, "BodyVelocity", ("linear", "m/s"), ("angular", "rad/s"))
 
 
 @dataclass(frozen=True, slots=True)
@@ -166,7 +157,7 @@ class DriveCommand(Frozen):
     duration: float
 
     def __post_init__(self) -> None:
-        _reals(self, "DriveCommand", ("duration", "s"))
+        reals(self, "DriveCommand", ("duration", "s"))
         positive("DriveCommand", "duration", self.duration, "s")
 
 
@@ -187,7 +178,7 @@ class EncoderReading(Frozen):
     time: float
 
     def __post_init__(self) -> None:
-        _reals(self, "EncoderReading", ("right", "rad"), ("left", "rad"), ("time", "s"))
+        reals(self, "EncoderReading", ("right", "rad"), ("left", "rad"), ("time", "s"))
 
 
 @dataclass(frozen=True, slots=True)
@@ -213,7 +204,7 @@ class RobotGeometry(Frozen):
     mass: float
 
     def __post_init__(self) -> None:
-        _reals(self, "RobotGeometry", *_GEOMETRY_UNITS)
+        reals(self, "RobotGeometry", *_GEOMETRY_UNITS)
         positive("RobotGeometry", "wheel_radius_right", self.wheel_radius_right, "m")
         positive("RobotGeometry", "wheel_radius_left", self.wheel_radius_left, "m")
         positive("RobotGeometry", "wheelbase", self.wheelbase, "m")
@@ -264,7 +255,7 @@ class KinematicParams(Frozen):
     psi: float
 
     def __post_init__(self) -> None:
-        _reals(self, "KinematicParams", ("alpha", ""), ("beta", ""), ("gamma", ""), ("psi", ""))
+        reals(self, "KinematicParams", ("alpha", ""), ("beta", ""), ("gamma", ""), ("psi", ""))
 
     @classmethod
     def nominal(cls) -> KinematicParams:
@@ -318,5 +309,5 @@ class MotionSample(Frozen):
     after: Pose | None = None
 
     def __post_init__(self) -> None:
-        _reals(self, "MotionSample", ("duration", "s"))
+        reals(self, "MotionSample", ("duration", "s"))
         positive("MotionSample", "duration", self.duration, "s")

@@ -183,7 +183,7 @@ class WaypointRecord(Frozen):
 
     def __post_init__(self) -> None:
         checks.whole("WaypointRecord", "index", self.index, 0, checks.MAX_SEED)
-        _seconds(self, "WaypointRecord", "time")
+        checks.reals(self, "WaypointRecord", ("time", "s"))
 
 
 @dataclass(frozen=True, slots=True)
@@ -195,7 +195,7 @@ class TrackSample(Frozen):
     true: Pose | None
 
     def __post_init__(self) -> None:
-        _seconds(self, "TrackSample", "time")
+        checks.reals(self, "TrackSample", ("time", "s"))
 
 
 @dataclass(frozen=True, slots=True)
@@ -229,20 +229,11 @@ class SegmentRecord(Frozen):
     def __post_init__(self) -> None:
         checks.whole("SegmentRecord", "index", self.index, 0, checks.MAX_SEED)
         checks.whole("SegmentRecord", "target", self.target, 0, checks.MAX_SEED)
-        _seconds(self, "SegmentRecord", "wanted_duration", "t_start", "t_end")
+        checks.reals(self, "SegmentRecord", ("wanted_duration", "s"), ("t_start", "s"), ("t_end", "s"))
         if not isinstance(self.update, str):
             raise ValueError(f"SegmentRecord.update must be text, got {checks.shown(self.update)}")
         for name in ("estimate", "true_params"):
             _checked_params(self, name)
-
-
-def _seconds(value: object, owner: str, *names: str) -> None:
-    """Check each named time of the frozen `value` (s) with `checks.real` and keep it as a float."""
-    for name in names:
-        given = getattr(value, name)
-        number = checks.real(owner, name, given, "s")
-        if number is not given:
-            object.__setattr__(value, name, number)
 
 
 def _checked_params(segment: SegmentRecord, name: str) -> None:
