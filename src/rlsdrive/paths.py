@@ -17,6 +17,12 @@ TOML::
     name = "square"            # optional, default: the file's stem
     start_heading_deg = 0.0    # optional, default: bearing of the first segment
     waypoints = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]   # metres
+
+Anything else is a `PathFileError` naming the file and the line: a name (the
+file's, or ``name``) that is not printable text (a newline, a NUL), a number
+beyond a float (an integer of 400 digits, or of 5000, past what Python
+reads), TOML nested deeper than its reader's recursion, a CSV field past the
+csv module's 131,072 characters. The dashboard's upload reads the same way.
 """
 
 from __future__ import annotations
