@@ -206,11 +206,11 @@ def toml_document(text: str) -> dict[str, Any]:
         raise ValueError(f"invalid TOML: {error}") from None
     except RecursionError:
         raise ValueError("invalid TOML: nested too deeply") from None
-    except ValueError:  # int(): more digits than sys.get_int_max_str_digits()
+    except ValueError as error:  # int(): more digits than sys.get_int_max_str_digits()
         limit = sys.get_int_max_str_digits()
         match = re.search(rf"[0-9][0-9_]{{{limit},}}", text)
         if match is None:
-            raise ValueError("invalid TOML: a number too long to read") from None
+            raise ValueError(f"invalid TOML: {error}") from None
         line = text.count("\n", 0, match.start()) + 1
         start = text.rfind("\n", 0, match.start()) + 1
         key = re.match(r"\s*([A-Za-z0-9_.\"'-]+)\s*=", text[start : match.start()])
