@@ -1,7 +1,9 @@
 """Frozen value types shared by every layer.
 
 Every type validates itself on construction and raises `ValueError` naming the
-offending field and its unit. All quantities are SI (m, s, rad, rad/s, kg).
+offending field and its unit. All quantities are SI (m, s, rad, rad/s, kg). A
+field takes any real number (numpy's floats and integers, as drivers return
+them) and keeps it as a float; a bool is refused (it is no measurement).
 """
 
 from __future__ import annotations
@@ -10,7 +12,7 @@ import math
 from dataclasses import dataclass
 
 from rlsdrive.angles import wrap_angle
-from rlsdrive.checks import finite, positive
+from rlsdrive.checks import positive, real, reals, shown
 from rlsdrive.values import Frozen
 
 __all__ = [
@@ -57,8 +59,7 @@ class Point(Frozen):
     y: float
 
     def __post_init__(self) -> None:
-        finite("Point", "x", self.x, "m")
-        finite("Point", "y", self.y, "m")
+        reals(self, "Point", ("x", "m"), ("y", "m"))
 
     def distance_to(self, other: Point) -> float:
         """Euclidean distance to `other`, in m."""
@@ -86,10 +87,8 @@ class Pose(Frozen):
     theta: float
 
     def __post_init__(self) -> None:
-        finite("Pose", "x", self.x, "m")
-        finite("Pose", "y", self.y, "m")
-        finite("Pose", "theta", self.theta, "rad")
-        object.__setattr__(self, "theta", wrap_angle(self.theta))
+        reals(self, "Pose", ("x", "m"), ("y", "m"))
+        object.__setattr__(self, "theta", wrap_angle(real("Pose", "theta", self.theta, "rad")))
 
     @property
     def point(self) -> Point:
@@ -115,8 +114,7 @@ class WheelSpeeds(Frozen):
     left: float
 
     def __post_init__(self) -> None:
-        finite("WheelSpeeds", "right", self.right, "rad/s")
-        finite("WheelSpeeds", "left", self.left, "rad/s")
+        reals(self, "WheelSpeeds", ("right", "rad/s"), ("left", "rad/s"))
 
     @property
     def largest(self) -> float:
@@ -140,8 +138,7 @@ class BodyVelocity(Frozen):
     angular: float
 
     def __post_init__(self) -> None:
-        finite("BodyVelocity", "linear", self.linear, "m/s")
-        finite("BodyVelocity", "angular", self.angular, "rad/s")
+        reals(self, "BodyVelocity", ("linear", "m/s"), ("angular", "rad/s"))
 
 
 @dataclass(frozen=True, slots=True)
@@ -160,6 +157,7 @@ class DriveCommand(Frozen):
     duration: float
 
     def __post_init__(self) -> None:
+        reals(self, "DriveCommand", ("duration", "s"))
         positive("DriveCommand", "duration", self.duration, "s")
 
 
@@ -180,9 +178,7 @@ class EncoderReading(Frozen):
     time: float
 
     def __post_init__(self) -> None:
-        finite("EncoderReading", "right", self.right, "rad")
-        finite("EncoderReading", "left", self.left, "rad")
-        finite("EncoderReading", "time", self.time, "s")
+        reals(self, "EncoderReading", ("right", "rad"), ("left", "rad"), ("time", "s"))
 
 
 @dataclass(frozen=True, slots=True)
@@ -208,6 +204,7 @@ class RobotGeometry(Frozen):
     mass: float
 
     def __post_init__(self) -> None:
+        reals(self, "RobotGeometry", *_GEOMETRY_UNITS)
         positive("RobotGeometry", "wheel_radius_right", self.wheel_radius_right, "m")
         positive("RobotGeometry", "wheel_radius_left", self.wheel_radius_left, "m")
         positive("RobotGeometry", "wheelbase", self.wheelbase, "m")
@@ -224,6 +221,14 @@ class RobotGeometry(Frozen):
         """Top forward speed, in m/s, reached with both wheels at the limit."""
         return self.max_wheel_speed * self.wheel_radius
 
+
+_GEOMETRY_UNITS = (
+    ("wheel_radius_right", "m"),
+    ("wheel_radius_left", "m"),
+    ("wheelbase", "m"),
+    ("max_wheel_speed", "rad/s"),
+    ("mass", "kg"),
+)
 
 _X80_RADIUS = 0.0825
 X80PRO = RobotGeometry(
@@ -250,8 +255,7 @@ class KinematicParams(Frozen):
     psi: float
 
     def __post_init__(self) -> None:
-        for name in ("alpha", "beta", "gamma", "psi"):
-            finite("KinematicParams", name, getattr(self, name))
+        reals(self, "KinematicParams", ("alpha", ""), ("beta", ""), ("gamma", ""), ("psi", ""))
 
     @classmethod
     def nominal(cls) -> KinematicParams:
@@ -268,17 +272,17 @@ class KinematicParams(Frozen):
 
     @classmethod
     def from_dict(cls, data: object) -> KinematicParams:
-        """Inverse of `to_dict`; anything else (a list, a missing key, a string) raises `ValueError`."""
+        """Inverse of `to_dict`; anything else (a list, a missing key, a string, a bool, an integer
+        beyond the floats) raises `ValueError` naming the field."""
         if not isinstance(data, dict):
-            raise ValueError(f"kinematic parameters must be a table of alpha, beta, gamma, psi, got {data!r}")
+            raise ValueError(
+                f"kinematic parameters must be a table of alpha, beta, gamma, psi, got {shown(data)}"
+            )
         names = ("alpha", "beta", "gamma", "psi")
         missing = [n for n in names if n not in data]
         if missing:
             raise ValueError(f"kinematic parameters lack {', '.join(missing)}")
-        values = [data[n] for n in names]
-        if not all(isinstance(v, int | float) and not isinstance(v, bool) for v in values):
-            raise ValueError(f"kinematic parameters must be numbers, got {values!r}")
-        return cls(*(float(v) for v in values))
+        return cls(*(real("KinematicParams", n, data[n]) for n in names))
 
 
 @dataclass(frozen=True, slots=True)
@@ -305,4 +309,5 @@ class MotionSample(Frozen):
     after: Pose | None = None
 
     def __post_init__(self) -> None:
+        reals(self, "MotionSample", ("duration", "s"))
         positive("MotionSample", "duration", self.duration, "s")

@@ -32,6 +32,7 @@ BAD_PATHS = sorted(
 BAD_BENCHES = sorted(p.name for p in CORPUS.glob("bench-*.toml"))
 BAD_UMBMARKS = sorted(p.name for p in CORPUS.glob("umbmark-*.json"))
 BAD_RECORDS = sorted(p.name for p in CORPUS.glob("record-*.jsonl"))
+BAD_CONVERTS = sorted(p.name for p in CORPUS.glob("convert-*.jsonl"))  # records MCAP cannot hold
 LONG_NAME = "n" * 300
 """A file name past every file system's limit of 255 bytes."""
 LONG_PATH = "/".join(["p" * 200] * 21)
@@ -213,7 +214,7 @@ CASES: dict[str, list[list[str]]] = {
         ["--grid", "floor=carpet", "--out", "{t}/s", "--seed", str(MAX_SEED - 8)],
     ],
     "convert": [
-        *[[f"{{m}}/{name}", "--mcap", "{t}/run.mcap"] for name in BAD_RECORDS],
+        *[[f"{{m}}/{name}", "--mcap", "{t}/run.mcap"] for name in BAD_RECORDS + BAD_CONVERTS],
         ["{t}/absent.jsonl", "--mcap", "{t}/run.mcap"],
         ["{t}/folder.csv", "--mcap", "{t}/run.mcap"],
         ["{t}/pipe.csv", "--mcap", "{t}/run.mcap"],

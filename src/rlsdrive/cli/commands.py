@@ -66,6 +66,7 @@ from rlsdrive.report.export import (
     write_umbmark,
 )
 from rlsdrive.report.files import cannot_write, is_full, write_text
+from rlsdrive.report.mcap import McapRangeError
 from rlsdrive.report.sweep import heatmap, write_table
 from rlsdrive.ros2 import diff_drive_yaml, ros2_multipliers
 from rlsdrive.run.config import ExperimentConfig
@@ -481,11 +482,16 @@ def _run(
 def cmd_convert(args: argparse.Namespace) -> int:
     target = output_file(args.mcap, "--mcap")
     assert target is not None  # a required option
+    if target.exists() and args.record.exists() and os.path.samefile(args.record, target):  # links too
+        raise UsageError(f"--mcap {target}: is the record {args.record} itself: name another file")
     try:
         record = RunRecord.load(args.record)
     except (OSError, RecordFormatError) as error:
         raise UsageError(f"cannot read the record: {error}") from None
-    write_mcap_file(record, target)
+    try:
+        write_mcap_file(record, target)
+    except McapRangeError as error:
+        raise UsageError(f"cannot convert the record {args.record}: {error}") from None
     print(f"wrote {target}: {len(record.waypoints)} waypoints, {len(record.segments)} segments")
     return 0
 
