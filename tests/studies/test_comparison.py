@@ -186,18 +186,31 @@ def test_records_written_from_the_runs_alone(  # type: ignore[no-untyped-def]
     pid_file = tmp_path / "child"
 
     def stuck(*_: object) -> None:
-        pid_file.write_text(str(os.getpid()))
+        _write_pid(pid_file)
         time.sleep(60)
 
     monkeypatch.setattr(export, "_write_outcomes", stuck)
     writer = RecordsAlongside(tmp_path / "stopped")
     writer(outcomes)
-    deadline = time.monotonic() + 30.0
-    while not pid_file.exists() and time.monotonic() < deadline:
-        time.sleep(0.01)
+    child = _pid_in(pid_file)
     writer.__exit__(KeyboardInterrupt)  # left by an exception
     with pytest.raises(ProcessLookupError):  # the stuck child was ended and reaped
-        os.kill(int(pid_file.read_text()), 0)
+        os.kill(child, 0)
+
+
+def _write_pid(file: FilePath) -> None:
+    """This process's id in `file`, whole or not at all (a reader never sees it half-written)."""
+    (file.parent / "pid.part").write_text(f"{os.getpid()}\n")
+    os.replace(file.parent / "pid.part", file)
+
+
+def _pid_in(file: FilePath, timeout: float = 30.0) -> int:
+    """The process id a child writes into `file` (`_write_pid`), once it has."""
+    deadline = time.monotonic() + timeout
+    while not file.exists():
+        assert time.monotonic() < deadline, f"no process id in {file}"
+        time.sleep(0.01)
+    return int(file.read_text())
 
 
 def test_a_workbook_that_fails_in_its_process_fails_the_outputs(  # type: ignore[no-untyped-def]
@@ -218,13 +231,11 @@ def test_a_workbook_that_fails_in_its_process_fails_the_outputs(  # type: ignore
     pid_file = tmp_path / "child"
 
     def stuck(*_: object) -> None:
-        pid_file.write_text(str(os.getpid()))
+        _write_pid(pid_file)
         time.sleep(60)
 
     def broken_once_the_child_runs(*_: object) -> None:
-        deadline = time.monotonic() + 30.0
-        while not pid_file.exists() and time.monotonic() < deadline:
-            time.sleep(0.01)
+        _pid_in(pid_file)
         raise OSError("disk full")
 
     monkeypatch.setattr(export, "write_xlsx", stuck)
@@ -232,7 +243,7 @@ def test_a_workbook_that_fails_in_its_process_fails_the_outputs(  # type: ignore
     with pytest.raises(OSError, match="disk full"):
         write_comparison(comparison, tmp_path / "b", records=False)
     with pytest.raises(ProcessLookupError):  # the stuck child was ended and reaped
-        os.kill(int(pid_file.read_text()), 0)
+        os.kill(_pid_in(pid_file), 0)
 
 
 def test_tables_show_the_seeds_figures(comparison) -> None:  # type: ignore[no-untyped-def]

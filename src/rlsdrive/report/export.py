@@ -3,14 +3,9 @@
 from __future__ import annotations
 
 import csv
-import gc
 import json
 import math
-import os
-import signal
-import sys
-import traceback
-from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from pathlib import Path as FilePath
 from typing import Any
 
@@ -21,6 +16,7 @@ from rlsdrive.analysis.summary import METRICS, Comparison, summarise
 from rlsdrive.calibration import UmbmarkRecord
 from rlsdrive.paths import reference_poses
 from rlsdrive.report import plots
+from rlsdrive.report.forked import Alongside
 from rlsdrive.report.mcap import write_mcap
 from rlsdrive.report.tables import (
     adaptation_verdicts,
@@ -315,11 +311,11 @@ def write_comparison(
     }
     if records:
         (directory / "records").mkdir(exist_ok=True)
-    alongside = [_Alongside(f"writing {files['xlsx'].name}", write_xlsx, comparison, files["xlsx"])]
+    alongside = [Alongside(f"writing {files['xlsx'].name}", write_xlsx, comparison, files["xlsx"])]
     try:
         if records:
             alongside.append(
-                _Alongside("writing the records", _write_records, comparison, directory / "records")
+                Alongside("writing the records", _write_records, comparison, directory / "records")
             )
         figures: dict[str, list[str]] = {}
         for surface in comparison.surfaces:
@@ -362,13 +358,13 @@ class RecordsAlongside:
 
     def __init__(self, folder: FilePath) -> None:
         self._folder = folder
-        self._process: _Alongside | None = None
+        self._process: Alongside | None = None
 
     def __call__(self, outcomes: Sequence[RunRecord | RunFailure]) -> None:
         if self._process is not None:
             raise RuntimeError("RecordsAlongside writes one comparison's records: it was given them already")
         self._folder.mkdir(parents=True, exist_ok=True)
-        self._process = _Alongside("writing the records", _write_outcomes, outcomes, self._folder)
+        self._process = Alongside("writing the records", _write_outcomes, outcomes, self._folder)
 
     def wait(self) -> None:
         """Until the records are written (at once if they are, or were never begun); raises if their
@@ -400,54 +396,6 @@ def _write_outcomes(outcomes: Sequence[RunRecord | RunFailure], folder: FilePath
 def _record_name(surface: str, method: Method, seed: int | None) -> str:
     """A run's file name (without suffix) among a comparison's outputs."""
     return f"{surface}_{method}_seed{seed}"
-
-
-class _Alongside:
-    """``function(*arguments)`` (doing `what`) in a forked child process, while this one goes on (here
-    and now, where the platform cannot fork); `wait` raises if it failed, `cancel` ends it.
-
-    A bare fork, not `multiprocessing`: the child only writes files and leaves by ``os._exit``,
-    running none of the parent's exit handlers, and touches none of its standard streams but to
-    print its traceback. Its cyclic garbage collector is off: it lives for one task, and a
-    collection would walk (and so copy) the whole heap it shares with the parent.
-    """
-
-    def __init__(self, what: str, function: Callable[..., None], *arguments: Any) -> None:
-        self._what = what
-        self._child: int | None = None
-        if not hasattr(os, "fork"):
-            function(*arguments)
-            return
-        child = os.fork()
-        if child == 0:  # pragma: no cover - the child's coverage is not collected
-            gc.disable()
-            code = 1
-            try:
-                function(*arguments)
-                code = 0
-            except BaseException:
-                traceback.print_exc()
-                sys.stderr.flush()
-            finally:
-                os._exit(code)
-        self._child = child
-
-    def wait(self) -> None:
-        if self._child is None:
-            return
-        _, status = os.waitpid(self._child, 0)
-        self._child = None
-        code = os.waitstatus_to_exitcode(status)
-        if code != 0:
-            raise RuntimeError(
-                f"{self._what} failed in its own process (exit code {code}; its traceback is above)"
-            )
-
-    def cancel(self) -> None:
-        if self._child is not None:
-            os.kill(self._child, signal.SIGTERM)
-            os.waitpid(self._child, 0)
-            self._child = None
 
 
 def _named_records(comparison: Comparison) -> Iterator[tuple[str, RunRecord]]:
