@@ -8,6 +8,12 @@ sweep started again with the same grid skips the cells already written, so
 a killed sweep loses only the cell in flight; a different grid in the same
 folder is refused. At the end the cells are joined into one tidy table,
 one row per run (``sweep.csv``, and ``sweep.parquet`` through pyarrow).
+
+Refused before any run (`SweepError`): a grid of more than `MAX_CELLS`
+cells, seeds past `MAX_SEED` (the last run's, ``seed + runs - 1``, is
+checked), and a damaged folder (a ``sweep.json`` that is not a regular file
+of UTF-8 JSON of at most `MAX_MANIFEST_BYTES`, a ``cells`` that is not a
+folder, a cell file that is not a whole cell of this sweep).
 """
 
 from __future__ import annotations
@@ -26,6 +32,7 @@ from types import MappingProxyType
 from typing import Any
 
 from rlsdrive.analysis.metrics import RUN_METRICS, evaluate
+from rlsdrive.checks import MAX_SEED, file_problem
 from rlsdrive.localization import Localization
 from rlsdrive.paths import Path, thesis_path
 from rlsdrive.run.batch import RunFailure, RunSpec, run_batch
@@ -37,6 +44,8 @@ from rlsdrive.sim.models import SENSORS, Floor, SensorModel, get_surface
 
 __all__ = [
     "KNOBS",
+    "MAX_CELLS",
+    "MAX_MANIFEST_BYTES",
     "METRIC_COLUMNS",
     "SWEEP_RUNS",
     "Cell",
@@ -160,8 +169,19 @@ def _normal(knob: Knob, text: str) -> str:
         return text  # refused when the cells are built, by the knob's own check
 
 
+MAX_CELLS = 10_000
+"""Cells a grid may have (the product of its knobs' value counts); each is a file ``cells/<index>.csv``."""
+
+MAX_MANIFEST_BYTES = 16 << 20
+"""A ``sweep.json`` holds the grid and the path's waypoints: a few kilobytes; larger is refused unread."""
+
+
 def _cells(grid: Mapping[Knob, tuple[str, ...]], base: ExperimentConfig) -> list[Cell]:
     """Every cell, checked: a value its knob refuses raises `SweepError` naming it, before any run."""
+    size = math.prod(len(values) for values in grid.values())
+    if size > MAX_CELLS:
+        counts = " x ".join(str(len(values)) for values in grid.values())
+        raise SweepError(f"--grid: {counts} = {size} cells, more than the {MAX_CELLS} a sweep may have")
     cells = []
     for combination in itertools.product(*grid.values()):
         values = tuple(zip(grid, combination, strict=True))
@@ -204,6 +224,11 @@ class Sweep:
     def __post_init__(self) -> None:
         if self.runs < 1:
             raise SweepError(f"runs must be >= 1, got {self.runs}")
+        if not 0 <= self.seed <= MAX_SEED - (self.runs - 1):  # the last run's seed, seed + runs - 1
+            raise SweepError(
+                f"--seed {self.seed} with --runs {self.runs}: the runs' seeds {self.seed} .. "
+                f"{self.seed + self.runs - 1} must lie in [0, {MAX_SEED}] (2^63 - 1)"
+            )
         self.cells = _cells(self.grid, self.base)
 
     @property
@@ -227,16 +252,59 @@ class Sweep:
             raise SweepError(f"--heatmap {named}: {', '.join(missing)} is not a knob of the grid")
 
     def prepare(self) -> list[int]:
-        """Create or check the output folder; the indices of the cells still to run."""
-        manifest = self.out / "sweep.json"
-        if manifest.exists():
-            if json.loads(manifest.read_text(encoding="utf-8")) != self.description:
+        """Create or check the output folder; the indices of the cells still to run. A damaged folder
+        raises `SweepError` before anything is written (the module docstring)."""
+        manifest, cells = self.out / "sweep.json", self.out / "cells"
+        if cells.exists() and not cells.is_dir():
+            raise SweepError(f"{cells}: not a folder (a sweep's cells go there): choose another --out")
+        if manifest.exists() or manifest.is_symlink():
+            if self._manifest(manifest) != self.description:
                 raise SweepError(f"{self.out} holds another sweep (sweep.json differs): choose another --out")
         else:
-            (self.out / "cells").mkdir(parents=True, exist_ok=True)
+            cells.mkdir(parents=True, exist_ok=True)
             _write_atomically(manifest, json.dumps(self.description, indent=2) + "\n")
-        (self.out / "cells").mkdir(exist_ok=True)
-        return [i for i in range(len(self.cells)) if not self.cell_file(i).exists()]
+        cells.mkdir(exist_ok=True)
+        pending = []
+        for index in range(len(self.cells)):
+            file = self.cell_file(index)
+            if not (file.exists() or file.is_symlink()):
+                pending.append(index)
+            elif problem := self._cell_problem(file):
+                raise SweepError(f"{file}: {problem}: delete it to run that cell again")
+        return pending
+
+    def _manifest(self, file: FilePath) -> object:
+        """The description a ``sweep.json`` holds; `SweepError` if it is not one a sweep wrote."""
+        damaged = f"{file}: damaged, not a sweep's description"
+        try:
+            if problem := file_problem(file, MAX_MANIFEST_BYTES) or (None if file.exists() else "no file"):
+                raise SweepError(f"{damaged} ({problem}): choose another --out")
+            return json.loads(file.read_text(encoding="utf-8"))
+        except UnicodeDecodeError:
+            raise SweepError(f"{damaged} (not UTF-8 text): choose another --out") from None
+        except RecursionError:
+            raise SweepError(f"{damaged} (nested too deeply): choose another --out") from None
+        except ValueError as error:  # json's, on a truncated or empty file
+            raise SweepError(f"{damaged} (not JSON: {error}): choose another --out") from None
+        except OSError as error:
+            raise SweepError(f"{damaged} ({error.strerror or error}): choose another --out") from None
+
+    def _cell_problem(self, file: FilePath) -> str | None:
+        """Why a cell's file is not the whole cell `run_cell` writes (its header, `runs` rows), or None."""
+        if problem := file_problem(file, MAX_MANIFEST_BYTES):
+            return problem
+        whole = f"not a whole cell of this sweep (a header and {self.runs} rows)"
+        try:
+            text = file.read_text(encoding="utf-8")
+            rows = list(csv.reader(io.StringIO(text)))
+        except (OSError, UnicodeDecodeError, csv.Error):
+            return whole
+        header = [str(k) for k in self.grid] + columns()
+        if not text.endswith("\n") or len(rows) != self.runs + 1 or rows[0] != header:
+            return whole
+        if any(len(row) != len(header) for row in rows):
+            return whole
+        return None
 
     def cell_file(self, index: int) -> FilePath:
         """Where cell `index`'s rows are written."""
