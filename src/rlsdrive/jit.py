@@ -12,8 +12,12 @@ named by a digest of the source of every module the kernel reads (numba
 alone watches only the kernel's own file, and would keep a stale kernel after
 a change to a function it calls; this module's own source is in every
 digest): under ``$NUMBA_CACHE_DIR``, else ``$XDG_CACHE_HOME/rlsdrive`` or
-``~/.cache/rlsdrive``; not cached where that cannot be written. numba is
-imported by these functions, never with this module.
+``~/.cache/rlsdrive``; not cached where that cannot be written. A cache is
+never trusted: a kernel that fails to compile with cached files present (an
+empty, truncated or garbled index or data file, as a kill or a full disk
+mid-write leaves) has its files dropped and is compiled again, with one
+`KernelCacheWarning`. numba is imported by these functions, never with this
+module.
 """
 
 from __future__ import annotations
@@ -33,7 +37,12 @@ from typing import Any
 from rlsdrive import angles
 from rlsdrive.angles import wrap_angle, wrap_finite
 
-__all__ = ["cache_directory", "compile_kernel", "share"]
+__all__ = ["KernelCacheWarning", "cache_directory", "compile_kernel", "share"]
+
+
+class KernelCacheWarning(UserWarning):
+    """A kernel's cached machine code could not be loaded: its files were dropped, it was compiled again."""
+
 
 _SHARED: set[Callable[..., Any]] = set()
 
@@ -100,7 +109,8 @@ def cache_directory(tag: str, modules: Iterable[ModuleType]) -> Path:
 def compile_kernel(function: Callable[..., Any], signature: Any, directory: Path) -> Any:
     """`function` compiled by numba for `signature` (a numba signature), cached in `directory`; not
     cached where that directory cannot be written (numba would fall back to a cache beside the
-    source, which does not see a change to the functions it calls)."""
+    source, which does not see a change to the functions it calls). Damaged cache files are dropped
+    and the kernel compiled again (the module docstring)."""
     import numba
     from numba.core import config
     from numba.core.errors import NumbaIRAssumptionWarning
@@ -112,10 +122,41 @@ def compile_kernel(function: Callable[..., Any], signature: Any, directory: Path
         cached = False
     kept = config.CACHE_DIR  # type: ignore[attr-defined]
     config.CACHE_DIR = str(directory)  # type: ignore[attr-defined]
-    try:
+
+    def compiled() -> Any:
         with warnings.catch_warnings():
             # numba's inliner trips its own pedantic scope check on inlined functions (harmless)
             warnings.simplefilter("ignore", NumbaIRAssumptionWarning)
             return numba.njit(signature, cache=cached, nogil=True)(function)
+
+    try:
+        try:
+            return compiled()
+        except Exception as error:  # numba's own (EOFError, UnpicklingError, ...) on a damaged file
+            damaged = _cache_files(function, directory) if cached else []
+            if not damaged:
+                raise  # not the cache's doing
+            for file in damaged:
+                file.unlink(missing_ok=True)
+            warnings.warn(
+                KernelCacheWarning(
+                    f"the cached machine code of {function.__name__} in {directory} could not be loaded "
+                    f"({type(error).__name__}): dropped, and compiled again"
+                ),
+                stacklevel=2,
+            )
+            return compiled()
     finally:
         config.CACHE_DIR = kept  # type: ignore[attr-defined]
+
+
+def _cache_files(function: Callable[..., Any], directory: Path) -> list[Path]:
+    """`function`'s index and data files under `directory`, as numba names them: ``<module>.<qualname>-
+    <line>.py<version>.nbi`` and ``... .<n>.nbc``, in a folder of its own per source folder."""
+    module = Path(function.__code__.co_filename).stem
+    name = f"{module}.{function.__qualname__}".replace("<", "").replace(">", "")
+    return [
+        file
+        for file in directory.rglob(f"{name}-*")
+        if file.suffix in (".nbi", ".nbc") and file.name[len(name) + 1 :].split(".", 1)[0].isdigit()
+    ]
