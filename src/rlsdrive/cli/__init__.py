@@ -1,10 +1,13 @@
 """The ``rlsdrive`` command line: `parser` says what can be typed, `commands` wires what it does.
 
-Exit status: 0 done; 1 the robot, the bench or a run failed, or an output
-(a file, standard output) could not be written (one line on stderr); 2 bad
-input (one line naming it, before any work); 130 interrupted (Ctrl-C); 143
-terminated (SIGTERM). Interrupted or terminated, runs in
-progress end their journals with the reason and worker processes are stopped.
+Exit status: 0 done; 1 the robot, the bench or a run failed, an output (a
+file, standard output) could not be written, or work was lost with the
+processes or the cluster doing it (one line on stderr); 2 bad input (one
+line naming it, before any work); 130 interrupted (Ctrl-C); 143 terminated
+(SIGTERM). Interrupted or terminated, runs in progress end their journals
+with the reason and worker processes are stopped. Our own warnings (a worker
+process lost and its tasks done again, a kernel cache rebuilt) are one line
+each on stderr.
 """
 
 from __future__ import annotations
@@ -13,6 +16,7 @@ import os
 import signal
 import sys
 import threading
+import warnings
 from collections.abc import Sequence
 from types import FrameType
 from typing import Any, TextIO
@@ -20,6 +24,7 @@ from typing import Any, TextIO
 from rlsdrive.cli.edge import UsageError
 from rlsdrive.cli.parser import build_parser
 from rlsdrive.report.files import OutputError
+from rlsdrive.run.batch import LostWorkError
 
 __all__ = ["Terminated", "main"]
 
@@ -74,8 +79,32 @@ def _drop_stdout() -> None:
         pass
 
 
+def _warning_line(
+    message: Warning | str,
+    category: type[Warning],
+    filename: str,
+    lineno: int,
+    file: TextIO | None = None,
+    line: str | None = None,
+) -> None:
+    """Our own warnings (a worker lost and its tasks done again, a kernel cache rebuilt) in one line;
+    any other as Python shows it."""
+    text = (
+        f"rlsdrive: warning: {message}\n"
+        if category.__module__.startswith("rlsdrive.")
+        else warnings.formatwarning(message, category, filename, lineno, line)
+    )
+    (sys.stderr if file is None else file).write(text)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``rlsdrive`` command; returns the exit status."""
+    with warnings.catch_warnings():
+        warnings.showwarning = _warning_line
+        return _main(argv)
+
+
+def _main(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     main_thread = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGTERM, _terminate) if main_thread else None
@@ -86,6 +115,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         status: int = args.handler(args)
         sys.stdout.flush()  # here, not at exit: a full standard output is said in one line
         return status
+    except LostWorkError as error:
+        print(f"rlsdrive: {error}", file=sys.stderr)
+        return 1
     except _StdoutError as error:
         sys.stdout = stdout
         _drop_stdout()
