@@ -106,11 +106,12 @@ _DAMAGES: dict[str, tuple[Callable[[FilePath], None], str]] = {
     ),
     "empty": (lambda f: f.write_bytes(b""), r"sweep\.json: damaged, not a sweep's description \(not JSON: "),
     "latin-1": (_latin1, r"sweep\.json: damaged, not a sweep's description \(not UTF-8 text\)"),
-    "a folder": (_folder, r"sweep\.json: damaged, not a sweep's description \(not a regular file\)"),
+    # The command's check of its outputs comes first for these two (the sweep's own is the Python API's).
+    "a folder": (_folder, r"sweep\.json is in the way: it exists and is not a regular file$"),
     "nested": (_nested, r"sweep\.json: damaged, not a sweep's description \(nested too deeply\)"),
     "cells a file": (
         _cells_a_file,
-        r"/cells: not a folder \(a sweep's cells go there\): choose another --out$",
+        r"cells is in the way: it exists and is not a folder$",
     ),
     "a cell a folder": (
         _cell_a_folder,
