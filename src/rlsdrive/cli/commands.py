@@ -236,13 +236,16 @@ def _executor(args: argparse.Namespace) -> Iterator[Executor | None]:
         import distributed  # noqa: F401  (only to say what is missing)
     except ImportError:
         raise UsageError("--executor dask needs Dask: pip install 'rlsdrive[dask]'") from None
-    executor = DaskExecutor(args.scheduler, args.jobs)
+    where = f"--scheduler {args.scheduler}" if args.scheduler else "--executor dask (a local cluster)"
+    try:
+        executor = DaskExecutor(args.scheduler, args.jobs, timeout=args.dask_timeout)
+    except ValueError as error:
+        raise UsageError(f"{where}: {error}") from None
     try:
         executor.__enter__()
     except (OSError, TimeoutError, ValueError) as error:
         executor.__exit__(None, None, None)
-        where = f"--scheduler {args.scheduler}" if args.scheduler else "--executor dask (a local cluster)"
-        raise UsageError(f"{where}: cannot reach the Dask scheduler: {error}") from None
+        raise UsageError(f"{where}: {error}") from None
     try:
         yield executor
     finally:

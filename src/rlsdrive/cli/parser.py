@@ -28,7 +28,7 @@ from rlsdrive.run.config import (
     MAX_UPDATE_DURATION,
     ExperimentConfig,
 )
-from rlsdrive.run.executors import ExecutorKind
+from rlsdrive.run.executors import DASK_TIMEOUT, ExecutorKind
 from rlsdrive.run.methods import DEFAULT_METHODS, METHODS, Method
 from rlsdrive.sim.models import SENSOR_MODELS
 from rlsdrive.sim.robot import PlantKind
@@ -236,6 +236,13 @@ def _add_executor(parser: argparse.ArgumentParser) -> None:
         default=None,
         help="with --executor dask: the scheduler's address (tcp://host:8786); default: a local "
         "cluster of --jobs workers",
+    )
+    parser.add_argument(
+        "--dask-timeout",
+        type=types.within(0.0, 3600.0, "s", low_open=True),
+        default=DASK_TIMEOUT,
+        help="with --executor dask: seconds to wait, at most, for the scheduler to answer, for a "
+        f"worker, and mid-run with no worker left (default: {DASK_TIMEOUT:g})",
     )
 
 
