@@ -15,6 +15,7 @@ from pathlib import Path as FilePath
 import pytest
 
 from rlsdrive.run.record import RunRecord
+from tests.processes import alive, children
 from tests.waiting import PATIENCE, wait_for
 
 
@@ -38,27 +39,6 @@ def _start(*args: str) -> subprocess.Popen[str]:
 
 def _segments_so_far(record: FilePath) -> int:
     return record.read_text().count('"type":"segment"') if record.exists() else 0
-
-
-def _children(pid: int) -> list[int]:
-    out = []
-    for entry in os.listdir("/proc"):
-        if entry.isdigit():
-            try:
-                fields = FilePath(f"/proc/{entry}/stat").read_text().rsplit(")", 1)[1].split()
-            except OSError:
-                continue
-            if int(fields[1]) == pid:
-                out.append(int(entry))
-    return out
-
-
-def _alive(pid: int) -> bool:
-    try:
-        state = FilePath(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
-    except OSError:
-        return False
-    return state != "Z"
 
 
 def test_sigterm_ends_a_run_with_its_record_closed_and_status_143(tmp_path: FilePath) -> None:
@@ -144,8 +124,8 @@ def test_a_comparison_s_workers_die_with_it(tmp_path: FilePath, how: signal.Sign
             "compare", "--methods", "rls", "--surfaces", "carpet", "--runs", "2000", "--jobs", "2",
             "--no-records", "--out", str(tmp_path / "out"),
         )  # fmt: skip
-        wait_for(lambda: len([c for c in _children(process.pid) if _alive(c)]) >= 2, "two workers")
-        workers = [c for c in _children(process.pid) if _alive(c)]
+        wait_for(lambda: len([c for c in children(process.pid) if alive(c)]) >= 2, "two workers")
+        workers = [c for c in children(process.pid) if alive(c)]
         # At work (set up, their first runs under way): a tenth of a second of CPU each.
         wait_for(lambda: all(_cpu_ticks(w) >= 10 for w in workers), "the workers at work")
         os.kill(process.pid, how)

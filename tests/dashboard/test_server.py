@@ -27,6 +27,7 @@ from rlsdrive.dashboard.app import MAX_CONNECTIONS, Server
 from rlsdrive.dashboard.operator import HEARTBEAT_TIMEOUT
 from tests.cli.test_malformed_input import BAD_PATHS, CORPUS
 from tests.dashboard.browser import served, simulator
+from tests.waiting import wait_for
 
 TOKEN = "test-token"
 
@@ -99,20 +100,25 @@ def _cli_message(name: str, monkeypatch: pytest.MonkeyPatch, capsys: pytest.Capt
     return err.removeprefix("rlsdrive: error: argument path: ")
 
 
-@pytest.mark.parametrize("name", BAD_PATHS)
-def test_a_malformed_path_upload_is_refused_with_the_clis_message(
-    server: Server, name: str, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
-) -> None:
+def _refused_upload(server: Server, name: str, data: bytes) -> str:
+    """The error of an upload of `data` as `name`, which must be refused with HTTP 400."""
     request = urllib.request.Request(
-        f"{_base(server)}/api/path?name={name}",
-        data=(CORPUS / name).read_bytes(),
+        f"{_base(server)}/api/path?name={urllib.parse.quote(name)}",
+        data=data,
         headers={"Cookie": f"rlsdrive_token={TOKEN}"},
         method="POST",
     )
     with pytest.raises(urllib.error.HTTPError) as refused:
-        urllib.request.urlopen(request, timeout=5)
+        urllib.request.urlopen(request, timeout=30)
     assert refused.value.code == 400
-    message = json.loads(refused.value.read())["error"]
+    return str(json.loads(refused.value.read())["error"])
+
+
+@pytest.mark.parametrize("name", BAD_PATHS)
+def test_a_malformed_path_upload_is_refused_with_the_clis_message(
+    server: Server, name: str, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    message = _refused_upload(server, name, (CORPUS / name).read_bytes())
     assert "\n" not in message
     assert message == _cli_message(name, monkeypatch, capsys)
 
@@ -164,14 +170,6 @@ def test_a_message_that_is_no_command_is_refused(server: Server, text: str) -> N
         assert _next(socket, "refused")["reason"].startswith("not a command")
 
 
-def _wait_for(condition, timeout: float = 30.0) -> None:  # type: ignore[no-untyped-def]
-    """Until `condition()` holds (an event, not a duration: the timeout only ends a hang)."""
-    deadline = time.monotonic() + timeout
-    while not condition():
-        assert time.monotonic() < deadline, "timed out"
-        time.sleep(0.01)
-
-
 def test_a_silent_page_loses_its_run_once_the_window_has_passed_since_its_last_beat(server: Server) -> None:
     """A page that starts a run, beats, then falls silent (a lost network): the robot is halted for the
     heartbeat, latched, and never before the window has passed since the last beat sent — the beats
@@ -212,9 +210,9 @@ def test_the_page_that_started_the_run_going_away_halts_the_robot(server: Server
             raw = socket.socket
             raw.setsockopt(py_socket.SOL_SOCKET, py_socket.SO_LINGER, struct.pack("ii", 1, 0))
             raw.close()  # RST, no close frame
-        _wait_for(lambda: target.halted is not None)
+        wait_for(lambda: target.halted is not None, "the halt")
     assert target.halted == "the operator's page closed"
-    _wait_for(lambda: not server.dashboard.operator.running, timeout=60)
+    wait_for(lambda: not server.dashboard.operator.running, "the run's end", timeout=60)
     assert target.halted == "the operator's page closed"
     assert server.dashboard.operator.deadman.expired_at is None  # the close, not the silence
 
@@ -376,15 +374,6 @@ _HOSTILE_UPLOADS = {
 def test_a_hostile_upload_is_refused_in_one_line(
     server: Server, name: str, capfd: pytest.CaptureFixture[str]
 ) -> None:
-    request = urllib.request.Request(
-        f"{_base(server)}/api/path?name={urllib.parse.quote(name)}",
-        data=_HOSTILE_UPLOADS[name],
-        headers={"Cookie": f"rlsdrive_token={TOKEN}"},
-        method="POST",
-    )
-    with pytest.raises(urllib.error.HTTPError) as refused:
-        urllib.request.urlopen(request, timeout=30)
-    assert refused.value.code == 400
-    message = json.loads(refused.value.read())["error"]
+    message = _refused_upload(server, name, _HOSTILE_UPLOADS[name])
     assert message and "\n" not in message
     assert "Traceback" not in capfd.readouterr().err

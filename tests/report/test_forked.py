@@ -8,8 +8,10 @@ import signal
 import subprocess
 import sys
 import textwrap
-import time
 from pathlib import Path as FilePath
+
+from tests.processes import alive, children
+from tests.waiting import wait_for
 
 _PARENT = textwrap.dedent(
     """
@@ -37,45 +39,17 @@ _PARENT = textwrap.dedent(
 )
 
 
-def _children(pid: int) -> list[int]:
-    out = []
-    for entry in os.listdir("/proc"):
-        if entry.isdigit():
-            try:
-                fields = FilePath(f"/proc/{entry}/stat").read_text().rsplit(")", 1)[1].split()
-            except OSError:
-                continue
-            if int(fields[1]) == pid:
-                out.append(int(entry))
-    return out
-
-
-def _alive(pid: int) -> bool:
-    try:
-        state = FilePath(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
-    except OSError:
-        return False
-    return state != "Z"
-
-
-def _wait_for(condition, timeout: float = 30.0) -> None:  # type: ignore[no-untyped-def]
-    deadline = time.monotonic() + timeout
-    while not condition():
-        assert time.monotonic() < deadline, "timed out"
-        time.sleep(0.02)
-
-
 def _end(child: int) -> None:
     """A child this test left behind, should it fail, ended."""
-    if _alive(child):
+    if alive(child):
         os.kill(child, signal.SIGKILL)
 
 
 def _writing(folder: FilePath) -> tuple[subprocess.Popen[str], int]:
     """The parent, and its records writer once that has written three files."""
     parent = subprocess.Popen([sys.executable, "-c", _PARENT, str(folder)], stderr=subprocess.PIPE, text=True)
-    _wait_for(lambda: folder.is_dir() and len(list(folder.iterdir())) >= 3)
-    (child,) = _children(parent.pid)
+    wait_for(lambda: folder.is_dir() and len(list(folder.iterdir())) >= 3, "three records")
+    (child,) = children(parent.pid)
     return parent, child
 
 
@@ -85,9 +59,9 @@ def test_the_records_writer_dies_with_its_killed_parent(tmp_path: FilePath) -> N
     try:
         parent.kill()
         parent.communicate(timeout=30)
-        _wait_for(lambda: not _alive(child))  # would go on writing for ever, an orphan
+        wait_for(lambda: not alive(child), "the child's end")  # would go on writing for ever, an orphan
         written = len(list(folder.iterdir()))
-        assert not _alive(child) and len(list(folder.iterdir())) == written
+        assert not alive(child) and len(list(folder.iterdir())) == written
     finally:
         _end(child)
 
@@ -99,6 +73,6 @@ def test_the_records_writer_ends_quietly_when_its_parent_is_terminated(tmp_path:
         _, err = parent.communicate(timeout=30)
         assert parent.returncode == 143
         assert err == "parent: terminated\n"  # no traceback from the child (it had the parent's handler)
-        assert not _alive(child)
+        assert not alive(child)
     finally:
         _end(child)

@@ -66,7 +66,7 @@ def test_an_address_that_is_not_tcp_host_port_is_refused_unused(
     assert _refusal(address, tmp_path, capsys) == f"rlsdrive: error: --scheduler {address}: {problem}"
 
 
-def test_a_closed_port_is_refused_within_the_timeout(
+def test_a_closed_port_is_refused_at_once(
     tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
 ) -> None:
     with socket.socket() as probe:  # a port just free: nothing listens there
@@ -75,7 +75,7 @@ def test_a_closed_port_is_refused_within_the_timeout(
     line = _refusal(f"tcp://127.0.0.1:{port}", tmp_path, capsys)
     assert line == (
         f"rlsdrive: error: --scheduler tcp://127.0.0.1:{port}: cannot reach the Dask scheduler: "
-        f"Timed out trying to connect to tcp://127.0.0.1:{port} after 3 s"
+        "Connection refused"
     )
 
 

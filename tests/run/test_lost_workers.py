@@ -14,6 +14,7 @@ from pathlib import Path as FilePath
 import pytest
 
 from rlsdrive.run.batch import LostWorkError, LostWorkerWarning, parallel_map
+from tests.processes import children
 
 _MARK = "RLSDRIVE_TEST_MARK"
 
@@ -53,23 +54,10 @@ def test_a_worker_killed_again_is_reported_not_waited_for(monkeypatch: pytest.Mo
 # The command line: a real `compare --jobs 2`, one of its real workers killed from outside.
 
 
-def _children(pid: int) -> set[int]:
-    out = set()
-    for entry in os.listdir("/proc"):
-        if entry.isdigit():
-            try:
-                fields = FilePath(f"/proc/{entry}/stat").read_text().rsplit(")", 1)[1].split()
-            except OSError:
-                continue
-            if int(fields[1]) == pid and fields[0] != "Z":
-                out.add(int(entry))
-    return out
-
-
 def _wait_for_workers(pid: int, besides: set[int] = frozenset(), timeout: float = 120.0) -> set[int]:  # type: ignore[assignment]
     """The parent's two live worker processes, other than `besides`, once both are there."""
     deadline = time.monotonic() + timeout
-    while len(workers := _children(pid) - besides) < 2:
+    while len(workers := set(children(pid, zombies=False)) - besides) < 2:
         assert time.monotonic() < deadline, "timed out waiting for the workers"
         time.sleep(0.02)
     return workers

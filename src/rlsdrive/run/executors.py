@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import asyncio
 import logging
+import socket
 import threading
 import time
 from collections.abc import Callable, Sequence
@@ -94,6 +95,12 @@ def _answers_as_scheduler(address: str, timeout: float) -> None:
     closed port, a server silent or talking garbage (whose first bytes, read as a frame's length,
     may ask for an absurd allocation)."""
     from distributed.comm.core import connect
+
+    host, _, port = address.removeprefix("tcp://").rpartition(":")
+    try:  # a refused connection at once: distributed's connect would retry it for the whole timeout
+        socket.create_connection((host.strip("[]"), int(port)), timeout=timeout).close()
+    except OSError as error:
+        raise OSError(f"cannot reach the Dask scheduler: {error.strerror or error}") from None
 
     async def identity() -> object:
         comm = await connect(address, timeout=timeout)
