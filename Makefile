@@ -38,8 +38,9 @@ lint: $(DEV_STAMP)
 typecheck: $(DEV_STAMP)
 	$(BIN)/mypy --strict src
 
+# Two workers, each test file in one of them (pytest-xdist): the suite in half the time on two cores.
 pytest: $(DEV_STAMP) browser
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n 2 --dist loadfile
 
 ## browser: install Debian's chromium for the dashboard's browser tests (once)
 browser: $(CHROMIUM)
