@@ -334,8 +334,8 @@ def main() -> None:
             met = goal[0](values) and goal[0](loaded[name])
             verdict = f"{goal[1]}: {'met' if met else 'NOT met'}"
         print(f"{name:44s} {_cell(values):>25s}   {_cell(loaded[name]):>34s}   {verdict}")
-    counts = ", ".join(f"{name.split(':')[0]} {len(values)}" for name, values in quiet.items())
-    print(f"(trials or periods: {counts})")
+    counts = "; ".join(f"{name}: {len(values)} / {len(loaded[name])}" for name, values in quiet.items())
+    print(f"(trials or periods, quiet / loaded: {counts})")
 
 
 if __name__ == "__main__":
