@@ -66,9 +66,7 @@ def test_an_address_that_is_not_tcp_host_port_is_refused_unused(
     assert _refusal(address, tmp_path, capsys) == f"rlsdrive: error: --scheduler {address}: {problem}"
 
 
-def test_a_closed_port_is_refused_at_once(
-    tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
-) -> None:
+def test_a_closed_port_is_refused_at_once(tmp_path: FilePath, capsys: pytest.CaptureFixture[str]) -> None:
     with socket.socket() as probe:  # a port just free: nothing listens there
         probe.bind(("127.0.0.1", 0))
         port = probe.getsockname()[1]
