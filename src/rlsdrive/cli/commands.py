@@ -175,7 +175,7 @@ def _existing(folder: FilePath, names: Iterable[str]) -> list[str]:
         there = set(os.listdir(folder))
     except OSError:
         return []
-    return [name for name in names if name in there] if there else []
+    return [name for name in names if name in there]
 
 
 def _mcap_folder(args: argparse.Namespace, runs: int) -> FilePath | None:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import csv
 from collections.abc import Mapping
 from typing import Any
 
@@ -36,8 +35,6 @@ class Uploads:
             path = parse_path(data, name)
         except PathFileError as error:
             raise RefusedError(str(error)) from None
-        except (ValueError, RecursionError, csv.Error) as error:  # a fault parse_path should have named
-            raise RefusedError(f"{name}: not a path file: {type(error).__name__}") from None
         self._count += 1
         key = f"upload-{self._count}:{name}"
         self._paths[key] = path
