@@ -16,19 +16,19 @@ import argparse
 import numpy as np
 
 from rlsdrive.analysis.metrics import evaluate
-from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.runner import SegmentTooLongError
 from rlsdrive.run.simulate import simulate
+from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import get_surface
 
 VARIANTS = {
     "signed, gate 0.25 s (default)": ExperimentConfig(),
-    "unsigned (seed), gate 0.25 s": ExperimentConfig(speed_measure="unsigned"),
-    "signed, no gate": ExperimentConfig(min_update_duration=0.0, guard_kinematics=False),
-    "unsigned, no gate (the seed)": ExperimentConfig(
+    "unsigned (seed), gate 0.25 s": ExperimentConfig.of(speed_measure="unsigned"),
+    "signed, no gate": ExperimentConfig.of(min_update_duration=0.0, guard_kinematics=False),
+    "unsigned, no gate (the seed)": ExperimentConfig.of(
         speed_measure="unsigned", min_update_duration=0.0, guard_kinematics=False
     ),
-    "signed, no gate, guarded": ExperimentConfig(min_update_duration=0.0),
+    "signed, no gate, guarded": ExperimentConfig.of(min_update_duration=0.0),
 }
 
 

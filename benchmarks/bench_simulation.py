@@ -24,6 +24,7 @@ from collections.abc import Callable
 from typing import Any
 
 from rlsdrive.paths import reference_poses, thesis_path
+from rlsdrive.run.options import RobotSetup
 from rlsdrive.run.runner import run_experiment
 from rlsdrive.run.simulate import simulate
 from rlsdrive.sim.models import get_surface, uniform_surface_names
@@ -57,7 +58,11 @@ def record_calls(method: str, surface: str, seed: int) -> list[tuple[str, tuple[
     for name in _DRIVING:
         setattr(robot.plant, name, recording(name, getattr(robot.plant, name)))
     run_experiment(
-        method, robot, robot, thesis_path(), geometry=robot.physics.geometry, truth=robot, clock=robot
+        method,
+        robot,
+        robot,
+        thesis_path(),
+        robot=RobotSetup(geometry=robot.physics.geometry, truth=robot, clock=robot),
     )
     return calls
 

@@ -42,7 +42,7 @@ from tests.dashboard.browser import choose, chromium, open_page, served, simulat
 from rlsdrive.bench.session import fake_bench
 from rlsdrive.dashboard.targets import BenchTarget, Target
 from rlsdrive.hw import x80_protocol
-from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.settings import ExperimentConfig
 
 
 def _wait_end(page: Page, run: int) -> None:

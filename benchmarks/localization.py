@@ -32,14 +32,16 @@ from rlsdrive.analysis.summary import Comparison
 from rlsdrive.localization import Localization
 from rlsdrive.report.console import localization_lines
 from rlsdrive.report.tables import dropout_table, format_estimate
-from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
+from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import SENSOR_MODELS, SensorModel
 from rlsdrive.studies.comparison import compare
 
 FLOORS = ("carpet", "cement", "plywood")
 METHODS = (Method.FEEDBACK, Method.RLS, Method.RLS_ROBUST, Method.EKF_JOINT)
-LEGS = ExperimentConfig(heading_hold=True, arrival_tolerance=0.008, max_corrections=3, min_move_duration=0.5)
+LEGS = ExperimentConfig.of(
+    heading_hold=True, arrival_tolerance=0.008, max_corrections=3, min_move_duration=0.5
+)
 """Corrected legs, as ``rlsdrive compare --heading-hold --arrival-tolerance 0.008 --max-corrections 3
 --min-move-duration 0.5``."""
 
@@ -57,10 +59,10 @@ def _runs(
     seen_legs: set[tuple[bool, float, int, float]] = set()
     for label, config in configs.items():
         legs = (
-            config.heading_hold,
-            config.arrival_tolerance,
-            config.max_corrections,
-            config.min_move_duration,
+            config.navigator.heading_hold,
+            config.navigator.arrival_tolerance,
+            config.navigator.max_corrections,
+            config.navigator.min_move_duration,
         )
         methods = [m for m in METHODS if m.spec.localizer is None or legs not in seen_legs]
         seen_legs.add(legs)

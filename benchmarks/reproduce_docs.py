@@ -28,8 +28,8 @@ from rlsdrive.estimation.kinematic_rls import KinematicRLS
 from rlsdrive.estimation.robust import RobustKinematicRLS
 from rlsdrive.paths import get_path
 from rlsdrive.report.tables import adaptation_verdicts, format_estimate
-from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
+from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import get_surface
 from rlsdrive.studies.comparison import compare
 from rlsdrive.studies.paper import PAPER_TABLE_II, PaperSettings, reproduce
@@ -76,7 +76,7 @@ def ungated() -> None:
     """docs/estimation.md: every segment used (--min-update-duration 0), with and without the guard."""
     print("command: rlsdrive compare --methods rls,rls-increments --min-update-duration 0 --runs 100")
     c = compare(
-        FLOORS, [Method.RLS, Method.RLS_INCREMENTS], 100, 0, config=ExperimentConfig(min_update_duration=0)
+        FLOORS, [Method.RLS, Method.RLS_INCREMENTS], 100, 0, config=ExperimentConfig.of(min_update_duration=0)
     )
     print("| floor | rls measured position [m] / orientation [deg] | rls-increments |")
     print("|---|---|---|")
@@ -88,7 +88,7 @@ def ungated() -> None:
         ]
         print(f"| {floor} | {cells[0]} | {cells[1]} |")
     print("\ncommand: rlsdrive compare --methods rls,rls-robust --min-update-duration 0 --no-guard --runs 50")
-    config = ExperimentConfig(min_update_duration=0, guard_kinematics=False)
+    config = ExperimentConfig.of(min_update_duration=0, guard_kinematics=False)
     c = compare(FLOORS, [Method.RLS, Method.RLS_ROBUST], 50, 0, config=config)
     for floor in FLOORS:
         print(

@@ -25,8 +25,8 @@ from rlsdrive.control.pursuit import RegulatedPurePursuit
 from rlsdrive.kinematics import integrate_pose
 from rlsdrive.localization import Localization
 from rlsdrive.paths import figure_eight_path, reference_poses
-from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import METHODS, Method
+from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import DROPOUT_SENSORS
 from rlsdrive.studies.single_run import simulated_run
 
@@ -55,7 +55,7 @@ def main() -> None:
     parser.add_argument("--figure", type=FilePath, default=None)
     args = parser.parse_args()
     path = figure_eight_path()
-    config = ExperimentConfig(localization=Localization.EKF)
+    config = ExperimentConfig.of(localization=Localization.EKF)
     runs = {}
     for method in TRACKERS:
         record, _ = simulated_run(method, "mixed", args.seed, path, config, DROPOUT_SENSORS)

@@ -67,8 +67,8 @@ from rlsdrive.hw import x80_protocol as x80
 from rlsdrive.hw.serial_sensors import StaleSensorError
 from rlsdrive.hw.x80 import HaltedError, LinkLostError
 from rlsdrive.paths import builtin_paths
-from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
+from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import SENSOR_MODELS
 from rlsdrive.studies.single_run import simulated_run
 

@@ -1,11 +1,17 @@
 """The README's Python quick start: one RLS run on simulated carpet, then its metrics."""
 
 from rlsdrive import evaluate, run_experiment, thesis_path
+from rlsdrive.run.options import RobotSetup, RunLog
 from rlsdrive.sim import SimulatedRobot
 
 robot = SimulatedRobot("carpet", seed=1)
 record = run_experiment(
-    "rls", robot, robot, thesis_path(), truth=robot, clock=robot, surface="carpet", seed=1
+    "rls",
+    robot,
+    robot,
+    thesis_path(),
+    robot=RobotSetup(truth=robot, clock=robot),
+    log=RunLog(surface="carpet", seed=1),
 )
 metrics = evaluate(record)
 print(

@@ -6,6 +6,7 @@ from rlsdrive import DriveCommand, Pose, evaluate, run_experiment
 from rlsdrive.analysis.stats import mean_ci
 from rlsdrive.kinematics import body_velocity, integrate_pose
 from rlsdrive.paths import reference_poses, thesis_path
+from rlsdrive.run.options import RobotSetup
 from rlsdrive.sim import SimulatedRobot
 from rlsdrive.studies.comparison import compare
 
@@ -59,7 +60,9 @@ def test_feedback_that_does_not_see_the_robot_does_not_beat_open_loop(surface: s
     for seed in range(100, 110):
         robot = SimulatedRobot(surface, seed, start=start)
         blind = _Blind(robot, start)
-        record = run_experiment("feedback", blind, blind, truth=robot, clock=robot, sensor_timeout=None)
+        record = run_experiment(
+            "feedback", blind, blind, robot=RobotSetup(truth=robot, clock=robot, sensor_timeout=None)
+        )
         true = evaluate(record).true
         assert true is not None
         errors.append(true.mean_position_error_m)

@@ -11,9 +11,9 @@ import pytest
 from rlsdrive.datatypes import Pose
 from rlsdrive.paths import thesis_path
 from rlsdrive.run.batch import RunSpec, run_one
-from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
 from rlsdrive.run.record import RunRecord
+from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import get_surface
 from rlsdrive.values import Frozen
 

@@ -19,10 +19,10 @@ from rlsdrive.datatypes import (
     WheelSpeeds,
 )
 from rlsdrive.paths import Path, load_path, thesis_path
-from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
 from rlsdrive.run.record import RunRecord
 from rlsdrive.run.runner import run_experiment
+from rlsdrive.settings import ExperimentConfig
 
 __version__ = "0.1.0"
 

@@ -6,13 +6,14 @@ import pytest
 from rlsdrive import evaluate, run_experiment
 from rlsdrive.analysis.metrics import kinetic_energy
 from rlsdrive.datatypes import Pose
+from rlsdrive.run.options import RobotSetup, RunLog
 from rlsdrive.run.record import RunRecord, WaypointRecord
 from tests.kinematic_robot import KinematicRobot
 
 
 def _perfect() -> RunRecord:
     robot = KinematicRobot()
-    return run_experiment("open-loop", robot, robot, truth=robot, clock=robot)
+    return run_experiment("open-loop", robot, robot, robot=RobotSetup(truth=robot, clock=robot))
 
 
 def test_errors_against_the_reference_poses() -> None:
@@ -59,10 +60,8 @@ def test_motor_energy_is_rolling_resistance_plus_acceleration_work() -> None:
         "open-loop",
         robot,
         robot,
-        truth=robot,
-        clock=robot,
-        surface="cement",
-        floor_resistance=FloorResistance((c_rr,)),
+        robot=RobotSetup(truth=robot, clock=robot),
+        log=RunLog(surface="cement", floor_resistance=FloorResistance((c_rr,))),
     )
     g = record.header.geometry
     expected = 0.0

@@ -23,6 +23,7 @@ from rlsdrive.hw import x80_protocol as x80
 from rlsdrive.hw.serial_sensors import StaleSensorError
 from rlsdrive.hw.x80 import HaltedError
 from rlsdrive.paths import Path
+from rlsdrive.run.options import RobotSetup, RunLog
 from rlsdrive.run.record import RunRecord
 from tests.waiting import flush, wait_for
 
@@ -136,7 +137,7 @@ def test_a_run_completes_on_corrupted_sensor_streams(session: BenchSession, tmp_
     fake.position_fault = fake.compass_fault = "corrupt"
     trips = len(session.watchdog.trips)
     written = dict(fake.corrupted)
-    record = run_experiment("rls", session.drive, session.sensor, LEG, truth=session.truth)
+    record = run_experiment("rls", session.drive, session.sensor, LEG, robot=RobotSetup(truth=session.truth))
     assert record.end == "completed"
     assert all(fake.corrupted[name] > written[name] for name in written)  # both streams were corrupted
     assert session.sensor.compass.rejected > 0
@@ -193,7 +194,14 @@ def test_a_halted_run_is_on_disk_with_its_reason(session: BenchSession, tmp_path
     _inject_later(1.0, setattr, session.fake, "position_fault", "silent")
     # Halted while driving (HaltedError) or refused while reading the stopped robot (StaleSensorError).
     with pytest.raises((HaltedError, StaleSensorError)):
-        run_experiment("rls", session.drive, session.sensor, LEG, truth=session.truth, journal=journal)
+        run_experiment(
+            "rls",
+            session.drive,
+            session.sensor,
+            LEG,
+            robot=RobotSetup(truth=session.truth),
+            log=RunLog(journal=journal),
+        )
     record = RunRecord.load(journal)
     assert record.end is not None and "position reading" in record.end
     assert record.waypoints  # what was done before the fault is there

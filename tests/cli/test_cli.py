@@ -155,7 +155,11 @@ def test_settings_reach_the_record(tmp_path: FilePath) -> None:
     from rlsdrive.run.record import RunRecord
 
     config = RunRecord.load(tmp_path / "record.jsonl").header.config
-    assert (config.lam, str(config.speed_measure), config.min_update_duration) == (0.95, "unsigned", 0.4)
+    assert (
+        config.estimator.lam,
+        str(config.estimator.speed_measure),
+        config.estimator.min_update_duration,
+    ) == (0.95, "unsigned", 0.4)
 
 
 def test_a_diverged_run_is_reported_in_one_line(

@@ -12,7 +12,8 @@ from rlsdrive.control.turn_and_go import stretched
 from rlsdrive.datatypes import X80PRO, BodyVelocity, DriveCommand, KinematicParams, Point, Pose
 from rlsdrive.kinematics import body_velocity, wheel_speeds
 from rlsdrive.paths import Path, SegmentKind, SpeedCommand, thesis_path
-from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.run.options import RobotSetup
+from rlsdrive.settings import ExperimentConfig
 from tests.kinematic_robot import KinematicRobot
 
 SHORT = 0.01  # m: the arrival tolerance of these tests
@@ -37,9 +38,9 @@ def test_a_short_move_is_slowed_down_to_last_the_minimum_but_keeps_its_angle() -
 @pytest.mark.parametrize("scale", [0.9, 1.1])  # the robot under- or over-shoots every translation by 10 %
 def test_arrival_correction_brings_every_waypoint_within_the_tolerance(scale: float) -> None:
     truth = KinematicParams(scale, scale, 1.0, 1.0)
-    config = ExperimentConfig(arrival_tolerance=SHORT, max_corrections=4)
+    config = ExperimentConfig.of(arrival_tolerance=SHORT, max_corrections=4)
     robot = KinematicRobot(params=truth)
-    record = run_experiment("feedback", robot, robot, config=config, clock=robot)
+    record = run_experiment("feedback", robot, robot, config=config, robot=RobotSetup(clock=robot))
     assert max(_misses(record)) <= SHORT
     corrective = [s for s in record.segments if s.update == "none" and s.kind is SegmentKind.TRANSLATION]
     assert corrective  # moves were added ...
@@ -50,15 +51,15 @@ def test_arrival_correction_brings_every_waypoint_within_the_tolerance(scale: fl
     assert [w.index for w in record.waypoints] == list(range(len(thesis_path().waypoints)))
     # Negative control: without the correction, the same robot misses by far more than the tolerance.
     plain = KinematicRobot(params=truth)
-    assert max(_misses(run_experiment("feedback", plain, plain, clock=plain))) > 5 * SHORT
+    assert max(_misses(run_experiment("feedback", plain, plain, robot=RobotSetup(clock=plain)))) > 5 * SHORT
 
 
 def test_arrival_correction_stops_after_its_budget_and_turns_back_to_the_arrival_heading() -> None:
     # A robot that only covers half of every translation: one correction is not enough.
     truth = KinematicParams(0.5, 0.5, 1.0, 1.0)
     robot = KinematicRobot(params=truth)
-    config = ExperimentConfig(arrival_tolerance=SHORT, max_corrections=1, guard_kinematics=False)
-    record = run_experiment("feedback", robot, robot, config=config, clock=robot)
+    config = ExperimentConfig.of(arrival_tolerance=SHORT, max_corrections=1, guard_kinematics=False)
+    record = run_experiment("feedback", robot, robot, config=config, robot=RobotSetup(clock=robot))
     by_target: dict[int, int] = {}
     for segment in record.segments:
         if segment.kind is SegmentKind.TRANSLATION and segment.wanted.linear != 0:
@@ -94,13 +95,13 @@ def test_heading_hold_cancels_a_drift_the_model_does_not_know() -> None:
     truth = KinematicParams(1.0, 1.0, 1.03, 0.97)
     path = Path("line", (Point(0.0, 0.0), Point(3.0, 0.0)), 0.0)
     held = KinematicRobot(params=truth)
-    config = ExperimentConfig(heading_hold=True)
-    record = run_experiment("feedback", held, held, path, config=config, clock=held)
+    config = ExperimentConfig.of(heading_hold=True)
+    record = run_experiment("feedback", held, held, path, config=config, robot=RobotSetup(clock=held))
     held_off = abs(record.waypoints[-1].measured.y)
     assert abs(record.waypoints[-1].measured.theta) < 0.005  # the integral term cancels the drift
     # Negative control: without the hold the same robot arcs off the line, far more.
     free = KinematicRobot(params=truth)
-    record = run_experiment("feedback", free, free, path, clock=free)
+    record = run_experiment("feedback", free, free, path, robot=RobotSetup(clock=free))
     assert abs(record.waypoints[-1].measured.y) > 10 * held_off
 
 
@@ -113,4 +114,4 @@ def test_heading_hold_needs_a_drive_base_that_steers() -> None:
 
     base = Plain()
     with pytest.raises(ValueError, match="heading hold needs a drive base that changes speeds on the move"):
-        run_experiment("feedback", base, base, config=ExperimentConfig(heading_hold=True))
+        run_experiment("feedback", base, base, config=ExperimentConfig.of(heading_hold=True))

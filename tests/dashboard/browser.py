@@ -11,7 +11,7 @@ from playwright.sync_api import Browser, Page, sync_playwright
 
 from rlsdrive.dashboard.app import Dashboard, Server
 from rlsdrive.dashboard.targets import SimulatorTarget, Target
-from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import SENSOR_MODELS
 
 CHROMIUM = "/usr/bin/chromium"

@@ -16,8 +16,8 @@ from rlsdrive.cli import main
 from rlsdrive.dashboard.operator import HEARTBEAT_TIMEOUT, STOP_REASON
 from rlsdrive.dashboard.targets import BenchTarget
 from rlsdrive.hw import x80_protocol
-from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.record import RunRecord
+from rlsdrive.settings import ExperimentConfig
 from tests.dashboard.browser import choose, chromium, open_page, served, simulator
 
 SHORT_PATH = "x,y\n0,0\n0.5,0\n0.5,0.5\n"

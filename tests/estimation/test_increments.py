@@ -19,6 +19,7 @@ from rlsdrive.datatypes import (
 )
 from rlsdrive.estimation.increments import IncrementRLS, batch_increment_fit, increment_regressors
 from rlsdrive.paths import thesis_path
+from rlsdrive.run.options import Parts, RobotSetup
 from tests.kinematic_robot import FrozenEstimator, KinematicRobot
 
 GEOMETRY = RobotGeometry(0.0825, 0.0825, 0.287, 20.0, 3.5)
@@ -94,7 +95,9 @@ def test_it_needs_the_poses() -> None:
 def test_as_a_navigation_method_it_learns_the_robot() -> None:
     truth = KinematicParams(1.04, 1.01, 0.97, 0.95)
     robot = KinematicRobot(params=truth, position_noise=0.002, heading_noise=0.002)
-    record = run_experiment("rls-increments", robot, robot, thesis_path(), geometry=X80PRO, clock=robot)
+    record = run_experiment(
+        "rls-increments", robot, robot, thesis_path(), robot=RobotSetup(geometry=X80PRO, clock=robot)
+    )
     assert record.header.method == "rls-increments"
     # The same duration gate as rls: the short re-aiming turns do not update it.
     updated = [s for s in record.segments if s.estimate is not None]
@@ -103,6 +106,11 @@ def test_as_a_navigation_method_it_learns_the_robot() -> None:
     # Negative control: an estimator that does not learn is not within 0.02 of the truth.
     robot = KinematicRobot(params=truth, position_noise=0.002, heading_noise=0.002)
     frozen = run_experiment(
-        "rls-increments", robot, robot, thesis_path(), clock=robot, estimator=FrozenEstimator()
+        "rls-increments",
+        robot,
+        robot,
+        thesis_path(),
+        robot=RobotSetup(clock=robot),
+        parts=Parts(estimator=FrozenEstimator()),
     )
     assert frozen.estimates[-1][1].as_tuple() != pytest.approx(truth.as_tuple(), abs=0.02)

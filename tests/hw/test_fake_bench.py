@@ -15,7 +15,8 @@ from rlsdrive.hw.serial_sensors import CombinedPoseSensor, CompassBridge, Marvel
 from rlsdrive.hw.watchdog import Watchdog
 from rlsdrive.hw.x80 import X80DriveBase, X80Settings
 from rlsdrive.paths import Path
-from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.run.options import RunLog
+from rlsdrive.settings import ExperimentConfig
 
 PATH = Path("ell", (Point(0.0, 0.0), Point(0.5, 0.0), Point(0.5, 0.5)), 0.0)
 
@@ -49,7 +50,7 @@ def _drivers(bench: FakeBench) -> Iterator[tuple[_CountingBase, CombinedPoseSens
 def test_a_run_through_the_real_drivers_follows_the_path(tmp_path) -> None:  # type: ignore[no-untyped-def]
     with FakeBench("cement", 0) as bench:
         with _drivers(bench) as (base, sensor, _):
-            record = run_experiment("rls", base, sensor, PATH, journal=tmp_path / "bench.jsonl")
+            record = run_experiment("rls", base, sensor, PATH, log=RunLog(journal=tmp_path / "bench.jsonl"))
         final = bench.pose()
     assert record.end == "completed"
     assert len(record.waypoints) == 3
@@ -61,7 +62,7 @@ def test_a_run_through_the_real_drivers_follows_the_path(tmp_path) -> None:  # t
 
 def test_the_filter_and_steered_legs_run_through_the_real_drivers() -> None:
     # The X80's encoders (its motor-sensor packets) feed the filter, its velocity slices steer the leg.
-    config = ExperimentConfig(
+    config = ExperimentConfig.of(
         localization="ekf", heading_hold=True, arrival_tolerance=0.01, min_move_duration=0.5
     )
     with FakeBench("cement", 0) as bench:
@@ -75,7 +76,7 @@ def test_the_filter_and_steered_legs_run_through_the_real_drivers() -> None:
 def test_continuous_tracking_runs_through_the_real_drivers() -> None:
     """pursuit-rls-robust streams wheel speeds to the UDP driver at 20 Hz (its re-send thread keeps
     them alive) from the filter on the encoders and serial sensors, in real time, to the path's end."""
-    config = ExperimentConfig(localization="ekf")
+    config = ExperimentConfig.of(localization="ekf")
     with FakeBench("cement", 0) as bench:
         with _drivers(bench) as (base, sensor, watchdog):
             record = run_experiment("pursuit-rls-robust", base, sensor, PATH, config=config)
@@ -89,7 +90,7 @@ def test_continuous_tracking_runs_through_the_real_drivers() -> None:
     assert base.streamed == len(ticks) and len(streamed) >= len(ticks)
     # The ticks in order, and a period each at least on the whole (each tick's own work is taken from its
     # wait, so two ticks' poses may be read a little less than a period apart; a busy machine: more).
-    period = 1.0 / config.control_rate
+    period = 1.0 / config.tracker.control_rate
     assert all(b.time > a.time for a, b in itertools.pairwise(ticks))
     assert ticks[-1].time - ticks[0].time >= (len(ticks) - 1) * period - period
     assert math.hypot(final.x - 0.5, final.y - 0.5) < 0.05  # the true pose at the goal

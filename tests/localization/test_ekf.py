@@ -11,8 +11,8 @@ from scipy.stats import chi2
 
 from rlsdrive.datatypes import X80PRO, EncoderReading, KinematicParams, Pose
 from rlsdrive.localization import EkfSettings, JointEKF, PoseEKF
-from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.simulate import simulate
+from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import SENSOR_MODELS
 
 STEP = 1.0 / 16.0  # s between polls: binary-exact, so poll times and sample times compare exactly
@@ -203,7 +203,7 @@ def _mean_nees(settings: EkfSettings, runs: int) -> float:
     """NEES of (x, y, theta) at the last waypoint, one per run, on the white sensors."""
     original = PoseEKF.locate
     white = SENSOR_MODELS["white"]
-    config = ExperimentConfig(localization="ekf", ekf=settings)
+    config = ExperimentConfig.of(localization="ekf", ekf=settings)
     values = []
     for seed in range(runs):
         captured: list[PoseEKF] = []

@@ -14,9 +14,9 @@ distributed = pytest.importorskip("distributed")
 from rlsdrive.cli import main  # noqa: E402
 from rlsdrive.paths import thesis_path  # noqa: E402
 from rlsdrive.run.batch import RunSpec, run_batch  # noqa: E402
-from rlsdrive.run.config import ExperimentConfig  # noqa: E402
 from rlsdrive.run.executors import DaskExecutor, LocalExecutor  # noqa: E402
 from rlsdrive.run.methods import Method  # noqa: E402
+from rlsdrive.settings import ExperimentConfig  # noqa: E402
 from rlsdrive.sim.models import get_surface  # noqa: E402
 from rlsdrive.studies.comparison import compare  # noqa: E402
 

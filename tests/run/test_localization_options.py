@@ -11,9 +11,10 @@ from rlsdrive import run_experiment
 from rlsdrive.datatypes import KinematicParams, Pose
 from rlsdrive.localization import EkfSettings, JointEKF, NoEncodersError, PoseEKF, RestAverage
 from rlsdrive.paths import SegmentKind
-from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
+from rlsdrive.run.options import Parts, RobotSetup
 from rlsdrive.run.simulate import sensor_noise, simulate
+from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim import SimulatedRobot
 from rlsdrive.sim.models import SENSOR_MODELS, SENSORS
 from tests.kinematic_robot import KinematicRobot
@@ -38,25 +39,31 @@ class _Counting:
 def test_a_localizer_is_taken_by_name_or_as_an_object() -> None:
     robot = KinematicRobot()
     own = _Counting(robot)
-    record = run_experiment("feedback", robot, robot, clock=robot, localizer=own)
+    record = run_experiment(
+        "feedback", robot, robot, robot=RobotSetup(clock=robot), parts=Parts(localizer=own)
+    )
     assert own.calls == len(record.segments) + 1  # one locate at the start and after every segment
     # By name, the rest window runs on the run's clock.
     timed = KinematicRobot()
-    run_experiment("feedback", timed, timed, clock=timed, localizer="rest-average")
+    run_experiment(
+        "feedback", timed, timed, robot=RobotSetup(clock=timed), parts=Parts(localizer="rest-average")
+    )
     untimed = KinematicRobot()
-    run_experiment("feedback", untimed, untimed, clock=untimed)
+    run_experiment("feedback", untimed, untimed, robot=RobotSetup(clock=untimed))
     stops = len(record.segments) + 1
     assert timed.time - untimed.time == pytest.approx(stops * ExperimentConfig().rest_window, abs=0.1 * stops)
     with pytest.raises(ValueError, match="'kalman' is not a valid Localization"):
-        run_experiment("feedback", robot, robot, clock=robot, localizer="kalman")
+        run_experiment(
+            "feedback", robot, robot, robot=RobotSetup(clock=robot), parts=Parts(localizer="kalman")
+        )
 
 
 def test_the_filters_need_encoders_and_say_so() -> None:
     robot = KinematicRobot()  # no read_encoders
     with pytest.raises(NoEncodersError, match=r"the ekf localization needs wheel encoders.*WheelOdometry"):
-        run_experiment("feedback", robot, robot, clock=robot, localizer="ekf")
+        run_experiment("feedback", robot, robot, robot=RobotSetup(clock=robot), parts=Parts(localizer="ekf"))
     with pytest.raises(NoEncodersError, match="ekf-joint needs wheel encoders"):
-        run_experiment("ekf-joint", robot, robot, clock=robot)
+        run_experiment("ekf-joint", robot, robot, robot=RobotSetup(clock=robot))
 
 
 def test_ekf_joint_localizes_with_its_own_filter_and_estimates_with_it() -> None:
@@ -66,7 +73,13 @@ def test_ekf_joint_localizes_with_its_own_filter_and_estimates_with_it() -> None
     assert final != KinematicParams.nominal()
     robot = SimulatedRobot("cement", 1)
     with pytest.raises(ValueError, match="ekf-joint localizes with its own filter"):
-        run_experiment("ekf-joint", robot, robot, clock=robot, localizer="raw", sensor_timeout=None)
+        run_experiment(
+            "ekf-joint",
+            robot,
+            robot,
+            robot=RobotSetup(clock=robot, sensor_timeout=None),
+            parts=Parts(localizer="raw"),
+        )
 
 
 def test_the_filter_follows_every_leg_and_its_odometry_runs_on_the_current_estimate() -> None:
@@ -80,7 +93,7 @@ def test_the_filter_follows_every_leg_and_its_odometry_runs_on_the_current_estim
 
     PoseEKF._odometry_params = spy  # type: ignore[method-assign]
     try:
-        record, _ = simulate("rls-robust", "cement", 2, config=ExperimentConfig(localization="ekf"))
+        record, _ = simulate("rls-robust", "cement", 2, config=ExperimentConfig.of(localization="ekf"))
     finally:
         PoseEKF._odometry_params = original  # type: ignore[method-assign]
     assert seen[0] == KinematicParams.nominal()
@@ -90,8 +103,8 @@ def test_the_filter_follows_every_leg_and_its_odometry_runs_on_the_current_estim
 
 def test_corrective_moves_do_not_update_the_estimator() -> None:
     robot = KinematicRobot(params=KinematicParams(0.9, 0.9, 1.0, 1.0))
-    config = ExperimentConfig(arrival_tolerance=0.005, max_corrections=3)
-    record = run_experiment(Method.RLS_ROBUST, robot, robot, config=config, clock=robot)
+    config = ExperimentConfig.of(arrival_tolerance=0.005, max_corrections=3)
+    record = run_experiment(Method.RLS_ROBUST, robot, robot, config=config, robot=RobotSetup(clock=robot))
     skipped = [s for s in record.segments if s.update == "skipped: corrective move"]
     assert skipped and all(s.kind in (SegmentKind.ROTATION, SegmentKind.TRANSLATION) for s in skipped)
     assert all(s.estimate is None for s in skipped)
@@ -105,7 +118,7 @@ def test_in_simulation_the_filters_are_told_the_sensors_noise() -> None:
     assert told.heading_sigma == pytest.approx(defaults.heading_sigma, rel=0.01)
     assert told.position_latency == defaults.position_latency
     white = sensor_noise(
-        ExperimentConfig(ekf=replace(defaults, wheel_noise=0.07)), SENSOR_MODELS["white"]
+        ExperimentConfig.of(ekf=replace(defaults, wheel_noise=0.07)), SENSOR_MODELS["white"]
     ).ekf
     assert white.position_sigma == pytest.approx(0.02) and white.heading_sigma == pytest.approx(
         math.radians(2)

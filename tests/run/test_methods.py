@@ -14,9 +14,10 @@ from rlsdrive.estimation.robust import RobustKinematicRLS
 from rlsdrive.localization import RawReading
 from rlsdrive.paths import thesis_path
 from rlsdrive.ports import Controller, Estimator
-from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import DEFAULT_METHODS, METHODS, REFERENCE_METHOD, Start, method_spec
+from rlsdrive.run.options import Parts, RobotSetup
 from rlsdrive.run.simulate import simulate
+from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import get_surface
 from tests.kinematic_robot import KinematicRobot
 
@@ -89,7 +90,7 @@ def test_an_unknown_method_is_refused_with_the_choices() -> None:
     ],
 )
 def test_the_table_builds_each_estimator_and_the_navigator(method: Method, kind: type) -> None:
-    config = ExperimentConfig(lam=0.97)
+    config = ExperimentConfig.of(lam=0.97)
     initial = KinematicParams(1.01, 0.99, 1.02, 0.98)
     estimator = method.spec.build_estimator(X80PRO, config, initial, RawReading(Pose))
     assert type(estimator) is kind and isinstance(estimator, Estimator)
@@ -105,7 +106,13 @@ def test_the_increment_estimator_is_the_same_built_directly_or_by_the_runner() -
     runs = {}
     for name, estimator in (("runner", None), ("direct", IncrementRLS(X80PRO))):
         robot = KinematicRobot(params=true, position_noise=0.002, seed=4)
-        record = run_experiment(Method.RLS_INCREMENTS, robot, robot, estimator=estimator, clock=robot)
+        record = run_experiment(
+            Method.RLS_INCREMENTS,
+            robot,
+            robot,
+            robot=RobotSetup(clock=robot),
+            parts=Parts(estimator=estimator),
+        )
         runs[name] = record.estimates
     assert runs["runner"] == runs["direct"] and len(runs["runner"]) > 5
     paper_default = KinematicRLS(X80PRO, 1.0, 1.0)
@@ -133,7 +140,9 @@ class _TwoSpins:
 def test_the_runner_follows_any_controller_it_is_given() -> None:
     controller = _TwoSpins()
     robot = KinematicRobot()
-    record = run_experiment(Method.RLS, robot, robot, controller=controller, clock=robot)
+    record = run_experiment(
+        Method.RLS, robot, robot, robot=RobotSetup(clock=robot), parts=Parts(controller=controller)
+    )
     assert len(controller.asked) == 2 and len(record.segments) == len(robot.commands) == 1
     assert [w.index for w in record.waypoints] == [0, 1]
     assert controller.asked[0] == KinematicParams.nominal()

@@ -13,6 +13,7 @@ import pytest
 
 from rlsdrive import KinematicParams, run_experiment
 from rlsdrive.datatypes import Pose, WheelSpeeds
+from rlsdrive.run.options import Parts, RobotSetup, RunLog
 from rlsdrive.run.record import RunRecord
 from rlsdrive.run.runner import SensorReadingError
 from tests.kinematic_robot import KinematicRobot
@@ -38,7 +39,14 @@ def test_an_estimate_of_nan_ends_the_run_naming_it_and_the_journal_loads(tmp_pat
     journal = tmp_path / "j.jsonl"
     words = "SegmentRecord.estimate: KinematicParams.alpha must be finite, got nan"
     with pytest.raises(ValueError, match=words):
-        run_experiment("rls", robot, robot, clock=robot, estimator=_NanEstimator(), journal=journal)
+        run_experiment(
+            "rls",
+            robot,
+            robot,
+            robot=RobotSetup(clock=robot),
+            parts=Parts(estimator=_NanEstimator()),
+            log=RunLog(journal=journal),
+        )
     partial = RunRecord.load(journal)
     assert partial.end == f"ValueError: {words}"
     estimates = [s.estimate for s in partial.segments if s.estimate is not None]
@@ -56,7 +64,9 @@ class _NumpySensor(KinematicRobot):
 
 def test_a_sensor_answering_numpy_floats_is_recorded_as_floats(tmp_path: Path) -> None:
     robot = _NumpySensor()
-    record = run_experiment("rls", robot, robot, clock=robot, journal=tmp_path / "j.jsonl")
+    record = run_experiment(
+        "rls", robot, robot, robot=RobotSetup(clock=robot), log=RunLog(journal=tmp_path / "j.jsonl")
+    )
     assert record.end == "completed"
     measured = [w.measured for w in record.waypoints] + [s.after for s in record.segments]
     assert {type(v) for p in measured for v in (p.x, p.y, p.theta)} == {float}
@@ -83,7 +93,7 @@ def test_a_sensor_whose_x_is_a_bool_is_refused_naming_the_field() -> None:
 
     robot = Boolean()
     with pytest.raises(SensorReadingError, match=r"Pose\.x must be a number in m, got True"):
-        run_experiment("open-loop", robot, robot, clock=robot)
+        run_experiment("open-loop", robot, robot, robot=RobotSetup(clock=robot))
     assert robot.stops == 1
 
 
@@ -100,6 +110,6 @@ def test_a_sensor_whose_x_is_a_bool_is_refused_naming_the_field() -> None:
 )
 def test_a_header_seed_is_a_whole_number_in_the_seed_range(seed: object, words: str) -> None:
     robot = KinematicRobot()
-    header = run_experiment("open-loop", robot, robot, clock=robot).header
+    header = run_experiment("open-loop", robot, robot, robot=RobotSetup(clock=robot)).header
     with pytest.raises(ValueError, match=rf"^RunHeader\.seed {words}$"):
         dataclasses.replace(header, seed=seed)

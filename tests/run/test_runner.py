@@ -6,14 +6,15 @@ import pytest
 
 from rlsdrive import KinematicParams, Method, evaluate, run_experiment, thesis_path
 from rlsdrive.datatypes import DriveCommand, Pose
-from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.run.options import Parts, RobotSetup, RunLog
+from rlsdrive.settings import ExperimentConfig
 from tests.kinematic_robot import FrozenEstimator, KinematicRobot
 from tests.waiting import PATIENCE
 
 
 def test_a_perfect_robot_follows_the_path_exactly() -> None:
     robot = KinematicRobot()
-    record = run_experiment("open-loop", robot, robot, truth=robot, clock=robot)
+    record = run_experiment("open-loop", robot, robot, robot=RobotSetup(truth=robot, clock=robot))
     metrics = evaluate(record).measured
     assert metrics.mean_position_error_m == pytest.approx(0.0, abs=1e-12)
     assert metrics.mean_orientation_error_deg == pytest.approx(0.0, abs=1e-9)
@@ -27,8 +28,8 @@ def test_rls_learns_a_wrong_model_and_beats_open_loop() -> None:
     errors = {}
     for method in (Method.OPEN_LOOP, Method.FEEDBACK, Method.RLS):
         robot = KinematicRobot(params=true)
-        config = ExperimentConfig(min_update_duration=0.0)
-        record = run_experiment(method, robot, robot, config=config, clock=robot)
+        config = ExperimentConfig.of(min_update_duration=0.0)
+        record = run_experiment(method, robot, robot, config=config, robot=RobotSetup(clock=robot))
         errors[method] = evaluate(record).measured
     assert errors[Method.RLS].final_position_error_m < 0.1 * errors[Method.OPEN_LOOP].final_position_error_m
     assert errors[Method.FEEDBACK].final_position_error_m < errors[Method.OPEN_LOOP].final_position_error_m
@@ -40,8 +41,15 @@ def test_rls_learns_a_wrong_model_and_beats_open_loop() -> None:
     )
     # Negative control: the same method with an estimator that never learns fails the same claims.
     robot = KinematicRobot(params=true)
-    config = ExperimentConfig(min_update_duration=0.0)
-    record = run_experiment(Method.RLS, robot, robot, config=config, clock=robot, estimator=FrozenEstimator())
+    config = ExperimentConfig.of(min_update_duration=0.0)
+    record = run_experiment(
+        Method.RLS,
+        robot,
+        robot,
+        config=config,
+        robot=RobotSetup(clock=robot),
+        parts=Parts(estimator=FrozenEstimator()),
+    )
     frozen = evaluate(record).measured
     assert not frozen.mean_position_error_m < 0.2 * errors[Method.FEEDBACK].mean_position_error_m
     assert not frozen.mean_orientation_error_deg < 0.5 * errors[Method.FEEDBACK].mean_orientation_error_deg
@@ -49,7 +57,7 @@ def test_rls_learns_a_wrong_model_and_beats_open_loop() -> None:
 
 def test_every_segment_is_recorded_with_its_estimate() -> None:
     robot = KinematicRobot(params=KinematicParams(1.05, 0.97, 0.93, 0.98))
-    record = run_experiment("rls", robot, robot, clock=robot)
+    record = run_experiment("rls", robot, robot, robot=RobotSetup(clock=robot))
     assert [s.command for s in record.segments] == robot.commands
     applied = [s for s in record.segments if s.update == "applied"]
     assert len(applied) == len(record.estimates) > 0
@@ -60,7 +68,7 @@ def test_every_segment_is_recorded_with_its_estimate() -> None:
 
 def test_short_segments_do_not_update_the_estimator() -> None:
     robot = KinematicRobot(heading_noise=math.radians(1), seed=3)
-    record = run_experiment("rls", robot, robot, config=ExperimentConfig(min_update_duration=0.3))
+    record = run_experiment("rls", robot, robot, config=ExperimentConfig.of(min_update_duration=0.3))
     for segment in record.segments:
         if segment.command.duration < 0.3:
             assert segment.update.startswith("skipped") and segment.estimate is None
@@ -88,7 +96,9 @@ def test_a_diverged_estimate_stops_the_run_instead_of_driving_for_ever() -> None
     robot = KinematicRobot()
     bad = KinematicParams(0.01, 0.01, 1.0, 1.0)  # believes the wheels barely move the robot
     with pytest.raises(SegmentTooLongError, match=r"refusing to drive a [0-9.]+ s translation .* waypoint 1"):
-        run_experiment("feedback", robot, robot, params=bad, config=ExperimentConfig(guard_kinematics=False))
+        run_experiment(
+            "feedback", robot, robot, params=bad, config=ExperimentConfig.of(guard_kinematics=False)
+        )
     assert robot.stops == 1
     assert robot.commands == []
 
@@ -114,7 +124,9 @@ def test_the_journal_is_the_record_written_as_it_goes(tmp_path) -> None:  # type
     from rlsdrive.run.record import RunRecord
 
     robot = KinematicRobot(params=KinematicParams(1.02, 0.98, 0.97, 0.99))
-    record = run_experiment("rls", robot, robot, clock=robot, journal=tmp_path / "j.jsonl")
+    record = run_experiment(
+        "rls", robot, robot, robot=RobotSetup(clock=robot), log=RunLog(journal=tmp_path / "j.jsonl")
+    )
     assert record.end == "completed"
     assert RunRecord.load(tmp_path / "j.jsonl") == record
 
@@ -124,7 +136,7 @@ def test_a_failed_run_leaves_a_journal_that_says_why(tmp_path) -> None:  # type:
 
     robot = _Failing()
     with pytest.raises(RuntimeError, match="link lost"):
-        run_experiment("feedback", robot, robot, journal=tmp_path / "j.jsonl")
+        run_experiment("feedback", robot, robot, log=RunLog(journal=tmp_path / "j.jsonl"))
     partial = RunRecord.load(tmp_path / "j.jsonl")
     assert partial.end == "RuntimeError: link lost"
     assert len(partial.segments) == 3
@@ -134,7 +146,9 @@ def test_a_journal_cut_mid_line_loads_what_was_whole(tmp_path) -> None:  # type:
     from rlsdrive.run.record import RunRecord
 
     robot = KinematicRobot()
-    run_experiment("open-loop", robot, robot, clock=robot, journal=tmp_path / "j.jsonl")
+    run_experiment(
+        "open-loop", robot, robot, robot=RobotSetup(clock=robot), log=RunLog(journal=tmp_path / "j.jsonl")
+    )
     text = (tmp_path / "j.jsonl").read_text()
     cut = text[: text.rindex('{"type":"segment"') + 40]  # killed while writing a segment
     (tmp_path / "cut.jsonl").write_text(cut)
@@ -165,7 +179,7 @@ def test_a_sensor_that_does_not_answer_stops_the_robot_and_ends_the_run() -> Non
     robot = _Blocking()
     try:
         with pytest.raises(SensorTimeoutError, match=r"pose sensor _Blocking did not answer within 0\.2 s"):
-            run_experiment("feedback", robot, robot, clock=robot, sensor_timeout=0.2)
+            run_experiment("feedback", robot, robot, robot=RobotSetup(clock=robot, sensor_timeout=0.2))
         # The run ended while the hung read had not come back: it did not wait for the sensor.
         assert robot.reads == 4 and not robot.answered
         assert robot.stops >= 1 and len(robot.commands) == robot.reads - 1  # nothing driven after the hang
@@ -185,7 +199,7 @@ def test_a_reading_that_is_no_pose_is_named_as_such(reading: object) -> None:
     with pytest.raises(
         SensorReadingError, match=r"pose sensor Garbled returned .* not a pose with finite x, y"
     ):
-        run_experiment("open-loop", robot, robot, clock=robot)
+        run_experiment("open-loop", robot, robot, robot=RobotSetup(clock=robot))
     assert robot.stops == 1
 
 
@@ -198,7 +212,7 @@ def test_a_reading_with_nan_is_no_pose() -> None:
 
     robot = NotANumber()
     with pytest.raises(SensorReadingError, match=r"Pose\.x must be finite"):
-        run_experiment("open-loop", robot, robot, clock=robot)
+        run_experiment("open-loop", robot, robot, robot=RobotSetup(clock=robot))
 
 
 def test_a_pose_that_jumps_100_m_is_a_sensor_fault_not_kinematics() -> None:
@@ -211,8 +225,8 @@ def test_a_pose_that_jumps_100_m_is_a_sensor_fault_not_kinematics() -> None:
 
     robot = Jumping()
     with pytest.raises(SensorJumpError, match=r"moved 100\.\d\d m during a .* a pose sensor fault"):
-        run_experiment("rls", robot, robot, clock=robot)
+        run_experiment("rls", robot, robot, robot=RobotSetup(clock=robot))
     assert len(robot.commands) == 4 and robot.stops == 1
     # The same robot without the jump completes: the check does not fire on honest readings.
     honest = KinematicRobot(position_noise=0.02, heading_noise=0.03, seed=2)
-    assert run_experiment("rls", honest, honest, clock=honest).end == "completed"
+    assert run_experiment("rls", honest, honest, robot=RobotSetup(clock=honest)).end == "completed"

@@ -9,11 +9,11 @@ from pathlib import Path as FilePath
 import pytest
 
 from rlsdrive.datatypes import X80PRO
-from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import METHODS, Method
 from rlsdrive.run.record import RunRecord
 from rlsdrive.run.runner import SegmentTooLongError
 from rlsdrive.run.tracking import TrackingTimeoutError
+from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import SENSORS
 from rlsdrive.studies.single_run import simulated_run
 

@@ -14,15 +14,18 @@ from rlsdrive.datatypes import DriveCommand, KinematicParams, WheelSpeeds
 from rlsdrive.localization import EkfSettings
 from rlsdrive.paths import SegmentKind, figure_eight_path, reference_poses, thesis_path
 from rlsdrive.ports import HaltedError
-from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.run.options import Parts, RobotSetup
 from rlsdrive.run.record import RunRecord
 from rlsdrive.run.simulate import simulate
 from rlsdrive.run.tracking import PROGRESS_TIME, TrackingTimeoutError
+from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.robot import SimulatedRobot
 from tests.kinematic_robot import FrozenEstimator, KinematicRobot
 
 TRUTH = KinematicParams(1.05, 0.97, 0.92, 0.95)
-NO_LAG = ExperimentConfig(ekf=EkfSettings(position_latency=0.0))  # the kinematic robot's readings are fresh
+NO_LAG = ExperimentConfig.of(
+    ekf=EkfSettings(position_latency=0.0)
+)  # the kinematic robot's readings are fresh
 
 
 def _cross_track_numpy(path_xy: np.ndarray, points: np.ndarray) -> np.ndarray:
@@ -42,7 +45,9 @@ def test_estimation_while_moving_finds_a_kinematic_robots_parameters(method: str
     turns both ways, exciting both pairs."""
     start = figure_eight_path()
     robot = KinematicRobot(TRUTH, pose=reference_poses(start)[0])
-    record = run_experiment(method, robot, robot, start, config=NO_LAG, clock=robot, truth=robot)
+    record = run_experiment(
+        method, robot, robot, start, config=NO_LAG, robot=RobotSetup(clock=robot, truth=robot)
+    )
     assert record.end == "completed"
     final = record.estimates[-1][1]
     # The windows are not exact arcs (the speeds change within them): alpha - beta, which only the
@@ -99,7 +104,12 @@ def test_the_adapted_tracker_follows_a_curved_path_closer_than_the_nominal_one()
             method = "pursuit" if name == "nominal" else "pursuit-rls-robust"
             robot = SimulatedRobot("cement", seed, start=reference_poses(path)[0])
             record = run_experiment(
-                method, robot, robot, path, clock=robot, truth=robot, estimator=estimator, sensor_timeout=None
+                method,
+                robot,
+                robot,
+                path,
+                robot=RobotSetup(clock=robot, truth=robot, sensor_timeout=None),
+                parts=Parts(estimator=estimator),
             )
             metrics = evaluate(record).true
             assert metrics is not None and metrics.cross_track_rms_m is not None
@@ -119,7 +129,7 @@ def test_a_drive_base_that_cannot_stream_is_refused_before_it_moves() -> None:
     with pytest.raises(
         ValueError, match=r"pursuit tracks the path continuously.*VelocityDrive\); OnlyLegs has none"
     ):
-        run_experiment("pursuit", OnlyLegs(), robot, clock=robot)  # type: ignore[arg-type]
+        run_experiment("pursuit", OnlyLegs(), robot, robot=RobotSetup(clock=robot))  # type: ignore[arg-type]
 
 
 def test_a_stuck_robot_is_abandoned_by_the_progress_check() -> None:
@@ -129,7 +139,7 @@ def test_a_stuck_robot_is_abandoned_by_the_progress_check() -> None:
 
     robot = Stuck()
     with pytest.raises(TrackingTimeoutError, match="stalled"):
-        run_experiment("pursuit", robot, robot, clock=robot)
+        run_experiment("pursuit", robot, robot, robot=RobotSetup(clock=robot))
     assert robot.time == pytest.approx(PROGRESS_TIME, abs=0.2)
     assert robot.stops >= 1
 
@@ -141,5 +151,10 @@ def test_a_halt_ends_a_tracking_run_with_the_wheels_stopped() -> None:
 
     robot = SimulatedRobot("cement", 0, on_slice=halt_after)
     with pytest.raises(HaltedError, match="operator"):
-        run_experiment("pursuit-rls-robust", robot, robot, clock=robot, truth=robot, sensor_timeout=None)
+        run_experiment(
+            "pursuit-rls-robust",
+            robot,
+            robot,
+            robot=RobotSetup(clock=robot, truth=robot, sensor_timeout=None),
+        )
     assert robot.plant.at_rest and robot.halted_at is not None and robot.halted_at < 3.1

@@ -262,9 +262,9 @@ def test_bad_arguments() -> None:
 
 def test_diverged_runs_are_counted_apart_not_crashed_on() -> None:
     # Updating after every segment, as the seed did, makes the plain RLS diverge in many runs.
-    from rlsdrive.run.config import ExperimentConfig
+    from rlsdrive.settings import ExperimentConfig
 
-    seed_like = ExperimentConfig(min_update_duration=0.0, guard_kinematics=False)
+    seed_like = ExperimentConfig.of(min_update_duration=0.0, guard_kinematics=False)
     comparison = compare(["carpet"], ["open-loop", "rls"], runs=6, seed=0, config=seed_like, jobs=1)
     rls = comparison.result("carpet", "rls")
     assert len(rls.failures) + len(rls.records) == 6

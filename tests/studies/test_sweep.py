@@ -10,8 +10,8 @@ import pytest
 from rlsdrive.analysis.metrics import evaluate
 from rlsdrive.cli import main
 from rlsdrive.report.sweep import heatmap, write_table
-from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.simulate import sensor_noise, simulate
+from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import SENSORS
 from rlsdrive.studies.sweep import Knob, Sweep, SweepError, parse_grid
 
@@ -61,7 +61,7 @@ def test_every_row_is_the_run_it_names(tmp_path: FilePath) -> None:
         sweep.run_cell(index, jobs=1, progress=None)
     rows = list(sweep.table())
     assert [(r["lam"], r["seed"]) for r in rows] == [(0.95, 3), (0.95, 4), (1.0, 3), (1.0, 4)]
-    config = sensor_noise(ExperimentConfig(lam=1.0), SENSORS)
+    config = sensor_noise(ExperimentConfig.of(lam=1.0), SENSORS)
     record, _ = simulate("rls", "cement", 4, config=config)
     truth = evaluate(record).true
     assert truth is not None

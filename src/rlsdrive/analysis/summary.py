@@ -85,7 +85,7 @@ class Comparison:
 
     def result(self, surface: str, method: Method | str) -> MethodResult:
         """One (floor, method) cell."""
-        return self.results[(surface, Method(method))]
+        return self.results[(surface, Method.parse(method))]
 
     @property
     def has_reference(self) -> bool:
@@ -173,7 +173,7 @@ def summarise(
     methods inner, in run order; records carry their seed (run k: ``seed + k``),
     by which convergence pairs each method with the reference method (open loop).
     """
-    chosen = [Method(m) for m in methods]
+    chosen = [Method.parse(m) for m in methods]
     cells = [(s, m) for s in surfaces for m in chosen]
     if len(outcomes) != len(cells) * runs:
         raise ValueError(f"expected {len(cells) * runs} outcomes ({runs} per cell), got {len(outcomes)}")
@@ -199,7 +199,7 @@ def summarise(
     for surface, method in cells:
         cell = (surface, method)
         baseline = (surface, REFERENCE_METHOD)
-        reference = baseline if method is not REFERENCE_METHOD and baseline in records else None
+        reference = baseline if method != REFERENCE_METHOD and baseline in records else None
         stats = {
             kind: _statistics(by_seed(cell, kind), by_seed(reference, kind) if reference else None)
             for kind in ("measured", "true")

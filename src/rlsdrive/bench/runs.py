@@ -22,10 +22,12 @@ from rlsdrive.kinematics import SingularKinematicsError
 from rlsdrive.paths import Path
 from rlsdrive.ports import HaltedError
 from rlsdrive.run.batch import RunFailure
-from rlsdrive.run.config import ExperimentConfig
-from rlsdrive.run.methods import Method, method_spec
+from rlsdrive.run.build import start_params
+from rlsdrive.run.methods import Method
+from rlsdrive.run.options import RobotSetup, RunLog
 from rlsdrive.run.record import RunListener, RunRecord
 from rlsdrive.run.runner import SegmentTooLongError, SensorError, run_experiment
+from rlsdrive.settings import ExperimentConfig
 from rlsdrive.studies.comparison import needs_calibration
 from rlsdrive.studies.umbmark import drive_squares
 
@@ -84,15 +86,16 @@ def bench_run(
         session.drive,
         session.sensor,
         path,
-        geometry=session.geometry,
         config=config,
         params=params,
-        truth=session.truth,
-        surface=surface,
-        seed=seed,
-        floor_resistance=session.floor_resistance,
-        journal=journal,
-        listener=listener,
+        robot=RobotSetup(geometry=session.geometry, truth=session.truth),
+        log=RunLog(
+            surface=surface,
+            seed=seed,
+            floor_resistance=session.floor_resistance,
+            journal=journal,
+            listener=listener,
+        ),
     )
 
 
@@ -124,7 +127,7 @@ def bench_compare(
     """
     if runs < 1:
         raise ValueError(f"runs must be >= 1, got {runs}")
-    chosen = [method_spec(m).method for m in methods]
+    chosen = [Method.parse(m) for m in methods]
     outcomes: list[RunRecord | RunFailure] = []
     calibrations: dict[str, UmbmarkRecord] = {}
     done: list[RunRecord] = []
@@ -136,7 +139,7 @@ def bench_compare(
                     if progress:
                         progress()
                 for method in chosen:
-                    params = method.spec.start.params(calibrations.get(surface))
+                    params = start_params(method.start, calibrations.get(surface))
                     for k in range(runs):
                         journal = None
                         if journal_dir is not None:

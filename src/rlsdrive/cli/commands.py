@@ -37,11 +37,11 @@ from rlsdrive.cli.edge import (
     read_json,
     writable_folder,
 )
+from rlsdrive.cli.options import config_from
 from rlsdrive.cli.types import DEFAULT_SENSORS
 from rlsdrive.dashboard.app import Dashboard, Server, new_token
 from rlsdrive.dashboard.targets import BenchTarget, SimulatorTarget, Target
 from rlsdrive.datatypes import X80PRO, KinematicParams
-from rlsdrive.estimation.measurement import SpeedMeasure
 from rlsdrive.fakes.bench import FakeBench
 from rlsdrive.hw.serial_sensors import StaleSensorError
 from rlsdrive.hw.x80 import LinkLostError
@@ -69,11 +69,12 @@ from rlsdrive.report.files import cannot_write, is_full, write_text
 from rlsdrive.report.mcap import McapRangeError
 from rlsdrive.report.sweep import heatmap, write_table
 from rlsdrive.ros2 import diff_drive_yaml, ros2_multipliers
-from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.executors import DaskExecutor, Executor, ExecutorKind
-from rlsdrive.run.methods import Method
+from rlsdrive.run.methods import Method, MethodError
 from rlsdrive.run.record import RecordFormatError, RunRecord
 from rlsdrive.run.runner import SegmentTooLongError, SensorError
+from rlsdrive.run.simulate import RobotOptions
+from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import SENSOR_MODELS, SensorModel, surfaces
 from rlsdrive.sim.robot import PlantKind
 from rlsdrive.studies.comparison import (
@@ -130,20 +131,24 @@ def _config(args: argparse.Namespace, several: bool = False) -> ExperimentConfig
         where = f"{args.command} --bench" if getattr(args, "bench", None) is not None else args.command
         raise UsageError(f"--localization: {where} takes one, got {len(args.localization)}")
     try:
-        return ExperimentConfig(
-            lam=args.lam,
-            delta=args.delta,
-            speed_measure=SpeedMeasure(args.speed_measure),
-            min_update_duration=args.min_update_duration,
-            guard_kinematics=not args.no_guard,
-            localization=args.localization[0],
-            rest_window=args.rest_window,
-            heading_hold=args.heading_hold,
-            arrival_tolerance=args.arrival_tolerance,
-            max_corrections=args.max_corrections,
-            min_move_duration=args.min_move_duration,
-        )
+        return config_from(args)
     except ValueError as error:
+        raise UsageError(str(error)) from None
+
+
+def _method(args: argparse.Namespace) -> Method:
+    """The run's method: --method, or composed from --controller, --estimator and --start."""
+    parts = {name: getattr(args, name) for name in ("controller", "estimator", "start")}
+    given = {name: value for name, value in parts.items() if value is not None}
+    if args.method is not None and given:
+        raise UsageError(f"--method or --{', --'.join(given)}: give the method one way")
+    if args.method is not None:
+        if len(args.method) > 1:
+            raise UsageError("run takes one --method and one --surface")
+        return args.method[0]  # type: ignore[no-any-return]
+    try:
+        return Method(**given) if given else Method.RLS
+    except MethodError as error:
         raise UsageError(str(error)) from None
 
 
@@ -421,10 +426,10 @@ def _bench_runs(
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    if len(args.method) > 1 or len(args.surface) > 1:
+    if len(args.surface) > 1:
         raise UsageError("run takes one --method and one --surface")
-    method, surface, experiment = args.method[0], args.surface[0], _config(args)
-    if args.bench is not None and method.spec.calibrated:
+    method, surface, experiment = _method(args), args.surface[0], _config(args)
+    if args.bench is not None and method.calibrated:
         raise UsageError(f"the {method} method needs a calibration: use compare --bench with it")
     if args.bench is not None and (
         args.sensors != DEFAULT_SENSORS or PlantKind(args.plant) is not PlantKind.COMPILED
@@ -460,7 +465,7 @@ def _run(
                 experiment,
                 sensors,
                 journal=journal,
-                robot_options={"plant": PlantKind(args.plant)},
+                robot_options=RobotOptions(plant=PlantKind(args.plant)),
             )
             trajectory: tuple[Sequence[float], Sequence[float]] | None = robot.trajectory[1:3]
             where = f"{surface}, seed {args.seed}"
@@ -564,8 +569,8 @@ def _umbmark(
         )
     _print(console.umbmark_result_lines(before, after, f"{surface}, seed {args.seed}"))
     if args.check_transfer:
-        path = ExperimentConfig()
-        check = check_transfer(surface, args.seed, path.linear_speed, path.angular_speed, settings)
+        legs = ExperimentConfig().navigator
+        check = check_transfer(surface, args.seed, legs.linear_speed, legs.angular_speed, settings)
         _print(console.transfer_lines(check))
     write_umbmark(before, after, surface, out, copy)
     print(f"wrote {out}/: umbmark.json, umbmark.png")

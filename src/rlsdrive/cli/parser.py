@@ -12,26 +12,14 @@ from rlsdrive.bench.check import CHECK_DURATION
 from rlsdrive.bench.runs import BENCH_RUNS, FAKE_BENCH_SQUARES
 from rlsdrive.calibration import CORRECTIONS, MAX_UMBMARK_RUNS, UMBMARK_SIDES, Correction, UmbmarkSettings
 from rlsdrive.cli import commands as handlers
-from rlsdrive.cli import types
+from rlsdrive.cli import options, types
 from rlsdrive.cli.edge import UsageError
 from rlsdrive.dashboard.targets import MAX_SPEED
 from rlsdrive.datatypes import X80PRO
-from rlsdrive.estimation.measurement import SpeedMeasure
-from rlsdrive.localization import Localization
-from rlsdrive.run.config import (
-    DELTA_RANGE,
-    LAM_RANGE,
-    MAX_ARRIVAL_TOLERANCE,
-    MAX_CORRECTIONS,
-    MAX_MOVE_DURATION,
-    MAX_REST_WINDOW,
-    MAX_UPDATE_DURATION,
-    ExperimentConfig,
-)
+from rlsdrive.report.styles import description
 from rlsdrive.run.executors import DASK_TIMEOUT, ExecutorKind
-from rlsdrive.run.methods import DEFAULT_METHODS, METHODS, Method
-from rlsdrive.sim.models import SENSOR_MODELS
-from rlsdrive.sim.robot import PlantKind
+from rlsdrive.run.methods import CONTROLLERS, DEFAULT_METHODS, ESTIMATORS, PRESETS, Method, Start
+from rlsdrive.sim.settings import SimulatorSettings
 from rlsdrive.studies.comparison import DEFAULT_RUNS
 from rlsdrive.studies.floor_calibration import CALIBRATION_RUNS
 from rlsdrive.studies.paper import PAPER_RUNS
@@ -49,86 +37,11 @@ def _listed(items: tuple[str, ...] | tuple[Method, ...]) -> str:
     return ",".join(str(i) for i in items)
 
 
-_METHODS_HELP = "; ".join(f"{m}: {spec.description}" for m, spec in METHODS.items())
-
-
-def _add_config_arguments(parser: argparse.ArgumentParser) -> None:
-    defaults = ExperimentConfig()
-    group = parser.add_argument_group("estimator (defaults: the seed's table 4.1)")
-    group.add_argument(
-        "--lam",
-        type=types.within(*LAM_RANGE),
-        default=defaults.lam,
-        help=f"RLS forgetting factor lambda, in [{LAM_RANGE[0]:g}, {LAM_RANGE[1]:g}] "
-        f"(default: {defaults.lam})",
-    )
-    group.add_argument(
-        "--delta",
-        type=types.within(*DELTA_RANGE),
-        default=defaults.delta,
-        help=f"RLS regularisation, P(0) = I / delta, in [{DELTA_RANGE[0]:g}, {DELTA_RANGE[1]:g}] "
-        f"(default: {defaults.delta})",
-    )
-    group.add_argument(
-        "--speed-measure",
-        choices=[str(m) for m in SpeedMeasure],
-        default=str(defaults.speed_measure),
-        help="measured V: signed projection, or the seed's unsigned norm (default: signed)",
-    )
-    group.add_argument(
-        "--min-update-duration",
-        type=types.within(0.0, MAX_UPDATE_DURATION, "s"),
-        default=defaults.min_update_duration,
-        help="segments shorter than this (s) do not update the estimator; "
-        f"0 updates after every segment as the seed did (default: {defaults.min_update_duration})",
-    )
-    group.add_argument(
-        "--localization",
-        type=types.localizations,
-        default=[defaults.localization],
-        help="how the robot is localized: one reading at every stop (raw, the seed's way), the readings "
-        "of a rest window averaged (rest-average), or a Kalman filter over encoder odometry, positions "
-        "and compass (ekf); compare takes several, comma-separated, and reports each method's best "
-        f"(choices: {_listed(tuple(Localization))}; default: raw)",
-    )
-    group.add_argument(
-        "--rest-window",
-        type=types.within(0.0, MAX_REST_WINDOW, "s", low_open=True),
-        default=defaults.rest_window,
-        help="the rest window of rest-average and ekf at every stop, in s "
-        f"(default: {defaults.rest_window:g})",
-    )
-    legs = parser.add_argument_group("navigator (all off by default: the seed's legs)")
-    legs.add_argument(
-        "--heading-hold",
-        action="store_true",
-        help="steer every translation from the localizer, holding the heading it was aimed at",
-    )
-    legs.add_argument(
-        "--arrival-tolerance",
-        type=types.within(0.0, MAX_ARRIVAL_TOLERANCE, "m"),
-        default=defaults.arrival_tolerance,
-        help="a waypoint missed by more than this (m) gets short corrective moves; 0: none (default: 0)",
-    )
-    legs.add_argument(
-        "--max-corrections",
-        type=types.count(MAX_CORRECTIONS),
-        default=defaults.max_corrections,
-        help=f"the most corrective moves per waypoint, up to {MAX_CORRECTIONS} "
-        f"(default: {defaults.max_corrections})",
-    )
-    legs.add_argument(
-        "--min-move-duration",
-        type=types.within(0.0, MAX_MOVE_DURATION, "s"),
-        default=defaults.min_move_duration,
-        help="moves shorter than this (s) are driven slower to last this long (short re-aiming turns "
-        "the motors cannot deliver); 0: as planned (default: 0)",
-    )
-    group.add_argument(
-        "--no-guard",
-        action="store_true",
-        help="use the estimates even when implausible, as the seed did (default: fall back to the last good)",
-    )
+_METHODS_HELP = (
+    "; ".join(f"{name}: {description(m)}" for name, m in PRESETS.items())
+    + ". Or compose controller+estimator+start, e.g. pursuit+rls-increments+umbmark-scaled "
+    f"(controllers: {','.join(CONTROLLERS)}; estimators: {','.join(ESTIMATORS)}; starts: {','.join(Start)})"
+)
 
 
 def _add_floors_and_methods(parser: argparse.ArgumentParser) -> None:
@@ -193,25 +106,11 @@ def _add_seed_and_path(parser: argparse.ArgumentParser, seed_help: str) -> None:
 
 
 def _add_plant(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--plant",
-        choices=[str(kind) for kind in PlantKind],
-        default=str(PlantKind.COMPILED),
-        help="what integrates the simulated robot: compiled (numba) or reference (the Python plant, "
-        "the same results within round-off; the plant about 20x, a whole run about 8x slower; "
-        "docs/simulation.md) (default: compiled)",
-    )
+    options.add_fields(parser, SimulatorSettings, ("plant",))
 
 
 def _add_sensors(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--sensors",
-        choices=list(SENSOR_MODELS),
-        default=types.DEFAULT_SENSORS,
-        help="the simulated positioning system and compass: thesis (smooth biases, docs/simulation.md), "
-        "white (independent readings, 2 cm and 2 deg standard deviation) or dropouts (thesis, blind over "
-        "waypoints 5 to 9 of the thesis path) (default: thesis)",
-    )
+    options.add_fields(parser, SimulatorSettings, ("sensors",))
 
 
 def _add_bench_file(parser: argparse.ArgumentParser) -> None:
@@ -277,7 +176,7 @@ def _compare_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
         help="calibrate once, on this floor, and drive every floor with that calibration "
         "(default: each floor its own)",
     )
-    _add_config_arguments(compare)
+    options.add_settings(compare)
 
 
 def _sweep_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
@@ -322,8 +221,16 @@ def _run_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     run.add_argument(
         "--method",
         type=types.methods,
-        default=[Method.RLS],
+        default=None,
         help=f"navigation method (default: rls). {_METHODS_HELP}",
+    )
+    parts = run.add_argument_group("or the method by its parts (instead of --method)")
+    parts.add_argument(
+        "--controller", choices=list(CONTROLLERS), help="how the path is followed (default: feedback)"
+    )
+    parts.add_argument("--estimator", choices=list(ESTIMATORS), help="what adapts alpha..psi (default: none)")
+    parts.add_argument(
+        "--start", choices=[str(s) for s in Start], help="the model it starts from (default: nominal)"
     )
     run.add_argument("--surface", type=types.surfaces, default=["carpet"], help="floor (default: carpet)")
     _add_seed_and_path(run, "simulator seed (default: 0)")
@@ -338,7 +245,7 @@ def _run_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     _add_bench_file(run)
     _add_sensors(run)
     _add_plant(run)
-    _add_config_arguments(run)
+    options.add_settings(run)
 
 
 def _dashboard_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
@@ -371,7 +278,7 @@ def _dashboard_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     )
     _add_outputs(dashboard)
     _add_sensors(dashboard)
-    _add_config_arguments(dashboard)
+    options.add_settings(dashboard)
 
 
 def _bench_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
@@ -390,7 +297,7 @@ def _bench_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     _add_seed_and_path(bench, "seed of the simulated robot (default: 0)")
     _add_comparison_outputs(bench)
     _add_umbmark_square_arguments(bench, fake=True)
-    _add_config_arguments(bench)
+    options.add_settings(bench)
     bench_commands = bench.add_subparsers(dest="bench_command", required=False, parser_class=_Parser)
     check = bench_commands.add_parser("check", help="talk to each device and say what it reads")
     check.set_defaults(handler=handlers.cmd_bench_check)

@@ -9,7 +9,7 @@ from collections.abc import Callable
 from rlsdrive.checks import MAX_SEED
 from rlsdrive.localization import Localization
 from rlsdrive.paths import Path, PathFileError, get_path
-from rlsdrive.run.methods import Method, method_spec
+from rlsdrive.run.methods import Method
 from rlsdrive.sim.models import get_surface, uniform_surface_names
 from rlsdrive.studies.sweep import Knob
 
@@ -160,7 +160,7 @@ def methods(text: str) -> list[Method]:
     """Comma-separated methods, each once."""
     names = _names(text, "method")
     try:
-        chosen = [method_spec(name).method for name in names]
+        chosen = [Method.parse(name) for name in names]
     except ValueError as error:
         raise argparse.ArgumentTypeError(str(error)) from None
     _once([str(m) for m in chosen], names, "method")

@@ -40,103 +40,14 @@ from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import dataclass, fields
-from typing import Any
 
-from rlsdrive import checks
-from rlsdrive.datatypes import BodyVelocity, Point, Pose
+from rlsdrive.datatypes import BodyVelocity, Point, Pose, RobotGeometry
 from rlsdrive.paths import Path, closest_on_segment
-from rlsdrive.values import Frozen
+from rlsdrive.settings import ExperimentConfig, PursuitSettings
 
 __all__ = ["PursuitSettings", "RegulatedPurePursuit"]
 
 _BEHIND = 0.2  # rad: a carrot within this of straight behind keeps the turn's direction
-
-
-@dataclass(frozen=True, slots=True)
-class PursuitSettings(Frozen):
-    """Regulated pure pursuit's parameters, named and defaulted as Nav2 names them.
-
-    Attributes
-    ----------
-    desired_linear_vel : float
-        The linear speed wanted on a straight, in m/s.
-    lookahead_dist : float
-        L when the lookahead is not scaled by speed, in m.
-    min_lookahead_dist, max_lookahead_dist : float
-        L's bounds when it is, in m.
-    lookahead_time : float
-        L = |v| lookahead_time when scaled by speed, in s.
-    use_velocity_scaled_lookahead_dist : bool
-        Scale L with the speed.
-    min_approach_linear_velocity : float
-        The approach's lowest speed, in m/s.
-    approach_velocity_scaling_dist : float
-        Remaining path length below which the robot slows for the goal, in m.
-    use_regulated_linear_velocity_scaling : bool
-        Slow down on tight curvature.
-    regulated_linear_scaling_min_radius : float
-        Turning radius below which the speed is scaled down, in m.
-    regulated_linear_scaling_min_speed : float
-        The curvature regulation's lowest speed, in m/s.
-    use_rotate_to_heading : bool
-        Turn on the spot when the carrot is far off the heading.
-    rotate_to_heading_min_angle : float
-        How far off, in rad.
-    rotate_to_heading_angular_vel : float
-        The turn's rate, in rad/s.
-    max_angular_accel : float
-        The turn's acceleration limit, in rad/s^2.
-    max_robot_pose_search_dist : float
-        How far along the path the progress point is searched, in m (Nav2
-        derives it from its local costmap; here 1.5 m, shorter than any loop
-        of the built-in paths, so a path crossing itself is followed in order).
-    goal_tolerance : float
-        Distance to the path's end at which the tracking is done, in m.
-    """
-
-    desired_linear_vel: float = 0.5
-    lookahead_dist: float = 0.6
-    min_lookahead_dist: float = 0.3
-    max_lookahead_dist: float = 0.9
-    lookahead_time: float = 1.5
-    use_velocity_scaled_lookahead_dist: bool = False
-    min_approach_linear_velocity: float = 0.05
-    approach_velocity_scaling_dist: float = 0.6
-    use_regulated_linear_velocity_scaling: bool = True
-    regulated_linear_scaling_min_radius: float = 0.9
-    regulated_linear_scaling_min_speed: float = 0.25
-    use_rotate_to_heading: bool = True
-    rotate_to_heading_min_angle: float = 0.785
-    rotate_to_heading_angular_vel: float = 1.8
-    max_angular_accel: float = 3.2
-    max_robot_pose_search_dist: float = 1.5
-    goal_tolerance: float = 0.03
-
-    def __post_init__(self) -> None:
-        for f in fields(self):
-            value = getattr(self, f.name)
-            if not isinstance(value, bool):
-                checks.positive("PursuitSettings", f.name, value)
-        if self.rotate_to_heading_min_angle >= math.pi:
-            raise ValueError(
-                "PursuitSettings.rotate_to_heading_min_angle must be < pi rad, "
-                f"got {self.rotate_to_heading_min_angle}"
-            )
-        if self.min_lookahead_dist > self.max_lookahead_dist:
-            raise ValueError(
-                f"PursuitSettings.min_lookahead_dist ({self.min_lookahead_dist} m) must not exceed "
-                f"max_lookahead_dist ({self.max_lookahead_dist} m)"
-            )
-
-    def to_dict(self) -> dict[str, float | bool]:
-        """Plain JSON-ready dict (a record's header keeps it)."""
-        return {f.name: getattr(self, f.name) for f in fields(self)}
-
-    @classmethod
-    def from_dict(cls, data: dict[str, Any]) -> PursuitSettings:
-        """Inverse of `to_dict` (records written before a field existed get its default)."""
-        return cls(**data)
 
 
 class RegulatedPurePursuit:
@@ -149,6 +60,13 @@ class RegulatedPurePursuit:
     settings : PursuitSettings
         The controller's parameters.
     """
+
+    @classmethod
+    def from_settings(
+        cls, path: Path, geometry: RobotGeometry, config: ExperimentConfig, replans: bool
+    ) -> RegulatedPurePursuit:
+        """Make the tracker for `path` with the config's pursuit settings (it always re-plans)."""
+        return cls(path, config.tracker.pursuit)
 
     def __init__(self, path: Path, settings: PursuitSettings | None = None) -> None:
         self.path = path

@@ -54,6 +54,8 @@ from rlsdrive.paths import (
     reference_poses,
 )
 from rlsdrive.ports import PlannedSegment
+from rlsdrive.settings import ExperimentConfig
+from rlsdrive.settings.navigator import ARRIVAL_HEADING_TOLERANCE
 
 __all__ = [
     "ARRIVAL_HEADING_TOLERANCE",
@@ -63,9 +65,6 @@ __all__ = [
     "plausible",
     "stretched",
 ]
-
-ARRIVAL_HEADING_TOLERANCE = math.radians(0.3)
-"""rad: with arrival correction, a waypoint reached but turned by more than this gets a rotation back."""
 
 MIN_NORMALISED_DETERMINANT = 0.1
 """Smallest (alpha psi + beta gamma) / (|alpha psi| + |beta gamma|) the navigator accepts."""
@@ -145,6 +144,26 @@ class TurnAndGoNavigator:
     min_move_duration : float
         Shorter moves are slowed down to last this long (s); 0: never.
     """
+
+    @classmethod
+    def from_settings(
+        cls, path: Path, geometry: RobotGeometry, config: ExperimentConfig, replans: bool
+    ) -> TurnAndGoNavigator:
+        """Make the navigator for `path` with the config's navigator settings."""
+        n = config.navigator
+        return cls(
+            path,
+            geometry,
+            replan=replans,
+            linear_speed=n.linear_speed,
+            angular_speed=n.angular_speed,
+            min_rotation=n.min_rotation,
+            guard=n.guard_kinematics,
+            arrival_tolerance=n.arrival_tolerance,
+            max_corrections=n.max_corrections,
+            min_move_duration=n.min_move_duration,
+            heading_tolerance=n.heading_tolerance,
+        )
 
     def __init__(
         self,

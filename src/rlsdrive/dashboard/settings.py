@@ -58,7 +58,7 @@ def run_request(
 ) -> RunRequest:
     """A start message's settings, each checked against what this target offers: method, floor,
     path (built-in name or an upload's key), seed (a whole number in [0, 2^63 - 1])."""
-    method = Method(_choice(data, "method", tuple(str(m) for m in methods)))
+    method = Method.parse(_choice(data, "method", tuple(str(m) for m in methods)))
     floor = _choice(data, "floor", floors)
     name = data.get("path")
     builtin = builtin_paths()

@@ -20,10 +20,11 @@ from rlsdrive.bench.session import BenchSession
 from rlsdrive.datatypes import Pose
 from rlsdrive.hw.serial_sensors import StaleSensorError
 from rlsdrive.paths import Path
-from rlsdrive.run.config import ExperimentConfig
-from rlsdrive.run.methods import METHODS, Method
+from rlsdrive.run.methods import PRESETS, Method
 from rlsdrive.run.record import RunListener, RunRecord
 from rlsdrive.run.runner import as_pose
+from rlsdrive.run.simulate import RobotOptions
+from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import SensorModel, surfaces
 from rlsdrive.sim.robot import PlantKind, SimulatedRobot
 from rlsdrive.studies.single_run import simulated_run
@@ -153,7 +154,7 @@ class SimulatorTarget:
         self.sensors = sensors
         self.description = f"simulator ({speed:g}x real time)"
         self.floors: tuple[str, ...] = tuple(surfaces())
-        self.methods: tuple[Method, ...] = tuple(METHODS)
+        self.methods: tuple[Method, ...] = tuple(PRESETS.values())
         self._pacer: _Pacer | None = None
         self._pending: str | None = None
         self._halted_still: float | None = None
@@ -187,7 +188,7 @@ class SimulatorTarget:
             self.sensors,
             journal=journal,
             listener=listener,
-            robot_options={"on_slice": on_slice},
+            robot_options=RobotOptions(on_slice=on_slice),
         )
         return record, robot.trajectory[1:3]
 
@@ -238,7 +239,7 @@ class BenchTarget:
         self.config = config
         self.description = description
         self.floors: tuple[str, ...] = (floor,)
-        self.methods: tuple[Method, ...] = tuple(m for m, spec in METHODS.items() if not spec.calibrated)
+        self.methods: tuple[Method, ...] = tuple(m for m in PRESETS.values() if not m.calibrated)
 
     def run(
         self,

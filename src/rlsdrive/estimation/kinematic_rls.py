@@ -6,11 +6,15 @@ thetadot = w2 . u2,   w2 = [gamma, -psi],   u2 = [r_R phi_R, r_L phi_L] / b
 
 from __future__ import annotations
 
+from typing import Self
+
 import numpy as np
 
 from rlsdrive.datatypes import KinematicParams, MotionSample, RobotGeometry, WheelSpeeds
 from rlsdrive.estimation.rls import FloatArray, RecursiveLeastSquares
 from rlsdrive.kinematics import rim_speeds
+from rlsdrive.ports import Localizer
+from rlsdrive.settings import ExperimentConfig
 
 __all__ = ["KinematicRLS", "params_from_weights", "regressors"]
 
@@ -45,6 +49,13 @@ class KinematicRLS:
     last_outcome : str
         What the last update did (``applied``; ``none`` before the first).
     """
+
+    @classmethod
+    def from_settings(
+        cls, geometry: RobotGeometry, config: ExperimentConfig, initial: KinematicParams, localizer: Localizer
+    ) -> Self:
+        """Make the estimator with the config's lambda and delta, starting at `initial`."""
+        return cls(geometry, config.estimator.lam, config.estimator.delta, initial)
 
     def __init__(
         self,

@@ -3,24 +3,12 @@
 from __future__ import annotations
 
 import math
-from enum import StrEnum
 
 from rlsdrive.angles import angle_diff
 from rlsdrive.datatypes import BodyVelocity, Pose
+from rlsdrive.settings.choices import SpeedMeasure
 
 __all__ = ["SpeedMeasure", "measure_velocity"]
-
-
-class SpeedMeasure(StrEnum):
-    """How the distance travelled over a segment is measured."""
-
-    SIGNED = "signed"
-    """Projection of the displacement on the segment's mean heading (default)."""
-    UNSIGNED = "unsigned"
-    """The seed's Euclidean norm of the displacement, always >= 0."""
-    ARC = "arc"
-    """The signed projection over sinc(turn / 2): the speed along a constant-curvature arc, whose
-    chord is shorter than the arc (continuous tracking's windows turn while they move)."""
 
 
 def measure_velocity(

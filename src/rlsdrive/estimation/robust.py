@@ -24,6 +24,8 @@ from rlsdrive import checks
 from rlsdrive.datatypes import PLAUSIBLE_PARAMS, KinematicParams, MotionSample, RobotGeometry
 from rlsdrive.estimation.kinematic_rls import params_from_weights, regressors
 from rlsdrive.estimation.rls import FloatArray
+from rlsdrive.ports import Localizer
+from rlsdrive.settings import ExperimentConfig
 
 __all__ = ["RobustKinematicRLS", "RobustRLS", "RobustSettings"]
 
@@ -213,6 +215,13 @@ class RobustKinematicRLS:
     last_outcome : str
         What the last update did (stored in the run record).
     """
+
+    @classmethod
+    def from_settings(
+        cls, geometry: RobotGeometry, config: ExperimentConfig, initial: KinematicParams, localizer: Localizer
+    ) -> RobustKinematicRLS:
+        """Make the estimator with the config's lambda (its own prior, docs/estimation.md)."""
+        return cls(geometry, RobustSettings(lam=config.estimator.lam), initial)
 
     def __init__(
         self,

@@ -21,14 +21,15 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from enum import StrEnum
 from types import MappingProxyType
 
 from rlsdrive import checks
 from rlsdrive.datatypes import KinematicParams, Pose, RobotGeometry
-from rlsdrive.localization.ekf import EkfSettings, JointEKF, PoseEKF
+from rlsdrive.localization.ekf import JointEKF, PoseEKF
 from rlsdrive.localization.window import REST_POLL_PERIOD, REST_WINDOW, poll_window
 from rlsdrive.ports import Clock, Localizer, WheelOdometry
+from rlsdrive.settings.choices import Localization
+from rlsdrive.settings.localizer import EkfSettings
 
 __all__ = [
     "LOCALIZERS",
@@ -40,14 +41,6 @@ __all__ = [
     "joint_filter",
     "localizer",
 ]
-
-
-class Localization(StrEnum):
-    """How a run localizes the robot."""
-
-    RAW = "raw"
-    REST_AVERAGE = "rest-average"
-    EKF = "ekf"
 
 
 class NoEncodersError(ValueError):

@@ -6,11 +6,9 @@ from collections.abc import Callable
 from typing import TypeVar
 
 from rlsdrive.ports import Clock
+from rlsdrive.settings.localizer import REST_WINDOW
 
 __all__ = ["REST_POLL_PERIOD", "REST_WINDOW", "poll_window"]
-
-REST_WINDOW = 1.0
-"""s: the rest window by default (`ExperimentConfig.rest_window`)."""
 
 REST_POLL_PERIOD = 1.0 / 32.0
 """s between two polls: faster than the positioning system's 16 Hz, so that no reading is missed."""

@@ -25,8 +25,8 @@ from rlsdrive.report.tables import (
     umbmark_lines,
 )
 from rlsdrive.ros2 import Ros2Multipliers
-from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.record import RunRecord
+from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import Floor, SensorModel, Surface
 from rlsdrive.studies.floor_calibration import FloorCalibration
 from rlsdrive.studies.paper import PAPER_TABLE_II, PaperResult
@@ -66,7 +66,7 @@ def comparison_lines(comparison: Comparison) -> list[str]:
             f"\n{surface}: energy, kinetic (mean m V^2 / 2) and spent by the motors",
             energy_table(comparison, surface),
         ]
-        if any(m.spec.tracks for m in comparison.methods):
+        if any(m.tracks for m in comparison.methods):
             lines += [
                 f"\n{surface}: continuous tracking, distance from the path at every control tick",
                 tracking_table(comparison, surface),
@@ -206,11 +206,13 @@ def path_lines(path: Path, config: ExperimentConfig) -> list[str]:
     for i, pose in enumerate(reference_poses(path)):
         lines.append(f"{i:>3} {pose.x:>8.3f} {pose.y:>8.3f} {math.degrees(pose.theta):>16.1f}")
     lines += [
-        f"\ncommand series C_vit (V_ref = {config.linear_speed} m/s, "
-        f"thetadot_ref = {config.angular_speed:.4f} rad/s)",
+        f"\ncommand series C_vit (V_ref = {config.navigator.linear_speed} m/s, "
+        f"thetadot_ref = {config.navigator.angular_speed:.4f} rad/s)",
         f"{'k':>3} {'kind':<12} {'to':>3} {'V [m/s]':>8} {'thetadot [rad/s]':>17} {'dt [s]':>8}",
     ]
-    for k, c in enumerate(command_series(path, config.linear_speed, config.angular_speed)):
+    for k, c in enumerate(
+        command_series(path, config.navigator.linear_speed, config.navigator.angular_speed)
+    ):
         lines.append(
             f"{k:>3} {c.kind!s:<12} {c.target:>3} {c.velocity.linear:>8.3f} "
             f"{c.velocity.angular:>17.4f} {c.duration:>8.4f}"

@@ -289,7 +289,7 @@ def write_report(comparison: Comparison, directory: FilePath, figures: dict[str,
             ]
         lines += ["Energy: kinetic (mean m V² / 2) and spent by the motors (docs/estimation.md)", ""]
         lines += [energy_table(comparison, surface, True), ""]
-        if any(m.spec.tracks for m in comparison.methods):
+        if any(m.tracks for m in comparison.methods):
             lines += [
                 "Continuous tracking: distance from the path at every control tick (docs/control.md)",
                 "",

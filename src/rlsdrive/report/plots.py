@@ -17,6 +17,7 @@ from rlsdrive.analysis.summary import Comparison
 from rlsdrive.calibration import UmbmarkRecord
 from rlsdrive.datatypes import KinematicParams
 from rlsdrive.paths import Path, reference_poses
+from rlsdrive.report import styles
 from rlsdrive.run.methods import Method
 from rlsdrive.run.record import RunRecord
 from rlsdrive.studies.paper import PaperResult
@@ -36,7 +37,7 @@ __all__ = [
 
 
 def _colour(method: Method) -> str:
-    return method.spec.colour
+    return styles.colour(method)
 
 
 def _draw_reference(ax: Axes, path: Path) -> None:

@@ -92,7 +92,7 @@ def convergence_table(comparison: Comparison, surface: str, markdown: bool = Fal
         ("position [%]", "convergence_position_pct", 1, 2),
         ("orientation [%]", "convergence_orientation_pct", 1, 2),
     )
-    methods = [m for m in comparison.methods if m is not REFERENCE_METHOD]
+    methods = [m for m in comparison.methods if m != REFERENCE_METHOD]
     return _two_metric_table(comparison, surface, columns, methods, markdown)
 
 
@@ -114,7 +114,7 @@ def energy_table(comparison: Comparison, surface: str, markdown: bool = False) -
 
 
 def _tracking_methods(comparison: Comparison) -> list[Method]:
-    return [m for m in comparison.methods if m.spec.tracks]
+    return [m for m in comparison.methods if m.tracks]
 
 
 def tracking_table(comparison: Comparison, surface: str, markdown: bool = False) -> str:
@@ -154,7 +154,7 @@ def tracking_verdicts(comparison: Comparison, surface: str) -> list[str]:
     nominal = _per_seed(comparison, surface, TRACKING_REFERENCE, "cross_track_rms_m")
     lines = []
     for method in _tracking_methods(comparison):
-        if method is TRACKING_REFERENCE:
+        if method == TRACKING_REFERENCE:
             continue
         ours = _per_seed(comparison, surface, method, "cross_track_rms_m")
         common = sorted(set(ours) & set(nominal))
@@ -210,7 +210,11 @@ def adaptive_discussion(comparison: Comparison) -> list[str]:
     """When both adaptive variants ran: how they compare on each floor, computed from the runs (Markdown)."""
     if not {Method.RLS, Method.RLS_INCREMENTS} <= set(comparison.methods):
         return []
-    gate = {r.header.config.min_update_duration for res in comparison.results.values() for r in res.records}
+    gate = {
+        r.header.config.estimator.min_update_duration
+        for res in comparison.results.values()
+        for r in res.records
+    }
     lines = [
         "## Speed-based and increment-based RLS",
         "",
@@ -238,7 +242,7 @@ def adaptive_discussion(comparison: Comparison) -> list[str]:
 
 
 def _static(method: Method) -> bool:
-    return method.spec.calibrated and not method.spec.adapts
+    return method.calibrated and not method.adapts
 
 
 def adaptation_verdicts(comparison: Comparison, surface: str, kind: str = "true") -> list[str]:
@@ -276,7 +280,7 @@ def _verdicts(stats: dict[Method, Estimate | None], best: Method, surface: str, 
     base = stats[best]
     assert base is not None
     verdicts = []
-    for method in [m for m in stats if m.spec.adapts and stats[m] is not None]:
+    for method in [m for m in stats if m.adapts and stats[m] is not None]:
         ours = stats[method]
         assert ours is not None
         change = (ours.mean - base.mean) / base.mean * 100.0
@@ -340,7 +344,7 @@ def localization_table(
             [
                 str(choice.method),
                 format_estimate(choice.baseline_error, 4),
-                f"{choice.best} (own filter)" if choice.method.spec.localizer is not None else choice.best,
+                f"{choice.best} (own filter)" if choice.method.own_localizer else choice.best,
                 format_estimate(choice.best_error, 4),
                 "—" if gain is None else f"{gain:.2f}x",
                 *(

@@ -34,12 +34,12 @@ from typing import TYPE_CHECKING, TypeVar
 from rlsdrive.datatypes import KinematicParams
 from rlsdrive.kinematics import SingularKinematicsError
 from rlsdrive.paths import Path
-from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
 from rlsdrive.run.record import RunRecord
 from rlsdrive.run.runner import SegmentTooLongError, SensorError
-from rlsdrive.run.simulate import simulate
+from rlsdrive.run.simulate import RobotOptions, simulate
 from rlsdrive.run.tracking import TrackingTimeoutError
+from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import SENSORS, Floor, SensorModel
 from rlsdrive.sim.robot import PlantKind
 
@@ -96,7 +96,7 @@ def run_one(spec: RunSpec) -> RunRecord | RunFailure:
             spec.path,
             config=spec.config,
             params=spec.params,
-            robot_options={"sensors": spec.sensors, "plant": spec.plant},
+            robot_options=RobotOptions(sensors=spec.sensors, plant=spec.plant),
         )
     except (SegmentTooLongError, TrackingTimeoutError, SingularKinematicsError, SensorError) as error:
         return RunFailure(spec.method, spec.seed, f"{type(error).__name__}: {error}")

@@ -1,85 +1,46 @@
-"""The one table of navigation methods: what each is made of.
+"""A navigation method is a composition: controller x estimator x start x localizer.
 
-A method is a controller (how the path is followed), whether its legs are
-re-planned from the measured pose, an estimator (or none) and how it is
-built from the `ExperimentConfig`, whether the duration gate applies to its
-updates, which model it starts from (nominal, or a UMBmark calibration done
-first, with or without the legs' measured scale), and how it is shown (a
-one-line description and a plot colour). Every other module asks
-this table; none compares a method with a name.
+Each part is a row of its table (`CONTROLLERS`, `ESTIMATORS`): its name, what
+it needs, and the class that implements it, named as Nav2 names its plugins
+("package.module:Class") and imported only when a run builds it
+(`rlsdrive.run.build`). This module imports no algorithm, so a record names
+its method without loading any.
 
-Adding a method is one member of `Method` and one row of `METHODS`, plus its
-estimator or controller class where it is new (docs/architecture.md, "Where
-new code goes").
+Any valid composition runs; the names of the comparison so far (``rls``,
+``pursuit-ekf-joint``, ...) are presets of it (`PRESETS`). A composition no
+preset names is written ``controller+estimator+start`` (``+localizer`` where
+it is not the estimator's default), e.g. ``pursuit+rls-increments+umbmark-scaled``.
+
+Adding an estimator is one row of `ESTIMATORS` and its class, with a
+``from_settings`` constructor (docs/architecture.md, "Where new code goes").
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass
 from enum import StrEnum
 from types import MappingProxyType
-
-from rlsdrive.calibration import UmbmarkRecord
-from rlsdrive.control.pursuit import RegulatedPurePursuit
-from rlsdrive.control.turn_and_go import TurnAndGoNavigator
-from rlsdrive.datatypes import KinematicParams, RobotGeometry
-from rlsdrive.estimation.increments import IncrementRLS
-from rlsdrive.estimation.kinematic_rls import KinematicRLS
-from rlsdrive.estimation.robust import RobustKinematicRLS, RobustSettings
-from rlsdrive.localization import JointEKF, LocalizerInputs, joint_filter
-from rlsdrive.paths import Path
-from rlsdrive.ports import Controller, Estimator, Localizer
-from rlsdrive.run.config import ExperimentConfig
+from typing import ClassVar, TypeVar
 
 __all__ = [
+    "CONTROLLERS",
     "DEFAULT_METHODS",
-    "METHODS",
+    "ESTIMATORS",
+    "PRESETS",
     "REFERENCE_METHOD",
     "TRACKING_REFERENCE",
-    "ControllerFactory",
-    "EstimatorFactory",
-    "LocalizerFactory",
+    "ControllerPart",
+    "EstimatorPart",
+    "LocalizerSource",
     "Method",
-    "MethodSpec",
+    "MethodError",
     "Start",
-    "method_spec",
 ]
 
 
-class Method(StrEnum):
-    """Navigation methods of the comparison (their value is the name users type)."""
-
-    OPEN_LOOP = "open-loop"
-    UMBMARK = "umbmark"
-    FEEDBACK = "feedback"
-    RLS = "rls"
-    RLS_ROBUST = "rls-robust"
-    RLS_INCREMENTS = "rls-increments"
-    UMBMARK_SCALED = "umbmark-scaled"
-    UMBMARK_FEEDBACK = "umbmark-feedback"
-    RLS_UMBMARK = "rls-umbmark"
-    RLS_ROBUST_UMBMARK = "rls-robust-umbmark"
-    EKF_JOINT = "ekf-joint"
-    PURSUIT = "pursuit"
-    PURSUIT_RLS = "pursuit-rls"
-    PURSUIT_RLS_ROBUST = "pursuit-rls-robust"
-    PURSUIT_EKF_JOINT = "pursuit-ekf-joint"
-
-    @property
-    def spec(self) -> MethodSpec:
-        """This method's row of `METHODS`."""
-        return METHODS[self]
-
-    @property
-    def replans(self) -> bool:
-        """Whether legs are planned from the measured pose."""
-        return self.spec.replans
-
-    @property
-    def adapts(self) -> bool:
-        """Whether the kinematic parameters are estimated online."""
-        return self.spec.adapts
+class MethodError(ValueError):
+    """A method that cannot be composed: an unknown part, or parts that do not go together."""
 
 
 class Start(StrEnum):
@@ -91,265 +52,309 @@ class Start(StrEnum):
     UMBMARK_SCALED = "umbmark-scaled"
     """The same squares' correction with the legs' measured scale on alpha and beta."""
 
-    def params(self, calibration: UmbmarkRecord | None) -> KinematicParams | None:
-        """The parameters this start takes from a calibration (None: the nominal model)."""
-        if self is Start.NOMINAL:
-            return None
-        if calibration is None:
-            raise ValueError(f"a {self} start needs a UMBmark calibration")
-        return calibration.result.params if self is Start.UMBMARK else calibration.scaled_params
 
+class LocalizerSource(StrEnum):
+    """Where a method's poses come from."""
 
-ControllerFactory = Callable[[Path, RobotGeometry, ExperimentConfig, bool], Controller]
-"""``factory(path, geometry, config, replan)`` builds a method's controller for one run."""
-
-EstimatorFactory = Callable[[RobotGeometry, ExperimentConfig, KinematicParams, Localizer], Estimator]
-"""``factory(geometry, config, initial, localizer)`` builds a method's estimator for one run."""
-
-LocalizerFactory = Callable[[LocalizerInputs], Localizer]
-"""``factory(inputs)``: a method's own localizer (``ekf-joint``'s filter), whatever the run's localization."""
-
-
-def turn_and_go(path: Path, geometry: RobotGeometry, config: ExperimentConfig, replan: bool) -> Controller:
-    """The seed's navigator with the config's speeds, dead band and guard."""
-    return TurnAndGoNavigator(
-        path,
-        geometry,
-        replan=replan,
-        linear_speed=config.linear_speed,
-        angular_speed=config.angular_speed,
-        min_rotation=config.min_rotation,
-        guard=config.guard_kinematics,
-        arrival_tolerance=config.arrival_tolerance,
-        max_corrections=config.max_corrections,
-        min_move_duration=config.min_move_duration,
-        heading_tolerance=config.heading_tolerance,
-    )
-
-
-def seed_rls(
-    geometry: RobotGeometry, config: ExperimentConfig, initial: KinematicParams, localizer: Localizer
-) -> Estimator:
-    """The seed's two RLS on measured speeds, with the config's lambda and delta."""
-    return KinematicRLS(geometry, config.lam, config.delta, initial)
-
-
-def robust_rls(
-    geometry: RobotGeometry, config: ExperimentConfig, initial: KinematicParams, localizer: Localizer
-) -> Estimator:
-    """The robust RLS with the config's lambda (its own prior, docs/estimation.md)."""
-    return RobustKinematicRLS(geometry, RobustSettings(lam=config.lam), initial)
-
-
-def increment_rls(
-    geometry: RobotGeometry, config: ExperimentConfig, initial: KinematicParams, localizer: Localizer
-) -> Estimator:
-    """The appended paper's RLS on pose increments, with the config's lambda and delta."""
-    return IncrementRLS(geometry, config.lam, config.delta, initial)
-
-
-def joint_estimator(
-    geometry: RobotGeometry, config: ExperimentConfig, initial: KinematicParams, localizer: Localizer
-) -> Estimator:
-    """``ekf-joint``'s estimator: its own filter, which is also the run's localizer."""
-    if not isinstance(localizer, JointEKF):
-        raise ValueError(
-            f"ekf-joint estimates with its own filter, not with a {type(localizer).__name__}: "
-            "pass no localizer to run it"
-        )
-    return localizer
+    RUN = "run"
+    """The run's localization (``--localization``)."""
+    OWN = "own"
+    """The estimator's own filter, which localizes as it estimates (``ekf-joint``)."""
 
 
 @dataclass(frozen=True, slots=True)
-class MethodSpec:
-    """What one method is made of.
+class ControllerPart:
+    """How the path is followed.
 
     Attributes
     ----------
-    method : Method
-        The method this row describes.
+    name : str
+        The name users type.
     description : str
-        One line for help texts and reports.
-    colour : str
-        Its colour in every figure (a matplotlib colour name).
+        One line for help texts.
+    implementation : str
+        ``module:Class`` whose ``from_settings(path, geometry, config, replans)`` builds it.
     replans : bool
         Legs planned from the measured pose (else the series is played blind).
-    estimator : EstimatorFactory or None
-        How its estimator is built; None for the methods that do not adapt.
-    gated : bool
-        Segments shorter than `ExperimentConfig.min_update_duration` skip the
-        update (a 20 ms segment's speed, or increment, is mostly noise).
-    start : Start
-        The model it drives with, or starts estimating from: nominal, or a
-        UMBmark calibration done first.
-    controller : ControllerFactory
-        How its controller is built.
-    localizer : LocalizerFactory or None
-        Its own localizer, in place of the run's localization (``ekf-joint``);
-        None: the run's.
     tracks : bool
-        Follows the path continuously (regulated pure pursuit at the control
-        rate, `rlsdrive.run.tracking`) instead of turn-and-go; `controller` unused.
+        Follows the path continuously at the control rate (`rlsdrive.run.tracking`)
+        and needs a drive base that takes streamed wheel speeds.
     """
 
-    method: Method
+    name: str
     description: str
-    colour: str
+    implementation: str
     replans: bool
-    estimator: EstimatorFactory | None = None
-    gated: bool = False
-    start: Start = Start.NOMINAL
-    controller: ControllerFactory = turn_and_go
-    localizer: LocalizerFactory | None = None
     tracks: bool = False
 
-    def __post_init__(self) -> None:
-        if self.gated and self.estimator is None:
-            raise ValueError(f"method {self.method}: only a method with an estimator can be gated")
+
+@dataclass(frozen=True, slots=True)
+class EstimatorPart:
+    """What estimates alpha..psi online, if anything.
+
+    Attributes
+    ----------
+    name : str
+        The name users type.
+    description : str
+        One line for help texts.
+    implementation : str or None
+        ``module:Class`` whose ``from_settings(geometry, config, initial, localizer)``
+        builds it; None for no estimator.
+    gated : bool
+        Segments shorter than ``min_update_duration`` skip its update.
+    own_filter : str or None
+        ``module:function`` building its own localizer from the run's inputs,
+        which is then the method's localizer (``ekf-joint``); None: it
+        estimates from the run's localization.
+    """
+
+    name: str
+    description: str
+    implementation: str | None
+    gated: bool = False
+    own_filter: str | None = None
+
+
+_P = TypeVar("_P", ControllerPart, EstimatorPart)
+_E = TypeVar("_E", Start, LocalizerSource)
+
+
+def _table(*rows: _P) -> Mapping[str, _P]:
+    return MappingProxyType({row.name: row for row in rows})
+
+
+CONTROLLERS: Mapping[str, ControllerPart] = _table(
+    ControllerPart(
+        "open-loop",
+        "turn-and-go, the series C_vit planned before the run and played blind",
+        "rlsdrive.control.turn_and_go:TurnAndGoNavigator",
+        replans=False,
+    ),
+    ControllerPart(
+        "feedback",
+        "turn-and-go, every leg re-planned from the measured pose",
+        "rlsdrive.control.turn_and_go:TurnAndGoNavigator",
+        replans=True,
+    ),
+    ControllerPart(
+        "pursuit",
+        "regulated pure pursuit at the control rate (Nav2's), wheel speeds through the current model",
+        "rlsdrive.control.pursuit:RegulatedPurePursuit",
+        replans=True,
+        tracks=True,
+    ),
+)
+"""Every controller, by name."""
+
+ESTIMATORS: Mapping[str, EstimatorPart] = _table(
+    EstimatorPart("none", "no estimation: the start's model throughout", None),
+    EstimatorPart(
+        "rls",
+        "the thesis's two RLS on measured speeds",
+        "rlsdrive.estimation.kinematic_rls:KinematicRLS",
+        gated=True,
+    ),
+    EstimatorPart(
+        "rls-robust",
+        "the robust RLS (information-weighted, bounded, projected)",
+        "rlsdrive.estimation.robust:RobustKinematicRLS",
+    ),
+    EstimatorPart(
+        "rls-increments",
+        "the appended paper's RLS on pose increments",
+        "rlsdrive.estimation.increments:IncrementRLS",
+        gated=True,
+    ),
+    EstimatorPart(
+        "ekf-joint",
+        "alpha..psi as states of the pose filter (encoders needed)",
+        "rlsdrive.localization.ekf:JointEKF",
+        own_filter="rlsdrive.localization:joint_filter",
+    ),
+)
+"""Every estimator, by name."""
+
+
+def _part(table: Mapping[str, _P], kind: str, name: object) -> _P:
+    if isinstance(name, ControllerPart | EstimatorPart):
+        name = name.name
+    if not isinstance(name, str) or name not in table:
+        raise MethodError(f"unknown {kind} {name!r}; choose from {', '.join(table)}")
+    return table[name]
+
+
+def _choice(kind: type[_E], what: str, value: object) -> _E:
+    try:
+        if not isinstance(value, str):
+            raise ValueError(value)
+        return kind(value)
+    except ValueError:
+        raise MethodError(f"unknown {what} {value!r}; choose from {', '.join(kind)}") from None
+
+
+@dataclass(frozen=True, slots=True, init=False)
+class Method:
+    """One navigation method: a controller, an estimator, a start and a localizer.
+
+    Build it by keyword, parts by name (``Method(controller="pursuit",
+    estimator="rls-robust", start="umbmark")``), or from what a user types
+    (`Method.parse`: a preset's name or a composed one). Parts that do not go
+    together raise `MethodError` naming why. Its `name` is its preset's, or
+    the composed ``controller+estimator+start``.
+    """
+
+    controller: ControllerPart
+    estimator: EstimatorPart
+    start: Start
+    localizer: LocalizerSource
+
+    OPEN_LOOP: ClassVar[Method]
+    UMBMARK: ClassVar[Method]
+    UMBMARK_SCALED: ClassVar[Method]
+    FEEDBACK: ClassVar[Method]
+    UMBMARK_FEEDBACK: ClassVar[Method]
+    RLS: ClassVar[Method]
+    RLS_ROBUST: ClassVar[Method]
+    RLS_INCREMENTS: ClassVar[Method]
+    RLS_UMBMARK: ClassVar[Method]
+    RLS_ROBUST_UMBMARK: ClassVar[Method]
+    EKF_JOINT: ClassVar[Method]
+    PURSUIT: ClassVar[Method]
+    PURSUIT_RLS: ClassVar[Method]
+    PURSUIT_RLS_ROBUST: ClassVar[Method]
+    PURSUIT_EKF_JOINT: ClassVar[Method]
+
+    def __init__(
+        self,
+        controller: str | ControllerPart = "feedback",
+        estimator: str | EstimatorPart = "none",
+        start: str | Start = Start.NOMINAL,
+        localizer: str | LocalizerSource | None = None,
+    ) -> None:
+        control = _part(CONTROLLERS, "controller", controller)
+        estimate = _part(ESTIMATORS, "estimator", estimator)
+        begin = _choice(Start, "start", start)
+        default = LocalizerSource.OWN if estimate.own_filter else LocalizerSource.RUN
+        source = default if localizer is None else _choice(LocalizerSource, "localizer", localizer)
+        _check(control, estimate, source)
+        object.__setattr__(self, "controller", control)
+        object.__setattr__(self, "estimator", estimate)
+        object.__setattr__(self, "start", begin)
+        object.__setattr__(self, "localizer", source)
+
+    def __reduce__(self) -> tuple[type, tuple[str, str, str, str]]:
+        return Method, (self.controller.name, self.estimator.name, str(self.start), str(self.localizer))
+
+    @classmethod
+    def parse(cls, text: object) -> Method:
+        """Read a method as users type it: a preset's name, or ``controller+estimator[+start[+localizer]]``.
+
+        Raises
+        ------
+        MethodError
+            An unknown name or part, or parts that do not go together.
+        """
+        if isinstance(text, Method):
+            return text
+        if not isinstance(text, str):
+            raise MethodError(f"a method is a name, got {text!r:.60}")
+        if text in PRESETS:
+            return PRESETS[text]
+        parts = text.split("+")
+        if len(parts) == 1:
+            raise MethodError(
+                f"unknown method {text!r}; choose a preset ({', '.join(PRESETS)}) or compose "
+                "controller+estimator+start (e.g. pursuit+rls-increments+umbmark-scaled)"
+            )
+        if len(parts) > 4:
+            raise MethodError(f"method {text!r}: at most controller+estimator+start+localizer")
+        return cls(*parts)
+
+    @property
+    def name(self) -> str:
+        """The name users type: the preset's, else ``controller+estimator+start[+localizer]``."""
+        preset = _PRESET_NAMES.get(self)
+        if preset is not None:
+            return preset
+        parts = [self.controller.name, self.estimator.name, str(self.start)]
+        if self.localizer is not (LocalizerSource.OWN if self.estimator.own_filter else LocalizerSource.RUN):
+            parts.append(str(self.localizer))
+        return "+".join(parts)
+
+    def __str__(self) -> str:
+        return self.name
+
+    @property
+    def replans(self) -> bool:
+        """Whether legs are planned from the measured pose."""
+        return self.controller.replans
+
+    @property
+    def tracks(self) -> bool:
+        """Whether the path is followed continuously (regulated pure pursuit)."""
+        return self.controller.tracks
 
     @property
     def adapts(self) -> bool:
         """Whether the kinematic parameters are estimated online."""
-        return self.estimator is not None
+        return self.estimator.implementation is not None
+
+    @property
+    def gated(self) -> bool:
+        """Whether segments shorter than the duration gate skip the estimator's update."""
+        return self.estimator.gated
 
     @property
     def calibrated(self) -> bool:
         """Whether it needs a UMBmark calibration first."""
         return self.start is not Start.NOMINAL
 
-    def build_controller(self, path: Path, geometry: RobotGeometry, config: ExperimentConfig) -> Controller:
-        """This method's controller for one run along `path`."""
-        return self.controller(path, geometry, config, self.replans)
-
-    def build_tracker(self, path: Path, config: ExperimentConfig) -> RegulatedPurePursuit:
-        """This method's path tracker for one run along `path` (the tracking methods)."""
-        return RegulatedPurePursuit(path, config.pursuit)
-
-    def build_estimator(
-        self,
-        geometry: RobotGeometry,
-        config: ExperimentConfig,
-        initial: KinematicParams,
-        localizer: Localizer,
-    ) -> Estimator | None:
-        """This method's estimator, starting at `initial`; None when it does not adapt."""
-        return None if self.estimator is None else self.estimator(geometry, config, initial, localizer)
+    @property
+    def own_localizer(self) -> bool:
+        """Whether it localizes with its estimator's own filter."""
+        return self.localizer is LocalizerSource.OWN
 
 
-METHODS: Mapping[Method, MethodSpec] = MappingProxyType(
-    {
-        spec.method: spec
-        for spec in (
-            MethodSpec(Method.OPEN_LOOP, "the series C_vit played blind, nominal model", "tab:red", False),
-            MethodSpec(
-                Method.UMBMARK,
-                "open loop with a UMBmark calibration (Borenstein and Feng's: E_d, E_b, mean diameter kept)",
-                "tab:orange",
-                False,
-                start=Start.UMBMARK,
-            ),
-            MethodSpec(
-                Method.FEEDBACK, "legs re-planned from the measured pose, nominal model", "tab:green", True
-            ),
-            MethodSpec(
-                Method.RLS,
-                "feedback with the seed's RLS on measured speeds",
-                "tab:blue",
-                True,
-                seed_rls,
-                gated=True,
-            ),
-            MethodSpec(
-                Method.RLS_ROBUST,
-                "feedback with the robust RLS (information-weighted, bounded, projected)",
-                "tab:purple",
-                True,
-                robust_rls,
-            ),
-            MethodSpec(
-                Method.RLS_INCREMENTS,
-                "feedback with the appended paper's RLS on pose increments",
-                "tab:brown",
-                True,
-                increment_rls,
-                gated=True,
-            ),
-            MethodSpec(
-                Method.UMBMARK_SCALED,
-                "open loop with the UMBmark correction and the legs' measured scale (static, complete)",
-                "tab:olive",
-                False,
-                start=Start.UMBMARK_SCALED,
-            ),
-            MethodSpec(
-                Method.UMBMARK_FEEDBACK,
-                "feedback with the full static calibration (umbmark-scaled's model, legs re-planned)",
-                "tab:cyan",
-                True,
-                start=Start.UMBMARK_SCALED,
-            ),
-            MethodSpec(
-                Method.RLS_UMBMARK,
-                "rls starting from the full static calibration instead of the nominal model",
-                "tab:pink",
-                True,
-                seed_rls,
-                gated=True,
-                start=Start.UMBMARK_SCALED,
-            ),
-            MethodSpec(
-                Method.RLS_ROBUST_UMBMARK,
-                "rls-robust starting from the full static calibration",
-                "tab:gray",
-                True,
-                robust_rls,
-                start=Start.UMBMARK_SCALED,
-            ),
-            MethodSpec(
-                Method.EKF_JOINT,
-                "feedback with alpha..psi estimated as states of the pose filter (encoders needed)",
-                "black",
-                True,
-                joint_estimator,
-                localizer=joint_filter,
-            ),
-            MethodSpec(
-                Method.PURSUIT,
-                "continuous tracking: regulated pure pursuit, wheel speeds from the nominal model",
-                "darkgreen",
-                True,
-                tracks=True,
-            ),
-            MethodSpec(
-                Method.PURSUIT_RLS,
-                "regulated pure pursuit, wheel speeds from the seed's RLS (updated per window)",
-                "navy",
-                True,
-                seed_rls,
-                gated=True,
-                tracks=True,
-            ),
-            MethodSpec(
-                Method.PURSUIT_RLS_ROBUST,
-                "regulated pure pursuit, wheel speeds from the robust RLS (updated per window)",
-                "indigo",
-                True,
-                robust_rls,
-                tracks=True,
-            ),
-            MethodSpec(
-                Method.PURSUIT_EKF_JOINT,
-                "regulated pure pursuit, wheel speeds and pose from the joint Kalman filter",
-                "darkgoldenrod",
-                True,
-                joint_estimator,
-                localizer=joint_filter,
-                tracks=True,
-            ),
+def _check(controller: ControllerPart, estimator: EstimatorPart, localizer: LocalizerSource) -> None:
+    if estimator.implementation is not None and not controller.replans:
+        raise MethodError(
+            f"controller {controller.name} plays a series planned before the run: estimator "
+            f"{estimator.name} would change nothing (use feedback or pursuit)"
         )
+    if localizer is LocalizerSource.OWN and estimator.own_filter is None:
+        raise MethodError(f"estimator {estimator.name} has no filter of its own to localize with")
+    if localizer is LocalizerSource.RUN and estimator.own_filter is not None:
+        raise MethodError(
+            f"estimator {estimator.name} estimates with its own filter, which localizes the run"
+        )
+
+
+PRESETS: Mapping[str, Method] = MappingProxyType(
+    {
+        "open-loop": Method("open-loop"),
+        "umbmark": Method("open-loop", start="umbmark"),
+        "feedback": Method("feedback"),
+        "rls": Method("feedback", "rls"),
+        "rls-robust": Method("feedback", "rls-robust"),
+        "rls-increments": Method("feedback", "rls-increments"),
+        "umbmark-scaled": Method("open-loop", start="umbmark-scaled"),
+        "umbmark-feedback": Method("feedback", start="umbmark-scaled"),
+        "rls-umbmark": Method("feedback", "rls", "umbmark-scaled"),
+        "rls-robust-umbmark": Method("feedback", "rls-robust", "umbmark-scaled"),
+        "ekf-joint": Method("feedback", "ekf-joint"),
+        "pursuit": Method("pursuit"),
+        "pursuit-rls": Method("pursuit", "rls"),
+        "pursuit-rls-robust": Method("pursuit", "rls-robust"),
+        "pursuit-ekf-joint": Method("pursuit", "ekf-joint"),
     }
 )
-"""Every method's row, in the order of `Method`."""
+"""The methods compared so far, by the names records and results carry."""
+
+_PRESET_NAMES = {method: name for name, method in PRESETS.items()}
+
+for _name, _method in PRESETS.items():
+    setattr(Method, _name.upper().replace("-", "_"), _method)
 
 DEFAULT_METHODS = (
     Method.OPEN_LOOP,
@@ -366,11 +371,3 @@ REFERENCE_METHOD = Method.OPEN_LOOP
 
 TRACKING_REFERENCE = Method.PURSUIT
 """The tracker the adapted trackers are measured against: the same pursuit with the nominal model."""
-
-
-def method_spec(method: Method | str) -> MethodSpec:
-    """A method's row by the method or its name; an unknown name raises `ValueError` listing the choices."""
-    try:
-        return METHODS[Method(method)]
-    except ValueError:
-        raise ValueError(f"unknown method {method!r}; choose from {', '.join(Method)}") from None

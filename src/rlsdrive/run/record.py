@@ -64,8 +64,8 @@ from rlsdrive.datatypes import (
     WheelSpeeds,
 )
 from rlsdrive.paths import Path, SegmentKind
-from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
+from rlsdrive.settings import ExperimentConfig
 from rlsdrive.values import Frozen
 
 __all__ = [
@@ -481,6 +481,12 @@ def _header_to_dict(h: RunHeader) -> dict[str, Any]:
         "type": "header",
         "schema": SCHEMA,
         "method": str(h.method),
+        "composition": {
+            "controller": h.method.controller.name,
+            "estimator": h.method.estimator.name,
+            "start": str(h.method.start),
+            "localizer": str(h.method.localizer),
+        },
         "surface": h.surface,
         "seed": h.seed,
         "started_at": h.started_at,
@@ -517,7 +523,7 @@ def _header_from_dict(d: dict[str, Any]) -> RunHeader:
         raise ValueError("missing initial_params")
     resistance = d.get("floor_resistance")
     return RunHeader(
-        method=Method(d["method"]),
+        method=Method.parse(d["method"]),
         path=path,
         geometry=RobotGeometry(**d["geometry"]),
         config=ExperimentConfig.from_dict(d["config"]),

@@ -3,20 +3,57 @@
 from __future__ import annotations
 
 import math
-from dataclasses import replace
+from collections.abc import Callable
+from dataclasses import dataclass, replace
 from pathlib import Path as FilePath
-from typing import Any
 
-from rlsdrive.datatypes import KinematicParams
+from rlsdrive.datatypes import KinematicParams, Pose
 from rlsdrive.paths import Path, reference_poses, thesis_path
-from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
+from rlsdrive.run.options import RobotSetup, RunLog
 from rlsdrive.run.record import FloorResistance, RunListener, RunRecord
 from rlsdrive.run.runner import run_experiment
-from rlsdrive.sim.models import Floor, SensorModel, Surface
-from rlsdrive.sim.robot import SimulatedRobot
+from rlsdrive.settings import ExperimentConfig
+from rlsdrive.sim.models import SENSORS, Floor, SensorModel, Surface
+from rlsdrive.sim.robot import PlantKind, SimulatedRobot
 
-__all__ = ["floor_resistance", "sensor_noise", "simulate"]
+__all__ = ["RobotOptions", "floor_resistance", "sensor_noise", "simulate"]
+
+
+@dataclass(frozen=True, slots=True)
+class RobotOptions:
+    """How the simulated robot of a run is made, beyond its floor, seed and start.
+
+    Attributes
+    ----------
+    sensors : SensorModel
+        Its positioning system's and compass's model.
+    plant : PlantKind
+        What integrates it: the compiled plant, or the Python reference.
+    ideal, slip : bool
+        An ideal robot (no asymmetry), and whether its tyres slip (tests, calibration checks).
+    on_slice : callable or None
+        Called with the robot after every integration slice (the dashboard's pacing).
+    """
+
+    sensors: SensorModel = SENSORS
+    plant: PlantKind = PlantKind.COMPILED
+    ideal: bool = False
+    slip: bool = True
+    on_slice: Callable[[SimulatedRobot], None] | None = None
+
+    def robot(self, floor: str | Floor, seed: int, start: Pose | None = None) -> SimulatedRobot:
+        """Make the simulated robot on `floor` with `seed`, at `start`."""
+        return SimulatedRobot(
+            floor,
+            seed,
+            sensors=self.sensors,
+            start=start,
+            ideal=self.ideal,
+            slip=self.slip,
+            plant=self.plant,
+            on_slice=self.on_slice,
+        )
 
 
 def floor_resistance(robot: SimulatedRobot) -> FloorResistance:
@@ -38,12 +75,12 @@ def sensor_noise(config: ExperimentConfig, sensors: SensorModel) -> ExperimentCo
     latency as it is.
     """
     ekf = replace(
-        config.ekf,
+        config.localizer.ekf,
         position_sigma=math.hypot(sensors.position_bias, sensors.position_noise),
         heading_sigma=math.hypot(sensors.heading_noise, sensors.heading_deviation / math.sqrt(2.0)),
         position_latency=sensors.position_latency,
     )
-    return replace(config, ekf=ekf)
+    return config.updated(ekf=ekf)
 
 
 def simulate(
@@ -54,7 +91,7 @@ def simulate(
     *,
     config: ExperimentConfig | None = None,
     params: KinematicParams | None = None,
-    robot_options: dict[str, Any] | None = None,
+    robot_options: RobotOptions | None = None,
     journal: str | FilePath | None = None,
     listener: RunListener | None = None,
 ) -> tuple[RunRecord, SimulatedRobot]:
@@ -67,23 +104,16 @@ def simulate(
     is told of it as it goes.
     """
     path = path or thesis_path()
-    robot = SimulatedRobot(floor, seed, start=reference_poses(path)[0], **(robot_options or {}))
-    record = run_experiment(
-        method,
-        robot,
-        robot,
-        path,
-        geometry=robot.physics.geometry,
-        config=config,
-        params=params,
-        truth=robot,
-        clock=robot,
+    robot = (robot_options or RobotOptions()).robot(floor, seed, reference_poses(path)[0])
+    log = RunLog(
         surface=robot.surface.name,
         seed=seed,
         floor_resistance=floor_resistance(robot),
         metadata={"sensors": robot.sensors.to_dict()},
-        sensor_timeout=None,  # the simulated sensors answer at once, in this thread
         journal=journal,
         listener=listener,
     )
+    # The simulated sensors answer at once, in this thread: read without a time limit.
+    setup = RobotSetup.simulated(robot)
+    record = run_experiment(method, robot, robot, path, config=config, params=params, robot=setup, log=log)
     return record, robot

@@ -47,8 +47,8 @@ from rlsdrive.estimation.measurement import SpeedMeasure, measure_velocity
 from rlsdrive.kinematics import saturate, wheel_speeds
 from rlsdrive.paths import SegmentKind
 from rlsdrive.ports import Clock, Estimator, Localizer, TruthSource, VelocityDrive, WheelOdometry
-from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.record import RunRecord, SegmentRecord, TrackSample, WaypointRecord, ending
+from rlsdrive.settings import ExperimentConfig
 
 __all__ = [
     "PROGRESS_RADIUS",
@@ -85,7 +85,7 @@ class TrackingTimeoutError(RuntimeError):
 
 def tracking_time_limit(length: float, config: ExperimentConfig) -> float:
     """The longest a tracking run along a path of `length` m may take, in s."""
-    return 10.0 * length / config.pursuit.desired_linear_vel + _STALL
+    return 10.0 * length / config.tracker.pursuit.desired_linear_vel + _STALL
 
 
 class _Recorder(Protocol):
@@ -151,8 +151,8 @@ class TrackingLoop:
 
     def run(self, tracker: RegulatedPurePursuit, recorder: _Recorder) -> RunRecord:
         """Track the path to its end; the record (the drive base stopped on any error)."""
-        period = 1.0 / self.config.control_rate
-        per_window = max(1, round(self.config.update_window * self.config.control_rate))
+        period = 1.0 / self.config.tracker.control_rate
+        per_window = max(1, round(self.config.tracker.update_window * self.config.tracker.control_rate))
         along = tracker.vertices
         limit = tracking_time_limit(along[-1], self.config)
         with ending(recorder.close, self.drive.stop) as closed:
@@ -220,7 +220,7 @@ class TrackingLoop:
 
     def _guarded(self, params: KinematicParams) -> tuple[KinematicParams, bool]:
         """The estimate if plausible, else the last plausible one (flagged)."""
-        if not self.config.guard_kinematics or plausible(params):
+        if not self.config.navigator.guard_kinematics or plausible(params):
             self._last_good = params
             return params, False
         return self._last_good, True
@@ -244,7 +244,7 @@ class TrackingLoop:
     def _reading(self) -> Pose:
         """The newest position with the compass's heading of one position age ago (from the log)."""
         now, newest = self._readings[-1]
-        lagged = now - self.config.ekf.position_latency
+        lagged = now - self.config.localizer.ekf.position_latency
         log = self._readings
         k = len(log) - 1
         while k > 0 and log[k - 1][0] >= lagged:
@@ -275,7 +275,7 @@ class TrackingLoop:
                 )
                 update = self.estimator.last_outcome
         # Keep what a later window (starting now) can still need.
-        horizon = t_end - self.config.ekf.position_latency - 1.0
+        horizon = t_end - self.config.localizer.ekf.position_latency - 1.0
         self._odometry = [r for r in self._odometry if r.time >= horizon] or self._odometry[-1:]
         return SegmentRecord(
             index=index,
@@ -303,7 +303,7 @@ class TrackingLoop:
         before = window.before
         if not (window.fresh and self._fresh()):
             return "skipped: no fresh position"
-        lag = self.config.ekf.position_latency
+        lag = self.config.localizer.ekf.position_latency
         first, last = window.first, window.last
         if len(self._odometry) >= 2:  # the wheels' own speeds, at the shifted window's ends
             first = _rate_at(self._odometry, window.t_start - lag)
@@ -325,7 +325,7 @@ class TrackingLoop:
         log = self._odometry
         if len(log) < 2:
             return None
-        lag = self.config.ekf.position_latency
+        lag = self.config.localizer.ekf.position_latency
         start, stop = _rotation_at(log, t_start - lag), _rotation_at(log, t_end - lag)
         span = stop[2] - start[2]
         if span <= 0.0:

@@ -17,11 +17,12 @@ from rlsdrive.calibration import Correction, UmbmarkRecord, UmbmarkSettings
 from rlsdrive.localization import Localization
 from rlsdrive.paths import Path, thesis_path
 from rlsdrive.run.batch import RunFailure, RunSpec, gc_paused, parallel_map, run_batch
-from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.run.build import start_params
 from rlsdrive.run.executors import Executor
-from rlsdrive.run.methods import DEFAULT_METHODS, Method, method_spec
+from rlsdrive.run.methods import DEFAULT_METHODS, Method
 from rlsdrive.run.record import RunRecord
-from rlsdrive.run.simulate import sensor_noise
+from rlsdrive.run.simulate import RobotOptions, sensor_noise
+from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import SENSORS, Floor, SensorModel, get_surface
 from rlsdrive.sim.robot import PlantKind
 from rlsdrive.studies.umbmark import simulate_umbmark
@@ -59,7 +60,7 @@ def umbmark_calibration(
         floor,
         UMBMARK_SEED + seed,
         settings=UmbmarkSettings(correction=correction),
-        robot_options={"plant": plant},
+        robot_options=RobotOptions(plant=PlantKind(plant)),
     )
 
 
@@ -69,7 +70,7 @@ def _calibrate(task: tuple[Floor, int, Correction, PlantKind]) -> UmbmarkRecord:
 
 def needs_calibration(methods: Sequence[Method | str]) -> bool:
     """Whether any of `methods` drives with a UMBmark calibration's parameters (one per floor first)."""
-    return any(method_spec(m).calibrated for m in methods)
+    return any(Method.parse(m).calibrated for m in methods)
 
 
 def comparison_size(
@@ -97,7 +98,7 @@ def compare_localizations(
     config = config or ExperimentConfig()
     return {
         str(loc): compare(
-            config=replace(config, localization=loc), collected=None if k else collected, **options
+            config=config.updated(localization=loc), collected=None if k else collected, **options
         )
         for k, loc in enumerate(chosen)
     }
@@ -149,7 +150,7 @@ def compare(
     if runs < 1:
         raise ValueError(f"runs must be >= 1, got {runs}")
     floors = {name: get_surface(name) for name in surfaces}
-    chosen = [method_spec(m).method for m in methods]
+    chosen = [Method.parse(m) for m in methods]
     if not surfaces or not chosen:
         raise ValueError("give at least one surface and one method")
     path = path or thesis_path()
@@ -177,7 +178,7 @@ def compare(
             seed + k,
             path,
             config,
-            m.spec.start.params(umbmark.get(calibrated_on[s])),
+            start_params(m.start, umbmark.get(calibrated_on[s])),
             sensors,
             plant,
         )

@@ -29,8 +29,8 @@ from rlsdrive.analysis.metrics import evaluate
 from rlsdrive.analysis.seed_results import SEED_RESULTS
 from rlsdrive.paths import thesis_path
 from rlsdrive.run.batch import RunFailure, RunSpec, run_batch
-from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
+from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import CALIBRATED_FIELDS, Surface, get_uniform_surface
 
 __all__ = [

@@ -2,14 +2,15 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path as FilePath
-from typing import Any
 
 from rlsdrive.paths import Path
-from rlsdrive.run.config import ExperimentConfig
-from rlsdrive.run.methods import Method, method_spec
+from rlsdrive.run.build import start_params
+from rlsdrive.run.methods import Method
 from rlsdrive.run.record import RunListener, RunRecord
-from rlsdrive.run.simulate import sensor_noise, simulate
+from rlsdrive.run.simulate import RobotOptions, sensor_noise, simulate
+from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import SensorModel, get_surface
 from rlsdrive.sim.robot import SimulatedRobot
 from rlsdrive.studies.comparison import umbmark_calibration
@@ -27,20 +28,20 @@ def simulated_run(
     *,
     journal: str | FilePath | None = None,
     listener: RunListener | None = None,
-    robot_options: dict[str, Any] | None = None,
+    robot_options: RobotOptions | None = None,
 ) -> tuple[RunRecord, SimulatedRobot]:
     """`method` on `surface` with `seed`: calibrated first on the simulator when the method needs it
     (`umbmark_calibration`), the filters told the sensors' noise (`sensor_noise`)."""
-    spec, floor = method_spec(method), get_surface(surface)
-    calibration = umbmark_calibration(floor, seed) if spec.calibrated else None
+    chosen, floor = Method.parse(method), get_surface(surface)
+    calibration = umbmark_calibration(floor, seed) if chosen.calibrated else None
     return simulate(
-        spec.method,
+        chosen,
         floor,
         seed,
         path,
         config=sensor_noise(config, sensors),
-        params=spec.start.params(calibration),
-        robot_options={"sensors": sensors, **(robot_options or {})},
+        params=start_params(chosen.start, calibration),
+        robot_options=replace(robot_options or RobotOptions(), sensors=sensors),
         journal=journal,
         listener=listener,
     )

@@ -36,10 +36,10 @@ from rlsdrive.checks import MAX_SEED, file_problem
 from rlsdrive.localization import Localization
 from rlsdrive.paths import Path, thesis_path
 from rlsdrive.run.batch import RunFailure, RunSpec, run_batch
-from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.executors import Executor
-from rlsdrive.run.methods import Method, method_spec
+from rlsdrive.run.methods import Method
 from rlsdrive.run.simulate import sensor_noise
+from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import SENSORS, Floor, SensorModel, get_surface
 
 __all__ = [
@@ -86,12 +86,15 @@ class Cell:
 
 
 def _method(cell: Cell, text: str) -> Cell:
-    spec = method_spec(text)
-    if spec.calibrated:
+    try:
+        method = Method.parse(text)
+    except ValueError as error:
+        raise SweepError(f"method: {error}") from None
+    if method.calibrated:
         raise SweepError(
             f"method {text!r} needs a UMBmark calibration first; sweep runs uncalibrated methods only"
         )
-    return replace(cell, method=spec.method)
+    return replace(cell, method=method)
 
 
 def _floor(cell: Cell, text: str) -> Cell:
@@ -108,7 +111,7 @@ def _noise(cell: Cell, text: str) -> Cell:
 def _config_field(name: str, kind: Callable[[str], Any]) -> Callable[[Cell, str], Cell]:
     def apply(cell: Cell, text: str) -> Cell:
         return replace(
-            cell, config=replace(cell.config, **{name: kind(text)})
+            cell, config=cell.config.updated(**{name: kind(text)})
         )  # validated by ExperimentConfig
 
     return apply

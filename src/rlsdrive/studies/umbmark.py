@@ -19,7 +19,6 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, replace
-from typing import Any
 
 from rlsdrive.calibration import (
     DIRECTIONS,
@@ -36,11 +35,12 @@ from rlsdrive.control.turn_and_go import drive_command
 from rlsdrive.datatypes import X80PRO, BodyVelocity, KinematicParams, Point, Pose, RobotGeometry
 from rlsdrive.paths import Path, SegmentKind, SpeedCommand
 from rlsdrive.ports import Clock, DriveBase, PoseSensor
-from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
+from rlsdrive.run.options import RobotSetup
 from rlsdrive.run.runner import as_pose, run_experiment
+from rlsdrive.run.simulate import RobotOptions
+from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import Floor
-from rlsdrive.sim.robot import SimulatedRobot
 
 __all__ = [
     "TRANSFER_RATIO",
@@ -103,7 +103,7 @@ def drive_squares(
     """
     settings = settings or UmbmarkSettings()
     params = params or KinematicParams.nominal()
-    config = ExperimentConfig(linear_speed=settings.linear_speed, angular_speed=settings.angular_speed)
+    config = ExperimentConfig.of(linear_speed=settings.linear_speed, angular_speed=settings.angular_speed)
     runs: list[SquareRun] = []
     for direction in DIRECTIONS:
         path = square_path(direction, settings.side)
@@ -114,10 +114,9 @@ def drive_squares(
                 drive,
                 sensor,
                 path,
-                geometry=geometry,
                 config=config,
                 params=params,
-                clock=clock,
+                robot=RobotSetup(geometry=geometry, clock=clock),
             )
             # The fourth corner: turn back to the start heading, as the original procedure does.
             rate = -settings.angular_speed if direction == "cw" else settings.angular_speed
@@ -157,11 +156,11 @@ def simulate_umbmark(
     *,
     params: KinematicParams | None = None,
     settings: UmbmarkSettings | None = None,
-    robot_options: dict[str, Any] | None = None,
+    robot_options: RobotOptions | None = None,
     progress: Callable[[], None] | None = None,
 ) -> UmbmarkRecord:
     """UMBmark on a simulated floor: one robot, placed back at the start before every run."""
-    robot = SimulatedRobot(surface, seed, **(robot_options or {}))
+    robot = (robot_options or RobotOptions()).robot(surface, seed)
     start = Pose(0.0, 0.0, 0.0)
 
     def reset(direction: str, index: int) -> None:
