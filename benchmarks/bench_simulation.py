@@ -26,7 +26,7 @@ from typing import Any
 from rlsdrive.paths import reference_poses, thesis_path
 from rlsdrive.run.options import RobotSetup
 from rlsdrive.run.runner import run_experiment
-from rlsdrive.run.simulate import simulate
+from rlsdrive.run.simulate import RobotOptions, simulate
 from rlsdrive.sim.models import get_surface, uniform_surface_names
 from rlsdrive.sim.plant import Plant
 from rlsdrive.sim.robot import PlantKind, SimulatedRobot
@@ -114,7 +114,7 @@ def main() -> None:
         for seed in range(args.repeats):
             for kind in kinds:
                 start = time.perf_counter()
-                simulate(method, get_surface(args.surface), seed, robot_options={"plant": kind})
+                simulate(method, get_surface(args.surface), seed, robot_options=RobotOptions(plant=kind))
                 run_times[kind].append(time.perf_counter() - start)
         _line(f"run: {method}", run_times, "")
 

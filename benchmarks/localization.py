@@ -64,7 +64,7 @@ def _runs(
             config.navigator.max_corrections,
             config.navigator.min_move_duration,
         )
-        methods = [m for m in METHODS if m.spec.localizer is None or legs not in seen_legs]
+        methods = [m for m in METHODS if not m.own_localizer or legs not in seen_legs]
         seen_legs.add(legs)
         start = time.perf_counter()
         done[label] = compare(FLOORS, methods, runs, 0, config=config, jobs=jobs, sensors=sensors)

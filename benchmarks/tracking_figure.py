@@ -25,7 +25,8 @@ from rlsdrive.control.pursuit import RegulatedPurePursuit
 from rlsdrive.kinematics import integrate_pose
 from rlsdrive.localization import Localization
 from rlsdrive.paths import figure_eight_path, reference_poses
-from rlsdrive.run.methods import METHODS, Method
+from rlsdrive.report.styles import colour
+from rlsdrive.run.methods import Method
 from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import DROPOUT_SENSORS
 from rlsdrive.studies.single_run import simulated_run
@@ -85,7 +86,7 @@ def main() -> None:
             if not visible:
                 axes.axvspan(t - PERIOD / 2, t + PERIOD / 2, color="0.9", linewidth=0)
         for method, (times, errors, _) in runs.items():
-            axes.plot(times, errors, label=str(method), color=METHODS[method].colour, linewidth=1.2)
+            axes.plot(times, errors, label=str(method), color=colour(method), linewidth=1.2)
         axes.plot(floor_t, floor_e, label="perfect unicycle (pursuit's floor)", color="black", linestyle="--")
         axes.set_xlabel("time [s]")
         axes.set_ylabel("true distance from the path [m]")

@@ -11,7 +11,7 @@ from scipy.stats import chi2
 
 from rlsdrive.datatypes import X80PRO, EncoderReading, KinematicParams, Pose
 from rlsdrive.localization import EkfSettings, JointEKF, PoseEKF
-from rlsdrive.run.simulate import simulate
+from rlsdrive.run.simulate import RobotOptions, simulate
 from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import SENSOR_MODELS
 
@@ -217,7 +217,9 @@ def _mean_nees(settings: EkfSettings, runs: int) -> float:
 
         PoseEKF.locate = locate  # type: ignore[method-assign]
         try:
-            _, robot = simulate("rls-robust", "cement", seed, config=config, robot_options={"sensors": white})
+            _, robot = simulate(
+                "rls-robust", "cement", seed, config=config, robot_options=RobotOptions(sensors=white)
+            )
         finally:
             PoseEKF.locate = original  # type: ignore[method-assign]
         ekf, truth = captured[-1], robot.true_pose()

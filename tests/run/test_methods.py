@@ -1,6 +1,8 @@
 """The methods table: every method has one row, and the runner builds what the row says."""
 
 import ast
+import pickle
+import re
 from pathlib import Path as FilePath
 
 import pytest
@@ -14,9 +16,19 @@ from rlsdrive.estimation.robust import RobustKinematicRLS
 from rlsdrive.localization import RawReading
 from rlsdrive.paths import thesis_path
 from rlsdrive.ports import Controller, Estimator
-from rlsdrive.run.methods import DEFAULT_METHODS, METHODS, REFERENCE_METHOD, Start, method_spec
+from rlsdrive.report.styles import PRESET_STYLES, colour, description
+from rlsdrive.run.build import build_controller, build_estimator, implementation
+from rlsdrive.run.methods import (
+    CONTROLLERS,
+    DEFAULT_METHODS,
+    ESTIMATORS,
+    PRESETS,
+    REFERENCE_METHOD,
+    MethodError,
+    Start,
+)
 from rlsdrive.run.options import Parts, RobotSetup
-from rlsdrive.run.simulate import simulate
+from rlsdrive.run.simulate import RobotOptions, simulate
 from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import get_surface
 from tests.kinematic_robot import KinematicRobot
@@ -24,16 +36,20 @@ from tests.kinematic_robot import KinematicRobot
 SRC = FilePath(__file__).resolve().parents[2] / "src" / "rlsdrive"
 
 
-def test_every_method_has_exactly_its_own_row() -> None:
-    assert list(METHODS) == list(Method)
-    assert all(spec.method is method for method, spec in METHODS.items())
-    assert len({spec.colour for spec in METHODS.values()}) == len(METHODS)
-    assert set(DEFAULT_METHODS) <= set(Method) and REFERENCE_METHOD in DEFAULT_METHODS
+PRESET = list(PRESETS.values())
 
 
-def test_the_rows_say_what_the_thesis_says() -> None:
-    assert [m for m in Method if not m.replans] == [Method.OPEN_LOOP, Method.UMBMARK, Method.UMBMARK_SCALED]
-    assert [m for m in Method if m.adapts] == [
+def test_every_preset_is_a_distinct_composition_with_its_style() -> None:
+    assert len(set(PRESET)) == len(PRESET) == 15
+    assert all(Method.parse(name) is m and m.name == name for name, m in PRESETS.items())
+    assert set(PRESET_STYLES) == set(PRESETS)
+    assert len({colour(m) for m in PRESET}) == len(PRESET)
+    assert set(DEFAULT_METHODS) <= set(PRESET) and REFERENCE_METHOD in DEFAULT_METHODS
+
+
+def test_the_presets_say_what_the_thesis_says() -> None:
+    assert [m for m in PRESET if not m.replans] == [Method.OPEN_LOOP, Method.UMBMARK, Method.UMBMARK_SCALED]
+    assert [m for m in PRESET if m.adapts] == [
         Method.RLS,
         Method.RLS_ROBUST,
         Method.RLS_INCREMENTS,
@@ -44,14 +60,14 @@ def test_the_rows_say_what_the_thesis_says() -> None:
         Method.PURSUIT_RLS_ROBUST,
         Method.PURSUIT_EKF_JOINT,
     ]
-    assert [m for m in Method if m.spec.localizer is not None] == [Method.EKF_JOINT, Method.PURSUIT_EKF_JOINT]
-    assert [m for m in Method if m.spec.gated] == [
+    assert [m for m in PRESET if m.own_localizer] == [Method.EKF_JOINT, Method.PURSUIT_EKF_JOINT]
+    assert [m for m in PRESET if m.gated] == [
         Method.RLS,
         Method.RLS_INCREMENTS,
         Method.RLS_UMBMARK,
         Method.PURSUIT_RLS,
     ]
-    assert [m for m in Method if m.spec.tracks] == [
+    assert [m for m in PRESET if m.tracks] == [
         Method.PURSUIT,
         Method.PURSUIT_RLS,
         Method.PURSUIT_RLS_ROBUST,
@@ -63,22 +79,53 @@ def test_the_rows_say_what_the_thesis_says() -> None:
         (Method.PURSUIT_RLS_ROBUST, Method.RLS_ROBUST),
         (Method.PURSUIT_EKF_JOINT, Method.EKF_JOINT),
     ):
-        assert tracker.spec.estimator is twin.spec.estimator and tracker.spec.localizer is twin.spec.localizer
-    assert {m: m.spec.start for m in Method if m.spec.calibrated} == {
+        assert (tracker.estimator, tracker.localizer) == (twin.estimator, twin.localizer)
+    assert {m: m.start for m in PRESET if m.calibrated} == {
         Method.UMBMARK: Start.UMBMARK,
         Method.UMBMARK_SCALED: Start.UMBMARK_SCALED,
         Method.UMBMARK_FEEDBACK: Start.UMBMARK_SCALED,
         Method.RLS_UMBMARK: Start.UMBMARK_SCALED,
         Method.RLS_ROBUST_UMBMARK: Start.UMBMARK_SCALED,
     }
-    assert Method("open-loop") is Method.OPEN_LOOP
 
 
-def test_an_unknown_method_is_refused_with_the_choices() -> None:
-    with pytest.raises(ValueError, match="unknown method 'sideways'; choose from open-loop, umbmark"):
-        method_spec("sideways")
-    with pytest.raises(ValueError, match="only a method with an estimator can be gated"):
-        type(METHODS[Method.RLS])(Method.FEEDBACK, "x", "k", True, None, gated=True)
+def test_a_composition_no_preset_names_is_built_by_keyword_and_by_name() -> None:
+    by_keyword = Method(controller="pursuit", estimator="rls-increments", start="umbmark-scaled")
+    assert by_keyword == Method.parse("pursuit+rls-increments+umbmark-scaled")
+    assert by_keyword.name == "pursuit+rls-increments+umbmark-scaled" and by_keyword not in PRESET
+    assert (by_keyword.tracks, by_keyword.gated, by_keyword.calibrated) == (True, True, True)
+    # A composition that a preset names takes the preset's name, whichever way it is written.
+    assert Method.parse("feedback+rls+nominal") is not Method.RLS
+    assert Method.parse("feedback+rls+nominal") == Method.RLS and str(Method("feedback", "rls")) == "rls"
+    assert pickle.loads(pickle.dumps(by_keyword)) == by_keyword
+    assert description(by_keyword).startswith("regulated pure pursuit")
+    assert colour(by_keyword) not in {colour(m) for m in PRESET}
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("sideways", "unknown method 'sideways'; choose a preset (open-loop, umbmark"),
+        ("pursuit+kalman", "unknown estimator 'kalman'; choose from none, rls, rls-robust"),
+        ("zigzag+rls", "unknown controller 'zigzag'; choose from open-loop, feedback, pursuit"),
+        ("feedback+rls+calibrated", "unknown start 'calibrated'; choose from nominal, umbmark"),
+        ("open-loop+rls", "controller open-loop plays a series planned before the run: estimator rls"),
+        ("feedback+rls+nominal+own", "estimator rls has no filter of its own to localize with"),
+        ("feedback+ekf-joint+nominal+run", "estimator ekf-joint estimates with its own filter"),
+        ("a+b+c+d+e", "at most controller+estimator+start+localizer"),
+    ],
+)
+def test_a_method_that_cannot_be_composed_is_refused_naming_why(text: str, message: str) -> None:
+    with pytest.raises(MethodError, match=re.escape(message)):
+        Method.parse(text)
+
+
+def test_every_part_names_a_class_that_builds_it() -> None:
+    for part in (*CONTROLLERS.values(), *ESTIMATORS.values()):
+        if part.implementation is not None:
+            assert callable(implementation(part.implementation).from_settings), part.name
+    own = [e.own_filter for e in ESTIMATORS.values() if e.own_filter]
+    assert own and all(callable(implementation(o)) for o in own)
 
 
 @pytest.mark.parametrize(
@@ -89,15 +136,15 @@ def test_an_unknown_method_is_refused_with_the_choices() -> None:
         (Method.RLS_INCREMENTS, IncrementRLS),
     ],
 )
-def test_the_table_builds_each_estimator_and_the_navigator(method: Method, kind: type) -> None:
+def test_the_parts_build_each_estimator_and_the_navigator(method: Method, kind: type) -> None:
     config = ExperimentConfig.of(lam=0.97)
     initial = KinematicParams(1.01, 0.99, 1.02, 0.98)
-    estimator = method.spec.build_estimator(X80PRO, config, initial, RawReading(Pose))
+    estimator = build_estimator(method, X80PRO, config, initial, RawReading(Pose))
     assert type(estimator) is kind and isinstance(estimator, Estimator)
     assert estimator.params == initial
-    controller = method.spec.build_controller(thesis_path(), X80PRO, config)
+    controller = build_controller(method, thesis_path(), X80PRO, config)
     assert isinstance(controller, TurnAndGoNavigator) and isinstance(controller, Controller)
-    assert method_spec(Method.FEEDBACK).build_estimator(X80PRO, config, initial, RawReading(Pose)) is None
+    assert build_estimator(Method.FEEDBACK, X80PRO, config, initial, RawReading(Pose)) is None
 
 
 def test_the_increment_estimator_is_the_same_built_directly_or_by_the_runner() -> None:
@@ -150,7 +197,7 @@ def test_the_runner_follows_any_controller_it_is_given() -> None:
 
 def test_true_parameters_come_from_the_robot_that_ran() -> None:
     # A rigid-tyred robot (slip=False) has other true parameters than the preset rebuilt by name.
-    record, robot = simulate(Method.RLS, get_surface("cement"), 3, robot_options={"slip": False})
+    record, robot = simulate(Method.RLS, get_surface("cement"), 3, robot_options=RobotOptions(slip=False))
     truth = record.true_params_along
     assert len(truth) == len(record.segments)
     assert truth[-1][1] == robot.true_params()
@@ -158,7 +205,7 @@ def test_true_parameters_come_from_the_robot_that_ran() -> None:
     assert slipping.true_params_along[-1][1] != truth[-1][1]
 
 
-_METHOD_NAMES = {str(m) for m in Method}
+_METHOD_NAMES = set(PRESETS)
 
 
 def _method_literals(tree: ast.AST) -> list[int]:

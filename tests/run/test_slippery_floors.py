@@ -9,7 +9,7 @@ from pathlib import Path as FilePath
 import pytest
 
 from rlsdrive.datatypes import X80PRO
-from rlsdrive.run.methods import METHODS, Method
+from rlsdrive.run.methods import PRESETS, Method
 from rlsdrive.run.record import RunRecord
 from rlsdrive.run.runner import SegmentTooLongError
 from rlsdrive.run.tracking import TrackingTimeoutError
@@ -17,7 +17,7 @@ from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import SENSORS
 from rlsdrive.studies.single_run import simulated_run
 
-CHEAP = [m for m, spec in METHODS.items() if not spec.calibrated and not spec.tracks] + [
+CHEAP = [m for m in PRESETS.values() if not m.calibrated and not m.tracks] + [
     Method.UMBMARK,
     Method.PURSUIT,  # the trackers: the nominal one and the joint filter's (the two ends of the model)
     Method.PURSUIT_EKF_JOINT,

@@ -10,7 +10,7 @@ import pytest
 
 from rlsdrive.datatypes import Pose, WheelSpeeds
 from rlsdrive.dither import dither_state
-from rlsdrive.run.simulate import simulate
+from rlsdrive.run.simulate import RobotOptions, simulate
 from rlsdrive.sim import compiled
 from rlsdrive.sim.compiled import CompiledPlant, chassis_from, ground_from, pack_state, unpack_state
 from rlsdrive.sim.floor import FloorField
@@ -107,7 +107,8 @@ def test_a_closed_loop_run_is_the_same_on_both_plants(method: str, floor: str) -
     same measured errors (any difference would be amplified by the feedback, not damped: on sand, where
     the wheels slide, one bit of a hypotenuse once made it another run)."""
     runs = {
-        kind: simulate(method, get_surface(floor), 3, robot_options={"plant": kind}) for kind in PlantKind
+        kind: simulate(method, get_surface(floor), 3, robot_options=RobotOptions(plant=kind))
+        for kind in PlantKind
     }
     (record_r, robot_r), (record_f, robot_f) = runs[PlantKind.REFERENCE], runs[PlantKind.COMPILED]
     assert _gap(robot_r.plant, robot_f.plant) <= TOLERANCE

@@ -6,7 +6,7 @@ import pytest
 
 from rlsdrive.datatypes import DriveCommand, Pose, WheelSpeeds
 from rlsdrive.ports import DriveBase, HaltedError, PoseSensor, TruthSource, VelocityDrive
-from rlsdrive.run.simulate import simulate
+from rlsdrive.run.simulate import RobotOptions, simulate
 from rlsdrive.sim import SimulatedRobot, surface_names
 from rlsdrive.sim.models import SENSORS, get_surface
 from tests.waiting import PATIENCE, wait_for
@@ -264,7 +264,10 @@ def test_reading_the_monitor_changes_no_run() -> None:
     plain = simulate("rls", get_surface("plywood"), 5)[0]
     seen: list[Pose] = []
     watched = simulate(
-        "rls", get_surface("plywood"), 5, robot_options={"on_slice": lambda r: seen.append(r.read_monitor())}
+        "rls",
+        get_surface("plywood"),
+        5,
+        robot_options=RobotOptions(on_slice=lambda r: seen.append(r.read_monitor())),
     )[0]
     assert list(watched.to_lines())[1:] == list(plain.to_lines())[1:]
     assert len(seen) > 100
@@ -272,7 +275,7 @@ def test_reading_the_monitor_changes_no_run() -> None:
     assert true_final is not None
     assert math.hypot(seen[-1].x - true_final.x, seen[-1].y - true_final.y) < 0.1  # a reading of the robot
     intrusive = simulate(
-        "rls", get_surface("plywood"), 5, robot_options={"on_slice": lambda r: r.read_pose()}
+        "rls", get_surface("plywood"), 5, robot_options=RobotOptions(on_slice=lambda r: r.read_pose())
     )[0]
     assert list(intrusive.to_lines())[1:] != list(plain.to_lines())[1:]
 

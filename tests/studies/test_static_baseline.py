@@ -12,6 +12,7 @@ import yaml
 from rlsdrive.calibration import _true_params
 from rlsdrive.cli import main
 from rlsdrive.datatypes import X80PRO, Pose
+from rlsdrive.run.build import start_params
 from rlsdrive.run.methods import Method, Start
 from rlsdrive.studies.comparison import compare
 from rlsdrive.studies.umbmark import UmbmarkSettings, check_transfer, drive_squares
@@ -48,7 +49,7 @@ def test_each_start_takes_its_own_correction_and_one_floor_can_calibrate_all() -
         assert start[Method.FEEDBACK].as_tuple() == (1.0, 1.0, 1.0, 1.0)
     assert c.to_json_dict()["umbmark_floor"] == "carpet"
     with pytest.raises(ValueError, match="needs a UMBmark calibration"):
-        Start.UMBMARK_SCALED.params(None)
+        start_params(Start.UMBMARK_SCALED, None)
 
 
 def test_the_transfer_check_tells_a_correction_that_holds_from_one_that_does_not() -> None:

@@ -4,6 +4,7 @@ import pytest
 
 from rlsdrive.datatypes import KinematicParams, Pose, RobotGeometry
 from rlsdrive.run.batch import parallel_map
+from rlsdrive.run.simulate import RobotOptions
 from rlsdrive.sim import SimulatedRobot
 from rlsdrive.studies.umbmark import UmbmarkSettings, drive_squares, simulate_umbmark, square_path
 from tests.kinematic_robot import KinematicRobot
@@ -74,7 +75,7 @@ def test_errors_are_taken_in_the_start_frame() -> None:
 
 @pytest.mark.parametrize("surface", ["carpet", "cement", "plywood"])
 def test_without_slip_and_noise_umbmark_finds_the_plants_true_errors(surface: str) -> None:
-    record = simulate_umbmark(surface, 0, robot_options={"ideal": True, "slip": False})
+    record = simulate_umbmark(surface, 0, robot_options=RobotOptions(ideal=True, slip=False))
     plant = SimulatedRobot(surface, 0).plant
     rho_right, rho_left = plant.loaded_radii
     nominal = plant.physics.geometry
