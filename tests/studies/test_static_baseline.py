@@ -9,7 +9,7 @@ from pathlib import Path as FilePath
 import pytest
 import yaml
 
-from rlsdrive.calibration import _true_params
+from rlsdrive.calibration.formulas import _true_params
 from rlsdrive.cli import main
 from rlsdrive.datatypes import X80PRO, Pose
 from rlsdrive.run.methods import Method, Start

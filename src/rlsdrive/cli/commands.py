@@ -78,7 +78,6 @@ from rlsdrive.sim.models import SENSOR_MODELS, SensorModel, surfaces
 from rlsdrive.sim.robot import PlantKind
 from rlsdrive.studies.comparison import (
     DEFAULT_RUNS,
-    UMBMARK_SEED,
     compare_localizations,
     comparison_size,
     needs_calibration,
@@ -87,7 +86,7 @@ from rlsdrive.studies.floor_calibration import calibrate_floor, write_calibratio
 from rlsdrive.studies.paper import PaperSettings, reproduce
 from rlsdrive.studies.single_run import simulated_run
 from rlsdrive.studies.sweep import Sweep, SweepError, parse_grid
-from rlsdrive.studies.umbmark import check_transfer, simulate_umbmark
+from rlsdrive.studies.umbmark import UMBMARK_SEED, check_transfer, simulate_umbmark
 
 __all__ = [
     "cmd_bench",

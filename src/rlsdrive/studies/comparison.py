@@ -24,43 +24,22 @@ from rlsdrive.run.record import RunRecord
 from rlsdrive.run.simulate import sensor_noise
 from rlsdrive.sim.models import SENSORS, Floor, SensorModel, get_surface
 from rlsdrive.sim.robot import PlantKind
-from rlsdrive.studies.umbmark import simulate_umbmark
+from rlsdrive.studies.umbmark import umbmark_calibration
 
 __all__ = [
     "DEFAULT_RUNS",
-    "UMBMARK_SEED",
     "Collected",
     "compare",
     "compare_localizations",
     "comparison_size",
     "needs_calibration",
-    "umbmark_calibration",
 ]
 
 DEFAULT_RUNS = 100
 """Seeded runs per method and floor unless told otherwise."""
 
-UMBMARK_SEED = 2_000_000
-"""UMBmark calibrations in `compare` use simulator seed UMBMARK_SEED + seed."""
-
 Collected = Callable[[Sequence[RunRecord | RunFailure]], None]
 """What `compare` gives the runs' outcomes to once they are all in, before it summarises them."""
-
-
-def umbmark_calibration(
-    floor: Floor, seed: int, correction: Correction = Correction.EXACT, plant: PlantKind = PlantKind.COMPILED
-) -> UmbmarkRecord:
-    """The UMBmark calibration a method that needs one drives with, for run seeds from `seed`.
-
-    On the simulated robot (its plant integrated by `plant`), with its own seed ``UMBMARK_SEED + seed``
-    (disjoint from the runs').
-    """
-    return simulate_umbmark(
-        floor,
-        UMBMARK_SEED + seed,
-        settings=UmbmarkSettings(correction=correction),
-        robot_options={"plant": plant},
-    )
 
 
 def _calibrate(task: tuple[Floor, int, Correction, PlantKind]) -> UmbmarkRecord:

@@ -12,7 +12,7 @@ from rlsdrive.run.record import RunListener, RunRecord
 from rlsdrive.run.simulate import sensor_noise, simulate
 from rlsdrive.sim.models import SensorModel, get_surface
 from rlsdrive.sim.robot import SimulatedRobot
-from rlsdrive.studies.comparison import umbmark_calibration
+from rlsdrive.studies.umbmark import umbmark_calibration
 
 __all__ = ["simulated_run"]
 

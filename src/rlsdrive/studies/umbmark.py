@@ -40,10 +40,11 @@ from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
 from rlsdrive.run.runner import as_pose, run_experiment
 from rlsdrive.sim.models import Floor
-from rlsdrive.sim.robot import SimulatedRobot
+from rlsdrive.sim.robot import PlantKind, SimulatedRobot
 
 __all__ = [
     "TRANSFER_RATIO",
+    "UMBMARK_SEED",
     "TransferCheck",
     "UmbmarkRecord",
     "UmbmarkSettings",
@@ -51,6 +52,7 @@ __all__ = [
     "drive_squares",
     "simulate_umbmark",
     "square_path",
+    "umbmark_calibration",
 ]
 
 
@@ -178,6 +180,26 @@ def simulate_umbmark(
         progress=progress,
     )
     return replace(record, seed=seed)
+
+
+UMBMARK_SEED = 2_000_000
+"""UMBmark calibrations in `compare` use simulator seed UMBMARK_SEED + seed."""
+
+
+def umbmark_calibration(
+    floor: Floor, seed: int, correction: Correction = Correction.EXACT, plant: PlantKind = PlantKind.COMPILED
+) -> UmbmarkRecord:
+    """The UMBmark calibration a method that needs one drives with, for run seeds from `seed`.
+
+    On the simulated robot (its plant integrated by `plant`), with its own seed ``UMBMARK_SEED + seed``
+    (disjoint from the runs').
+    """
+    return simulate_umbmark(
+        floor,
+        UMBMARK_SEED + seed,
+        settings=UmbmarkSettings(correction=correction),
+        robot_options={"plant": plant},
+    )
 
 
 TRANSFER_RATIO = 1.5
