@@ -13,7 +13,8 @@ from rlsdrive.fakes.bench import FakeBench
 from rlsdrive.hw import x80_protocol as x80
 from rlsdrive.hw.serial_sensors import CombinedPoseSensor, CompassBridge, MarvelmindSensor, open_serial
 from rlsdrive.hw.watchdog import Watchdog
-from rlsdrive.hw.x80 import X80DriveBase, X80Settings
+from rlsdrive.hw.x80 import X80DriveBase
+from rlsdrive.hw.x80_settings import X80Settings
 from rlsdrive.paths import Path
 from rlsdrive.run.config import ExperimentConfig
 

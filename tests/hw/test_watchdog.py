@@ -15,7 +15,8 @@ from rlsdrive.datatypes import DriveCommand, WheelSpeeds
 from rlsdrive.fakes.x80 import FakeX80
 from rlsdrive.hw import x80_protocol as x80
 from rlsdrive.hw.watchdog import Watchdog
-from rlsdrive.hw.x80 import HaltedError, X80DriveBase, X80Settings
+from rlsdrive.hw.x80 import HaltedError, X80DriveBase
+from rlsdrive.hw.x80_settings import X80Settings
 from tests.waiting import flush
 
 MOVE = DriveCommand(WheelSpeeds(5.0, 5.0), 60.0)  # ended by the trip, however late on a busy machine

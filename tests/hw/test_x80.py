@@ -15,7 +15,9 @@ import pytest
 from rlsdrive.datatypes import DriveCommand, WheelSpeeds
 from rlsdrive.fakes.x80 import FakeX80
 from rlsdrive.hw import x80_protocol as x80
-from rlsdrive.hw.x80 import HaltedError, LinkLostError, X80DriveBase, X80Settings, next_beat
+from rlsdrive.hw.x80 import HaltedError, LinkLostError, X80DriveBase
+from rlsdrive.hw.x80_plan import next_beat
+from rlsdrive.hw.x80_settings import X80Settings
 from rlsdrive.ports import DriveBase, SteeredDrive, VelocityDrive
 from tests.waiting import PATIENCE, flush, wait_for
 

@@ -59,7 +59,7 @@ from typing import Any
 from rlsdrive import checks
 from rlsdrive.datatypes import X80PRO, RobotGeometry
 from rlsdrive.hw.hmc5883l import GAINS, CompassCalibration
-from rlsdrive.hw.x80 import X80Settings
+from rlsdrive.hw.x80_settings import X80Settings
 
 __all__ = [
     "BenchConfig",

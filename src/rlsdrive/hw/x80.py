@@ -1,6 +1,7 @@
 """UDP drive base for the Dr Robot X80Pro (implements `rlsdrive.ports.DriveBase`).
 
-A thin transport around `x80_protocol`: it is handed (or opens) one UDP
+A thin transport around `x80_protocol` (the codec) and `x80_plan` (what to
+send when): it is handed (or opens) one UDP
 socket, says hello with the ACK packet, asks for the motor-sensor stream,
 ACKs every motor-sensor packet as the vendor driver does, re-sends the
 wheel command at `command_rate`, and stops on any error: zero velocity sent
@@ -33,116 +34,20 @@ import socket
 import threading
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
 from types import TracebackType
 
-from rlsdrive import checks
 from rlsdrive.datatypes import DriveCommand, EncoderReading, WheelSpeeds
-from rlsdrive.dither import CountDither
 from rlsdrive.hw import x80_protocol as x80
+from rlsdrive.hw.x80_plan import next_beat, position_ticks, velocity_ticks
+from rlsdrive.hw.x80_settings import X80Settings
 from rlsdrive.ports import HaltedError
 from rlsdrive.realtime import raise_priority
 
-__all__ = ["HaltedError", "LinkLostError", "X80DriveBase", "X80Settings"]
+__all__ = ["HaltedError", "LinkLostError", "X80DriveBase"]
 
 
 class LinkLostError(RuntimeError):
     """The robot stopped answering (no datagram within the link timeout)."""
-
-
-@dataclass(frozen=True, slots=True)
-class X80Settings:
-    """Where the robot is and how its wheels are wired.
-
-    Attributes
-    ----------
-    host, port : str, int
-        The robot's WiFi module (factory default 192.168.0.201:10001).
-    counts_per_rev : int
-        Encoder counts per wheel revolution.
-    invert_left, invert_right : bool
-        Negate a wheel's command: the motors are mounted mirror-image, which
-        one needs it must be checked on the robot.
-    command_mode : str
-        ``"position"`` (position-timed targets one horizon ahead) or
-        ``"velocity"`` (see the module docstring).
-    position_horizon : float
-        How far ahead each position target is, in s (0.05 to 1).
-    position_ramp : float
-        In position mode the wheels slow down to rest over the last
-        `position_ramp` s of a drive (at most half of it), the same distance
-        covered, in s.
-    position_pid : (int, int, int) or None
-        (Kp, Kd, Ki x 100) sent for both drive channels in position mode;
-        None keeps the board's (the hardware notes' [L]: tune on the robot).
-    command_rate : float
-        Wheel commands per second while driving, in Hz (<= 50).
-    link_timeout : float
-        No datagram from the robot for this long (s) means the link is lost.
-    stop_repeats, stop_followups, stop_spacing : int, int, float
-        A stop is zero velocity sent `stop_repeats` times back to back (so
-        they are out at once, whatever the scheduling), then `stop_followups`
-        more, `stop_spacing` s apart.
-    settle_timeout, settle_speed : float, int
-        After a drive, wait at most `settle_timeout` s for both encoders to
-        report at most `settle_speed` counts/s, so the pose is measured on a
-        stopped robot, as the seed did.
-    dwell : float
-        Then stand still this long (s), for the sensors' latency.
-    """
-
-    host: str = "192.168.0.201"
-    port: int = 10001
-    counts_per_rev: int = 756
-    invert_left: bool = False
-    invert_right: bool = True
-    command_mode: str = "position"
-    position_horizon: float = 0.25
-    position_ramp: float = 0.25
-    position_pid: tuple[int, int, int] | None = None
-    command_rate: float = 20.0
-    link_timeout: float = 1.0
-    stop_repeats: int = 3
-    stop_followups: int = 2
-    stop_spacing: float = 0.02
-    settle_timeout: float = 1.0
-    settle_speed: int = 2
-    dwell: float = 0.15
-
-    def __post_init__(self) -> None:
-        owner = "X80Settings"
-        if not self.host:
-            raise ValueError("X80Settings.host must name the robot's address")
-        checks.in_range(owner, "port", self.port, 1, 65535)
-        checks.in_range(owner, "counts_per_rev", self.counts_per_rev, 1, 1_000_000)
-        checks.in_range(owner, "command_rate", self.command_rate, 0.0, 50.0, "Hz", low_open=True)
-        checks.in_range(owner, "link_timeout", self.link_timeout, 0.01, 60.0, "s")
-        checks.in_range(owner, "stop_repeats", self.stop_repeats, 1, 10)
-        checks.in_range(owner, "stop_followups", self.stop_followups, 0, 10)
-        checks.in_range(owner, "stop_spacing", self.stop_spacing, 0.0, 0.05, "s")
-        if self.command_mode not in ("position", "velocity"):
-            raise ValueError(
-                f"X80Settings.command_mode must be 'position' or 'velocity', got {self.command_mode!r}"
-            )
-        checks.in_range(owner, "position_horizon", self.position_horizon, 0.05, 1.0, "s")
-        checks.in_range(owner, "position_ramp", self.position_ramp, 0.0, 1.0, "s")
-        if self.position_pid is not None:
-            if len(self.position_pid) != 3:
-                raise ValueError(
-                    f"X80Settings.position_pid must be (Kp, Kd, Ki x 100), got {self.position_pid!r}"
-                )
-            for gain in self.position_pid:
-                checks.in_range(owner, "position_pid", gain, 0, 65535)
-        checks.in_range(owner, "settle_timeout", self.settle_timeout, 0.0, 60.0, "s", low_open=True)
-        checks.in_range(owner, "settle_speed", self.settle_speed, 0, 10_000, "counts/s")
-        checks.in_range(owner, "dwell", self.dwell, 0.0, 10.0, "s")
-
-
-def next_beat(beat: float, period: float, now: float) -> tuple[float, bool]:
-    """The beat after `beat` on a fixed-rate schedule of `period` s, and whether it was missed: one
-    that `now` has already passed is due at once (`now`), never made up in a burst of sends."""
-    beat += period
-    return (beat, False) if beat > now else (now, True)
 
 
 class X80DriveBase:
@@ -267,41 +172,14 @@ class X80DriveBase:
             (-1.0 if self.settings.invert_left else 1.0) * left * scale,
         )
 
-    def _velocity_ticks(self, right: float, left: float) -> Callable[[float], bytes]:
-        dither_right, dither_left = CountDither(right), CountDither(left)
-        return lambda elapsed: x80.velocity_all(dither_left.next(1), dither_right.next(1))
-
     def _position_ticks(self, right: float, left: float, duration: float) -> Callable[[float], bytes]:
         self.poll()
         if self.last_sensors is None:
             raise LinkLostError("no encoder positions yet: open() the drive base first")
-        base_left, base_right = self.last_sensors.positions
-        horizon = self.settings.position_horizon
-        # The plan: the wanted speed, a little faster, then down to rest over the last `ramp`
-        # seconds, with the same distance (speed x duration) as asked; the wheels stop at the end
-        # instead of overshooting it.
-        ramp = min(self.settings.position_ramp, 0.5 * duration)
-        peak = duration / (duration - 0.5 * ramp) if duration > 0.0 else 1.0
-
-        def share(t: float) -> float:
-            """Distance planned by time t, in units of (speed x 1 s)."""
-            cruise = duration - ramp
-            if t <= cruise or ramp == 0.0:
-                return peak * min(t, duration)
-            s = min(t, duration) - cruise
-            return peak * (cruise + s - s * s / (2.0 * ramp))
-
-        def tick(elapsed: float) -> bytes:
-            ahead = min(elapsed + horizon, duration)
-            # Where each wheel must be `ahead` s into the drive, reached over (ahead - elapsed) but
-            # never less than 0.4 horizon: the last targets are approached, not lunged at.
-            planned = share(ahead)
-            target_left = round(base_left + left * planned) % x80.ENCODER_RANGE
-            target_right = round(base_right + right * planned) % x80.ENCODER_RANGE
-            reach = max(0.4 * horizon, ahead - elapsed)
-            return x80.position_all(target_left, target_right, round(reach * 1000))
-
-        return tick
+        s = self.settings
+        return position_ticks(
+            self.last_sensors.positions, right, left, duration, s.position_horizon, s.position_ramp
+        )
 
     def drive(self, command: DriveCommand) -> None:
         """Drive the wheel speeds for the duration, then stop; stops on any error.
@@ -333,9 +211,7 @@ class X80DriveBase:
         period = 1.0 / self.settings.command_rate
         start = self._clock()
         tick = (
-            self._position_ticks(right, left, command.duration)
-            if position
-            else self._velocity_ticks(right, left)
+            self._position_ticks(right, left, command.duration) if position else velocity_ticks(right, left)
         )
         completed = False
         beat = start  # the schedule's beats, 1 / command_rate apart from the start (as `_resend`'s)
@@ -393,7 +269,7 @@ class X80DriveBase:
             if self._stream_error is not None:
                 error, self._stream_error = self._stream_error, None
                 raise LinkLostError(error)
-            self._stream = self._velocity_ticks(right, left)
+            self._stream = velocity_ticks(right, left)
             self._send(self._stream(0.0))
             if self._streamer is None:  # the thread clears it, under this lock, as it ends
                 self._streamer = threading.Thread(target=self._resend, name="x80-stream", daemon=True)
