@@ -45,8 +45,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from collections.abc import Callable
-from dataclasses import asdict, dataclass
-from typing import Any
+from dataclasses import dataclass
 
 import numpy as np
 from filterpy.kalman import ExtendedKalmanFilter
@@ -55,99 +54,17 @@ from scipy.stats import chi2
 
 from rlsdrive import checks
 from rlsdrive.angles import angle_diff, wrap_angle
-from rlsdrive.datatypes import PLAUSIBLE_PARAMS, KinematicParams, MotionSample, Pose, RobotGeometry
+from rlsdrive.datatypes import KinematicParams, Pose, RobotGeometry
+from rlsdrive.localization.ekf_settings import EkfSettings
 from rlsdrive.localization.window import REST_POLL_PERIOD, REST_WINDOW, poll_window
 from rlsdrive.ports import Clock, WheelOdometry
-from rlsdrive.values import Frozen
 
-__all__ = ["EkfSettings", "JointEKF", "PoseEKF"]
+__all__ = ["POSE_STATES", "PoseEKF"]
 
 Array = NDArray[np.float64]
 
 POSE_STATES = 4
 """x, y, theta, compass bias."""
-
-JOINT_STATES = POSE_STATES + 4
-"""... and alpha, beta, gamma, psi."""
-
-
-@dataclass(frozen=True, slots=True)
-class EkfSettings(Frozen):
-    """Noise model and bookkeeping of the pose filter (defaults: the thesis's Marvelmind and HMC5883L).
-
-    Attributes
-    ----------
-    position_sigma : float
-        Standard deviation of one position coordinate, in m: the thesis
-        system's 1 cm smooth error and 3 mm jitter together, sqrt(1^2 + 0.3^2) cm.
-    heading_sigma : float
-        Standard deviation of one compass heading around theta + b, in rad:
-        its 0.3 deg noise and the RMS of its 1 deg deviation curve, 0.71 deg, together.
-    position_latency : float
-        Age of a position when it is read, in s (Marvelmind: 0.1 s).
-    wheel_noise : float
-        k of Q_u: the standard deviation of an encoder increment's ground
-        effect, relative to the increment (slip not explained by the
-        parameters). 5 %: with 2 % the filter is over-confident along the
-        path on the simulator (NEES of x twice its expectation).
-    initial_position_sigma, initial_heading_sigma, compass_bias_sigma : float
-        Prior standard deviations of the first pose (m, rad) and of the compass bias (rad).
-    params_sigma : float
-        Prior standard deviation of each kinematic parameter (`JointEKF`).
-    params_walk : float
-        Random walk of each parameter, standard deviation per square-root
-        metre driven (`JointEKF`: floors change along the path).
-    gate : float
-        Probability inside the Mahalanobis gate (E7); readings beyond are outliers.
-    max_rejections : int
-        Positions in a row outside the gate after which the position restarts from the readings.
-    history : float
-        Seconds of states kept for the delayed positions (> `position_latency`).
-    """
-
-    position_sigma: float = 0.0104
-    heading_sigma: float = math.radians(0.77)
-    position_latency: float = 0.1
-    wheel_noise: float = 0.05
-    initial_position_sigma: float = 0.05
-    initial_heading_sigma: float = math.radians(3.0)
-    compass_bias_sigma: float = math.radians(2.0)
-    params_sigma: float = 0.1
-    params_walk: float = 0.01
-    gate: float = 0.999
-    max_rejections: int = 16
-    history: float = 0.5
-
-    def __post_init__(self) -> None:
-        for name, unit in (
-            ("position_sigma", "m"),
-            ("heading_sigma", "rad"),
-            ("initial_position_sigma", "m"),
-            ("initial_heading_sigma", "rad"),
-            ("compass_bias_sigma", "rad"),
-            ("params_sigma", ""),
-            ("history", "s"),
-        ):
-            checks.positive("EkfSettings", name, getattr(self, name), unit)
-        checks.non_negative("EkfSettings", "position_latency", self.position_latency, "s")
-        checks.non_negative("EkfSettings", "wheel_noise", self.wheel_noise)
-        checks.non_negative("EkfSettings", "params_walk", self.params_walk)
-        checks.in_range("EkfSettings", "gate", self.gate, 0.5, 1.0, high_open=True)
-        checks.positive("EkfSettings", "max_rejections", self.max_rejections)
-        if self.history <= self.position_latency:
-            raise ValueError(
-                f"EkfSettings.history must exceed position_latency ({self.position_latency} s), "
-                f"got {self.history} s"
-            )
-
-    def to_dict(self) -> dict[str, Any]:
-        """Plain JSON-ready dict."""
-        return asdict(self)
-
-    @classmethod
-    def from_dict(cls, data: dict[str, Any]) -> EkfSettings:
-        """Inverse of `to_dict`."""
-        return cls(**data)
 
 
 @dataclass(slots=True)
@@ -397,84 +314,3 @@ class PoseEKF:
         self._history.append(_Step(now, increment, heading, f.x.copy(), f.P.copy()))
         while len(self._history) > 1 and now - self._history[1].time > self.settings.history:
             self._history.popleft()
-
-
-class JointEKF(PoseEKF):
-    """`PoseEKF` with alpha..psi as states: localizer and estimator at once (``ekf-joint``).
-
-    The odometry runs on the filter's own parameters; `params` is the
-    estimate (each clipped to `PLAUSIBLE_PARAMS` for the navigator).
-    Implements `rlsdrive.ports.Localizer` and `rlsdrive.ports.Estimator`.
-
-    Parameters
-    ----------
-    initial : KinematicParams
-        The parameters' prior mean (nominal, or a calibration).
-    others
-        As `PoseEKF` (`params` is not taken: the filter has its own).
-    """
-
-    states = JOINT_STATES
-
-    def __init__(
-        self,
-        read: Callable[[], Pose],
-        encoders: WheelOdometry,
-        clock: Clock,
-        geometry: RobotGeometry,
-        initial: KinematicParams,
-        settings: EkfSettings | None = None,
-        window: float = REST_WINDOW,
-        period: float = REST_POLL_PERIOD,
-    ) -> None:
-        self._initial = initial
-        super().__init__(read, encoders, clock, geometry, self._state_params, settings, window, period)
-
-    def _initial_extra(self, x: Array, P: Array) -> tuple[Array, Array]:
-        x[POSE_STATES:, 0] = self._initial.as_tuple()
-        for i in range(POSE_STATES, JOINT_STATES):
-            P[i, i] = self.settings.params_sigma**2
-        return x, P
-
-    def _state_params(self) -> KinematicParams:
-        if self._last_counts is None:
-            return self._initial
-        low, high = PLAUSIBLE_PARAMS
-        values = (min(max(float(v), low), high) for v in self._filter.x[POSE_STATES:, 0])
-        return KinematicParams(*values)
-
-    def _odometry_params(self) -> KinematicParams:
-        return self._state_params()
-
-    def _extra_jacobian(self, F: Array, J: Array, d_right: float, d_left: float, ds: float) -> Array:
-        g = self._geometry
-        rr, rl, bw = g.wheel_radius_right, g.wheel_radius_left, g.wheelbase
-        # d(ds, dtheta) / d(alpha, beta, gamma, psi), from (E1)-(E2)
-        D_p = np.array(
-            [
-                [0.5 * rr * d_right, 0.5 * rl * d_left, 0.0, 0.0],
-                [0.0, 0.0, rr * d_right / bw, -rl * d_left / bw],
-            ]
-        )
-        F[:3, POSE_STATES:] = J @ D_p
-        Q = np.zeros_like(F)
-        walk = self.settings.params_walk**2 * abs(ds)
-        for i in range(POSE_STATES, JOINT_STATES):
-            Q[i, i] = walk
-        return Q
-
-    # -- the Estimator port ---------------------------------------------------------------
-
-    @property
-    def params(self) -> KinematicParams:
-        """The filter's current parameters (clipped to the plausible range)."""
-        return self._state_params()
-
-    @property
-    def last_outcome(self) -> str:
-        """Always ``joint``: the filter updates the parameters at every reading, not per segment."""
-        return "joint"
-
-    def update(self, sample: MotionSample) -> KinematicParams:
-        """The parameters now (the segment's readings were folded in as they came)."""
-        return self.params

@@ -26,7 +26,9 @@ from types import MappingProxyType
 
 from rlsdrive import checks
 from rlsdrive.datatypes import KinematicParams, Pose, RobotGeometry
-from rlsdrive.localization.ekf import EkfSettings, JointEKF, PoseEKF
+from rlsdrive.localization.ekf import PoseEKF
+from rlsdrive.localization.ekf_settings import EkfSettings
+from rlsdrive.localization.joint_ekf import JointEKF
 from rlsdrive.localization.window import REST_POLL_PERIOD, REST_WINDOW, poll_window
 from rlsdrive.ports import Clock, Localizer, WheelOdometry
 
