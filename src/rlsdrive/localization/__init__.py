@@ -1,6 +1,7 @@
 """Where the robot is, from its sensors: one reading, a rest window averaged, or a Kalman filter."""
 
-from rlsdrive.localization.ekf import EkfSettings, JointEKF, PoseEKF
+from rlsdrive.localization.ekf import PoseEKF
+from rlsdrive.localization.joint_ekf import JointEKF
 from rlsdrive.localization.localizers import (
     LOCALIZERS,
     Localization,
@@ -11,6 +12,7 @@ from rlsdrive.localization.localizers import (
     joint_filter,
     localizer,
 )
+from rlsdrive.settings.localizer import EkfSettings
 
 __all__ = [
     "LOCALIZERS",

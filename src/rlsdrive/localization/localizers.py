@@ -25,7 +25,8 @@ from types import MappingProxyType
 
 from rlsdrive import checks
 from rlsdrive.datatypes import KinematicParams, Pose, RobotGeometry
-from rlsdrive.localization.ekf import JointEKF, PoseEKF
+from rlsdrive.localization.ekf import PoseEKF
+from rlsdrive.localization.joint_ekf import JointEKF
 from rlsdrive.localization.window import REST_POLL_PERIOD, REST_WINDOW, poll_window
 from rlsdrive.ports import Clock, Localizer, WheelOdometry
 from rlsdrive.settings.choices import Localization

@@ -13,7 +13,7 @@ from rlsdrive.run.simulate import RobotOptions, sensor_noise, simulate
 from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.models import SensorModel, get_surface
 from rlsdrive.sim.robot import SimulatedRobot
-from rlsdrive.studies.comparison import umbmark_calibration
+from rlsdrive.studies.umbmark import umbmark_calibration
 
 __all__ = ["simulated_run"]
 
