@@ -39,12 +39,7 @@ class SettingOption:
     @property
     def flag(self) -> str:
         """The option as typed."""
-        if self.item.setting.flag:
-            return f"--{self.item.setting.flag}"
-        name = self.dest.replace("_", "-")
-        if self.item.default is True:
-            return f"--no-{name}"
-        return f"--{name}"
+        return self.item.option(self.table)
 
 
 def setting_options() -> Iterator[SettingOption]:

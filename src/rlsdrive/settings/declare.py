@@ -118,6 +118,14 @@ class Declared:
         """The field's name."""
         return self.field.name
 
+    def option(self, table: str | None = None) -> str:
+        """Return its command-line option: ``--<name>`` (a nested table's fields ``--<table>-<name>``),
+        ``--no-<name>`` for a flag on by default, or the declared `Setting.flag`."""
+        if self.setting.flag:
+            return f"--{self.setting.flag}"
+        name = (self.name if table is None else f"{table}_{self.name}").replace("_", "-")
+        return f"--no-{name}" if self.default is True else f"--{name}"
+
     @property
     def is_nested(self) -> bool:
         """Whether the field holds another settings class."""
