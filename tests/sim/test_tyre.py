@@ -13,9 +13,9 @@ from rlsdrive.datatypes import DriveCommand, WheelSpeeds
 from rlsdrive.run.simulate import floor_resistance
 from rlsdrive.sim.models import DRY_SAND, ICE_FRICTION, X80_PHYSICS
 from rlsdrive.sim.robot import SimulatedRobot
+from rlsdrive.sim.soil import SoilContact
 from rlsdrive.sim.tyre import (
     SkidState,
-    SoilContact,
     WheelState,
     dugoff_force,
     dugoff_slip,

@@ -37,7 +37,7 @@ from rlsdrive.datatypes import Pose, WheelSpeeds
 from rlsdrive.dither import DitherState, dither_counts, dither_slices
 from rlsdrive.kinematics import arc_from_heading
 from rlsdrive.sim import floor as floor_module
-from rlsdrive.sim import models, plant, tyre
+from rlsdrive.sim import models, plant, soil, tyre
 from rlsdrive.sim.arrays import Floats, Rows
 from rlsdrive.sim.floor import FloorField, wave_sum
 from rlsdrive.sim.models import Floor, RobotPhysics, band_index
@@ -61,7 +61,7 @@ Array = npt.NDArray[np.float64]
 STATE_SIZE = 19
 """Floats in a packed `PlantState`: eight scalars, two `WheelState` of four, a `SkidState` of three."""
 _GROUND_SCALARS = 18  # `Ground`'s fields before its four slip tables
-_SOURCES: tuple[ModuleType, ...] = (dither, kinematics, floor_module, models, plant, tyre)  # and jit's own
+_SOURCES: tuple[ModuleType, ...] = (dither, kinematics, floor_module, models, plant, soil, tyre)  # and jit's own
 
 
 def unpack_state(values: Floats) -> PlantState:
@@ -277,8 +277,8 @@ _SHARED: tuple[Callable[..., Any], ...] = (
     wave_sum,
     band_index,
     arc_from_heading,
-    tyre.bulldozing,
-    tyre.table_slip,
+    soil.bulldozing,
+    soil.table_slip,
     quantised,
     ticks,
     tyre.dugoff_slip,

@@ -19,7 +19,7 @@ from typing import Any
 
 from rlsdrive import checks
 from rlsdrive.datatypes import GRAVITY, X80PRO, RobotGeometry
-from rlsdrive.sim.tyre import BekkerSoil
+from rlsdrive.sim.soil import BekkerSoil
 
 __all__ = [
     "CALIBRATED_FIELDS",
@@ -160,7 +160,7 @@ class Surface:
         times its load (Dugoff's slip curve, `rlsdrive.sim.tyre`). On a soil,
         the soil's shear strength takes its place.
     soil : BekkerSoil or None
-        A deformable floor's soil (`rlsdrive.sim.tyre.BekkerSoil`): sinkage,
+        A deformable floor's soil (`rlsdrive.sim.soil.BekkerSoil`): sinkage,
         compaction resistance and shear traction instead of a tyre on a rigid floor.
     sources : str
         Where the friction and soil values come from.

@@ -11,7 +11,7 @@ State: pose (x, y, theta) and wheel speeds (omega_R, omega_L). Every step dt:
    inertia of its share of the robot, and the scrubbing resistance of a turn:
    F_i = c_rr,i N_i sgn(u_i) + (m/2) du_i/dt +/- c_turn N_i tanh(w_kin / w_0).
    On a soil, c_rr,i adds the wheel's compaction resistance R_c(N_i) / N_i
-   (Bekker) and the bulldozed sand's inertia R_v(v_i) / N_i (`rlsdrive.sim.tyre`).
+   (Bekker) and the bulldozed sand's inertia R_v(v_i) / N_i (`rlsdrive.sim.soil`).
 4. The slip that passes F_i on the contact's curve (Dugoff's tyre on a rigid
    floor, friction-limited at mu N_i; the soil's shear traction on sand),
    ground speed v_i = u_i - s_i |u_i|. Beyond the curve's limit the wheel
@@ -48,17 +48,8 @@ from rlsdrive.kinematics import arc_from_heading
 from rlsdrive.sim.arrays import Floats, Rows
 from rlsdrive.sim.floor import FloorField, wave_sum
 from rlsdrive.sim.models import Floor, RobotPhysics, Surface, ZonedSurface, band_index
-from rlsdrive.sim.tyre import (
-    SKID_AT_REST,
-    SkidState,
-    SoilContact,
-    WheelState,
-    bulldozing,
-    dugoff_slip,
-    skid_step,
-    table_slip,
-    wheel_step,
-)
+from rlsdrive.sim.soil import SoilContact, bulldozing, table_slip
+from rlsdrive.sim.tyre import SKID_AT_REST, SkidState, WheelState, dugoff_slip, skid_step, wheel_step
 
 __all__ = [
     "Chassis",
