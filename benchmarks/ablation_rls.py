@@ -19,7 +19,7 @@ from rlsdrive.analysis.metrics import evaluate
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.runner import SegmentTooLongError
 from rlsdrive.run.simulate import simulate
-from rlsdrive.sim.models import get_surface
+from rlsdrive.sim.surface_presets import get_surface
 
 VARIANTS = {
     "signed, gate 0.25 s (default)": ExperimentConfig(),

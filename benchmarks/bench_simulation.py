@@ -26,9 +26,9 @@ from typing import Any
 from rlsdrive.paths import reference_poses, thesis_path
 from rlsdrive.run.runner import run_experiment
 from rlsdrive.run.simulate import simulate
-from rlsdrive.sim.models import get_surface, uniform_surface_names
 from rlsdrive.sim.plant import Plant
 from rlsdrive.sim.robot import PlantKind, SimulatedRobot
+from rlsdrive.sim.surface_presets import get_surface, uniform_surface_names
 
 # Not `hold_dithered`: it carries its dither on in place, so the slices it makes (the reference's
 # `hold_slices` calls) are what is recorded and replayed.

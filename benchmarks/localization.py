@@ -34,7 +34,7 @@ from rlsdrive.report.console import localization_lines
 from rlsdrive.report.tables import dropout_table, format_estimate
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
-from rlsdrive.sim.models import SENSOR_MODELS, SensorModel
+from rlsdrive.sim.sensor_models import SENSOR_MODELS, SensorModel
 from rlsdrive.studies.comparison import compare
 
 FLOORS = ("carpet", "cement", "plywood")

@@ -30,7 +30,7 @@ from rlsdrive.paths import get_path
 from rlsdrive.report.tables import adaptation_verdicts, format_estimate
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
-from rlsdrive.sim.models import get_surface
+from rlsdrive.sim.surface_presets import get_surface
 from rlsdrive.studies.comparison import compare
 from rlsdrive.studies.paper import PAPER_TABLE_II, PaperSettings, reproduce
 from rlsdrive.studies.scenarios import simulated_mission

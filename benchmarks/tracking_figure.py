@@ -27,7 +27,7 @@ from rlsdrive.localization import Localization
 from rlsdrive.paths import figure_eight_path, reference_poses
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import METHODS, Method
-from rlsdrive.sim.models import DROPOUT_SENSORS
+from rlsdrive.sim.sensor_models import DROPOUT_SENSORS
 from rlsdrive.studies.single_run import simulated_run
 
 TRACKERS = (Method.PURSUIT, Method.PURSUIT_RLS, Method.PURSUIT_RLS_ROBUST, Method.PURSUIT_EKF_JOINT)

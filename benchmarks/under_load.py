@@ -69,7 +69,7 @@ from rlsdrive.hw.x80 import HaltedError, LinkLostError
 from rlsdrive.paths import builtin_paths
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
-from rlsdrive.sim.models import SENSOR_MODELS
+from rlsdrive.sim.sensor_models import SENSOR_MODELS
 from rlsdrive.studies.single_run import simulated_run
 
 TOKEN = "under-load"

@@ -4,7 +4,8 @@ from pathlib import Path as FilePath
 
 import pytest
 
-from rlsdrive.sim.models import Surface, load_calibration, surfaces
+from rlsdrive.sim.surface import Surface
+from rlsdrive.sim.surface_presets import load_calibration, surfaces
 
 ROOT = FilePath(__file__).parent.parent
 SIMULATION = (ROOT / "docs" / "simulation.md").read_text()

@@ -16,7 +16,7 @@ def test_importing_everything_chooses_no_matplotlib_backend_and_reads_no_preset(
         "import matplotlib, pkgutil, importlib, rlsdrive\n"
         "for m in pkgutil.walk_packages(rlsdrive.__path__, 'rlsdrive.'):\n"
         "    if not m.name.endswith('__main__'): importlib.import_module(m.name)\n"
-        "from rlsdrive.sim import models\n"
+        "from rlsdrive.sim import surface_presets as models\n"
         "print(matplotlib.rcParams._get_backend_or_none(), models.surfaces.cache_info().currsize)"
     )
     assert _run(code) == "None 0"
@@ -25,7 +25,8 @@ def test_importing_everything_chooses_no_matplotlib_backend_and_reads_no_preset(
     assert _run(code) == "Agg"
     assert (
         _run(
-            "from rlsdrive.sim import models; models.surfaces(); print(models.surfaces.cache_info().currsize)"
+            "from rlsdrive.sim import surface_presets as models; "
+            "models.surfaces(); print(models.surfaces.cache_info().currsize)"
         )
         == "1"
     )

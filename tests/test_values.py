@@ -14,7 +14,7 @@ from rlsdrive.run.batch import RunSpec, run_one
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
 from rlsdrive.run.record import RunRecord
-from rlsdrive.sim.models import get_surface
+from rlsdrive.sim.surface_presets import get_surface
 from rlsdrive.values import Frozen
 
 

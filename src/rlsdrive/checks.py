@@ -11,6 +11,7 @@ long for Python to read (5000) is refused by name, never an `OverflowError`.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import numbers
 import re
@@ -28,6 +29,7 @@ __all__ = [
     "in_range",
     "json_integer",
     "non_negative",
+    "number_fields",
     "positive",
     "real",
     "reals",
@@ -156,6 +158,16 @@ def non_negative(owner: str, name: str, value: float, unit: str = "") -> None:
     finite(owner, name, value, unit)
     if value < 0.0:
         raise ValueError(f"{owner}.{name} must be >= 0, got {shown(value)}{_unit(unit)}")
+
+
+def number_fields(owner: object, strict: tuple[str, ...] = ()) -> None:
+    """Refuse a dataclass `owner` whose number fields are not all finite, or whose `strict` ones
+    are not all > 0 (a bool is no number here)."""
+    name = type(owner).__name__
+    for f in dataclasses.fields(owner):  # type: ignore[arg-type]
+        value = getattr(owner, f.name)
+        if isinstance(value, float | int) and not isinstance(value, bool):
+            (positive if f.name in strict else finite)(name, f.name, value)
 
 
 def in_range(

@@ -10,7 +10,7 @@ import pytest
 from rlsdrive.analysis.localization import best_localizations, dropout_split, sensor_floor
 from rlsdrive.analysis.metrics import evaluate
 from rlsdrive.run.methods import Method
-from rlsdrive.sim.models import SENSOR_MODELS, SENSORS
+from rlsdrive.sim.sensor_models import SENSOR_MODELS, SENSORS
 from rlsdrive.studies.comparison import compare_localizations
 
 

@@ -12,7 +12,7 @@ from playwright.sync_api import Browser, Page, sync_playwright
 from rlsdrive.dashboard.app import Dashboard, Server
 from rlsdrive.dashboard.targets import SimulatorTarget, Target
 from rlsdrive.run.config import ExperimentConfig
-from rlsdrive.sim.models import SENSOR_MODELS
+from rlsdrive.sim.sensor_models import SENSOR_MODELS
 
 CHROMIUM = "/usr/bin/chromium"
 """Debian's package `chromium` (`make test` installs it); Playwright's own download cannot work here."""

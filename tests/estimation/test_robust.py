@@ -10,7 +10,7 @@ import pytest
 from rlsdrive.datatypes import X80PRO, BodyVelocity, MotionSample, WheelSpeeds
 from rlsdrive.estimation.kinematic_rls import KinematicRLS
 from rlsdrive.estimation.robust import RobustKinematicRLS, RobustSettings
-from rlsdrive.sim.models import get_surface
+from rlsdrive.sim.surface_presets import get_surface
 from rlsdrive.studies.scenarios import (
     Mission,
     health_violations,

@@ -13,7 +13,7 @@ from rlsdrive.datatypes import X80PRO, EncoderReading, KinematicParams, Pose
 from rlsdrive.localization import EkfSettings, JointEKF, PoseEKF
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.simulate import simulate
-from rlsdrive.sim.models import SENSOR_MODELS
+from rlsdrive.sim.sensor_models import SENSOR_MODELS
 
 STEP = 1.0 / 16.0  # s between polls: binary-exact, so poll times and sample times compare exactly
 

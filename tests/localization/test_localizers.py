@@ -10,7 +10,7 @@ import pytest
 from rlsdrive.datatypes import Pose
 from rlsdrive.localization import Localization, LocalizerInputs, RawReading, RestAverage, localizer
 from rlsdrive.sim import SimulatedRobot
-from rlsdrive.sim.models import SENSOR_MODELS
+from rlsdrive.sim.sensor_models import SENSOR_MODELS
 
 
 class _Sensor:

@@ -15,7 +15,7 @@ from rlsdrive.cli import main
 from rlsdrive.report.mcap import McapRangeError, write_mcap
 from rlsdrive.run.record import RunRecord
 from rlsdrive.run.simulate import simulate
-from rlsdrive.sim.models import get_surface
+from rlsdrive.sim.surface_presets import get_surface
 
 
 @pytest.fixture(scope="module")

@@ -16,7 +16,7 @@ from rlsdrive.paths import reference_poses
 from rlsdrive.report.mcap import TOPICS, write_mcap
 from rlsdrive.run.record import RunRecord
 from rlsdrive.run.simulate import simulate
-from rlsdrive.sim.models import get_surface
+from rlsdrive.sim.surface_presets import get_surface
 
 
 @pytest.fixture(scope="module")

@@ -17,7 +17,7 @@ from rlsdrive.run.batch import RunSpec, run_batch  # noqa: E402
 from rlsdrive.run.config import ExperimentConfig  # noqa: E402
 from rlsdrive.run.executors import DaskExecutor, LocalExecutor  # noqa: E402
 from rlsdrive.run.methods import Method  # noqa: E402
-from rlsdrive.sim.models import get_surface  # noqa: E402
+from rlsdrive.sim.surface_presets import get_surface  # noqa: E402
 from rlsdrive.studies.comparison import compare  # noqa: E402
 
 

@@ -15,7 +15,7 @@ from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
 from rlsdrive.run.simulate import sensor_noise, simulate
 from rlsdrive.sim import SimulatedRobot
-from rlsdrive.sim.models import SENSOR_MODELS, SENSORS
+from rlsdrive.sim.sensor_models import SENSOR_MODELS, SENSORS
 from tests.kinematic_robot import KinematicRobot
 
 

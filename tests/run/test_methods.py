@@ -17,7 +17,7 @@ from rlsdrive.ports import Controller, Estimator
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import DEFAULT_METHODS, METHODS, REFERENCE_METHOD, Start, method_spec
 from rlsdrive.run.simulate import simulate
-from rlsdrive.sim.models import get_surface
+from rlsdrive.sim.surface_presets import get_surface
 from tests.kinematic_robot import KinematicRobot
 
 SRC = FilePath(__file__).resolve().parents[2] / "src" / "rlsdrive"

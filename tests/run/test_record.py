@@ -6,7 +6,7 @@ import pytest
 
 from rlsdrive.run.record import RecordFormatError, RunRecord
 from rlsdrive.run.simulate import simulate
-from rlsdrive.sim.models import get_surface
+from rlsdrive.sim.surface_presets import get_surface
 
 
 @pytest.fixture(scope="module")

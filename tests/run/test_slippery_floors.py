@@ -14,7 +14,7 @@ from rlsdrive.run.methods import METHODS, Method
 from rlsdrive.run.record import RunRecord
 from rlsdrive.run.runner import SegmentTooLongError
 from rlsdrive.run.tracking import TrackingTimeoutError
-from rlsdrive.sim.models import SENSORS
+from rlsdrive.sim.sensor_models import SENSORS
 from rlsdrive.studies.single_run import simulated_run
 
 CHEAP = [m for m, spec in METHODS.items() if not spec.calibrated and not spec.tracks] + [

@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from rlsdrive.sim.models import get_surface, load_calibration
+from rlsdrive.sim.surface_presets import get_surface, load_calibration
 from rlsdrive.studies.floor_calibration import (
     CALIBRATION_SEED,
     SEED_OPEN_LOOP,

@@ -14,9 +14,10 @@ from rlsdrive.run.simulate import simulate
 from rlsdrive.sim import compiled
 from rlsdrive.sim.compiled import CompiledPlant, chassis_from, ground_from, pack_state, unpack_state
 from rlsdrive.sim.floor import FloorField
-from rlsdrive.sim.models import X80_PHYSICS, get_surface
 from rlsdrive.sim.plant import Plant
 from rlsdrive.sim.robot import PlantKind, SimulatedRobot
+from rlsdrive.sim.robot_physics import X80_PHYSICS
+from rlsdrive.sim.surface_presets import get_surface
 from rlsdrive.sim.tyre import SkidState, WheelState
 
 TOLERANCE = 1e-9  # m and rad, the bound along the whole path

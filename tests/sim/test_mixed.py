@@ -5,7 +5,8 @@ import pytest
 from rlsdrive.datatypes import X80PRO, DriveCommand, Pose, WheelSpeeds
 from rlsdrive.paths import get_path, warehouse_path
 from rlsdrive.sim import SimulatedRobot
-from rlsdrive.sim.models import ZonedSurface, get_surface, surfaces
+from rlsdrive.sim.surface import ZonedSurface
+from rlsdrive.sim.surface_presets import get_surface, surfaces
 
 
 def test_mixed_floor_bands() -> None:

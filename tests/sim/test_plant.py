@@ -5,8 +5,9 @@ import pytest
 
 from rlsdrive.datatypes import X80PRO, BodyVelocity, DriveCommand, Pose, WheelSpeeds
 from rlsdrive.kinematics import integrate_pose
-from rlsdrive.sim.models import X80_PHYSICS, get_surface
 from rlsdrive.sim.plant import Plant
+from rlsdrive.sim.robot_physics import X80_PHYSICS
+from rlsdrive.sim.surface_presets import get_surface
 
 # A robot with no systematic error, stiff motors and a floor that neither slips nor gives.
 IDEAL_ROBOT = replace(

@@ -8,7 +8,8 @@ from rlsdrive.datatypes import DriveCommand, Pose, WheelSpeeds
 from rlsdrive.ports import DriveBase, HaltedError, PoseSensor, TruthSource, VelocityDrive
 from rlsdrive.run.simulate import simulate
 from rlsdrive.sim import SimulatedRobot, surface_names
-from rlsdrive.sim.models import SENSORS, get_surface
+from rlsdrive.sim.sensor_models import SENSORS
+from rlsdrive.sim.surface_presets import get_surface
 from tests.waiting import PATIENCE, wait_for
 
 
@@ -136,7 +137,7 @@ def test_encoders_count_wheel_rotation_whatever_the_floor_does() -> None:
 
 
 def test_white_sensors_read_independent_errors_of_2_cm_and_2_deg() -> None:
-    from rlsdrive.sim.models import SENSOR_MODELS
+    from rlsdrive.sim.sensor_models import SENSOR_MODELS
 
     robot = SimulatedRobot("cement", 4, sensors=SENSOR_MODELS["white"])
     truth = robot.true_pose()
@@ -160,7 +161,7 @@ def test_white_sensors_read_independent_errors_of_2_cm_and_2_deg() -> None:
 
 
 def test_in_a_dropout_zone_no_position_arrives_and_the_last_one_stays() -> None:
-    from rlsdrive.sim.models import SENSOR_MODELS
+    from rlsdrive.sim.sensor_models import SENSOR_MODELS
 
     robot = SimulatedRobot("cement", 1, sensors=SENSOR_MODELS["dropouts"], ideal=False)
     robot.plant.wait(1.0)

@@ -11,9 +11,10 @@ from hypothesis import strategies as st
 
 from rlsdrive.datatypes import DriveCommand, WheelSpeeds
 from rlsdrive.run.simulate import floor_resistance
-from rlsdrive.sim.models import DRY_SAND, ICE_FRICTION, X80_PHYSICS
 from rlsdrive.sim.robot import SimulatedRobot
+from rlsdrive.sim.robot_physics import X80_PHYSICS
 from rlsdrive.sim.soil import SoilContact
+from rlsdrive.sim.surface_presets import DRY_SAND, ICE_FRICTION
 from rlsdrive.sim.tyre import (
     SkidState,
     WheelState,

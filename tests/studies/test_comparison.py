@@ -337,7 +337,7 @@ def test_both_adaptive_variants_side_by_side(tmp_path: FilePath) -> None:
 
 
 def test_a_run_whose_sensor_fails_is_counted_apart_not_crashed_on() -> None:
-    from rlsdrive.sim.models import SENSOR_MODELS
+    from rlsdrive.sim.sensor_models import SENSOR_MODELS
 
     # Blind over waypoints 5..9, the positions come back 2 m away: a sensor fault for the runner.
     c = compare(

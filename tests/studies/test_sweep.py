@@ -12,7 +12,7 @@ from rlsdrive.cli import main
 from rlsdrive.report.sweep import heatmap, write_table
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.simulate import sensor_noise, simulate
-from rlsdrive.sim.models import SENSORS
+from rlsdrive.sim.sensor_models import SENSORS
 from rlsdrive.studies.sweep import Knob, Sweep, SweepError, parse_grid
 
 

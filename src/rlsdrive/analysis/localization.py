@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from rlsdrive.analysis.stats import Estimate, mean_ci
 from rlsdrive.analysis.summary import Comparison, MethodResult
 from rlsdrive.run.methods import Method
-from rlsdrive.sim.models import SensorModel
+from rlsdrive.sim.sensor_models import SensorModel
 
 __all__ = ["DropoutSplit", "LocalizationChoice", "best_localizations", "dropout_split", "sensor_floor"]
 

@@ -74,8 +74,9 @@ from rlsdrive.run.executors import DaskExecutor, Executor, ExecutorKind
 from rlsdrive.run.methods import Method
 from rlsdrive.run.record import RecordFormatError, RunRecord
 from rlsdrive.run.runner import SegmentTooLongError, SensorError
-from rlsdrive.sim.models import SENSOR_MODELS, SensorModel, surfaces
 from rlsdrive.sim.robot import PlantKind
+from rlsdrive.sim.sensor_models import SENSOR_MODELS, SensorModel
+from rlsdrive.sim.surface_presets import surfaces
 from rlsdrive.studies.comparison import (
     DEFAULT_RUNS,
     UMBMARK_SEED,

@@ -30,8 +30,8 @@ from rlsdrive.run.config import (
 )
 from rlsdrive.run.executors import DASK_TIMEOUT, ExecutorKind
 from rlsdrive.run.methods import DEFAULT_METHODS, METHODS, Method
-from rlsdrive.sim.models import SENSOR_MODELS
 from rlsdrive.sim.robot import PlantKind
+from rlsdrive.sim.sensor_models import SENSOR_MODELS
 from rlsdrive.studies.comparison import DEFAULT_RUNS
 from rlsdrive.studies.floor_calibration import CALIBRATION_RUNS
 from rlsdrive.studies.paper import PAPER_RUNS

@@ -10,7 +10,7 @@ from rlsdrive.checks import MAX_SEED
 from rlsdrive.localization import Localization
 from rlsdrive.paths import Path, PathFileError, get_path
 from rlsdrive.run.methods import Method, method_spec
-from rlsdrive.sim.models import get_surface, uniform_surface_names
+from rlsdrive.sim.surface_presets import get_surface, uniform_surface_names
 from rlsdrive.studies.sweep import Knob
 
 __all__ = [
@@ -41,7 +41,7 @@ MAX_JOBS = 256
 """Worker processes at most."""
 
 DEFAULT_SENSORS = "thesis"
-"""The simulated sensors unless told otherwise: the thesis's (`rlsdrive.sim.models.SENSOR_MODELS`)."""
+"""The simulated sensors unless told otherwise: the thesis's (`rlsdrive.sim.sensor_models.SENSOR_MODELS`)."""
 
 
 def _whole(text: str, low: int, high: int) -> int:

@@ -24,8 +24,9 @@ from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import METHODS, Method
 from rlsdrive.run.record import RunListener, RunRecord
 from rlsdrive.run.runner import as_pose
-from rlsdrive.sim.models import SensorModel, surfaces
 from rlsdrive.sim.robot import PlantKind, SimulatedRobot
+from rlsdrive.sim.sensor_models import SensorModel
+from rlsdrive.sim.surface_presets import surfaces
 from rlsdrive.studies.single_run import simulated_run
 
 __all__ = [

@@ -27,7 +27,8 @@ from rlsdrive.report.tables import (
 from rlsdrive.ros2 import Ros2Multipliers
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.record import RunRecord
-from rlsdrive.sim.models import Floor, SensorModel, Surface
+from rlsdrive.sim.sensor_models import SensorModel
+from rlsdrive.sim.surface import Floor, Surface
 from rlsdrive.studies.floor_calibration import FloorCalibration
 from rlsdrive.studies.paper import PAPER_TABLE_II, PaperResult
 from rlsdrive.studies.sweep import Sweep

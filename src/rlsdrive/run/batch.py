@@ -40,8 +40,9 @@ from rlsdrive.run.record import RunRecord
 from rlsdrive.run.runner import SegmentTooLongError, SensorError
 from rlsdrive.run.simulate import simulate
 from rlsdrive.run.tracking import TrackingTimeoutError
-from rlsdrive.sim.models import SENSORS, Floor, SensorModel
 from rlsdrive.sim.robot import PlantKind
+from rlsdrive.sim.sensor_models import SENSORS, SensorModel
+from rlsdrive.sim.surface import Floor
 
 if TYPE_CHECKING:
     from rlsdrive.run.executors import Executor

@@ -13,8 +13,9 @@ from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
 from rlsdrive.run.record import FloorResistance, RunListener, RunRecord
 from rlsdrive.run.runner import run_experiment
-from rlsdrive.sim.models import Floor, SensorModel, Surface
 from rlsdrive.sim.robot import SimulatedRobot
+from rlsdrive.sim.sensor_models import SensorModel
+from rlsdrive.sim.surface import Floor, Surface
 
 __all__ = ["floor_resistance", "sensor_noise", "simulate"]
 

@@ -37,10 +37,9 @@ from rlsdrive.datatypes import Pose, WheelSpeeds
 from rlsdrive.dither import DitherState, dither_counts, dither_slices
 from rlsdrive.kinematics import arc_from_heading
 from rlsdrive.sim import floor as floor_module
-from rlsdrive.sim import models, plant, soil, tyre
+from rlsdrive.sim import plant, soil, surface, tyre
 from rlsdrive.sim.arrays import Floats, Rows
 from rlsdrive.sim.floor import FloorField, wave_sum
-from rlsdrive.sim.models import Floor, RobotPhysics, band_index
 from rlsdrive.sim.plant import (
     MAX_SETTLE,
     Chassis,
@@ -52,6 +51,8 @@ from rlsdrive.sim.plant import (
     quantised,
     ticks,
 )
+from rlsdrive.sim.robot_physics import RobotPhysics
+from rlsdrive.sim.surface import Floor, band_index
 from rlsdrive.sim.tyre import SkidState, WheelState
 
 __all__ = ["CompiledPlant", "chassis_from", "ground_from", "pack_state", "unpack_state"]
@@ -61,7 +62,7 @@ Array = npt.NDArray[np.float64]
 STATE_SIZE = 19
 """Floats in a packed `PlantState`: eight scalars, two `WheelState` of four, a `SkidState` of three."""
 _GROUND_SCALARS = 18  # `Ground`'s fields before its four slip tables
-_SOURCES: tuple[ModuleType, ...] = (dither, kinematics, floor_module, models, plant, soil, tyre)  # and jit's own
+_SOURCES: tuple[ModuleType, ...] = (dither, kinematics, floor_module, plant, soil, surface, tyre)  # and jit's
 
 
 def unpack_state(values: Floats) -> PlantState:

@@ -47,8 +47,9 @@ from rlsdrive.dither import DitherState, dither_slices
 from rlsdrive.kinematics import arc_from_heading
 from rlsdrive.sim.arrays import Floats, Rows
 from rlsdrive.sim.floor import FloorField, wave_sum
-from rlsdrive.sim.models import Floor, RobotPhysics, Surface, ZonedSurface, band_index
+from rlsdrive.sim.robot_physics import RobotPhysics
 from rlsdrive.sim.soil import SoilContact, bulldozing, table_slip
+from rlsdrive.sim.surface import Floor, Surface, ZonedSurface, band_index
 from rlsdrive.sim.tyre import SKID_AT_REST, SkidState, WheelState, dugoff_slip, skid_step, wheel_step
 
 __all__ = [

@@ -14,17 +14,12 @@ from rlsdrive.dither import DitherState, dither_state
 from rlsdrive.ports import HaltedError
 from rlsdrive.sim.compiled import CompiledPlant
 from rlsdrive.sim.floor import FloorField
-from rlsdrive.sim.models import (
-    SENSORS,
-    X80_PHYSICS,
-    Floor,
-    RobotPhysics,
-    SensorModel,
-    Surface,
-    get_surface,
-)
 from rlsdrive.sim.plant import Plant
+from rlsdrive.sim.robot_physics import X80_PHYSICS, RobotPhysics
+from rlsdrive.sim.sensor_models import SENSORS, SensorModel
 from rlsdrive.sim.sensors import Compass, PositioningSystem
+from rlsdrive.sim.surface import Floor, Surface
+from rlsdrive.sim.surface_presets import get_surface
 
 __all__ = ["PlantKind", "SimulatedRobot"]
 

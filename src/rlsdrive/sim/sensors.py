@@ -14,8 +14,8 @@ from typing import Self
 import numpy as np
 
 from rlsdrive.sim.floor import FloorField
-from rlsdrive.sim.models import SensorModel
 from rlsdrive.sim.plant import Plant
+from rlsdrive.sim.sensor_models import SensorModel
 
 __all__ = ["Compass", "PositioningSystem"]
 

@@ -22,8 +22,10 @@ from rlsdrive.run.executors import Executor
 from rlsdrive.run.methods import DEFAULT_METHODS, Method, method_spec
 from rlsdrive.run.record import RunRecord
 from rlsdrive.run.simulate import sensor_noise
-from rlsdrive.sim.models import SENSORS, Floor, SensorModel, get_surface
 from rlsdrive.sim.robot import PlantKind
+from rlsdrive.sim.sensor_models import SENSORS, SensorModel
+from rlsdrive.sim.surface import Floor
+from rlsdrive.sim.surface_presets import get_surface
 from rlsdrive.studies.umbmark import simulate_umbmark
 
 __all__ = [

@@ -1,6 +1,6 @@
 """Calibration of the simulated floors against the seed's open-loop errors.
 
-Each floor has two calibrated knobs (`rlsdrive.sim.models.CALIBRATED_FIELDS`):
+Each floor has two calibrated knobs (`rlsdrive.sim.surface_presets.CALIBRATED_FIELDS`):
 its turn resistance and its compression stiffness. They are fitted so that open-loop
 navigation of the thesis path, averaged over many seeds, gives the seed's
 measured mean position and orientation errors (SPEC §10, open-loop row). Only
@@ -31,7 +31,8 @@ from rlsdrive.paths import thesis_path
 from rlsdrive.run.batch import RunFailure, RunSpec, run_batch
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
-from rlsdrive.sim.models import CALIBRATED_FIELDS, Surface, get_uniform_surface
+from rlsdrive.sim.surface import Surface
+from rlsdrive.sim.surface_presets import CALIBRATED_FIELDS, get_uniform_surface
 
 __all__ = [
     "CALIBRATION_SEED",
@@ -185,7 +186,7 @@ def _knobs(z: np.ndarray) -> dict[str, Any]:
 
 
 def write_calibration(results: list[FloorCalibration], file: str | FilePath) -> None:
-    """Store calibration results where `rlsdrive.sim.models` reads them."""
+    """Store calibration results where `rlsdrive.sim.surface_presets` reads them."""
     data = {
         "schema": 1,
         "created": datetime.now(UTC).isoformat(timespec="seconds"),

@@ -45,8 +45,9 @@ from rlsdrive.angles import wrap_angle
 from rlsdrive.datatypes import BodyVelocity, KinematicParams, MotionSample, Pose, RobotGeometry
 from rlsdrive.estimation.increments import IncrementRLS, c1_c2
 from rlsdrive.kinematics import body_velocity, wheel_speeds
-from rlsdrive.sim.models import X80_PHYSICS, get_uniform_surface
 from rlsdrive.sim.plant import Plant
+from rlsdrive.sim.robot_physics import X80_PHYSICS
+from rlsdrive.sim.surface_presets import get_uniform_surface
 
 __all__ = ["PAPER_TABLE_II", "PaperResult", "PaperRun", "PaperSettings", "paper_run", "reproduce"]
 

@@ -34,8 +34,9 @@ from rlsdrive.datatypes import (
 from rlsdrive.estimation.measurement import SpeedMeasure, measure_velocity
 from rlsdrive.kinematics import body_velocity, saturate, wheel_speeds
 from rlsdrive.ports import Estimator
-from rlsdrive.sim.models import SENSORS, Floor
 from rlsdrive.sim.robot import SimulatedRobot
+from rlsdrive.sim.sensor_models import SENSORS
+from rlsdrive.sim.surface import Floor
 
 __all__ = [
     "SCENARIOS",

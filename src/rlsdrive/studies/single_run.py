@@ -10,8 +10,9 @@ from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method, method_spec
 from rlsdrive.run.record import RunListener, RunRecord
 from rlsdrive.run.simulate import sensor_noise, simulate
-from rlsdrive.sim.models import SensorModel, get_surface
 from rlsdrive.sim.robot import SimulatedRobot
+from rlsdrive.sim.sensor_models import SensorModel
+from rlsdrive.sim.surface_presets import get_surface
 from rlsdrive.studies.comparison import umbmark_calibration
 
 __all__ = ["simulated_run"]

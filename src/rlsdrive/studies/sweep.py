@@ -40,7 +40,9 @@ from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.executors import Executor
 from rlsdrive.run.methods import Method, method_spec
 from rlsdrive.run.simulate import sensor_noise
-from rlsdrive.sim.models import SENSORS, Floor, SensorModel, get_surface
+from rlsdrive.sim.sensor_models import SENSORS, SensorModel
+from rlsdrive.sim.surface import Floor
+from rlsdrive.sim.surface_presets import get_surface
 
 __all__ = [
     "KNOBS",

@@ -39,8 +39,8 @@ from rlsdrive.ports import Clock, DriveBase, PoseSensor
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
 from rlsdrive.run.runner import as_pose, run_experiment
-from rlsdrive.sim.models import Floor
 from rlsdrive.sim.robot import SimulatedRobot
+from rlsdrive.sim.surface import Floor
 
 __all__ = [
     "TRANSFER_RATIO",
