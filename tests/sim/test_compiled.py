@@ -12,8 +12,9 @@ from rlsdrive.datatypes import Pose, WheelSpeeds
 from rlsdrive.dither import dither_state
 from rlsdrive.run.simulate import simulate
 from rlsdrive.sim import compiled
-from rlsdrive.sim.compiled import CompiledPlant, chassis_from, ground_from, pack_state, unpack_state
+from rlsdrive.sim.compiled import CompiledPlant
 from rlsdrive.sim.floor import FloorField
+from rlsdrive.sim.packing import chassis_from, ground_from, pack_state, unpack_state
 from rlsdrive.sim.plant import Plant
 from rlsdrive.sim.robot import PlantKind, SimulatedRobot
 from rlsdrive.sim.robot_physics import X80_PHYSICS

@@ -3,13 +3,12 @@
 `CompiledPlant` is a `Plant` whose integration loops (`hold`,
 `hold_slices`, `stop`) run in machine code (`step`, for a fake device
 driven in real time, stays in Python). Nothing of the physics is written here: the
-loops below call `rlsdrive.sim.plant.advance` and the functions it calls
+loops below call `rlsdrive.sim.step.advance` and the functions it calls
 (the tyre, the soil table, the floor's waves, the arc), which numba compiles
 from their Python source, unchanged. Only the state, the robot's and the
 floors' constants cross the boundary, as flat float arrays (numba unboxes a
-named tuple in microseconds, an array in a fraction of one); `unpack_state`,
-`pack_state`, `chassis_from` and `ground_from` lay them out, and run as they
-are in Python too.
+named tuple in microseconds, an array in a fraction of one); `rlsdrive.sim.packing`
+lays them out, in functions that run as they are in Python too.
 
 `rlsdrive.jit` compiles them (and stands in for the three constructs numba
 cannot compile) and caches the machine code on disk, keyed by the source of
@@ -24,9 +23,8 @@ from __future__ import annotations
 import math
 import sys
 from collections.abc import Callable, Sequence
-from functools import cache, lru_cache
+from functools import cache
 from pathlib import Path
-from types import ModuleType
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -37,96 +35,29 @@ from rlsdrive.datatypes import Pose, WheelSpeeds
 from rlsdrive.dither import DitherState, dither_counts, dither_slices
 from rlsdrive.kinematics import arc_from_heading
 from rlsdrive.sim import floor as floor_module
-from rlsdrive.sim import plant, soil, surface, tyre
-from rlsdrive.sim.arrays import Floats, Rows
+from rlsdrive.sim import packing, soil, tyre
+from rlsdrive.sim import step as step_module
+from rlsdrive.sim import surface as surface_module
 from rlsdrive.sim.floor import FloorField, wave_sum
-from rlsdrive.sim.plant import (
-    MAX_SETTLE,
-    Chassis,
-    Ground,
-    Plant,
-    PlantState,
-    advance,
-    is_at_rest,
-    quantised,
-    ticks,
+from rlsdrive.sim.packing import (
+    STATE_SIZE,
+    chassis_from,
+    ground_from,
+    pack_state,
+    packed_constants,
+    unpack_state,
 )
+from rlsdrive.sim.plant import Plant
 from rlsdrive.sim.robot_physics import RobotPhysics
+from rlsdrive.sim.step import MAX_SETTLE, Chassis, Ground, PlantState, advance, is_at_rest, quantised, ticks
 from rlsdrive.sim.surface import Floor, band_index
-from rlsdrive.sim.tyre import SkidState, WheelState
 
-__all__ = ["CompiledPlant", "chassis_from", "ground_from", "pack_state", "unpack_state"]
+__all__ = ["CompiledPlant", "cache_directory"]
 
 Array = npt.NDArray[np.float64]
 
-STATE_SIZE = 19
-"""Floats in a packed `PlantState`: eight scalars, two `WheelState` of four, a `SkidState` of three."""
-_GROUND_SCALARS = 18  # `Ground`'s fields before its four slip tables
-_SOURCES: tuple[ModuleType, ...] = (dither, kinematics, floor_module, plant, soil, surface, tyre)  # and jit's
-
-
-def unpack_state(values: Floats) -> PlantState:
-    """The `PlantState` laid out in `values` (`pack_state`'s order)."""
-    return PlantState(
-        values[0],
-        values[1],
-        values[2],
-        values[3],
-        values[4],
-        values[5],
-        values[6],
-        values[7],
-        WheelState(values[8], values[9] != 0.0, values[10], values[11]),
-        WheelState(values[12], values[13] != 0.0, values[14], values[15]),
-        SkidState(values[16], values[17] != 0.0, values[18]),
-    )
-
-
-def pack_state(state: PlantState, out: Array) -> None:
-    """Write `state` into `out` (`STATE_SIZE` floats; a flag as 1 or 0)."""
-    out[0], out[1], out[2], out[3] = state.x, state.y, state.theta, state.w_right
-    out[4], out[5], out[6], out[7] = state.w_left, state.turned_right, state.turned_left, state.yaw_rate
-    for base, contact in ((8, state.right), (12, state.left)):
-        out[base] = contact.ground_speed
-        out[base + 1] = 1.0 if contact.sliding else 0.0
-        out[base + 2] = contact.force
-        out[base + 3] = contact.slip
-    out[16], out[17], out[18] = state.skid.velocity, 1.0 if state.skid.sliding else 0.0, state.skid.force
-
-
-def chassis_from(values: Floats) -> Chassis:
-    """The `Chassis` laid out in `values`, in its fields' order."""
-    return Chassis(values[0], values[1], values[2], values[3], values[4], values[5], values[6], values[7])
-
-
-def ground_from(scalars: Floats, tables: Rows) -> Ground:
-    """The `Ground` laid out in `scalars` (its first 18 fields, in order; `soil` as 1 or 0) and
-    `tables` (its slips and forces, right then left, one per row)."""
-    s = scalars
-    return Ground(
-        s[0],
-        s[1],
-        s[2],
-        s[3],
-        s[4],
-        s[5],
-        s[6],
-        s[7],
-        s[8],
-        s[9],
-        s[10],
-        s[11] != 0.0,
-        s[12],
-        s[13],
-        s[14],
-        s[15],
-        s[16],
-        s[17],
-        tables[0],
-        tables[1],
-        tables[2],
-        tables[3],
-    )
+_SOURCES = (dither, kinematics, floor_module, packing, soil, step_module, surface_module, tyre)
+"""The modules the kernels are compiled from (besides this one, and `rlsdrive.jit`'s own)."""
 
 
 def _drive(
@@ -271,10 +202,15 @@ _SHARED: tuple[Callable[..., Any], ...] = (
     dither_slices,
     dither_counts,
     is_at_rest,
-    plant.motor_step,
-    plant._sliding_split,
-    plant._side_limit,
-    plant._sign,
+    step_module.motor_step,
+    step_module._motors,
+    step_module._floor_under_wheels,
+    step_module._rolling_resistances,
+    step_module._limits_and_slips,
+    step_module._arc,
+    step_module._sliding_split,
+    step_module._side_limit,
+    step_module._sign,
     wave_sum,
     band_index,
     arc_from_heading,
@@ -297,6 +233,17 @@ _SHARED: tuple[Callable[..., Any], ...] = (
 )
 
 
+_INLINE: tuple[Callable[..., Any], ...] = (
+    advance,
+    step_module._motors,
+    step_module._floor_under_wheels,
+    step_module._rolling_resistances,
+    step_module._limits_and_slips,
+    step_module._arc,
+)
+"""Inlined into their callers: the step, and the parts of it that pass its constants on."""
+
+
 def cache_directory() -> Path:
     """Where the loops' machine code is kept (`rlsdrive.jit.cache_directory`)."""
     return jit.cache_directory("plant", (*_SOURCES, sys.modules[__name__]))
@@ -315,7 +262,7 @@ def _kernels() -> _Kernels:
 
     # The step inlined into the loops: passing its state and constants through a call costs more
     # than its arithmetic (2x the speed on the thesis path); the rest compiled as functions.
-    jit.share(_SHARED, inline=(advance,))
+    jit.share(_SHARED, inline=_INLINE)
     vector, matrix, cube = t.float64[::1], t.float64[:, ::1], t.float64[:, :, ::1]
     floors = (vector, t.float64, vector, matrix, cube, t.float64, matrix, t.float64)  # values .. wave_scale
     driving = t.Tuple((matrix, t.int64, t.float64))  # type: ignore[no-untyped-call]  # log, count, time
@@ -327,26 +274,6 @@ def _kernels() -> _Kernels:
         jit.compile_kernel(_drive, drive, directory),
         jit.compile_kernel(_hold_dithered, dithered, directory),
         jit.compile_kernel(_settle, settle, directory),
-    )
-
-
-@lru_cache(maxsize=32)
-def _packed(physics: RobotPhysics, surface: Floor) -> tuple[Array, Array, Array, Array]:
-    """What the kernels read of `physics` on `surface`: the chassis, the grounds' scalars and tables
-    (one per band), the board (speed quantum, top speed, timer tick); the same for every plant of
-    that robot on that floor, so packed once (the kernels only read them)."""
-    plant = Plant(physics, surface, None, Pose(0.0, 0.0, 0.0))
-    rows = [(g.slips_right, g.forces_right, g.slips_left, g.forces_left) for g in plant._grounds]
-    width = max(len(table) for four in rows for table in four)
-    # Padded with each table's last entry: `table_slip` reads a table's last force as its limit.
-    tables = np.array(
-        [[np.pad(np.asarray(t, dtype=float), (0, width - len(t)), "edge") for t in four] for four in rows]
-    )
-    return (
-        np.array(plant._chassis, dtype=float),
-        np.array([g[:_GROUND_SCALARS] for g in plant._grounds], dtype=float),
-        tables,
-        np.array([plant._quantum, physics.geometry.max_wheel_speed, physics.timer_resolution]),
     )
 
 
@@ -371,7 +298,9 @@ class CompiledPlant(Plant):
         self._count = 1
         super().__init__(physics, surface, floor, start, step)
         self._kernels = _kernels()
-        self._chassis_values, self._ground_values, self._tables, self._board = _packed(physics, surface)
+        self._chassis_values, self._ground_values, self._tables, self._board = packed_constants(
+            physics, surface
+        )
         self._wave_values = np.array(self._waves, dtype=float).reshape(-1, 3)
         self._columns[0, 1:] = math.inf  # `_logged_until` searches the whole row: sorted past the count
 
