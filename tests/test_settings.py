@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import enum
+import re
 from pathlib import Path
 
 import pytest
@@ -108,11 +109,13 @@ def test_the_cli_takes_every_setting_of_run_compare_bench_and_dashboard() -> Non
 
 
 def test_a_value_out_of_range_is_refused_naming_the_field_and_its_unit() -> None:
-    with pytest.raises(ValueError, match=r"NavigatorSettings.arrival_tolerance must be in \[0, 1\], got 2.0 m"):
+    refusal = "NavigatorSettings.arrival_tolerance must be in [0, 1], got 2.0 m"
+    with pytest.raises(ValueError, match=re.escape(refusal)):
         ExperimentConfig.of(arrival_tolerance=2.0)
-    with pytest.raises(ValueError, match="EstimatorSettings.speed_measure must be one of signed, unsigned, arc"):
+    refusal = "EstimatorSettings.speed_measure must be one of signed, unsigned, arc"
+    with pytest.raises(ValueError, match=re.escape(refusal)):
         ExperimentConfig.of(speed_measure="sideways")
-    with pytest.raises(ValueError, match="NavigatorSettings.heading_hold must be true or false"):
+    with pytest.raises(ValueError, match=r"NavigatorSettings\.heading_hold must be true or false"):
         ExperimentConfig.of(heading_hold=1)
     with pytest.raises(ValueError, match="no setting 'lamda'; the settings: linear_speed"):
         ExperimentConfig.of(lamda=0.9)
@@ -131,6 +134,7 @@ def test_settings_round_trip_and_old_flat_records_still_read() -> None:
 
 
 def test_the_docs_table_is_generated_from_the_declarations() -> None:
-    assert DOCS.read_text(encoding="utf-8") == markdown(), "run: python -m rlsdrive.settings.table > docs/settings.md"
+    regenerate = "run: python -m rlsdrive.settings.table > docs/settings.md"
+    assert DOCS.read_text(encoding="utf-8") == markdown(), regenerate
     for option in setting_options():
         assert f"`{option.flag}`" in markdown()

@@ -16,7 +16,7 @@ from rlsdrive.run.options import Parts, RobotSetup
 from rlsdrive.run.simulate import sensor_noise, simulate
 from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim import SimulatedRobot
-from rlsdrive.sim.models import SENSOR_MODELS, SENSORS
+from rlsdrive.sim.sensor_models import SENSOR_MODELS, SENSORS
 from tests.kinematic_robot import KinematicRobot
 
 

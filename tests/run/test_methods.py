@@ -30,7 +30,7 @@ from rlsdrive.run.methods import (
 from rlsdrive.run.options import Parts, RobotSetup
 from rlsdrive.run.simulate import RobotOptions, simulate
 from rlsdrive.settings import ExperimentConfig
-from rlsdrive.sim.models import get_surface
+from rlsdrive.sim.surface_presets import get_surface
 from tests.kinematic_robot import KinematicRobot
 
 SRC = FilePath(__file__).resolve().parents[2] / "src" / "rlsdrive"

@@ -14,7 +14,7 @@ from rlsdrive.run.record import RunRecord
 from rlsdrive.run.runner import SegmentTooLongError
 from rlsdrive.run.tracking import TrackingTimeoutError
 from rlsdrive.settings import ExperimentConfig
-from rlsdrive.sim.models import SENSORS
+from rlsdrive.sim.sensor_models import SENSORS
 from rlsdrive.studies.single_run import simulated_run
 
 CHEAP = [m for m in PRESETS.values() if not m.calibrated and not m.tracks] + [

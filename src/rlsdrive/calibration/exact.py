@@ -141,7 +141,7 @@ def umbmark_exact(
             return np.full(5 if leg_length is not None else 4, 1e3)
         cw = square_corners("cw", e_d, e_b, side, wheelbase, scale=scale, driven_with=driven_with)
         ccw = square_corners("ccw", e_d, e_b, side, wheelbase, scale=scale, driven_with=driven_with)
-        out = [cw[-1].x, cw[-1].y, ccw[-1].x, ccw[-1].y] - target
+        out = np.asarray([cw[-1].x, cw[-1].y, ccw[-1].x, ccw[-1].y] - target, dtype=np.float64)
         if leg_length is None:
             return out
         return np.append(out, 0.5 * (_mean_leg(cw) + _mean_leg(ccw)) - leg_length)

@@ -14,8 +14,9 @@ from rlsdrive.run.options import RobotSetup, RunLog
 from rlsdrive.run.record import FloorResistance, RunListener, RunRecord
 from rlsdrive.run.runner import run_experiment
 from rlsdrive.settings import ExperimentConfig
-from rlsdrive.sim.models import SENSORS, Floor, SensorModel, Surface
 from rlsdrive.sim.robot import PlantKind, SimulatedRobot
+from rlsdrive.sim.sensor_models import SENSORS, SensorModel
+from rlsdrive.sim.surface import Floor, Surface
 
 __all__ = ["RobotOptions", "floor_resistance", "sensor_noise", "simulate"]
 

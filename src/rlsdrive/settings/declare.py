@@ -159,9 +159,8 @@ def validate(value: Any) -> None:
         current = getattr(value, item.name)
         if item.is_nested:
             if type(current) is not type(item.default):
-                raise ValueError(
-                    f"{owner}.{item.name} must be a {type(item.default).__name__}, got {checks.shown(current)}"
-                )
+                kind = type(item.default).__name__
+                raise ValueError(f"{owner}.{item.name} must be a {kind}, got {checks.shown(current)}")
         else:
             object.__setattr__(value, item.name, checked(owner, item, current))
 

@@ -1,4 +1,4 @@
-"""Write the settings table of docs/settings.md from the declarations: ``python -m rlsdrive.settings.table``."""
+"""Write docs/settings.md's table from the declarations: ``python -m rlsdrive.settings.table``."""
 
 from __future__ import annotations
 

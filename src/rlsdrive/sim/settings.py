@@ -5,8 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from rlsdrive.settings.declare import setting, validate
-from rlsdrive.sim.models import SENSOR_MODELS, SensorModel
 from rlsdrive.sim.robot import PlantKind
+from rlsdrive.sim.sensor_models import SENSOR_MODELS, SensorModel
 from rlsdrive.values import Frozen
 
 __all__ = ["SimulatorSettings"]

@@ -23,8 +23,10 @@ from rlsdrive.run.methods import DEFAULT_METHODS, Method
 from rlsdrive.run.record import RunRecord
 from rlsdrive.run.simulate import sensor_noise
 from rlsdrive.settings import ExperimentConfig
-from rlsdrive.sim.models import SENSORS, Floor, SensorModel, get_surface
 from rlsdrive.sim.robot import PlantKind
+from rlsdrive.sim.sensor_models import SENSORS, SensorModel
+from rlsdrive.sim.surface import Floor
+from rlsdrive.sim.surface_presets import get_surface
 from rlsdrive.studies.umbmark import umbmark_calibration
 
 __all__ = [

@@ -11,8 +11,9 @@ from rlsdrive.run.methods import Method
 from rlsdrive.run.record import RunListener, RunRecord
 from rlsdrive.run.simulate import RobotOptions, sensor_noise, simulate
 from rlsdrive.settings import ExperimentConfig
-from rlsdrive.sim.models import SensorModel, get_surface
 from rlsdrive.sim.robot import SimulatedRobot
+from rlsdrive.sim.sensor_models import SensorModel
+from rlsdrive.sim.surface_presets import get_surface
 from rlsdrive.studies.umbmark import umbmark_calibration
 
 __all__ = ["simulated_run"]

@@ -40,8 +40,8 @@ from rlsdrive.run.options import RobotSetup
 from rlsdrive.run.runner import as_pose, run_experiment
 from rlsdrive.run.simulate import RobotOptions
 from rlsdrive.settings import ExperimentConfig
-from rlsdrive.sim.models import Floor
 from rlsdrive.sim.robot import PlantKind
+from rlsdrive.sim.surface import Floor
 
 __all__ = [
     "TRANSFER_RATIO",
