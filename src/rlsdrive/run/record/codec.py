@@ -1,0 +1,379 @@
+"""The run record: everything one navigation run commanded and measured.
+
+File format (JSON Lines, one JSON object per line, UTF-8)
+---------------------------------------------------------
+Line 1, ``{"type": "header", "schema": 1, ...}``: method, path (name, waypoints
+in m, start heading in rad), geometry, experiment config, initial parameters,
+surface and seed (null on hardware), the floor's rolling resistance
+(``floor_resistance``: ``{"values": [c_rr, ...], "band_m": b}``, bands of
+width b across x, or one value with ``band_m`` null; null when unknown),
+start time (ISO 8601) and free metadata.
+
+Then, in time order:
+
+``{"type": "waypoint", "index": i, "time": t, "measured": P, "true": P|null}``
+    The pose at waypoint i (i = 0 is the start), P = ``{"x", "y", "theta"}``
+    in m, m, rad; ``true`` only where a truth source exists (simulation).
+``{"type": "segment", ...}``
+    One driven rotation or translation: ``index``, ``kind``, ``target``,
+    ``wanted`` (``linear`` m/s, ``angular`` rad/s, ``duration`` s),
+    ``command`` (``right``, ``left`` rad/s, ``duration`` s), ``t_start`` and
+    ``t_end`` (s, the runner's clock), ``before``/``after`` measured poses,
+    ``true_before``/``true_after`` (or null), ``measured_velocity``,
+    ``update`` (``"applied"``, ``"skipped: <reason>"``, ``"none"``, or the
+    robust estimator's outcome per channel), ``estimate`` (alpha, beta, gamma,
+    psi after the update, or null), ``fallback`` (true when the navigator
+    refused implausible parameters and planned with the last good ones) and
+    ``true_params`` (the parameters the robot really had at the segment's
+    end, where a truth source knows them, else null).
+
+``{"type": "end", "reason": r}``
+    Last line, where present: how the run ended (``completed``, or the
+    error that stopped it).
+
+Floats are written with Python's shortest round-trip repr, so a record that is
+saved and loaded again compares equal to the original.
+
+A record is read strictly: every number must be a JSON number within a
+float's range (a bool, a string or an integer of 400 digits is refused by its
+field's name), a seed a whole number in [0, 2^63 - 1], and every waypoint line
+one of the header's path, recorded once; a segment's target is a waypoint of
+the path.
+
+This module is the format: each line type to and from its JSON object, a whole record's lines, and
+their parsing; the value types are `rlsdrive.run.record.types`.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Iterator
+from typing import Any
+
+import orjson
+
+from rlsdrive import checks
+from rlsdrive.datatypes import (
+    BodyVelocity,
+    DriveCommand,
+    KinematicParams,
+    Point,
+    Pose,
+    RobotGeometry,
+    WheelSpeeds,
+)
+from rlsdrive.paths import Path, SegmentKind
+from rlsdrive.run.config import ExperimentConfig
+from rlsdrive.run.methods import Method
+from rlsdrive.run.record.types import (
+    FloorResistance,
+    RecordFormatError,
+    RunHeader,
+    SegmentRecord,
+    TrackSample,
+    WaypointRecord,
+)
+
+__all__ = [
+    "SCHEMA",
+    "as_line",
+    "dumps",
+    "end_line",
+    "parse_lines",
+    "pose_line",
+    "record_lines",
+]
+
+SCHEMA = 1
+
+
+def record_lines(
+    header: RunHeader,
+    waypoints: tuple[WaypointRecord, ...],
+    segments: tuple[SegmentRecord, ...],
+    end: str | None,
+) -> Iterator[str]:
+    """A record's JSON Lines, header first."""
+    yield dumps(_header_to_dict(header))
+    events: list[tuple[float, int, dict[str, Any]]] = []
+    for w in waypoints:
+        events.append((w.time, 0, _waypoint_to_dict(w)))
+    for s in segments:
+        events.append((s.t_end, 1, _segment_to_dict(s)))
+    # Stable order: by time, a waypoint after the segment that reached it.
+    for _, _, event in sorted(events, key=lambda e: (e[0], -e[1])):
+        yield dumps(event)
+    if end is not None:
+        yield dumps(end_line(end))
+
+
+def parse_lines(
+    lines: Iterator[str] | list[str], source: str = "<record>"
+) -> tuple[RunHeader, tuple[WaypointRecord, ...], tuple[SegmentRecord, ...], str | None]:
+    """Parse JSON Lines into a record's header, waypoints (by index), segments (by index) and end."""
+    header: RunHeader | None = None
+    waypoints: list[WaypointRecord] = []
+    segments: list[SegmentRecord] = []
+    end: str | None = None
+    seen: dict[int, int] = {}  # waypoint index: the line that recorded it
+    lines = list(lines)
+    for number, line in enumerate(lines, start=1):
+        if not line.strip():
+            continue
+        if number == len(lines) and not line.endswith("\n") and number > 1:
+            try:
+                _json(line)
+            except ValueError:
+                # A journal cut mid-line (the process was killed): keep what was whole.
+                break
+        try:
+            data = _json(line)
+            kind = data["type"]
+            if number == 1:
+                if kind != "header":
+                    raise RecordFormatError(f"{source}:1: first line must be the header")
+                header = _header_from_dict(data)
+            elif kind == "waypoint":
+                waypoint = _waypoint_from_dict(data)
+                _on_path(header, "waypoint", waypoint.index)
+                first = seen.get(waypoint.index)
+                if first is not None:
+                    raise ValueError(f"waypoint {waypoint.index} is recorded twice (first on line {first})")
+                seen[waypoint.index] = number
+                waypoints.append(waypoint)
+            elif kind == "segment":
+                segment = _segment_from_dict(data)
+                _on_path(header, "segment's target", segment.target)
+                segments.append(segment)
+            elif kind == "end":
+                end = _text(data, "reason")
+            else:
+                raise RecordFormatError(f"{source}:{number}: unknown line type {checks.shown(kind)}")
+        except RecordFormatError:
+            raise
+        except (KeyError, TypeError, ValueError, ArithmeticError) as error:
+            raise RecordFormatError(f"{source}:{number}: invalid record line: {error}") from error
+        except RecursionError:
+            raise RecordFormatError(f"{source}:{number}: nested too deeply to be a record line") from None
+    if header is None:
+        raise RecordFormatError(f"{source}: empty record")
+    return (
+        header,
+        tuple(sorted(waypoints, key=lambda w: w.index)),
+        tuple(sorted(segments, key=lambda s: s.index)),
+        end,
+    )
+
+
+def end_line(reason: str) -> dict[str, Any]:
+    """The last line: how the run ended."""
+    return {"type": "end", "reason": reason}
+
+
+def as_line(item: RunHeader | WaypointRecord | SegmentRecord) -> dict[str, Any]:
+    """A header, waypoint or segment as its line of the record file (a JSON object)."""
+    return _LINES[type(item)](item)
+
+
+def _json(line: str) -> Any:
+    """One line's JSON; an integer too long for Python to read stays a `checks.LongInteger` for its
+    field's check to name."""
+    return json.loads(line, parse_int=checks.json_integer)
+
+
+def _text(data: dict[str, Any], key: str) -> str:
+    value = data[key]
+    if not isinstance(value, str):
+        raise ValueError(f"{key} must be text, got {checks.shown(value)}")
+    return value
+
+
+def _on_path(header: RunHeader | None, what: str, index: int) -> None:
+    """Refuse a waypoint index that is not one of the header's path."""
+    count = 0 if header is None else len(header.path.waypoints)
+    if index >= count:
+        raise ValueError(f"the {what} {index} is past the path's last waypoint ({count - 1})")
+
+
+def dumps(data: dict[str, Any]) -> str:
+    """One line's JSON object as its text (no newline)."""
+    # orjson: a campaign writes thousands of records, and the standard library's encoder takes
+    # 0.8 ms a record where orjson takes 0.05 ms (the same JSON, floats in their shortest form).
+    # Every float a record holds is checked finite where it is made (orjson would write a NaN as null).
+    return orjson.dumps(data).decode()
+
+
+def pose_line(p: Pose | None) -> dict[str, float] | None:
+    """A pose as the record's lines hold it: ``{"x", "y", "theta"}`` in m and rad, or None."""
+    return None if p is None else {"x": p.x, "y": p.y, "theta": p.theta}
+
+
+def _load_pose(d: dict[str, float] | None) -> Pose | None:
+    return None if d is None else Pose(d["x"], d["y"], d["theta"])
+
+
+def _need_pose(d: dict[str, float]) -> Pose:
+    pose = _load_pose(d)
+    if pose is None:
+        raise ValueError("missing pose")
+    return pose
+
+
+def _params(p: KinematicParams | None) -> dict[str, float] | None:
+    return None if p is None else p.to_dict()
+
+
+def _load_params(d: object) -> KinematicParams | None:
+    return None if d is None else KinematicParams.from_dict(d)
+
+
+def _header_to_dict(h: RunHeader) -> dict[str, Any]:
+    g = h.geometry
+    return {
+        "type": "header",
+        "schema": SCHEMA,
+        "method": str(h.method),
+        "surface": h.surface,
+        "seed": h.seed,
+        "started_at": h.started_at,
+        "path": {
+            "name": h.path.name,
+            "start_heading": h.path.start_heading,
+            "waypoints": [[p.x, p.y] for p in h.path.waypoints],
+        },
+        "geometry": {
+            "wheel_radius_right": g.wheel_radius_right,
+            "wheel_radius_left": g.wheel_radius_left,
+            "wheelbase": g.wheelbase,
+            "max_wheel_speed": g.max_wheel_speed,
+            "mass": g.mass,
+        },
+        "config": h.config.to_dict(),
+        "initial_params": _params(h.initial_params),
+        "floor_resistance": None if h.floor_resistance is None else h.floor_resistance.to_dict(),
+        "metadata": h.metadata,
+    }
+
+
+def _header_from_dict(d: dict[str, Any]) -> RunHeader:
+    if d.get("schema") != SCHEMA:
+        raise RecordFormatError(f"unsupported record schema {d.get('schema')!r} (expected {SCHEMA})")
+    p = d["path"]
+    path = Path(
+        p["name"],
+        tuple(Point(x, y) for x, y in p["waypoints"]),
+        checks.real("Path", "start_heading", p["start_heading"], "rad"),
+    )
+    initial = _load_params(d["initial_params"])
+    if initial is None:
+        raise ValueError("missing initial_params")
+    resistance = d.get("floor_resistance")
+    return RunHeader(
+        method=Method(d["method"]),
+        path=path,
+        geometry=RobotGeometry(**d["geometry"]),
+        config=ExperimentConfig.from_dict(d["config"]),
+        initial_params=initial,
+        started_at=d["started_at"],
+        surface=d.get("surface"),
+        seed=d.get("seed"),
+        floor_resistance=None if resistance is None else FloorResistance.from_dict(resistance),
+        metadata=dict(d.get("metadata", {})),
+    )
+
+
+def _waypoint_to_dict(w: WaypointRecord) -> dict[str, Any]:
+    return {
+        "type": "waypoint",
+        "index": w.index,
+        "time": w.time,
+        "measured": pose_line(w.measured),
+        "true": pose_line(w.true),
+    }
+
+
+def _waypoint_from_dict(d: dict[str, Any]) -> WaypointRecord:
+    return WaypointRecord(d["index"], d["time"], _need_pose(d["measured"]), _load_pose(d["true"]))
+
+
+def _segment_to_dict(s: SegmentRecord) -> dict[str, Any]:
+    return {
+        "type": "segment",
+        "index": s.index,
+        "kind": str(s.kind),
+        "target": s.target,
+        "wanted": {
+            "linear": s.wanted.linear,
+            "angular": s.wanted.angular,
+            "duration": s.wanted_duration,
+        },
+        "command": {
+            "right": s.command.wheels.right,
+            "left": s.command.wheels.left,
+            "duration": s.command.duration,
+        },
+        "t_start": s.t_start,
+        "t_end": s.t_end,
+        "before": pose_line(s.before),
+        "after": pose_line(s.after),
+        "true_before": pose_line(s.true_before),
+        "true_after": pose_line(s.true_after),
+        "measured_velocity": {
+            "linear": s.measured_velocity.linear,
+            "angular": s.measured_velocity.angular,
+        },
+        "update": s.update,
+        "estimate": _params(s.estimate),
+        "fallback": s.fallback,
+        "true_params": _params(s.true_params),
+        **({"track": [_track_line(t) for t in s.track]} if s.track else {}),
+    }
+
+
+def _track_line(t: TrackSample) -> list[float]:
+    """A control tick as [t, x, y, theta, true x, true y, true theta] (the truth left out if none)."""
+    line = [t.time, t.measured.x, t.measured.y, t.measured.theta]
+    if t.true is not None:
+        line += [t.true.x, t.true.y, t.true.theta]
+    return line
+
+
+def _load_track(line: list[Any]) -> TrackSample:
+    if len(line) not in (4, 7):
+        raise ValueError(f"a track tick has 4 or 7 numbers, got {len(line)}")
+    true = Pose(*line[4:7]) if len(line) == 7 else None
+    return TrackSample(line[0], Pose(*line[1:4]), true)
+
+
+def _segment_from_dict(d: dict[str, Any]) -> SegmentRecord:
+    wanted, command, velocity = d["wanted"], d["command"], d["measured_velocity"]
+    fallback = d.get("fallback", False)
+    if not isinstance(fallback, bool):
+        raise ValueError(f"fallback must be true or false, got {checks.shown(fallback)}")
+    return SegmentRecord(
+        index=d["index"],
+        kind=SegmentKind(d["kind"]),
+        target=d["target"],
+        wanted=BodyVelocity(wanted["linear"], wanted["angular"]),
+        wanted_duration=wanted["duration"],
+        command=DriveCommand(WheelSpeeds(command["right"], command["left"]), command["duration"]),
+        t_start=d["t_start"],
+        t_end=d["t_end"],
+        before=_need_pose(d["before"]),
+        after=_need_pose(d["after"]),
+        true_before=_load_pose(d["true_before"]),
+        true_after=_load_pose(d["true_after"]),
+        measured_velocity=BodyVelocity(velocity["linear"], velocity["angular"]),
+        update=d["update"],
+        estimate=_load_params(d["estimate"]),
+        fallback=fallback,
+        true_params=_load_params(d.get("true_params")),
+        track=tuple(_load_track(t) for t in d.get("track", ())),
+    )
+
+
+_LINES: dict[type, Callable[[Any], dict[str, Any]]] = {
+    RunHeader: _header_to_dict,
+    WaypointRecord: _waypoint_to_dict,
+    SegmentRecord: _segment_to_dict,
+}
