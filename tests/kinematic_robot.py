@@ -13,6 +13,7 @@ import numpy as np
 
 from rlsdrive.datatypes import X80PRO, DriveCommand, KinematicParams, Pose, RobotGeometry, WheelSpeeds
 from rlsdrive.kinematics import body_velocity, integrate_pose
+from rlsdrive.ports import APPLIED
 
 
 @dataclass
@@ -78,7 +79,7 @@ class KinematicRobot:
 class FrozenEstimator:
     """Negative control for "adaptation helps" claims: an estimator that never moves from `params`."""
 
-    last_outcome = "applied"
+    last_outcome = APPLIED
 
     def __init__(self, params: KinematicParams | None = None) -> None:
         self.params = params or KinematicParams.nominal()

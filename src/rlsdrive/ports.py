@@ -9,12 +9,15 @@ two ports the runner asks for a plan and an estimate.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from enum import StrEnum
 from typing import Protocol, runtime_checkable
 
 from rlsdrive.datatypes import DriveCommand, EncoderReading, KinematicParams, MotionSample, Pose, WheelSpeeds
 from rlsdrive.paths import SegmentKind, SpeedCommand
 
 __all__ = [
+    "APPLIED",
+    "NO_UPDATE",
     "Clock",
     "Controller",
     "DriveBase",
@@ -22,11 +25,13 @@ __all__ = [
     "Haltable",
     "HaltedError",
     "Localizer",
+    "OutcomeKind",
     "PlannedSegment",
     "PoseLike",
     "PoseSensor",
     "SteeredDrive",
     "TruthSource",
+    "UpdateOutcome",
     "VelocityDrive",
     "WheelOdometry",
 ]
@@ -214,6 +219,59 @@ class TruthSource(Protocol):
         ...
 
 
+class OutcomeKind(StrEnum):
+    """What became of a segment's estimator update."""
+
+    NONE = "none"  # nothing was tried: no estimator, or no update yet
+    SKIPPED = "skipped"  # the runner kept the segment from the estimator (the reason says why)
+    APPLIED = "applied"  # folded into the estimate
+    REJECTED = "rejected"  # the estimator refused the sample, its state untouched (the reason says why)
+    JOINT = "joint"  # the joint filter folds in every reading as it comes, not segment by segment
+
+
+@dataclass(frozen=True, slots=True)
+class UpdateOutcome:
+    """An update's outcome: its kind and a reason (why skipped or rejected, or a note such as
+    ``change detected``), or one outcome per channel of an estimator with several (``linear``,
+    ``angular``).
+
+    ``str()`` is the record's wording: ``applied``, ``skipped: corrective move``,
+    ``linear applied; angular rejected: outlier``; `rlsdrive.run.record.codec` reads it back.
+    """
+
+    kind: OutcomeKind
+    reason: str = ""
+    channels: tuple[tuple[str, UpdateOutcome], ...] = ()
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.kind, OutcomeKind):
+            raise ValueError(f"UpdateOutcome.kind must be an OutcomeKind, got {self.kind!r}")
+        if not isinstance(self.reason, str) or any(c in self.reason for c in ";\n"):
+            raise ValueError(
+                f"UpdateOutcome.reason must be text without ';' or newlines, got {self.reason!r}"
+            )
+        for name, channel in self.channels:
+            if not name or not name.isidentifier() or channel.channels:
+                raise ValueError(f"UpdateOutcome.channels: {name!r} must be a word with a plain outcome")
+        if self.channels and self.reason:
+            raise ValueError("UpdateOutcome: a reason belongs to each channel, not to their whole")
+
+    @classmethod
+    def of_channels(cls, channels: tuple[tuple[str, UpdateOutcome], ...]) -> UpdateOutcome:
+        """The whole of several channels' outcomes: applied where any channel applied, else rejected."""
+        applied = any(c.kind is OutcomeKind.APPLIED for _, c in channels)
+        return cls(OutcomeKind.APPLIED if applied else OutcomeKind.REJECTED, channels=channels)
+
+    def __str__(self) -> str:
+        if self.channels:
+            return "; ".join(f"{name} {channel}" for name, channel in self.channels)
+        return f"{self.kind}: {self.reason}" if self.reason else str(self.kind)
+
+
+NO_UPDATE = UpdateOutcome(OutcomeKind.NONE)
+APPLIED = UpdateOutcome(OutcomeKind.APPLIED)
+
+
 @runtime_checkable
 class Estimator(Protocol):
     """An online estimator of the kinematic parameters."""
@@ -224,8 +282,8 @@ class Estimator(Protocol):
         ...
 
     @property
-    def last_outcome(self) -> str:
-        """What the last update did (``applied``, or why a sample was rejected); stored in the record."""
+    def last_outcome(self) -> UpdateOutcome:
+        """What the last update did (applied, or rejected and why); stored in the record."""
         ...
 
     def update(self, sample: MotionSample) -> KinematicParams:

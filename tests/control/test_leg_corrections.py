@@ -12,6 +12,7 @@ from rlsdrive.control.turn_and_go import stretched
 from rlsdrive.datatypes import X80PRO, BodyVelocity, DriveCommand, KinematicParams, Point, Pose
 from rlsdrive.kinematics import body_velocity, wheel_speeds
 from rlsdrive.paths import Path, SegmentKind, SpeedCommand, thesis_path
+from rlsdrive.ports import NO_UPDATE
 from rlsdrive.run.config import ExperimentConfig
 from tests.kinematic_robot import KinematicRobot
 
@@ -41,7 +42,7 @@ def test_arrival_correction_brings_every_waypoint_within_the_tolerance(scale: fl
     robot = KinematicRobot(params=truth)
     record = run_experiment("feedback", robot, robot, config=config, clock=robot)
     assert max(_misses(record)) <= SHORT
-    corrective = [s for s in record.segments if s.update == "none" and s.kind is SegmentKind.TRANSLATION]
+    corrective = [s for s in record.segments if s.update == NO_UPDATE and s.kind is SegmentKind.TRANSLATION]
     assert corrective  # moves were added ...
     # ... backwards after an overshoot, forwards after an undershoot
     reversing = [s for s in record.segments if s.kind is SegmentKind.TRANSLATION and s.wanted.linear < 0]

@@ -112,7 +112,7 @@ def test_every_message_matches_the_record(record: RunRecord, tmp_path: Path) -> 
     assert len(logs) == len(record.segments) + 1
     for (_, schema, log), s in zip(logs[:-1], record.segments, strict=True):
         assert schema == "foxglove.Log"
-        assert f"segment {s.index}:" in log.message and s.update in log.message
+        assert f"segment {s.index}:" in log.message and f"update {s.update}" in log.message
     assert logs[-1][2].message == f"run ended: {record.end}"
 
     scene = topics["/scene"]

@@ -11,6 +11,7 @@ from rlsdrive import run_experiment
 from rlsdrive.datatypes import KinematicParams, Pose
 from rlsdrive.localization import EkfSettings, JointEKF, NoEncodersError, PoseEKF, RestAverage
 from rlsdrive.paths import SegmentKind
+from rlsdrive.ports import OutcomeKind, UpdateOutcome
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
 from rlsdrive.run.simulate import sensor_noise, simulate
@@ -61,7 +62,7 @@ def test_the_filters_need_encoders_and_say_so() -> None:
 
 def test_ekf_joint_localizes_with_its_own_filter_and_estimates_with_it() -> None:
     record, _ = simulate("ekf-joint", "cement", 1)
-    assert {s.update for s in record.segments} == {"joint"}
+    assert {s.update for s in record.segments} == {UpdateOutcome(OutcomeKind.JOINT)}
     final = record.estimates[-1][1]
     assert final != KinematicParams.nominal()
     robot = SimulatedRobot("cement", 1)
@@ -92,7 +93,9 @@ def test_corrective_moves_do_not_update_the_estimator() -> None:
     robot = KinematicRobot(params=KinematicParams(0.9, 0.9, 1.0, 1.0))
     config = ExperimentConfig(arrival_tolerance=0.005, max_corrections=3)
     record = run_experiment(Method.RLS_ROBUST, robot, robot, config=config, clock=robot)
-    skipped = [s for s in record.segments if s.update == "skipped: corrective move"]
+    skipped = [
+        s for s in record.segments if s.update == UpdateOutcome(OutcomeKind.SKIPPED, "corrective move")
+    ]
     assert skipped and all(s.kind in (SegmentKind.ROTATION, SegmentKind.TRANSLATION) for s in skipped)
     assert all(s.estimate is None for s in skipped)
 

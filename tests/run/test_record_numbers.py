@@ -13,6 +13,7 @@ import pytest
 
 from rlsdrive import KinematicParams, run_experiment
 from rlsdrive.datatypes import Pose, WheelSpeeds
+from rlsdrive.ports import APPLIED
 from rlsdrive.run.record import RunRecord
 from rlsdrive.run.runner import SensorReadingError
 from tests.kinematic_robot import KinematicRobot
@@ -21,7 +22,7 @@ from tests.kinematic_robot import KinematicRobot
 class _NanEstimator:
     """Returns alpha = NaN from its second update (a division by zero in one's own filter)."""
 
-    last_outcome = "applied"
+    last_outcome = APPLIED
 
     def __init__(self) -> None:
         self.params = KinematicParams.nominal()

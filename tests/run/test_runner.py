@@ -6,6 +6,7 @@ import pytest
 
 from rlsdrive import KinematicParams, Method, evaluate, run_experiment, thesis_path
 from rlsdrive.datatypes import DriveCommand, Pose
+from rlsdrive.ports import APPLIED, OutcomeKind
 from rlsdrive.run.config import ExperimentConfig
 from tests.kinematic_robot import FrozenEstimator, KinematicRobot
 from tests.waiting import PATIENCE
@@ -51,7 +52,7 @@ def test_every_segment_is_recorded_with_its_estimate() -> None:
     robot = KinematicRobot(params=KinematicParams(1.05, 0.97, 0.93, 0.98))
     record = run_experiment("rls", robot, robot, clock=robot)
     assert [s.command for s in record.segments] == robot.commands
-    applied = [s for s in record.segments if s.update == "applied"]
+    applied = [s for s in record.segments if s.update == APPLIED]
     assert len(applied) == len(record.estimates) > 0
     assert all(s.t_end > s.t_start for s in record.segments)
     assert record.header.method == "rls"
@@ -63,9 +64,9 @@ def test_short_segments_do_not_update_the_estimator() -> None:
     record = run_experiment("rls", robot, robot, config=ExperimentConfig(min_update_duration=0.3))
     for segment in record.segments:
         if segment.command.duration < 0.3:
-            assert segment.update.startswith("skipped") and segment.estimate is None
+            assert segment.update.kind is OutcomeKind.SKIPPED and segment.estimate is None
         else:
-            assert segment.update == "applied"
+            assert segment.update == APPLIED
 
 
 class _Failing(KinematicRobot):

@@ -30,6 +30,7 @@ from rlsdrive.datatypes import KinematicParams, MotionSample, Pose, RobotGeometr
 from rlsdrive.estimation.kinematic_rls import KinematicRLS, params_from_weights
 from rlsdrive.estimation.rls import FloatArray
 from rlsdrive.kinematics import rim_speeds
+from rlsdrive.ports import APPLIED
 
 __all__ = ["IncrementRLS", "batch_increment_fit", "c1_c2", "increment_regressors"]
 
@@ -105,7 +106,7 @@ class IncrementRLS(KinematicRLS):
         self._linear.update(phi_x, dx)
         self._linear.update(phi_y, dy)
         self._angular.update(phi_theta, dtheta)
-        self.last_outcome = "applied"
+        self.last_outcome = APPLIED
         return self.params
 
 

@@ -11,6 +11,7 @@ import numpy as np
 from rlsdrive.datatypes import KinematicParams, MotionSample, RobotGeometry, WheelSpeeds
 from rlsdrive.estimation.rls import FloatArray, RecursiveLeastSquares
 from rlsdrive.kinematics import rim_speeds
+from rlsdrive.ports import APPLIED, NO_UPDATE, UpdateOutcome
 
 __all__ = ["KinematicRLS", "params_from_weights", "regressors"]
 
@@ -42,8 +43,8 @@ class KinematicRLS:
 
     Attributes
     ----------
-    last_outcome : str
-        What the last update did (``applied``; ``none`` before the first).
+    last_outcome : UpdateOutcome
+        What the last update did (applied; none before the first).
     """
 
     def __init__(
@@ -57,7 +58,7 @@ class KinematicRLS:
         self._geometry = geometry
         self._linear = RecursiveLeastSquares([start.alpha, start.beta], lam, delta)
         self._angular = RecursiveLeastSquares([start.gamma, -start.psi], lam, delta)
-        self.last_outcome = "none"
+        self.last_outcome: UpdateOutcome = NO_UPDATE
 
     @property
     def params(self) -> KinematicParams:
@@ -78,5 +79,5 @@ class KinematicRLS:
         u1, u2 = self.regressors(sample.wheels)
         self._linear.update(u1, sample.measured.linear)
         self._angular.update(u2, sample.measured.angular)
-        self.last_outcome = "applied"
+        self.last_outcome = APPLIED
         return self.params

@@ -24,6 +24,7 @@ from rlsdrive import checks
 from rlsdrive.datatypes import PLAUSIBLE_PARAMS, KinematicParams, MotionSample, RobotGeometry
 from rlsdrive.estimation.kinematic_rls import params_from_weights, regressors
 from rlsdrive.estimation.rls import FloatArray
+from rlsdrive.ports import APPLIED, NO_UPDATE, OutcomeKind, UpdateOutcome
 
 __all__ = ["RobustKinematicRLS", "RobustRLS", "RobustSettings"]
 
@@ -112,6 +113,12 @@ class RobustSettings:
         )
 
 
+_APPLIED_CHANGED = UpdateOutcome(OutcomeKind.APPLIED, "change detected")
+_REJECTED_NOT_FINITE = UpdateOutcome(OutcomeKind.REJECTED, "not finite")
+_REJECTED_NO_EXCITATION = UpdateOutcome(OutcomeKind.REJECTED, "no excitation")
+_REJECTED_OUTLIER = UpdateOutcome(OutcomeKind.REJECTED, "outlier")
+
+
 class RobustRLS:
     """One robust RLS channel, y = w . u, in information form.
 
@@ -151,21 +158,22 @@ class RobustRLS:
         P = np.asarray(np.linalg.inv(self._R), dtype=np.float64)
         return 0.5 * (P + P.T)
 
-    def update(self, u: ArrayLike, y: float, sigma: float) -> str:
+    def update(self, u: ArrayLike, y: float, sigma: float) -> UpdateOutcome:
         """Fold in y = w . u + e with std(e) = sigma; returns the outcome.
 
-        Outcomes: ``applied``, ``applied: change detected`` or
-        ``rejected: <reason>``; a rejected sample leaves w and R exactly as
-        they were (only the change monitor notes its innovation).
+        Outcomes: applied (the reason ``change detected`` when the change
+        monitor restarted R) or rejected (``not finite``, ``no excitation``,
+        ``outlier``); a rejected sample leaves w and R exactly as they were
+        (only the change monitor notes its innovation).
         """
         s = self._s
         # Whitening: unit-variance residuals, so information adds up across samples.
         u_k = np.asarray(u, dtype=np.float64).reshape(-1) / sigma
         y_k = float(y) / sigma
         if not (np.isfinite(u_k).all() and math.isfinite(y_k)):
-            return "rejected: not finite"
+            return _REJECTED_NOT_FINITE
         if float(u_k @ u_k) < s.excitation_gate:
-            return "rejected: no excitation"
+            return _REJECTED_NO_EXCITATION
         P = np.linalg.inv(self._R)
         xi = y_k - float(self._w @ u_k)
         # Normalised innovation z = xi / sqrt(1 + u^T P u).
@@ -178,7 +186,7 @@ class RobustRLS:
             if changed:
                 self._bias = 0.0
         if s.outliers and abs(z) > s.outlier_threshold and not changed:
-            return "rejected: outlier"
+            return _REJECTED_OUTLIER
         R = self._R0.copy() if changed else self._R
         Ru = R @ u_k
         # Forgetting: only along u (directional), or everywhere (uniform, the seed's).
@@ -195,7 +203,7 @@ class RobustRLS:
         if s.projection and self._bounds is not None:
             w = np.minimum(np.maximum(w, self._bounds[0]), self._bounds[1])  # clipped to the box
         self._w, self._R = w, R
-        return "applied: change detected" if changed else "applied"
+        return _APPLIED_CHANGED if changed else APPLIED
 
 
 class RobustKinematicRLS:
@@ -210,7 +218,7 @@ class RobustKinematicRLS:
     ----------
     rejections : collections.Counter
         Rejected samples by reason (``linear: outlier``, ``angular: no excitation`` ...).
-    last_outcome : str
+    last_outcome : UpdateOutcome
         What the last update did (stored in the run record).
     """
 
@@ -229,7 +237,7 @@ class RobustKinematicRLS:
         # w2 = [gamma, -psi]: psi's box is mirrored.
         self._angular = RobustRLS([start.gamma, -start.psi], s, (np.array([lo, -hi]), np.array([hi, -lo])))
         self.rejections: Counter[str] = Counter()
-        self.last_outcome = "none"
+        self.last_outcome: UpdateOutcome = NO_UPDATE
 
     @property
     def params(self) -> KinematicParams:
@@ -246,14 +254,14 @@ class RobustKinematicRLS:
         u1, u2 = regressors(sample.wheels, self._geometry)
         sigma_v = math.sqrt(2.0) * self.settings.position_noise / sample.duration
         sigma_w = math.sqrt(2.0) * self.settings.heading_noise / sample.duration
-        outcomes = []
+        outcomes: list[tuple[str, UpdateOutcome]] = []
         for name, channel, u, y, sigma in (
             ("linear", self._linear, u1, sample.measured.linear, sigma_v),
             ("angular", self._angular, u2, sample.measured.angular, sigma_w),
         ):
             outcome = channel.update(u, y, sigma)
-            if outcome.startswith("rejected"):
-                self.rejections[f"{name}: {outcome.removeprefix('rejected: ')}"] += 1
-            outcomes.append(f"{name} {outcome}")
-        self.last_outcome = "; ".join(outcomes)
+            if outcome.kind is OutcomeKind.REJECTED:
+                self.rejections[f"{name}: {outcome.reason}"] += 1
+            outcomes.append((name, outcome))
+        self.last_outcome = UpdateOutcome.of_channels(tuple(outcomes))
         return self.params

@@ -57,7 +57,7 @@ from rlsdrive import checks
 from rlsdrive.angles import angle_diff, wrap_angle
 from rlsdrive.datatypes import PLAUSIBLE_PARAMS, KinematicParams, MotionSample, Pose, RobotGeometry
 from rlsdrive.localization.window import REST_POLL_PERIOD, REST_WINDOW, poll_window
-from rlsdrive.ports import Clock, WheelOdometry
+from rlsdrive.ports import Clock, OutcomeKind, UpdateOutcome, WheelOdometry
 from rlsdrive.values import Frozen
 
 __all__ = ["EkfSettings", "JointEKF", "PoseEKF"]
@@ -471,9 +471,9 @@ class JointEKF(PoseEKF):
         return self._state_params()
 
     @property
-    def last_outcome(self) -> str:
-        """Always ``joint``: the filter updates the parameters at every reading, not per segment."""
-        return "joint"
+    def last_outcome(self) -> UpdateOutcome:
+        """Always joint: the filter updates the parameters at every reading, not per segment."""
+        return UpdateOutcome(OutcomeKind.JOINT)
 
     def update(self, sample: MotionSample) -> KinematicParams:
         """The parameters now (the segment's readings were folded in as they came)."""

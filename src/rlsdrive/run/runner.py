@@ -31,16 +31,19 @@ from rlsdrive.localization import Localization, LocalizerInputs
 from rlsdrive.localization import localizer as build_localizer
 from rlsdrive.paths import Path, SegmentKind, thesis_path
 from rlsdrive.ports import (
+    NO_UPDATE,
     Clock,
     Controller,
     DriveBase,
     Estimator,
     Localizer,
+    OutcomeKind,
     PlannedSegment,
     PoseLike,
     PoseSensor,
     SteeredDrive,
     TruthSource,
+    UpdateOutcome,
     VelocityDrive,
     WheelOdometry,
 )
@@ -446,12 +449,14 @@ class _Loop:
                 f"(at most {reach:.2f} m at {self.geometry.max_linear_speed:g} m/s): a pose sensor fault"
             )
         velocity = measure_velocity(pose, after, driven.duration, self.config.speed_measure)
-        update, estimate = "none", None
+        update, estimate = NO_UPDATE, None
         if self.estimator is not None:
             if planned.corrective:
-                update = "skipped: corrective move"
+                update = UpdateOutcome(OutcomeKind.SKIPPED, "corrective move")
             elif self.spec.gated and driven.duration < self.config.min_update_duration:
-                update = f"skipped: shorter than {self.config.min_update_duration} s"
+                update = UpdateOutcome(
+                    OutcomeKind.SKIPPED, f"shorter than {self.config.min_update_duration} s"
+                )
             else:
                 estimate = self.estimator.update(
                     MotionSample(driven.wheels, driven.duration, velocity, pose, after)

@@ -46,7 +46,17 @@ from rlsdrive.datatypes import (
 from rlsdrive.estimation.measurement import SpeedMeasure, measure_velocity
 from rlsdrive.kinematics import saturate, wheel_speeds
 from rlsdrive.paths import SegmentKind
-from rlsdrive.ports import Clock, Estimator, Localizer, TruthSource, VelocityDrive, WheelOdometry
+from rlsdrive.ports import (
+    NO_UPDATE,
+    Clock,
+    Estimator,
+    Localizer,
+    OutcomeKind,
+    TruthSource,
+    UpdateOutcome,
+    VelocityDrive,
+    WheelOdometry,
+)
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.record import RunRecord, SegmentRecord, TrackSample, WaypointRecord, ending
 
@@ -265,10 +275,12 @@ class TrackingLoop:
         count = len(window.ticks)
         commanded = WheelSpeeds(window.right / count, window.left / count)
         measured = measure_velocity(window.before, after, duration, SpeedMeasure.ARC)
-        update, estimate = "none", None
+        update, estimate = NO_UPDATE, None
         if self.estimator is not None:
-            update = self._skip(window, after, duration)
-            if update == "":
+            skipped = self._skip(window, after, duration)
+            if skipped:
+                update = UpdateOutcome(OutcomeKind.SKIPPED, skipped)
+            else:
                 turned = self._wheels(window.t_start, t_end) or commanded
                 estimate = self.estimator.update(
                     MotionSample(turned, duration, measured, window.before, after)
@@ -302,7 +314,7 @@ class TrackingLoop:
         """Why the window cannot update the estimator ('' if it can)."""
         before = window.before
         if not (window.fresh and self._fresh()):
-            return "skipped: no fresh position"
+            return "no fresh position"
         lag = self.config.ekf.position_latency
         first, last = window.first, window.last
         if len(self._odometry) >= 2:  # the wheels' own speeds, at the shifted window's ends
@@ -314,10 +326,10 @@ class TrackingLoop:
             scale = max(first.largest, last.largest, 1.0)
             change = max(abs(last.right - first.right), abs(last.left - first.left))
             if change > STEADY_CHANGE * scale:
-                return "skipped: wheels changing"
+                return "wheels changing"
         moved = before.distance_to(after)
         if moved > 2.0 * self.geometry.max_linear_speed * duration:
-            return "skipped: position jump"
+            return "position jump"
         return ""
 
     def _wheels(self, t_start: float, t_end: float) -> WheelSpeeds | None:

@@ -20,9 +20,11 @@ Then, in time order:
     ``command`` (``right``, ``left`` rad/s, ``duration`` s), ``t_start`` and
     ``t_end`` (s, the runner's clock), ``before``/``after`` measured poses,
     ``true_before``/``true_after`` (or null), ``measured_velocity``,
-    ``update`` (``"applied"``, ``"skipped: <reason>"``, ``"none"``, or the
-    robust estimator's outcome per channel), ``estimate`` (alpha, beta, gamma,
-    psi after the update, or null), ``fallback`` (true when the navigator
+    ``update`` (``"applied"``, ``"applied: change detected"``,
+    ``"rejected: <reason>"``, ``"skipped: <reason>"``, ``"none"``,
+    ``"joint"``, or one per channel, ``"linear applied; angular rejected:
+    outlier"``; read as an `UpdateOutcome`), ``estimate`` (alpha, beta,
+    gamma, psi after the update, or null), ``fallback`` (true when the navigator
     refused implausible parameters and planned with the last good ones) and
     ``true_params`` (the parameters the robot really had at the segment's
     end, where a truth source knows them, else null).
@@ -63,6 +65,7 @@ from rlsdrive.datatypes import (
     WheelSpeeds,
 )
 from rlsdrive.paths import Path, SegmentKind
+from rlsdrive.ports import OutcomeKind, UpdateOutcome
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
 from rlsdrive.run.record.types import (
@@ -322,7 +325,7 @@ def _segment_to_dict(s: SegmentRecord) -> dict[str, Any]:
             "linear": s.measured_velocity.linear,
             "angular": s.measured_velocity.angular,
         },
-        "update": s.update,
+        "update": str(s.update),
         "estimate": _params(s.estimate),
         "fallback": s.fallback,
         "true_params": _params(s.true_params),
@@ -345,6 +348,33 @@ def _load_track(line: list[Any]) -> TrackSample:
     return TrackSample(line[0], Pose(*line[1:4]), true)
 
 
+_KINDS = tuple(kind.value for kind in OutcomeKind)
+
+
+def _load_outcome(text: object) -> UpdateOutcome:
+    """The typed outcome of an ``update`` field: ``applied``, ``skipped: <reason>``, ... or one
+    outcome per channel, ``linear applied; angular rejected: outlier`` (`UpdateOutcome`'s wording)."""
+    if not isinstance(text, str):
+        raise ValueError(f"update must be text, got {checks.shown(text)}")
+    try:
+        if text.partition(":")[0].partition(" ")[0] in _KINDS:
+            return _plain_outcome(text)
+        parts = (part.partition(" ") for part in text.split("; "))
+        return UpdateOutcome.of_channels(tuple((name, _plain_outcome(words)) for name, _, words in parts))
+    except ValueError as error:
+        raise ValueError(f"update {checks.shown(text)} is no outcome ({error})") from None
+
+
+def _plain_outcome(text: str) -> UpdateOutcome:
+    """``<kind>`` or ``<kind>: <reason>`` as its outcome."""
+    kind, colon, reason = text.partition(": ")
+    if kind not in _KINDS or (colon and not reason):
+        raise ValueError(
+            f"{checks.shown(text)} is not <kind> or <kind>: <reason>, a kind one of {', '.join(_KINDS)}"
+        )
+    return UpdateOutcome(OutcomeKind(kind), reason)
+
+
 def _segment_from_dict(d: dict[str, Any]) -> SegmentRecord:
     wanted, command, velocity = d["wanted"], d["command"], d["measured_velocity"]
     fallback = d.get("fallback", False)
@@ -364,7 +394,7 @@ def _segment_from_dict(d: dict[str, Any]) -> SegmentRecord:
         true_before=_load_pose(d["true_before"]),
         true_after=_load_pose(d["true_after"]),
         measured_velocity=BodyVelocity(velocity["linear"], velocity["angular"]),
-        update=d["update"],
+        update=_load_outcome(d["update"]),
         estimate=_load_params(d["estimate"]),
         fallback=fallback,
         true_params=_load_params(d.get("true_params")),

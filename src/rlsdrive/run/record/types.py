@@ -20,6 +20,7 @@ from rlsdrive.datatypes import (
     RobotGeometry,
 )
 from rlsdrive.paths import Path, SegmentKind
+from rlsdrive.ports import UpdateOutcome
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.methods import Method
 from rlsdrive.values import Frozen
@@ -169,7 +170,7 @@ class SegmentRecord(Frozen):
     true_before: Pose | None
     true_after: Pose | None
     measured_velocity: BodyVelocity
-    update: str
+    update: UpdateOutcome
     estimate: KinematicParams | None
     fallback: bool = False
     true_params: KinematicParams | None = None
@@ -179,8 +180,10 @@ class SegmentRecord(Frozen):
         checks.whole("SegmentRecord", "index", self.index, 0, checks.MAX_SEED)
         checks.whole("SegmentRecord", "target", self.target, 0, checks.MAX_SEED)
         checks.reals(self, "SegmentRecord", ("wanted_duration", "s"), ("t_start", "s"), ("t_end", "s"))
-        if not isinstance(self.update, str):
-            raise ValueError(f"SegmentRecord.update must be text, got {checks.shown(self.update)}")
+        if not isinstance(self.update, UpdateOutcome):
+            raise ValueError(
+                f"SegmentRecord.update must be an UpdateOutcome, got {checks.shown(self.update)}"
+            )
         for name in ("estimate", "true_params"):
             _checked_params(self, name)
 
