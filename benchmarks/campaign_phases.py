@@ -31,6 +31,7 @@ ROOT = Path(__file__).resolve().parent.parent
 def measure(runs: int, jobs: int, write: Path | None = None) -> dict[str, float]:
     """Wall seconds of each phase of one comparison (and of its outputs, into `write`), and the runs."""
     from rlsdrive.report import export
+    from rlsdrive.report.export import records
     from rlsdrive.studies import comparison
 
     marks: dict[str, float] = {}
@@ -60,7 +61,7 @@ def measure(runs: int, jobs: int, write: Path | None = None) -> dict[str, float]
         alone = write / "alone"
         (alone / "records").mkdir(parents=True, exist_ok=True)
         timed("workbook", export.write_xlsx)(result, alone / "results.xlsx")
-        timed("records", export._write_records)(result, alone / "records")
+        timed("records", records.write_records)(result, alone / "records")
     return marks
 
 

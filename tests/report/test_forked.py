@@ -18,7 +18,7 @@ _PARENT = textwrap.dedent(
     import sys, time
     from pathlib import Path
     from rlsdrive.cli import Terminated, _terminate
-    from rlsdrive.report import export
+    from rlsdrive.report.export import records
 
     def endless(outcomes, folder):  # a writer that would go on for ever
         for k in range(10**9):
@@ -27,9 +27,9 @@ _PARENT = textwrap.dedent(
 
     signal = __import__("signal")
     signal.signal(signal.SIGTERM, _terminate)  # the command line's own handler
-    export._write_outcomes = endless
+    records._write_outcomes = endless
     try:
-        with export.RecordsAlongside(Path(sys.argv[1])) as writer:
+        with records.RecordsAlongside(Path(sys.argv[1])) as writer:
             writer([])
             time.sleep(600)
     except Terminated:

@@ -68,13 +68,13 @@ def test_a_table_longer_than_a_sheet_goes_on_in_the_next(  # type: ignore[no-unt
 ) -> None:
     """Excel's sheet holds 1,048,576 rows: the waypoints of a large campaign go on in ``waypoints 2``
     and on, each with the header, every row once and in order (here with sheets of 50 rows)."""
-    from rlsdrive.report import export
+    from rlsdrive.report.export import workbook
 
     whole = tmp_path / "whole.xlsx"
-    export.write_xlsx(comparison, whole)
-    monkeypatch.setattr(export, "EXCEL_ROWS", 50)
+    workbook.write_xlsx(comparison, whole)
+    monkeypatch.setattr(workbook, "EXCEL_ROWS", 50)
     split = tmp_path / "split.xlsx"
-    export.write_xlsx(comparison, split)
+    workbook.write_xlsx(comparison, split)
     expected = list(load_workbook(whole)["waypoints"].iter_rows(values_only=True))
     book = load_workbook(split)
     assert book.sheetnames == ["summary", "runs", "waypoints", "waypoints 2", "waypoints 3", "waypoints 4"]
@@ -109,10 +109,10 @@ def test_the_workbook_holds_every_value_exactly(  # type: ignore[no-untyped-def]
     """Read back by openpyxl (an independent reader): each run's waypoints as its record has them, to
     the last bit; a missing value (open loop's convergence, a record without truth) or one that is
     not a finite number is an empty cell."""
-    from rlsdrive.report import export
+    from rlsdrive.report.export import workbook
 
     file = tmp_path / "results.xlsx"
-    export.write_xlsx(comparison, file)
+    workbook.write_xlsx(comparison, file)
     book = load_workbook(file, read_only=True)
     rows = list(book["waypoints"].iter_rows(values_only=True))
     columns = rows[0]
@@ -133,10 +133,10 @@ def test_the_workbook_holds_every_value_exactly(  # type: ignore[no-untyped-def]
     assert comparison.result("carpet", "open-loop").measured["convergence_position_pct"] is None
     assert open_loop and all(row[at] is None for row in open_loop)
 
-    header, rows_ = export._summary_rows(comparison)
+    header, rows_ = workbook.summary_rows(comparison)
     odd = [*rows_[0][:4], math.nan, math.inf, -math.inf, None, 1.5]
-    monkeypatch.setattr(export, "_summary_rows", lambda _: (header[: len(odd)], [odd]))
-    export.write_xlsx(comparison, file)
+    monkeypatch.setattr(workbook, "summary_rows", lambda _: (header[: len(odd)], [odd]))
+    workbook.write_xlsx(comparison, file)
     written = list(load_workbook(file, read_only=True)["summary"].iter_rows(values_only=True))
     assert written == [tuple(header[: len(odd)]), (*odd[:4], None, None, None, None, 1.5)]
 
@@ -144,12 +144,12 @@ def test_the_workbook_holds_every_value_exactly(  # type: ignore[no-untyped-def]
 def test_records_that_fail_in_their_process_fail_the_outputs(  # type: ignore[no-untyped-def]
     comparison, tmp_path: FilePath, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    from rlsdrive.report import export
+    from rlsdrive.report.export import comparison as outputs
 
     def broken(*_: object) -> None:
         raise OSError("disk full")
 
-    monkeypatch.setattr(export, "_write_records", broken)
+    monkeypatch.setattr(outputs, "write_records", broken)
     with pytest.raises(RuntimeError, match=r"writing the records failed in its own process \(exit code 1"):
         write_comparison(comparison, tmp_path)
     assert not list((tmp_path / "records").iterdir())
@@ -160,8 +160,7 @@ def test_records_written_from_the_runs_alone(  # type: ignore[no-untyped-def]
 ) -> None:
     """`RecordsAlongside` (compare's `collected`) writes the same files as `write_comparison`, in its
     own process; once only; its failure is the call's; leaving by an exception ends its process."""
-    from rlsdrive.report import export
-    from rlsdrive.report.export import RecordsAlongside
+    from rlsdrive.report.export import RecordsAlongside, records
 
     outcomes = [r for result in comparison.results.values() for r in result.records]
     write_comparison(comparison, tmp_path / "whole")
@@ -177,7 +176,7 @@ def test_records_written_from_the_runs_alone(  # type: ignore[no-untyped-def]
     def broken(*_: object) -> None:
         raise OSError("disk full")
 
-    monkeypatch.setattr(export, "_write_outcomes", broken)
+    monkeypatch.setattr(records, "_write_outcomes", broken)
     writer = RecordsAlongside(tmp_path / "failed")
     writer(outcomes)
     with pytest.raises(RuntimeError, match=r"writing the records failed in its own process"):
@@ -189,7 +188,7 @@ def test_records_written_from_the_runs_alone(  # type: ignore[no-untyped-def]
         _write_pid(pid_file)
         time.sleep(60)
 
-    monkeypatch.setattr(export, "_write_outcomes", stuck)
+    monkeypatch.setattr(records, "_write_outcomes", stuck)
     writer = RecordsAlongside(tmp_path / "stopped")
     writer(outcomes)
     child = _pid_in(pid_file)
@@ -218,12 +217,12 @@ def test_a_workbook_that_fails_in_its_process_fails_the_outputs(  # type: ignore
 ) -> None:
     """The workbook is written in a process of its own: its failure is the call's, and a failure of
     the rest ends that process too."""
-    from rlsdrive.report import export
+    from rlsdrive.report.export import comparison as outputs
 
     def broken(*_: object) -> None:
         raise OSError("disk full")
 
-    monkeypatch.setattr(export, "write_xlsx", broken)
+    monkeypatch.setattr(outputs, "write_xlsx", broken)
     with pytest.raises(RuntimeError, match=r"writing results\.xlsx failed in its own process \(exit code 1"):
         write_comparison(comparison, tmp_path / "a", records=False)
     monkeypatch.undo()
@@ -238,8 +237,8 @@ def test_a_workbook_that_fails_in_its_process_fails_the_outputs(  # type: ignore
         _pid_in(pid_file)
         raise OSError("disk full")
 
-    monkeypatch.setattr(export, "write_xlsx", stuck)
-    monkeypatch.setattr(export, "write_json", broken_once_the_child_runs)
+    monkeypatch.setattr(outputs, "write_xlsx", stuck)
+    monkeypatch.setattr(outputs, "write_json", broken_once_the_child_runs)
     with pytest.raises(OSError, match="disk full"):
         write_comparison(comparison, tmp_path / "b", records=False)
     with pytest.raises(ProcessLookupError):  # the stuck child was ended and reaped

@@ -73,7 +73,7 @@ def save_figure(figure: Figure, file: FilePath, dpi: int = 110) -> None:
 
 
 class WriteFailures:
-    """How a function run in a forked process (`forked.Alongside`) tells its parent which file it
+    """How a function run in a forked process (`rlsdrive.run.forked.Alongside`) tells its parent which file it
     could not write: it writes the one line into a pipe made before the fork and leaves quietly;
     the parent reads it back after the process failed (`raise_reported`), and says it once.
 
