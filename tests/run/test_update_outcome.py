@@ -136,10 +136,10 @@ def test_the_runner_records_typed_skips_and_an_old_record_reads_typed() -> None:
     [
         (
             "aplied",
-            "update 'aplied' is no outcome ('' is not <kind> or <kind>: <reason>, a kind one of "
+            "update 'aplied' is no outcome ('' is not <kind>[: <reason>], a kind one of "
             "none, skipped, applied, rejected, joint)",
         ),
-        ("applied: ", "update 'applied: ' is no outcome ('applied: ' is not <kind>"),
+        ("applied: ", "update 'applied: ' is no outcome ('applied: ' is not <kind>["),
         ("linear applied;angular applied", "update 'linear applied;angular applied' is no outcome"),
         ("linear applied; ", "update 'linear applied; ' is no outcome ('' is not"),
         (

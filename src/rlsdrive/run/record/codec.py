@@ -77,15 +77,7 @@ from rlsdrive.run.record.types import (
     WaypointRecord,
 )
 
-__all__ = [
-    "SCHEMA",
-    "as_line",
-    "dumps",
-    "end_line",
-    "parse_lines",
-    "pose_line",
-    "record_lines",
-]
+__all__ = ["SCHEMA", "as_line", "dumps", "end_line", "parse_lines", "pose_line", "record_lines"]
 
 SCHEMA = 1
 
@@ -369,9 +361,7 @@ def _plain_outcome(text: str) -> UpdateOutcome:
     """``<kind>`` or ``<kind>: <reason>`` as its outcome."""
     kind, colon, reason = text.partition(": ")
     if kind not in _KINDS or (colon and not reason):
-        raise ValueError(
-            f"{checks.shown(text)} is not <kind> or <kind>: <reason>, a kind one of {', '.join(_KINDS)}"
-        )
+        raise ValueError(f"{checks.shown(text)} is not <kind>[: <reason>], a kind one of {', '.join(_KINDS)}")
     return UpdateOutcome(OutcomeKind(kind), reason)
 
 
