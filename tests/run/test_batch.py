@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import gc
 
-from rlsdrive.run.batch import gc_paused, parallel_map
+from rlsdrive.run.pool import gc_paused, parallel_map
 
 
 def _collecting(_: int) -> bool:

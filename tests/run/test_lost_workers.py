@@ -13,7 +13,7 @@ from pathlib import Path as FilePath
 
 import pytest
 
-from rlsdrive.run.batch import LostWorkError, LostWorkerWarning, parallel_map
+from rlsdrive.run.pool import LostWorkError, LostWorkerWarning, parallel_map
 from tests.processes import children
 
 _MARK = "RLSDRIVE_TEST_MARK"

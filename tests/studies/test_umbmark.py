@@ -3,7 +3,7 @@ import math
 import pytest
 
 from rlsdrive.datatypes import KinematicParams, Pose, RobotGeometry
-from rlsdrive.run.batch import parallel_map
+from rlsdrive.run.pool import parallel_map
 from rlsdrive.sim import SimulatedRobot
 from rlsdrive.studies.umbmark import UmbmarkSettings, drive_squares, simulate_umbmark, square_path
 from tests.kinematic_robot import KinematicRobot

@@ -24,7 +24,7 @@ from typing import Any, TextIO
 from rlsdrive.cli.edge import UsageError
 from rlsdrive.cli.parser import build_parser
 from rlsdrive.report.files import OutputError
-from rlsdrive.run.batch import LostWorkError
+from rlsdrive.run.pool import LostWorkError
 
 __all__ = ["Terminated", "main"]
 

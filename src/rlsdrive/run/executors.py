@@ -27,7 +27,7 @@ from enum import StrEnum
 from types import TracebackType
 from typing import Any, Protocol, TypeVar
 
-from rlsdrive.run.batch import LostWorkError, default_jobs, gc_paused, parallel_map
+from rlsdrive.run.pool import LostWorkError, default_jobs, gc_paused, parallel_map
 
 __all__ = ["DASK_TIMEOUT", "DaskExecutor", "Executor", "ExecutorKind", "LocalExecutor", "scheduler_address"]
 

@@ -4,7 +4,7 @@ A bare fork, not `multiprocessing`: the child reads the parent's objects
 without a copy being sent, only writes files, and leaves by ``os._exit``,
 running none of the parent's exit handlers. It dies with its parent: on
 Linux the kernel kills it when the parent dies (``PR_SET_PDEATHSIG``, a
-SIGKILL included; `rlsdrive.run.batch.die_with_parent`) — chosen over a pipe
+SIGKILL included; `rlsdrive.run.pool.die_with_parent`) — chosen over a pipe
 whose end-of-file the child watches, which would need a thread in a child
 forked from a threaded parent, or polling between files, and would not reach
 a child blocked in a write. It keeps none of the parent's signal handlers:
@@ -22,7 +22,7 @@ import traceback
 from collections.abc import Callable
 from typing import Any
 
-from rlsdrive.run.batch import die_with_parent
+from rlsdrive.run.pool import die_with_parent
 
 __all__ = ["Alongside"]
 

@@ -16,10 +16,11 @@ from rlsdrive.analysis.summary import Comparison, summarise
 from rlsdrive.calibration import Correction, UmbmarkRecord, UmbmarkSettings
 from rlsdrive.localization import Localization
 from rlsdrive.paths import Path, thesis_path
-from rlsdrive.run.batch import RunFailure, RunSpec, gc_paused, parallel_map, run_batch
+from rlsdrive.run.batch import RunFailure, RunSpec, run_batch
 from rlsdrive.run.config import ExperimentConfig
 from rlsdrive.run.executors import Executor
 from rlsdrive.run.methods import DEFAULT_METHODS, Method, method_spec
+from rlsdrive.run.pool import gc_paused, parallel_map
 from rlsdrive.run.record import RunRecord
 from rlsdrive.run.simulate import sensor_noise
 from rlsdrive.sim.models import SENSORS, Floor, SensorModel, get_surface
