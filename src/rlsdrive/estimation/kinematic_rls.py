@@ -13,7 +13,7 @@ import numpy as np
 from rlsdrive.datatypes import KinematicParams, MotionSample, RobotGeometry, WheelSpeeds
 from rlsdrive.estimation.rls import FloatArray, RecursiveLeastSquares
 from rlsdrive.kinematics import rim_speeds
-from rlsdrive.ports import Localizer
+from rlsdrive.ports import APPLIED, NO_UPDATE, Localizer, UpdateOutcome
 from rlsdrive.settings import ExperimentConfig
 
 __all__ = ["KinematicRLS", "params_from_weights", "regressors"]
@@ -46,8 +46,8 @@ class KinematicRLS:
 
     Attributes
     ----------
-    last_outcome : str
-        What the last update did (``applied``; ``none`` before the first).
+    last_outcome : UpdateOutcome
+        What the last update did (applied; none before the first).
     """
 
     @classmethod
@@ -68,7 +68,7 @@ class KinematicRLS:
         self._geometry = geometry
         self._linear = RecursiveLeastSquares([start.alpha, start.beta], lam, delta)
         self._angular = RecursiveLeastSquares([start.gamma, -start.psi], lam, delta)
-        self.last_outcome = "none"
+        self.last_outcome: UpdateOutcome = NO_UPDATE
 
     @property
     def params(self) -> KinematicParams:
@@ -89,5 +89,5 @@ class KinematicRLS:
         u1, u2 = self.regressors(sample.wheels)
         self._linear.update(u1, sample.measured.linear)
         self._angular.update(u2, sample.measured.angular)
-        self.last_outcome = "applied"
+        self.last_outcome = APPLIED
         return self.params

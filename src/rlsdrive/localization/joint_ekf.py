@@ -14,7 +14,7 @@ import numpy as np
 from rlsdrive.datatypes import PLAUSIBLE_PARAMS, KinematicParams, MotionSample, Pose, RobotGeometry
 from rlsdrive.localization.ekf import POSE_STATES, Array, PoseEKF
 from rlsdrive.localization.window import REST_POLL_PERIOD, REST_WINDOW
-from rlsdrive.ports import Clock, Localizer, WheelOdometry
+from rlsdrive.ports import Clock, Localizer, OutcomeKind, UpdateOutcome, WheelOdometry
 from rlsdrive.settings import ExperimentConfig
 from rlsdrive.settings.localizer import EkfSettings
 
@@ -108,9 +108,9 @@ class JointEKF(PoseEKF):
         return self._state_params()
 
     @property
-    def last_outcome(self) -> str:
-        """Always ``joint``: the filter updates the parameters at every reading, not per segment."""
-        return "joint"
+    def last_outcome(self) -> UpdateOutcome:
+        """Always joint: the filter updates the parameters at every reading, not per segment."""
+        return UpdateOutcome(OutcomeKind.JOINT)
 
     def update(self, sample: MotionSample) -> KinematicParams:
         """The parameters now (the segment's readings were folded in as they came)."""

@@ -10,14 +10,17 @@ from rlsdrive.datatypes import DriveCommand, KinematicParams, MotionSample, Pose
 from rlsdrive.estimation.measurement import measure_velocity
 from rlsdrive.paths import SegmentKind
 from rlsdrive.ports import (
+    NO_UPDATE,
     Clock,
     Controller,
     DriveBase,
     Estimator,
     Localizer,
+    OutcomeKind,
     PlannedSegment,
     SteeredDrive,
     TruthSource,
+    UpdateOutcome,
 )
 from rlsdrive.run.methods import Method
 from rlsdrive.run.progress import CurrentParams, Recorder
@@ -112,12 +115,13 @@ class LegLoop:
                 f"(at most {reach:.2f} m at {self.geometry.max_linear_speed:g} m/s): a pose sensor fault"
             )
         velocity = measure_velocity(pose, after, driven.duration, self.config.estimator.speed_measure)
-        update, estimate = "none", None
+        update, estimate = NO_UPDATE, None
         if self.estimator is not None:
+            shortest = self.config.estimator.min_update_duration
             if planned.corrective:
-                update = "skipped: corrective move"
-            elif self.method.gated and driven.duration < self.config.estimator.min_update_duration:
-                update = f"skipped: shorter than {self.config.estimator.min_update_duration} s"
+                update = UpdateOutcome(OutcomeKind.SKIPPED, "corrective move")
+            elif self.method.gated and driven.duration < shortest:
+                update = UpdateOutcome(OutcomeKind.SKIPPED, f"shorter than {shortest} s")
             else:
                 estimate = self.estimator.update(
                     MotionSample(driven.wheels, driven.duration, velocity, pose, after)

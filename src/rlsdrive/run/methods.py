@@ -286,6 +286,16 @@ class Method:
         return self.name
 
     @property
+    def composition(self) -> dict[str, str]:
+        """Its parts by name, as a record's header keeps them (``Method(**composition)`` rebuilds it)."""
+        return {
+            "controller": self.controller.name,
+            "estimator": self.estimator.name,
+            "start": str(self.start),
+            "localizer": str(self.localizer),
+        }
+
+    @property
     def replans(self) -> bool:
         """Whether legs are planned from the measured pose."""
         return self.controller.replans
