@@ -1,6 +1,6 @@
 """rlsdrive: adaptive motion control of differential-drive robots on real floors.
 
-The seed's method (online RLS estimation of the kinematic parameters
+The thesis's method (online RLS estimation of the kinematic parameters
 {alpha, beta, gamma, psi}, wheel commands from the corrected model), the
 navigation baselines it is compared with, and a physical simulator of the
 Dr Robot X80Pro on carpet, cement and plywood.

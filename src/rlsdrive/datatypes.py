@@ -124,7 +124,7 @@ class WheelSpeeds(Frozen):
 
 @dataclass(frozen=True, slots=True)
 class BodyVelocity(Frozen):
-    """The robot's body velocity (the seed's V and thetadot).
+    """The robot's body velocity (the thesis's V and thetadot).
 
     Attributes
     ----------
@@ -238,12 +238,12 @@ X80PRO = RobotGeometry(
     max_wheel_speed=0.75 / _X80_RADIUS,
     mass=3.5,
 )
-"""The Dr Robot X80Pro of the seed (SPEC §2): r = 0.0825 m, b = 0.28 m, 0.75 m/s, 3.5 kg."""
+"""The Dr Robot X80Pro of the thesis (SPEC §2): r = 0.0825 m, b = 0.28 m, 0.75 m/s, 3.5 kg."""
 
 
 @dataclass(frozen=True, slots=True)
 class KinematicParams(Frozen):
-    """The seed's kinematic parameters {alpha, beta, gamma, psi}.
+    """The thesis's kinematic parameters {alpha, beta, gamma, psi}.
 
     All equal to 1 is the classic model. alpha and beta scale the right and left
     wheel in the linear-speed equation, gamma and psi in the yaw-rate equation.

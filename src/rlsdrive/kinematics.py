@@ -1,6 +1,6 @@
 """Forward and inverse kinematics of a differential-drive robot, and pose integration.
 
-The improved model of the seed (SPEC §3, eq. 3.5-3.8), written with separate
+The improved model of the thesis (SPEC §3, eq. 3.5-3.8), written with separate
 wheel radii so unequal wheels can be described::
 
     V        = (alpha * r_R * phi_R + beta * r_L * phi_L) / 2

@@ -1,4 +1,4 @@
-"""Each method's best localization, beside the first one compared (the seed's ``raw``).
+"""Each method's best localization, beside the first one compared (the thesis's ``raw``).
 
 The positioning system's smooth error is a floor no localization at rest can
 go under: a 2-D error with standard deviation sigma per coordinate has the
@@ -38,7 +38,7 @@ class LocalizationChoice:
     kind : str
         ``true`` (simulation) or ``measured``: which error the choice is made on.
     baseline : str
-        The first localization of the comparison (the seed's ``raw``), or
+        The first localization of the comparison (the thesis's ``raw``), or
         the label of the first set of runs.
     baseline_error : Estimate or None
         Mean position error with it, in m, and its 95 % interval (None: no completed run).

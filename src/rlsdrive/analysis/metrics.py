@@ -1,7 +1,7 @@
 """Metrics of a run (SPEC §9): per-waypoint errors, mean errors E_m, kinetic and motor energy.
 
 Each metric exists twice: *measured*, from the poses the sensors reported
-(what the seed could see), and *true*, from the ground truth where the record
+(what the thesis could see), and *true*, from the ground truth where the record
 has it (simulation). Convergence %C compares two methods and lives in
 `rlsdrive.studies.comparison`.
 """

@@ -1,4 +1,4 @@
-"""The seed's measured results (thesis tables 4.2-4.7; SPEC §10), to print beside ours."""
+"""The thesis's measured results (its tables 4.2-4.7; SPEC §10), to print beside ours."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ __all__ = ["SEED_FLOORS", "SEED_RESULTS", "SeedFigures", "seed_figures"]
 
 @dataclass(frozen=True, slots=True)
 class SeedFigures:
-    """One method on one floor, as the seed measured it (one run on the real robot)."""
+    """One method on one floor, as the thesis measured it (one run on the real robot)."""
 
     mean_position_error_m: float
     mean_orientation_error_deg: float
@@ -39,9 +39,9 @@ SEED_RESULTS: dict[str, dict[Method, SeedFigures]] = {
 
 
 SEED_FLOORS = tuple(SEED_RESULTS)
-"""The seed's three floors, in its order: the default floors of every comparison."""
+"""The thesis's three floors, in its order: the default floors of every comparison."""
 
 
 def seed_figures(surface: str, method: Method) -> SeedFigures | None:
-    """The seed's figures for a floor and method, or None where the seed has none."""
+    """The thesis's figures for a floor and method, or None where the thesis has none."""
     return SEED_RESULTS.get(surface, {}).get(method)

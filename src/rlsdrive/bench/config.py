@@ -1,7 +1,7 @@
 """The bench file: where the devices are, how the robot is wired, the safety limits.
 
 A TOML file with one table per device (all keys optional; defaults in
-brackets are the factory settings or the seed's values)::
+brackets are the factory settings or the thesis's values)::
 
     [robot]            # the X80Pro's WiFi module: X80Settings
     host = "192.168.0.201"

@@ -1,6 +1,6 @@
-"""The seed's estimator step in closed form: two 2x2 RLS updates and the inverse kinematics, in floats.
+"""The thesis's estimator step in closed form: two 2x2 RLS updates and the inverse kinematics, in floats.
 
-`RecursiveLeastSquares` is general (n parameters, numpy); the seed's
+`RecursiveLeastSquares` is general (n parameters, numpy); the thesis's
 estimator is two of size 2, where numpy's call overhead is most of the
 cost. Written out for n = 2 with the same equations (eq. numbers of
 `rlsdrive.estimation.rls`), with P symmetric (three numbers)::
@@ -91,7 +91,7 @@ def kinematic_step(
 
 
 class FastKinematicStep:
-    """The seed's estimator (`KinematicRLS`) and the inverse kinematics, one call per segment.
+    """The thesis's estimator (`KinematicRLS`) and the inverse kinematics, one call per segment.
 
     Parameters
     ----------

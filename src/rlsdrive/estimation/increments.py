@@ -76,11 +76,11 @@ class IncrementRLS(KinematicRLS):
     geometry : RobotGeometry
         Nominal radii (m) and wheelbase (m) that scale the regressors.
     lam : float
-        Forgetting factor of both estimators; the seed's 0.99 by default, as
+        Forgetting factor of both estimators; the thesis's 0.99 by default, as
         `KinematicRLS` and the runner (the paper: 1, which
         `rlsdrive.studies.paper` passes).
     delta : float
-        Regularisation, P(0) = I / delta; the seed's 0.01 by default (the paper: 1).
+        Regularisation, P(0) = I / delta; the thesis's 0.01 by default (the paper: 1).
     initial : KinematicParams, optional
         Initial estimate (all 1: the nominal C1, C2 of the paper's table I).
     """

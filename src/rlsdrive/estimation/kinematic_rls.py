@@ -1,4 +1,4 @@
-"""The seed's kinematic estimator: two 2-parameter RLS (SPEC §6).
+"""The thesis's kinematic estimator: two 2-parameter RLS (SPEC §6).
 
 V        = w1 . u1,   w1 = [alpha, beta],   u1 = [r_R phi_R, r_L phi_L] / 2
 thetadot = w2 . u2,   w2 = [gamma, -psi],   u2 = [r_R phi_R, r_L phi_L] / b
@@ -34,11 +34,11 @@ class KinematicRLS:
     geometry : RobotGeometry
         Nominal radii (m) and wheelbase (m) that build the regressors.
     lam : float
-        Forgetting factor lambda of both estimators (seed: 0.99).
+        Forgetting factor lambda of both estimators (thesis: 0.99).
     delta : float
-        Regularisation, P(0) = I / delta (seed: 0.01).
+        Regularisation, P(0) = I / delta (thesis: 0.01).
     initial : KinematicParams, optional
-        Initial estimate (seed: all 1).
+        Initial estimate (thesis: all 1).
 
     Attributes
     ----------

@@ -17,7 +17,7 @@ class SpeedMeasure(StrEnum):
     SIGNED = "signed"
     """Projection of the displacement on the segment's mean heading (default)."""
     UNSIGNED = "unsigned"
-    """The seed's Euclidean norm of the displacement, always >= 0."""
+    """The thesis's Euclidean norm of the displacement, always >= 0."""
     ARC = "arc"
     """The signed projection over sinc(turn / 2): the speed along a constant-curvature arc, whose
     chord is shorter than the arc (continuous tracking's windows turn while they move)."""
@@ -29,7 +29,7 @@ def measure_velocity(
     duration: float,
     measure: SpeedMeasure = SpeedMeasure.SIGNED,
 ) -> BodyVelocity:
-    """V_m and thetadot_m over a segment (seed 3.6.1).
+    """V_m and thetadot_m over a segment (thesis 3.6.1).
 
     Parameters
     ----------
@@ -40,7 +40,7 @@ def measure_velocity(
     measure : SpeedMeasure
         ``signed`` (default): the displacement projected on the mean heading,
         which is unbiased when the robot barely moves (rotations) and negative
-        when it backs up. ``unsigned``: the seed's norm, whose noise floor is
+        when it backs up. ``unsigned``: the thesis's norm, whose noise floor is
         positive, so a rotation in place reads as a small forward speed.
         ``arc``: ``signed`` over sinc(turn / 2), the arc's length rather than
         its chord's (exact on a constant-curvature arc).

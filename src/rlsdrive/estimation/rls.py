@@ -1,4 +1,4 @@
-"""Exponentially-weighted recursive least squares (seed 3.4-3.6.2, Annex A).
+"""Exponentially-weighted recursive least squares (thesis 3.4-3.6.2, Annex A).
 
 Textbook letters are used inside this module: ``w`` the parameter vector,
 ``P`` the covariance, ``G`` the gain, ``u`` the regressor, ``lam`` the

@@ -1,4 +1,4 @@
-"""The seed's bench on loopback: a fake X80Pro, Marvelmind and compass bridge around one simulated robot.
+"""The thesis's bench on loopback: a fake X80Pro, Marvelmind and compass bridge around one simulated robot.
 
 The fake X80Pro (UDP on 127.0.0.1) turns the velocity commands it receives
 into the wheel commands of a simulated plant (`rlsdrive.sim`), which a thread

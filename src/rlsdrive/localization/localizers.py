@@ -1,7 +1,7 @@
 """Localizers: the pose of the robot from the pose sensor's readings (`ports.Localizer`).
 
 ``raw``
-    One reading, as the seed did.
+    One reading, as the thesis did.
 ``rest-average``
     The readings that arrive during a settle window of `window` s, polled
     every `period` s, averaged: positions arithmetically, headings by their

@@ -244,7 +244,7 @@ def surfaces_lines(presets: Mapping[str, Floor]) -> list[str]:
 
 
 def floor_calibration_lines(results: Sequence[FloorCalibration]) -> list[str]:
-    """The fitted knobs of each floor and the errors they give against the seed's."""
+    """The fitted knobs of each floor and the errors they give against the thesis's."""
     lines = [
         f"{'surface':<8} {'position [m] target':>20} {'achieved':>9} {'dev':>7} "
         f"{'orientation [deg] target':>25} {'achieved':>9} {'dev':>7}  parameters"

@@ -1,4 +1,4 @@
-"""Figures like the seed's (its figures 4.6-4.17), from records; no plotting elsewhere.
+"""Figures like the thesis's (its figures 4.6-4.17), from records; no plotting elsewhere.
 
 Every function returns a `matplotlib.figure.Figure` and never shows it.
 """

@@ -1,4 +1,4 @@
-"""The seed's two tables per floor (mean errors; convergence), as text and Markdown."""
+"""The thesis's two tables per floor (mean errors; convergence), as text and Markdown."""
 
 from __future__ import annotations
 
@@ -78,7 +78,7 @@ def _two_metric_table(
 
 
 def error_table(comparison: Comparison, surface: str, markdown: bool = False) -> str:
-    """Mean position and orientation errors (eq. 4.1), measured and true, beside the seed's."""
+    """Mean position and orientation errors (eq. 4.1), measured and true, beside the thesis's."""
     columns = (
         ("position [m]", "mean_position_error_m", 3, 3),
         ("orientation [deg]", "mean_orientation_error_deg", 2, 2),
@@ -87,7 +87,7 @@ def error_table(comparison: Comparison, surface: str, markdown: bool = False) ->
 
 
 def convergence_table(comparison: Comparison, surface: str, markdown: bool = False) -> str:
-    """Convergence %C to the final pose against open loop (eq. 4.2), beside the seed's."""
+    """Convergence %C to the final pose against open loop (eq. 4.2), beside the thesis's."""
     columns = (
         ("position [%]", "convergence_position_pct", 1, 2),
         ("orientation [%]", "convergence_orientation_pct", 1, 2),

@@ -1,4 +1,4 @@
-"""The seed's comparison on the simulated robot: every method on every floor, many seeded runs each.
+"""The thesis's comparison on the simulated robot: every method on every floor, many seeded runs each.
 
 Run k of every method on every floor uses the simulator seed ``seed + k``:
 the same floor irregularities, compass bias and sensor-noise streams, so the

@@ -1,8 +1,8 @@
-"""Calibration of the simulated floors against the seed's open-loop errors.
+"""Calibration of the simulated floors against the thesis's open-loop errors.
 
 Each floor has two calibrated knobs (`rlsdrive.sim.models.CALIBRATED_FIELDS`):
 its turn resistance and its compression stiffness. They are fitted so that open-loop
-navigation of the thesis path, averaged over many seeds, gives the seed's
+navigation of the thesis path, averaged over many seeds, gives the thesis's
 measured mean position and orientation errors (SPEC §10, open-loop row). Only
 the open-loop row is used: the other methods' errors are predictions.
 
@@ -48,7 +48,7 @@ SEED_OPEN_LOOP = {
     surface: (rows[Method.OPEN_LOOP].mean_position_error_m, rows[Method.OPEN_LOOP].mean_orientation_error_deg)
     for surface, rows in SEED_RESULTS.items()
 }
-"""The seed's open-loop mean errors per floor: (position m, orientation deg), tables 4.3, 4.5, 4.7."""
+"""The thesis's open-loop mean errors per floor: (position m, orientation deg), tables 4.3, 4.5, 4.7."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -122,7 +122,7 @@ def calibrate_floor(
     jobs: int | None = None,
     log: Callable[[str], None] | None = None,
 ) -> FloorCalibration:
-    """Fit the floor's calibrated knobs to the seed's open-loop errors.
+    """Fit the floor's calibrated knobs to the thesis's open-loop errors.
 
     Solves, in log-space of the knobs, for mean errors equal to the targets
     (relative residuals) with a trust-region least-squares solver.
