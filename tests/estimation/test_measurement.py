@@ -27,7 +27,7 @@ def test_signed_speed_is_negative_when_backing_up() -> None:
 
 def test_signed_projection_is_unbiased_for_rotations_in_place() -> None:
     # A rotation in place seen through 1 cm of position noise: the signed
-    # measure averages to zero, the seed's norm to a spurious forward speed.
+    # measure averages to zero, the thesis's norm to a spurious forward speed.
     rng = np.random.default_rng(0)
     signed, unsigned = [], []
     for _ in range(4000):

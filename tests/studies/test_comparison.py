@@ -251,6 +251,10 @@ def test_tables_show_the_seeds_figures(comparison) -> None:  # type: ignore[no-u
     assert "0.119" in table and "2.43" in table and "0.016" in table and "0.47" in table
     assert "84.92" in convergence_table(comparison, "carpet")
     assert "| rls |" in convergence_table(comparison, "carpet", markdown=True)
+    # The thesis's column is headed "thesis" ("seed" is the random seed).
+    assert error_table(comparison, "carpet", markdown=True).splitlines()[0] == (
+        "| method | position [m] measured | true | thesis | orientation [deg] measured | true | thesis |"
+    )
 
 
 def test_bad_arguments() -> None:
@@ -261,7 +265,7 @@ def test_bad_arguments() -> None:
 
 
 def test_diverged_runs_are_counted_apart_not_crashed_on() -> None:
-    # Updating after every segment, as the seed did, makes the plain RLS diverge in many runs.
+    # Updating after every segment, as the thesis did, makes the plain RLS diverge in many runs.
     from rlsdrive.run.config import ExperimentConfig
 
     seed_like = ExperimentConfig(min_update_duration=0.0, guard_kinematics=False)
@@ -311,7 +315,7 @@ def test_both_adaptive_variants_side_by_side(tmp_path: FilePath) -> None:
     both = compare(["cement"], ["open-loop", "rls", "rls-increments"], runs=3, seed=0, jobs=1)
     increments = both.result("cement", "rls-increments")
     assert len(increments.records) == 3 and not increments.failures
-    # It adapts, on the same segments as the seed's rls (the same duration gate).
+    # It adapts, on the same segments as the thesis's rls (the same duration gate).
     gated = [
         [s.estimate is None for s in both.result("cement", m).records[0].segments]
         for m in ("rls", "rls-increments")

@@ -57,10 +57,10 @@ def _two_metric_table(
     methods: list[Method],
     markdown: bool,
 ) -> str:
-    """Rows of methods; per metric (label, name, digits, seed digits): measured, true, seed."""
+    """Rows of methods; per metric (label, name, digits, thesis digits): measured, true, thesis."""
     header = ["method"]
     for label, _, _, _ in columns:
-        header += [f"{label} measured", "true", "seed"]
+        header += [f"{label} measured", "true", "thesis"]
     rows = []
     for method in methods:
         r = comparison.result(surface, method)
@@ -214,7 +214,7 @@ def adaptive_discussion(comparison: Comparison) -> list[str]:
     lines = [
         "## Speed-based and increment-based RLS",
         "",
-        "`rls` (the seed) fits the parameters to the body speeds measured over each segment; "
+        "`rls` (the thesis) fits the parameters to the body speeds measured over each segment; "
         "`rls-increments` (the appended paper) to the pose increments, projected on the midpoint "
         "heading. On turn-and-go segments (straight legs, turns on the spot) the increment equations are "
         "the speed equations multiplied by the duration, so with the same segments both should land on "

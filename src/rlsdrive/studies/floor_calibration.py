@@ -128,7 +128,7 @@ def calibrate_floor(
     (relative residuals) with a trust-region least-squares solver.
     """
     if name not in SEED_OPEN_LOOP:
-        raise ValueError(f"no seed target for surface {name!r}; calibrated: {', '.join(SEED_OPEN_LOOP)}")
+        raise ValueError(f"no thesis target for surface {name!r}; calibrated: {', '.join(SEED_OPEN_LOOP)}")
     if seeds < 1:
         raise ValueError(f"seeds must be >= 1, got {seeds!r}")
     base = get_uniform_surface(name)
