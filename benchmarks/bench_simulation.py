@@ -36,7 +36,7 @@ _DRIVING = ("hold_slices", "hold", "step", "stop", "wait", "place")
 
 
 def record_calls(method: str, surface: str, seed: int) -> list[tuple[str, tuple[Any, ...]]]:
-    """The calls a run of `method` makes to its plant, in order (the outermost only: the reference's
+    """Record the calls a run of `method` makes to its plant, in order (the outermost only: the reference's
     `hold_slices` calls `hold`), the reference plant running it."""
     calls: list[tuple[str, tuple[Any, ...]]] = []
     depth = [0]

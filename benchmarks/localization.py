@@ -83,7 +83,7 @@ def _configs() -> dict[str, ExperimentConfig]:
 
 
 def _best_per_floor(choices: list[LocalizationChoice]) -> dict[str, LocalizationChoice]:
-    """The method and configuration with the smallest error on each floor."""
+    """Pick the method and configuration with the smallest error on each floor."""
     best: dict[str, tuple[float, LocalizationChoice]] = {}
     for c in choices:
         if c.best_error is not None and (c.surface not in best or c.best_error.mean < best[c.surface][0]):

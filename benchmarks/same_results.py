@@ -65,7 +65,7 @@ def _workbook(file: Path) -> dict[str, list[tuple[Any, ...]]]:
 
 
 def _cell(value: Any) -> Any:
-    """A workbook's cell as either writer of results.xlsx kept it: a number to 16 significant digits
+    """Return a workbook's cell as either writer of results.xlsx kept it: a number to 16 significant digits
     (XlsxWriter's, until 47c286f; rust_xlsxwriter's since are exact), a value that is not a finite
     number empty (XlsxWriter wrote Excel's errors there)."""
     if isinstance(value, bool):
@@ -76,7 +76,7 @@ def _cell(value: Any) -> Any:
 
 
 def _trimmed(row: tuple[Any, ...]) -> tuple[Any, ...]:
-    """A row without its trailing empty cells (a reader pads rows to the sheet's width, which the
+    """Drop a row's trailing empty cells (a reader pads rows to the sheet's width, which the
     writers set differently)."""
     end = len(row)
     while end and row[end - 1] is None:

@@ -35,7 +35,7 @@ PERIOD = 0.05
 
 
 def perfect() -> tuple[list[float], list[float]]:
-    """Times and distances from the path of pure pursuit driving a perfect unicycle."""
+    """Measure times and distances from the path of pure pursuit driving a perfect unicycle."""
     path = figure_eight_path()
     tracker = RegulatedPurePursuit(path)
     pose = reference_poses(path)[0]

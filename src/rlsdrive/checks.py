@@ -58,7 +58,7 @@ class LongInteger:
 
 
 def json_integer(text: str) -> int | LongInteger:
-    """An integer of a JSON file (``json.loads(..., parse_int=json_integer)``): a `LongInteger` past
+    """Read an integer of a JSON file (``json.loads(..., parse_int=json_integer)``): a `LongInteger` past
     the digits Python reads (`sys.get_int_max_str_digits`), so that the field's check names it."""
     digits = len(text.lstrip("-"))
     limit = sys.get_int_max_str_digits()
@@ -178,7 +178,7 @@ def in_range(
 
 
 def file_problem(path: Path, max_bytes: int | None = None) -> str | None:
-    """What keeps an existing `path` from being read as an input file, or None.
+    """Return what keeps an existing `path` from being read as an input file, or None.
 
     Not a regular file (a folder; a named pipe, whose read would block), or
     larger than `max_bytes`. A path that does not exist is None too: the
@@ -194,7 +194,7 @@ def file_problem(path: Path, max_bytes: int | None = None) -> str | None:
 
 
 def toml_document(text: str) -> dict[str, Any]:
-    """The TOML document `text`; any fault is a one-line `ValueError` (``invalid TOML: ...``).
+    """Parse the TOML document `text`; any fault is a one-line `ValueError` (``invalid TOML: ...``).
 
     tomllib's own syntax errors, and what it lets through: an integer too long
     for Python to read (its line and key named) and nesting too deep for its

@@ -259,7 +259,7 @@ class KinematicParams(Frozen):
 
     @classmethod
     def nominal(cls) -> KinematicParams:
-        """The classic model, all four parameters equal to 1."""
+        """Return the classic model, all four parameters equal to 1."""
         return cls(1.0, 1.0, 1.0, 1.0)
 
     def as_tuple(self) -> tuple[float, float, float, float]:

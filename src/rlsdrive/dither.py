@@ -35,14 +35,14 @@ def dither_counts(wanted: float, done: float, sent: float, weight: int) -> tuple
 
 
 def dither_state(right: float, left: float) -> DitherState:
-    """A fresh dither of both wheels, `right` and `left` wanted in counts/s (`DitherState`)."""
+    """Start a fresh dither of both wheels, `right` and `left` wanted in counts/s (`DitherState`)."""
     return np.array([right, 0.0, 0.0, left, 0.0, 0.0])
 
 
 def dither_slices(
     state: DitherState, ticks: int, per_slice: int, quantum: float, tick: float
 ) -> npt.NDArray[np.float64]:
-    """The slices that hold both wheels' dithered speeds for `ticks` timer ticks of `tick` s, each
+    """Return the slices that hold both wheels' dithered speeds for `ticks` timer ticks of `tick` s, each
     `per_slice` ticks long (the last one shorter): rows of (right, left in rad/s, duration in s),
     `quantum` rad/s a count/s. `state` (`DitherState`) is carried on in place."""
     slices = np.empty((math.ceil(ticks / per_slice), 3))
@@ -71,7 +71,7 @@ class CountDither:
         self._sent = 0.0  # counts/s x weight sent so far
 
     def next(self, weight: int) -> int:
-        """The whole counts/s to send for the next slice of `weight` (> 0) time units."""
+        """Return the whole counts/s to send for the next slice of `weight` (> 0) time units."""
         if weight <= 0:
             raise ValueError(f"slice weight must be > 0, got {weight!r}")
         counts, self._done, self._sent = dither_counts(self._wanted, self._done, self._sent, weight)

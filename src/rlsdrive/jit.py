@@ -107,7 +107,7 @@ def cache_directory(tag: str, modules: Iterable[ModuleType]) -> Path:
 
 
 def compile_kernel(function: Callable[..., Any], signature: Any, directory: Path) -> Any:
-    """`function` compiled by numba for `signature` (a numba signature), cached in `directory`; not
+    """Compile `function` with numba for `signature` (a numba signature), cached in `directory`; not
     cached where that directory cannot be written (numba would fall back to a cache beside the
     source, which does not see a change to the functions it calls). Damaged cache files are dropped
     and the kernel compiled again (the module docstring)."""

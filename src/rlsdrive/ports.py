@@ -157,7 +157,7 @@ class Clock(Protocol):
     """The time a run is measured and waited in: simulated, or the wall clock on a bench."""
 
     def now(self) -> float:
-        """The time now, in s (monotonic)."""
+        """Return the time now, in s (monotonic)."""
         ...
 
     def sleep(self, duration: float) -> None:
@@ -170,7 +170,7 @@ class PoseSensor(Protocol):
     """A source of measured poses (positioning system plus compass, for instance)."""
 
     def read_pose(self) -> PoseLike:
-        """The latest measured pose, in the world frame."""
+        """Return the latest measured pose, in the world frame."""
         ...
 
 
@@ -179,11 +179,11 @@ class Localizer(Protocol):
     """Where the robot is, from its sensors (one reading, a rest window averaged, a Kalman filter ...)."""
 
     def locate(self) -> Pose:
-        """The robot's pose now, the robot standing still."""
+        """Return the robot's pose now, the robot standing still."""
         ...
 
     def track(self) -> Pose:
-        """The best pose it has while the robot moves (the newest reading, or a filter's estimate)."""
+        """Return the best pose it has while the robot moves (the newest reading, or a filter's estimate)."""
         ...
 
     @property
@@ -206,11 +206,11 @@ class TruthSource(Protocol):
     """Ground truth, which only a simulator (or a motion-capture rig) has."""
 
     def true_pose(self) -> PoseLike:
-        """The robot's true pose now."""
+        """Return the robot's true pose now."""
         ...
 
     def true_params(self) -> KinematicParams | None:
-        """The kinematic parameters the robot really has where it stands now, if known."""
+        """Return the kinematic parameters the robot really has where it stands now, if known."""
         ...
 
 
@@ -243,5 +243,5 @@ class Controller(Protocol):
         ...
 
     def next_segment(self, pose: Pose, params: KinematicParams) -> PlannedSegment | None:
-        """The next segment from the measured `pose` with the parameters `params`; None when done."""
+        """Return the next segment from the measured `pose` with the parameters `params`; None when done."""
         ...

@@ -87,7 +87,7 @@ def diff_drive_yaml(
     controller: str = "diff_drive_controller",
     source: str = "",
 ) -> str:
-    """A diff_drive_controller parameter file with the multipliers and the geometry they assume."""
+    """Return a diff_drive_controller parameter file with the multipliers and the geometry they assume."""
     if geometry.wheel_radius_right != geometry.wheel_radius_left:
         raise ValueError("diff_drive_controller assumes one nominal wheel radius for both wheels")
     parameters = {

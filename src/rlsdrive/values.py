@@ -29,7 +29,7 @@ _ARGUMENTS: dict[type, tuple[str, ...]] = {}  # per class, found once
 
 
 def _arguments(value: Any) -> tuple[str, ...]:
-    """The names of the ``__init__`` arguments of `value`'s class, in order; refused for a class
+    """Return the names of the ``__init__`` arguments of `value`'s class, in order; refused for a class
     `Frozen` cannot rebuild."""
     cls = type(value)
     if cls not in _ARGUMENTS:

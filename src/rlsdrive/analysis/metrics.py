@@ -90,7 +90,7 @@ class ErrorMetrics:
     cross_track_max_m: float | None = None
 
     def scalars(self) -> dict[str, float]:
-        """The scalar metrics by their results.json names (the tracking ones where the run has them)."""
+        """Return the scalar metrics by results.json name (the tracking ones where the run has them)."""
         out = {name: float(getattr(self, name)) for name in SCALAR_METRICS}
         for name in TRACKING_METRICS:
             value = getattr(self, name)

@@ -43,5 +43,5 @@ SEED_FLOORS = tuple(SEED_RESULTS)
 
 
 def seed_figures(surface: str, method: Method) -> SeedFigures | None:
-    """The thesis's figures for a floor and method, or None where the thesis has none."""
+    """Return the thesis's figures for a floor and method, or None where the thesis has none."""
     return SEED_RESULTS.get(surface, {}).get(method)

@@ -63,7 +63,7 @@ class MethodResult:
     true: dict[str, Estimate | None]
 
     def per_run(self, kind: str) -> list[ErrorMetrics]:
-        """The per-run metrics, ``kind`` = ``measured`` or ``true``."""
+        """Return the per-run metrics, ``kind`` = ``measured`` or ``true``."""
         if kind == "measured":
             return [m.measured for m in self.metrics]
         return [m.true for m in self.metrics if m.true is not None]
@@ -93,7 +93,7 @@ class Comparison:
         return REFERENCE_METHOD in self.methods and len(self.methods) > 1
 
     def to_json_dict(self) -> dict[str, Any]:
-        """The results.json contract (see docs/results.md)."""
+        """Return the results.json contract (see docs/results.md)."""
         rows = []
         for surface in self.surfaces:
             for method in self.methods:
@@ -167,7 +167,7 @@ def summarise(
     outcomes: Sequence[RunRecord | RunFailure],
     umbmark: dict[str, UmbmarkRecord] | None = None,
 ) -> Comparison:
-    """The comparison of finished runs, however they were driven.
+    """Summarise finished runs, however they were driven.
 
     `outcomes` holds `runs` results per (floor, method) cell, floors outer,
     methods inner, in run order; records carry their seed (run k: ``seed + k``),

@@ -61,7 +61,7 @@ def calibrate_compass(
 
 
 def calibration_toml(calibration: hmc5883l.CompassCalibration) -> str:
-    """The ``[compass]`` keys to put in the bench file."""
+    """Return the ``[compass]`` keys to put in the bench file."""
     return (
         "[compass]\n"
         f"offset_x = {calibration.offset_x:.6f}\n"

@@ -97,7 +97,7 @@ def bench_run(
 
 
 def bench_umbmark(session: BenchSession, settings: UmbmarkSettings | None = None) -> UmbmarkRecord:
-    """The UMBmark squares on the bench (the robot is put back at the start before each)."""
+    """Drive the UMBmark squares on the bench (the robot is put back at the start before each)."""
     return drive_squares(
         session.drive, session.sensor, session.to_start, geometry=session.geometry, settings=settings
     )

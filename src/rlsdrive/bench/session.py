@@ -98,7 +98,7 @@ class BenchSession:
 
 
 def open_compass(config: CompassConfig, stack: ExitStack) -> HeadingSource:
-    """The compass of `config`, its port or bus closed with `stack`."""
+    """Open the compass of `config`, its port or bus closed with `stack`."""
     if config.transport == "i2c":
         bus = open_i2c(config.i2c_bus)
         close = getattr(bus, "close", None)
@@ -113,7 +113,7 @@ def open_compass(config: CompassConfig, stack: ExitStack) -> HeadingSource:
 
 
 def open_position(config: PositioningConfig, stack: ExitStack) -> MarvelmindSensor:
-    """The Marvelmind hedgehog of `config`, its port closed with `stack`."""
+    """Open the Marvelmind hedgehog of `config`, its port closed with `stack`."""
     port = open_serial(config.device, config.baudrate)
     stack.callback(port.close)
     return MarvelmindSensor(port, config.address or None, config.max_speed)
@@ -157,7 +157,7 @@ def open_bench(
 
 
 def fake_config(bench: FakeBench, base: BenchConfig | None = None) -> BenchConfig:
-    """`base` (defaults otherwise) pointed at the fakes of `bench`."""
+    """Point `base` (defaults otherwise) at the fakes of `bench`."""
     base = base or BenchConfig()
     return replace(
         base,
@@ -177,7 +177,7 @@ def fake_bench(
     signals: bool = True,
     compass_lines: str = "H",
 ) -> Iterator[BenchSession]:
-    """A `BenchSession` on the loopback fakes around a simulated robot on `surface`.
+    """Open a `BenchSession` on the loopback fakes around a simulated robot on `surface`.
 
     Between runs, `reset` carries the simulated robot back to the origin.
     """

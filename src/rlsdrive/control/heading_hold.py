@@ -63,7 +63,7 @@ class HeadingHold:
         self._integral = 0.0
 
     def steer(self, estimate: Pose, dt: float) -> WheelSpeeds:
-        """The wheel speeds for the next `dt` s, the localizer's pose being `estimate`."""
+        """Return the wheel speeds for the next `dt` s, the localizer's pose being `estimate`."""
         error = angle_diff(self._heading, estimate.theta)
         self._integral += error * dt
         k = self._gain

@@ -72,7 +72,7 @@ _STATIC = resources.files("rlsdrive.dashboard") / "static"
 
 
 def new_token() -> str:
-    """A fresh random access token (as Jupyter prints one)."""
+    """Make a fresh random access token (as Jupyter prints one)."""
     return secrets.token_urlsafe(24)
 
 

@@ -81,7 +81,7 @@ class DeadMan:
         ).start()
 
     def beat(self) -> None:
-        """The page is alive: the deadline moves to `window` s from now (no-op when disarmed)."""
+        """Note that the page is alive: move the deadline to `window` s from now (no-op when disarmed)."""
         with self._condition:
             if math.isfinite(self._deadline):
                 self._deadline = self._clock() + self.window

@@ -69,7 +69,7 @@ class _Live:
         self._publish({"type": "segment", "line": as_line(segment)})
 
     def close(self, reason: str) -> None:
-        """The end is published with the metrics and files, once they are written."""
+        """Publish the end with the metrics and files, once they are written."""
 
 
 class Operator:
@@ -152,7 +152,7 @@ class Operator:
         return number
 
     def stop(self, reason: str = STOP_REASON) -> None:
-        """The drive base's latched halt, now (whether or not a run goes); the dead-man has done its part."""
+        """Halt the drive base (latched) now (whether or not a run goes); the dead-man has done its part."""
         self.target.halt(reason)
         self.deadman.disarm()
         self._publish(self.state())
@@ -170,7 +170,7 @@ class Operator:
             self.deadman.beat()
 
     def disconnected(self, page: str) -> None:
-        """A page went away: if it started the running run, the robot is halted now."""
+        """Handle a page that went away: if it started the running run, halt the robot now."""
         if self.running and self._owner == page:
             self.stop("the operator's page closed")
 
@@ -183,7 +183,7 @@ class Operator:
     # -- the run -------------------------------------------------------------------------------
 
     def _new_folder(self, number: int) -> tuple[int, FilePath]:
-        """The first free ``run-<n>`` from `number` on, made now and ours alone (the number and the
+        """Make the first free ``run-<n>`` from `number` on, ours alone (the number and the
         folder): a folder of that name left by another dashboard, or an earlier one, with the same
         ``--out`` is never written into."""
         self.out.mkdir(parents=True, exist_ok=True)

@@ -56,7 +56,7 @@ def _choice(data: Mapping[str, Any], field: str, choices: tuple[str, ...]) -> st
 def run_request(
     data: Mapping[str, Any], methods: tuple[Method, ...], floors: tuple[str, ...], uploads: Uploads
 ) -> RunRequest:
-    """A start message's settings, each checked against what this target offers: method, floor,
+    """Check a start message's settings against what this target offers: method, floor,
     path (built-in name or an upload's key), seed (a whole number in [0, 2^63 - 1])."""
     method = Method(_choice(data, "method", tuple(str(m) for m in methods)))
     floor = _choice(data, "floor", floors)

@@ -90,7 +90,7 @@ class Target(Protocol):
         ...
 
     def halt(self, reason: str) -> None:
-        """The drive base's latched halt, from any thread."""
+        """Halt the drive base (latched), from any thread."""
         ...
 
     def rearm(self) -> None:

@@ -35,7 +35,7 @@ __all__ = ["IncrementRLS", "batch_increment_fit", "c1_c2", "increment_regressors
 
 
 def c1_c2(geometry: RobotGeometry, params: KinematicParams) -> tuple[FloatArray, FloatArray]:
-    """The paper's C1 = (1/2)[alpha r_R, beta r_L] (m) and C2 = (1/b)[gamma r_R, -psi r_L] (m/m)."""
+    """Return the paper's C1 = (1/2)[alpha r_R, beta r_L] (m) and C2 = (1/b)[gamma r_R, -psi r_L] (m/m)."""
     radii = np.array([geometry.wheel_radius_right, geometry.wheel_radius_left])
     return np.array([params.alpha, params.beta]) * radii / 2.0, (
         np.array([params.gamma, -params.psi]) * radii / geometry.wheelbase
@@ -110,7 +110,7 @@ class IncrementRLS(KinematicRLS):
 
 
 def batch_increment_fit(samples: Iterable[MotionSample], geometry: RobotGeometry) -> KinematicParams:
-    """The batch least-squares solution (Antonelli et al.) of the same equations, without a prior."""
+    """Solve the same equations by batch least squares (Antonelli et al.), without a prior."""
     rows_linear, targets_linear, rows_angular, targets_angular = [], [], [], []
     for sample in samples:
         phi_x, phi_y, phi_theta, (dx, dy, dtheta) = _increments(sample, geometry)

@@ -72,7 +72,7 @@ class RecursiveLeastSquares:
         return self._updates
 
     def predict(self, u: ArrayLike) -> float:
-        """The model's output w . u for a regressor `u`."""
+        """Return the model's output w . u for a regressor `u`."""
         return float(self._w @ self._regressor(u))
 
     def update(self, u: ArrayLike, y: float) -> FloatArray:

@@ -122,16 +122,16 @@ class FakeBench:
             return (self._counts[0], self._counts[1]), speeds
 
     def pose(self) -> Pose:
-        """The simulated robot's true pose."""
+        """Return the simulated robot's true pose."""
         with self._lock:
             return self.robot.true_pose()
 
     def true_pose(self) -> Pose:
-        """The simulated robot's true pose (the `TruthSource` port)."""
+        """Return the simulated robot's true pose (the `TruthSource` port)."""
         return self.pose()
 
     def true_params(self) -> KinematicParams:
-        """The simulated robot's true kinematic parameters where it stands (the `TruthSource` port)."""
+        """Return the simulated robot's true kinematic parameters where it stands (the `TruthSource` port)."""
         with self._lock:
             return self.robot.true_params()
 
@@ -148,7 +148,7 @@ class FakeBench:
     def _faulty(
         self, fault: str | None, message: bytes, last: bytes | None, rng: random.Random, stream: str
     ) -> bytes | None:
-        """The message a sensor with `fault` writes instead of `message` (None: nothing)."""
+        """Return the message a sensor with `fault` writes instead of `message` (None: nothing)."""
         if fault not in self.FAULTS:
             raise ValueError(f"unknown sensor fault {fault!r}")
         if fault == "silent":

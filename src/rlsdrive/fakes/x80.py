@@ -159,7 +159,7 @@ class FakeX80:
         return self.positions
 
     def commanded(self, now: float | None = None) -> tuple[float, float]:
-        """What the wheels are told at `now`: the velocity, or the position servo's (counts/s).
+        """Return what the wheels are told at `now`: the velocity, or the position servo's (counts/s).
 
         A position-timed target is followed as the board's trajectory planner
         and position PID would: the reference ramps linearly from where the

@@ -48,7 +48,7 @@ def crc16_modbus(data: bytes) -> int:
 
 
 def encode_packet(code: int, payload: bytes, packet_type: int = TYPE_STREAM) -> bytes:
-    """A complete packet with its CRC (for fakes and tests)."""
+    """Build a complete packet with its CRC (for fakes and tests)."""
     if len(payload) > 0xFF:
         raise ValueError(f"payload holds at most 255 bytes, got {len(payload)}")
     head = struct.pack("<BBHB", DESTINATION, packet_type, code, len(payload)) + payload

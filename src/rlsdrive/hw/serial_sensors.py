@@ -319,7 +319,7 @@ class CombinedPoseSensor:
         )
 
     def fault(self) -> str | None:
-        """The latched fault of either sensor (implausible or non-finite reading), or None."""
+        """Return the latched fault of either sensor (implausible or non-finite reading), or None."""
         with self._lock:
             self.position.poll()
             self.compass.poll()
@@ -343,7 +343,7 @@ class CombinedPoseSensor:
             sleep(0.01)
 
     def read_pose(self) -> Pose:
-        """The newest pose; `StaleSensorError` if a reading is older than `max_age` or a fault is latched."""
+        """Return the newest pose; `StaleSensorError` if a reading is past `max_age` or a fault latched."""
         position_age, heading_age = self.ages()
         fault = self.position.fault or self.compass.fault
         if fault is not None:

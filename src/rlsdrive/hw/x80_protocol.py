@@ -77,7 +77,7 @@ def crc8(data: bytes) -> int:
 
 
 def encode_frame(did: int, data: bytes = b"", rid: int = RID_ROBOT) -> bytes:
-    """A complete packet: header, DATA, CRC and trailer."""
+    """Build a complete packet: header, DATA, CRC and trailer."""
     if not 0 <= did <= 0xFF or not 0 <= rid <= 0xFF:
         raise ValueError(f"DID and RID are bytes, got DID {did!r}, RID {rid!r}")
     if len(data) > 0xFF:
@@ -186,7 +186,7 @@ def sensor_stream(did: int = DID_MOTOR_SENSORS, count: int | None = None) -> byt
 
 
 def ack(rid: int = RID_ROBOT) -> bytes:
-    """The system ACK packet (DID 0xFF, DATA 01), the host's presence signal."""
+    """Build the system ACK packet (DID 0xFF, DATA 01), the host's presence signal."""
     return encode_frame(DID_SYSTEM, b"\x01", rid)
 
 

@@ -62,11 +62,11 @@ class RawReading:
     follows_motion = False
 
     def locate(self) -> Pose:
-        """The sensor's reading now."""
+        """Return the sensor's reading now."""
         return self.read()
 
     def track(self) -> Pose:
-        """The sensor's reading now."""
+        """Return the sensor's reading now."""
         return self.read()
 
 
@@ -98,7 +98,7 @@ class RestAverage:
         checks.positive("RestAverage", "period", self.period, "s")
 
     def locate(self) -> Pose:
-        """The mean pose over the window, the robot standing still."""
+        """Return the mean pose over the window, the robot standing still."""
         readings = poll_window(self.clock, self.window, self.period, self.read)
         count = len(readings)
         # Circular mean of the headings: atan2(mean sin theta, mean cos theta).
@@ -108,7 +108,7 @@ class RestAverage:
         return Pose(sum(p.x for p in readings) / count, sum(p.y for p in readings) / count, heading)
 
     def track(self) -> Pose:
-        """The newest reading (no window on the move)."""
+        """Return the newest reading (no window on the move)."""
         return self.read()
 
 
@@ -150,7 +150,7 @@ class LocalizerInputs:
     ekf: EkfSettings = field(default_factory=EkfSettings)
 
     def odometry(self, what: str) -> tuple[WheelOdometry, RobotGeometry]:
-        """The encoders and geometry, or `NoEncodersError` naming `what` needs them."""
+        """Return the encoders and geometry, or `NoEncodersError` naming `what` needs them."""
         if self.encoders is None or self.geometry is None:
             raise NoEncodersError(
                 f"{what} needs wheel encoders: a drive base with read_encoders() "
@@ -177,7 +177,7 @@ def _ekf(inputs: LocalizerInputs) -> Localizer:
 
 
 def joint_filter(inputs: LocalizerInputs) -> JointEKF:
-    """The joint pose-and-parameters filter of ``ekf-joint``, starting from `inputs.initial`."""
+    """Build the joint pose-and-parameters filter of ``ekf-joint``, starting from `inputs.initial`."""
     encoders, geometry = inputs.odometry("ekf-joint")
     return JointEKF(inputs.read, encoders, inputs.clock, geometry, inputs.initial, inputs.ekf, inputs.window)
 
@@ -189,5 +189,5 @@ LOCALIZERS: Mapping[Localization, LocalizerFactory] = MappingProxyType(
 
 
 def localizer(kind: Localization | str, inputs: LocalizerInputs) -> Localizer:
-    """The localizer of `kind` over `inputs`."""
+    """Build the localizer of `kind` over `inputs`."""
     return LOCALIZERS[Localization(kind)](inputs)

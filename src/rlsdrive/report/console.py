@@ -48,7 +48,7 @@ __all__ = [
 
 
 def comparison_lines(comparison: Comparison) -> list[str]:
-    """The comparison's tables per floor: errors, convergence (when open loop ran), energy."""
+    """Format the comparison's tables per floor: errors, convergence (when open loop ran), energy."""
     lines = [
         f"path {comparison.path.name}: {comparison.runs} runs per method and floor, seeds "
         f"{comparison.seed}..{comparison.seed + comparison.runs - 1}; mean [95 % CI]",
@@ -122,7 +122,7 @@ def run_lines(record: RunRecord, metrics: RunMetrics, where: str, simulated: boo
 
 
 def umbmark_result_lines(before: UmbmarkRecord, after: UmbmarkRecord, where: str) -> list[str]:
-    """A UMBmark calibration and the check of its correction (the squares driven again)."""
+    """Format a UMBmark calibration and the check of its correction (the squares driven again)."""
     s, r = before.settings, before.result
     lines = [
         f"UMBmark on {where}: {s.runs} + {s.runs} squares of {s.side:g} m at {s.linear_speed:g} m/s",
@@ -197,7 +197,7 @@ def paper_lines(results: Mapping[str, PaperResult], runs: int, seed: int, alpha:
 
 
 def path_lines(path: Path, config: ExperimentConfig) -> list[str]:
-    """A path's waypoints, reference poses S_pos and command series C_vit."""
+    """Format a path's waypoints, reference poses S_pos and command series C_vit."""
     lines = [
         f"path {path.name}: {len(path.waypoints)} waypoints, {path.length:.3f} m, "
         f"start heading {math.degrees(path.start_heading):.1f} deg",
@@ -219,7 +219,7 @@ def path_lines(path: Path, config: ExperimentConfig) -> list[str]:
 
 
 def surfaces_lines(presets: Mapping[str, Floor]) -> list[str]:
-    """The uniform presets' numbers side by side, then a line on every preset, its soil and sources."""
+    """Format the uniform presets' numbers side by side, then a line on every preset, its soil and sources."""
     uniform = {n: f for n, f in presets.items() if isinstance(f, Surface)}
     params = [f.name for f in fields(Surface) if f.type in ("float", float)]
     width = max(len(p) for p in params)
@@ -244,7 +244,7 @@ def surfaces_lines(presets: Mapping[str, Floor]) -> list[str]:
 
 
 def floor_calibration_lines(results: Sequence[FloorCalibration]) -> list[str]:
-    """The fitted knobs of each floor and the errors they give against the thesis's."""
+    """Format the fitted knobs of each floor and the errors they give against the thesis's."""
     lines = [
         f"{'surface':<8} {'position [m] target':>20} {'achieved':>9} {'dev':>7} "
         f"{'orientation [deg] target':>25} {'achieved':>9} {'dev':>7}  parameters"
@@ -260,7 +260,7 @@ def floor_calibration_lines(results: Sequence[FloorCalibration]) -> list[str]:
 
 
 def ros2_residual_line(multipliers: Ros2Multipliers, wanted: Sequence[float]) -> str:
-    """What the three diff_drive_controller multipliers represent of the four parameters."""
+    """Explain what the three diff_drive_controller multipliers represent of the four parameters."""
     return (
         f"residual {multipliers.residual:.3g}: the three multipliers give (alpha, beta, gamma, psi) = "
         f"{tuple(round(v, 6) for v in multipliers.represented.as_tuple())} for "

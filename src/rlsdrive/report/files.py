@@ -38,14 +38,14 @@ class OutputError(Exception):
 
 
 def cannot_write(file: FilePath | str, error: OSError, note: str = "") -> OutputError:
-    """The `OutputError` of `error` met writing `file`: ``cannot write <file>: <reason>[; note]``."""
+    """Return the `OutputError` of `error` met writing `file`: ``cannot write <file>: <reason>[; note]``."""
     return OutputError(f"cannot write {file}: {error.strerror or error}" + (f"; {note}" if note else ""))
 
 
 @contextmanager
 def replacing(file: FilePath) -> Iterator[FilePath]:
-    """A temporary path beside `file` to write; renamed over `file` when the block ends normally,
-    removed when it raises. An `OSError` in the block (or in the rename) becomes `OutputError`."""
+    """Yield a temporary path beside `file` to write; rename it over `file` when the block ends normally,
+    remove it when it raises. An `OSError` in the block (or in the rename) becomes `OutputError`."""
     temporary = file.with_name(f".{file.name}.{os.getpid()}.part")
     try:
         yield temporary
@@ -114,7 +114,7 @@ class WriteFailures:
             raise OutputError(message)
 
     def close(self) -> str:
-        """The report written into the pipe (empty if none); the pipe is closed."""
+        """Close the pipe and return the report written into it (empty if none)."""
         if self._write < 0:
             return ""
         os.close(self._write)

@@ -153,7 +153,7 @@ class _Message:
 
 
 def _start_ns(record: RunRecord) -> int:
-    """The record's start as ns since the epoch (its header's ``started_at``; 0 if no ISO 8601 time).
+    """Return the record's start as ns since the epoch (its header's ``started_at``; 0 if no ISO 8601 time).
 
     Raises
     ------

@@ -47,7 +47,7 @@ def _draw_reference(ax: Axes, path: Path) -> None:
 
 
 def _one_run(comparison: Comparison, surface: str) -> tuple[int | None, dict[Method, RunRecord]]:
-    """The first seed every method completed, and each method's record of it."""
+    """Find the first seed every method completed, and each method's record of it."""
     seeds = [
         {r.header.seed for r in comparison.result(surface, m).records if r.header.seed is not None}
         for m in comparison.methods
@@ -63,7 +63,7 @@ def _one_run(comparison: Comparison, surface: str) -> tuple[int | None, dict[Met
 
 
 def positions_figure(comparison: Comparison, surface: str) -> Figure:
-    """Reference path and the measured (solid) and true (dashed) waypoint positions of one run."""
+    """Draw the reference path and the measured (solid) and true (dashed) waypoint positions of one run."""
     seed, chosen = _one_run(comparison, surface)
     fig = Figure(figsize=(6.4, 6.0), layout="constrained")
     ax = fig.add_subplot()
@@ -89,7 +89,7 @@ def positions_figure(comparison: Comparison, surface: str) -> Figure:
 
 
 def orientations_figure(comparison: Comparison, surface: str) -> Figure:
-    """Reference and measured headings at every waypoint, one run."""
+    """Draw the reference and measured headings at every waypoint, one run."""
     seed, chosen = _one_run(comparison, surface)
     fig = Figure(figsize=(7.0, 4.0), layout="constrained")
     ax = fig.add_subplot()
@@ -288,7 +288,7 @@ def umbmark_figure(before: UmbmarkRecord, after: UmbmarkRecord | None = None) ->
 
 
 def paper_path_figure(result: PaperResult, index: int = 0) -> Figure:
-    """The paper's figs. 2 and 4: the desired path and the followed one, without and with adaptation."""
+    """Draw the paper's figs. 2 and 4: the desired path and the followed one, without and with adaptation."""
     fig = Figure(figsize=(5.6, 6.4), layout="constrained")
     ax = fig.add_subplot()
     xs, ys = zip(*result.settings.via_points, strict=True)
@@ -309,7 +309,7 @@ def paper_path_figure(result: PaperResult, index: int = 0) -> Figure:
 
 
 def paper_errors_figure(result: PaperResult) -> Figure:
-    """The paper's figs. 3 and 5: distance to the via point after each step, mean and 95 % CI over runs."""
+    """Draw the paper's figs. 3 and 5: distance to the via point per step, mean and 95 % CI over runs."""
     fig = Figure(figsize=(6.4, 4.0), layout="constrained")
     ax = fig.add_subplot()
     for runs, label, colour in (

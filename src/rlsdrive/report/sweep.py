@@ -42,7 +42,7 @@ def write_table(sweep: Sweep) -> list[FilePath]:
 
 
 def heatmap(sweep: Sweep, metric: str, knobs: Sequence[Knob], file: FilePath) -> FilePath:
-    """The mean of `metric` (a column of the table, e.g. ``true_mean_position_error_m``) over the
+    """Draw the mean of `metric` (a column of the table, e.g. ``true_mean_position_error_m``) over the
     completed runs of each pair of values of two knobs, averaged over every other knob; written to `file`."""
     x_knob, y_knob = knobs
     x_values, y_values = sweep.grid[x_knob], sweep.grid[y_knob]
@@ -79,5 +79,5 @@ def heatmap(sweep: Sweep, metric: str, knobs: Sequence[Knob], file: FilePath) ->
 
 
 def _key(knob: Knob, value: object) -> str:
-    """A knob's value, the same whether from the grid (text) or the table (floats for numeric knobs)."""
+    """Return a knob's value as a key, the same from the grid (text) or the table (floats if numeric)."""
     return f"{float(value):.12g}" if KNOBS[knob].numeric else str(value)  # type: ignore[arg-type]

@@ -118,7 +118,7 @@ def _tracking_methods(comparison: Comparison) -> list[Method]:
 
 
 def tracking_table(comparison: Comparison, surface: str, markdown: bool = False) -> str:
-    """The tracking methods' cross-track error (RMS, largest), time to finish and motor energy."""
+    """Tabulate the tracking methods' cross-track error (RMS, largest), time to finish and motor energy."""
     header = ["method", "cross-track RMS [m] true", "measured", "largest [m] true", "time [s]", "motor [J]"]
     rows = []
     for method in _tracking_methods(comparison):
@@ -358,7 +358,7 @@ def localization_table(
 
 
 def dropout_table(splits: Sequence[DropoutSplit], markdown: bool = False) -> str:
-    """True mean position error at the waypoints inside the dropout zones, outside, and their ratio."""
+    """Tabulate the true mean position error at waypoints inside the dropout zones, outside, and the ratio."""
     rows = [
         [
             split.surface,

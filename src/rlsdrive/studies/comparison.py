@@ -50,7 +50,7 @@ Collected = Callable[[Sequence[RunRecord | RunFailure]], None]
 def umbmark_calibration(
     floor: Floor, seed: int, correction: Correction = Correction.EXACT, plant: PlantKind = PlantKind.COMPILED
 ) -> UmbmarkRecord:
-    """The UMBmark calibration a method that needs one drives with, for run seeds from `seed`.
+    """Return the UMBmark calibration a method that needs one drives with, for run seeds from `seed`.
 
     On the simulated robot (its plant integrated by `plant`), with its own seed ``UMBMARK_SEED + seed``
     (disjoint from the runs').

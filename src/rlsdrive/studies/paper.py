@@ -111,7 +111,7 @@ class PaperSettings:
 
 
 def true_robot(settings: PaperSettings) -> tuple[KinematicParams, RobotGeometry]:
-    """The simulated X80's steady kinematic parameters on the floor, and its nominal geometry."""
+    """Return the simulated X80's steady kinematic parameters on the floor, and its nominal geometry."""
     surface = get_uniform_surface(settings.floor)
     plant = Plant(X80_PHYSICS, surface, None, Pose(0.0, 0.0, 0.0), 0.005)
     return plant.effective_params(surface), X80_PHYSICS.geometry
@@ -209,7 +209,7 @@ PAPER_RUNS = 1000
 
 
 def reproduce(settings: PaperSettings | None = None, runs: int = PAPER_RUNS, seed: int = 0) -> PaperResult:
-    """The scenario `runs` times each way, seeds seed..seed+runs-1 (the same perturbations both ways)."""
+    """Run the scenario `runs` times each way, seeds seed..seed+runs-1 (the same perturbations both ways)."""
     if runs < 1:
         raise ValueError(f"runs must be >= 1, got {runs}")
     settings = settings or PaperSettings()

@@ -62,7 +62,7 @@ class _Estimator(Protocol):
 
 
 def scenario_samples(kind: str, updates: int = 72_000, seed: int = 0) -> Iterator[MotionSample]:
-    """Samples of one scenario.
+    """Generate the samples of one scenario.
 
     ``standstill``: wheels at rest, only noise. ``straight``: straight driving
     only. ``random``: random wheel speeds. ``outliers``: turn-and-go with
@@ -128,7 +128,7 @@ def health_violations(
 
 
 def recovery_updates(estimator: _Estimator, seed: int = 1, limit: int = 2000) -> int:
-    """Updates until alpha and gamma are within 5 % after the right radius drops by 20 %.
+    """Count the updates until alpha and gamma are within 5 % after the right radius drops by 20 %.
 
     400 turn-and-go updates on the old floor first; returns `limit` + 1 if
     never recovered.

@@ -29,7 +29,7 @@ def simulated_run(
     listener: RunListener | None = None,
     robot_options: dict[str, Any] | None = None,
 ) -> tuple[RunRecord, SimulatedRobot]:
-    """`method` on `surface` with `seed`: calibrated first on the simulator when the method needs it
+    """Run `method` on `surface` with `seed`, calibrated first on the simulator when the method needs it
     (`umbmark_calibration`), the filters told the sensors' noise (`sensor_noise`)."""
     spec, floor = method_spec(method), get_surface(surface)
     calibration = umbmark_calibration(floor, seed) if spec.calibrated else None

@@ -160,7 +160,7 @@ def parse_grid(items: Sequence[str]) -> dict[Knob, tuple[str, ...]]:
 
 
 def _normal(knob: Knob, text: str) -> str:
-    """A value as compared for repeats: numbers by value (0.9 and 0.90 are one), names as spelled."""
+    """Return a value as compared for repeats: numbers by value (0.9 and 0.90 are one), names as spelled."""
     if not KNOBS[knob].numeric:
         return text
     try:
@@ -205,7 +205,7 @@ SWEEP_RUNS = 10
 
 
 def columns() -> list[str]:
-    """The tidy table's columns after the knobs: seed, whether it completed, why not, the metrics."""
+    """Return the tidy table's columns after the knobs: seed, whether it completed, why not, the metrics."""
     return ["seed", "completed", "failure", *METRIC_COLUMNS]
 
 
@@ -274,7 +274,7 @@ class Sweep:
         return pending
 
     def _manifest(self, file: FilePath) -> object:
-        """The description a ``sweep.json`` holds; `SweepError` if it is not one a sweep wrote."""
+        """Read the description a ``sweep.json`` holds; `SweepError` if it is not one a sweep wrote."""
         damaged = f"{file}: damaged, not a sweep's description"
         try:
             if problem := file_problem(file, MAX_MANIFEST_BYTES) or (None if file.exists() else "no file"):

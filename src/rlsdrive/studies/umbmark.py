@@ -55,7 +55,7 @@ __all__ = [
 
 
 def square_path(direction: str, side: float) -> Path:
-    """The square from the origin along +x, turning right (``cw``) or left (``ccw``)."""
+    """Return the square from the origin along +x, turning right (``cw``) or left (``ccw``)."""
     if direction not in DIRECTIONS:
         raise ValueError(f"direction must be 'cw' or 'ccw', got {direction!r}")
     turn = -1.0 if direction == "cw" else 1.0
