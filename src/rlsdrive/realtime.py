@@ -1,7 +1,7 @@
 """Real-time priority for the threads that keep a robot safe: the dead-man, the watchdog, the re-send.
 
-Those threads sleep almost always and wake for a few hundred microseconds of
-work; on a busy machine what delays them is the OS running other processes
+Those threads sleep almost always and wake for a short burst of work; on a
+busy machine what delays them is the OS running other processes
 first. `raise_priority` asks the OS to run the calling thread ahead of
 ordinary ones (round-robin real-time scheduling, as ros2_control's controller
 manager asks for its loop), which needs the right to (root, or

@@ -142,7 +142,7 @@ class SimulatorTarget:
     A halt asked before the robot exists (during a UMBmark calibration) is
     applied at its first slice. The compiled plant's loops are loaded when the
     target is made, not in the first run's first slice, where a halt would
-    wait for them (seconds on a busy machine, more on a fresh cache).
+    wait for them (longest on a fresh cache).
     """
 
     def __init__(self, speed: float, config: ExperimentConfig, sensors: SensorModel) -> None:

@@ -15,10 +15,10 @@ cost. Written out for n = 2 with the same equations (eq. numbers of
 wheel speeds for the next wanted body velocity through eq. 3.27-3.28
 (`kinematics.inverse_unchecked`, the one place they are written), on a
 state of fourteen floats. `FastKinematicStep` runs it in Python, or compiled by
-numba from the same source (``compiled=True``: about a microsecond a step
-from Python, `rlsdrive.jit`). Both equal `KinematicRLS` +
-`kinematics.wheel_speeds` to 1e-12 (`tests/estimation/test_fast.py`);
-`benchmarks/bench_estimator.py` times them beside padasip's `FilterRLS`.
+numba from the same source (``compiled=True``, `rlsdrive.jit`). Both equal
+`KinematicRLS` + `kinematics.wheel_speeds` to 1e-12
+(`tests/estimation/test_fast.py`); `benchmarks/bench_estimator.py` times them
+beside padasip's `FilterRLS` (the figures: docs/estimation.md).
 """
 
 from __future__ import annotations
