@@ -1,0 +1,121 @@
+"""One vocabulary: "seed" is a random seed, the thesis is "the thesis" (issue 27).
+
+Every text a user or a reader meets (the package's sources with their docstrings, comments,
+help and messages; the dashboard's page; docs/ and README.md) is searched for the phrases
+that named the thesis "the seed"; a random seed ("--seed 3", "seeds 0..199", "the seed as an
+int") is not one of them.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+THESIS_AS_SEED = re.compile(
+    r"""
+      \bthe\s+(?:\#\s*)?seed\b(?![s_])      # the seed's table, as the seed did, of the seed (line breaks too)
+    | \bseed's\b                            # seed's plain RLS
+    | (?<=\s)\(seed(?::\s|\s+\d+\.\d|\))   # (seed: 0.99), (seed 3.6.1), (seed); not f(seed: int)
+    | \bseed\s+(?:target|figures|paper|lab|tables?)\b
+    """,
+    re.IGNORECASE | re.VERBOSE,
+)
+"""Phrases that call the thesis "the seed"."""
+
+RANDOM_SEED = re.compile(r"\bthe\s+seed\s+as\s+an\s+int\b", re.IGNORECASE)
+"""Phrases the pattern above would catch that do mean a random seed (the allow-list)."""
+
+PENDING = (
+    "src/rlsdrive/sim/",
+    "src/rlsdrive/run/",
+    "src/rlsdrive/cli/",
+    "src/rlsdrive/report/export.py",
+    "src/rlsdrive/hw/x80.py",
+    "src/rlsdrive/paths",
+    "src/rlsdrive/control/turn_and_go.py",
+    "src/rlsdrive/estimation/robust.py",
+)
+"""TEMPORARY (issue 27): files other helpers are splitting or rewriting; their text is changed
+after the merge (the changes: /work/wt/h4-pending.md). Each entry leaves once it is clean."""
+
+SUFFIXES = {".py", ".js", ".html", ".css", ".md", ".toml"}
+
+
+def _texts() -> list[Path]:
+    sources = [p for p in sorted((ROOT / "src").rglob("*")) if p.suffix in SUFFIXES and p.is_file()]
+    return [*sources, *sorted((ROOT / "docs").rglob("*.md")), ROOT / "README.md"]
+
+
+def thesis_as_seed(text: str) -> list[tuple[int, str]]:
+    """Return (line, phrase and what follows) of every place in `text` that calls the thesis "the seed"."""
+    allowed = [m.span() for m in RANDOM_SEED.finditer(text)]
+    return [
+        (text.count("\n", 0, m.start()) + 1, " ".join(text[m.start() : m.end() + 30].split()))
+        for m in THESIS_AS_SEED.finditer(text)
+        if not any(start <= m.start() < end for start, end in allowed)
+    ]
+
+
+def _places() -> dict[str, list[tuple[int, str]]]:
+    out = {}
+    for file in _texts():
+        found = thesis_as_seed(file.read_text(encoding="utf-8"))
+        if found:
+            out[file.relative_to(ROOT).as_posix()] = found
+    return out
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "The seed's method",
+        "as the\n    seed did",
+        "Regularisation (seed: 0.01).",
+        "over a segment (seed 3.6.1)",
+        "unsigned, no gate (the seed)",
+        "no seed target for surface",
+        "| seed's plain RLS |",
+        "Hypothesis 2 of the seed (SPEC §4)",
+        "# not in the seed: the tyres",
+        "has no seed figures to calibrate against",
+    ],
+)
+def test_a_phrase_that_calls_the_thesis_the_seed_is_found(text: str) -> None:
+    assert len(thesis_as_seed(text)) == 1
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "--seed 3",
+        "seeds 0..199 of `compare`",
+        "run k uses the simulator seed ``seed + k``",
+        "(None where a run has none), the seed as an int",
+        "seed 0, 5 + 5 squares",
+        "the same seeds, hence the same perturbations",
+        "`SimulatedRobot(surface, seed)` draws the floor field",
+        "(seed 0 of the dropout scenario)",
+        "seed_figures(surface, method)",
+        "SEED_FLOORS",
+        "def check_seed_range(seed: int, runs: int)",
+        "random.Random(seed)",
+    ],
+)
+def test_a_random_seed_is_not_the_thesis(text: str) -> None:
+    assert thesis_as_seed(text) == []
+
+
+def test_nothing_a_reader_meets_calls_the_thesis_the_seed() -> None:
+    places = {f: hits for f, hits in _places().items() if not f.startswith(PENDING)}
+    assert places == {}
+
+
+def test_each_pending_entry_still_has_text_to_change() -> None:
+    # An entry whose files are clean (or gone) must leave PENDING, so that they stay checked.
+    places = _places()
+    clean = [entry for entry in PENDING if not any(f.startswith(entry) for f in places)]
+    assert clean == []
