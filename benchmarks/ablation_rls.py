@@ -1,10 +1,10 @@
-"""Ablation of the seed's RLS on the simulated floors: speed measure and update gate.
+"""Ablation of the thesis's RLS on the simulated floors: speed measure and update gate.
 
     .venv/bin/python benchmarks/ablation_rls.py [--runs 50]
 
 Prints, per floor, the true mean errors of ``rls`` with the signed or the
-seed's unsigned speed measure, and with or without the 0.25 s update gate
-(the seed updates after every segment), and with or without the navigator's
+thesis's unsigned speed measure, and with or without the 0.25 s update gate
+(the thesis updates after every segment), and with or without the navigator's
 guard against implausible estimates. Runs whose estimates diverge stop with
 `SegmentTooLongError` and are counted, not averaged.
 """
@@ -23,9 +23,9 @@ from rlsdrive.sim.models import get_surface
 
 VARIANTS = {
     "signed, gate 0.25 s (default)": ExperimentConfig(),
-    "unsigned (seed), gate 0.25 s": ExperimentConfig(speed_measure="unsigned"),
+    "unsigned (thesis), gate 0.25 s": ExperimentConfig(speed_measure="unsigned"),
     "signed, no gate": ExperimentConfig(min_update_duration=0.0, guard_kinematics=False),
-    "unsigned, no gate (the seed)": ExperimentConfig(
+    "unsigned, no gate (the thesis)": ExperimentConfig(
         speed_measure="unsigned", min_update_duration=0.0, guard_kinematics=False
     ),
     "signed, no gate, guarded": ExperimentConfig(min_update_duration=0.0),

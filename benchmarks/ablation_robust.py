@@ -25,7 +25,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--updates", type=int, default=72_000)
     args = parser.parse_args()
-    variants: dict[str, object] = {"seed's plain RLS": None, "robust, all remedies": RobustSettings()}
+    variants: dict[str, object] = {"thesis's plain RLS": None, "robust, all remedies": RobustSettings()}
     for remedy in REMEDIES:
         variants[f"robust without {remedy}"] = replace(RobustSettings(), **{remedy: False})
     for name, settings in variants.items():

@@ -1,9 +1,9 @@
-"""The seed's estimator step: closed form against the general RLS and padasip, on the same data.
+"""The thesis's estimator step: closed form against the general RLS and padasip, on the same data.
 
     .venv/bin/pip install -e '.[bench]'        # padasip, for this benchmark only
     .venv/bin/python benchmarks/bench_estimator.py [--steps 20000] [--repeat 5]
 
-One step = the seed's two 2x2 RLS updates (alpha, beta from V; gamma, -psi
+One step = the thesis's two 2x2 RLS updates (alpha, beta from V; gamma, -psi
 from thetadot) and, for ours, the inverse kinematics of the next wanted
 velocity. Timed over the same `--steps` random segments (wheels uniform in
 +/- 8 rad/s, speeds from fixed parameters plus noise), best of `--repeat`,
@@ -89,7 +89,7 @@ def main() -> None:
             angular.adapt(m.angular, u2)
         finals["padasip"] = (*linear.w, angular.w[0], -angular.w[1])
 
-    print(f"the seed's estimator step, {args.steps} segments, best of {args.repeat} (microseconds per step)")
+    print(f"the thesis's estimator step, {args.steps} segments, best of {args.repeat} (µs per step)")
     results = {}
     FastKinematicStep(X80PRO, compiled=True)  # compile (or load) before timing
     runs = (

@@ -7,7 +7,7 @@ Sections (`--only`):
 
 thesis
     The thesis's sensors. Each method under raw, rest-average and ekf with
-    the seed's legs, and under rest-average and ekf with corrected legs
+    the thesis's legs, and under rest-average and ekf with corrected legs
     (``LEGS``: heading hold, arrival correction, minimum move duration);
     the best configuration's true and measured errors against the goals.
 white
@@ -44,7 +44,7 @@ LEGS = ExperimentConfig(heading_hold=True, arrival_tolerance=0.008, max_correcti
 --min-move-duration 0.5``."""
 
 MEASURED_GOAL = {"carpet": 0.008, "cement": 0.012, "plywood": 0.019}
-"""m: half the seed's RLS, measured (SPEC's seed figures)."""
+"""m: half the thesis's RLS, measured (SPEC's thesis figures)."""
 TRUE_GOAL = 0.015
 ORIENTATION_GOAL = 0.5
 
@@ -140,7 +140,7 @@ def dropouts(runs: int, jobs: int | None) -> None:
     comparisons = _runs(sensors, configs, runs, jobs)
     for label in ("ekf", "ekf + legs"):
         splits = dropout_split(comparisons[label], sensors)
-        if label == "ekf":  # ekf-joint ran under the first label of the seed's legs
+        if label == "ekf":  # ekf-joint ran under the first label of the thesis's legs
             splits += [s for s in dropout_split(comparisons["raw"], sensors) if s.method is Method.EKF_JOINT]
         print(f"\ndropouts, {label}: true mean position error at the waypoints the beacons cannot see")
         print(dropout_table(splits))
@@ -148,7 +148,7 @@ def dropouts(runs: int, jobs: int | None) -> None:
         print(f"goal: every adaptive method within 2x: "
               f"{_verdict(all(s.ratio <= 2.0 for s in adaptive))}")  # type: ignore[operator]  # fmt: skip
     raw = dropout_split(comparisons["raw"], sensors)
-    print("\ndropouts, raw (the last position stays readable: the seed's way sees a frozen robot)")
+    print("\ndropouts, raw (the last position stays readable: the thesis's way sees a frozen robot)")
     print(dropout_table(raw))
     failed = {
         f"{floor} {method}": len(comparisons["raw"].result(floor, method).failures)

@@ -5,7 +5,7 @@
 For each floor (ideal: no irregularities, no sensor noise), the robot drives
 a straight leg at 6 rad/s, or turns on the spot at 5.3 rad/s, for a given
 duration, from rest to rest, as the navigator does. The effective parameter
-of the move is what the seed's model would need to predict it exactly:
+of the move is what the thesis's model would need to predict it exactly:
 alpha_eff = distance / (r omega T) (both wheels), gamma_eff = angle / (2 r
 omega T / b). On a rigid, grippy floor both are flat in the duration; where
 the wheels spin at start-up (ice) or slip in proportion to their load

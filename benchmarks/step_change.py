@@ -57,7 +57,7 @@ def main() -> None:
     fig = Figure(figsize=(7.0, 4.0), layout="constrained")
     ax = fig.add_subplot()
     k = np.arange(-400, 400)
-    ax.plot(k, trace(KinematicRLS(X80PRO), 1), label="plain rls (the seed's)")
+    ax.plot(k, trace(KinematicRLS(X80PRO), 1), label="plain rls (the thesis's)")
     ax.plot(k, trace(RobustKinematicRLS(X80PRO), 1), label="rls-robust")
     ax.step(
         [-400, 0, 400],

@@ -1,9 +1,9 @@
 """One vocabulary: "seed" is a random seed, the thesis is "the thesis" (issue 27).
 
 Every text a user or a reader meets (the package's sources with their docstrings, comments,
-help and messages; the dashboard's page; docs/ and README.md) is searched for the phrases
-that named the thesis "the seed"; a random seed ("--seed 3", "seeds 0..199", "the seed as an
-int") is not one of them.
+help and messages; the dashboard's page; the benchmarks; docs/ and README.md) is searched for
+the phrases that named the thesis "the seed"; a random seed ("--seed 3", "seeds 0..199", "the
+seed as an int") is not one of them.
 """
 
 from __future__ import annotations
@@ -47,7 +47,8 @@ SUFFIXES = {".py", ".js", ".html", ".css", ".md", ".toml"}
 
 def _texts() -> list[Path]:
     sources = [p for p in sorted((ROOT / "src").rglob("*")) if p.suffix in SUFFIXES and p.is_file()]
-    return [*sources, *sorted((ROOT / "docs").rglob("*.md")), ROOT / "README.md"]
+    benchmarks = sorted((ROOT / "benchmarks").glob("*.py"))  # their output is read too
+    return [*sources, *benchmarks, *sorted((ROOT / "docs").rglob("*.md")), ROOT / "README.md"]
 
 
 def thesis_as_seed(text: str) -> list[tuple[int, str]]:
