@@ -46,9 +46,9 @@ def measure(runs: int, jobs: int, write: Path | None = None) -> dict[str, float]
 
         return call
 
-    comparison.parallel_map = timed("calibrations", comparison.parallel_map)  # type: ignore[assignment]
-    comparison.run_batch = timed("runs", comparison.run_batch)  # type: ignore[assignment]
-    comparison.summarise = timed("summary", comparison.summarise)  # type: ignore[assignment]
+    comparison.parallel_map = timed("calibrations", comparison.parallel_map)  # type: ignore[attr-defined]
+    comparison.run_batch = timed("runs", comparison.run_batch)  # type: ignore[attr-defined]
+    comparison.summarise = timed("summary", comparison.summarise)  # type: ignore[attr-defined]
     start = time.perf_counter()
     result = comparison.compare(runs=runs, jobs=jobs)
     marks["total"] = time.perf_counter() - start

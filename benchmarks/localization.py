@@ -7,7 +7,7 @@ Sections (`--only`):
 
 thesis
     The thesis's sensors. Each method under raw, rest-average and ekf with
-    the seed's legs, and under rest-average and ekf with corrected legs
+    the thesis's legs, and under rest-average and ekf with corrected legs
     (``LEGS``: heading hold, arrival correction, minimum move duration);
     the best configuration's true and measured errors against the goals.
 white
@@ -25,7 +25,6 @@ from __future__ import annotations
 import argparse
 import time
 from collections.abc import Callable
-from dataclasses import replace
 
 from rlsdrive.analysis.localization import LocalizationChoice, best_localizations, dropout_split
 from rlsdrive.analysis.summary import Comparison
@@ -46,7 +45,7 @@ LEGS = ExperimentConfig.of(
 --min-move-duration 0.5``."""
 
 MEASURED_GOAL = {"carpet": 0.008, "cement": 0.012, "plywood": 0.019}
-"""m: half the seed's RLS, measured (SPEC's seed figures)."""
+"""m: half the thesis's RLS, measured (SPEC's thesis figures)."""
 TRUE_GOAL = 0.015
 ORIENTATION_GOAL = 0.5
 
@@ -74,18 +73,18 @@ def _runs(
 
 
 def _configs() -> dict[str, ExperimentConfig]:
-    seed_legs = ExperimentConfig()
+    thesis_legs = ExperimentConfig()
     return {
-        "raw": seed_legs,
-        "rest-average": replace(seed_legs, localization=Localization.REST_AVERAGE),
-        "ekf": replace(seed_legs, localization=Localization.EKF),
-        "rest-average + legs": replace(LEGS, localization=Localization.REST_AVERAGE),
-        "ekf + legs": replace(LEGS, localization=Localization.EKF),
+        "raw": thesis_legs,
+        "rest-average": thesis_legs.updated(localization=Localization.REST_AVERAGE),
+        "ekf": thesis_legs.updated(localization=Localization.EKF),
+        "rest-average + legs": LEGS.updated(localization=Localization.REST_AVERAGE),
+        "ekf + legs": LEGS.updated(localization=Localization.EKF),
     }
 
 
 def _best_per_floor(choices: list[LocalizationChoice]) -> dict[str, LocalizationChoice]:
-    """The method and configuration with the smallest error on each floor."""
+    """Pick the method and configuration with the smallest error on each floor."""
     best: dict[str, tuple[float, LocalizationChoice]] = {}
     for c in choices:
         if c.best_error is not None and (c.surface not in best or c.best_error.mean < best[c.surface][0]):
@@ -142,7 +141,7 @@ def dropouts(runs: int, jobs: int | None) -> None:
     comparisons = _runs(sensors, configs, runs, jobs)
     for label in ("ekf", "ekf + legs"):
         splits = dropout_split(comparisons[label], sensors)
-        if label == "ekf":  # ekf-joint ran under the first label of the seed's legs
+        if label == "ekf":  # ekf-joint ran under the first label of the thesis's legs
             splits += [s for s in dropout_split(comparisons["raw"], sensors) if s.method is Method.EKF_JOINT]
         print(f"\ndropouts, {label}: true mean position error at the waypoints the beacons cannot see")
         print(dropout_table(splits))
@@ -150,7 +149,7 @@ def dropouts(runs: int, jobs: int | None) -> None:
         print(f"goal: every adaptive method within 2x: "
               f"{_verdict(all(s.ratio <= 2.0 for s in adaptive))}")  # type: ignore[operator]  # fmt: skip
     raw = dropout_split(comparisons["raw"], sensors)
-    print("\ndropouts, raw (the last position stays readable: the seed's way sees a frozen robot)")
+    print("\ndropouts, raw (the last position stays readable: the thesis's way sees a frozen robot)")
     print(dropout_table(raw))
     failed = {
         f"{floor} {method}": len(comparisons["raw"].result(floor, method).failures)

@@ -50,8 +50,9 @@ def _mean(estimate: Estimate | None, digits: int) -> str:
 
 def thesis() -> None:
     """docs/estimation.md: the thesis path, every method (compare's seeds 0..99), true and measured."""
-    print("command: rlsdrive compare --methods open-loop,umbmark,feedback,rls,rls-robust,rls-increments")
-    c = compare(FLOORS, list(Method), runs=100, seed=0)
+    names = "open-loop,umbmark,feedback,rls,rls-robust,rls-increments"
+    print(f"command: rlsdrive compare --methods {names}")
+    c = compare(FLOORS, [Method.parse(name) for name in names.split(",")], runs=100, seed=0)
     print("| floor | method | true position [m] | true orientation [deg] | measured position [m] | "
           "measured orientation [deg] | motor [J] |")  # fmt: skip
     print("|---|---|---|---|---|---|---|")
@@ -210,7 +211,7 @@ def _static_rows(c: Comparison, floor: str, label: str = "") -> None:
 def static() -> None:
     """docs/calibration.md, issue 12: the static calibrations against adaptation, 200 seeds."""
     runs = 200
-    print(f"command: rlsdrive compare --methods {','.join(STATIC_AND_ADAPTIVE)} --runs {runs}")
+    print(f"command: rlsdrive compare --methods {','.join(map(str, STATIC_AND_ADAPTIVE))} --runs {runs}")
     print(
         "| floor | method | measured position [m] | true position [m] | true orientation [deg] | abandoned |"
     )

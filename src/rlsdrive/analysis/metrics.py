@@ -1,7 +1,7 @@
 """Metrics of a run (SPEC §9): per-waypoint errors, mean errors E_m, kinetic and motor energy.
 
 Each metric exists twice: *measured*, from the poses the sensors reported
-(what the seed could see), and *true*, from the ground truth where the record
+(what the thesis could see), and *true*, from the ground truth where the record
 has it (simulation). Convergence %C compares two methods and lives in
 `rlsdrive.studies.comparison`.
 """
@@ -90,7 +90,7 @@ class ErrorMetrics:
     cross_track_max_m: float | None = None
 
     def scalars(self) -> dict[str, float]:
-        """The scalar metrics by their results.json names (the tracking ones where the run has them)."""
+        """Return the scalar metrics by results.json name (the tracking ones where the run has them)."""
         out = {name: float(getattr(self, name)) for name in SCALAR_METRICS}
         for name in TRACKING_METRICS:
             value = getattr(self, name)

@@ -71,7 +71,7 @@ def square_corners(
 
 
 def leg_lengths(corners: Sequence[Pose]) -> list[float]:
-    """The four legs of a square, corner to corner, in m, from its start and four corners.
+    """Return the four legs of a square, corner to corner, in m, from its start and four corners.
 
     Anything after the fifth pose (the end after the last turn) is ignored.
     """

@@ -19,8 +19,8 @@ from tqdm import tqdm
 
 from rlsdrive.analysis.localization import best_localizations
 from rlsdrive.analysis.metrics import evaluate
-from rlsdrive.analysis.seed_results import SEED_FLOORS
 from rlsdrive.analysis.summary import Comparison
+from rlsdrive.analysis.thesis_results import THESIS_FLOORS
 from rlsdrive.bench.check import check_bench
 from rlsdrive.bench.compass import calibrate_compass, calibration_toml
 from rlsdrive.bench.config import BenchConfig, BenchFileError, load_bench_config
@@ -126,7 +126,7 @@ def _failed(error: BaseException, where: str = "") -> int:
 
 
 def _config(args: argparse.Namespace, several: bool = False) -> ExperimentConfig:
-    """The experiment's settings; with several localizations (compare), the first's."""
+    """Return the experiment's settings; with several localizations (compare), the first's."""
     if len(args.localization) > 1 and not several:
         where = f"{args.command} --bench" if getattr(args, "bench", None) is not None else args.command
         raise UsageError(f"--localization: {where} takes one, got {len(args.localization)}")
@@ -137,7 +137,7 @@ def _config(args: argparse.Namespace, several: bool = False) -> ExperimentConfig
 
 
 def _method(args: argparse.Namespace) -> Method:
-    """The run's method: --method, or composed from --controller, --estimator and --start."""
+    """Return the run's method: --method, or composed from --controller, --estimator and --start."""
     parts = {name: getattr(args, name) for name in ("controller", "estimator", "start")}
     given = {name: value for name, value in parts.items() if value is not None}
     if args.method is not None and given:
@@ -184,7 +184,7 @@ def _existing(folder: FilePath, names: Iterable[str]) -> list[str]:
 
 
 def _mcap_folder(args: argparse.Namespace, runs: int) -> FilePath | None:
-    """The folder of `--mcap` (made now), its files not in the way."""
+    """Return the folder of `--mcap` (made now), its files not in the way."""
     if args.mcap is None:
         return None
     folder = writable_folder(args.mcap, "--mcap")
@@ -194,7 +194,7 @@ def _mcap_folder(args: argparse.Namespace, runs: int) -> FilePath | None:
 
 
 def _comparison_folder(args: argparse.Namespace, runs: int, records: bool) -> FilePath:
-    """A comparison's output folder, made now: none of the files or folders it will write in the way."""
+    """Make a comparison's output folder now: none of the files or folders it will write in the way."""
     out = output_folder(
         args,
         files=COMPARISON_FILES if len(args.localization) > 1 else COMPARISON_FILES[:-1],
@@ -290,7 +290,7 @@ def _simulated_comparison(
 
 @contextmanager
 def _executor(args: argparse.Namespace) -> Iterator[Executor | None]:
-    """The runs' executor of `--executor` / `--scheduler`: None for local processes, or a Dask cluster
+    """Return the runs' executor of `--executor` / `--scheduler`: None for local processes, or a Dask cluster
     reached (or started) now, before any run."""
     if ExecutorKind(args.executor) is ExecutorKind.LOCAL:
         if args.scheduler is not None:
@@ -373,7 +373,7 @@ def _sweep(args: argparse.Namespace, sweep: Sweep, pending: list[int], heatmaps:
 def _bench_comparison(
     args: argparse.Namespace, experiment: ExperimentConfig, config: BenchConfig | None
 ) -> int:
-    """The comparison through the drivers: on the bench of `config`, or on the fakes when None."""
+    """Return the comparison through the drivers: on the bench of `config`, or on the fakes when None."""
 
     def open_session(surface: str) -> AbstractContextManager[BenchSession]:
         if config is None:
@@ -507,7 +507,7 @@ def cmd_convert(args: argparse.Namespace) -> int:
 def _dashboard_target(
     args: argparse.Namespace, experiment: ExperimentConfig, bench: BenchConfig | None, stack: ExitStack
 ) -> Target:
-    """What the dashboard drives: the simulator, the fake bench, or the bench of a file (opened now)."""
+    """Return what the dashboard drives: the simulator, the fake bench, or a file's bench (opened now)."""
     if bench is not None:
         # The operator puts the robot at the start before pressing Start: the page is the confirmation.
         session = stack.enter_context(open_bench(bench, reset=lambda label, index: None, signals=False))
@@ -691,9 +691,9 @@ def cmd_sim_surfaces(_: argparse.Namespace) -> int:
 
 
 def cmd_sim_calibrate(args: argparse.Namespace) -> int:
-    unknown = [name for name in args.surfaces if name not in SEED_FLOORS]
+    unknown = [name for name in args.surfaces if name not in THESIS_FLOORS]
     if unknown:
-        raise UsageError(f"surface {unknown[0]!r} has no seed figures to calibrate against")
+        raise UsageError(f"surface {unknown[0]!r} has no thesis figures to calibrate against")
     target = output_file(args.out, "--out")
     if args.into_package:
         target = FilePath(str(resources.files("rlsdrive.sim").joinpath("calibration.json")))

@@ -53,7 +53,7 @@ LOCK_NAME = ".rlsdrive.lock"
 
 
 def _name_max(path: FilePath) -> int:
-    """The longest name the file system of `path` (or of its nearest existing folder) takes."""
+    """Return the longest name the file system of `path` (or of its nearest existing folder) takes."""
     for folder in (path, *path.parents):
         with suppress(OSError, ValueError):
             if folder.is_dir():
@@ -99,7 +99,7 @@ def _new_run_folder() -> FilePath:
 def output_folder(
     args: argparse.Namespace, files: Iterable[str] = (), folders: Iterable[str] = ()
 ) -> FilePath:
-    """The output folder (`--out`, or a new ``runs/<timestamp>``), created now, before any work: refused
+    """Make the output folder (`--out`, or a new ``runs/<timestamp>``) now, before any work: refused
     if it cannot be written, or if one of the `files` or `folders` it will hold is in the way
     (`check_outputs`)."""
     if args.out is None:
@@ -115,7 +115,7 @@ def output_folder(
 
 
 def writable_folder(out: FilePath, option: str) -> FilePath:
-    """A folder given with `option`, created now, before any work: refused if it cannot be written."""
+    """Return a folder given with `option`, created now, before any work: refused if it cannot be written."""
     _check_name(out, option, ROOM_INSIDE)
     try:
         if out.exists() and not out.is_dir():
@@ -147,7 +147,7 @@ def check_outputs(out: FilePath, option: str, files: Iterable[str] = (), folders
 
 
 def output_file(file: FilePath | None, option: str) -> FilePath | None:
-    """An output file, checked before any work: its folder exists (or is made) and is writable."""
+    """Return an output file, checked before any work: its folder exists (or is made) and is writable."""
     if file is None:
         return None
     _check_name(file, option)
@@ -164,7 +164,7 @@ def output_file(file: FilePath | None, option: str) -> FilePath | None:
 
 
 def _holder(descriptor: int) -> str:
-    """The pid the lock file's holder wrote in it, as `` (pid N)``, or nothing."""
+    """Return the pid the lock file's holder wrote in it, as `` (pid N)``, or nothing."""
     with suppress(OSError, ValueError):
         pid = int(os.pread(descriptor, 32, 0).decode("ascii").strip())
         return f" (pid {pid})"
@@ -226,7 +226,7 @@ def check_seed_range(seed: int, runs: int, first: int = 0, what: str = "run") ->
 
 
 def read_json(file: FilePath, option: str) -> Any:
-    """A JSON document from a regular file of at most `MAX_INPUT_BYTES`; any fault is a `UsageError`."""
+    """Read a JSON document from a regular file of at most `MAX_INPUT_BYTES`; any fault is a `UsageError`."""
     try:
         problem = checks.file_problem(file, MAX_INPUT_BYTES) or (None if file.exists() else "no such file")
         if problem:

@@ -88,7 +88,7 @@ def _help(option: SettingOption) -> str:
 
 
 def _parse(option: SettingOption) -> Callable[[str], Any]:
-    """The option's type: the text read as the field's type, then checked by its declaration."""
+    """Return the option's type: the text read as the field's type, then checked by its declaration."""
     item, owner = option.item, option.owner.__name__
 
     def parse(text: str) -> Any:

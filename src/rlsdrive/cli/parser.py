@@ -7,7 +7,7 @@ import math
 from pathlib import Path as FilePath
 from typing import NoReturn
 
-from rlsdrive.analysis.seed_results import SEED_FLOORS
+from rlsdrive.analysis.thesis_results import THESIS_FLOORS
 from rlsdrive.bench.check import CHECK_DURATION
 from rlsdrive.bench.runs import BENCH_RUNS, FAKE_BENCH_SQUARES
 from rlsdrive.calibration import CORRECTIONS, MAX_UMBMARK_RUNS, UMBMARK_SIDES, Correction, UmbmarkSettings
@@ -48,8 +48,8 @@ def _add_floors_and_methods(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--surfaces",
         type=types.surfaces,
-        default=list(SEED_FLOORS),
-        help=f"comma-separated floors (default: {_listed(SEED_FLOORS)})",
+        default=list(THESIS_FLOORS),
+        help=f"comma-separated floors (default: {_listed(THESIS_FLOORS)})",
     )
     parser.add_argument(
         "--methods",
@@ -146,7 +146,7 @@ def _add_executor(parser: argparse.ArgumentParser) -> None:
 
 
 def _compare_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
-    compare = commands.add_parser("compare", help="the seed's comparison on the simulated robot")
+    compare = commands.add_parser("compare", help="the thesis's comparison on the simulated robot")
     compare.set_defaults(handler=handlers.cmd_compare)
     _add_floors_and_methods(compare)
     compare.add_argument(
@@ -326,7 +326,7 @@ def _bench_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
 
 
 def _study_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
-    paper = commands.add_parser("paper", help="reproduce a paper appended to the seed")
+    paper = commands.add_parser("paper", help="reproduce a paper appended to the thesis")
     paper_commands = paper.add_subparsers(dest="paper_command", required=True, parser_class=_Parser)
     kachour = paper_commands.add_parser(
         "kachour2017", help="Kachour et al., VPPC 2017: increment RLS and kinetic energy (its table II)"
@@ -339,8 +339,8 @@ def _study_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
     kachour.add_argument(
         "--floors",
         type=types.uniform_surfaces,
-        default=list(SEED_FLOORS),
-        help=f"floors whose simulated X80 is the true robot (default: {_listed(SEED_FLOORS)})",
+        default=list(THESIS_FLOORS),
+        help=f"floors whose simulated X80 is the true robot (default: {_listed(THESIS_FLOORS)})",
     )
     kachour.add_argument(
         "--alpha",
@@ -421,9 +421,11 @@ def _tool_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
     sim_commands = sim.add_subparsers(dest="sim_command", required=True, parser_class=_Parser)
     listing = sim_commands.add_parser("surfaces", help="list the floor presets and their parameters")
     listing.set_defaults(handler=handlers.cmd_sim_surfaces)
-    calibrate = sim_commands.add_parser("calibrate", help="re-fit the floors to the seed's open-loop errors")
+    calibrate = sim_commands.add_parser(
+        "calibrate", help="re-fit the floors to the thesis's open-loop errors"
+    )
     calibrate.set_defaults(handler=handlers.cmd_sim_calibrate)
-    calibrate.add_argument("--surfaces", type=types.surfaces, default=list(SEED_FLOORS))
+    calibrate.add_argument("--surfaces", type=types.surfaces, default=list(THESIS_FLOORS))
     calibrate.add_argument(
         "--seeds",
         type=types.runs,
@@ -442,7 +444,7 @@ def _tool_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
 
 
 def build_parser() -> _Parser:
-    """The whole command line; every leaf command sets ``handler`` to its function of `commands`."""
+    """Build the whole command line; every leaf command sets ``handler`` to its function of `commands`."""
     parser = _Parser(
         prog="rlsdrive",
         description="Adaptive motion control of a differential-drive robot (RLS on kinematic parameters).",

@@ -59,7 +59,7 @@ def _whole(text: str, low: int, high: int) -> int:
 
 
 def count(high: int) -> Callable[[str], int]:
-    """A whole number in [1, high]."""
+    """Return a whole number in [1, high]."""
 
     def parse(text: str) -> int:
         return _whole(text, 1, high)
@@ -68,7 +68,7 @@ def count(high: int) -> Callable[[str], int]:
 
 
 def port(text: str) -> int:
-    """A TCP port in [0, 65535] (0: any free one)."""
+    """Return a TCP port in [0, 65535] (0: any free one)."""
     return _whole(text, 0, 65535)
 
 
@@ -87,7 +87,7 @@ def finite_number(text: str) -> float:
 
 
 def within(low: float, high: float, unit: str = "", low_open: bool = False) -> Callable[[str], float]:
-    """A finite number in [low, high] ((low, high] with `low_open`)."""
+    """Return a finite number in [low, high] ((low, high] with `low_open`)."""
     interval = f"{'(' if low_open else '['}{low:g}, {high:g}]{' ' + unit if unit else ''}"
 
     def parse(text: str) -> float:

@@ -98,7 +98,7 @@ class RegulatedPurePursuit:
         return self._along[-1] - self._progress
 
     def command(self, pose: Pose, dt: float) -> BodyVelocity | None:
-        """The body velocity to hold for the next `dt` s; None once the goal is reached."""
+        """Return the body velocity to hold for the next `dt` s; None once the goal is reached."""
         s = self.settings
         if self.finished:
             return None
@@ -148,7 +148,7 @@ class RegulatedPurePursuit:
         return self._last
 
     def _rotate(self, bearing: float, dt: float) -> float:
-        """The turn-on-the-spot rate towards `bearing`, its change limited by max_angular_accel."""
+        """Return the turn-on-the-spot rate towards `bearing`, its change limited by max_angular_accel."""
         s = self.settings
         previous = self._last.angular
         # A carrot nearly behind: keep turning the way the turn started (noise flips its side).
@@ -179,7 +179,7 @@ class RegulatedPurePursuit:
         self._progress = best_along
 
     def _carrot(self, point: Point, lookahead: float) -> Point:
-        """The first point ahead of the progress point at `lookahead` from `point`, or the path's end."""
+        """Find the first point ahead of the progress point at `lookahead` from `point`, or the path's end."""
         for i in range(len(self._points) - 1):
             if self._along[i + 1] < self._progress:
                 continue

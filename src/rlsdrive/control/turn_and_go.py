@@ -1,4 +1,4 @@
-"""The seed's turn-and-go navigator (SPEC §4 and §7).
+"""The thesis's turn-and-go navigator (SPEC §4 and §7).
 
 Each leg to the next waypoint is a rotation in place followed by a straight
 translation. Two things set how a method navigates (`rlsdrive.run.methods`
@@ -14,7 +14,7 @@ Re-planning (``replan=True``)
     (``feedback`` with fixed parameters; ``rls``, ``rls-robust``,
     ``rls-increments`` with the estimator's current ones).
 
-Two settings, off by default (the seed's table), work with either:
+Two settings, off by default (the thesis's table), work with either:
 
 Arrival correction (``arrival_tolerance`` > 0)
     After the translation to a waypoint, if the measured pose is farther
@@ -88,7 +88,7 @@ def plausible(params: KinematicParams, bounds: tuple[float, float] = PLAUSIBLE_P
 def drive_command(
     wanted: SpeedCommand, geometry: RobotGeometry, params: KinematicParams
 ) -> DriveCommand | None:
-    """The wheel speeds and duration that play one C_vit element with `params`.
+    """Return the wheel speeds and duration that play one C_vit element with `params`.
 
     Inverse kinematics (eq. 3.27-3.28), then saturation at the wheel-speed
     limit; saturated (slower) wheels are held proportionally longer, so the
@@ -216,7 +216,7 @@ class TurnAndGoNavigator:
         return self._next >= len(self._series)
 
     def next_segment(self, pose: Pose, params: KinematicParams) -> PlannedSegment | None:
-        """The next segment, planned from the measured `pose` with `params`.
+        """Return the next segment, planned from the measured `pose` with `params`.
 
         Returns None when the path is done. With the guard off, raises
         `rlsdrive.kinematics.SingularKinematicsError` if `params` make the
@@ -262,7 +262,7 @@ class TurnAndGoNavigator:
         return self._last_good, True
 
     def _planned(self, pose: Pose) -> SpeedCommand:
-        """The next element of the path: from the series, or re-planned from `pose`."""
+        """Return the next element of the path: from the series, or re-planned from `pose`."""
         index = self._next
         self._next += 1
         if not self._replan:
@@ -281,7 +281,7 @@ class TurnAndGoNavigator:
         return wanted
 
     def _corrective(self, pose: Pose) -> SpeedCommand | None:
-        """The next segment of a corrective leg, when the last translation missed its waypoint."""
+        """Return the next segment of a corrective leg, when the last translation missed its waypoint."""
         if self._correction is not None:
             wanted, self._correction = self._correction, None
             return wanted

@@ -1,4 +1,4 @@
-"""Exponentially-weighted recursive least squares (seed 3.4-3.6.2, Annex A).
+"""Exponentially-weighted recursive least squares (thesis 3.4-3.6.2, Annex A).
 
 Textbook letters are used inside this module: ``w`` the parameter vector,
 ``P`` the covariance, ``G`` the gain, ``u`` the regressor, ``lam`` the
@@ -72,7 +72,7 @@ class RecursiveLeastSquares:
         return self._updates
 
     def predict(self, u: ArrayLike) -> float:
-        """The model's output w . u for a regressor `u`."""
+        """Return the model's output w . u for a regressor `u`."""
         return float(self._w @ self._regressor(u))
 
     def update(self, u: ArrayLike, y: float) -> FloatArray:

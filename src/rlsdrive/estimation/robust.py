@@ -1,6 +1,6 @@
 """A kinematic RLS that survives long missions, outliers and changes of floor.
 
-The seed's plain RLS (`KinematicRLS`) forgets uniformly: with lambda = 0.99
+The thesis's plain RLS (`KinematicRLS`) forgets uniformly: with lambda = 0.99
 its covariance P grows by 1/lambda at every update along every direction the
 data do not excite — without bound at standstill or on straight lines — and a
 single wild measurement moves the estimate as much as a good one. Each remedy
@@ -41,7 +41,7 @@ class RobustSettings:
     delta : float
         Prior information on whitened data, R(0) = delta I: each parameter's
         prior standard deviation is 1 / sqrt(delta) (0.2 by default). On
-        whitened data the seed's delta = 0.01 would be a prior of +/-10,
+        whitened data the thesis's delta = 0.01 would be a prior of +/-10,
         which lets nearly collinear regressors throw the estimate far.
     position_noise : float
         Standard deviation assumed for each measured position coordinate, in m.
@@ -49,7 +49,7 @@ class RobustSettings:
         Standard deviation assumed for a measured heading, in rad.
     directional : bool
         Forget only along the direction the regressor excites (otherwise
-        uniformly, as the seed).
+        uniformly, as the thesis does).
     excitation_gate : float
         Samples whose whitened regressor has a squared norm below this carry no
         information and are rejected ("no excitation").
@@ -190,7 +190,7 @@ class RobustRLS:
             return _REJECTED_OUTLIER
         R = self._R0.copy() if changed else self._R
         Ru = R @ u_k
-        # Forgetting: only along u (directional), or everywhere (uniform, the seed's).
+        # Forgetting: only along u (directional), or everywhere (uniform, the thesis's).
         # (outer products as broadcasts: numpy's `outer` is this product, with more overhead)
         forget = Ru[:, None] * Ru[None, :] / float(u_k @ Ru) if s.directional else R
         R = R - (1.0 - s.lam) * forget + u_k[:, None] * u_k[None, :]
@@ -208,7 +208,7 @@ class RobustRLS:
 
 
 class RobustKinematicRLS:
-    """The seed's two kinematic estimators, made robust (method ``rls-robust``).
+    """The thesis's two kinematic estimators, made robust (method ``rls-robust``).
 
     Each sample is weighted by its information: the measured speeds of a
     segment of duration T have standard deviations sqrt(2) sigma / T, so a

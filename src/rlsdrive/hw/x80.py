@@ -146,7 +146,7 @@ class X80DriveBase:
                         self._send(x80.ACK)
 
     def read_encoders(self) -> EncoderReading:
-        """The wheels' rotation since the first motor-sensor packet, in rad (the `WheelOdometry` port).
+        """Return the wheels' rotation since the first motor-sensor packet, in rad (the `WheelOdometry` port).
 
         Counted from the packets' 15-bit positions across their wrap, signed as the wheels' own
         directions (`invert_left`, `invert_right`); timed at the packet's reception.
@@ -276,7 +276,7 @@ class X80DriveBase:
                 self._streamer.start()
 
     def _resend(self) -> None:
-        """The stream's thread: re-send the held speeds until `stop`, a halt, or a silent link.
+        """Return the stream's thread: re-send the held speeds until `stop`, a halt, or a silent link.
 
         On a fixed-rate schedule (beat k at t0 + k / `command_rate`), as ros2_control's loop keeps
         one: a late wake-up shortens the next wait instead of pushing every later beat back, and a

@@ -17,7 +17,7 @@ __all__ = ["next_beat", "position_ticks", "velocity_ticks"]
 
 
 def next_beat(beat: float, period: float, now: float) -> tuple[float, bool]:
-    """The beat after `beat` on a fixed-rate schedule of `period` s, and whether it was missed: one
+    """Return the beat after `beat` on a fixed-rate schedule of `period` s, and whether it was missed: one
     that `now` has already passed is due at once (`now`), never made up in a burst of sends."""
     beat += period
     return (beat, False) if beat > now else (now, True)

@@ -45,7 +45,7 @@ class X80Settings:
     settle_timeout, settle_speed : float, int
         After a drive, wait at most `settle_timeout` s for both encoders to
         report at most `settle_speed` counts/s, so the pose is measured on a
-        stopped robot, as the seed did.
+        stopped robot, as the thesis did.
     dwell : float
         Then stand still this long (s), for the sensors' latency.
     """

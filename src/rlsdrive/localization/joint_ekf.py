@@ -113,5 +113,5 @@ class JointEKF(PoseEKF):
         return UpdateOutcome(OutcomeKind.JOINT)
 
     def update(self, sample: MotionSample) -> KinematicParams:
-        """The parameters now (the segment's readings were folded in as they came)."""
+        """Return the parameters now (the segment's readings were folded in as they came)."""
         return self.params

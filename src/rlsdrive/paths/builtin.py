@@ -12,7 +12,7 @@ __all__ = ["EIGHT_CENTRE", "builtin_paths", "figure_eight_path", "thesis_path", 
 
 
 def thesis_path() -> Path:
-    """The seed's reference path (4.1.6): 15 waypoints 0.5 m apart, 7 m long.
+    """Return the thesis's reference path (4.1.6): 15 waypoints 0.5 m apart, 7 m long.
 
     From pose ((0, 0), 0) to pose ((0, 3), 180 deg).
     """
@@ -62,7 +62,7 @@ blind strip of the ``dropouts`` sensors (x 1.7 to 2.3 m), a curve followed on od
 def figure_eight_path(
     size: float = 1.5, points: int = 48, centre: tuple[float, float] = EIGHT_CENTRE
 ) -> Path:
-    """A figure eight for continuous tracking: arcs turning both ways, crossing at the start.
+    """Return a figure eight for continuous tracking: arcs turning both ways, crossing at the start.
 
     The lemniscate of Gerono x = c_x + a sin t, y = c_y + a sin t cos t
     (a = `size`, in m), t from 0 to 2 pi, sampled at `points` + 1 evenly
@@ -84,5 +84,5 @@ def figure_eight_path(
 
 
 def builtin_paths() -> dict[str, Path]:
-    """The built-in paths, by name."""
+    """Return the built-in paths, by name."""
     return {"thesis": thesis_path(), "warehouse": warehouse_path(), "figure-eight": figure_eight_path()}

@@ -47,7 +47,7 @@ class PathFileError(ValueError):
 
 
 def get_path(spec: str) -> Path:
-    """A built-in path by name, or a path file (``.csv`` or ``.toml``).
+    """Return a built-in path by name, or a path file (``.csv`` or ``.toml``).
 
     Raises
     ------
@@ -87,7 +87,7 @@ def load_path(file: str | FilePath) -> Path:
 
 
 def parse_path(data: bytes, file: str | FilePath) -> Path:
-    """A path from the bytes of a path file named `file` (its suffix says CSV or TOML): an upload, say.
+    """Return a path from the bytes of a path file named `file` (its suffix says CSV or TOML): an upload, say.
 
     Raises
     ------

@@ -1,6 +1,6 @@
 """Reference poses S_pos and the rotate-then-translate command series C_vit.
 
-Hypothesis 2 of the seed (SPEC §4): the robot moves along straight lines and
+Hypothesis 2 of the thesis (SPEC §4): the robot moves along straight lines and
 turns in place at the waypoints. The reference pose at waypoint i is the
 waypoint with the heading of the segment that arrives there; the start heading
 is given.
@@ -29,7 +29,7 @@ __all__ = [
     "reference_poses",
 ]
 
-# The seed's experimental speeds (table 4.1).
+# The thesis's experimental speeds (table 4.1).
 THESIS_LINEAR_SPEED = 0.5  # m/s
 THESIS_ANGULAR_SPEED = math.pi  # rad/s
 
@@ -126,7 +126,7 @@ def plan_leg(
 
 @lru_cache(maxsize=64)
 def reference_poses(path: Path) -> tuple[Pose, ...]:
-    """The reference pose series S_pos (eq. 3.9).
+    """Return the reference pose series S_pos (eq. 3.9).
 
     Pose 0 is (p_0, theta_0); pose i >= 1 is p_i with the heading of the
     segment p_{i-1} -> p_i. (Remembered per path: every run's metrics and rows read it.)
@@ -143,10 +143,10 @@ def command_series(
     linear_speed: float = THESIS_LINEAR_SPEED,
     angular_speed: float = THESIS_ANGULAR_SPEED,
 ) -> tuple[SpeedCommand, ...]:
-    """The command series C_vit (eq. 3.10): a rotation and a translation per leg.
+    """Return the command series C_vit (eq. 3.10): a rotation and a translation per leg.
 
     Zero-angle rotations are kept (with duration 0) so the series always has
-    two entries per leg, as in the seed.
+    two entries per leg, as in the thesis.
     """
     poses = reference_poses(path)
     series: list[SpeedCommand] = []

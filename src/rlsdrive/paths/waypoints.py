@@ -51,7 +51,7 @@ class Path(Frozen):
         return sum(a.distance_to(b) for a, b in zip(self.waypoints, self.waypoints[1:], strict=False))
 
     def distance_to(self, point: Point) -> float:
-        """The cross-track error of `point`: its distance to the polyline's nearest piece, in m."""
+        """Return the cross-track error of `point`: its distance to the polyline's nearest piece, in m."""
         return min(closest_on_segment(point, a, b)[0] for a, b in itertools.pairwise(self.waypoints))
 
 

@@ -1,4 +1,4 @@
-"""The seed's two tables per floor (mean errors; convergence), as text and Markdown."""
+"""The thesis's two tables per floor (mean errors; convergence), as text and Markdown."""
 
 from __future__ import annotations
 
@@ -8,9 +8,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from rlsdrive.analysis.localization import DropoutSplit, LocalizationChoice
-from rlsdrive.analysis.seed_results import seed_figures
 from rlsdrive.analysis.stats import Estimate, bootstrap_ci
 from rlsdrive.analysis.summary import Comparison
+from rlsdrive.analysis.thesis_results import thesis_figures
 from rlsdrive.run.methods import REFERENCE_METHOD, TRACKING_REFERENCE, Method
 
 __all__ = [
@@ -36,7 +36,7 @@ def format_estimate(estimate: Estimate | None, digits: int) -> str:
     return f"{estimate.mean:.{digits}f} [{lo:.{digits}f}, {hi:.{digits}f}]"
 
 
-def _seed(value: float | None, digits: int) -> str:
+def _thesis(value: float | None, digits: int) -> str:
     return "—" if value is None else f"{value:.{digits}f}"
 
 
@@ -57,28 +57,28 @@ def _two_metric_table(
     methods: list[Method],
     markdown: bool,
 ) -> str:
-    """Rows of methods; per metric (label, name, digits, seed digits): measured, true, seed."""
+    """Rows of methods; per metric (label, name, digits, thesis digits): measured, true, thesis."""
     header = ["method"]
     for label, _, _, _ in columns:
-        header += [f"{label} measured", "true", "seed"]
+        header += [f"{label} measured", "true", "thesis"]
     rows = []
     for method in methods:
         r = comparison.result(surface, method)
-        seed = seed_figures(surface, method)
+        thesis = thesis_figures(surface, method)
         row = [str(method)]
-        for _, name, digits, seed_digits in columns:
-            seed_value = getattr(seed, name) if seed else None
+        for _, name, digits, thesis_digits in columns:
+            thesis_value = getattr(thesis, name) if thesis else None
             row += [
                 format_estimate(r.measured[name], digits),
                 format_estimate(r.true[name], digits),
-                _seed(seed_value, seed_digits),
+                _thesis(thesis_value, thesis_digits),
             ]
         rows.append(row)
     return _render(header, rows, markdown)
 
 
 def error_table(comparison: Comparison, surface: str, markdown: bool = False) -> str:
-    """Mean position and orientation errors (eq. 4.1), measured and true, beside the seed's."""
+    """Mean position and orientation errors (eq. 4.1), measured and true, beside the thesis's."""
     columns = (
         ("position [m]", "mean_position_error_m", 3, 3),
         ("orientation [deg]", "mean_orientation_error_deg", 2, 2),
@@ -87,7 +87,7 @@ def error_table(comparison: Comparison, surface: str, markdown: bool = False) ->
 
 
 def convergence_table(comparison: Comparison, surface: str, markdown: bool = False) -> str:
-    """Convergence %C to the final pose against open loop (eq. 4.2), beside the seed's."""
+    """Convergence %C to the final pose against open loop (eq. 4.2), beside the thesis's."""
     columns = (
         ("position [%]", "convergence_position_pct", 1, 2),
         ("orientation [%]", "convergence_orientation_pct", 1, 2),
@@ -118,7 +118,7 @@ def _tracking_methods(comparison: Comparison) -> list[Method]:
 
 
 def tracking_table(comparison: Comparison, surface: str, markdown: bool = False) -> str:
-    """The tracking methods' cross-track error (RMS, largest), time to finish and motor energy."""
+    """Tabulate the tracking methods' cross-track error (RMS, largest), time to finish and motor energy."""
     header = ["method", "cross-track RMS [m] true", "measured", "largest [m] true", "time [s]", "motor [J]"]
     rows = []
     for method in _tracking_methods(comparison):
@@ -218,7 +218,7 @@ def adaptive_discussion(comparison: Comparison) -> list[str]:
     lines = [
         "## Speed-based and increment-based RLS",
         "",
-        "`rls` (the seed) fits the parameters to the body speeds measured over each segment; "
+        "`rls` (the thesis) fits the parameters to the body speeds measured over each segment; "
         "`rls-increments` (the appended paper) to the pose increments, projected on the midpoint "
         "heading. On turn-and-go segments (straight legs, turns on the spot) the increment equations are "
         "the speed equations multiplied by the duration, so with the same segments both should land on "
@@ -362,7 +362,7 @@ def localization_table(
 
 
 def dropout_table(splits: Sequence[DropoutSplit], markdown: bool = False) -> str:
-    """True mean position error at the waypoints inside the dropout zones, outside, and their ratio."""
+    """Tabulate the true mean position error at waypoints inside the dropout zones, outside, and the ratio."""
     rows = [
         [
             split.surface,

@@ -73,7 +73,7 @@ _POLL = 1.0
 
 
 def scheduler_address(text: str) -> str:
-    """A Dask scheduler's address, ``tcp://host:port`` (``host:port`` taken as TCP); `ValueError` saying
+    """Check a Dask scheduler's address, ``tcp://host:port`` (``host:port`` taken as TCP); `ValueError` saying
     what is wrong with any other (TLS needs certificates and UCX its own build: neither is set up)."""
     scheme, sep, rest = text.partition("://")
     if not sep:
@@ -204,7 +204,7 @@ class DaskExecutor:
     def map(
         self, function: Callable[[T], R], items: Sequence[T], progress: Callable[[], None] | None = None
     ) -> list[R]:
-        """`function` over `items` on the cluster, in order; `LostWorkError` if the scheduler is lost,
+        """Map `function` over `items` on the cluster, in order; `LostWorkError` if the scheduler is lost,
         or no worker is left for `timeout` s."""
         if self.client is None:
             raise RuntimeError("a DaskExecutor maps inside its `with` block")

@@ -157,7 +157,7 @@ def _in_pool(
     done: dict[int, list[R]],
     progress: Callable[[], None] | None,
 ) -> str | None:
-    """The chunks of `items` beginning at `starts`, in a new pool of `workers` forked processes, each
+    """Return the chunks of `items` beginning at `starts`, in a new pool of `workers` forked processes, each
     into `done` (by its start) as it finishes: None, or how the pool broke (a worker died)."""
     pool = ProcessPoolExecutor(
         workers,
@@ -198,7 +198,7 @@ def _in_pool(
 
 
 def _how_it_died(processes: Sequence[multiprocessing.process.BaseProcess]) -> str:
-    """The dead worker, in words (the executor ends the others with SIGTERM once one has died)."""
+    """Return the dead worker, in words (the executor ends the others with SIGTERM once one has died)."""
     codes = [p.exitcode for p in processes if p.exitcode not in (None, 0, -signal.SIGTERM)]
     if not codes:
         return "a worker process died"

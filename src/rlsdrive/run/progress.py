@@ -24,7 +24,7 @@ class CurrentParams:
     planned: KinematicParams | None = None
 
     def estimate(self) -> KinematicParams:
-        """The estimator's parameters, or the initial ones when the method does not adapt."""
+        """Return the estimator's parameters, or the initial ones when the method does not adapt."""
         return self.estimator.params if self.estimator is not None else self.initial
 
     def params(self) -> KinematicParams:

@@ -39,7 +39,7 @@ class SensorJumpError(SensorError):
 
 
 def as_pose(reading: PoseLike) -> Pose:
-    """A reading of any pose sensor as a `Pose` (wrapping its heading)."""
+    """Return a reading of any pose sensor as a `Pose` (wrapping its heading)."""
     return reading if isinstance(reading, Pose) else Pose(reading.x, reading.y, reading.theta)
 
 

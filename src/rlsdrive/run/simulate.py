@@ -58,7 +58,7 @@ class RobotOptions:
 
 
 def floor_resistance(robot: SimulatedRobot) -> FloorResistance:
-    """The rolling resistance of the simulated robot's floor, as the record keeps it (on sand, with
+    """Return the rolling resistance of the simulated robot's floor, as the record keeps it (on sand, with
     the sinkage's compaction resistance)."""
     floor, plant = robot.surface, robot.plant
     if isinstance(floor, Surface):

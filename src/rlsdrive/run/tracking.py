@@ -94,7 +94,7 @@ class TrackingTimeoutError(RuntimeError):
 
 
 def tracking_time_limit(length: float, config: ExperimentConfig) -> float:
-    """The longest a tracking run along a path of `length` m may take, in s."""
+    """Return the longest a tracking run along a path of `length` m may take, in s."""
     return 10.0 * length / config.tracker.pursuit.desired_linear_vel + _STALL
 
 
@@ -229,7 +229,7 @@ class TrackingLoop:
         return t if isinstance(t, Pose) else Pose(t.x, t.y, t.theta)
 
     def _guarded(self, params: KinematicParams) -> tuple[KinematicParams, bool]:
-        """The estimate if plausible, else the last plausible one (flagged)."""
+        """Return the estimate if plausible, else the last plausible one (flagged)."""
         if not self.config.navigator.guard_kinematics or plausible(params):
             self._last_good = params
             return params, False
@@ -252,7 +252,7 @@ class TrackingLoop:
         return _Window(self.clock.now(), self._reading(), self._true(), self._fresh())
 
     def _reading(self) -> Pose:
-        """The newest position with the compass's heading of one position age ago (from the log)."""
+        """Return the newest position with the compass's heading of one position age ago (from the log)."""
         now, newest = self._readings[-1]
         lagged = now - self.config.localizer.ekf.position_latency
         log = self._readings
@@ -268,7 +268,7 @@ class TrackingLoop:
         return Pose(newest.x, newest.y, heading)
 
     def _close(self, window: _Window, index: int, target: int) -> SegmentRecord:
-        """The window's segment: its sample for the estimator, the update, the ticks."""
+        """Return the window's segment: its sample for the estimator, the update, the ticks."""
         t_end = self.clock.now()
         duration = t_end - window.t_start
         after, true_after = self._reading(), self._true()
@@ -359,7 +359,7 @@ def _rotation_at(log: list[EncoderReading], t: float) -> tuple[float, float, flo
 
 
 def _rate_at(log: list[EncoderReading], t: float) -> WheelSpeeds:
-    """The wheels' speeds (rad/s) over the logged interval holding time `t` (the nearest at the ends)."""
+    """Return the wheels' speeds (rad/s) over the logged interval holding `t` (the nearest at the ends)."""
     k = next((i for i in range(1, len(log)) if log[i].time >= t), len(log) - 1)
     a, b = log[k - 1], log[k]
     span = b.time - a.time

@@ -178,7 +178,7 @@ def _settle(
 def _begin(
     values: Array, chassis_values: Array, grounds: Array, tables: Array, band: float
 ) -> tuple[PlantState, Chassis, int, int, Ground]:
-    """A loop's start: the state, the chassis, how many bands, the band under the robot and its ground."""
+    """Start a loop: the state, the chassis, how many bands, the band under the robot and its ground."""
     state = unpack_state(values)
     bands = len(grounds)
     current = band_index(state.x, band, bands)
@@ -356,7 +356,7 @@ class CompiledPlant(Plant):
         self._integrate(self._kernels.hold_dithered, dither, tick_count, per_slice)
 
     def _constants(self) -> tuple[Any, ...]:
-        """What every kernel call passes first: the state, the time and the robot's and floor's constants."""
+        """Return what each kernel call takes first: the state, the time, the robot's and floor's values."""
         return (
             self._values,
             self.time,

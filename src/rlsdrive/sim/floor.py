@@ -1,4 +1,4 @@
-"""Spatially correlated floor irregularities (seams, patches: the seed's "difformités")."""
+"""Spatially correlated floor irregularities (seams, patches: the thesis's "difformités")."""
 
 from __future__ import annotations
 
@@ -43,7 +43,7 @@ class FloorField:
         self.scale = math.sqrt(2.0 / waves)
 
     def __call__(self, x: float, y: float) -> float:
-        """The field's value at (x, y) in m (dimensionless)."""
+        """Return the field's value at (x, y) in m (dimensionless)."""
         return wave_sum(self.waves, self.scale, x, y)
 
 

@@ -30,7 +30,7 @@ _GROUND_SCALARS = 18  # `Ground`'s fields before its four slip tables
 
 
 def unpack_state(values: Floats) -> PlantState:
-    """The `PlantState` laid out in `values` (`pack_state`'s order)."""
+    """Return the `PlantState` laid out in `values` (`pack_state`'s order)."""
     return PlantState(
         values[0],
         values[1],
@@ -59,12 +59,12 @@ def pack_state(state: PlantState, out: Array) -> None:
 
 
 def chassis_from(values: Floats) -> Chassis:
-    """The `Chassis` laid out in `values`, in its fields' order."""
+    """Return the `Chassis` laid out in `values`, in its fields' order."""
     return Chassis(values[0], values[1], values[2], values[3], values[4], values[5], values[6], values[7])
 
 
 def ground_from(scalars: Floats, tables: Rows) -> Ground:
-    """The `Ground` laid out in `scalars` (its first 18 fields, in order; `soil` as 1 or 0) and
+    """Return the `Ground` laid out in `scalars` (its first 18 fields, in order; `soil` as 1 or 0) and
     `tables` (its slips and forces, right then left, one per row)."""
     s = scalars
     return Ground(
@@ -95,7 +95,7 @@ def ground_from(scalars: Floats, tables: Rows) -> Ground:
 
 @lru_cache(maxsize=32)
 def packed_constants(physics: RobotPhysics, surface: Floor) -> tuple[Array, Array, Array, Array]:
-    """What the kernels read of `physics` on `surface`: the chassis, the grounds' scalars and tables
+    """Return what the kernels read of `physics` on `surface`: the chassis, the grounds' scalars and tables
     (one per band), the board (speed quantum, top speed, timer tick); the same for every plant of
     that robot on that floor, so packed once (the kernels only read them)."""
     plant = Plant(physics, surface, None, Pose(0.0, 0.0, 0.0))

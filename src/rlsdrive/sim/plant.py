@@ -98,7 +98,7 @@ class Plant(SteadyState, TrajectoryLog):
         """Make ready in this process what every plant of this class runs on (nothing, in Python)."""
 
     def surface_at(self, x: float, y: float) -> Surface:
-        """The surface under the point (x, y), in m."""
+        """Return the surface under the point (x, y), in m."""
         return self._surfaces[band_index(x, self._band, len(self._surfaces))]
 
     def ground(self, surface: Surface) -> Ground:
@@ -181,7 +181,7 @@ class Plant(SteadyState, TrajectoryLog):
         return is_at_rest(self._state)
 
     def quantise(self, wheels: WheelSpeeds) -> WheelSpeeds:
-        """The speeds the motor board really runs: whole encoder counts per second, at most the top speed."""
+        """Return the speeds the motor board runs: whole encoder counts per second, at most the top speed."""
         q, top = self._quantum, self.physics.geometry.max_wheel_speed
         return WheelSpeeds(quantised(wheels.right, q, top), quantised(wheels.left, q, top))
 
@@ -257,7 +257,7 @@ class Plant(SteadyState, TrajectoryLog):
 
 
 def _soil_terms(contact: SoilContact) -> tuple[float, float, float, list[float], list[float]]:
-    """A soil contact's compaction, sand inertia, traction limit and slip table, for `Ground`."""
+    """Return a soil contact's compaction, sand inertia, traction limit and slip table, for `Ground`."""
     slips, forces = contact.table
     return contact.compaction, contact.sand_inertia, contact.limit, slips, forces
 

@@ -41,7 +41,7 @@ class PlantKind(StrEnum):
 
     @classmethod
     def parse(cls, name: str) -> PlantKind:
-        """The kind named `name`, or a ValueError that lists the kinds."""
+        """Return the kind named `name`, or a ValueError that lists the kinds."""
         try:
             return cls(name)
         except ValueError:
@@ -250,7 +250,7 @@ class SimulatedRobot:
         return Pose(x, y, self._compass.read())
 
     def read_monitor(self) -> Pose:
-        """A reading for a display, from a second listener of the same sensors: the same positioning
+        """Return a reading for a display, from a second listener of the same sensors: the same positioning
         error field, compass bias and deviation, its own jitter; reading it changes no run."""
         if self._monitor is None:
             self._monitor = (
@@ -262,11 +262,11 @@ class SimulatedRobot:
         return Pose(x, y, compass.read())
 
     def true_pose(self) -> Pose:
-        """True pose now."""
+        """Return the true pose now."""
         return self.plant.pose
 
     def read_encoders(self) -> EncoderReading:
-        """The wheels' rotation in whole encoder counts (`RobotPhysics.encoder_counts` a turn), in rad."""
+        """Read the wheels' rotation in whole encoder counts (`RobotPhysics.encoder_counts` a turn) in rad."""
         quantum = self.physics.count_quantum
         right, left = self.plant.wheel_rotation
         return EncoderReading(
@@ -274,7 +274,7 @@ class SimulatedRobot:
         )
 
     def true_params(self) -> KinematicParams:
-        """The floor's true effective parameters under the robot now, at its wheels' mean ground speed
+        """Return the floor's true effective parameters under the robot now, at its wheels' mean ground speed
         (`Plant.effective_params`: at rest after a turn-and-go segment, on the move when tracking)."""
         pose = self.plant.pose
         return self.plant.effective_params(self.plant.surface_at(pose.x, pose.y), self.plant.ground_speed)
@@ -290,7 +290,7 @@ class SimulatedRobot:
         self._slice()
 
     def now(self) -> float:
-        """Simulated time, in s."""
+        """Return the simulated time, in s."""
         return self.plant.time
 
     def place(self, pose: Pose, duration: float = 5.0) -> None:

@@ -77,7 +77,7 @@ class RobotPhysics:
         return 2.0 * math.pi / self.encoder_counts
 
     def wheel_loads(self) -> tuple[float, float]:
-        """Static normal loads (N_R, N_L) on the drive wheels, in N."""
+        """Return the static normal loads (N_R, N_L) on the drive wheels, in N."""
         drive = self.geometry.mass * GRAVITY * (1.0 - self.caster_load_share)
         return 0.5 * drive * (1.0 + self.load_imbalance), 0.5 * drive * (1.0 - self.load_imbalance)
 
@@ -94,7 +94,7 @@ X80_PHYSICS = RobotPhysics(
     max_wheel_acceleration=25.0,
     encoder_counts=756,
     timer_resolution=0.001,
-    wheel_width=0.035,  # not in the seed: the X80Pro's rubber tyres, about 3.5 cm wide
+    wheel_width=0.035,  # not in the thesis: the X80Pro's rubber tyres, about 3.5 cm wide
 )
 """The simulated X80Pro.
 

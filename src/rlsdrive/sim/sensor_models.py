@@ -78,7 +78,7 @@ class SensorModel:
         return data
 
     def scaled(self, scale: float) -> SensorModel:
-        """These sensors with every error (jitter, smooth field, bias, deviation) multiplied by `scale`."""
+        """Return these sensors with every error (jitter, smooth field, bias, deviation) times `scale`."""
         return replace(
             self,
             position_noise=self.position_noise * scale,

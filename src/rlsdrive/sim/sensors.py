@@ -29,7 +29,7 @@ class _Sampled:
         self._cache: tuple[int, tuple[float, ...]] | None = None
 
     def listener(self, rng: np.random.Generator) -> Self:
-        """A second reader of this sensor: the same sampling and systematic errors, its own jitter from
+        """Return a second reader of this sensor: the same sampling and systematic errors, its own jitter from
         `rng` (drawing from it leaves this sensor's readings unchanged)."""
         other = copy.copy(self)
         other._rng = rng
@@ -62,7 +62,7 @@ class PositioningSystem(_Sampled):
         self._model = model
 
     def read(self) -> tuple[float, float]:
-        """The newest available position sample, in m."""
+        """Return the newest available position sample, in m."""
         index = self._sample_index(self._plant.time)
         if self._cache is None or self._cache[0] != index:
             true = self._plant.pose_at(self._sample_time(index))
@@ -89,7 +89,7 @@ class Compass(_Sampled):
         self._deviation_phase = float(rng.uniform(0.0, 2.0 * math.pi))
 
     def read(self) -> float:
-        """The newest available heading sample, in rad (not wrapped)."""
+        """Return the newest available heading sample, in rad (not wrapped)."""
         index = self._sample_index(self._plant.time)
         if self._cache is None or self._cache[0] != index:
             theta = self._plant.pose_at(self._sample_time(index)).theta

@@ -166,7 +166,7 @@ class SoilContact:
         return slips, [self.force(s) for s in slips]
 
     def slip(self, demand: float) -> float:
-        """The slip ratio that passes `demand` = F / W; nan at or beyond the limit."""
+        """Return the slip ratio that passes `demand` = F / W; nan at or beyond the limit."""
         slips, forces = self.table
         return table_slip(slips, forces, demand)
 
@@ -177,7 +177,7 @@ def bulldozing(sand_inertia: float, speed: float, load: float) -> float:
 
 
 def table_slip(slips: Floats, forces: Floats, demand: float) -> float:
-    """The slip passing `demand` = F / W on a tabulated monotone curve (linear between points); nan at
+    """Return the slip passing `demand` = F / W on a tabulated monotone curve (linear between points); nan at
     or beyond its last force."""
     f = abs(demand)
     last = len(forces) - 1

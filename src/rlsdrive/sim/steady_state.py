@@ -33,7 +33,7 @@ class SteadyState:
         self._params_cache: dict[tuple[Surface, float], KinematicParams] = {}  # `effective_params`
 
     def wheel_geometry(self, surface: Surface) -> tuple[float, float, float]:
-        """Loaded radii (right, left) and effective wheelbase on `surface`, in m."""
+        """Return the loaded radii (right, left) and effective wheelbase on `surface`, in m."""
         key = id(surface)
         cached = self._geometry_cache.get(key)
         if cached is None:
@@ -49,7 +49,7 @@ class SteadyState:
         return cached
 
     def soil_contacts(self, surface: Surface) -> tuple[SoilContact, SoilContact] | None:
-        """The drive wheels' contacts (right, left) with `surface`'s soil under their static loads."""
+        """Return the drive wheels' contacts (right, left) with `surface`'s soil under their static loads."""
         key = id(surface)
         if key not in self._soil_cache:
             soil, p = surface.soil, self.physics
@@ -65,7 +65,7 @@ class SteadyState:
         return self._soil_cache[key]
 
     def static_resistance(self, surface: Surface) -> float:
-        """The rolling-resistance coefficient of `surface` for this robot at rest: the tyres' own and,
+        """Return the rolling-resistance coefficient of `surface` for this robot at rest: the tyres' own and,
         on a soil, the compaction resistance of both wheels' sinkage (Bekker, eq. T.4), load-weighted."""
         soil = self.soil_contacts(surface)
         if soil is None:
@@ -76,7 +76,7 @@ class SteadyState:
         )
 
     def steady_slips(self, surface: Surface, demand: float, speed: float = 0.0) -> tuple[float, float]:
-        """The slips (right, left) that pass a steady force per unit load `demand` on `surface` (on a
+        """Return the slips (right, left) that pass a steady force per unit load `demand` on `surface` (on a
         soil, its compaction resistance added, and the bulldozed sand's at the wheels' ground speed
         `speed`, m/s); the largest slip where none passes it."""
         stiff_r, stiff_l = slip_stiffnesses(surface)
@@ -92,7 +92,7 @@ class SteadyState:
         return right, left
 
     def effective_params(self, surface: Surface, speed: float = 0.0) -> KinematicParams:
-        """The kinematic parameters this robot shows on `surface` in steady motion.
+        """Return the kinematic parameters this robot shows on `surface` in steady motion.
 
         alpha, beta from straight driving, gamma, psi from turning on the
         spot (the four-parameter model cannot hold both exactly): loaded
@@ -130,7 +130,7 @@ _PARAMS_KEPT = 256
 
 
 def slip_stiffnesses(surface: Surface) -> tuple[float, float]:
-    """The tyres' slip stiffnesses (right, left) on `surface`: C_s (1 - a) and C_s (1 + a)."""
+    """Return the tyres' slip stiffnesses (right, left) on `surface`: C_s (1 - a) and C_s (1 + a)."""
     return surface.slip_stiffness * (1.0 - surface.tyre_asymmetry), surface.slip_stiffness * (
         1.0 + surface.tyre_asymmetry
     )

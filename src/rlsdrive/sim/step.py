@@ -21,7 +21,7 @@ State: pose (x, y, theta) and wheel speeds (omega_R, omega_L). Every step dt:
 5. Body motion on the effective wheelbase b_e = b (1 + spread):
    V = (v_R + v_L) / 2, w = (v_R - v_L) / b_e, plus a lateral skid velocity
    from the lateral acceleration a = V w + d_cm dw/dt at the axle: -k_lat a
-   while the tyres grip (the seed's plant), saturating on Dugoff's shape at
+   while the tyres grip (the thesis's plant), saturating on Dugoff's shape at
    the side force friction leaves after the driving forces, sliding beyond
    (`skid_step`).
 6. Exact-arc integration of the pose over dt.
@@ -153,7 +153,7 @@ def is_at_rest(state: PlantState) -> bool:
 
 
 def motor_step(speed: float, command: float, dt: float, tau: float, limit: float, decay: float) -> float:
-    """A wheel's speed (rad/s) `dt` s on, tracking `command` with the lag `tau` (s), its rate clipped
+    """Return a wheel's speed (rad/s) `dt` s on, tracking `command` with the lag `tau` (s), its rate clipped
     at `limit` (rad/s^2); `decay` is exp(-dt / tau), which the step computes once for both wheels."""
     error = command - speed
     if abs(error) > limit * tau:
@@ -184,7 +184,7 @@ def advance(
     command_left: float,
     dt: float,
 ) -> PlantState:
-    """The state `dt` s on, the board commanded as given (rad/s), on `ground` (the surface under the
+    """Return the state `dt` s on, the board commanded as given (rad/s), on `ground` (the surface under the
     robot at the step's start) with the floor's irregularities `waves` (`FloorField`; none: uniform)."""
     rho_r, rho_l, b_e = ground.rho_right, ground.rho_left, ground.wheelbase
     n_r, n_l = chassis.load_right, chassis.load_left
@@ -261,7 +261,7 @@ def _motors(
 def _floor_under_wheels(
     ground: Ground, waves: Rows, wave_scale: float, x: float, y: float, sin_t: float, cos_t: float
 ) -> tuple[float, float, float, float]:
-    """The floor field f under the right and left wheels' contacts as factors (right's and left's
+    """Return the floor field f under the right and left wheels' contacts as factors (right's and left's
     rolling resistance, right's and left's grip): 1 + sigma f (at least 0) and 1 - sigma_grip f (at
     least 0.2); all 1 on a uniform floor (no `waves`)."""
     if len(waves) == 0:
@@ -340,7 +340,7 @@ def _arc(
     lateral: float,
     dt: float,
 ) -> tuple[float, float, float]:
-    """The pose (m, rad) `dt` s on: the exact arc for the forward motion (m/s, rad/s), the lateral
+    """Return the pose (m, rad) `dt` s on: the exact arc for the forward motion (m/s, rad/s), the lateral
     skid `lateral` (m/s) along the mid heading."""
     turn = yaw_rate * dt
     mid = theta + 0.5 * turn
@@ -366,7 +366,7 @@ def _sliding_split(rim: float, contact: WheelState, skid: SkidState) -> tuple[bo
 
 
 def _side_limit(limit: float, contact: WheelState, split: bool, sideways: float) -> float:
-    """The side force per unit load a contact can give: its sideways share if it slides (`split`),
+    """Return the side force per unit load a contact can give: its sideways share if it slides (`split`),
     else the friction circle's remainder after its forward force."""
     if split:
         return limit * sideways

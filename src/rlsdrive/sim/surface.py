@@ -47,7 +47,7 @@ class Surface:
         Lateral skid velocity per unit lateral acceleration at the axle, in s.
     irregularity : float
         Relative standard deviation of the floor's rolling resistance along the
-        path (seams, patches: the seed's "difformités").
+        path (seams, patches: the thesis's "difformités").
     grip_irregularity : float
         Relative standard deviation of the tyres' slip stiffness along the path
         (the same patches, whose grip varies less than their resistance).
@@ -126,7 +126,7 @@ class ZonedSurface:
         checks.positive("ZonedSurface", "band", self.band, "m")
 
     def surface_at(self, x: float, y: float) -> Surface:
-        """The surface under the point (x, y), in m."""
+        """Return the surface under the point (x, y), in m."""
         return self.surfaces[band_index(x, self.band, len(self.surfaces))]
 
     @property
@@ -135,7 +135,7 @@ class ZonedSurface:
         return min(s.correlation_length for s in self.surfaces)
 
     def map(self, change: Callable[[Surface], Surface]) -> ZonedSurface:
-        """The same bands with every surface changed by `change`."""
+        """Return the same bands with every surface changed by `change`."""
         return replace(self, surfaces=tuple(change(s) for s in self.surfaces))
 
 

@@ -165,12 +165,12 @@ _BASE_SURFACES = {
 }
 
 CALIBRATED_FIELDS = ("turn_resistance", "compression_stiffness")
-"""The two knobs per floor that `rlsdrive sim calibrate` fits to the seed's open-loop errors:
+"""The two knobs per floor that `rlsdrive sim calibrate` fits to the thesis's open-loop errors:
 how much a turn scrubs, and how far the wheels sink into the floor."""
 
 
 def load_calibration() -> dict[str, Any]:
-    """The stored calibration (``rlsdrive/sim/calibration.json``), or {} if absent."""
+    """Load the stored calibration (``rlsdrive/sim/calibration.json``), or {} if absent."""
     resource = resources.files("rlsdrive.sim").joinpath("calibration.json")
     if not resource.is_file():
         return {}
@@ -212,7 +212,7 @@ def uniform_surface_names() -> tuple[str, ...]:
 
 
 def get_surface(surface: str | Floor) -> Floor:
-    """A preset by name (or a floor as is); unknown names raise `ValueError`."""
+    """Return a preset by name (or a floor as is); unknown names raise `ValueError`."""
     if isinstance(surface, Surface | ZonedSurface):
         return surface
     presets = surfaces()
@@ -223,7 +223,7 @@ def get_surface(surface: str | Floor) -> Floor:
 
 
 def get_uniform_surface(surface: str | Surface) -> Surface:
-    """A uniform surface preset by name; a banded floor raises `ValueError`."""
+    """Return a uniform surface preset by name; a banded floor raises `ValueError`."""
     floor = get_surface(surface)
     if not isinstance(floor, Surface):
         raise ValueError(f"{floor.name!r} is not a uniform surface")

@@ -53,7 +53,7 @@ class TrajectoryLog:
         return self._column(3)
 
     def pose_at(self, t: float) -> Pose:
-        """True pose at time `t` (s) from the log, linearly interpolated."""
+        """Return the true pose at time `t` (s) from the log, linearly interpolated."""
         i = self._logged_until(t)
         if i == 0:
             return Pose(*self._entry(0)[1:])
@@ -73,7 +73,7 @@ class TrajectoryLog:
         return bisect_right(self._times, t)
 
     def _entry(self, i: int) -> tuple[float, float, float, float]:
-        """The log's entry `i`: time (s), x, y (m), theta (rad)."""
+        """Return the log's entry `i`: time (s), x, y (m), theta (rad)."""
         return self._times[i], self._xs[i], self._ys[i], self._thetas[i]
 
     def _column(self, index: int) -> Sequence[float]:

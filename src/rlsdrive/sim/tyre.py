@@ -26,7 +26,7 @@ None: numba compiles this code, `rlsdrive.sim.compiled`).
 velocity v at the axle against the lateral acceleration a the tyres must
 give it (centripetal and yaw start-up, a = V w + d dw/dt), with a lateral
 compliance k (s) and the tyres' lateral capacity A (m/s^2), Dugoff's shape
-again, in slip velocity (its linear part is the seed's plant, v = -k a)::
+again, in slip velocity (its linear part is the thesis's plant, v = -k a)::
 
     a = -v / k                              for |v| <= k A / 2              (T.7)
     a = -sgn(v) (A - A^2 k / (4 |v|))       beyond, tending to A
@@ -71,7 +71,7 @@ def dugoff_force(slip: float, stiffness: float, friction: float) -> float:
 
 
 def dugoff_slip(demand: float, stiffness: float, friction: float) -> float:
-    """The slip ratio passing `demand` = F / N on Dugoff's curve (eq. T.2); nan at or beyond mu."""
+    """Return the slip ratio passing `demand` = F / N on Dugoff's curve (eq. T.2); nan at or beyond mu."""
     f, mu = abs(demand), friction
     if f >= mu:
         return math.nan
@@ -124,7 +124,7 @@ def wheel_step(
         The body's rotation turning its side slip into the wheel's direction, w v_y, in m/s^2 (the
         robot's share needs `inertia` less this; sliding, the ground speed gains it).
 
-    Gripping, the ground speed is u - s |u| (the quasi-static tyre: the seed's plant). Beyond the
+    Gripping, the ground speed is u - s |u| (the quasi-static tyre: the thesis's plant). Beyond the
     limit, while sliding, or where the gripping solution is farther than friction can move the
     ground in one step (near the curve's flat top, where a small change of force moves the slip
     far), the contact passes +/- `limit` against the slip and the ground speed follows the robot's
@@ -161,7 +161,7 @@ def wheel_step(
 
 
 def skid_force(velocity: float, compliance: float, capacity: float) -> float:
-    """The lateral acceleration (m/s^2) the tyres give at lateral slip velocity `velocity` (eq. T.7)."""
+    """Return the lateral acceleration (m/s^2) the tyres give at lateral slip velocity `velocity` (T.7)."""
     if velocity == 0.0:
         return 0.0
     knee = 0.5 * compliance * capacity
@@ -171,7 +171,7 @@ def skid_force(velocity: float, compliance: float, capacity: float) -> float:
 
 
 def skid_slip(demand: float, compliance: float, capacity: float) -> float:
-    """The lateral slip velocity (m/s) at which the tyres give `demand` (m/s^2), eq. T.7's inverse;
+    """Return the lateral slip velocity (m/s) at which the tyres give `demand` (m/s^2), eq. T.7's inverse;
     nan at or beyond the capacity."""
     a = abs(demand)
     if a >= capacity:
@@ -194,9 +194,9 @@ SKID_AT_REST = SkidState(0.0, False, 0.0)
 
 
 def skid_step(previous: SkidState, demand: float, compliance: float, capacity: float, dt: float) -> SkidState:
-    """The lateral skid over `dt` s when the body needs the lateral acceleration `demand` (m/s^2).
+    """Return the lateral skid over `dt` s when the body needs the lateral acceleration `demand` (m/s^2).
 
-    Gripping, the slip velocity is the curve's (quasi-static: the seed's
+    Gripping, the slip velocity is the curve's (quasi-static: the thesis's
     plant on its linear part). Beyond the capacity, or where the gripping
     solution is farther than the tyres can move the body in one step, it
     slides: the tyres give -sgn(v) A and dv/dt = -sgn(v) A - demand, until

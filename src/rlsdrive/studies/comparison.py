@@ -1,4 +1,4 @@
-"""The seed's comparison on the simulated robot: every method on every floor, many seeded runs each.
+"""The thesis's comparison on the simulated robot: every method on every floor, many seeded runs each.
 
 Run k of every method on every floor uses the simulator seed ``seed + k``:
 the same floor irregularities, compass bias and sensor-noise streams, so the
@@ -11,8 +11,8 @@ from collections.abc import Callable, Sequence
 from dataclasses import replace
 from typing import Any
 
-from rlsdrive.analysis.seed_results import SEED_FLOORS
 from rlsdrive.analysis.summary import Comparison, summarise
+from rlsdrive.analysis.thesis_results import THESIS_FLOORS
 from rlsdrive.calibration import Correction, UmbmarkRecord, UmbmarkSettings
 from rlsdrive.localization import Localization
 from rlsdrive.paths import Path, thesis_path
@@ -87,7 +87,7 @@ def compare_localizations(
 
 
 def compare(
-    surfaces: Sequence[str] = SEED_FLOORS,
+    surfaces: Sequence[str] = THESIS_FLOORS,
     methods: Sequence[Method | str] = DEFAULT_METHODS,
     runs: int = DEFAULT_RUNS,
     seed: int = 0,

@@ -31,7 +31,7 @@ def simulated_run(
     listener: RunListener | None = None,
     robot_options: RobotOptions | None = None,
 ) -> tuple[RunRecord, SimulatedRobot]:
-    """`method` on `surface` with `seed`: calibrated first on the simulator when the method needs it
+    """Run `method` on `surface` with `seed`, calibrated first on the simulator when the method needs it
     (`umbmark_calibration`), the filters told the sensors' noise (`sensor_noise`)."""
     chosen, floor = Method.parse(method), get_surface(surface)
     calibration = umbmark_calibration(floor, seed) if chosen.calibrated else None

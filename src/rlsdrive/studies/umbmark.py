@@ -58,7 +58,7 @@ __all__ = [
 
 
 def square_path(direction: str, side: float) -> Path:
-    """The square from the origin along +x, turning right (``cw``) or left (``ccw``)."""
+    """Return the square from the origin along +x, turning right (``cw``) or left (``ccw``)."""
     if direction not in DIRECTIONS:
         raise ValueError(f"direction must be 'cw' or 'ccw', got {direction!r}")
     turn = -1.0 if direction == "cw" else 1.0
@@ -189,7 +189,7 @@ UMBMARK_SEED = 2_000_000
 def umbmark_calibration(
     floor: Floor, seed: int, correction: Correction = Correction.EXACT, plant: PlantKind = PlantKind.COMPILED
 ) -> UmbmarkRecord:
-    """The UMBmark calibration a method that needs one drives with, for run seeds from `seed`.
+    """Return the UMBmark calibration a method that needs one drives with, for run seeds from `seed`.
 
     On the simulated robot (its plant integrated by `plant`), with its own seed ``UMBMARK_SEED + seed``
     (disjoint from the runs').

@@ -51,7 +51,7 @@ COMPARISON_FILES = ("report.md", "results.json", "results.csv", "results.xlsx", 
 
 
 def comparison_figures(surfaces: Iterable[str], methods: Iterable[Method | str]) -> Iterator[str]:
-    """The figures `write_comparison` may write in its ``figures/`` folder, as ``figures/<name>``."""
+    """Return the figures `write_comparison` may write in its ``figures/`` folder, as ``figures/<name>``."""
     chosen = list(methods)
     for surface in surfaces:
         yield from (f"figures/{surface}_{name}.png" for name in _FIGURES)
@@ -59,12 +59,12 @@ def comparison_figures(surfaces: Iterable[str], methods: Iterable[Method | str])
 
 
 def write_json(comparison: Comparison, file: FilePath) -> None:
-    """The results.json contract (docs/results.md), written whole or not at all."""
+    """Write the results.json contract (docs/results.md), written whole or not at all."""
     write_text(file, json.dumps(comparison.to_json_dict(), indent=2, allow_nan=False) + "\n")
 
 
 def write_localization(lines: Sequence[str], out: FilePath) -> FilePath:
-    """The localization tables (`console.localization_lines`) as ``localization.md`` in `out`."""
+    """Write the localization tables (`console.localization_lines`) as ``localization.md`` in `out`."""
     file = out / "localization.md"
     write_text(file, "# Localization\n\n```\n" + "\n".join(lines).strip("\n") + "\n```\n")
     return file
@@ -81,7 +81,7 @@ def write_csv(comparison: Comparison, file: FilePath) -> None:
 
 
 def write_report(comparison: Comparison, directory: FilePath, figures: dict[str, list[str]]) -> FilePath:
-    """A one-page Markdown report embedding the tables and figures."""
+    """Write a one-page Markdown report embedding the tables and figures."""
     lines = [
         "# rlsdrive comparison",
         "",
@@ -91,8 +91,8 @@ def write_report(comparison: Comparison, directory: FilePath, figures: dict[str,
         "(paired across methods).",
         "",
         "Values are means over the runs with their 95 % confidence intervals; *measured* is what",
-        "the simulated positioning system and compass saw (comparable with the seed), *true* is",
-        "what the simulated robot really did. The seed's figures are single runs on the real robot.",
+        "the simulated positioning system and compass saw (comparable with the thesis), *true* is",
+        "what the simulated robot really did. The thesis's figures are single runs on the real robot.",
         "",
     ]
     lines += [f"- {line}" for line in umbmark_lines(comparison)]
@@ -112,7 +112,7 @@ def write_report(comparison: Comparison, directory: FilePath, figures: dict[str,
 
 
 def _surface_section(comparison: Comparison, surface: str, figures: Sequence[str]) -> list[str]:
-    """The report's section of one floor: its tables, notes, verdicts and figures."""
+    """Return the report's section of one floor: its tables, notes, verdicts and figures."""
     lines = [
         f"## {surface}",
         "",
@@ -145,7 +145,7 @@ def _surface_section(comparison: Comparison, surface: str, figures: Sequence[str
 
 
 def _verdict_sections(comparison: Comparison) -> list[str]:
-    """The report's sections on adaptation: against the best static calibration, and against feedback."""
+    """Write the report's sections on adaptation: against the best static calibration and against feedback."""
     lines: list[str] = []
     verdicts = [
         v

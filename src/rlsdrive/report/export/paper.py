@@ -16,7 +16,7 @@ __all__ = ["paper_files", "write_paper"]
 
 
 def paper_files(floors: Iterable[str]) -> Iterator[str]:
-    """The files `write_paper` writes into its folder."""
+    """Return the files `write_paper` writes into its folder."""
     yield "paper.json"
     for floor in floors:
         yield from (f"paper-path-{floor}.png", f"paper-errors-{floor}.png")

@@ -29,7 +29,7 @@ __all__ = [
 def record_files(
     surfaces: Iterable[str], methods: Iterable[Method], seed: int, runs: int, suffix: str = ".jsonl"
 ) -> Iterator[str]:
-    """The name of every run's file of a comparison (its record, or its MCAP file with `suffix`)."""
+    """Return the name of every run's file of a comparison (its record, or its MCAP file with `suffix`)."""
     chosen = list(methods)
     for surface in surfaces:
         for method in chosen:
@@ -106,7 +106,7 @@ def _write_outcomes(outcomes: Sequence[RunRecord | RunFailure], folder: FilePath
 
 
 def record_name(surface: str, method: Method, seed: int | None) -> str:
-    """A run's file name (without suffix) among a comparison's outputs."""
+    """Return a run's file name (without suffix) among a comparison's outputs."""
     return f"{surface}_{method}_seed{seed}"
 
 

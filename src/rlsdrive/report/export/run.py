@@ -46,7 +46,7 @@ def write_run_files(
     directory: FilePath,
     true_trajectory: tuple[Sequence[float], Sequence[float]] | None = None,
 ) -> list[str]:
-    """A finished run's downloads beside its record: its MCAP file, and, when it reached every
+    """Write a finished run's downloads beside its record: its MCAP file, and, when it reached every
     waypoint, its figures and a workbook as `compare` writes one (else only the trajectory)."""
     write_mcap_file(record, directory / "run.mcap")
     names = ["run.mcap"]

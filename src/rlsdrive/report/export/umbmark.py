@@ -17,7 +17,7 @@ UMBMARK_FILES = ("umbmark.json", "umbmark.png")
 
 
 def umbmark_json(before: UmbmarkRecord, after: UmbmarkRecord, surface: str) -> str:
-    """A calibration and its check as one JSON document (docs/calibration.md)."""
+    """Return a calibration and its check as one JSON document (docs/calibration.md)."""
     data = {"surface": surface, **before.to_dict(), "after": after.to_dict()}
     return json.dumps(data, indent=2, allow_nan=False) + "\n"
 

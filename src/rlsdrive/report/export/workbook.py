@@ -20,7 +20,7 @@ __all__ = ["EXCEL_ROWS", "summary_rows", "write_xlsx"]
 
 
 def summary_rows(comparison: Comparison) -> tuple[list[str], list[list[object]]]:
-    """The summary's header and rows: one per (surface, method, measured/true), every metric's mean and
+    """Return the summary's header and rows: one per (surface, method, measured/true), every metric's mean and
     95 % CI."""
     header = ["surface", "method", "runs", "kind"]
     for metric in METRICS:
@@ -96,7 +96,7 @@ EXCEL_ROWS = 1_048_576
 
 
 def write_xlsx(comparison: Comparison, file: FilePath) -> None:
-    """An Excel workbook: summary, one row per run, one row per waypoint of every run.
+    """Write an Excel workbook: summary, one row per run, one row per waypoint of every run.
 
     Written by rust_xlsxwriter (through `rustpy_xlsxwriter`), row by row as the rows are made, in
     its constant-memory mode: five times as fast as XlsxWriter on a large comparison's waypoints

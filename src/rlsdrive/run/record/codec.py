@@ -88,7 +88,7 @@ def record_lines(
     segments: tuple[SegmentRecord, ...],
     end: str | None,
 ) -> Iterator[str]:
-    """A record's JSON Lines, header first."""
+    """Return a record's JSON Lines, header first."""
     yield dumps(_header_to_dict(header))
     events: list[tuple[float, int, dict[str, Any]]] = []
     for w in waypoints:
@@ -161,12 +161,12 @@ def parse_lines(
 
 
 def end_line(reason: str) -> dict[str, Any]:
-    """The last line: how the run ended."""
+    """Return the last line: how the run ended."""
     return {"type": "end", "reason": reason}
 
 
 def as_line(item: RunHeader | WaypointRecord | SegmentRecord) -> dict[str, Any]:
-    """A header, waypoint or segment as its line of the record file (a JSON object)."""
+    """Return a header, waypoint or segment as its line of the record file (a JSON object)."""
     return _LINES[type(item)](item)
 
 
@@ -199,7 +199,7 @@ def dumps(data: dict[str, Any]) -> str:
 
 
 def pose_line(p: Pose | None) -> dict[str, float] | None:
-    """A pose as the record's lines hold it: ``{"x", "y", "theta"}`` in m and rad, or None."""
+    """Return a pose as the record's lines hold it: ``{"x", "y", "theta"}`` in m and rad, or None."""
     return None if p is None else {"x": p.x, "y": p.y, "theta": p.theta}
 
 
@@ -327,7 +327,7 @@ def _segment_to_dict(s: SegmentRecord) -> dict[str, Any]:
 
 
 def _track_line(t: TrackSample) -> list[float]:
-    """A control tick as [t, x, y, theta, true x, true y, true theta] (the truth left out if none)."""
+    """Return a control tick as [t, x, y, theta, true x, true y, true theta] (the truth left out if none)."""
     line = [t.time, t.measured.x, t.measured.y, t.measured.theta]
     if t.true is not None:
         line += [t.true.x, t.true.y, t.true.theta]
@@ -345,7 +345,7 @@ _KINDS = tuple(kind.value for kind in OutcomeKind)
 
 
 def _load_outcome(text: object) -> UpdateOutcome:
-    """The typed outcome of an ``update`` field: ``applied``, ``skipped: <reason>``, ... or one
+    """Load the typed outcome of an ``update`` field: ``applied``, ``skipped: <reason>``, ... or one
     outcome per channel, ``linear applied; angular rejected: outlier`` (`UpdateOutcome`'s wording)."""
     if not isinstance(text, str):
         raise ValueError(f"update must be text, got {checks.shown(text)}")

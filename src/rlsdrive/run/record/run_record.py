@@ -47,7 +47,7 @@ class RunRecord(Frozen):
                 stream.write(line + "\n")
 
     def to_lines(self) -> Iterator[str]:
-        """The record's JSON Lines, header first."""
+        """Return the record's JSON Lines, header first."""
         return record_lines(self.header, self.waypoints, self.segments, self.end)
 
     @classmethod

@@ -189,7 +189,7 @@ class SegmentRecord(Frozen):
 
 
 def _checked_params(segment: SegmentRecord, name: str) -> None:
-    """The segment's `name` (the estimator's or the truth's alpha..psi) as `KinematicParams` whose
+    """Return the segment's `name` (the estimator's or the truth's alpha..psi) as `KinematicParams` whose
     values check themselves: an estimator that returns NaN, or something else, is refused here, where
     it arises, with the field's name (the run then ends with this error, its journal readable)."""
     given = getattr(segment, name)
