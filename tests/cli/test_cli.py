@@ -19,12 +19,12 @@ from rlsdrive.run.record import RunRecord
         (["run", "--method", "fly"], "unknown method 'fly'"),
         (["paths", "show", "nowhere"], "unknown path 'nowhere'"),
         (["frobnicate"], "invalid choice"),
-        (["compare", "--localization", "raw,kalman"], "unknown localization 'kalman'; choose from raw"),
+        (["compare", "--localization", "raw,kalman"], "must be one of raw, rest-average, ekf, got 'kalman'"),
         (["compare", "--localization", "raw,raw"], "each localization once"),
         (["run", "--localization", "raw,ekf"], "--localization: run takes one, got 2"),
         (["compare", "--arrival-tolerance", "-0.01"], "--arrival-tolerance"),
         (["compare", "--min-move-duration", "60"], "--min-move-duration"),
-        (["compare", "--max-corrections", "0"], "--max-corrections: must be at least 1"),
+        (["compare", "--max-corrections", "11"], "--max-corrections: must be in [0, 10], got 11"),
     ],
 )
 def test_bad_input_gives_one_line_and_status_2(
@@ -134,7 +134,7 @@ def test_estimator_settings_are_checked(capsys: pytest.CaptureFixture[str]) -> N
     assert main(["compare", "--lam", "1.5", "--runs", "1"]) == 2
     assert "--lam: must be in [0.5, 1], got 1.5" in capsys.readouterr().err
     assert main(["run", "--speed-measure", "sideways"]) == 2
-    assert "invalid choice" in capsys.readouterr().err
+    assert "--speed-measure: must be one of signed, unsigned, arc, got 'sideways'" in capsys.readouterr().err
 
 
 def test_settings_reach_the_record(tmp_path: FilePath) -> None:

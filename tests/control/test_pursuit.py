@@ -11,6 +11,7 @@ from rlsdrive.control.pursuit import PursuitSettings, RegulatedPurePursuit
 from rlsdrive.datatypes import BodyVelocity, Point, Pose
 from rlsdrive.kinematics import integrate_pose
 from rlsdrive.paths import EIGHT_CENTRE, Path, figure_eight_path, thesis_path
+from rlsdrive.settings.declare import from_dict, to_dict
 
 
 def _line(y: float = 0.0, length: float = 10.0) -> Path:
@@ -127,7 +128,7 @@ def test_a_smaller_lookahead_cuts_corners_less() -> None:
         ("lookahead_dist", 0.0, "lookahead_dist"),
         ("desired_linear_vel", -0.5, "desired_linear_vel"),
         ("min_lookahead_dist", 2.0, "must not exceed max_lookahead_dist"),
-        ("rotate_to_heading_min_angle", 4.0, "must be < pi"),
+        ("rotate_to_heading_min_angle", 4.0, r"must be in \(0, 3.14159\), got 4.0 rad"),
         ("goal_tolerance", math.nan, "goal_tolerance"),
     ],
 )
@@ -138,4 +139,4 @@ def test_bad_settings_are_refused_by_name(field: str, value: float, message: str
 
 def test_settings_round_trip() -> None:
     settings = PursuitSettings(lookahead_dist=0.4, use_velocity_scaled_lookahead_dist=True)
-    assert PursuitSettings.from_dict(settings.to_dict()) == settings
+    assert from_dict(PursuitSettings, to_dict(settings)) == settings

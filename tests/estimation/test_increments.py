@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from rlsdrive import run_experiment
+from rlsdrive import Method, run_experiment
 from rlsdrive.datatypes import (
     X80PRO,
     BodyVelocity,
@@ -98,7 +98,7 @@ def test_as_a_navigation_method_it_learns_the_robot() -> None:
     record = run_experiment(
         "rls-increments", robot, robot, thesis_path(), robot=RobotSetup(geometry=X80PRO, clock=robot)
     )
-    assert record.header.method == "rls-increments"
+    assert record.header.method == Method.RLS_INCREMENTS
     # The same duration gate as rls: the short re-aiming turns do not update it.
     updated = [s for s in record.segments if s.estimate is not None]
     assert updated and all(s.command.duration >= 0.25 for s in updated)

@@ -52,7 +52,9 @@ def test_a_localizer_is_taken_by_name_or_as_an_object() -> None:
     untimed = KinematicRobot()
     run_experiment("feedback", untimed, untimed, robot=RobotSetup(clock=untimed))
     stops = len(record.segments) + 1
-    assert timed.time - untimed.time == pytest.approx(stops * ExperimentConfig().rest_window, abs=0.1 * stops)
+    assert timed.time - untimed.time == pytest.approx(
+        stops * ExperimentConfig().localizer.rest_window, abs=0.1 * stops
+    )
     with pytest.raises(ValueError, match="'kalman' is not a valid Localization"):
         run_experiment(
             "feedback", robot, robot, robot=RobotSetup(clock=robot), parts=Parts(localizer="kalman")
@@ -114,7 +116,7 @@ def test_corrective_moves_do_not_update_the_estimator() -> None:
 
 
 def test_in_simulation_the_filters_are_told_the_sensors_noise() -> None:
-    told = sensor_noise(ExperimentConfig(), SENSORS).ekf
+    told = sensor_noise(ExperimentConfig(), SENSORS).localizer.ekf
     # The thesis hardware's defaults are the thesis sensors' noise, written once each way.
     defaults = EkfSettings()
     assert told.position_sigma == pytest.approx(defaults.position_sigma, rel=0.01)
@@ -122,7 +124,7 @@ def test_in_simulation_the_filters_are_told_the_sensors_noise() -> None:
     assert told.position_latency == defaults.position_latency
     white = sensor_noise(
         ExperimentConfig.of(ekf=replace(defaults, wheel_noise=0.07)), SENSOR_MODELS["white"]
-    ).ekf
+    ).localizer.ekf
     assert white.position_sigma == pytest.approx(0.02) and white.heading_sigma == pytest.approx(
         math.radians(2)
     )

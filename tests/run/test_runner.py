@@ -63,7 +63,7 @@ def test_every_segment_is_recorded_with_its_estimate() -> None:
     applied = [s for s in record.segments if s.update == APPLIED]
     assert len(applied) == len(record.estimates) > 0
     assert all(s.t_end > s.t_start for s in record.segments)
-    assert record.header.method == "rls"
+    assert record.header.method == Method.RLS
     assert record.header.config == ExperimentConfig()
 
 

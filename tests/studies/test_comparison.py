@@ -11,6 +11,7 @@ from rlsdrive.analysis.metrics import TRACKING_METRICS
 from rlsdrive.analysis.summary import METRICS
 from rlsdrive.report.export import write_comparison
 from rlsdrive.report.tables import convergence_table, error_table, failure_notes
+from rlsdrive.run.methods import PRESETS, Method
 from rlsdrive.studies.comparison import compare
 
 
@@ -117,7 +118,7 @@ def test_the_workbook_holds_every_value_exactly(  # type: ignore[no-untyped-def]
     rows = list(book["waypoints"].iter_rows(values_only=True))
     columns = rows[0]
     expected = [
-        (surface, method, record.header.seed, w.index, w.measured.x, w.measured.y, w.true.x, w.true.y)
+        (surface, str(method), record.header.seed, w.index, w.measured.x, w.measured.y, w.true.x, w.true.y)
         for surface in comparison.surfaces
         for method in comparison.methods
         for record in comparison.result(surface, method).records
@@ -283,7 +284,7 @@ def test_umbmark_calibrates_each_floor_then_navigates_open_loop() -> None:
     comparison = compare(["cement"], ["open-loop", "umbmark"], runs=4, seed=9, jobs=1)
     calibration = comparison.umbmark["cement"]
     umbmark = comparison.result("cement", "umbmark")
-    assert all(r.header.method == "umbmark" for r in umbmark.records)
+    assert all(r.header.method == Method.UMBMARK for r in umbmark.records)
     assert all(r.header.initial_params == calibration.result.params for r in umbmark.records)
     open_loop = comparison.result("cement", "open-loop").true
     assert umbmark.true["mean_position_error_m"].mean < open_loop["mean_position_error_m"].mean
@@ -297,9 +298,8 @@ def test_umbmark_calibrates_each_floor_then_navigates_open_loop() -> None:
 
 def test_every_method_runs_the_warehouse_on_the_mixed_floor() -> None:
     from rlsdrive.paths import warehouse_path
-    from rlsdrive.run.methods import Method
 
-    methods = [str(m) for m in Method]
+    methods = list(PRESETS)
     comparison = compare(["mixed"], methods, runs=1, seed=3, path=warehouse_path(loops=1))
     for method in methods:
         result = comparison.result("mixed", method)

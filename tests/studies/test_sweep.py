@@ -39,7 +39,7 @@ def test_a_bad_grid_is_refused_by_name(items: list[str], message: str) -> None:
 @pytest.mark.parametrize(
     ("item", "message"),
     [
-        ("lam=0.99,2.0", "lam=2.0: ExperimentConfig.lam"),
+        ("lam=0.99,2.0", "lam=2.0: EstimatorSettings.lam"),
         ("floor=carpet,mud", "floor=mud: unknown surface 'mud'"),
         ("method=rls,umbmark", "needs a UMBmark calibration"),
         ("noise-scale=1,0", "noise-scale must be"),
@@ -122,7 +122,7 @@ def test_the_command_refuses_bad_input_in_one_line(
     tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
 ) -> None:
     for arguments, message in (
-        (["--grid", "lam=3"], "ExperimentConfig.lam"),
+        (["--grid", "lam=3"], "EstimatorSettings.lam must be in"),
         (["--grid", "lam=0.9", "--heatmap", "lam,delta"], "delta is not a knob of the grid"),
         (["--grid", "speed=1"], "unknown knob 'speed'"),
     ):

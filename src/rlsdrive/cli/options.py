@@ -104,8 +104,8 @@ def _parse(option: SettingOption) -> Callable[[str], Any]:
             value = types.finite_number(text)
         try:
             return checked(owner, item, value)
-        except ValueError as error:
-            raise argparse.ArgumentTypeError(str(error)) from None
+        except ValueError as error:  # argparse names the option: the field's name is left out
+            raise argparse.ArgumentTypeError(str(error).removeprefix(f"{owner}.{item.name} ")) from None
 
     return parse
 

@@ -169,7 +169,7 @@ ESTIMATORS: Mapping[str, EstimatorPart] = _table(
     EstimatorPart(
         "ekf-joint",
         "alpha..psi as states of the pose filter (encoders needed)",
-        "rlsdrive.localization.ekf:JointEKF",
+        "rlsdrive.localization.joint_ekf:JointEKF",
         own_filter="rlsdrive.localization:joint_filter",
     ),
 )
