@@ -9,17 +9,14 @@ from typing import NoReturn
 
 from rlsdrive.analysis.thesis_results import THESIS_FLOORS
 from rlsdrive.bench.check import CHECK_DURATION
-from rlsdrive.bench.runs import BENCH_RUNS, FAKE_BENCH_SQUARES
+from rlsdrive.bench.runs import BENCH_RUNS
 from rlsdrive.calibration import CORRECTIONS, MAX_UMBMARK_RUNS, UMBMARK_SIDES, Correction, UmbmarkSettings
+from rlsdrive.cli import arguments, options, types
 from rlsdrive.cli import commands as handlers
-from rlsdrive.cli import options, types
 from rlsdrive.cli.edge import UsageError
 from rlsdrive.dashboard.targets import MAX_SPEED
 from rlsdrive.datatypes import X80PRO
-from rlsdrive.report.styles import description
-from rlsdrive.run.executors import DASK_TIMEOUT, ExecutorKind
-from rlsdrive.run.methods import CONTROLLERS, DEFAULT_METHODS, ESTIMATORS, PRESETS, Method, Start
-from rlsdrive.sim.settings import SimulatorSettings
+from rlsdrive.run.methods import CONTROLLERS, ESTIMATORS, Start
 from rlsdrive.studies.comparison import DEFAULT_RUNS
 from rlsdrive.studies.floor_calibration import CALIBRATION_RUNS
 from rlsdrive.studies.paper import PAPER_RUNS
@@ -33,136 +30,24 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
-def _listed(items: tuple[str, ...] | tuple[Method, ...]) -> str:
-    return ",".join(str(i) for i in items)
-
-
-_METHODS_HELP = (
-    "; ".join(f"{name}: {description(m)}" for name, m in PRESETS.items())
-    + ". Or compose controller+estimator+start, e.g. pursuit+rls-increments+umbmark-scaled "
-    f"(controllers: {','.join(CONTROLLERS)}; estimators: {','.join(ESTIMATORS)}; starts: {','.join(Start)})"
-)
-
-
-def _add_floors_and_methods(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--surfaces",
-        type=types.surfaces,
-        default=list(THESIS_FLOORS),
-        help=f"comma-separated floors (default: {_listed(THESIS_FLOORS)})",
-    )
-    parser.add_argument(
-        "--methods",
-        type=types.methods,
-        default=list(DEFAULT_METHODS),
-        help=f"comma-separated methods (default: {_listed(DEFAULT_METHODS)}). {_METHODS_HELP}",
-    )
-
-
-def _add_outputs(parser: argparse.ArgumentParser, json_help: str | None = None) -> None:
-    parser.add_argument(
-        "--out", type=FilePath, default=None, help="output folder (default: runs/<timestamp>)"
-    )
-    if json_help:
-        parser.add_argument("--json", type=FilePath, default=None, help=json_help)
-
-
-def _add_comparison_outputs(parser: argparse.ArgumentParser) -> None:
-    _add_outputs(parser, "also write results.json here")
-    parser.add_argument("--no-records", action="store_true", help="do not write one record file per run")
-    parser.add_argument(
-        "--mcap",
-        type=FilePath,
-        default=None,
-        metavar="DIR",
-        help="also write every run as an MCAP file for Foxglove into this folder, one file per run, "
-        "named as its record (<floor>_<method>_seed<N>.mcap)",
-    )
-
-
-def _add_umbmark_square_arguments(parser: argparse.ArgumentParser, fake: bool = False) -> None:
-    squares = FAKE_BENCH_SQUARES if fake else UmbmarkSettings()
-    side, runs = squares.side, squares.runs
-    group = parser.add_argument_group("UMBmark squares on a bench")
-    group.add_argument(
-        "--umbmark-side",
-        type=types.within(*UMBMARK_SIDES, "m"),
-        default=side,
-        help=f"square side in m (default: {side:g})",
-    )
-    group.add_argument(
-        "--umbmark-runs",
-        type=types.count(MAX_UMBMARK_RUNS),
-        default=runs,
-        help=f"squares per direction (default: {runs})",
-    )
-
-
-def _add_seed_and_path(parser: argparse.ArgumentParser, seed_help: str) -> None:
-    parser.add_argument("--seed", type=types.seed, default=0, help=seed_help)
-    parser.add_argument(
-        "--path", type=types.path_spec, default=None, help="built-in path name or .csv/.toml file"
-    )
-
-
-def _add_plant(parser: argparse.ArgumentParser) -> None:
-    options.add_fields(parser, SimulatorSettings, ("plant",))
-
-
-def _add_sensors(parser: argparse.ArgumentParser) -> None:
-    options.add_fields(parser, SimulatorSettings, ("sensors",))
-
-
-def _add_bench_file(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--bench",
-        type=FilePath,
-        default=None,
-        help="run on the real bench of this bench file (docs/hardware.md)",
-    )
-
-
-def _add_executor(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--executor",
-        choices=[str(k) for k in ExecutorKind],
-        default=str(ExecutorKind.LOCAL),
-        help="where the runs are done: local worker processes, or a Dask cluster (pip install "
-        "'rlsdrive[dask]'); the results are the same (default: local)",
-    )
-    parser.add_argument(
-        "--scheduler",
-        default=None,
-        help="with --executor dask: the scheduler's address (tcp://host:8786); default: a local "
-        "cluster of --jobs workers",
-    )
-    parser.add_argument(
-        "--dask-timeout",
-        type=types.within(0.0, 3600.0, "s", low_open=True),
-        default=DASK_TIMEOUT,
-        help="with --executor dask: seconds to wait, at most, for the scheduler to answer, for a "
-        f"worker, and mid-run with no worker left (default: {DASK_TIMEOUT:g})",
-    )
-
-
 def _compare_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     compare = commands.add_parser("compare", help="the thesis's comparison on the simulated robot")
     compare.set_defaults(handler=handlers.cmd_compare)
-    _add_floors_and_methods(compare)
+    arguments.add_floors_and_methods(compare)
     compare.add_argument(
         "--runs",
         type=types.runs,
         default=None,
         help=f"seeded runs per method and floor (default: {DEFAULT_RUNS}; {BENCH_RUNS} on a bench)",
     )
-    _add_bench_file(compare)
-    _add_sensors(compare)
-    _add_plant(compare)
-    _add_umbmark_square_arguments(compare)
-    _add_seed_and_path(compare, "seed of run 0; run k uses seed+k (default: 0)")
-    _add_comparison_outputs(compare)
+    arguments.add_bench_file(compare)
+    arguments.add_sensors(compare)
+    arguments.add_plant(compare)
+    arguments.add_umbmark_square_arguments(compare)
+    arguments.add_seed_and_path(compare, "seed of run 0; run k uses seed+k (default: 0)")
+    arguments.add_comparison_outputs(compare)
     compare.add_argument("--jobs", type=types.jobs, default=None, help="worker processes (default: all CPUs)")
-    _add_executor(compare)
+    arguments.add_executor(compare)
     compare.add_argument(
         "--umbmark-correction",
         choices=[str(c) for c in CORRECTIONS],
@@ -193,8 +78,8 @@ def _sweep_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     sweep.add_argument(
         "--runs", type=types.runs, default=SWEEP_RUNS, help=f"seeded runs per cell (default: {SWEEP_RUNS})"
     )
-    _add_sensors(sweep)
-    _add_seed_and_path(sweep, "seed of run 0 of every cell; run k uses seed+k (default: 0)")
+    arguments.add_sensors(sweep)
+    arguments.add_seed_and_path(sweep, "seed of run 0 of every cell; run k uses seed+k (default: 0)")
     sweep.add_argument(
         "--out", type=FilePath, required=True, help="the sweep's folder; the same command again resumes it"
     )
@@ -212,7 +97,7 @@ def _sweep_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
         help="the heat maps' metric (default: true_mean_position_error_m)",
     )
     sweep.add_argument("--jobs", type=types.jobs, default=None, help="worker processes (default: all CPUs)")
-    _add_executor(sweep)
+    arguments.add_executor(sweep)
 
 
 def _run_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
@@ -222,7 +107,7 @@ def _run_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
         "--method",
         type=types.methods,
         default=None,
-        help=f"navigation method (default: rls). {_METHODS_HELP}",
+        help=f"navigation method (default: rls). {arguments.METHODS_HELP}",
     )
     parts = run.add_argument_group("or the method by its parts (instead of --method)")
     parts.add_argument(
@@ -233,8 +118,8 @@ def _run_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
         "--start", choices=[str(s) for s in Start], help="the model it starts from (default: nominal)"
     )
     run.add_argument("--surface", type=types.surfaces, default=["carpet"], help="floor (default: carpet)")
-    _add_seed_and_path(run, "simulator seed (default: 0)")
-    _add_outputs(run)
+    arguments.add_seed_and_path(run, "simulator seed (default: 0)")
+    arguments.add_outputs(run)
     run.add_argument(
         "--mcap",
         type=FilePath,
@@ -242,9 +127,9 @@ def _run_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
         metavar="FILE",
         help="also write the run as an MCAP file for Foxglove",
     )
-    _add_bench_file(run)
-    _add_sensors(run)
-    _add_plant(run)
+    arguments.add_bench_file(run)
+    arguments.add_sensors(run)
+    arguments.add_plant(run)
     options.add_settings(run)
 
 
@@ -276,8 +161,8 @@ def _dashboard_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
         default="cement",
         help="the fake bench's simulated floor (default: cement); on the real bench, its label",
     )
-    _add_outputs(dashboard)
-    _add_sensors(dashboard)
+    arguments.add_outputs(dashboard)
+    arguments.add_sensors(dashboard)
     options.add_settings(dashboard)
 
 
@@ -287,16 +172,16 @@ def _bench_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     )
     bench.set_defaults(handler=handlers.cmd_bench)
     bench.add_argument("--fake", action="store_true", help="the loopback fakes around a simulated robot")
-    _add_floors_and_methods(bench)
+    arguments.add_floors_and_methods(bench)
     bench.add_argument(
         "--runs",
         type=types.runs,
         default=BENCH_RUNS,
         help=f"runs per method and floor (default: {BENCH_RUNS})",
     )
-    _add_seed_and_path(bench, "seed of the simulated robot (default: 0)")
-    _add_comparison_outputs(bench)
-    _add_umbmark_square_arguments(bench, fake=True)
+    arguments.add_seed_and_path(bench, "seed of the simulated robot (default: 0)")
+    arguments.add_comparison_outputs(bench)
+    arguments.add_umbmark_square_arguments(bench, fake=True)
     options.add_settings(bench)
     bench_commands = bench.add_subparsers(dest="bench_command", required=False, parser_class=_Parser)
     check = bench_commands.add_parser("check", help="talk to each device and say what it reads")
@@ -340,7 +225,7 @@ def _study_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
         "--floors",
         type=types.uniform_surfaces,
         default=list(THESIS_FLOORS),
-        help=f"floors whose simulated X80 is the true robot (default: {_listed(THESIS_FLOORS)})",
+        help=f"floors whose simulated X80 is the true robot (default: {arguments.listed(THESIS_FLOORS)})",
     )
     kachour.add_argument(
         "--alpha",
@@ -348,7 +233,7 @@ def _study_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
         default=math.inf,
         help="perturbation decay exp(-k/alpha) (default: inf)",
     )
-    _add_outputs(kachour)
+    arguments.add_outputs(kachour)
 
     umbmark = commands.add_parser("umbmark", help="UMBmark calibration on the simulated robot")
     umbmark.set_defaults(handler=handlers.cmd_umbmark)
@@ -385,7 +270,7 @@ def _study_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
         action="store_true",
         help="also drive the squares at the thesis path's speeds (0.5 m/s, pi rad/s): does it hold there?",
     )
-    _add_outputs(umbmark, "also write the result here")
+    arguments.add_outputs(umbmark, "also write the result here")
 
 
 def _tool_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:

@@ -1,0 +1,142 @@
+"""The option groups several commands share (floors and methods, outputs, seed and path, the
+simulator's plant and sensors, the bench file, the executor), each added in one place."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path as FilePath
+
+from rlsdrive.analysis.thesis_results import THESIS_FLOORS
+from rlsdrive.bench.runs import FAKE_BENCH_SQUARES
+from rlsdrive.calibration import MAX_UMBMARK_RUNS, UMBMARK_SIDES, UmbmarkSettings
+from rlsdrive.cli import options, types
+from rlsdrive.report.styles import description
+from rlsdrive.run.executors import DASK_TIMEOUT, ExecutorKind
+from rlsdrive.run.methods import CONTROLLERS, DEFAULT_METHODS, ESTIMATORS, PRESETS, Method, Start
+from rlsdrive.sim.settings import SimulatorSettings
+
+__all__ = [
+    "METHODS_HELP",
+    "add_bench_file",
+    "add_comparison_outputs",
+    "add_executor",
+    "add_floors_and_methods",
+    "add_outputs",
+    "add_plant",
+    "add_seed_and_path",
+    "add_sensors",
+    "add_umbmark_square_arguments",
+    "listed",
+]
+
+
+def listed(items: tuple[str, ...] | tuple[Method, ...]) -> str:
+    return ",".join(str(i) for i in items)
+
+
+METHODS_HELP = (
+    "; ".join(f"{name}: {description(m)}" for name, m in PRESETS.items())
+    + ". Or compose controller+estimator+start, e.g. pursuit+rls-increments+umbmark-scaled "
+    f"(controllers: {','.join(CONTROLLERS)}; estimators: {','.join(ESTIMATORS)}; starts: {','.join(Start)})"
+)
+
+
+def add_floors_and_methods(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--surfaces",
+        type=types.surfaces,
+        default=list(THESIS_FLOORS),
+        help=f"comma-separated floors (default: {listed(THESIS_FLOORS)})",
+    )
+    parser.add_argument(
+        "--methods",
+        type=types.methods,
+        default=list(DEFAULT_METHODS),
+        help=f"comma-separated methods (default: {listed(DEFAULT_METHODS)}). {METHODS_HELP}",
+    )
+
+
+def add_outputs(parser: argparse.ArgumentParser, json_help: str | None = None) -> None:
+    parser.add_argument(
+        "--out", type=FilePath, default=None, help="output folder (default: runs/<timestamp>)"
+    )
+    if json_help:
+        parser.add_argument("--json", type=FilePath, default=None, help=json_help)
+
+
+def add_comparison_outputs(parser: argparse.ArgumentParser) -> None:
+    add_outputs(parser, "also write results.json here")
+    parser.add_argument("--no-records", action="store_true", help="do not write one record file per run")
+    parser.add_argument(
+        "--mcap",
+        type=FilePath,
+        default=None,
+        metavar="DIR",
+        help="also write every run as an MCAP file for Foxglove into this folder, one file per run, "
+        "named as its record (<floor>_<method>_seed<N>.mcap)",
+    )
+
+
+def add_umbmark_square_arguments(parser: argparse.ArgumentParser, fake: bool = False) -> None:
+    squares = FAKE_BENCH_SQUARES if fake else UmbmarkSettings()
+    side, runs = squares.side, squares.runs
+    group = parser.add_argument_group("UMBmark squares on a bench")
+    group.add_argument(
+        "--umbmark-side",
+        type=types.within(*UMBMARK_SIDES, "m"),
+        default=side,
+        help=f"square side in m (default: {side:g})",
+    )
+    group.add_argument(
+        "--umbmark-runs",
+        type=types.count(MAX_UMBMARK_RUNS),
+        default=runs,
+        help=f"squares per direction (default: {runs})",
+    )
+
+
+def add_seed_and_path(parser: argparse.ArgumentParser, seed_help: str) -> None:
+    parser.add_argument("--seed", type=types.seed, default=0, help=seed_help)
+    parser.add_argument(
+        "--path", type=types.path_spec, default=None, help="built-in path name or .csv/.toml file"
+    )
+
+
+def add_plant(parser: argparse.ArgumentParser) -> None:
+    options.add_fields(parser, SimulatorSettings, ("plant",))
+
+
+def add_sensors(parser: argparse.ArgumentParser) -> None:
+    options.add_fields(parser, SimulatorSettings, ("sensors",))
+
+
+def add_bench_file(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--bench",
+        type=FilePath,
+        default=None,
+        help="run on the real bench of this bench file (docs/hardware.md)",
+    )
+
+
+def add_executor(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--executor",
+        choices=[str(k) for k in ExecutorKind],
+        default=str(ExecutorKind.LOCAL),
+        help="where the runs are done: local worker processes, or a Dask cluster (pip install "
+        "'rlsdrive[dask]'); the results are the same (default: local)",
+    )
+    parser.add_argument(
+        "--scheduler",
+        default=None,
+        help="with --executor dask: the scheduler's address (tcp://host:8786); default: a local "
+        "cluster of --jobs workers",
+    )
+    parser.add_argument(
+        "--dask-timeout",
+        type=types.within(0.0, 3600.0, "s", low_open=True),
+        default=DASK_TIMEOUT,
+        help="with --executor dask: seconds to wait, at most, for the scheduler to answer, for a "
+        f"worker, and mid-run with no worker left (default: {DASK_TIMEOUT:g})",
+    )

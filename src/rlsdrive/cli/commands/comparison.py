@@ -1,0 +1,225 @@
+"""``rlsdrive compare`` (on the simulator or a bench) and ``bench --fake``: the runs, then the report."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable
+from contextlib import AbstractContextManager, nullcontext
+from pathlib import Path as FilePath
+
+from rlsdrive.analysis.localization import best_localizations
+from rlsdrive.analysis.summary import Comparison
+from rlsdrive.bench.config import BenchConfig
+from rlsdrive.bench.runs import BENCH_RUNS, BenchHaltedError, bench_compare
+from rlsdrive.bench.session import BenchSession, fake_bench, open_bench
+from rlsdrive.calibration import UmbmarkSettings
+from rlsdrive.cli.commands.common import (
+    executor_of,
+    existing,
+    experiment_config,
+    load_bench,
+    print_lines,
+    progress_bar,
+)
+from rlsdrive.cli.edge import (
+    UsageError,
+    check_outputs,
+    check_seed_range,
+    locked_folder,
+    output_file,
+    output_folder,
+    writable_folder,
+)
+from rlsdrive.cli.types import DEFAULT_SENSORS
+from rlsdrive.paths import thesis_path
+from rlsdrive.report import console
+from rlsdrive.report.export import (
+    COMPARISON_FILES,
+    RecordsAlongside,
+    comparison_figures,
+    record_files,
+    write_comparison,
+    write_json,
+    write_localization,
+    write_mcap_folder,
+)
+from rlsdrive.run.executors import ExecutorKind
+from rlsdrive.settings import ExperimentConfig
+from rlsdrive.sim.robot import PlantKind
+from rlsdrive.sim.sensor_models import SENSOR_MODELS, SensorModel
+from rlsdrive.studies.comparison import (
+    DEFAULT_RUNS,
+    compare_localizations,
+    comparison_size,
+    needs_calibration,
+)
+from rlsdrive.studies.umbmark import UMBMARK_SEED
+
+__all__ = ["cmd_bench", "cmd_compare"]
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    if args.bench is not None:
+        config = experiment_config(args)
+        if (
+            args.umbmark_floor is not None
+            or args.sensors != DEFAULT_SENSORS
+            or PlantKind(args.plant) is not PlantKind.COMPILED
+        ):
+            raise UsageError(
+                "--umbmark-floor, --sensors and --plant are for the simulator; a bench has its own"
+            )
+        if ExecutorKind(args.executor) is not ExecutorKind.LOCAL:
+            raise UsageError("--executor is for the simulator; a bench drives one robot")
+        return _bench_comparison(args, config, load_bench(args.bench))
+    config = experiment_config(args, several=True)
+    sensors = SENSOR_MODELS[args.sensors]
+    runs = args.runs or DEFAULT_RUNS
+    check_seed_range(args.seed, runs)
+    if needs_calibration(args.methods):
+        check_seed_range(args.seed, 1, UMBMARK_SEED, "UMBmark calibration")
+    output_file(args.json, "--json")
+    _mcap_folder(args, runs)
+    out = _comparison_folder(args, runs, records=not args.no_records)
+    with locked_folder(out):
+        return _simulated_comparison(args, config, sensors, runs, out)
+
+
+def _simulated_comparison(
+    args: argparse.Namespace, config: ExperimentConfig, sensors: SensorModel, runs: int, out: FilePath
+) -> int:
+    size = comparison_size(args.surfaces, args.methods, runs, args.umbmark_floor) * len(args.localization)
+    # the records written in a process of their own from the moment the runs are in
+    with nullcontext() if args.no_records else RecordsAlongside(out / "records") as writer:
+        with executor_of(args) as executor, progress_bar(size, "run") as progress:
+            comparisons = compare_localizations(
+                args.localization,
+                config,
+                collected=writer,
+                surfaces=args.surfaces,
+                methods=args.methods,
+                runs=runs,
+                seed=args.seed,
+                path=args.path,
+                jobs=args.jobs,
+                progress=progress,
+                umbmark_correction=args.umbmark_correction,
+                umbmark_floor=args.umbmark_floor,
+                sensors=sensors,
+                executor=executor,
+                plant=PlantKind(args.plant),
+            )
+        comparison = comparisons[args.localization[0]]
+        status = _report(comparison, args, out, writer)
+        if len(comparisons) > 1:
+            lines = console.localization_lines(best_localizations(comparisons), comparison.surfaces, sensors)
+            print_lines(lines)
+            print(f"wrote {write_localization(lines, out)} (the other files: {args.localization[0]} only)")
+    return status
+
+
+def _mcap_folder(args: argparse.Namespace, runs: int) -> FilePath | None:
+    """Return the folder of `--mcap` (made now), its files not in the way."""
+    if args.mcap is None:
+        return None
+    folder = writable_folder(args.mcap, "--mcap")
+    names = record_files(args.surfaces, args.methods, args.seed, runs, ".mcap")
+    check_outputs(folder, "--mcap", files=existing(folder, names))
+    return folder
+
+
+def _comparison_folder(args: argparse.Namespace, runs: int, records: bool) -> FilePath:
+    """Make a comparison's output folder now: none of the files or folders it will write in the way."""
+    out = output_folder(
+        args,
+        files=COMPARISON_FILES if len(args.localization) > 1 else COMPARISON_FILES[:-1],
+        folders=("figures", "records") if records else ("figures",),
+    )
+    check_outputs(out, "--out", files=comparison_figures(args.surfaces, args.methods))
+    if records and (out / "records").is_dir():
+        names = record_files(args.surfaces, args.methods, args.seed, runs)
+        check_outputs(out / "records", "--out", files=existing(out / "records", names))
+    return out
+
+
+def _report(
+    comparison: Comparison, args: argparse.Namespace, out: FilePath, records: RecordsAlongside | None = None
+) -> int:
+    """Print `comparison` and write its outputs into `out`; its records are `records`' to write
+    (waited for here), none without it."""
+    print_lines(console.comparison_lines(comparison))
+    files = write_comparison(comparison, out, records=False)
+    if records is not None:
+        records.wait()
+    if args.json:  # its folder was checked and made before the runs (`output_file`)
+        write_json(comparison, args.json)
+    if args.mcap:  # made before the runs (`_mcap_folder`)
+        print(f"wrote {len(write_mcap_folder(comparison, args.mcap))} MCAP files into {args.mcap}/")
+    print(
+        f"\nwrote {out}/: report.md, results.json, results.csv, results.xlsx, figures/"
+        + (", records/" if records is not None else "")
+    )
+    print(f"report: {files['report']}")
+    return 0
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    if not args.fake:
+        raise UsageError("bench runs on the fakes with --fake; on the real bench use compare --bench FILE")
+    return _bench_comparison(args, experiment_config(args), None)
+
+
+def _bench_comparison(
+    args: argparse.Namespace, experiment: ExperimentConfig, config: BenchConfig | None
+) -> int:
+    """Return the comparison through the drivers: on the bench of `config`, or on the fakes when None."""
+
+    def open_session(surface: str) -> AbstractContextManager[BenchSession]:
+        if config is None:
+            return fake_bench(surface, args.seed)
+        if len(args.surfaces) > 1:
+            input(f"Put the robot on the {surface} floor, at the start pose, then press Enter: ")
+        return open_bench(config)
+
+    runs = args.runs or BENCH_RUNS
+    output_file(args.json, "--json")
+    _mcap_folder(args, runs)
+    out = _comparison_folder(args, runs, records=not args.no_records)
+    with locked_folder(out):
+        return _bench_runs(args, experiment, config, open_session, runs, out)
+
+
+def _bench_runs(
+    args: argparse.Namespace,
+    experiment: ExperimentConfig,
+    config: BenchConfig | None,
+    open_session: Callable[[str], AbstractContextManager[BenchSession]],
+    runs: int,
+    out: FilePath,
+) -> int:
+    total = comparison_size(args.surfaces, args.methods, runs)
+    where = "the fake bench (loopback, simulated robot, real time)" if config is None else config.source
+    print(
+        f"driving {total} runs on {where}; every run goes through the X80Pro, Marvelmind and compass drivers"
+    )
+    with progress_bar(total, "run") as progress:
+        try:
+            comparison = bench_compare(
+                open_session,
+                args.surfaces,
+                args.methods,
+                runs,
+                args.path or thesis_path(),
+                config=experiment,
+                umbmark=UmbmarkSettings(side=args.umbmark_side, runs=args.umbmark_runs),
+                journal_dir=None if args.no_records else out / "records",
+                progress=progress,
+            )
+        except BenchHaltedError as error:
+            print(
+                f"rlsdrive: the bench halted the robot: {error} ({len(error.records)} runs done)",
+                file=sys.stderr,
+            )
+            return 1
+    return _report(comparison, args, out)  # the journals are the records

@@ -1,0 +1,44 @@
+"""What only shows or reproduces: ``rlsdrive paths show``, ``rlsdrive sim surfaces``, ``rlsdrive paper``."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path as FilePath
+
+from rlsdrive.cli.commands.common import print_lines
+from rlsdrive.cli.edge import check_seed_range, locked_folder, output_folder
+from rlsdrive.report import console
+from rlsdrive.report.export import paper_files, write_paper
+from rlsdrive.settings import ExperimentConfig
+from rlsdrive.sim.surface_presets import surfaces
+from rlsdrive.studies.paper import PaperSettings, reproduce
+
+__all__ = ["cmd_paper", "cmd_paths_show", "cmd_sim_surfaces"]
+
+
+def cmd_paths_show(args: argparse.Namespace) -> int:
+    print_lines(console.path_lines(args.path, ExperimentConfig()))
+    return 0
+
+
+def cmd_sim_surfaces(_: argparse.Namespace) -> int:
+    print_lines(console.surfaces_lines(surfaces()))
+    return 0
+
+
+def cmd_paper(args: argparse.Namespace) -> int:
+    check_seed_range(args.seed, args.runs)
+    out = output_folder(args, files=paper_files(args.floors))
+    with locked_folder(out):
+        return _paper(args, out)
+
+
+def _paper(args: argparse.Namespace, out: FilePath) -> int:
+    results = {
+        floor: reproduce(PaperSettings(alpha=args.alpha, floor=floor), args.runs, args.seed)
+        for floor in args.floors
+    }
+    print_lines(console.paper_lines(results, args.runs, args.seed, args.alpha))
+    write_paper(results, args.runs, args.seed, args.alpha, out)
+    print(f"wrote {out}/: paper.json, paper-path-<floor>.png, paper-errors-<floor>.png")
+    return 0

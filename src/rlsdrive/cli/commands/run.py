@@ -1,0 +1,116 @@
+"""``rlsdrive run`` (one run, simulated or on a bench) and ``rlsdrive convert`` (a record as MCAP)."""
+
+from __future__ import annotations
+
+import argparse
+import os
+from collections.abc import Sequence
+from pathlib import Path as FilePath
+
+from rlsdrive.analysis.metrics import evaluate
+from rlsdrive.bench.config import BenchConfig
+from rlsdrive.bench.runs import bench_run
+from rlsdrive.bench.session import open_bench
+from rlsdrive.cli.commands.common import (
+    FAILURES,
+    chosen_method,
+    experiment_config,
+    failed,
+    load_bench,
+    print_lines,
+)
+from rlsdrive.cli.edge import UsageError, locked_folder, output_file, output_folder
+from rlsdrive.cli.types import DEFAULT_SENSORS
+from rlsdrive.paths import thesis_path
+from rlsdrive.report import console
+from rlsdrive.report.export import RUN_FILES, write_mcap_file, write_run
+from rlsdrive.report.files import cannot_write, is_full
+from rlsdrive.report.mcap import McapRangeError
+from rlsdrive.run.methods import Method
+from rlsdrive.run.record import RecordFormatError, RunRecord
+from rlsdrive.run.simulate import RobotOptions
+from rlsdrive.settings import ExperimentConfig
+from rlsdrive.sim.robot import PlantKind
+from rlsdrive.sim.sensor_models import SENSOR_MODELS
+from rlsdrive.studies.single_run import simulated_run
+
+__all__ = ["cmd_convert", "cmd_run"]
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    if len(args.surface) > 1:
+        raise UsageError("run takes one --method and one --surface")
+    method, surface, experiment = chosen_method(args), args.surface[0], experiment_config(args)
+    if args.bench is not None and method.calibrated:
+        raise UsageError(f"the {method} method needs a calibration: use compare --bench with it")
+    if args.bench is not None and (
+        args.sensors != DEFAULT_SENSORS or PlantKind(args.plant) is not PlantKind.COMPILED
+    ):
+        raise UsageError("--sensors and --plant are for the simulator; a bench has its own")
+    bench = None if args.bench is None else load_bench(args.bench)
+    mcap = output_file(args.mcap, "--mcap")
+    out = output_folder(args, files=RUN_FILES)
+    if mcap is not None and mcap.resolve() in {(out / name).resolve() for name in RUN_FILES}:
+        raise UsageError(f"--mcap {mcap}: is one of the run's own files in --out {out}")
+    with locked_folder(out):
+        return _run(args, method, surface, experiment, bench, out, mcap)
+
+
+def _run(
+    args: argparse.Namespace,
+    method: Method,
+    surface: str,
+    experiment: ExperimentConfig,
+    bench: BenchConfig | None,
+    out: FilePath,
+    mcap: FilePath | None,
+) -> int:
+    journal = out / "record.jsonl"  # written line by line: a killed run leaves what it drove
+    try:
+        if bench is None:
+            sensors = SENSOR_MODELS[args.sensors]
+            record, robot = simulated_run(
+                method,
+                surface,
+                args.seed,
+                args.path,
+                experiment,
+                sensors,
+                journal=journal,
+                robot_options=RobotOptions(plant=PlantKind(args.plant)),
+            )
+            trajectory: tuple[Sequence[float], Sequence[float]] | None = robot.trajectory[1:3]
+            where = f"{surface}, seed {args.seed}"
+        else:
+            with open_bench(bench) as session:
+                path = args.path or thesis_path()
+                record = bench_run(session, method, path, config=experiment, surface=surface, journal=journal)
+            trajectory, where = None, f"the bench ({bench.source})"
+    except FAILURES as error:
+        if isinstance(error, OSError) and is_full(error):  # the journal's write, not a device
+            raise cannot_write(journal, error, "the record keeps the lines written before") from None
+        return failed(error, f"; record: {journal}")
+    print_lines(console.run_lines(record, evaluate(record), where, simulated=trajectory is not None))
+    names = write_run(record, out, trajectory, save_record=False)
+    print(f"wrote {out}/: {', '.join(['record.jsonl', *names])}")
+    if mcap:
+        write_mcap_file(record, mcap)
+        print(f"wrote {mcap}")
+    return 0
+
+
+def cmd_convert(args: argparse.Namespace) -> int:
+    target = output_file(args.mcap, "--mcap")
+    assert target is not None  # a required option
+    if target.exists() and args.record.exists() and os.path.samefile(args.record, target):  # links too
+        raise UsageError(f"--mcap {target}: is the record {args.record} itself: name another file")
+    try:
+        record = RunRecord.load(args.record)
+    except (OSError, RecordFormatError) as error:
+        raise UsageError(f"cannot read the record: {error}") from None
+    try:
+        write_mcap_file(record, target)
+    except McapRangeError as error:
+        raise UsageError(f"cannot convert the record {args.record}: {error}") from None
+    print(f"wrote {target}: {len(record.waypoints)} waypoints, {len(record.segments)} segments")
+    return 0
