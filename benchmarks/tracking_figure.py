@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import argparse
 import math
-from pathlib import Path as FilePath
+from pathlib import Path
 
 from matplotlib.figure import Figure
 
@@ -53,7 +53,7 @@ def perfect() -> tuple[list[float], list[float]]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--figure", type=FilePath, default=None)
+    parser.add_argument("--figure", type=Path, default=None)
     args = parser.parse_args()
     path = figure_eight_path()
     config = ExperimentConfig.of(localization=Localization.EKF)

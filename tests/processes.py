@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import os
-from pathlib import Path as FilePath
+from pathlib import Path
 
 
 def _stat(pid: int | str) -> list[str]:
     """The fields of /proc/<pid>/stat after the command's name (state first, then the parent's pid)."""
-    return FilePath(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
 
 
 def children(pid: int, zombies: bool = True) -> list[int]:

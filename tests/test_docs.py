@@ -1,13 +1,13 @@
 """The documentation states the numbers the code has."""
 
-from pathlib import Path as FilePath
+from pathlib import Path
 
 import pytest
 
 from rlsdrive.sim.surface import Surface
 from rlsdrive.sim.surface_presets import load_calibration, surfaces
 
-ROOT = FilePath(__file__).parent.parent
+ROOT = Path(__file__).parent.parent
 SIMULATION = (ROOT / "docs" / "simulation.md").read_text()
 
 

@@ -1,13 +1,13 @@
 import math
-from pathlib import Path as FilePath
+from pathlib import Path
 
 import pytest
 
 from rlsdrive.datatypes import Point, Pose
 from rlsdrive.paths import (
-    Path,
     PathFileError,
     SegmentKind,
+    WaypointPath,
     command_series,
     get_path,
     load_path,
@@ -62,12 +62,12 @@ def test_plan_leg_turns_the_short_way() -> None:
 
 def test_path_rejects_bad_waypoints() -> None:
     with pytest.raises(ValueError, match="at least 2"):
-        Path("p", (Point(0, 0),), 0.0)
+        WaypointPath("p", (Point(0, 0),), 0.0)
     with pytest.raises(ValueError, match="repeats"):
-        Path("p", (Point(0, 0), Point(1, 0), Point(1, 0)), 0.0)
+        WaypointPath("p", (Point(0, 0), Point(1, 0), Point(1, 0)), 0.0)
 
 
-def test_csv_path_file(tmp_path: FilePath) -> None:
+def test_csv_path_file(tmp_path: Path) -> None:
     file = tmp_path / "square.csv"
     file.write_text("# a square\n# start_heading_deg = 90\nx,y\n0,0\n1,0\n1,1\n")
     path = load_path(file)
@@ -76,7 +76,7 @@ def test_csv_path_file(tmp_path: FilePath) -> None:
     assert path.start_heading == pytest.approx(math.pi / 2)
 
 
-def test_toml_path_file(tmp_path: FilePath) -> None:
+def test_toml_path_file(tmp_path: Path) -> None:
     file = tmp_path / "l.toml"
     file.write_text('name = "ell"\nwaypoints = [\n  [0, 0],\n  [2, 0],\n  [2, 1.5],\n]\n')
     path = get_path(str(file))
@@ -99,7 +99,7 @@ def test_toml_path_file(tmp_path: FilePath) -> None:
         ("0,0\n1,2,3\n", r"few\.csv:2: expected 2 values"),
     ],
 )
-def test_bad_csv_names_the_line(tmp_path: FilePath, text: str, message: str) -> None:
+def test_bad_csv_names_the_line(tmp_path: Path, text: str, message: str) -> None:
     file = tmp_path / "few.csv"
     file.write_text(text)
     with pytest.raises(PathFileError, match=message):
@@ -117,7 +117,7 @@ def test_bad_csv_names_the_line(tmp_path: FilePath, text: str, message: str) -> 
         ("points = []\n", r"missing 'waypoints"),
     ],
 )
-def test_bad_toml_names_the_line(tmp_path: FilePath, text: str, message: str) -> None:
+def test_bad_toml_names_the_line(tmp_path: Path, text: str, message: str) -> None:
     file = tmp_path / "bad.toml"
     file.write_text(text)
     with pytest.raises(PathFileError, match=message):
@@ -129,6 +129,6 @@ def test_unknown_path_name_lists_the_builtins() -> None:
         get_path("nope")
 
 
-def test_missing_file_is_a_path_error(tmp_path: FilePath) -> None:
+def test_missing_file_is_a_path_error(tmp_path: Path) -> None:
     with pytest.raises(PathFileError, match="cannot read"):
         get_path(str(tmp_path / "absent.csv"))

@@ -5,12 +5,12 @@ from __future__ import annotations
 import subprocess
 import sys
 import textwrap
-from pathlib import Path as FilePath
+from pathlib import Path
 from xml.etree import ElementTree
 
 import pytest
 
-PROJECT = FilePath(__file__).resolve().parents[1] / "pyproject.toml"
+PROJECT = Path(__file__).resolve().parents[1] / "pyproject.toml"
 
 HANGS = textwrap.dedent(
     """
@@ -46,7 +46,7 @@ def test_the_suite_runs_under_a_per_test_timeout(request: pytest.FixtureRequest)
     assert request.config.getini("timeout_method") == "signal"
 
 
-def test_a_hung_test_fails_alone_and_the_run_goes_on(tmp_path: FilePath) -> None:
+def test_a_hung_test_fails_alone_and_the_run_goes_on(tmp_path: Path) -> None:
     (tmp_path / "test_hangs.py").write_text(HANGS)
     report = tmp_path / "report.xml"
     # The project's settings (its timeout method among them), with a limit of 2 s instead of 300.

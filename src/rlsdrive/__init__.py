@@ -18,7 +18,7 @@ from rlsdrive.datatypes import (
     RobotGeometry,
     WheelSpeeds,
 )
-from rlsdrive.paths import Path, load_path, thesis_path
+from rlsdrive.paths import WaypointPath, load_path, thesis_path
 from rlsdrive.run.methods import Method
 from rlsdrive.run.record import RunRecord
 from rlsdrive.run.runner import run_experiment
@@ -35,12 +35,12 @@ __all__ = [
     "KinematicParams",
     "Method",
     "MotionSample",
-    "Path",
     "Point",
     "Pose",
     "RobotGeometry",
     "RunMetrics",
     "RunRecord",
+    "WaypointPath",
     "WheelSpeeds",
     "evaluate",
     "load_path",

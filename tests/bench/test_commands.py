@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 import math
-from pathlib import Path as FilePath
+from pathlib import Path
 
 import pytest
 
@@ -18,14 +18,14 @@ from rlsdrive.fakes.bench import FakeBench
 
 
 @pytest.fixture
-def leg(tmp_path: FilePath) -> FilePath:
+def leg(tmp_path: Path) -> Path:
     file = tmp_path / "leg.toml"
     file.write_text('name = "leg"\nstart_heading = 0.0\nwaypoints = [[0.0, 0.0], [0.5, 0.0]]\n')
     return file
 
 
 def test_bench_fake_runs_the_comparison_through_the_drivers(
-    tmp_path: FilePath, leg: FilePath, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, leg: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     out = tmp_path / "out"
     argv = ["bench", "--fake", "--surfaces", "cement", "--methods", "open-loop,rls", "--path", str(leg)]
@@ -55,7 +55,7 @@ def test_umbmark_squares_through_the_drivers() -> None:
 
 
 def test_bench_check_on_the_fakes_and_with_nothing_there(
-    tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     assert main(["bench", "check", "--fake", "--duration", "0.5"]) == 0
     printed = capsys.readouterr().out
@@ -91,7 +91,7 @@ class Operator:
 
 
 def test_run_and_compare_on_a_bench_file(
-    tmp_path: FilePath, leg: FilePath, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+    tmp_path: Path, leg: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
     # A bench file pointed at the fakes: the same path as the lab's, minus the robot.
     with FakeBench("carpet", 1) as fakes:
@@ -132,6 +132,6 @@ def test_compass_calibration_finds_the_hard_iron(capsys: pytest.CaptureFixture[s
     assert "offset_x = " in calibration_toml(calibration)
 
 
-def test_compass_calibrate_refuses_a_bridge_without_raw_samples(tmp_path: FilePath) -> None:
+def test_compass_calibrate_refuses_a_bridge_without_raw_samples(tmp_path: Path) -> None:
     with fake_bench("cement", 0, signals=False) as session, pytest.raises(ValueError, match="at least 8"):
         calibrate_compass(session, turns=0.2, rate=math.radians(120))

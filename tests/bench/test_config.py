@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import math
 import os
-from pathlib import Path as FilePath
+from pathlib import Path
 
 import pytest
 
 from rlsdrive.bench.config import BenchConfig, BenchFileError, load_bench_config
 
-EXAMPLE = FilePath(__file__).parents[2] / "docs" / "bench.example.toml"
+EXAMPLE = Path(__file__).parents[2] / "docs" / "bench.example.toml"
 
 
 def test_the_documented_example_gives_the_defaults() -> None:
@@ -24,7 +24,7 @@ def test_the_documented_example_gives_the_defaults() -> None:
     assert config.geometry.max_wheel_speed == pytest.approx(defaults.geometry.max_wheel_speed, rel=1e-4)
 
 
-def test_values_are_read(tmp_path: FilePath) -> None:
+def test_values_are_read(tmp_path: Path) -> None:
     file = tmp_path / "bench.toml"
     file.write_text(
         '[robot]\nhost = "10.0.0.5"\ninvert_left = true\n[compass]\ntransport = "i2c"\n'
@@ -69,7 +69,7 @@ def test_values_are_read(tmp_path: FilePath) -> None:
         ("[geometry]\nwheelbase = 0.0\n", r"\[geometry\] RobotGeometry.wheelbase"),
     ],
 )
-def test_bad_files_name_the_table_and_key(tmp_path: FilePath, text: str, message: str) -> None:
+def test_bad_files_name_the_table_and_key(tmp_path: Path, text: str, message: str) -> None:
     file = tmp_path / "bench.toml"
     file.write_text(text)
     with pytest.raises(BenchFileError, match=message) as caught:
@@ -77,7 +77,7 @@ def test_bad_files_name_the_table_and_key(tmp_path: FilePath, text: str, message
     assert str(caught.value).startswith(str(file))
 
 
-def test_files_that_are_no_bench_file_are_refused(tmp_path: FilePath) -> None:
+def test_files_that_are_no_bench_file_are_refused(tmp_path: Path) -> None:
     binary = tmp_path / "latin1.toml"
     binary.write_bytes(b'[robot]\nhost = "caf\xe9"\n')
     with pytest.raises(BenchFileError, match=r"latin1\.toml: not UTF-8 text"):
@@ -94,6 +94,6 @@ def test_files_that_are_no_bench_file_are_refused(tmp_path: FilePath) -> None:
         load_bench_config(huge)
 
 
-def test_a_missing_file_is_named(tmp_path: FilePath) -> None:
+def test_a_missing_file_is_named(tmp_path: Path) -> None:
     with pytest.raises(BenchFileError, match=r"absent\.toml: cannot read"):
         load_bench_config(tmp_path / "absent.toml")

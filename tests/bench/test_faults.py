@@ -12,7 +12,7 @@ import struct
 import threading
 import time
 from collections.abc import Iterator
-from pathlib import Path as FilePath
+from pathlib import Path
 
 import pytest
 
@@ -22,14 +22,14 @@ from rlsdrive.datatypes import DriveCommand, Point, WheelSpeeds
 from rlsdrive.hw import x80_protocol as x80
 from rlsdrive.hw.serial_sensors import StaleSensorError
 from rlsdrive.hw.x80 import HaltedError
-from rlsdrive.paths import Path
+from rlsdrive.paths import WaypointPath
 from rlsdrive.run.options import RobotSetup, RunLog
 from rlsdrive.run.record import RunRecord
 from tests.waiting import flush, wait_for
 
 MOVE = DriveCommand(WheelSpeeds(2.0, 2.0), 2.0)  # 0.17 m/s straight ahead for 2 s
 HALTED = DriveCommand(WheelSpeeds(2.0, 2.0), 60.0)  # a drive the fault ends, however late on a busy machine
-LEG = Path("leg", (Point(0.0, 0.0), Point(0.4, 0.0)), 0.0)
+LEG = WaypointPath("leg", (Point(0.0, 0.0), Point(0.4, 0.0)), 0.0)
 
 
 @pytest.fixture(scope="module")
@@ -131,7 +131,7 @@ def test_the_drive_base_rides_out_loss_delay_corruption_and_truncation(session: 
     assert faulty == pytest.approx(healthy, rel=0.05)
 
 
-def test_a_run_completes_on_corrupted_sensor_streams(session: BenchSession, tmp_path: FilePath) -> None:
+def test_a_run_completes_on_corrupted_sensor_streams(session: BenchSession, tmp_path: Path) -> None:
     fake = session.fake
     assert fake is not None
     fake.position_fault = fake.compass_fault = "corrupt"
@@ -188,7 +188,7 @@ def test_a_robot_that_stops_answering_halts(session: BenchSession) -> None:
     assert _moves_after_the_stop(session, at[0]) == []
 
 
-def test_a_halted_run_is_on_disk_with_its_reason(session: BenchSession, tmp_path: FilePath) -> None:
+def test_a_halted_run_is_on_disk_with_its_reason(session: BenchSession, tmp_path: Path) -> None:
     assert session.fake is not None
     journal = tmp_path / "run.jsonl"
     _inject_later(1.0, setattr, session.fake, "position_fault", "silent")

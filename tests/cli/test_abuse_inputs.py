@@ -9,7 +9,7 @@ host, a newline in a path's name) are in `tests/cli/malformed/`.
 from __future__ import annotations
 
 import json
-from pathlib import Path as FilePath
+from pathlib import Path
 
 import pytest
 
@@ -49,7 +49,7 @@ def _refused(argv: list[str], capsys: pytest.CaptureFixture[str]) -> str:
 
 @pytest.mark.parametrize("name", sorted(PATH_FILES))
 def test_a_path_file_past_the_parsers_limits_is_refused_naming_where(
-    name: str, tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
+    name: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     text, words = PATH_FILES[name]
     file = tmp_path / name
@@ -61,7 +61,7 @@ def test_a_path_file_past_the_parsers_limits_is_refused_naming_where(
 
 
 def test_a_path_file_whose_name_holds_a_newline_is_refused_in_one_line(
-    tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     file = tmp_path / "square\nfake.csv"
     file.write_text("0,0\n1,0\n")
@@ -81,7 +81,7 @@ def test_a_path_file_whose_name_holds_a_newline_is_refused_in_one_line(
     ],
 )
 def test_a_bench_file_past_the_parsers_limits_is_refused_naming_where(
-    text: str, words: str, tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
+    text: str, words: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     file = tmp_path / "bench.toml"
     file.write_text(text)
@@ -89,7 +89,7 @@ def test_a_bench_file_past_the_parsers_limits_is_refused_naming_where(
 
 
 def test_a_umbmark_result_with_a_5000_digit_parameter_is_refused_naming_it(
-    tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     file = tmp_path / "umbmark.json"
     file.write_text(f'{{"params": {{"alpha": 1, "beta": {LONG}, "gamma": 1, "psi": 1}}}}')
@@ -98,9 +98,9 @@ def test_a_umbmark_result_with_a_5000_digit_parameter_is_refused_naming_it(
 
 
 def test_a_record_with_a_5000_digit_number_is_refused_naming_the_field(
-    tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    lines = (FilePath(__file__).parent / "malformed" / "record-seed-negative.jsonl").read_text().splitlines()
+    lines = (Path(__file__).parent / "malformed" / "record-seed-negative.jsonl").read_text().splitlines()
     header = json.loads(lines[0]) | {"seed": 0}
     waypoint = lines[1].replace('"time":0.0', f'"time":{LONG}')
     assert waypoint != lines[1]

@@ -12,7 +12,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
-from pathlib import Path as FilePath
+from pathlib import Path
 
 import pytest
 
@@ -49,7 +49,7 @@ IN_THE_WAY = [
     ("command", "name", "kind"), IN_THE_WAY, ids=[f"{c[0]}:{n}" for c, n, _ in IN_THE_WAY]
 )
 def test_an_output_in_the_way_is_refused_before_any_work(
-    command: list[str], name: str, kind: str, tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
+    command: list[str], name: str, kind: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     out = tmp_path / "out"
     (out / name).parent.mkdir(parents=True, exist_ok=True)
@@ -68,7 +68,7 @@ def test_an_output_in_the_way_is_refused_before_any_work(
     assert sorted(str(p.relative_to(out)) for p in out.rglob("*")) == before
 
 
-def test_an_mcap_folder_s_file_in_the_way(tmp_path: FilePath, capsys: pytest.CaptureFixture[str]) -> None:
+def test_an_mcap_folder_s_file_in_the_way(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     (tmp_path / "m" / "carpet_rls_seed0.mcap").mkdir(parents=True)
     assert main([*_COMPARE, "--out", str(tmp_path / "o"), "--mcap", str(tmp_path / "m")]) == 2
     _, err = capsys.readouterr()
@@ -79,7 +79,7 @@ def test_an_mcap_folder_s_file_in_the_way(tmp_path: FilePath, capsys: pytest.Cap
 
 
 def test_run_s_mcap_onto_its_own_record_is_refused(
-    tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     out = tmp_path / "r"
     assert main(["run", "--out", str(out), "--mcap", str(out / "record.jsonl")]) == 2
@@ -105,7 +105,7 @@ def _as_nobody() -> dict[str, int]:
 
 def test_a_read_only_output_is_refused_before_any_work() -> None:
     user = _as_nobody()
-    folder = FilePath(tempfile.mkdtemp(prefix="rlsdrive-ro-"))
+    folder = Path(tempfile.mkdtemp(prefix="rlsdrive-ro-"))
     try:
         os.chmod(folder, 0o777)
         out = folder / "out"
@@ -152,7 +152,7 @@ FULL_OUTPUT = [
 
 
 @pytest.fixture(scope="module")
-def umbmark_json(tmp_path_factory: pytest.TempPathFactory) -> FilePath:
+def umbmark_json(tmp_path_factory: pytest.TempPathFactory) -> Path:
     folder = tmp_path_factory.mktemp("umbmark")
     assert main(["umbmark", "--runs", "1", "--out", str(folder)]) == 0
     return folder / "umbmark.json"
@@ -160,7 +160,7 @@ def umbmark_json(tmp_path_factory: pytest.TempPathFactory) -> FilePath:
 
 @pytest.mark.parametrize("command", FULL_OUTPUT, ids=lambda c: c[0])
 def test_a_full_standard_output_is_said_in_one_line(
-    command: list[str], tmp_path: FilePath, umbmark_json: FilePath
+    command: list[str], tmp_path: Path, umbmark_json: Path
 ) -> None:
     argv = [a.replace("{t}", str(tmp_path)).replace("{u}", str(umbmark_json)) for a in command]
     with open("/dev/full", "w") as full:

@@ -1,7 +1,7 @@
 import json
 import subprocess
 import sys
-from pathlib import Path as FilePath
+from pathlib import Path
 
 import pytest
 
@@ -36,7 +36,7 @@ def test_bad_input_gives_one_line_and_status_2(
     assert err.startswith("rlsdrive: error: ") and message in err
 
 
-def test_malformed_path_file_is_named(tmp_path: FilePath, capsys: pytest.CaptureFixture[str]) -> None:
+def test_malformed_path_file_is_named(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     file = tmp_path / "p.csv"
     file.write_text("0,0\n0,0\n")
     assert main(["paths", "show", str(file)]) == 2
@@ -67,7 +67,7 @@ def test_paths_show_thesis(capsys: pytest.CaptureFixture[str]) -> None:
     assert out.count("rotation") == 14 and out.count("translation") == 14
 
 
-def test_compare_writes_everything(tmp_path: FilePath, capsys: pytest.CaptureFixture[str]) -> None:
+def test_compare_writes_everything(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out, extra = tmp_path / "cmp", tmp_path / "elsewhere" / "r.json"
     argv = [
         "compare",
@@ -101,7 +101,7 @@ def test_compare_writes_everything(tmp_path: FilePath, capsys: pytest.CaptureFix
         assert file.name == f"{header.surface}_{header.method}_seed{header.seed}.jsonl"
 
 
-def test_run_writes_record_and_figures(tmp_path: FilePath, capsys: pytest.CaptureFixture[str]) -> None:
+def test_run_writes_record_and_figures(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert (
         main(
             [
@@ -137,7 +137,7 @@ def test_estimator_settings_are_checked(capsys: pytest.CaptureFixture[str]) -> N
     assert "--speed-measure: must be one of signed, unsigned, arc, got 'sideways'" in capsys.readouterr().err
 
 
-def test_settings_reach_the_record(tmp_path: FilePath) -> None:
+def test_settings_reach_the_record(tmp_path: Path) -> None:
     argv = [
         "run",
         "--surface",
@@ -162,9 +162,7 @@ def test_settings_reach_the_record(tmp_path: FilePath) -> None:
     ) == (0.95, "unsigned", 0.4)
 
 
-def test_a_diverged_run_is_reported_in_one_line(
-    tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
-) -> None:
+def test_a_diverged_run_is_reported_in_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     # Seed 0 on carpet diverges when every segment updates the estimator, as in the seed.
     argv = [
         "run",
@@ -183,7 +181,7 @@ def test_a_diverged_run_is_reported_in_one_line(
     assert err.startswith("rlsdrive: the run was abandoned: refusing to drive") and err.count("\n") == 1
 
 
-def test_umbmark_then_ros2_export(tmp_path: FilePath, capsys: pytest.CaptureFixture[str]) -> None:
+def test_umbmark_then_ros2_export(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     import yaml
 
     result = tmp_path / "u.json"
@@ -218,7 +216,7 @@ def test_umbmark_then_ros2_export(tmp_path: FilePath, capsys: pytest.CaptureFixt
     assert "residual 0" in capsys.readouterr().err
 
 
-def test_umbmark_first_order(tmp_path: FilePath, capsys: pytest.CaptureFixture[str]) -> None:
+def test_umbmark_first_order(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     argv = [
         "umbmark",
         "--runs",
@@ -239,7 +237,7 @@ def test_umbmark_first_order(tmp_path: FilePath, capsys: pytest.CaptureFixture[s
     assert "invalid choice: 'second-order'" in capsys.readouterr().err
 
 
-def test_ros2_export_from_a_run_record(tmp_path: FilePath, capsys: pytest.CaptureFixture[str]) -> None:
+def test_ros2_export_from_a_run_record(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     import yaml
 
     assert main(["run", "--method", "rls", "--surface", "carpet", "--out", str(tmp_path)]) == 0
@@ -253,7 +251,7 @@ def test_ros2_export_from_a_run_record(tmp_path: FilePath, capsys: pytest.Captur
     assert captured.err.startswith("residual ")
 
 
-def test_ros2_export_needs_an_estimate(tmp_path: FilePath, capsys: pytest.CaptureFixture[str]) -> None:
+def test_ros2_export_needs_an_estimate(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["run", "--method", "open-loop", "--surface", "carpet", "--out", str(tmp_path)]) == 0
     capsys.readouterr()
     assert main(["export", "ros2-control", "--record", str(tmp_path / "record.jsonl")]) == 2
@@ -261,7 +259,7 @@ def test_ros2_export_needs_an_estimate(tmp_path: FilePath, capsys: pytest.Captur
     assert main(["export", "ros2-control", "--umbmark", str(tmp_path / "absent.json")]) == 2
 
 
-def test_runs_with_white_sensors_say_so_in_their_records(tmp_path: FilePath) -> None:
+def test_runs_with_white_sensors_say_so_in_their_records(tmp_path: Path) -> None:
     from rlsdrive.run.record import RunRecord
 
     argv = ["compare", "--methods", "feedback", "--surfaces", "cement", "--runs", "2", "--sensors", "white"]
@@ -273,7 +271,7 @@ def test_runs_with_white_sensors_say_so_in_their_records(tmp_path: FilePath) -> 
     assert RunRecord.load(tmp_path / "r" / "record.jsonl").header.metadata["sensors"]["heading_bias"] == 0.0
 
 
-def test_the_reference_plant_gives_the_compiled_plants_results(tmp_path: FilePath) -> None:
+def test_the_reference_plant_gives_the_compiled_plants_results(tmp_path: Path) -> None:
     """`--plant reference` integrates with the Python plant: the same tables (results.json) as the
     compiled default, a UMBmark calibration included."""
     argv = ["compare", "--methods", "umbmark,rls", "--surfaces", "cement", "--runs", "2", "--no-records"]
@@ -288,7 +286,7 @@ def test_the_reference_plant_gives_the_compiled_plants_results(tmp_path: FilePat
 
 
 def test_compare_over_several_localizations_reports_each_methods_best(
-    tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     argv = ["compare", "--runs", "2", "--surfaces", "cement", "--methods", "feedback,ekf-joint"]
     argv += ["--localization", "raw,ekf", "--heading-hold", "--no-records", "--out", str(tmp_path)]

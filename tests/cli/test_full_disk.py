@@ -13,14 +13,14 @@ import resource
 import signal
 import subprocess
 import sys
-from pathlib import Path as FilePath
+from pathlib import Path
 
 import pytest
 
 from rlsdrive.run.record import RunRecord
 
 
-def _limited(limit: int, cwd: FilePath, *args: str) -> subprocess.CompletedProcess[str]:
+def _limited(limit: int, cwd: Path, *args: str) -> subprocess.CompletedProcess[str]:
     def limit_files() -> None:
         signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
         resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
@@ -43,7 +43,7 @@ def _assert_one_line_naming(result: subprocess.CompletedProcess[str], file: str)
     assert result.stderr.startswith(f"rlsdrive: cannot write {file}: File too large"), result.stderr
 
 
-def _nothing_cut(folder: FilePath, limit: int, journal: str | None = None) -> None:
+def _nothing_cut(folder: Path, limit: int, journal: str | None = None) -> None:
     """No temporary left, and no file but the journal at the limit: none pretends to be whole."""
     files = [p for p in folder.rglob("*") if p.is_file()]
     assert not [p for p in files if p.name.endswith(".part")]
@@ -51,14 +51,14 @@ def _nothing_cut(folder: FilePath, limit: int, journal: str | None = None) -> No
 
 
 @pytest.fixture(scope="module")
-def record(tmp_path_factory: pytest.TempPathFactory) -> FilePath:
+def record(tmp_path_factory: pytest.TempPathFactory) -> Path:
     folder = tmp_path_factory.mktemp("whole")
     result = _limited(resource.RLIM_INFINITY, folder, "run", "--out", "r")
     assert result.returncode == 0, result.stderr
     return folder / "r" / "record.jsonl"
 
 
-def test_run_keeps_the_journal_it_could_write(tmp_path: FilePath) -> None:
+def test_run_keeps_the_journal_it_could_write(tmp_path: Path) -> None:
     result = _limited(20_000, tmp_path, "run", "--out", "r")
     assert result.returncode == 1
     assert result.stderr == (
@@ -69,7 +69,7 @@ def test_run_keeps_the_journal_it_could_write(tmp_path: FilePath) -> None:
     assert sorted(p.name for p in (tmp_path / "r").iterdir()) == ["record.jsonl"]
 
 
-def test_run_s_figures_are_whole_or_absent(tmp_path: FilePath, record: FilePath) -> None:
+def test_run_s_figures_are_whole_or_absent(tmp_path: Path, record: Path) -> None:
     limit = record.stat().st_size + 1000  # the journal fits, the error figure does not
     result = _limited(limit, tmp_path, "run", "--out", "r")
     _assert_one_line_naming(result, "r/errors.png")
@@ -78,13 +78,13 @@ def test_run_s_figures_are_whole_or_absent(tmp_path: FilePath, record: FilePath)
     _nothing_cut(tmp_path, limit)
 
 
-def test_run_with_mcap(tmp_path: FilePath) -> None:
+def test_run_with_mcap(tmp_path: Path) -> None:
     result = _limited(20_000, tmp_path, "run", "--out", "r", "--mcap", "m/run.mcap")
     assert result.returncode == 1 and result.stderr.startswith("rlsdrive: cannot write r/record.jsonl")
     assert not (tmp_path / "m" / "run.mcap").exists()
 
 
-def test_convert(tmp_path: FilePath, record: FilePath) -> None:
+def test_convert(tmp_path: Path, record: Path) -> None:
     result = _limited(10_000, tmp_path, "convert", str(record), "--mcap", "c/run.mcap")
     assert result.returncode == 1, result.stderr
     assert result.stderr.startswith("rlsdrive: cannot write c/run.mcap: MCAP error"), result.stderr
@@ -92,14 +92,14 @@ def test_convert(tmp_path: FilePath, record: FilePath) -> None:
     assert list((tmp_path / "c").iterdir()) == []
 
 
-def test_compare_s_figures(tmp_path: FilePath) -> None:
+def test_compare_s_figures(tmp_path: Path) -> None:
     args = ("compare", "--runs", "2", "--surfaces", "carpet", "--methods", "rls", "--out", "c")
     result = _limited(20_000, tmp_path, *args)
     _assert_one_line_naming(result, "c/figures/carpet_positions.png")
     _nothing_cut(tmp_path, 20_000)
 
 
-def test_compare_s_workbook_written_in_its_own_process(tmp_path: FilePath) -> None:
+def test_compare_s_workbook_written_in_its_own_process(tmp_path: Path) -> None:
     # 40 runs: the workbook (some 87 kB) is the one file past the limit; it is written in a forked
     # process, which must say so through its parent in one line, its writer's panic kept quiet.
     args = ("compare", "--runs", "40", "--surfaces", "carpet", "--methods", "rls", "--no-records")
@@ -110,20 +110,20 @@ def test_compare_s_workbook_written_in_its_own_process(tmp_path: FilePath) -> No
     _nothing_cut(tmp_path, 60_000)
 
 
-def test_umbmark_json(tmp_path: FilePath) -> None:
+def test_umbmark_json(tmp_path: Path) -> None:
     result = _limited(1000, tmp_path, "umbmark", "--runs", "2", "--out", "u", "--json", "u/copy.json")
     _assert_one_line_naming(result, "u/umbmark.json")
     assert list((tmp_path / "u").iterdir()) == []
 
 
-def test_export_out(tmp_path: FilePath, record: FilePath) -> None:
+def test_export_out(tmp_path: Path, record: Path) -> None:
     result = _limited(300, tmp_path, "export", "ros2-control", "--record", str(record), "--out", "ddc.yaml")
     _assert_one_line_naming(result, "ddc.yaml")
     assert not (tmp_path / "ddc.yaml").exists()
 
 
 @pytest.mark.parametrize(("limit", "file"), [(1000, "s/sweep.json"), (3000, "s/sweep.parquet")])
-def test_sweep(tmp_path: FilePath, limit: int, file: str) -> None:
+def test_sweep(tmp_path: Path, limit: int, file: str) -> None:
     pytest.importorskip("pyarrow")
     result = _limited(limit, tmp_path, "sweep", "--grid", "lam=0.9,0.95", "--runs", "2", "--out", "s")
     assert result.returncode == 1, result.stderr

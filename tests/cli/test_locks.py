@@ -9,7 +9,7 @@ import os
 import signal
 import subprocess
 import sys
-from pathlib import Path as FilePath
+from pathlib import Path
 
 import pytest
 
@@ -18,7 +18,7 @@ from rlsdrive.cli.edge import LOCK_NAME, UsageError, locked_folder, output_folde
 
 
 @pytest.fixture
-def dashboard(tmp_path: FilePath):  # type: ignore[no-untyped-def]
+def dashboard(tmp_path: Path):  # type: ignore[no-untyped-def]
     """A real dashboard holding `tmp_path / "out"`, ready (it printed its address)."""
     out = tmp_path / "out"
     process = subprocess.Popen(
@@ -50,7 +50,7 @@ def dashboard(tmp_path: FilePath):  # type: ignore[no-untyped-def]
     ids=lambda c: c[0],
 )
 def test_a_second_command_into_a_held_folder_is_refused_naming_the_holder(
-    dashboard: tuple[FilePath, subprocess.Popen[str]], command: list[str], capsys: pytest.CaptureFixture[str]
+    dashboard: tuple[Path, subprocess.Popen[str]], command: list[str], capsys: pytest.CaptureFixture[str]
 ) -> None:
     out, process = dashboard
     before = sorted(p.name for p in out.iterdir())
@@ -64,7 +64,7 @@ def test_a_second_command_into_a_held_folder_is_refused_naming_the_holder(
     assert process.poll() is None  # the first goes on
 
 
-def test_the_lock_is_let_go_and_its_file_removed_when_the_command_ends(tmp_path: FilePath) -> None:
+def test_the_lock_is_let_go_and_its_file_removed_when_the_command_ends(tmp_path: Path) -> None:
     with locked_folder(tmp_path):
         assert (tmp_path / LOCK_NAME).read_text() == f"{os.getpid()}\n"
         with pytest.raises(UsageError, match="in use by another rlsdrive"), locked_folder(tmp_path):
@@ -74,7 +74,7 @@ def test_the_lock_is_let_go_and_its_file_removed_when_the_command_ends(tmp_path:
         pass
 
 
-def test_a_run_into_a_free_folder_leaves_no_lock_file(tmp_path: FilePath) -> None:
+def test_a_run_into_a_free_folder_leaves_no_lock_file(tmp_path: Path) -> None:
     out = tmp_path / "r"
     assert main(["run", "--out", str(out)]) == 0
     assert LOCK_NAME not in os.listdir(out)
@@ -87,14 +87,14 @@ class _FrozenClock(dt.datetime):
 
 
 def test_runs_started_in_the_same_second_get_folders_of_their_own(
-    tmp_path: FilePath, monkeypatch: pytest.MonkeyPatch
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     monkeypatch.chdir(tmp_path)
     monkeypatch.setattr(edge, "datetime", _FrozenClock)
     folders = [output_folder(argparse.Namespace(out=None)) for _ in range(3)]
     assert folders == [
-        FilePath("runs/20240506-070809"),
-        FilePath("runs/20240506-070809-2"),
-        FilePath("runs/20240506-070809-3"),
+        Path("runs/20240506-070809"),
+        Path("runs/20240506-070809-2"),
+        Path("runs/20240506-070809-3"),
     ]
     assert all(f.is_dir() for f in folders)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 import os
 import string
-from pathlib import Path as FilePath
+from pathlib import Path
 
 import pytest
 from hypothesis import given
@@ -23,7 +23,7 @@ from rlsdrive.cli.edge import UsageError
 from rlsdrive.cli.parser import build_parser
 from rlsdrive.cli.types import MAX_SEED
 
-CORPUS = FilePath(__file__).parent / "malformed"
+CORPUS = Path(__file__).parent / "malformed"
 BAD_PATHS = sorted(
     p.name
     for p in CORPUS.iterdir()
@@ -251,7 +251,7 @@ def _cases() -> list[tuple[str, list[str]]]:
 
 
 @pytest.fixture
-def workspace(tmp_path: FilePath) -> FilePath:
+def workspace(tmp_path: Path) -> Path:
     (tmp_path / "folder.csv").mkdir()
     os.mkfifo(tmp_path / "pipe.csv")
     (tmp_path / "a-file").write_text("not a folder\n")
@@ -262,7 +262,7 @@ def workspace(tmp_path: FilePath) -> FilePath:
 
 @pytest.mark.parametrize(("command", "args"), _cases(), ids=[f"{c}:{' '.join(a)[:60]}" for c, a in _cases()])
 def test_malformed_input_is_refused_in_one_line_before_any_work(
-    command: str, args: list[str], workspace: FilePath, capsys: pytest.CaptureFixture[str]
+    command: str, args: list[str], workspace: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     argv = [command, *(a.replace("{m}", str(CORPUS)).replace("{t}", str(workspace)) for a in args)]
     if (

@@ -10,7 +10,7 @@ import subprocess
 import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
-from pathlib import Path as FilePath
+from pathlib import Path
 
 import pytest
 
@@ -19,7 +19,7 @@ from tests.processes import alive, children
 from tests.waiting import PATIENCE, wait_for
 
 
-def _long_path(folder: FilePath, waypoints: int = 2000) -> FilePath:
+def _long_path(folder: Path, waypoints: int = 2000) -> Path:
     file = folder / "long.csv"
     file.write_text("".join(f"{k * 0.5},{(k % 2) * 0.5}\n" for k in range(waypoints)))
     return file
@@ -37,11 +37,11 @@ def _start(*args: str) -> subprocess.Popen[str]:
     )
 
 
-def _segments_so_far(record: FilePath) -> int:
+def _segments_so_far(record: Path) -> int:
     return record.read_text().count('"type":"segment"') if record.exists() else 0
 
 
-def test_sigterm_ends_a_run_with_its_record_closed_and_status_143(tmp_path: FilePath) -> None:
+def test_sigterm_ends_a_run_with_its_record_closed_and_status_143(tmp_path: Path) -> None:
     record = tmp_path / "out" / "record.jsonl"
     process = _start(
         "run", "--method", "rls", "--path", str(_long_path(tmp_path)), "--out", str(tmp_path / "out")
@@ -59,7 +59,7 @@ def test_sigterm_ends_a_run_with_its_record_closed_and_status_143(tmp_path: File
 
 
 @pytest.mark.parametrize("seed", [1, 2, 3])
-def test_a_killed_run_leaves_a_record_that_loads(tmp_path: FilePath, seed: int) -> None:
+def test_a_killed_run_leaves_a_record_that_loads(tmp_path: Path, seed: int) -> None:
     record = tmp_path / "out" / "record.jsonl"
     process = _start(
         "run", "--method", "rls", "--path", str(_long_path(tmp_path)), "--out", str(tmp_path / "out")
@@ -94,7 +94,7 @@ def _adopting_orphans() -> Iterator[None]:
 def _cpu_ticks(pid: int) -> int:
     """User and system CPU time of `pid` so far, in clock ticks (0 once it is gone)."""
     try:
-        fields = FilePath(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
     except OSError:
         return 0
     return int(fields[11]) + int(fields[12])
@@ -118,7 +118,7 @@ def _end_of(pid: int) -> int | None:
 
 
 @pytest.mark.parametrize("how", [signal.SIGTERM, signal.SIGKILL])
-def test_a_comparison_s_workers_die_with_it(tmp_path: FilePath, how: signal.Signals) -> None:
+def test_a_comparison_s_workers_die_with_it(tmp_path: Path, how: signal.Signals) -> None:
     with _adopting_orphans():
         process = _start(
             "compare", "--methods", "rls", "--surfaces", "carpet", "--runs", "2000", "--jobs", "2",

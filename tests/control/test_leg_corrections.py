@@ -11,7 +11,7 @@ from rlsdrive.control.heading_hold import MAX_CORRECTION, HeadingHold
 from rlsdrive.control.turn_and_go import stretched
 from rlsdrive.datatypes import X80PRO, BodyVelocity, DriveCommand, KinematicParams, Point, Pose
 from rlsdrive.kinematics import body_velocity, wheel_speeds
-from rlsdrive.paths import Path, SegmentKind, SpeedCommand, thesis_path
+from rlsdrive.paths import SegmentKind, SpeedCommand, WaypointPath, thesis_path
 from rlsdrive.ports import NO_UPDATE
 from rlsdrive.run.options import RobotSetup
 from rlsdrive.settings import ExperimentConfig
@@ -94,7 +94,7 @@ def test_heading_hold_steers_back_to_the_aimed_heading_through_the_parameters() 
 def test_heading_hold_cancels_a_drift_the_model_does_not_know() -> None:
     # The robot turns while translating (gamma != psi) but the navigator believes the nominal model.
     truth = KinematicParams(1.0, 1.0, 1.03, 0.97)
-    path = Path("line", (Point(0.0, 0.0), Point(3.0, 0.0)), 0.0)
+    path = WaypointPath("line", (Point(0.0, 0.0), Point(3.0, 0.0)), 0.0)
     held = KinematicRobot(params=truth)
     config = ExperimentConfig.of(heading_hold=True)
     record = run_experiment("feedback", held, held, path, config=config, robot=RobotSetup(clock=held))

@@ -10,12 +10,12 @@ import pytest
 from rlsdrive.control.pursuit import PursuitSettings, RegulatedPurePursuit
 from rlsdrive.datatypes import BodyVelocity, Point, Pose
 from rlsdrive.kinematics import integrate_pose
-from rlsdrive.paths import EIGHT_CENTRE, Path, figure_eight_path, thesis_path
+from rlsdrive.paths import EIGHT_CENTRE, WaypointPath, figure_eight_path, thesis_path
 from rlsdrive.settings.declare import from_dict, to_dict
 
 
-def _line(y: float = 0.0, length: float = 10.0) -> Path:
-    return Path("line", (Point(0.0, y), Point(length, y)), 0.0)
+def _line(y: float = 0.0, length: float = 10.0) -> WaypointPath:
+    return WaypointPath("line", (Point(0.0, y), Point(length, y)), 0.0)
 
 
 def test_the_curvature_is_twice_the_carrots_offset_over_its_distance_squared() -> None:
@@ -71,7 +71,7 @@ def test_a_carrot_behind_makes_it_turn_on_the_spot_within_the_acceleration_limit
 
 
 def _follow(
-    path: Path, settings: PursuitSettings | None = None, flip: bool = False
+    path: WaypointPath, settings: PursuitSettings | None = None, flip: bool = False
 ) -> tuple[list[Pose], bool]:
     """A perfect unicycle driven by the tracker at 20 Hz; `flip` breaks it (turns the wrong way)."""
     tracker = RegulatedPurePursuit(path, settings)
@@ -90,7 +90,7 @@ def _follow(
 
 
 @pytest.mark.parametrize("path", [thesis_path(), figure_eight_path()], ids=lambda p: p.name)
-def test_a_perfect_robot_follows_the_path_to_its_end(path: Path) -> None:
+def test_a_perfect_robot_follows_the_path_to_its_end(path: WaypointPath) -> None:
     """Cross-track error bounded by the lookahead's corner cutting (at most L (1 - cos 45 deg) on the
     thesis path's right angles), the goal reached within its tolerance. Negative control: the same
     tracker steering the wrong way never gets there."""

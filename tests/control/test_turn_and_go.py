@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 from rlsdrive.control.turn_and_go import TurnAndGoNavigator, drive_command, plausible
 from rlsdrive.datatypes import X80PRO, BodyVelocity, KinematicParams, Point, Pose
 from rlsdrive.kinematics import body_velocity, wheel_speeds
-from rlsdrive.paths import Path, SegmentKind, SpeedCommand, thesis_path
+from rlsdrive.paths import SegmentKind, SpeedCommand, WaypointPath, thesis_path
 
 NOMINAL = KinematicParams.nominal()
 
@@ -29,7 +29,7 @@ def test_open_loop_plays_the_series_whatever_the_pose() -> None:
 
 
 def test_feedback_replans_from_the_measured_pose() -> None:
-    path = Path("two", (Point(0, 0), Point(1, 0)), 0.0)
+    path = WaypointPath("two", (Point(0, 0), Point(1, 0)), 0.0)
     nav = TurnAndGoNavigator(path, X80PRO, replan=True)
     rotation = nav.next_segment(Pose(0.0, -0.1, 0.0), NOMINAL)
     assert rotation is not None and rotation.kind is SegmentKind.ROTATION
@@ -42,7 +42,7 @@ def test_feedback_replans_from_the_measured_pose() -> None:
 
 
 def test_wheel_speeds_come_from_the_given_parameters() -> None:
-    path = Path("two", (Point(0, 0), Point(1, 0)), 0.0)
+    path = WaypointPath("two", (Point(0, 0), Point(1, 0)), 0.0)
     params = KinematicParams(1.1, 0.9, 1.0, 1.0)
     nav = TurnAndGoNavigator(path, X80PRO, replan=True)
     nav.next_segment(Pose(0.0, 0.0, 0.0), params)
@@ -54,7 +54,7 @@ def test_wheel_speeds_come_from_the_given_parameters() -> None:
 
 
 def test_saturated_commands_take_longer_for_the_same_leg() -> None:
-    path = Path("two", (Point(0, 0), Point(3, 0)), 0.0)
+    path = WaypointPath("two", (Point(0, 0), Point(3, 0)), 0.0)
     nav = TurnAndGoNavigator(path, X80PRO, replan=False, linear_speed=1.5)
     segments = _drain(nav, Pose(0, 0, 0))
     command = segments[-1].command
@@ -65,7 +65,7 @@ def test_saturated_commands_take_longer_for_the_same_leg() -> None:
 
 
 def test_small_rotations_below_the_threshold_are_not_driven() -> None:
-    path = Path("two", (Point(0, 0), Point(1, 0)), 0.0)
+    path = WaypointPath("two", (Point(0, 0), Point(1, 0)), 0.0)
     nav = TurnAndGoNavigator(path, X80PRO, replan=True, min_rotation=math.radians(1))
     rotation = nav.next_segment(Pose(0.0, 0.0, math.radians(0.5)), NOMINAL)
     assert rotation is not None and rotation.command is None

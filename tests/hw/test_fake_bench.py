@@ -15,11 +15,11 @@ from rlsdrive.hw.serial_sensors import CombinedPoseSensor, CompassBridge, Marvel
 from rlsdrive.hw.watchdog import Watchdog
 from rlsdrive.hw.x80 import X80DriveBase
 from rlsdrive.hw.x80_settings import X80Settings
-from rlsdrive.paths import Path
+from rlsdrive.paths import WaypointPath
 from rlsdrive.run.options import RunLog
 from rlsdrive.settings import ExperimentConfig
 
-PATH = Path("ell", (Point(0.0, 0.0), Point(0.5, 0.0), Point(0.5, 0.5)), 0.0)
+PATH = WaypointPath("ell", (Point(0.0, 0.0), Point(0.5, 0.0), Point(0.5, 0.5)), 0.0)
 
 
 class _CountingBase(X80DriveBase):

@@ -8,7 +8,7 @@ import signal
 import subprocess
 import sys
 import textwrap
-from pathlib import Path as FilePath
+from pathlib import Path
 
 from tests.processes import alive, children
 from tests.waiting import wait_for
@@ -45,7 +45,7 @@ def _end(child: int) -> None:
         os.kill(child, signal.SIGKILL)
 
 
-def _writing(folder: FilePath) -> tuple[subprocess.Popen[str], int]:
+def _writing(folder: Path) -> tuple[subprocess.Popen[str], int]:
     """The parent, and its records writer once that has written three files."""
     parent = subprocess.Popen([sys.executable, "-c", _PARENT, str(folder)], stderr=subprocess.PIPE, text=True)
     wait_for(lambda: folder.is_dir() and len(list(folder.iterdir())) >= 3, "three records")
@@ -53,7 +53,7 @@ def _writing(folder: FilePath) -> tuple[subprocess.Popen[str], int]:
     return parent, child
 
 
-def test_the_records_writer_dies_with_its_killed_parent(tmp_path: FilePath) -> None:
+def test_the_records_writer_dies_with_its_killed_parent(tmp_path: Path) -> None:
     folder = tmp_path / "records"
     parent, child = _writing(folder)
     try:
@@ -66,7 +66,7 @@ def test_the_records_writer_dies_with_its_killed_parent(tmp_path: FilePath) -> N
         _end(child)
 
 
-def test_the_records_writer_ends_quietly_when_its_parent_is_terminated(tmp_path: FilePath) -> None:
+def test_the_records_writer_ends_quietly_when_its_parent_is_terminated(tmp_path: Path) -> None:
     parent, child = _writing(tmp_path / "records")
     try:
         parent.send_signal(signal.SIGTERM)

@@ -14,7 +14,7 @@ import threading
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
-from pathlib import Path as FilePath
+from pathlib import Path
 
 import pytest
 
@@ -23,7 +23,7 @@ distributed = pytest.importorskip("distributed")
 from rlsdrive.cli import main  # noqa: E402
 
 
-def _refusal(address: str, tmp_path: FilePath, capsys: pytest.CaptureFixture[str]) -> str:
+def _refusal(address: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> str:
     argv = ["compare", "--methods", "rls", "--surfaces", "carpet", "--runs", "1", "--executor", "dask"]
     assert main([*argv, "--scheduler", address, "--dask-timeout", "3", "--out", str(tmp_path / "o")]) == 2
     captured = capsys.readouterr()
@@ -61,12 +61,12 @@ def _refusal(address: str, tmp_path: FilePath, capsys: pytest.CaptureFixture[str
     ],
 )
 def test_an_address_that_is_not_tcp_host_port_is_refused_unused(
-    address: str, problem: str, tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
+    address: str, problem: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     assert _refusal(address, tmp_path, capsys) == f"rlsdrive: error: --scheduler {address}: {problem}"
 
 
-def test_a_closed_port_is_refused_at_once(tmp_path: FilePath, capsys: pytest.CaptureFixture[str]) -> None:
+def test_a_closed_port_is_refused_at_once(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     with socket.socket() as probe:  # a port just free: nothing listens there
         probe.bind(("127.0.0.1", 0))
         port = probe.getsockname()[1]
@@ -115,7 +115,7 @@ def _server(reply: bytes | None) -> Iterator[int]:
     ],
 )
 def test_a_server_that_is_not_a_scheduler_is_refused(
-    reply: bytes | None, problem: str, tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
+    reply: bytes | None, problem: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     with _server(reply) as port:
         line = _refusal(f"tcp://127.0.0.1:{port}", tmp_path, capsys)
@@ -177,14 +177,14 @@ def scheduler() -> Iterator[tuple[subprocess.Popen[str], str]]:
 
 
 def test_a_scheduler_without_workers_is_refused_within_the_timeout(
-    scheduler: tuple[subprocess.Popen[str], str], tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
+    scheduler: tuple[subprocess.Popen[str], str], tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     _, address = scheduler
     line = _refusal(address, tmp_path, capsys)
     assert line == f"rlsdrive: error: --scheduler {address}: the Dask scheduler has no worker (waited 3 s)"
 
 
-def _long_path(folder: FilePath) -> FilePath:
+def _long_path(folder: Path) -> Path:
     file = folder / "long.csv"
     file.write_text("".join(f"{k * 0.5},{(k % 2) * 0.5}\n" for k in range(400)))
     return file
@@ -192,7 +192,7 @@ def _long_path(folder: FilePath) -> FilePath:
 
 @pytest.mark.parametrize("lost", ["scheduler", "worker"])
 def test_a_scheduler_or_its_worker_lost_mid_run_is_reported_in_one_line(
-    lost: str, scheduler: tuple[subprocess.Popen[str], str], tmp_path: FilePath
+    lost: str, scheduler: tuple[subprocess.Popen[str], str], tmp_path: Path
 ) -> None:
     process, address = scheduler
     worker = [

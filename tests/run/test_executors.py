@@ -5,7 +5,7 @@ from __future__ import annotations
 import contextlib
 import os
 from collections.abc import Iterator
-from pathlib import Path as FilePath
+from pathlib import Path
 
 import pytest
 
@@ -66,7 +66,7 @@ def _lines(outcome: object) -> list[str]:
 
 
 def test_an_unreachable_scheduler_is_refused_before_any_run(
-    tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     argv = ["compare", "--executor", "dask", "--scheduler", "tcp://127.0.0.1:9", "--runs", "1"]
     assert main([*argv, "--out", str(tmp_path / "out")]) == 2

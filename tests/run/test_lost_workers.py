@@ -9,7 +9,7 @@ import signal
 import subprocess
 import sys
 import time
-from pathlib import Path as FilePath
+from pathlib import Path
 
 import pytest
 
@@ -26,13 +26,13 @@ def _square_or_die(item: int) -> int:
         mark = os.environ.get(_MARK)
         if not mark or not os.path.exists(mark):
             if mark:
-                FilePath(mark).write_text("died\n")
+                Path(mark).write_text("died\n")
             os.kill(os.getpid(), signal.SIGKILL)
     return item * item
 
 
 def test_a_killed_worker_s_tasks_are_done_again_with_the_same_results(
-    tmp_path: FilePath, monkeypatch: pytest.MonkeyPatch
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     monkeypatch.setenv(_MARK, str(tmp_path / "mark"))
     ticks: list[None] = []
@@ -63,7 +63,7 @@ def _wait_for_workers(pid: int, besides: set[int] = frozenset(), timeout: float 
     return workers
 
 
-def _compare(out: FilePath, runs: int) -> list[str]:
+def _compare(out: Path, runs: int) -> list[str]:
     """`compare` on the Python plant: slow enough runs (some 50 ms each) that a kill lands mid-batch."""
     return [
         sys.executable, "-m", "rlsdrive.cli", "compare", "--methods", "rls", "--surfaces", "carpet",
@@ -71,7 +71,7 @@ def _compare(out: FilePath, runs: int) -> list[str]:
     ]  # fmt: skip
 
 
-def test_compare_survives_a_killed_worker_with_the_same_results(tmp_path: FilePath) -> None:
+def test_compare_survives_a_killed_worker_with_the_same_results(tmp_path: Path) -> None:
     runs = 120
     process = subprocess.Popen(
         _compare(tmp_path / "killed", runs), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
@@ -93,7 +93,7 @@ def test_compare_survives_a_killed_worker_with_the_same_results(tmp_path: FilePa
     assert json.loads((tmp_path / "killed" / "results.json").read_text())  # a whole document
 
 
-def test_compare_reports_workers_killed_twice_in_one_line(tmp_path: FilePath) -> None:
+def test_compare_reports_workers_killed_twice_in_one_line(tmp_path: Path) -> None:
     process = subprocess.Popen(
         _compare(tmp_path / "out", 400), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
     )

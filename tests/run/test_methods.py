@@ -3,7 +3,7 @@
 import ast
 import pickle
 import re
-from pathlib import Path as FilePath
+from pathlib import Path
 
 import pytest
 
@@ -33,7 +33,7 @@ from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.surface_presets import get_surface
 from tests.kinematic_robot import KinematicRobot
 
-SRC = FilePath(__file__).resolve().parents[2] / "src" / "rlsdrive"
+SRC = Path(__file__).resolve().parents[2] / "src" / "rlsdrive"
 
 
 PRESET = list(PRESETS.values())

@@ -1,6 +1,6 @@
 import dataclasses
 import math
-from pathlib import Path as FilePath
+from pathlib import Path
 
 import pytest
 
@@ -14,7 +14,7 @@ def record() -> RunRecord:
     return simulate("rls", get_surface("cement"), 7)[0]
 
 
-def test_record_round_trips_through_json_lines(record: RunRecord, tmp_path: FilePath) -> None:
+def test_record_round_trips_through_json_lines(record: RunRecord, tmp_path: Path) -> None:
     file = tmp_path / "run.jsonl"
     record.save(file)
     again = RunRecord.load(file)
@@ -22,7 +22,7 @@ def test_record_round_trips_through_json_lines(record: RunRecord, tmp_path: File
     assert again.estimates == record.estimates
 
 
-def test_record_file_has_a_header_and_one_line_per_event(record: RunRecord, tmp_path: FilePath) -> None:
+def test_record_file_has_a_header_and_one_line_per_event(record: RunRecord, tmp_path: Path) -> None:
     file = tmp_path / "run.jsonl"
     record.save(file)
     lines = file.read_text().splitlines()
@@ -31,7 +31,7 @@ def test_record_file_has_a_header_and_one_line_per_event(record: RunRecord, tmp_
     assert lines[-1] == '{"type":"end","reason":"completed"}'
 
 
-def test_broken_record_names_the_line(record: RunRecord, tmp_path: FilePath) -> None:
+def test_broken_record_names_the_line(record: RunRecord, tmp_path: Path) -> None:
     lines = list(record.to_lines())
     lines[3] = lines[3].replace('"after"', '"aftr"')
     with pytest.raises(RecordFormatError, match=r"bad\.jsonl:4: invalid record line"):

@@ -4,7 +4,7 @@ error: no runaway command, no estimate that is not a number, the robot's speed w
 from __future__ import annotations
 
 import math
-from pathlib import Path as FilePath
+from pathlib import Path
 
 import pytest
 
@@ -37,7 +37,7 @@ def _check_commands(record: RunRecord) -> None:
 
 @pytest.mark.parametrize("surface", ["ice", "sand"])
 @pytest.mark.parametrize("method", CHEAP, ids=str)
-def test_large_slip_gives_no_runaway(surface: str, method: Method, tmp_path: FilePath) -> None:
+def test_large_slip_gives_no_runaway(surface: str, method: Method, tmp_path: Path) -> None:
     """Finished or stopped by name (the guard's refusal; a tracker stalled, which on sand every one
     does: its wheels spin in place where a soft patch and the turn's scrub ask more than the sand
     gives), the commands stayed within the wheels' limit and every number is finite."""

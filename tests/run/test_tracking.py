@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from pathlib import Path as FilePath
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -29,7 +29,7 @@ NO_LAG = ExperimentConfig.of(
 
 
 def _cross_track_numpy(path_xy: np.ndarray, points: np.ndarray) -> np.ndarray:
-    """Distance from each point to a polyline, vectorised: an oracle written apart from `Path`."""
+    """Distance from each point to a polyline, vectorised: an oracle written apart from `WaypointPath`."""
     a, b = path_xy[:-1], path_xy[1:]
     ab = b - a
     t = np.einsum("pk,sk->ps", points, ab) - np.einsum("sk,sk->s", a, ab)
@@ -59,7 +59,7 @@ def test_estimation_while_moving_finds_a_kinematic_robots_parameters(method: str
     assert abs(nominal.gamma - TRUTH.gamma) > 10 * 2e-3  # the estimate moved: it did not start there
 
 
-def test_the_record_holds_every_tick_and_waypoint_and_reads_back(tmp_path: FilePath) -> None:
+def test_the_record_holds_every_tick_and_waypoint_and_reads_back(tmp_path: Path) -> None:
     record, robot = simulate("pursuit", "cement", 0)
     path = thesis_path()
     assert record.end == "completed"

@@ -2,7 +2,7 @@ import json
 import math
 import os
 import time
-from pathlib import Path as FilePath
+from pathlib import Path
 
 import pytest
 from openpyxl import load_workbook
@@ -20,7 +20,7 @@ def comparison():  # type: ignore[no-untyped-def]
     return compare(["carpet", "plywood"], ["open-loop", "rls"], runs=3, seed=5, jobs=1)
 
 
-def test_results_json_contract(comparison, tmp_path: FilePath) -> None:  # type: ignore[no-untyped-def]
+def test_results_json_contract(comparison, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
     data = comparison.to_json_dict()
     assert {k: data[k] for k in ("schema", "path", "runs", "seed")} == {
         "schema": 1,
@@ -65,7 +65,7 @@ def test_results_do_not_depend_on_the_number_of_workers(comparison) -> None:  # 
 
 
 def test_a_table_longer_than_a_sheet_goes_on_in_the_next(  # type: ignore[no-untyped-def]
-    comparison, tmp_path: FilePath, monkeypatch: pytest.MonkeyPatch
+    comparison, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """Excel's sheet holds 1,048,576 rows: the waypoints of a large campaign go on in ``waypoints 2``
     and on, each with the header, every row once and in order (here with sheets of 50 rows)."""
@@ -87,7 +87,7 @@ def test_a_table_longer_than_a_sheet_goes_on_in_the_next(  # type: ignore[no-unt
     assert got == expected[1:]
 
 
-def test_written_files(comparison, tmp_path: FilePath) -> None:  # type: ignore[no-untyped-def]
+def test_written_files(comparison, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
     files = write_comparison(comparison, tmp_path)
     assert json.loads(files["json"].read_text()) == comparison.to_json_dict()
     book = load_workbook(files["xlsx"])
@@ -105,7 +105,7 @@ def test_written_files(comparison, tmp_path: FilePath) -> None:  # type: ignore[
 
 
 def test_the_workbook_holds_every_value_exactly(  # type: ignore[no-untyped-def]
-    comparison, tmp_path: FilePath, monkeypatch: pytest.MonkeyPatch
+    comparison, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """Read back by openpyxl (an independent reader): each run's waypoints as its record has them, to
     the last bit; a missing value (open loop's convergence, a record without truth) or one that is
@@ -143,7 +143,7 @@ def test_the_workbook_holds_every_value_exactly(  # type: ignore[no-untyped-def]
 
 
 def test_records_that_fail_in_their_process_fail_the_outputs(  # type: ignore[no-untyped-def]
-    comparison, tmp_path: FilePath, monkeypatch: pytest.MonkeyPatch
+    comparison, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     from rlsdrive.report.export import comparison as outputs
 
@@ -157,7 +157,7 @@ def test_records_that_fail_in_their_process_fail_the_outputs(  # type: ignore[no
 
 
 def test_records_written_from_the_runs_alone(  # type: ignore[no-untyped-def]
-    comparison, tmp_path: FilePath, monkeypatch: pytest.MonkeyPatch
+    comparison, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """`RecordsAlongside` (compare's `collected`) writes the same files as `write_comparison`, in its
     own process; once only; its failure is the call's; leaving by an exception ends its process."""
@@ -198,13 +198,13 @@ def test_records_written_from_the_runs_alone(  # type: ignore[no-untyped-def]
         os.kill(child, 0)
 
 
-def _write_pid(file: FilePath) -> None:
+def _write_pid(file: Path) -> None:
     """This process's id in `file`, whole or not at all (a reader never sees it half-written)."""
     (file.parent / "pid.part").write_text(f"{os.getpid()}\n")
     os.replace(file.parent / "pid.part", file)
 
 
-def _pid_in(file: FilePath, timeout: float = 30.0) -> int:
+def _pid_in(file: Path, timeout: float = 30.0) -> int:
     """The process id a child writes into `file` (`_write_pid`), once it has."""
     deadline = time.monotonic() + timeout
     while not file.exists():
@@ -214,7 +214,7 @@ def _pid_in(file: FilePath, timeout: float = 30.0) -> int:
 
 
 def test_a_workbook_that_fails_in_its_process_fails_the_outputs(  # type: ignore[no-untyped-def]
-    comparison, tmp_path: FilePath, monkeypatch: pytest.MonkeyPatch
+    comparison, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """The workbook is written in a process of its own: its failure is the call's, and a failure of
     the rest ends that process too."""
@@ -310,7 +310,7 @@ def test_every_method_runs_the_warehouse_on_the_mixed_floor() -> None:
     assert feedback.mean < open_loop.mean
 
 
-def test_both_adaptive_variants_side_by_side(tmp_path: FilePath) -> None:
+def test_both_adaptive_variants_side_by_side(tmp_path: Path) -> None:
     both = compare(["cement"], ["open-loop", "rls", "rls-increments"], runs=3, seed=0, jobs=1)
     increments = both.result("cement", "rls-increments")
     assert len(increments.records) == 3 and not increments.failures

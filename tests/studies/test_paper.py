@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import replace
-from pathlib import Path as FilePath
+from pathlib import Path
 
 import pytest
 
@@ -91,7 +91,7 @@ def test_both_ways_see_the_same_perturbations() -> None:
 
 
 def test_the_command_prints_table_ii_beside_the_papers(
-    tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     argv = ["paper", "kachour2017", "--runs", "20", "--floors", "plywood", "--out", str(tmp_path)]
     assert main(argv) == 0

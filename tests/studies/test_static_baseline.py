@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 import math
-from pathlib import Path as FilePath
+from pathlib import Path
 
 import pytest
 import yaml
@@ -62,7 +62,7 @@ def test_the_transfer_check_tells_a_correction_that_holds_from_one_that_does_not
     assert same.ratio == pytest.approx(1.0) and same.transfers
 
 
-def test_the_scaled_correction_goes_to_ros2_with_its_scale(tmp_path: FilePath) -> None:
+def test_the_scaled_correction_goes_to_ros2_with_its_scale(tmp_path: Path) -> None:
     result = tmp_path / "u.json"
     assert main(["umbmark", "--surface", "cement", "--runs", "1", "--side", "1", "--json", str(result),
                  "--out", str(tmp_path / "out")]) == 0  # fmt: skip

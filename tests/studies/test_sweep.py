@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import csv
-from pathlib import Path as FilePath
+from pathlib import Path
 
 import pytest
 
@@ -16,7 +16,7 @@ from rlsdrive.sim.sensor_models import SENSORS
 from rlsdrive.studies.sweep import Knob, Sweep, SweepError, parse_grid
 
 
-def _sweep(out: FilePath, **grid: str) -> Sweep:
+def _sweep(out: Path, **grid: str) -> Sweep:
     return Sweep(parse_grid([f"{k.replace('_', '-')}={v}" for k, v in grid.items()]), out, runs=2, seed=3)
 
 
@@ -47,14 +47,14 @@ def test_a_bad_grid_is_refused_by_name(items: list[str], message: str) -> None:
     ],
 )
 def test_a_value_its_knob_refuses_stops_the_sweep_before_any_run(
-    item: str, message: str, tmp_path: FilePath
+    item: str, message: str, tmp_path: Path
 ) -> None:
     with pytest.raises(SweepError, match=message):
         Sweep(parse_grid([item]), tmp_path / "out")
     assert not (tmp_path / "out").exists()
 
 
-def test_every_row_is_the_run_it_names(tmp_path: FilePath) -> None:
+def test_every_row_is_the_run_it_names(tmp_path: Path) -> None:
     """The table's metrics equal those of the same run done by hand (the oracle: `simulate`)."""
     sweep = _sweep(tmp_path, lam="0.95,1.0", floor="cement")
     for index in sweep.prepare():
@@ -74,7 +74,7 @@ def test_every_row_is_the_run_it_names(tmp_path: FilePath) -> None:
     )  # lam changed the run
 
 
-def test_a_killed_sweep_resumes_where_it_stopped_and_ends_the_same(tmp_path: FilePath) -> None:
+def test_a_killed_sweep_resumes_where_it_stopped_and_ends_the_same(tmp_path: Path) -> None:
     whole = _sweep(tmp_path / "whole", noise_scale="0.5,1,2")
     for index in whole.prepare():
         whole.run_cell(index, jobs=1, progress=None)
@@ -90,13 +90,13 @@ def test_a_killed_sweep_resumes_where_it_stopped_and_ends_the_same(tmp_path: Fil
         assert again.cell_file(index).read_text() == whole.cell_file(index).read_text()
 
 
-def test_another_grid_in_the_same_folder_is_refused(tmp_path: FilePath) -> None:
+def test_another_grid_in_the_same_folder_is_refused(tmp_path: Path) -> None:
     _sweep(tmp_path, lam="0.95").prepare()
     with pytest.raises(SweepError, match="holds another sweep"):
         _sweep(tmp_path, lam="0.99").prepare()
 
 
-def test_the_tidy_table_and_a_heat_map_are_written(tmp_path: FilePath) -> None:
+def test_the_tidy_table_and_a_heat_map_are_written(tmp_path: Path) -> None:
     pyarrow = pytest.importorskip("pyarrow.parquet")
     sweep = _sweep(tmp_path, lam="0.95,1.0", method="rls,pursuit-rls")
     for index in sweep.prepare():
@@ -119,7 +119,7 @@ def test_the_tidy_table_and_a_heat_map_are_written(tmp_path: FilePath) -> None:
 
 
 def test_the_command_refuses_bad_input_in_one_line(
-    tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     for arguments, message in (
         (["--grid", "lam=3"], "EstimatorSettings.lam must be in"),

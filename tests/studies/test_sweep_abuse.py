@@ -6,7 +6,7 @@ from __future__ import annotations
 import json
 import re
 from collections.abc import Callable
-from pathlib import Path as FilePath
+from pathlib import Path
 
 import pytest
 
@@ -26,7 +26,7 @@ def _refused(arguments: list[str], capsys: pytest.CaptureFixture[str]) -> str:
     return captured.err.strip()
 
 
-def test_a_grid_of_a_million_cells_is_refused(tmp_path: FilePath, capsys: pytest.CaptureFixture[str]) -> None:
+def test_a_grid_of_a_million_cells_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     values = ",".join(f"{0.9 + k * 0.001:.3f}" for k in range(100))
     scales = ",".join(str(k + 1) for k in range(100))
     grid = ["--grid", f"lam={values}", "--grid", f"delta={scales}", "--grid", f"noise-scale={scales}"]
@@ -38,7 +38,7 @@ def test_a_grid_of_a_million_cells_is_refused(tmp_path: FilePath, capsys: pytest
     assert not (tmp_path / "s").exists()
 
 
-def test_the_largest_grid_allowed_is_accepted(tmp_path: FilePath) -> None:
+def test_the_largest_grid_allowed_is_accepted(tmp_path: Path) -> None:
     side = ",".join(str(k + 1) for k in range(100))
     sweep = Sweep(parse_grid([f"delta={side}", f"noise-scale={side}"]), tmp_path / "s", runs=1)
     assert len(sweep.cells) == MAX_CELLS == 100 * 100
@@ -46,7 +46,7 @@ def test_the_largest_grid_allowed_is_accepted(tmp_path: FilePath) -> None:
 
 @pytest.mark.parametrize(("seed", "runs"), [(MAX_SEED, 2), (MAX_SEED - 5, 10), (2**63, 1)])
 def test_seeds_past_the_maximum_are_refused_before_any_run(
-    seed: int, runs: int, tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
+    seed: int, runs: int, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     line = _refused(
         ["--grid", "lam=0.9", "--seed", str(seed), "--runs", str(runs), "--out", str(tmp_path / "s")], capsys
@@ -61,45 +61,45 @@ def test_seeds_past_the_maximum_are_refused_before_any_run(
     assert not (tmp_path / "s").exists()
 
 
-def test_the_last_seed_allowed_is_accepted(tmp_path: FilePath) -> None:
+def test_the_last_seed_allowed_is_accepted(tmp_path: Path) -> None:
     sweep = Sweep(parse_grid(["lam=0.9"]), tmp_path / "s", runs=3, seed=MAX_SEED - 2)
     assert sweep.seed + sweep.runs - 1 == MAX_SEED
 
 
-def _truncate(file: FilePath) -> None:
+def _truncate(file: Path) -> None:
     file.write_bytes(file.read_bytes()[: file.stat().st_size // 2])
 
 
-def _latin1(file: FilePath) -> None:
+def _latin1(file: Path) -> None:
     text = json.loads(file.read_text())
     text["path"] = "caf\u00e9"
     file.write_bytes(json.dumps(text, ensure_ascii=False).encode("latin-1"))
 
 
-def _folder(file: FilePath) -> None:
+def _folder(file: Path) -> None:
     file.unlink()
     file.mkdir()
     (file / "inside").write_text("{}")
 
 
-def _nested(file: FilePath) -> None:
+def _nested(file: Path) -> None:
     file.write_text("[" * 200_000 + "]" * 200_000)
 
 
-def _cells_a_file(file: FilePath) -> None:
+def _cells_a_file(file: Path) -> None:
     (file.parent / "cells").rmdir()
     (file.parent / "cells").write_text("not a folder")
 
 
-def _cell_a_folder(file: FilePath) -> None:
+def _cell_a_folder(file: Path) -> None:
     (file.parent / "cells" / "00000.csv").mkdir()
 
 
-def _cell_truncated(file: FilePath) -> None:
+def _cell_truncated(file: Path) -> None:
     (file.parent / "cells" / "00001.csv").write_text("lam,seed,completed\n0.95,0,True\n")
 
 
-_DAMAGES: dict[str, tuple[Callable[[FilePath], None], str]] = {
+_DAMAGES: dict[str, tuple[Callable[[Path], None], str]] = {
     "truncated": (
         _truncate,
         r"sweep\.json: damaged, not a sweep's description \(not JSON: .*\): choose another --out",
@@ -126,7 +126,7 @@ _DAMAGES: dict[str, tuple[Callable[[FilePath], None], str]] = {
 
 @pytest.mark.parametrize("damage", list(_DAMAGES))
 def test_a_damaged_sweep_folder_is_refused_before_any_run(
-    damage: str, tmp_path: FilePath, capsys: pytest.CaptureFixture[str]
+    damage: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     out = tmp_path / "s"
     Sweep(parse_grid(["lam=0.9,0.95"]), out, runs=1).prepare()  # what a killed sweep leaves: no cell yet

@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 from rlsdrive.analysis.metrics import SCALAR_METRICS, TRACKING_METRICS, ErrorMetrics, RunMetrics, evaluate
 from rlsdrive.analysis.stats import Estimate, bootstrap_ci, mean_ci
 from rlsdrive.calibration import UmbmarkRecord
-from rlsdrive.paths import Path
+from rlsdrive.paths import WaypointPath
 from rlsdrive.run.batch import RunFailure
 from rlsdrive.run.methods import REFERENCE_METHOD, Method
 from rlsdrive.run.record import RunRecord
@@ -73,7 +73,7 @@ class MethodResult:
 class Comparison:
     """The whole comparison."""
 
-    path: Path
+    path: WaypointPath
     runs: int
     seed: int
     surfaces: tuple[str, ...]
@@ -159,7 +159,7 @@ def _statistics(
 
 
 def summarise(
-    path: Path,
+    path: WaypointPath,
     runs: int,
     seed: int,
     surfaces: Sequence[str],

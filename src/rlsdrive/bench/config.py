@@ -53,7 +53,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import MISSING, dataclass, field, fields
-from pathlib import Path as FilePath
+from pathlib import Path
 from typing import Any
 
 from rlsdrive import checks
@@ -214,7 +214,7 @@ def _table(data: dict[str, Any], name: str, kind: type[Any], file: str) -> Any:
         raise BenchFileError(f"{file}: [{name}] {error}") from error
 
 
-def load_bench_config(file: str | FilePath) -> BenchConfig:
+def load_bench_config(file: str | Path) -> BenchConfig:
     """Read a bench file (see the module docstring).
 
     Raises
@@ -223,7 +223,7 @@ def load_bench_config(file: str | FilePath) -> BenchConfig:
         Unreadable file, invalid TOML, an unknown table or key, a wrong type
         or value.
     """
-    path = FilePath(file)
+    path = Path(file)
     try:
         if not path.exists():
             raise BenchFileError(f"{file}: cannot read: no such file")

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from contextlib import AbstractContextManager
-from pathlib import Path as FilePath
+from pathlib import Path
 
 from rlsdrive.analysis.summary import Comparison, summarise
 from rlsdrive.bench.session import BenchSession
@@ -19,7 +19,7 @@ from rlsdrive.datatypes import KinematicParams
 from rlsdrive.hw.serial_sensors import StaleSensorError
 from rlsdrive.hw.x80 import LinkLostError
 from rlsdrive.kinematics import SingularKinematicsError
-from rlsdrive.paths import Path
+from rlsdrive.paths import WaypointPath
 from rlsdrive.ports import HaltedError
 from rlsdrive.run.batch import RunFailure
 from rlsdrive.run.build import start_params
@@ -70,13 +70,13 @@ _HALTS = (HaltedError, LinkLostError, StaleSensorError)
 def bench_run(
     session: BenchSession,
     method: Method | str,
-    path: Path,
+    path: WaypointPath,
     *,
     config: ExperimentConfig | None = None,
     params: KinematicParams | None = None,
     surface: str | None = None,
     seed: int | None = None,
-    journal: str | FilePath | None = None,
+    journal: str | Path | None = None,
     listener: RunListener | None = None,
 ) -> RunRecord:
     """One run from the start pose (the robot is put there first); `listener` is told as it goes."""
@@ -111,11 +111,11 @@ def bench_compare(
     surfaces: Sequence[str],
     methods: Sequence[Method | str],
     runs: int,
-    path: Path,
+    path: WaypointPath,
     *,
     config: ExperimentConfig | None = None,
     umbmark: UmbmarkSettings | None = None,
-    journal_dir: FilePath | None = None,
+    journal_dir: Path | None = None,
     progress: Callable[[], None] | None = None,
 ) -> Comparison:
     """Every method on every floor, `runs` times each, through the bench.

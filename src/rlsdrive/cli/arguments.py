@@ -4,7 +4,7 @@ simulator's plant and sensors, the bench file, the executor), each added in one 
 from __future__ import annotations
 
 import argparse
-from pathlib import Path as FilePath
+from pathlib import Path
 
 from rlsdrive.analysis.thesis_results import THESIS_FLOORS
 from rlsdrive.bench.runs import FAKE_BENCH_SQUARES
@@ -57,11 +57,9 @@ def add_floors_and_methods(parser: argparse.ArgumentParser) -> None:
 
 
 def add_outputs(parser: argparse.ArgumentParser, json_help: str | None = None) -> None:
-    parser.add_argument(
-        "--out", type=FilePath, default=None, help="output folder (default: runs/<timestamp>)"
-    )
+    parser.add_argument("--out", type=Path, default=None, help="output folder (default: runs/<timestamp>)")
     if json_help:
-        parser.add_argument("--json", type=FilePath, default=None, help=json_help)
+        parser.add_argument("--json", type=Path, default=None, help=json_help)
 
 
 def add_comparison_outputs(parser: argparse.ArgumentParser) -> None:
@@ -69,7 +67,7 @@ def add_comparison_outputs(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-records", action="store_true", help="do not write one record file per run")
     parser.add_argument(
         "--mcap",
-        type=FilePath,
+        type=Path,
         default=None,
         metavar="DIR",
         help="also write every run as an MCAP file for Foxglove into this folder, one file per run, "
@@ -113,7 +111,7 @@ def add_sensors(parser: argparse.ArgumentParser) -> None:
 def add_bench_file(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--bench",
-        type=FilePath,
+        type=Path,
         default=None,
         help="run on the real bench of this bench file (docs/hardware.md)",
     )

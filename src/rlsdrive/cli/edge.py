@@ -11,7 +11,7 @@ import os
 from collections.abc import Iterable, Iterator
 from contextlib import contextmanager, suppress
 from datetime import datetime
-from pathlib import Path as FilePath
+from pathlib import Path
 from typing import Any
 
 from rlsdrive import checks
@@ -52,7 +52,7 @@ LOCK_NAME = ".rlsdrive.lock"
 """The lock file a command holds in its output folder while it writes there (`locked_folder`)."""
 
 
-def _name_max(path: FilePath) -> int:
+def _name_max(path: Path) -> int:
     """Return the longest name the file system of `path` (or of its nearest existing folder) takes."""
     for folder in (path, *path.parents):
         with suppress(OSError, ValueError):
@@ -61,7 +61,7 @@ def _name_max(path: FilePath) -> int:
     return NAME_MAX
 
 
-def _check_name(path: FilePath, option: str, room: int = 0) -> None:
+def _check_name(path: Path, option: str, room: int = 0) -> None:
     """Refuse a path the file system cannot name: a NUL in it, a component longer than `NAME_MAX`
     bytes, or a path (with `room` bytes for the names inside it) past `PATH_MAX`."""
     text = str(path)
@@ -81,10 +81,10 @@ def _check_name(path: FilePath, option: str, room: int = 0) -> None:
         )
 
 
-def _new_run_folder() -> FilePath:
+def _new_run_folder() -> Path:
     """``runs/<timestamp>``, created now and exclusively: another run started in the same second
     takes ``runs/<timestamp>-2`` (and so on), never the same folder."""
-    base = FilePath("runs") / datetime.now().strftime("%Y%m%d-%H%M%S")
+    base = Path("runs") / datetime.now().strftime("%Y%m%d-%H%M%S")
     base.parent.mkdir(parents=True, exist_ok=True)
     for k in itertools.count(1):
         candidate = base if k == 1 else base.with_name(f"{base.name}-{k}")
@@ -96,9 +96,7 @@ def _new_run_folder() -> FilePath:
     raise AssertionError("unreachable")  # pragma: no cover
 
 
-def output_folder(
-    args: argparse.Namespace, files: Iterable[str] = (), folders: Iterable[str] = ()
-) -> FilePath:
+def output_folder(args: argparse.Namespace, files: Iterable[str] = (), folders: Iterable[str] = ()) -> Path:
     """Make the output folder (`--out`, or a new ``runs/<timestamp>``) now, before any work: refused
     if it cannot be written, or if one of the `files` or `folders` it will hold is in the way
     (`check_outputs`)."""
@@ -114,7 +112,7 @@ def output_folder(
     return out
 
 
-def writable_folder(out: FilePath, option: str) -> FilePath:
+def writable_folder(out: Path, option: str) -> Path:
     """Return a folder given with `option`, created now, before any work: refused if it cannot be written."""
     _check_name(out, option, ROOM_INSIDE)
     try:
@@ -128,7 +126,7 @@ def writable_folder(out: FilePath, option: str) -> FilePath:
     return out
 
 
-def check_outputs(out: FilePath, option: str, files: Iterable[str] = (), folders: Iterable[str] = ()) -> None:
+def check_outputs(out: Path, option: str, files: Iterable[str] = (), folders: Iterable[str] = ()) -> None:
     """Refuse, before any work, an output in the way in the folder `out`: one of the `files` (names
     or relative paths) that exists but is not a regular file, or cannot be replaced (read-only), or
     one of the `folders` that exists but is not a folder, or is not writable."""
@@ -146,7 +144,7 @@ def check_outputs(out: FilePath, option: str, files: Iterable[str] = (), folders
             raise UsageError(f"{option} {out}: {name} is read-only: it would be replaced")
 
 
-def output_file(file: FilePath | None, option: str) -> FilePath | None:
+def output_file(file: Path | None, option: str) -> Path | None:
     """Return an output file, checked before any work: its folder exists (or is made) and is writable."""
     if file is None:
         return None
@@ -172,7 +170,7 @@ def _holder(descriptor: int) -> str:
 
 
 @contextmanager
-def locked_folder(out: FilePath, option: str = "--out") -> Iterator[FilePath]:
+def locked_folder(out: Path, option: str = "--out") -> Iterator[Path]:
     """Hold `out` for this process while the block runs: an exclusive lock (``flock``) on the file
     `LOCK_NAME` in it, which holds the pid. Another command holding it already is refused in one
     line (`UsageError`) naming the folder and, where it wrote it, the holder's pid. The file is
@@ -225,7 +223,7 @@ def check_seed_range(seed: int, runs: int, first: int = 0, what: str = "run") ->
         )
 
 
-def read_json(file: FilePath, option: str) -> Any:
+def read_json(file: Path, option: str) -> Any:
     """Read a JSON document from a regular file of at most `MAX_INPUT_BYTES`; any fault is a `UsageError`."""
     try:
         problem = checks.file_problem(file, MAX_INPUT_BYTES) or (None if file.exists() else "no such file")

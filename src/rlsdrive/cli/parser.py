@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
-from pathlib import Path as FilePath
+from pathlib import Path
 from typing import NoReturn
 
 from rlsdrive.analysis.thesis_results import THESIS_FLOORS
@@ -81,7 +81,7 @@ def _sweep_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     arguments.add_sensors(sweep)
     arguments.add_seed_and_path(sweep, "seed of run 0 of every cell; run k uses seed+k (default: 0)")
     sweep.add_argument(
-        "--out", type=FilePath, required=True, help="the sweep's folder; the same command again resumes it"
+        "--out", type=Path, required=True, help="the sweep's folder; the same command again resumes it"
     )
     sweep.add_argument(
         "--heatmap",
@@ -122,7 +122,7 @@ def _run_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     arguments.add_outputs(run)
     run.add_argument(
         "--mcap",
-        type=FilePath,
+        type=Path,
         default=None,
         metavar="FILE",
         help="also write the run as an MCAP file for Foxglove",
@@ -151,7 +151,7 @@ def _dashboard_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
         help=f"the simulator's pace, in times real time, in (0, {MAX_SPEED:g}] (default: 1)",
     )
     where = dashboard.add_mutually_exclusive_group()
-    where.add_argument("--bench", type=FilePath, default=None, help="drive the real bench of this bench file")
+    where.add_argument("--bench", type=Path, default=None, help="drive the real bench of this bench file")
     where.add_argument(
         "--fake-bench", action="store_true", help="drive the loopback fakes through the drivers"
     )
@@ -187,7 +187,7 @@ def _bench_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     check = bench_commands.add_parser("check", help="talk to each device and say what it reads")
     check.set_defaults(handler=handlers.cmd_bench_check)
     check_source = check.add_mutually_exclusive_group(required=True)
-    check_source.add_argument("config", nargs="?", type=FilePath, default=None, help="the bench file")
+    check_source.add_argument("config", nargs="?", type=Path, default=None, help="the bench file")
     check_source.add_argument("--fake", dest="check_fake", action="store_true", help="check the fake bench")
     check.add_argument(
         "--duration",
@@ -203,10 +203,10 @@ def _bench_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     )
     calibrate.set_defaults(handler=handlers.cmd_compass_calibrate)
     source = calibrate.add_mutually_exclusive_group(required=True)
-    source.add_argument("--bench", type=FilePath, default=None, help="the bench file")
+    source.add_argument("--bench", type=Path, default=None, help="the bench file")
     source.add_argument("--fake", action="store_true", help="on the fake bench (raw M lines)")
     calibrate.add_argument(
-        "--out", type=FilePath, default=None, help="write the [compass] keys here (default: print them)"
+        "--out", type=Path, default=None, help="write the [compass] keys here (default: print them)"
     )
 
 
@@ -279,22 +279,20 @@ def _tool_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
     ros2 = export_commands.add_parser("ros2-control", help="a diff_drive_controller parameter YAML")
     ros2.set_defaults(handler=handlers.cmd_export)
     source = ros2.add_mutually_exclusive_group(required=True)
-    source.add_argument("--umbmark", type=FilePath, help="a result written by `rlsdrive umbmark --json`")
-    source.add_argument("--record", type=FilePath, help="a run record: its final RLS estimate")
+    source.add_argument("--umbmark", type=Path, help="a result written by `rlsdrive umbmark --json`")
+    source.add_argument("--record", type=Path, help="a run record: its final RLS estimate")
     ros2.add_argument(
         "--with-scale",
         action="store_true",
         help="with --umbmark: export the correction with the legs' measured scale (umbmark-scaled's model)",
     )
     ros2.add_argument("--controller", default="diff_drive_controller", help="controller name in the YAML")
-    ros2.add_argument("--out", type=FilePath, default=None, help="write the YAML here (default: print it)")
+    ros2.add_argument("--out", type=Path, default=None, help="write the YAML here (default: print it)")
 
     convert = commands.add_parser("convert", help="a run record as an MCAP file for Foxglove")
     convert.set_defaults(handler=handlers.cmd_convert)
-    convert.add_argument(
-        "record", type=FilePath, help="a record (record.jsonl) written by run, compare or bench"
-    )
-    convert.add_argument("--mcap", type=FilePath, required=True, metavar="OUT", help="the MCAP file to write")
+    convert.add_argument("record", type=Path, help="a record (record.jsonl) written by run, compare or bench")
+    convert.add_argument("--mcap", type=Path, required=True, metavar="OUT", help="the MCAP file to write")
 
     paths = commands.add_parser("paths", help="show paths")
     paths_commands = paths.add_subparsers(dest="paths_command", required=True, parser_class=_Parser)
@@ -319,7 +317,7 @@ def _tool_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
     )
     calibrate.add_argument("--jobs", type=types.jobs, default=None)
     target = calibrate.add_mutually_exclusive_group()
-    target.add_argument("--out", type=FilePath, default=None, help="write the calibration to this JSON file")
+    target.add_argument("--out", type=Path, default=None, help="write the calibration to this JSON file")
     target.add_argument(
         "--into-package",
         action="store_true",

@@ -8,7 +8,7 @@ from collections.abc import Callable
 
 from rlsdrive.checks import MAX_SEED
 from rlsdrive.localization import Localization
-from rlsdrive.paths import Path, PathFileError, get_path
+from rlsdrive.paths import PathFileError, WaypointPath, get_path
 from rlsdrive.run.methods import Method
 from rlsdrive.sim.surface_presets import get_surface, uniform_surface_names
 from rlsdrive.studies.sweep import Knob
@@ -180,7 +180,7 @@ def localizations(text: str) -> list[Localization]:
     return [Localization(name) for name in names]
 
 
-def path_spec(text: str) -> Path:
+def path_spec(text: str) -> WaypointPath:
     try:
         return get_path(text)
     except PathFileError as error:

@@ -42,7 +42,7 @@ import itertools
 import math
 
 from rlsdrive.datatypes import BodyVelocity, Point, Pose, RobotGeometry
-from rlsdrive.paths import Path, closest_on_segment
+from rlsdrive.paths import WaypointPath, closest_on_segment
 from rlsdrive.settings import ExperimentConfig, PursuitSettings
 
 __all__ = ["PursuitSettings", "RegulatedPurePursuit"]
@@ -63,12 +63,12 @@ class RegulatedPurePursuit:
 
     @classmethod
     def from_settings(
-        cls, path: Path, geometry: RobotGeometry, config: ExperimentConfig, replans: bool
+        cls, path: WaypointPath, geometry: RobotGeometry, config: ExperimentConfig, replans: bool
     ) -> RegulatedPurePursuit:
         """Make the tracker for `path` with the config's pursuit settings (it always re-plans)."""
         return cls(path, config.tracker.pursuit)
 
-    def __init__(self, path: Path, settings: PursuitSettings | None = None) -> None:
+    def __init__(self, path: WaypointPath, settings: PursuitSettings | None = None) -> None:
         self.path = path
         self.settings = settings or PursuitSettings()
         points = path.waypoints

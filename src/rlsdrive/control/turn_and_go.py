@@ -46,9 +46,9 @@ from rlsdrive.kinematics import saturate, wheel_speeds
 from rlsdrive.paths import (
     THESIS_ANGULAR_SPEED,
     THESIS_LINEAR_SPEED,
-    Path,
     SegmentKind,
     SpeedCommand,
+    WaypointPath,
     command_series,
     plan_leg,
     reference_poses,
@@ -147,7 +147,7 @@ class TurnAndGoNavigator:
 
     @classmethod
     def from_settings(
-        cls, path: Path, geometry: RobotGeometry, config: ExperimentConfig, replans: bool
+        cls, path: WaypointPath, geometry: RobotGeometry, config: ExperimentConfig, replans: bool
     ) -> TurnAndGoNavigator:
         """Make the navigator for `path` with the config's navigator settings."""
         n = config.navigator
@@ -167,7 +167,7 @@ class TurnAndGoNavigator:
 
     def __init__(
         self,
-        path: Path,
+        path: WaypointPath,
         geometry: RobotGeometry,
         replan: bool,
         linear_speed: float = THESIS_LINEAR_SPEED,

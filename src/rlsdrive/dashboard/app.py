@@ -27,7 +27,7 @@ import time
 from collections.abc import AsyncIterator, Awaitable, Callable
 from dataclasses import dataclass, field
 from importlib import resources
-from pathlib import Path as FilePath
+from pathlib import Path
 from typing import Any, ClassVar
 
 import uvicorn
@@ -169,7 +169,7 @@ class Dashboard:
     """
 
     def __init__(
-        self, target: Target, out: FilePath, token: str, heartbeat_timeout: float = HEARTBEAT_TIMEOUT
+        self, target: Target, out: Path, token: str, heartbeat_timeout: float = HEARTBEAT_TIMEOUT
     ) -> None:
         self.token = token
         self.operator = Operator(target, out, self._publish, heartbeat_timeout)

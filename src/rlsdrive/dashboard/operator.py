@@ -12,7 +12,7 @@ import time
 import traceback
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from pathlib import Path as FilePath
+from pathlib import Path
 from typing import Any
 
 from rlsdrive.analysis.metrics import evaluate, pose_error
@@ -40,7 +40,7 @@ Event = dict[str, Any]
 class RunFiles:
     """A finished run's folder and the files in it the page may download."""
 
-    folder: FilePath
+    folder: Path
     names: tuple[str, ...]
 
 
@@ -92,7 +92,7 @@ class Operator:
     def __init__(
         self,
         target: Target,
-        out: FilePath,
+        out: Path,
         publish: Callable[[Event], None],
         heartbeat_timeout: float = HEARTBEAT_TIMEOUT,
         clock: Callable[[], float] = time.monotonic,
@@ -182,7 +182,7 @@ class Operator:
 
     # -- the run -------------------------------------------------------------------------------
 
-    def _new_folder(self, number: int) -> tuple[int, FilePath]:
+    def _new_folder(self, number: int) -> tuple[int, Path]:
         """Make the first free ``run-<n>`` from `number` on, ours alone (the number and the
         folder): a folder of that name left by another dashboard, or an earlier one, with the same
         ``--out`` is never written into."""
@@ -206,7 +206,7 @@ class Operator:
             }
         )
 
-    def _run(self, number: int, request: RunRequest, folder: FilePath) -> None:
+    def _run(self, number: int, request: RunRequest, folder: Path) -> None:
         journal = folder / "record.jsonl"
         end: Event = {"type": "end", "run": number, "metrics": None, "files": [], "reason": "completed"}
         try:
@@ -231,7 +231,7 @@ class Operator:
         number: int,
         record: RunRecord,
         trajectory: tuple[Sequence[float], Sequence[float]] | None,
-        folder: FilePath,
+        folder: Path,
     ) -> Event:
         names = ("record.jsonl", *write_run_files(record, folder, trajectory))
         self.runs[number] = RunFiles(folder, names)

@@ -7,7 +7,7 @@ from typing import Any
 
 from rlsdrive.checks import MAX_SEED
 from rlsdrive.dashboard.targets import RunRequest
-from rlsdrive.paths import Path, PathFileError, builtin_paths, parse_path
+from rlsdrive.paths import PathFileError, WaypointPath, builtin_paths, parse_path
 from rlsdrive.run.methods import Method
 
 __all__ = ["MAX_UPLOADS", "RefusedError", "Uploads", "run_request"]
@@ -24,10 +24,10 @@ class Uploads:
     """Path files uploaded from the page, each checked as `rlsdrive --path FILE` checks it."""
 
     def __init__(self) -> None:
-        self._paths: dict[str, Path] = {}
+        self._paths: dict[str, WaypointPath] = {}
         self._count = 0
 
-    def add(self, name: str, data: bytes) -> tuple[str, Path]:
+    def add(self, name: str, data: bytes) -> tuple[str, WaypointPath]:
         """Parse an upload named `name`: its key for `run_request`, and the path; refused as the CLI."""
         if not name or "/" in name or "\\" in name or len(name) > 255:
             raise RefusedError(f"the file name {name[:40]!r} is not a plain file name")
@@ -42,7 +42,7 @@ class Uploads:
             del self._paths[next(iter(self._paths))]
         return key, path
 
-    def get(self, key: str) -> Path | None:
+    def get(self, key: str) -> WaypointPath | None:
         return self._paths.get(key)
 
 

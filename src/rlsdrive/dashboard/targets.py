@@ -12,14 +12,14 @@ import threading
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from pathlib import Path as FilePath
+from pathlib import Path
 from typing import Protocol
 
 from rlsdrive.bench.runs import bench_run
 from rlsdrive.bench.session import BenchSession
 from rlsdrive.datatypes import Pose
 from rlsdrive.hw.serial_sensors import StaleSensorError
-from rlsdrive.paths import Path
+from rlsdrive.paths import WaypointPath
 from rlsdrive.run.methods import PRESETS, Method
 from rlsdrive.run.record import RunListener, RunRecord
 from rlsdrive.run.runner import as_pose
@@ -65,7 +65,7 @@ class RunRequest:
 
     method: Method
     floor: str
-    path: Path
+    path: WaypointPath
     seed: int
 
 
@@ -79,7 +79,7 @@ class Target(Protocol):
     def run(
         self,
         request: RunRequest,
-        journal: FilePath,
+        journal: Path,
         listener: RunListener,
         on_sample: Callable[[Sample], None],
     ) -> tuple[RunRecord, tuple[Sequence[float], Sequence[float]] | None]:
@@ -165,7 +165,7 @@ class SimulatorTarget:
     def run(
         self,
         request: RunRequest,
-        journal: FilePath,
+        journal: Path,
         listener: RunListener,
         on_sample: Callable[[Sample], None],
     ) -> tuple[RunRecord, tuple[Sequence[float], Sequence[float]] | None]:
@@ -245,7 +245,7 @@ class BenchTarget:
     def run(
         self,
         request: RunRequest,
-        journal: FilePath,
+        journal: Path,
         listener: RunListener,
         on_sample: Callable[[Sample], None],
     ) -> tuple[RunRecord, tuple[Sequence[float], Sequence[float]] | None]:

@@ -1,6 +1,6 @@
 """Waypoint paths, reference poses S_pos and the rotate-then-translate series C_vit.
 
-`waypoints`: the `Path` type and the distance to its pieces; `series`: the
+`waypoints`: the `WaypointPath` type and the distance to its pieces; `series`: the
 reference poses and the command series of the turn-and-go scheme; `builtin`:
 the built-in paths; `files`: reading CSV and TOML path files (their format is
 `rlsdrive.paths.files`'s docstring).
@@ -25,7 +25,7 @@ from rlsdrive.paths.series import (
     plan_leg,
     reference_poses,
 )
-from rlsdrive.paths.waypoints import Path, closest_on_segment
+from rlsdrive.paths.waypoints import WaypointPath, closest_on_segment
 
 __all__ = [
     "EIGHT_CENTRE",
@@ -34,10 +34,10 @@ __all__ = [
     "MAX_WAYPOINTS",
     "THESIS_ANGULAR_SPEED",
     "THESIS_LINEAR_SPEED",
-    "Path",
     "PathFileError",
     "SegmentKind",
     "SpeedCommand",
+    "WaypointPath",
     "builtin_paths",
     "closest_on_segment",
     "command_series",

@@ -6,12 +6,12 @@ import itertools
 import math
 
 from rlsdrive.datatypes import Point
-from rlsdrive.paths.waypoints import Path
+from rlsdrive.paths.waypoints import WaypointPath
 
 __all__ = ["EIGHT_CENTRE", "builtin_paths", "figure_eight_path", "thesis_path", "warehouse_path"]
 
 
-def thesis_path() -> Path:
+def thesis_path() -> WaypointPath:
     """Return the thesis's reference path (4.1.6): 15 waypoints 0.5 m apart, 7 m long.
 
     From pose ((0, 0), 0) to pose ((0, 3), 180 deg).
@@ -21,10 +21,12 @@ def thesis_path() -> Path:
         + [(2.0, 0.5 * i) for i in range(1, 7)]
         + [(2.0 - 0.5 * i, 3.0) for i in range(1, 5)]
     )
-    return Path("thesis", tuple(Point(x, y) for x, y in coordinates), 0.0)
+    return WaypointPath("thesis", tuple(Point(x, y) for x, y in coordinates), 0.0)
 
 
-def warehouse_path(loops: int = 2, aisle: float = 30.0, spacing: float = 5.0, station: float = 5.0) -> Path:
+def warehouse_path(
+    loops: int = 2, aisle: float = 30.0, spacing: float = 5.0, station: float = 5.0
+) -> WaypointPath:
     """Loops of long aisles with a stop at every station, for long missions.
 
     Each loop runs down and up four parallel aisles `aisle` m long and
@@ -51,7 +53,7 @@ def warehouse_path(loops: int = 2, aisle: float = 30.0, spacing: float = 5.0, st
             points += [
                 Point(x0 + (x1 - x0) * i / pieces, y0 + (y1 - y0) * i / pieces) for i in range(1, pieces + 1)
             ]
-    return Path("warehouse", tuple(points), 0.0)
+    return WaypointPath("warehouse", tuple(points), 0.0)
 
 
 EIGHT_CENTRE = (0.5, 1.5)
@@ -61,7 +63,7 @@ blind strip of the ``dropouts`` sensors (x 1.7 to 2.3 m), a curve followed on od
 
 def figure_eight_path(
     size: float = 1.5, points: int = 48, centre: tuple[float, float] = EIGHT_CENTRE
-) -> Path:
+) -> WaypointPath:
     """Return a figure eight for continuous tracking: arcs turning both ways, crossing at the start.
 
     The lemniscate of Gerono x = c_x + a sin t, y = c_y + a sin t cos t
@@ -80,9 +82,9 @@ def figure_eight_path(
         (cx + size * math.sin(t), cy + size * math.sin(t) * math.cos(t))
         for t in (2.0 * math.pi * k / points for k in range(points + 1))
     ]
-    return Path("figure-eight", tuple(Point(x, y) for x, y in coordinates), math.atan2(1.0, 1.0))
+    return WaypointPath("figure-eight", tuple(Point(x, y) for x, y in coordinates), math.atan2(1.0, 1.0))
 
 
-def builtin_paths() -> dict[str, Path]:
+def builtin_paths() -> dict[str, WaypointPath]:
     """Return the built-in paths, by name."""
     return {"thesis": thesis_path(), "warehouse": warehouse_path(), "figure-eight": figure_eight_path()}

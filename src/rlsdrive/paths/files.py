@@ -1,4 +1,4 @@
-"""Path files: a built-in name or a CSV or TOML file read into a `Path`, every fault named.
+"""Path files: a built-in name or a CSV or TOML file read into a `WaypointPath`, every fault named.
 
 CSV: one waypoint per line, ``x,y`` in metres; an optional header line
 ``x,y``; blank lines and lines starting with ``#`` are ignored. A line
@@ -24,12 +24,12 @@ import csv
 import math
 import re
 from collections.abc import Sequence
-from pathlib import Path as FilePath
+from pathlib import Path
 
 from rlsdrive import checks
 from rlsdrive.datatypes import Point
 from rlsdrive.paths.builtin import builtin_paths
-from rlsdrive.paths.waypoints import _MIN_SEGMENT, Path, _name_problem
+from rlsdrive.paths.waypoints import _MIN_SEGMENT, WaypointPath, _name_problem
 
 __all__ = [
     "MAX_COORDINATE",
@@ -46,7 +46,7 @@ class PathFileError(ValueError):
     """A path file that cannot be read; the message names the file and the line."""
 
 
-def get_path(spec: str) -> Path:
+def get_path(spec: str) -> WaypointPath:
     """Return a built-in path by name, or a path file (``.csv`` or ``.toml``).
 
     Raises
@@ -57,7 +57,7 @@ def get_path(spec: str) -> Path:
     builtin = builtin_paths()
     if spec in builtin:
         return builtin[spec]
-    file = FilePath(spec)
+    file = Path(spec)
     if file.suffix.lower() not in (".csv", ".toml"):
         raise PathFileError(
             f"unknown path {spec!r}: built-in paths are {', '.join(sorted(builtin))}, "
@@ -66,7 +66,7 @@ def get_path(spec: str) -> Path:
     return load_path(file)
 
 
-def load_path(file: str | FilePath) -> Path:
+def load_path(file: str | Path) -> WaypointPath:
     """Read a path file (CSV or TOML, see the module docstring).
 
     Raises
@@ -86,7 +86,7 @@ def load_path(file: str | FilePath) -> Path:
     return parse_path(data, file)
 
 
-def parse_path(data: bytes, file: str | FilePath) -> Path:
+def parse_path(data: bytes, file: str | Path) -> WaypointPath:
     """Return a path from the bytes of a path file named `file` (its suffix says CSV or TOML): an upload, say.
 
     Raises
@@ -108,9 +108,9 @@ def parse_path(data: bytes, file: str | FilePath) -> Path:
     return parsers[suffix](file, text)
 
 
-def _named(file: str | FilePath) -> FilePath:
+def _named(file: str | Path) -> Path:
     """`file`, refused if its name is no printable text: it names the path and every message."""
-    file = FilePath(file)
+    file = Path(file)
     if not str(file).isprintable():
         raise PathFileError(f"{str(file)!r}: a path file's name must be printable text")
     return file
@@ -128,7 +128,7 @@ MAX_WAYPOINTS = 5_000
 _HEADING_LINE = re.compile(r"#\s*start_heading_deg\s*=\s*(\S+)\s*$")
 
 
-def _parse_csv(file: FilePath, text: str) -> Path:
+def _parse_csv(file: Path, text: str) -> WaypointPath:
     rows: list[tuple[int, float, float]] = []
     start_heading: float | None = None
     for line_number, line in enumerate(text.splitlines(), start=1):
@@ -162,7 +162,7 @@ def _parse_csv(file: FilePath, text: str) -> Path:
     return _build(file, file.stem, rows, start_heading)
 
 
-def _parse_toml(file: FilePath, text: str) -> Path:
+def _parse_toml(file: Path, text: str) -> WaypointPath:
     try:
         data = checks.toml_document(text)
     except ValueError as error:
@@ -226,7 +226,7 @@ def _toml_element_lines(text: str, count: int) -> list[int]:
     return (lines + [fallback] * count)[:count]
 
 
-def _number(file: FilePath, line_number: int, cell: str, name: str) -> float:
+def _number(file: Path, line_number: int, cell: str, name: str) -> float:
     if len(cell) > 40:
         raise PathFileError(f"{file}:{line_number}: {name} is not a number of metres: {cell[:20]!r}...")
     try:
@@ -238,7 +238,7 @@ def _number(file: FilePath, line_number: int, cell: str, name: str) -> float:
     return value if name == "heading" else _coordinate(file, line_number, value, name)
 
 
-def _coordinate(file: FilePath, line_number: int, value: float, name: str) -> float:
+def _coordinate(file: Path, line_number: int, value: float, name: str) -> float:
     try:
         metres = float(value)
     except OverflowError:
@@ -253,11 +253,11 @@ def _coordinate(file: FilePath, line_number: int, value: float, name: str) -> fl
 
 
 def _build(
-    file: FilePath,
+    file: Path,
     name: object,
     rows: Sequence[tuple[int, float, float]],
     start_heading: float | None,
-) -> Path:
+) -> WaypointPath:
     problem = _name_problem(name)
     if problem:  # a TOML file's name, or a file's stem
         raise PathFileError(f"{file}: name {problem}")
@@ -275,4 +275,4 @@ def _build(
                 f"previous one (line {rows[i - 1][0]})"
             )
     heading = points[0].bearing_to(points[1]) if start_heading is None else start_heading
-    return Path(name, tuple(points), heading)
+    return WaypointPath(name, tuple(points), heading)

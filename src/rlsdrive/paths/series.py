@@ -16,7 +16,7 @@ from functools import lru_cache
 from rlsdrive import checks
 from rlsdrive.angles import angle_diff
 from rlsdrive.datatypes import BodyVelocity, Point, Pose
-from rlsdrive.paths.waypoints import Path
+from rlsdrive.paths.waypoints import WaypointPath
 from rlsdrive.values import Frozen
 
 __all__ = [
@@ -125,7 +125,7 @@ def plan_leg(
 
 
 @lru_cache(maxsize=64)
-def reference_poses(path: Path) -> tuple[Pose, ...]:
+def reference_poses(path: WaypointPath) -> tuple[Pose, ...]:
     """Return the reference pose series S_pos (eq. 3.9).
 
     Pose 0 is (p_0, theta_0); pose i >= 1 is p_i with the heading of the
@@ -139,7 +139,7 @@ def reference_poses(path: Path) -> tuple[Pose, ...]:
 
 
 def command_series(
-    path: Path,
+    path: WaypointPath,
     linear_speed: float = THESIS_LINEAR_SPEED,
     angular_speed: float = THESIS_ANGULAR_SPEED,
 ) -> tuple[SpeedCommand, ...]:

@@ -10,13 +10,13 @@ from rlsdrive import checks
 from rlsdrive.datatypes import Point
 from rlsdrive.values import Frozen
 
-__all__ = ["Path", "closest_on_segment"]
+__all__ = ["WaypointPath", "closest_on_segment"]
 
 _MIN_SEGMENT = 1e-6  # m: consecutive waypoints closer than this count as repeated
 
 
 @dataclass(frozen=True, slots=True)
-class Path(Frozen):
+class WaypointPath(Frozen):
     """A planned path: waypoints p_0..p_n and the start heading theta_0.
 
     Attributes
@@ -43,7 +43,7 @@ class Path(Frozen):
         for i in range(1, len(self.waypoints)):
             if self.waypoints[i - 1].distance_to(self.waypoints[i]) < _MIN_SEGMENT:
                 raise ValueError(f"Path.waypoints: waypoint {i} repeats waypoint {i - 1}")
-        checks.finite("Path", "start_heading", self.start_heading, "rad")
+        checks.finite("WaypointPath", "start_heading", self.start_heading, "rad")
 
     @property
     def length(self) -> float:

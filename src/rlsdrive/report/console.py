@@ -11,7 +11,7 @@ from rlsdrive.analysis.metrics import RunMetrics
 from rlsdrive.analysis.stats import mean_ci
 from rlsdrive.analysis.summary import Comparison
 from rlsdrive.calibration import Correction, UmbmarkRecord
-from rlsdrive.paths import Path, command_series, reference_poses
+from rlsdrive.paths import WaypointPath, command_series, reference_poses
 from rlsdrive.report.tables import (
     adaptation_verdicts,
     convergence_table,
@@ -197,7 +197,7 @@ def paper_lines(results: Mapping[str, PaperResult], runs: int, seed: int, alpha:
     return lines
 
 
-def path_lines(path: Path, config: ExperimentConfig) -> list[str]:
+def path_lines(path: WaypointPath, config: ExperimentConfig) -> list[str]:
     """Format a path's waypoints, reference poses S_pos and command series C_vit."""
     lines = [
         f"path {path.name}: {len(path.waypoints)} waypoints, {path.length:.3f} m, "

@@ -15,7 +15,7 @@ import sys
 import tempfile
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager, suppress
-from pathlib import Path as FilePath
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
@@ -37,13 +37,13 @@ class OutputError(Exception):
     reported in one line naming the file (`cannot_write`), exit status 1."""
 
 
-def cannot_write(file: FilePath | str, error: OSError, note: str = "") -> OutputError:
+def cannot_write(file: Path | str, error: OSError, note: str = "") -> OutputError:
     """Return the `OutputError` of `error` met writing `file`: ``cannot write <file>: <reason>[; note]``."""
     return OutputError(f"cannot write {file}: {error.strerror or error}" + (f"; {note}" if note else ""))
 
 
 @contextmanager
-def replacing(file: FilePath) -> Iterator[FilePath]:
+def replacing(file: Path) -> Iterator[Path]:
     """Yield a temporary path beside `file` to write; rename it over `file` when the block ends normally,
     remove it when it raises. An `OSError` in the block (or in the rename) becomes `OutputError`."""
     temporary = file.with_name(f".{file.name}.{os.getpid()}.part")
@@ -60,13 +60,13 @@ def replacing(file: FilePath) -> Iterator[FilePath]:
         raise
 
 
-def write_text(file: FilePath, text: str) -> None:
+def write_text(file: Path, text: str) -> None:
     """`text` as the whole of `file` (UTF-8), replacing it only once written."""
     with replacing(file) as temporary:
         temporary.write_text(text, encoding="utf-8")
 
 
-def save_figure(figure: Figure, file: FilePath, dpi: int = 110) -> None:
+def save_figure(figure: Figure, file: Path, dpi: int = 110) -> None:
     """`figure` as `file` (its format from its suffix), replacing it only once written."""
     with replacing(file) as temporary:
         figure.savefig(temporary, dpi=dpi, format=file.suffix.lstrip(".") or None)

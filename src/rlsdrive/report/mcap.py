@@ -36,7 +36,7 @@ import math
 from collections.abc import Iterator
 from dataclasses import dataclass
 from datetime import datetime
-from pathlib import Path as FilePath
+from pathlib import Path
 from typing import Any
 
 import foxglove
@@ -271,7 +271,7 @@ def _messages(record: RunRecord, start: int) -> Iterator[_Message]:
     )
 
 
-def write_mcap(record: RunRecord, file: FilePath) -> None:
+def write_mcap(record: RunRecord, file: Path) -> None:
     """Write `record` to `file` as MCAP (the topics of this module's docstring), replacing it.
 
     Raises

@@ -16,7 +16,7 @@ from rlsdrive.analysis.stats import mean_ci
 from rlsdrive.analysis.summary import Comparison
 from rlsdrive.calibration import UmbmarkRecord
 from rlsdrive.datatypes import KinematicParams
-from rlsdrive.paths import Path, reference_poses
+from rlsdrive.paths import WaypointPath, reference_poses
 from rlsdrive.report import styles
 from rlsdrive.run.methods import Method
 from rlsdrive.run.record import RunRecord
@@ -40,7 +40,7 @@ def _colour(method: Method) -> str:
     return styles.colour(method)
 
 
-def _draw_reference(ax: Axes, path: Path) -> None:
+def _draw_reference(ax: Axes, path: WaypointPath) -> None:
     xs = [p.x for p in path.waypoints]
     ys = [p.y for p in path.waypoints]
     ax.plot(xs, ys, "k-", lw=1.5, label="reference", zorder=1)

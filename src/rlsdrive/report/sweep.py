@@ -6,7 +6,7 @@ import csv
 import math
 from collections import defaultdict
 from collections.abc import Sequence
-from pathlib import Path as FilePath
+from pathlib import Path
 
 from matplotlib.figure import Figure
 
@@ -16,7 +16,7 @@ from rlsdrive.studies.sweep import KNOBS, Knob, Sweep
 __all__ = ["heatmap", "write_table"]
 
 
-def write_table(sweep: Sweep) -> list[FilePath]:
+def write_table(sweep: Sweep) -> list[Path]:
     """``sweep.csv`` and, where pyarrow is installed, ``sweep.parquet``: one row per run, the knobs first.
 
     Returns the files written (pyarrow is optional: ``pip install 'rlsdrive[parquet]'``).
@@ -41,7 +41,7 @@ def write_table(sweep: Sweep) -> list[FilePath]:
     return written
 
 
-def heatmap(sweep: Sweep, metric: str, knobs: Sequence[Knob], file: FilePath) -> FilePath:
+def heatmap(sweep: Sweep, metric: str, knobs: Sequence[Knob], file: Path) -> Path:
     """Draw the mean of `metric` (a column of the table, e.g. ``true_mean_position_error_m``) over the
     completed runs of each pair of values of two knobs, averaged over every other knob; written to `file`."""
     x_knob, y_knob = knobs

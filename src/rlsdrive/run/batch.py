@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 
 from rlsdrive.datatypes import KinematicParams
 from rlsdrive.kinematics import SingularKinematicsError
-from rlsdrive.paths import Path
+from rlsdrive.paths import WaypointPath
 from rlsdrive.run.methods import Method
 from rlsdrive.run.pool import parallel_map
 from rlsdrive.run.record import RunRecord
@@ -39,7 +39,7 @@ class RunSpec:
     method: Method
     floor: Floor
     seed: int
-    path: Path
+    path: WaypointPath
     config: ExperimentConfig
     params: KinematicParams | None = None
     sensors: SensorModel = SENSORS

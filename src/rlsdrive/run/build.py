@@ -12,7 +12,7 @@ from typing import Any, Protocol, cast
 from rlsdrive.calibration import UmbmarkRecord
 from rlsdrive.datatypes import KinematicParams, RobotGeometry
 from rlsdrive.localization import LocalizerInputs
-from rlsdrive.paths import Path
+from rlsdrive.paths import WaypointPath
 from rlsdrive.ports import Estimator, Localizer
 from rlsdrive.run.methods import Method, Start
 from rlsdrive.settings import ExperimentConfig
@@ -22,7 +22,7 @@ __all__ = ["build_controller", "build_estimator", "build_own_localizer", "implem
 
 class _ControllerClass(Protocol):
     def from_settings(
-        self, path: Path, geometry: RobotGeometry, config: ExperimentConfig, replans: bool
+        self, path: WaypointPath, geometry: RobotGeometry, config: ExperimentConfig, replans: bool
     ) -> Any: ...
 
 
@@ -42,7 +42,9 @@ def implementation(reference: str) -> Any:
     return getattr(importlib.import_module(module), attribute)
 
 
-def build_controller(method: Method, path: Path, geometry: RobotGeometry, config: ExperimentConfig) -> Any:
+def build_controller(
+    method: Method, path: WaypointPath, geometry: RobotGeometry, config: ExperimentConfig
+) -> Any:
     """Make the method's controller for one run along `path`: a `Controller`, or a tracker (`tracks`)."""
     cls = cast(_ControllerClass, implementation(method.controller.implementation))
     return cls.from_settings(path, geometry, config, method.replans)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from pathlib import Path as FilePath
+from pathlib import Path
 from typing import Any
 
 from rlsdrive.clock import WALL_CLOCK
@@ -102,5 +102,5 @@ class RunLog:
     seed: int | None = None
     floor_resistance: FloorResistance | None = None
     metadata: dict[str, Any] = field(default_factory=dict)
-    journal: str | FilePath | None = None
+    journal: str | Path | None = None
     listener: RunListener | None = None

@@ -15,7 +15,7 @@ from datetime import UTC, datetime
 from rlsdrive.datatypes import KinematicParams, Pose
 from rlsdrive.localization import Localization, LocalizerInputs
 from rlsdrive.localization import localizer as build_localizer
-from rlsdrive.paths import Path, thesis_path
+from rlsdrive.paths import WaypointPath, thesis_path
 from rlsdrive.ports import DriveBase, Localizer, PoseSensor, SteeredDrive, VelocityDrive, WheelOdometry
 from rlsdrive.run.build import build_controller, build_estimator, build_own_localizer
 from rlsdrive.run.legs import JUMP_MARGIN, LegLoop, SegmentTooLongError
@@ -56,7 +56,7 @@ def run_experiment(
     method: Method | str,
     drive: DriveBase,
     sensor: PoseSensor,
-    path: Path | None = None,
+    path: WaypointPath | None = None,
     *,
     config: ExperimentConfig | None = None,
     params: KinematicParams | None = None,

@@ -5,10 +5,10 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, replace
-from pathlib import Path as FilePath
+from pathlib import Path
 
 from rlsdrive.datatypes import KinematicParams, Pose
-from rlsdrive.paths import Path, reference_poses, thesis_path
+from rlsdrive.paths import WaypointPath, reference_poses, thesis_path
 from rlsdrive.run.methods import Method
 from rlsdrive.run.options import RobotSetup, RunLog
 from rlsdrive.run.record import FloorResistance, RunListener, RunRecord
@@ -88,12 +88,12 @@ def simulate(
     method: Method | str,
     floor: Floor,
     seed: int,
-    path: Path | None = None,
+    path: WaypointPath | None = None,
     *,
     config: ExperimentConfig | None = None,
     params: KinematicParams | None = None,
     robot_options: RobotOptions | None = None,
-    journal: str | FilePath | None = None,
+    journal: str | Path | None = None,
     listener: RunListener | None = None,
 ) -> tuple[RunRecord, SimulatedRobot]:
     """One run of `method` on a simulated floor; returns the record and the robot.

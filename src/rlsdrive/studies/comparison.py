@@ -15,7 +15,7 @@ from rlsdrive.analysis.summary import Comparison, summarise
 from rlsdrive.analysis.thesis_results import THESIS_FLOORS
 from rlsdrive.calibration import Correction, UmbmarkRecord, UmbmarkSettings
 from rlsdrive.localization import Localization
-from rlsdrive.paths import Path, thesis_path
+from rlsdrive.paths import WaypointPath, thesis_path
 from rlsdrive.run.batch import RunFailure, RunSpec, run_batch
 from rlsdrive.run.build import start_params
 from rlsdrive.run.executors import Executor
@@ -91,7 +91,7 @@ def compare(
     methods: Sequence[Method | str] = DEFAULT_METHODS,
     runs: int = DEFAULT_RUNS,
     seed: int = 0,
-    path: Path | None = None,
+    path: WaypointPath | None = None,
     config: ExperimentConfig | None = None,
     jobs: int | None = None,
     progress: Callable[[], None] | None = None,

@@ -19,7 +19,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from datetime import UTC, datetime
-from pathlib import Path as FilePath
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -185,7 +185,7 @@ def _knobs(z: np.ndarray) -> dict[str, Any]:
     return {field: float(math.exp(v)) for field, v in zip(CALIBRATED_FIELDS, z, strict=True)}
 
 
-def write_calibration(results: list[FloorCalibration], file: str | FilePath) -> None:
+def write_calibration(results: list[FloorCalibration], file: str | Path) -> None:
     """Store calibration results where `rlsdrive.sim.surface_presets` reads them."""
     data = {
         "schema": 1,
@@ -193,4 +193,4 @@ def write_calibration(results: list[FloorCalibration], file: str | FilePath) -> 
         "method": f"open-loop, thesis path, mean measured errors, seeds from {CALIBRATION_SEED}",
         "surfaces": {r.surface: r.to_dict() for r in results},
     }
-    FilePath(file).write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+    Path(file).write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")

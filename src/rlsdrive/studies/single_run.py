@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 from dataclasses import replace
-from pathlib import Path as FilePath
+from pathlib import Path
 
-from rlsdrive.paths import Path
+from rlsdrive.paths import WaypointPath
 from rlsdrive.run.build import start_params
 from rlsdrive.run.methods import Method
 from rlsdrive.run.record import RunListener, RunRecord
@@ -23,11 +23,11 @@ def simulated_run(
     method: Method | str,
     surface: str,
     seed: int,
-    path: Path | None,
+    path: WaypointPath | None,
     config: ExperimentConfig,
     sensors: SensorModel,
     *,
-    journal: str | FilePath | None = None,
+    journal: str | Path | None = None,
     listener: RunListener | None = None,
     robot_options: RobotOptions | None = None,
 ) -> tuple[RunRecord, SimulatedRobot]:

@@ -27,14 +27,14 @@ import os
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from enum import StrEnum
-from pathlib import Path as FilePath
+from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
 from rlsdrive.analysis.metrics import RUN_METRICS, evaluate
 from rlsdrive.checks import MAX_SEED, file_problem
 from rlsdrive.localization import Localization
-from rlsdrive.paths import Path, thesis_path
+from rlsdrive.paths import WaypointPath, thesis_path
 from rlsdrive.run.batch import RunFailure, RunSpec, run_batch
 from rlsdrive.run.executors import Executor
 from rlsdrive.run.methods import Method
@@ -219,10 +219,10 @@ class Sweep:
     """One sweep: the grid, `runs` seeds per cell from `seed`, along `path`, written under `out`."""
 
     grid: dict[Knob, tuple[str, ...]]
-    out: FilePath
+    out: Path
     runs: int = SWEEP_RUNS
     seed: int = 0
-    path: Path = field(default_factory=thesis_path)
+    path: WaypointPath = field(default_factory=thesis_path)
     base: ExperimentConfig = field(default_factory=ExperimentConfig)
     sensors: SensorModel = SENSORS
 
@@ -278,7 +278,7 @@ class Sweep:
                 raise SweepError(f"{file}: {problem}: delete it to run that cell again")
         return pending
 
-    def _manifest(self, file: FilePath) -> object:
+    def _manifest(self, file: Path) -> object:
         """Read the description a ``sweep.json`` holds; `SweepError` if it is not one a sweep wrote."""
         damaged = f"{file}: damaged, not a sweep's description"
         try:
@@ -294,7 +294,7 @@ class Sweep:
         except OSError as error:
             raise SweepError(f"{damaged} ({error.strerror or error}): choose another --out") from None
 
-    def _cell_problem(self, file: FilePath) -> str | None:
+    def _cell_problem(self, file: Path) -> str | None:
         """Why a cell's file is not the whole cell `run_cell` writes (its header, `runs` rows), or None."""
         if problem := file_problem(file, MAX_MANIFEST_BYTES):
             return problem
@@ -311,7 +311,7 @@ class Sweep:
             return whole
         return None
 
-    def cell_file(self, index: int) -> FilePath:
+    def cell_file(self, index: int) -> Path:
         """Where cell `index`'s rows are written."""
         return self.out / "cells" / f"{index:05d}.csv"
 
@@ -379,7 +379,7 @@ def _csv_text(header: list[str], rows: list[list[object]]) -> str:
     return buffer.getvalue()
 
 
-def _write_atomically(file: FilePath, text: str) -> None:
+def _write_atomically(file: Path, text: str) -> None:
     """Write `file` whole or not at all: a temporary file beside it, then renamed over it."""
     temporary = file.with_name(file.name + ".part")
     temporary.write_text(text, encoding="utf-8")

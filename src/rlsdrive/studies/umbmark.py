@@ -33,7 +33,7 @@ from rlsdrive.calibration import (
 from rlsdrive.clock import WALL_CLOCK
 from rlsdrive.control.turn_and_go import drive_command
 from rlsdrive.datatypes import X80PRO, BodyVelocity, KinematicParams, Point, Pose, RobotGeometry
-from rlsdrive.paths import Path, SegmentKind, SpeedCommand
+from rlsdrive.paths import SegmentKind, SpeedCommand, WaypointPath
 from rlsdrive.ports import Clock, DriveBase, PoseSensor
 from rlsdrive.run.methods import Method
 from rlsdrive.run.options import RobotSetup
@@ -57,13 +57,13 @@ __all__ = [
 ]
 
 
-def square_path(direction: str, side: float) -> Path:
+def square_path(direction: str, side: float) -> WaypointPath:
     """Return the square from the origin along +x, turning right (``cw``) or left (``ccw``)."""
     if direction not in DIRECTIONS:
         raise ValueError(f"direction must be 'cw' or 'ccw', got {direction!r}")
     turn = -1.0 if direction == "cw" else 1.0
     corners = [(0.0, 0.0), (side, 0.0), (side, turn * side), (0.0, turn * side), (0.0, 0.0)]
-    return Path(f"umbmark-{direction}", tuple(Point(x, y) for x, y in corners), 0.0)
+    return WaypointPath(f"umbmark-{direction}", tuple(Point(x, y) for x, y in corners), 0.0)
 
 
 def _in_start_frame(start: Pose, end: Pose) -> tuple[float, float]:

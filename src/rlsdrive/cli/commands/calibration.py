@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 from importlib import resources
-from pathlib import Path as FilePath
+from pathlib import Path
 
 from rlsdrive.analysis.thesis_results import THESIS_FLOORS
 from rlsdrive.calibration import UmbmarkSettings
@@ -37,7 +37,7 @@ def cmd_umbmark(args: argparse.Namespace) -> int:
 
 
 def _umbmark(
-    args: argparse.Namespace, surface: str, settings: UmbmarkSettings, out: FilePath, copy: FilePath | None
+    args: argparse.Namespace, surface: str, settings: UmbmarkSettings, out: Path, copy: Path | None
 ) -> int:
     with progress_bar(4 * args.runs, "square") as progress:
         before = simulate_umbmark(surface, args.seed, settings=settings, progress=progress)
@@ -60,7 +60,7 @@ def cmd_sim_calibrate(args: argparse.Namespace) -> int:
         raise UsageError(f"surface {unknown[0]!r} has no thesis figures to calibrate against")
     target = output_file(args.out, "--out")
     if args.into_package:
-        target = FilePath(str(resources.files("rlsdrive.sim").joinpath("calibration.json")))
+        target = Path(str(resources.files("rlsdrive.sim").joinpath("calibration.json")))
     results = [
         calibrate_floor(name, args.seeds, args.jobs, log=lambda s: print(s, file=sys.stderr))
         for name in args.surfaces

@@ -8,7 +8,7 @@ import os
 import sys
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from contextlib import contextmanager
-from pathlib import Path as FilePath
+from pathlib import Path
 
 from tqdm import tqdm
 
@@ -85,7 +85,7 @@ def chosen_method(args: argparse.Namespace) -> Method:
         raise UsageError(str(error)) from None
 
 
-def load_bench(file: FilePath) -> BenchConfig:
+def load_bench(file: Path) -> BenchConfig:
     try:
         return load_bench_config(file)
     except BenchFileError as error:
@@ -107,7 +107,7 @@ def print_lines(lines: Sequence[str]) -> None:
         print(line)
 
 
-def existing(folder: FilePath, names: Iterable[str]) -> list[str]:
+def existing(folder: Path, names: Iterable[str]) -> list[str]:
     """Those of `names` (files of `folder`) already there: the only ones that can be in the way."""
     try:
         there = set(os.listdir(folder))

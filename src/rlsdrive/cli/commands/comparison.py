@@ -6,7 +6,7 @@ import argparse
 import sys
 from collections.abc import Callable
 from contextlib import AbstractContextManager, nullcontext
-from pathlib import Path as FilePath
+from pathlib import Path
 
 from rlsdrive.analysis.localization import best_localizations
 from rlsdrive.analysis.summary import Comparison
@@ -87,7 +87,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
 
 def _simulated_comparison(
-    args: argparse.Namespace, config: ExperimentConfig, sensors: SensorModel, runs: int, out: FilePath
+    args: argparse.Namespace, config: ExperimentConfig, sensors: SensorModel, runs: int, out: Path
 ) -> int:
     size = comparison_size(args.surfaces, args.methods, runs, args.umbmark_floor) * len(args.localization)
     # the records written in a process of their own from the moment the runs are in
@@ -119,7 +119,7 @@ def _simulated_comparison(
     return status
 
 
-def _mcap_folder(args: argparse.Namespace, runs: int) -> FilePath | None:
+def _mcap_folder(args: argparse.Namespace, runs: int) -> Path | None:
     """Return the folder of `--mcap` (made now), its files not in the way."""
     if args.mcap is None:
         return None
@@ -129,7 +129,7 @@ def _mcap_folder(args: argparse.Namespace, runs: int) -> FilePath | None:
     return folder
 
 
-def _comparison_folder(args: argparse.Namespace, runs: int, records: bool) -> FilePath:
+def _comparison_folder(args: argparse.Namespace, runs: int, records: bool) -> Path:
     """Make a comparison's output folder now: none of the files or folders it will write in the way."""
     out = output_folder(
         args,
@@ -144,7 +144,7 @@ def _comparison_folder(args: argparse.Namespace, runs: int, records: bool) -> Fi
 
 
 def _report(
-    comparison: Comparison, args: argparse.Namespace, out: FilePath, records: RecordsAlongside | None = None
+    comparison: Comparison, args: argparse.Namespace, out: Path, records: RecordsAlongside | None = None
 ) -> int:
     """Print `comparison` and write its outputs into `out`; its records are `records`' to write
     (waited for here), none without it."""
@@ -196,7 +196,7 @@ def _bench_runs(
     config: BenchConfig | None,
     open_session: Callable[[str], AbstractContextManager[BenchSession]],
     runs: int,
-    out: FilePath,
+    out: Path,
 ) -> int:
     total = comparison_size(args.surfaces, args.methods, runs)
     where = "the fake bench (loopback, simulated robot, real time)" if config is None else config.source

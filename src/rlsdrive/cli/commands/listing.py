@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path as FilePath
+from pathlib import Path
 
 from rlsdrive.cli.commands.common import print_lines
 from rlsdrive.cli.edge import check_seed_range, locked_folder, output_folder
@@ -33,7 +33,7 @@ def cmd_paper(args: argparse.Namespace) -> int:
         return _paper(args, out)
 
 
-def _paper(args: argparse.Namespace, out: FilePath) -> int:
+def _paper(args: argparse.Namespace, out: Path) -> int:
     results = {
         floor: reproduce(PaperSettings(alpha=args.alpha, floor=floor), args.runs, args.seed)
         for floor in args.floors

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import os
 from collections.abc import Sequence
-from pathlib import Path as FilePath
+from pathlib import Path
 
 from rlsdrive.analysis.metrics import evaluate
 from rlsdrive.bench.config import BenchConfig
@@ -62,8 +62,8 @@ def _run(
     surface: str,
     experiment: ExperimentConfig,
     bench: BenchConfig | None,
-    out: FilePath,
-    mcap: FilePath | None,
+    out: Path,
+    mcap: Path | None,
 ) -> int:
     journal = out / "record.jsonl"  # written line by line: a killed run leaves what it drove
     try:

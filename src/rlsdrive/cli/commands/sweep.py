@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path as FilePath
+from pathlib import Path
 
 from rlsdrive.cli.commands.common import executor_of, print_lines, progress_bar
 from rlsdrive.cli.edge import UsageError, check_outputs, check_seed_range, locked_folder, writable_folder
@@ -47,7 +47,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         return _sweep(args, sweep, pending, heatmaps)
 
 
-def _sweep(args: argparse.Namespace, sweep: Sweep, pending: list[int], heatmaps: list[FilePath]) -> int:
+def _sweep(args: argparse.Namespace, sweep: Sweep, pending: list[int], heatmaps: list[Path]) -> int:
     done = len(sweep.cells) - len(pending)
     print(
         f"sweep: {len(sweep.cells)} cells x {sweep.runs} runs"

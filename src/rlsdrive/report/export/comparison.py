@@ -5,7 +5,7 @@ from __future__ import annotations
 import csv
 import json
 from collections.abc import Iterable, Iterator, Sequence
-from pathlib import Path as FilePath
+from pathlib import Path
 
 from rlsdrive.analysis.summary import Comparison
 from rlsdrive.report import plots
@@ -58,19 +58,19 @@ def comparison_figures(surfaces: Iterable[str], methods: Iterable[Method | str])
         yield from (f"figures/{surface}_{method}_estimates.png" for method in chosen)
 
 
-def write_json(comparison: Comparison, file: FilePath) -> None:
+def write_json(comparison: Comparison, file: Path) -> None:
     """Write the results.json contract (docs/results.md), written whole or not at all."""
     write_text(file, json.dumps(comparison.to_json_dict(), indent=2, allow_nan=False) + "\n")
 
 
-def write_localization(lines: Sequence[str], out: FilePath) -> FilePath:
+def write_localization(lines: Sequence[str], out: Path) -> Path:
     """Write the localization tables (`console.localization_lines`) as ``localization.md`` in `out`."""
     file = out / "localization.md"
     write_text(file, "# Localization\n\n```\n" + "\n".join(lines).strip("\n") + "\n```\n")
     return file
 
 
-def write_csv(comparison: Comparison, file: FilePath) -> None:
+def write_csv(comparison: Comparison, file: Path) -> None:
     """One row per (surface, method, measured/true): every metric's mean and 95 % CI."""
     header, rows = summary_rows(comparison)
     with replacing(file) as temporary, temporary.open("w", newline="", encoding="utf-8") as stream:
@@ -80,7 +80,7 @@ def write_csv(comparison: Comparison, file: FilePath) -> None:
             writer.writerow(["" if v is None else v for v in row])
 
 
-def write_report(comparison: Comparison, directory: FilePath, figures: dict[str, list[str]]) -> FilePath:
+def write_report(comparison: Comparison, directory: Path, figures: dict[str, list[str]]) -> Path:
     """Write a one-page Markdown report embedding the tables and figures."""
     lines = [
         "# rlsdrive comparison",
@@ -187,9 +187,7 @@ def _verdict_sections(comparison: Comparison) -> list[str]:
     return lines
 
 
-def write_comparison(
-    comparison: Comparison, directory: FilePath, records: bool = True
-) -> dict[str, FilePath]:
+def write_comparison(comparison: Comparison, directory: Path, records: bool = True) -> dict[str, Path]:
     """Write every output of a comparison into `directory`; returns the main files.
 
     The workbook and the run records, the longest to write, are each written alongside the rest in

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Iterable, Iterator, Mapping
-from pathlib import Path as FilePath
+from pathlib import Path
 from typing import Any
 
 from rlsdrive.report import plots
@@ -41,7 +41,7 @@ def _paper_dict(results: Mapping[str, PaperResult], runs: int, seed: int, alpha:
 
 
 def write_paper(
-    results: Mapping[str, PaperResult], runs: int, seed: int, alpha: float, directory: FilePath
+    results: Mapping[str, PaperResult], runs: int, seed: int, alpha: float, directory: Path
 ) -> None:
     """paper.json and the paper's figures per floor."""
     directory.mkdir(parents=True, exist_ok=True)

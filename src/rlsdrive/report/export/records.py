@@ -4,7 +4,7 @@ seed, written whole or not at all, and `RecordsAlongside`, which writes them in 
 from __future__ import annotations
 
 from collections.abc import Iterable, Iterator, Sequence
-from pathlib import Path as FilePath
+from pathlib import Path
 
 from rlsdrive.analysis.summary import Comparison
 from rlsdrive.report.files import OutputError, WriteFailures, replacing
@@ -37,13 +37,13 @@ def record_files(
                 yield record_name(surface, method, seed + k) + suffix
 
 
-def write_records(comparison: Comparison, folder: FilePath) -> None:
+def write_records(comparison: Comparison, folder: Path) -> None:
     """Every completed run's record in `folder`, as ``<floor>_<method>_seed<N>.jsonl``."""
     for name, record in named_records(comparison):
         write_record(record, folder / f"{name}.jsonl")
 
 
-def write_record(record: RunRecord, file: FilePath) -> None:
+def write_record(record: RunRecord, file: Path) -> None:
     """`record` as `file`, written whole or not at all."""
     with replacing(file) as temporary:
         record.save(temporary)
@@ -57,7 +57,7 @@ class RecordsAlongside:
     record's own floor, method and seed.
     """
 
-    def __init__(self, folder: FilePath) -> None:
+    def __init__(self, folder: Path) -> None:
         self._folder = folder
         self._process: Alongside | None = None
         self._report: WriteFailures | None = None
@@ -95,7 +95,7 @@ class RecordsAlongside:
                 self._report.close()
 
 
-def _write_outcomes(outcomes: Sequence[RunRecord | RunFailure], folder: FilePath) -> None:
+def _write_outcomes(outcomes: Sequence[RunRecord | RunFailure], folder: Path) -> None:
     """Every completed run of `outcomes` in `folder`, named by its record's floor, method and seed."""
     for record in outcomes:
         if isinstance(record, RunRecord):
@@ -117,7 +117,7 @@ def named_records(comparison: Comparison) -> Iterator[tuple[str, RunRecord]]:
             yield record_name(surface, method, record.header.seed), record
 
 
-def write_mcap_folder(comparison: Comparison, folder: FilePath) -> list[FilePath]:
+def write_mcap_folder(comparison: Comparison, folder: Path) -> list[Path]:
     """Every completed run of `comparison` as an MCAP file in `folder`, named as its record."""
     folder.mkdir(parents=True, exist_ok=True)
     files = []
@@ -127,7 +127,7 @@ def write_mcap_folder(comparison: Comparison, folder: FilePath) -> list[FilePath
     return files
 
 
-def write_mcap_file(record: RunRecord, file: FilePath) -> None:
+def write_mcap_file(record: RunRecord, file: Path) -> None:
     """`record` as the MCAP file `file` (`write_mcap`), written whole or not at all."""
     with replacing(file) as temporary:
         try:

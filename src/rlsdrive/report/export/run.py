@@ -4,7 +4,7 @@ downloads)."""
 from __future__ import annotations
 
 from collections.abc import Sequence
-from pathlib import Path as FilePath
+from pathlib import Path
 
 from rlsdrive.analysis.summary import summarise
 from rlsdrive.report import plots
@@ -22,7 +22,7 @@ RUN_FILES = ("record.jsonl", "trajectory.png", "errors.png", "estimates.png")
 
 def write_run(
     record: RunRecord,
-    directory: FilePath,
+    directory: Path,
     true_trajectory: tuple[Sequence[float], Sequence[float]] | None = None,
     save_record: bool = True,
 ) -> list[str]:
@@ -43,7 +43,7 @@ def write_run(
 
 def write_run_files(
     record: RunRecord,
-    directory: FilePath,
+    directory: Path,
     true_trajectory: tuple[Sequence[float], Sequence[float]] | None = None,
 ) -> list[str]:
     """Write a finished run's downloads beside its record: its MCAP file, and, when it reached every

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import json
-from pathlib import Path as FilePath
+from pathlib import Path
 
 from rlsdrive.calibration import UmbmarkRecord
 from rlsdrive.report import plots
@@ -23,7 +23,7 @@ def umbmark_json(before: UmbmarkRecord, after: UmbmarkRecord, surface: str) -> s
 
 
 def write_umbmark(
-    before: UmbmarkRecord, after: UmbmarkRecord, surface: str, directory: FilePath, copy: FilePath | None
+    before: UmbmarkRecord, after: UmbmarkRecord, surface: str, directory: Path, copy: Path | None
 ) -> None:
     """umbmark.json (and a copy where asked) and the end-point figure."""
     directory.mkdir(parents=True, exist_ok=True)

@@ -6,7 +6,7 @@ import math
 import os
 import re
 from collections.abc import Iterable, Iterator, Sequence
-from pathlib import Path as FilePath
+from pathlib import Path
 from typing import Any
 
 from rustpy_xlsxwriter import write_worksheets
@@ -95,7 +95,7 @@ EXCEL_ROWS = 1_048_576
 """Rows in an Excel sheet, its header included: a longer table goes on in a sheet named ``<name> 2``."""
 
 
-def write_xlsx(comparison: Comparison, file: FilePath) -> None:
+def write_xlsx(comparison: Comparison, file: Path) -> None:
     """Write an Excel workbook: summary, one row per run, one row per waypoint of every run.
 
     Written by rust_xlsxwriter (through `rustpy_xlsxwriter`), row by row as the rows are made, in

@@ -64,7 +64,7 @@ from rlsdrive.datatypes import (
     RobotGeometry,
     WheelSpeeds,
 )
-from rlsdrive.paths import Path, SegmentKind
+from rlsdrive.paths import SegmentKind, WaypointPath
 from rlsdrive.ports import OutcomeKind, UpdateOutcome
 from rlsdrive.run.methods import Method
 from rlsdrive.run.record.types import (
@@ -255,10 +255,10 @@ def _header_from_dict(d: dict[str, Any]) -> RunHeader:
     if d.get("schema") != SCHEMA:
         raise RecordFormatError(f"unsupported record schema {d.get('schema')!r} (expected {SCHEMA})")
     p = d["path"]
-    path = Path(
+    path = WaypointPath(
         p["name"],
         tuple(Point(x, y) for x, y in p["waypoints"]),
-        checks.real("Path", "start_heading", p["start_heading"], "rad"),
+        checks.real("WaypointPath", "start_heading", p["start_heading"], "rad"),
     )
     initial = _load_params(d["initial_params"])
     if initial is None:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from pathlib import Path as FilePath
+from pathlib import Path
 from typing import Any
 
 from rlsdrive.run.record.codec import as_line, dumps, end_line
@@ -23,9 +23,9 @@ class RecordJournal:
     file cut mid-line by a crash loads without its last, partial line.
     """
 
-    def __init__(self, file: str | FilePath) -> None:
+    def __init__(self, file: str | Path) -> None:
         # Held open for the run's length; `close` ends it.
-        self._stream = FilePath(file).open("w", encoding="utf-8")  # noqa: SIM115
+        self._stream = Path(file).open("w", encoding="utf-8")  # noqa: SIM115
 
     def _write(self, data: dict[str, Any]) -> None:
         self._stream.write(dumps(data) + "\n")

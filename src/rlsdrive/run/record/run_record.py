@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 from dataclasses import dataclass
-from pathlib import Path as FilePath
+from pathlib import Path
 
 from rlsdrive import checks
 from rlsdrive.datatypes import KinematicParams
@@ -40,9 +40,9 @@ class RunRecord(Frozen):
         """(time, the robot's true parameters) after every segment, where a truth source gave them."""
         return tuple((s.t_end, s.true_params) for s in self.segments if s.true_params is not None)
 
-    def save(self, file: str | FilePath) -> None:
+    def save(self, file: str | Path) -> None:
         """Write the record as JSON Lines."""
-        with FilePath(file).open("w", encoding="utf-8") as stream:
+        with Path(file).open("w", encoding="utf-8") as stream:
             for line in self.to_lines():
                 stream.write(line + "\n")
 
@@ -51,9 +51,9 @@ class RunRecord(Frozen):
         return record_lines(self.header, self.waypoints, self.segments, self.end)
 
     @classmethod
-    def load(cls, file: str | FilePath) -> RunRecord:
+    def load(cls, file: str | Path) -> RunRecord:
         """Read a record written by `save` (or a journal); anything else raises `RecordFormatError`."""
-        path = FilePath(file)
+        path = Path(file)
         problem = checks.file_problem(path)
         if problem:
             raise RecordFormatError(f"{file}: {problem}")

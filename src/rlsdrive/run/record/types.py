@@ -19,7 +19,7 @@ from rlsdrive.datatypes import (
     Pose,
     RobotGeometry,
 )
-from rlsdrive.paths import Path, SegmentKind
+from rlsdrive.paths import SegmentKind, WaypointPath
 from rlsdrive.ports import UpdateOutcome
 from rlsdrive.run.methods import Method
 from rlsdrive.settings import ExperimentConfig
@@ -82,7 +82,7 @@ class RunHeader(Frozen):
     """What was run, on what, with which settings."""
 
     method: Method
-    path: Path
+    path: WaypointPath
     geometry: RobotGeometry
     config: ExperimentConfig
     initial_params: KinematicParams
