@@ -47,7 +47,7 @@ def straight(floor: str, duration: float, speed: float = STRAIGHT) -> float:
 
 def effective(floor: str, duration: float) -> tuple[float, float]:
     """(alpha_eff, gamma_eff) of one straight leg and one turn of `duration` s on `floor`."""
-    r, b = X80PRO.wheel_radius, X80PRO.wheelbase
+    r, b = X80PRO.wheel_radius, X80PRO.wheel_separation
     alpha = straight(floor, duration)
     robot = SimulatedRobot(floor, 0, ideal=True)
     robot.drive(DriveCommand(WheelSpeeds(TURN, -TURN), duration))

@@ -11,7 +11,7 @@ CCW = list(zip([-2.5, -4.5, -4, -4.5, -4], [-1.5, -1.5, -0.5, -2, -2], strict=Tr
 
 
 def test_the_public_test_vector() -> None:
-    r = umbmark_correction(CW, CCW, side=30 * INCH, wheelbase=8.5 * INCH)
+    r = umbmark_correction(CW, CCW, side=30 * INCH, wheel_separation=8.5 * INCH)
     assert math.degrees(r.alpha) == pytest.approx(1.575634, abs=1e-6)
     assert math.degrees(r.beta) == pytest.approx(-2.148592, abs=1e-6)
     assert r.e_d == pytest.approx(0.989432, abs=1e-6)
@@ -49,7 +49,7 @@ def test_each_known_mistake_gives_a_different_answer(variant: str) -> None:
 
 
 def test_straight_legs_give_equal_wheels_exactly() -> None:
-    r = umbmark_correction([(0.1, 0.2)], [(0.1, -0.2)], side=4.0, wheelbase=0.28)
+    r = umbmark_correction([(0.1, 0.2)], [(0.1, -0.2)], side=4.0, wheel_separation=0.28)
     assert r.beta == 0.0
     assert r.radius == math.inf
     assert r.e_d == 1.0 and r.c_l == 1.0 and r.c_r == 1.0
@@ -59,7 +59,7 @@ def test_straight_legs_give_equal_wheels_exactly() -> None:
 
 def test_signs_follow_the_frame() -> None:
     # Legs curving left (right wheel larger) put the CW end at -x and the CCW end at +x.
-    r = umbmark_correction([(-0.2, 0.0)], [(0.2, 0.0)], side=4.0, wheelbase=0.28)
+    r = umbmark_correction([(-0.2, 0.0)], [(0.2, 0.0)], side=4.0, wheel_separation=0.28)
     assert r.beta > 0 and r.e_d > 1 and r.c_r > 1 > r.c_l
 
 

@@ -35,7 +35,7 @@ def test_values_are_frozen() -> None:
         ),
         (
             lambda: RobotGeometry(0.08, 0.08, -0.3, 9.0, 3.5),
-            r"RobotGeometry\.wheelbase must be > 0",
+            r"RobotGeometry\.wheel_separation must be > 0",
         ),
         (lambda: KinematicParams(1.0, math.nan, 1.0, 1.0), r"KinematicParams\.beta must be finite"),
     ],
@@ -47,7 +47,7 @@ def test_invalid_values_name_the_field_and_unit(build: object, message: str) -> 
 
 def test_x80pro_geometry_matches_the_seed() -> None:
     assert X80PRO.wheel_radius == 0.0825
-    assert X80PRO.wheelbase == 0.28
+    assert X80PRO.wheel_separation == 0.28
     assert X80PRO.max_linear_speed == pytest.approx(0.75)
     assert X80PRO.mass == 3.5
 

@@ -21,7 +21,7 @@ from rlsdrive.kinematics import (
     wheel_speeds,
 )
 
-r, b = X80PRO.wheel_radius, X80PRO.wheelbase
+r, b = X80PRO.wheel_radius, X80PRO.wheel_separation
 param = st.floats(min_value=0.5, max_value=1.5)
 speed = st.floats(min_value=-10.0, max_value=10.0)
 

@@ -9,7 +9,7 @@ from rlsdrive.ros2 import diff_drive_yaml, ros2_multipliers
 
 
 def test_umbmark_corrections_map_exactly() -> None:
-    result = umbmark_correction([(-0.2, -0.15)], [(0.1, 0.2)], side=4.0, wheelbase=0.28)
+    result = umbmark_correction([(-0.2, -0.15)], [(0.1, 0.2)], side=4.0, wheel_separation=0.28)
     m = ros2_multipliers(result.params)
     assert m.residual == pytest.approx(0.0, abs=1e-12)
     assert (m.right_wheel_radius, m.left_wheel_radius) == pytest.approx((result.c_r, result.c_l), abs=1e-12)
@@ -31,7 +31,7 @@ def test_yaml_loads_back_with_the_numbers(tmp_path: object) -> None:
     text = diff_drive_yaml(m, X80PRO, source="test")
     data = yaml.safe_load(text)["diff_drive_controller"]["ros__parameters"]
     assert data["wheel_radius"] == X80PRO.wheel_radius
-    assert data["wheel_separation"] == X80PRO.wheelbase
+    assert data["wheel_separation"] == X80PRO.wheel_separation
     assert data["left_wheel_radius_multiplier"] == pytest.approx(m.left_wheel_radius)
     assert data["right_wheel_radius_multiplier"] == pytest.approx(m.right_wheel_radius)
     assert data["wheel_separation_multiplier"] == pytest.approx(m.wheel_separation)

@@ -189,7 +189,7 @@ class RobotGeometry(Frozen):
     ----------
     wheel_radius_right, wheel_radius_left : float
         Nominal wheel radii r_R, r_L, in m.
-    wheelbase : float
+    wheel separation : float
         Distance b between the wheels' contact points, in m.
     max_wheel_speed : float
         Largest wheel angular speed the motors accept, in rad/s.
@@ -199,7 +199,7 @@ class RobotGeometry(Frozen):
 
     wheel_radius_right: float
     wheel_radius_left: float
-    wheelbase: float
+    wheel_separation: float
     max_wheel_speed: float
     mass: float
 
@@ -207,7 +207,7 @@ class RobotGeometry(Frozen):
         reals(self, "RobotGeometry", *_GEOMETRY_UNITS)
         positive("RobotGeometry", "wheel_radius_right", self.wheel_radius_right, "m")
         positive("RobotGeometry", "wheel_radius_left", self.wheel_radius_left, "m")
-        positive("RobotGeometry", "wheelbase", self.wheelbase, "m")
+        positive("RobotGeometry", "wheel_separation", self.wheel_separation, "m")
         positive("RobotGeometry", "max_wheel_speed", self.max_wheel_speed, "rad/s")
         positive("RobotGeometry", "mass", self.mass, "kg")
 
@@ -225,7 +225,7 @@ class RobotGeometry(Frozen):
 _GEOMETRY_UNITS = (
     ("wheel_radius_right", "m"),
     ("wheel_radius_left", "m"),
-    ("wheelbase", "m"),
+    ("wheel_separation", "m"),
     ("max_wheel_speed", "rad/s"),
     ("mass", "kg"),
 )
@@ -234,7 +234,7 @@ _X80_RADIUS = 0.0825
 X80PRO = RobotGeometry(
     wheel_radius_right=_X80_RADIUS,
     wheel_radius_left=_X80_RADIUS,
-    wheelbase=0.28,
+    wheel_separation=0.28,
     max_wheel_speed=0.75 / _X80_RADIUS,
     mass=3.5,
 )

@@ -58,7 +58,7 @@ def body_velocity(
     wheels : WheelSpeeds
         Wheel angular speeds phi_R, phi_L, in rad/s.
     geometry : RobotGeometry
-        Nominal radii r_R, r_L (m) and wheelbase b (m).
+        Nominal radii r_R, r_L (m) and wheel separation b (m).
     params : KinematicParams, optional
         {alpha, beta, gamma, psi}; the classic model when omitted.
 
@@ -72,7 +72,7 @@ def body_velocity(
     # V = r/2 (alpha phi_R + beta phi_L)  (eq. 3.5)
     linear = 0.5 * (p.alpha * right + p.beta * left)
     # thetadot = r/b (gamma phi_R - psi phi_L)  (eq. 3.6)
-    angular = (p.gamma * right - p.psi * left) / geometry.wheelbase
+    angular = (p.gamma * right - p.psi * left) / geometry.wheel_separation
     return BodyVelocity(linear, angular)
 
 
@@ -90,7 +90,7 @@ def wheel_speeds(
     velocity : BodyVelocity
         Wanted V (m/s) and thetadot (rad/s).
     geometry : RobotGeometry
-        Nominal radii r_R, r_L (m) and wheelbase b (m).
+        Nominal radii r_R, r_L (m) and wheel separation b (m).
     params : KinematicParams, optional
         {alpha, beta, gamma, psi}; the classic model when omitted.
 
@@ -114,7 +114,7 @@ def wheel_speeds(
         p.psi,
         geometry.wheel_radius_right,
         geometry.wheel_radius_left,
-        geometry.wheelbase,
+        geometry.wheel_separation,
     )
     return WheelSpeeds(right, left)
 

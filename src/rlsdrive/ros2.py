@@ -94,7 +94,7 @@ def diff_drive_yaml(
         controller: {
             "ros__parameters": {
                 "wheel_radius": geometry.wheel_radius,
-                "wheel_separation": geometry.wheelbase,
+                "wheel_separation": geometry.wheel_separation,
                 "left_wheel_radius_multiplier": multipliers.left_wheel_radius,
                 "right_wheel_radius_multiplier": multipliers.right_wheel_radius,
                 "wheel_separation_multiplier": multipliers.wheel_separation,

@@ -69,8 +69,8 @@ def test_motor_energy_is_rolling_resistance_plus_acceleration_work() -> None:
         w, dt = segment.command.wheels, segment.command.duration
         expected += c_rr * g.mass * GRAVITY / 2 * dt * (abs(w.right) + abs(w.left)) * g.wheel_radius
         v = g.wheel_radius * (w.right + w.left) / 2
-        omega = g.wheel_radius * (w.right - w.left) / g.wheelbase
-        expected += 0.5 * g.mass * v**2 + 0.5 * g.mass * (g.wheelbase / 2) ** 2 * omega**2
+        omega = g.wheel_radius * (w.right - w.left) / g.wheel_separation
+        expected += 0.5 * g.mass * v**2 + 0.5 * g.mass * (g.wheel_separation / 2) ** 2 * omega**2
     assert motor_energy(record) == pytest.approx(expected)
     metrics = evaluate(record)
     assert metrics.measured.motor_energy_j == metrics.true.motor_energy_j == pytest.approx(expected)  # type: ignore[union-attr]

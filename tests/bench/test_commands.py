@@ -49,7 +49,7 @@ def test_umbmark_squares_through_the_drivers() -> None:
         settings = UmbmarkSettings(side=0.4, runs=1, linear_speed=0.4, angular_speed=math.pi / 2)
         record = bench_umbmark(session, settings)
     assert len(record.runs) == 2 and all(len(r.legs) == 4 for r in record.runs)
-    # The simulated X80 under-turns on cement (its effective wheelbase is longer than nominal).
+    # The simulated X80 under-turns on cement (its effective wheel separation is longer than nominal).
     assert record.result.e_b > 1.0
     assert 1.0 < record.result.leg_scale < 1.08  # its wheels are 3.6 % larger than nominal
 

@@ -20,7 +20,7 @@ def test_the_documented_example_gives_the_defaults() -> None:
     assert config.positioning == defaults.positioning
     assert config.compass == defaults.compass
     assert config.safety == defaults.safety
-    assert config.geometry.wheelbase == defaults.geometry.wheelbase
+    assert config.geometry.wheel_separation == defaults.geometry.wheel_separation
     assert config.geometry.max_wheel_speed == pytest.approx(defaults.geometry.max_wheel_speed, rel=1e-4)
 
 
@@ -66,7 +66,7 @@ def test_values_are_read(tmp_path: Path) -> None:
         ("[safety]\nlink_timeout = inf\n", r"SafetyConfig.link_timeout must be in"),
         ("[robot\n", "invalid TOML"),
         ("robot = 3\n", r"\[robot\] must be a table"),
-        ("[geometry]\nwheelbase = 0.0\n", r"\[geometry\] RobotGeometry.wheelbase"),
+        ("[geometry]\nwheel_separation = 0.0\n", r"\[geometry\] RobotGeometry.wheel_separation"),
     ],
 )
 def test_bad_files_name_the_table_and_key(tmp_path: Path, text: str, message: str) -> None:

@@ -44,7 +44,7 @@ def test_the_step_equals_the_seeds_estimator_and_the_inverse_kinematics(compiled
         right, left = X80PRO.wheel_radius_right * wheels.right, X80PRO.wheel_radius_left * wheels.left
         measured = BodyVelocity(
             0.5 * (truth.alpha * right + truth.beta * left) + rng.normal(0.0, 0.005),
-            (truth.gamma * right - truth.psi * left) / X80PRO.wheelbase + rng.normal(0.0, 0.02),
+            (truth.gamma * right - truth.psi * left) / X80PRO.wheel_separation + rng.normal(0.0, 0.02),
         )
         wanted = BodyVelocity(*rng.uniform(-0.5, 0.5, 2))
         expected = wheel_speeds(wanted, X80PRO, thesis_rls.update(MotionSample(wheels, 1.0, measured)))

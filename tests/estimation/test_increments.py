@@ -46,7 +46,7 @@ def _samples(count: int, noise: float = 0.0, seed: int = 0) -> list[MotionSample
     return out
 
 
-def test_noise_free_increments_give_the_radii_and_wheelbase_exactly() -> None:
+def test_noise_free_increments_give_the_radii_and_wheel_separation_exactly() -> None:
     estimator = IncrementRLS(GEOMETRY, lam=1.0, delta=1e-9)
     for sample in _samples(12):
         estimator.update(sample)

@@ -40,7 +40,7 @@ def test_translations_alone_inform_only_the_sums() -> None:
 
 def test_regressors_follow_the_seed() -> None:
     u1, u2 = KinematicRLS(X80PRO).regressors(WheelSpeeds(2.0, 3.0))
-    r, b = X80PRO.wheel_radius, X80PRO.wheelbase
+    r, b = X80PRO.wheel_radius, X80PRO.wheel_separation
     np.testing.assert_allclose(u1, [r / 2 * 2.0, r / 2 * 3.0])
     np.testing.assert_allclose(u2, [r / b * 2.0, r / b * 3.0])
 

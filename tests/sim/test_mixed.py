@@ -39,7 +39,7 @@ def test_effective_params_match_steady_driving() -> None:
     robot = SimulatedRobot("plywood", 0, ideal=True)
     robot.drive(DriveCommand(WheelSpeeds(5.0, -5.0), 0.5))
     turned = robot.true_pose().theta
-    expected = (truth.gamma + truth.psi) * X80PRO.wheel_radius * 5.0 / X80PRO.wheelbase * 0.5
+    expected = (truth.gamma + truth.psi) * X80PRO.wheel_radius * 5.0 / X80PRO.wheel_separation * 0.5
     assert turned == pytest.approx(expected, rel=0.02)
 
 

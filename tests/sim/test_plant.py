@@ -14,7 +14,7 @@ IDEAL_ROBOT = replace(
     X80_PHYSICS,
     radius_error_right=0.0,
     radius_error_left=0.0,
-    wheelbase_error=0.0,
+    wheel_separation_error=0.0,
     load_imbalance=0.0,
     motor_time_constant=1e-4,
     max_wheel_acceleration=1e7,
@@ -49,7 +49,7 @@ def test_ideal_plant_matches_the_kinematic_model() -> None:
         quantised = plant.quantise(wheels)
         right, left = quantised.right * X80PRO.wheel_radius, quantised.left * X80PRO.wheel_radius
         pose = integrate_pose(
-            pose, BodyVelocity((right + left) / 2, (right - left) / X80PRO.wheelbase), duration
+            pose, BodyVelocity((right + left) / 2, (right - left) / X80PRO.wheel_separation), duration
         )
         got = _run(plant, wheels, duration)
         assert (got.x, got.y) == pytest.approx((pose.x, pose.y), abs=2e-4)

@@ -107,7 +107,7 @@ def test_rigid_tyres_do_not_slip() -> None:
     robot = SimulatedRobot("plywood", 0, ideal=True, slip=False)
     robot.drive(DriveCommand(WheelSpeeds(5.0, -5.0), 0.5))
     rho_r, rho_l = robot.plant.loaded_radii
-    expected = (rho_r + rho_l) / 2 * 5.0 * 2 / robot.plant.effective_wheelbase * 0.5
+    expected = (rho_r + rho_l) / 2 * 5.0 * 2 / robot.plant.effective_wheel_separation * 0.5
     assert robot.true_pose().theta == pytest.approx(expected, rel=5e-3)
 
 

@@ -19,7 +19,7 @@ def test_the_scenario_is_the_papers() -> None:
     settings = PaperSettings()
     assert settings.via_points == [(0.0, float(k)) for k in range(6)]
     assert (settings.dt, settings.delta, settings.lam, settings.mass) == (1.0, 1.0, 1.0, 3.5)
-    assert (settings.wheel_radius, settings.wheelbase) == (0.0825, 0.287)
+    assert (settings.wheel_radius, settings.wheel_separation) == (0.0825, 0.287)
     # 1 m per 1 s step with 3.5 kg: the desired trajectory's 1.75 J of table II.
     assert reproduce(settings, runs=2).desired_j == pytest.approx(PAPER_TABLE_II["desired"])
 

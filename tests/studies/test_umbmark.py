@@ -81,8 +81,8 @@ def test_without_slip_and_noise_umbmark_finds_the_plants_true_errors(surface: st
     nominal = plant.physics.geometry
     true_e_d = rho_right / rho_left
     scale = (rho_right + rho_left) / 2 / nominal.wheel_radius
-    # Turning scales with (mean radius / wheelbase): E_b in UMBmark's sense.
-    true_e_b = (plant.effective_wheelbase / nominal.wheelbase) / scale
+    # Turning scales with (mean radius / wheel separation): E_b in UMBmark's sense.
+    true_e_b = (plant.effective_wheel_separation / nominal.wheel_separation) / scale
     assert abs(record.result.e_d - true_e_d) <= 0.1 * abs(true_e_d - 1)
     assert abs(record.result.e_b - true_e_b) <= 0.1 * abs(true_e_b - 1)
     # The X80's wheels are larger than nominal; the measured legs tell by how much.

@@ -182,7 +182,7 @@ def motor_energy(record: RunRecord) -> float:
     """
     geometry = record.header.geometry
     mass = geometry.mass
-    inertia = mass * (0.5 * geometry.wheelbase) ** 2
+    inertia = mass * (0.5 * geometry.wheel_separation) ** 2
     floor = record.header.floor_resistance
     total = 0.0
     moving = 0.0  # the kinetic energy the previous tracking window left the robot with

@@ -14,7 +14,7 @@ brackets are the factory settings or the thesis's values)::
 
     [geometry]         # the nominal model the navigator uses
     wheel_radius = 0.0825
-    wheelbase = 0.28
+    wheel separation = 0.28
     max_wheel_speed = 9.09
     mass = 3.5
 
@@ -159,7 +159,7 @@ class SafetyConfig:
 @dataclass(frozen=True, slots=True)
 class _GeometryConfig:
     wheel_radius: float = X80PRO.wheel_radius
-    wheelbase: float = X80PRO.wheelbase
+    wheel_separation: float = X80PRO.wheel_separation
     max_wheel_speed: float = X80PRO.max_wheel_speed
     mass: float = X80PRO.mass
 
@@ -245,7 +245,9 @@ def load_bench_config(file: str | Path) -> BenchConfig:
             raise BenchFileError(f"{file}: unknown table [{name}] (known: {', '.join(tables)})")
     g: _GeometryConfig = _table(data, "geometry", _GeometryConfig, str(file))
     try:
-        geometry = RobotGeometry(g.wheel_radius, g.wheel_radius, g.wheelbase, g.max_wheel_speed, g.mass)
+        geometry = RobotGeometry(
+            g.wheel_radius, g.wheel_radius, g.wheel_separation, g.max_wheel_speed, g.mass
+        )
     except ValueError as error:
         raise BenchFileError(f"{file}: [geometry] {error}") from error
     return BenchConfig(

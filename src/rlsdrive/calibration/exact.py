@@ -28,7 +28,7 @@ def square_corners(
     e_d: float,
     e_b: float,
     side: float,
-    wheelbase: float,
+    wheel_separation: float,
     *,
     scale: float = 1.0,
     driven_with: KinematicParams | None = None,
@@ -50,7 +50,7 @@ def square_corners(
     """
     if direction not in ("cw", "ccw"):
         raise ValueError(f"direction must be 'cw' or 'ccw', got {direction!r}")
-    unit = RobotGeometry(1.0, 1.0, wheelbase, 1e12, 1.0)
+    unit = RobotGeometry(1.0, 1.0, wheel_separation, 1e12, 1.0)
     truth = _true_params(e_d, e_b, scale)
 
     def move(pose: Pose, command: BodyVelocity) -> Pose:
@@ -88,7 +88,7 @@ def umbmark_exact(
     cw_errors: Sequence[tuple[float, float]],
     ccw_errors: Sequence[tuple[float, float]],
     side: float,
-    wheelbase: float,
+    wheel_separation: float,
     *,
     leg_length: float | None = None,
     driven_with: KinematicParams | None = None,
@@ -107,7 +107,7 @@ def umbmark_exact(
 
     Parameters
     ----------
-    cw_errors, ccw_errors, side, wheelbase
+    cw_errors, ccw_errors, side, wheel separation
         As for `umbmark_correction`.
     leg_length : float, optional
         Mean measured leg length (corner to corner), in m (> 0).
@@ -127,7 +127,7 @@ def umbmark_exact(
     ValueError
         Bad input as for `umbmark_correction`, or no solution found.
     """
-    first = umbmark_correction(cw_errors, ccw_errors, side, wheelbase)
+    first = umbmark_correction(cw_errors, ccw_errors, side, wheel_separation)
     if leg_length is not None and not (math.isfinite(leg_length) and leg_length > 0.0):
         raise ValueError(f"leg_length must be > 0, got {leg_length!r} m")
     target = np.array([*first.cg_cw, *first.cg_ccw])
@@ -139,8 +139,8 @@ def umbmark_exact(
         e_d, e_b, scale = unpack(v)
         if not (e_d > 0.0 and e_b > 0.0 and scale > 0.0):
             return np.full(5 if leg_length is not None else 4, 1e3)
-        cw = square_corners("cw", e_d, e_b, side, wheelbase, scale=scale, driven_with=driven_with)
-        ccw = square_corners("ccw", e_d, e_b, side, wheelbase, scale=scale, driven_with=driven_with)
+        cw = square_corners("cw", e_d, e_b, side, wheel_separation, scale=scale, driven_with=driven_with)
+        ccw = square_corners("ccw", e_d, e_b, side, wheel_separation, scale=scale, driven_with=driven_with)
         out = np.asarray([cw[-1].x, cw[-1].y, ccw[-1].x, ccw[-1].y] - target, dtype=np.float64)
         if leg_length is None:
             return out
@@ -151,7 +151,7 @@ def umbmark_exact(
     e_d, e_b, scale = unpack(solution.x)
     if not (solution.success and e_d > 0.0 and e_b > 0.0 and scale > 0.0):
         raise ValueError(f"no exact UMBmark solution from these errors ({solution.message})")
-    half = 0.5 * wheelbase
+    half = 0.5 * wheel_separation
     # The first-order relations backwards: E_d = (R + b/2)/(R - b/2), R = (L/2)/sin(beta/2),
     # E_b = (pi/2)/(pi/2 - alpha).
     radius = math.inf if e_d == 1.0 else half * (e_d + 1.0) / (e_d - 1.0)

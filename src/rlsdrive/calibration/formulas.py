@@ -3,10 +3,10 @@
 The robot drives an L x L square clockwise and counter-clockwise, several
 times each, with its nominal model and no feedback. The end-position errors
 (true minus believed) give two error angles, from which the wheel-diameter
-ratio E_d and the wheelbase error E_b follow (the formulas and their signs in
+ratio E_d and the wheel separation error E_b follow (the formulas and their signs in
 our frame are restated in the project's UMBMARK notes):
 
-    alpha = (x_cw + x_ccw) / (-4 L)      type A: wheelbase
+    alpha = (x_cw + x_ccw) / (-4 L)      type A: wheel separation
     beta  = (x_cw - x_ccw) / (-4 L)      type B: unequal wheels
     R     = (L / 2) / sin(beta / 2)
     E_d   = (R + b/2) / (R - b/2)        = D_R / D_L
@@ -42,7 +42,7 @@ class UmbmarkResult:
     e_d : float
         Wheel-diameter ratio E_d = D_R / D_L.
     e_b : float
-        Wheelbase error E_b = b_actual / b_nominal.
+        Wheel separation error E_b = b_actual / b_nominal.
     c_l, c_r : float
         Correction factors of the left and right wheel diameters.
     e_max_syst : float
@@ -77,8 +77,8 @@ class UmbmarkResult:
         The legs give the mean wheel diameter (s), the legs' curvature the
         ratio of the two (E_d), hence both radii; the turns give the yaw per
         wheel turn, which already holds s (gamma = c_R / E_b, E_b measuring
-        the turns' deficit whatever its cause: wheelbase, radii, scrub). What
-        the squares cannot separate is the wheelbase from the radii in the
+        the turns' deficit whatever its cause: wheel separation, radii, scrub). What
+        the squares cannot separate is the wheel separation from the radii in the
         turns, and the slip of a given speed from the geometry.
         """
         return _true_params(self.e_d, self.e_b, self.leg_scale)
@@ -100,7 +100,7 @@ def umbmark_correction(
     cw_errors: Sequence[tuple[float, float]],
     ccw_errors: Sequence[tuple[float, float]],
     side: float,
-    wheelbase: float,
+    wheel_separation: float,
 ) -> UmbmarkResult:
     """UMBmark correction from the end-position errors of the two squares.
 
@@ -112,8 +112,8 @@ def umbmark_correction(
         first leg, y to its left).
     side : float
         L, the square's side, in m (> 0).
-    wheelbase : float
-        The nominal wheelbase b, in m (> 0).
+    wheel separation : float
+        The nominal wheel separation b, in m (> 0).
 
     Returns
     -------
@@ -125,7 +125,7 @@ def umbmark_correction(
         No runs, non-finite errors or sizes, or errors so large that the
         first-order formulas break down (|alpha| >= pi/2, |R| <= b/2).
     """
-    for name, value in (("side", side), ("wheelbase", wheelbase)):
+    for name, value in (("side", side), ("wheel_separation", wheel_separation)):
         if not (math.isfinite(value) and value > 0.0):
             raise ValueError(f"{name} must be > 0, got {value!r} m")
     x_cw, y_cw = _centre(cw_errors, "clockwise")
@@ -135,7 +135,7 @@ def umbmark_correction(
     beta = (x_cw - x_ccw) / (-4.0 * side)
     if abs(alpha) >= 0.5 * math.pi:
         raise ValueError(f"type A error angle {math.degrees(alpha):.1f} deg is beyond UMBmark's reach")
-    half = 0.5 * wheelbase
+    half = 0.5 * wheel_separation
     if beta == 0.0:
         # Straight legs really straight: R is infinite and E_d = 1 exactly.
         radius, e_d = math.inf, 1.0
@@ -143,7 +143,9 @@ def umbmark_correction(
         # R = (L/2) / sin(beta/2), signed
         radius = 0.5 * side / math.sin(0.5 * beta)
         if abs(radius) <= half:
-            raise ValueError(f"curvature radius {radius:.3f} m is within the wheelbase: errors too large")
+            raise ValueError(
+                f"curvature radius {radius:.3f} m is within the wheel separation: errors too large"
+            )
         # E_d = (R + b/2) / (R - b/2)
         e_d = (radius + half) / (radius - half)
     # E_b = (pi/2) / (pi/2 - alpha)

@@ -41,7 +41,7 @@ class HeadingHold:
     params : KinematicParams
         The parameters the planned command was computed with.
     geometry : RobotGeometry
-        Nominal radii, wheelbase and wheel-speed limit.
+        Nominal radii, wheel separation and wheel-speed limit.
     gain : float
         k of (H1), in 1/s.
     """

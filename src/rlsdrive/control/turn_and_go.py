@@ -119,7 +119,7 @@ class TurnAndGoNavigator:
     path : Path
         The waypoints to visit.
     geometry : RobotGeometry
-        Nominal radii, wheelbase and wheel-speed limit.
+        Nominal radii, wheel separation and wheel-speed limit.
     replan : bool
         Re-plan every leg from the measured pose (``feedback``, ``rls``), or
         play the series computed from the reference poses (``open-loop``).

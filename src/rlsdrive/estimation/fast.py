@@ -96,7 +96,7 @@ class FastKinematicStep:
     Parameters
     ----------
     geometry : RobotGeometry
-        Nominal radii and wheelbase (m).
+        Nominal radii and wheel separation (m).
     lam, delta : float
         The two estimators' forgetting factor and regularisation.
     initial : KinematicParams, optional
@@ -119,7 +119,7 @@ class FastKinematicStep:
         start = initial or KinematicParams.nominal()
         p = 1.0 / delta
         values = [start.alpha, start.beta, p, 0.0, p, start.gamma, -start.psi, p, 0.0, p, lam]
-        values += [geometry.wheel_radius_right, geometry.wheel_radius_left, geometry.wheelbase]
+        values += [geometry.wheel_radius_right, geometry.wheel_radius_left, geometry.wheel_separation]
         self._state: Any = np.array(values, dtype=float) if compiled else [float(v) for v in values]
         self._step: Callable[..., tuple[float, float, bool]] = _kernel() if compiled else kinematic_step
 

@@ -39,7 +39,7 @@ def c1_c2(geometry: RobotGeometry, params: KinematicParams) -> tuple[FloatArray,
     """Return the paper's C1 = (1/2)[alpha r_R, beta r_L] (m) and C2 = (1/b)[gamma r_R, -psi r_L] (m/m)."""
     radii = np.array([geometry.wheel_radius_right, geometry.wheel_radius_left])
     return np.array([params.alpha, params.beta]) * radii / 2.0, (
-        np.array([params.gamma, -params.psi]) * radii / geometry.wheelbase
+        np.array([params.gamma, -params.psi]) * radii / geometry.wheel_separation
     )
 
 
@@ -52,7 +52,7 @@ def increment_regressors(
     rims = duration * np.array(rim_speeds(wheels, geometry))
     linear = rims / 2.0
     phi_x, phi_y = linear * np.cos(mid), linear * np.sin(mid)
-    phi_theta = rims / geometry.wheelbase
+    phi_theta = rims / geometry.wheel_separation
     return phi_x, phi_y, phi_theta, (after.x - before.x, after.y - before.y, dtheta)
 
 
@@ -75,7 +75,7 @@ class IncrementRLS(KinematicRLS):
     Parameters
     ----------
     geometry : RobotGeometry
-        Nominal radii (m) and wheelbase (m) that scale the regressors.
+        Nominal radii (m) and wheel separation (m) that scale the regressors.
     lam : float
         Forgetting factor of both estimators; the thesis's 0.99 by default, as
         `KinematicRLS` and the runner (the paper: 1, which

@@ -22,7 +22,7 @@ __all__ = ["KinematicRLS", "params_from_weights", "regressors"]
 def regressors(wheels: WheelSpeeds, geometry: RobotGeometry) -> tuple[FloatArray, FloatArray]:
     """u1 = [r_R phi_R, r_L phi_L] / 2 and u2 = [r_R phi_R, r_L phi_L] / b (SPEC §6)."""
     rims = np.array(rim_speeds(wheels, geometry))
-    return rims / 2.0, rims / geometry.wheelbase
+    return rims / 2.0, rims / geometry.wheel_separation
 
 
 def params_from_weights(w1: FloatArray, w2: FloatArray) -> KinematicParams:
@@ -36,7 +36,7 @@ class KinematicRLS:
     Parameters
     ----------
     geometry : RobotGeometry
-        Nominal radii (m) and wheelbase (m) that build the regressors.
+        Nominal radii (m) and wheel separation (m) that build the regressors.
     lam : float
         Forgetting factor lambda of both estimators (thesis: 0.99).
     delta : float

@@ -94,7 +94,7 @@ class PoseEKF:
     clock : Clock
         The run's clock.
     geometry : RobotGeometry
-        Nominal radii and wheelbase.
+        Nominal radii and wheel separation.
     params : callable
         The current kinematic parameters (the run's estimate), read at every prediction.
     settings : EkfSettings
@@ -227,7 +227,7 @@ class PoseEKF:
             return
         g = self._geometry
         p = self._odometry_params()
-        rr, rl, bw = g.wheel_radius_right, g.wheel_radius_left, g.wheelbase
+        rr, rl, bw = g.wheel_radius_right, g.wheel_radius_left, g.wheel_separation
         x = self._filter.x
         theta = float(x[2, 0])
         ds = 0.5 * (p.alpha * rr * d_right + p.beta * rl * d_left)  # (E1)

@@ -85,7 +85,7 @@ class JointEKF(PoseEKF):
 
     def _extra_jacobian(self, F: Array, J: Array, d_right: float, d_left: float, ds: float) -> Array:
         g = self._geometry
-        rr, rl, bw = g.wheel_radius_right, g.wheel_radius_left, g.wheelbase
+        rr, rl, bw = g.wheel_radius_right, g.wheel_radius_left, g.wheel_separation
         # d(ds, dtheta) / d(alpha, beta, gamma, psi), from (E1)-(E2)
         D_p = np.array(
             [

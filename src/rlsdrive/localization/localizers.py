@@ -125,7 +125,7 @@ class LocalizerInputs:
     encoders : WheelOdometry or None
         The wheel encoders, if the robot has them (the filters need them).
     geometry : RobotGeometry
-        Nominal radii and wheelbase.
+        Nominal radii and wheel separation.
     params : callable
         The run's current kinematic parameters (the filter's odometry runs on them).
     initial : KinematicParams

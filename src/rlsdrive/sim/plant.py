@@ -145,8 +145,8 @@ class Plant(SteadyState, TrajectoryLog):
         return right, left
 
     @property
-    def effective_wheelbase(self) -> float:
-        """Effective wheelbase where the robot stands, in m."""
+    def effective_wheel_separation(self) -> float:
+        """Effective wheel separation where the robot stands, in m."""
         state = self._state
         return self.wheel_geometry(self.surface_at(state.x, state.y))[2]
 

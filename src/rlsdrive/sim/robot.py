@@ -91,7 +91,7 @@ class SimulatedRobot:
         latency; systematic effects (radii, loads, slip, motors) stay.
     slip : bool
         False makes the tyres rigid (no longitudinal slip, no lateral skid):
-        only the loaded radii, the wheelbase and the motors remain.
+        only the loaded radii, the wheel separation and the motors remain.
     command_rate : float
         Rate at which the driver re-sends velocity commands, in Hz (dithering).
     plant : PlantKind or str

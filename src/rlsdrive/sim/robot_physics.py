@@ -1,6 +1,6 @@
 """The simulated robot's physics: the real X80Pro behind the nominal geometry the controller believes in.
 
-The plant is written in physical quantities (radii, wheelbase, loads, motor
+The plant is written in physical quantities (radii, wheel separation, loads, motor
 lag), never in the estimator's alpha..psi: the kinematic parameters an
 estimator finds on a simulated floor are an *outcome* of the physics.
 `docs/simulation.md` gives the equations and the preset's values.
@@ -27,8 +27,8 @@ class RobotPhysics:
         The nominal geometry the controller believes in.
     radius_error_right, radius_error_left : float
         Manufacturing error of each unloaded wheel radius, relative (0.002 = +0.2 %).
-    wheelbase_error : float
-        Relative error of the nominal wheelbase: the true distance between the
+    wheel_separation_error : float
+        Relative error of the nominal wheel separation: the true distance between the
         wheels' mid-planes is b (1 + error).
     caster_load_share : float
         Fraction of the weight carried by the caster, in [0, 1).
@@ -51,7 +51,7 @@ class RobotPhysics:
     geometry: RobotGeometry
     radius_error_right: float
     radius_error_left: float
-    wheelbase_error: float
+    wheel_separation_error: float
     caster_load_share: float
     load_imbalance: float
     com_offset: float
@@ -86,7 +86,7 @@ X80_PHYSICS = RobotPhysics(
     geometry=X80PRO,
     radius_error_right=0.0855 / 0.0825 - 1.0 + 0.001,
     radius_error_left=0.0855 / 0.0825 - 1.0 - 0.001,
-    wheelbase_error=0.287 / 0.28 - 1.0,
+    wheel_separation_error=0.287 / 0.28 - 1.0,
     caster_load_share=0.30,
     load_imbalance=0.08,
     com_offset=-0.04,
@@ -100,6 +100,7 @@ X80_PHYSICS = RobotPhysics(
 
 The team's nominal geometry (r = 0.0825 m, b = 0.28 m) is not the robot's:
 its unloaded wheels have the radius Dr Robot's own driver assumes (0.0855 m),
-+/- 0.1 % between right and left (E_d = 1.002 on a rigid floor), and its wheelbase is that driver's 0.287 m.
++/- 0.1 % between right and left (E_d = 1.002 on a rigid floor), and its wheel separation is
+that driver's 0.287 m.
 Its battery sits towards the right wheel.
 """

@@ -4,7 +4,7 @@ A record's truth, the parameters an estimator should find (`effective_params`),
 comes from the same constants the step runs on (loaded radii, the soil's
 contacts, the tyres' slip stiffnesses) without running it: the steady slips
 that pass the rolling resistance (and the turn scrub), and the effective
-wheelbase; the floor's irregularities average out, acceleration transients
+wheel separation; the floor's irregularities average out, acceleration transients
 are left aside.
 """
 
@@ -33,7 +33,7 @@ class SteadyState:
         self._params_cache: dict[tuple[Surface, float], KinematicParams] = {}  # `effective_params`
 
     def wheel_geometry(self, surface: Surface) -> tuple[float, float, float]:
-        """Return the loaded radii (right, left) and effective wheelbase on `surface`, in m."""
+        """Return the loaded radii (right, left) and effective wheel separation on `surface`, in m."""
         key = id(surface)
         cached = self._geometry_cache.get(key)
         if cached is None:
@@ -43,7 +43,7 @@ class SteadyState:
                 g.wheel_radius_right * (1.0 + p.radius_error_right)
                 - load_right / surface.compression_stiffness,
                 g.wheel_radius_left * (1.0 + p.radius_error_left) - load_left / surface.compression_stiffness,
-                g.wheelbase * (1.0 + p.wheelbase_error) * (1.0 + surface.contact_spread),
+                g.wheel_separation * (1.0 + p.wheel_separation_error) * (1.0 + surface.contact_spread),
             )
             self._geometry_cache[key] = cached
         return cached
@@ -97,7 +97,7 @@ class SteadyState:
         alpha, beta from straight driving, gamma, psi from turning on the
         spot (the four-parameter model cannot hold both exactly): loaded
         radii, steady slip from rolling resistance (and turn scrub in turns),
-        effective wheelbase; the floor's irregularities average out and
+        effective wheel separation; the floor's irregularities average out and
         acceleration transients are left aside. `speed` is the wheels' ground
         speed, in m/s (only sand's bulldozing depends on it; the records'
         truth is at 0, the slow limit).
@@ -116,7 +116,7 @@ class SteadyState:
         c, k = surface.rolling_resistance, surface.turn_resistance
         straight_r, straight_l = self.steady_slips(surface, c, speed)
         turn_r, turn_l = self.steady_slips(surface, c + k, speed)
-        turning = g.wheelbase / b_e
+        turning = g.wheel_separation / b_e
         return KinematicParams(
             alpha=rho_r * (1.0 - straight_r) / g.wheel_radius_right,
             beta=rho_l * (1.0 - straight_l) / g.wheel_radius_left,

@@ -18,7 +18,7 @@ State: pose (x, y, theta) and wheel speeds (omega_R, omega_L). Every step dt:
    slides: it passes the limit and the ground speed follows the robot's
    dynamics until it grips again (`wheel_step`). The floor field f scales c_rr
    by (1 + sigma f) and the grip (C_s, mu) by (1 - sigma_grip f) under each wheel.
-5. Body motion on the effective wheelbase b_e = b (1 + spread):
+5. Body motion on the effective wheel separation b_e = b (1 + spread):
    V = (v_R + v_L) / 2, w = (v_R - v_L) / b_e, plus a lateral skid velocity
    from the lateral acceleration a = V w + d_cm dw/dt at the axle: -k_lat a
    while the tyres grip (the thesis's plant), saturating on Dugoff's shape at
@@ -101,13 +101,13 @@ class Chassis(NamedTuple):
 
 
 class Ground(NamedTuple):
-    """One surface as this robot's wheels meet it: loaded radii and effective wheelbase (m), the
+    """One surface as this robot's wheels meet it: loaded radii and effective wheel separation (m), the
     surface's coefficients (`Surface`), the tyres' slip stiffnesses, and on a soil (`soil`) each
     wheel's compaction (R_c / W), sand inertia (rho b z0, kg/m^2), traction limit and slip table."""
 
     rho_right: float
     rho_left: float
-    wheelbase: float
+    wheel_separation: float
     rolling_resistance: float
     stiffness_right: float
     stiffness_left: float
@@ -186,7 +186,7 @@ def advance(
 ) -> PlantState:
     """Return the state `dt` s on, the board commanded as given (rad/s), on `ground` (the surface under the
     robot at the step's start) with the floor's irregularities `waves` (`FloorField`; none: uniform)."""
-    rho_r, rho_l, b_e = ground.rho_right, ground.rho_left, ground.wheelbase
+    rho_r, rho_l, b_e = ground.rho_right, ground.rho_left, ground.wheel_separation
     n_r, n_l = chassis.load_right, chassis.load_left
     half_mass = chassis.half_mass
     x, y, theta = state.x, state.y, state.theta
@@ -266,7 +266,7 @@ def _floor_under_wheels(
     least 0.2); all 1 on a uniform floor (no `waves`)."""
     if len(waves) == 0:
         return 1.0, 1.0, 1.0, 1.0
-    half = 0.5 * ground.wheelbase
+    half = 0.5 * ground.wheel_separation
     f_r = wave_sum(waves, wave_scale, x + half * sin_t, y - half * cos_t)
     f_l = wave_sum(waves, wave_scale, x - half * sin_t, y + half * cos_t)
     return (

@@ -41,7 +41,7 @@ class Surface:
         Tyre-plus-floor vertical stiffness, in N/m; the loaded radius is
         r (1 + error) - N / stiffness. Calibrated.
     contact_spread : float
-        Relative change of the effective wheelbase on this floor (contact
+        Relative change of the effective wheel separation on this floor (contact
         patches wider or narrower than the nominal track).
     lateral_compliance : float
         Lateral skid velocity per unit lateral acceleration at the axle, in s.

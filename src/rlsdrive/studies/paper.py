@@ -18,7 +18,7 @@ How the paper's loose ends are resolved (docs/estimation.md):
   anything. Here the robot moves by its *true* kinematics applied to the
   commanded wheel speeds, plus the perturbation. Its true C1, C2 are those
   of the simulated X80 on a floor preset (`Plant.effective_params`: loaded
-  radii, rolling-resistance slip, turn scrub, effective wheelbase) — the
+  radii, rolling-resistance slip, turn scrub, effective wheel separation) — the
   "variable rolling resistance" of the title.
 - phi_R = rho / (2 dt C1) divides by a vector: the wheel speeds are the
   model's inverse kinematics for V = rho / dt and the turn that puts the
@@ -63,7 +63,7 @@ class PaperSettings:
     ----------
     dt, delta, lam : float
         Step (s), RLS regularisation and forgetting factor.
-    wheel_radius, wheelbase, mass : float
+    wheel_radius, wheel separation, mass : float
         The nominal model (m, m, kg).
     step, length : float
         Via-point spacing and path length along +y, in m.
@@ -77,7 +77,7 @@ class PaperSettings:
     delta: float = 1.0
     lam: float = 1.0
     wheel_radius: float = 0.0825
-    wheelbase: float = 0.287
+    wheel_separation: float = 0.287
     mass: float = 3.5
     step: float = 1.0
     length: float = 5.0
@@ -89,7 +89,7 @@ class PaperSettings:
             ("dt", "s"),
             ("delta", ""),
             ("wheel_radius", "m"),
-            ("wheelbase", "m"),
+            ("wheel_separation", "m"),
             ("mass", "kg"),
             ("step", "m"),
             ("length", "m"),
@@ -102,7 +102,7 @@ class PaperSettings:
     @property
     def geometry(self) -> RobotGeometry:
         """The nominal model."""
-        return RobotGeometry(self.wheel_radius, self.wheel_radius, self.wheelbase, 1e6, self.mass)
+        return RobotGeometry(self.wheel_radius, self.wheel_radius, self.wheel_separation, 1e6, self.mass)
 
     @property
     def via_points(self) -> list[tuple[float, float]]:
@@ -198,7 +198,7 @@ class PaperResult:
     @property
     def nominal_c1_c2(self) -> tuple[float, float]:
         """The nominal model's C1 and C2 entries, r/2 and r/b (table I)."""
-        return self.settings.wheel_radius / 2.0, self.settings.wheel_radius / self.settings.wheelbase
+        return self.settings.wheel_radius / 2.0, self.settings.wheel_radius / self.settings.wheel_separation
 
     def final_distance(self, adapted: bool) -> Estimate:
         """Mean distance to the last via point at the end, in m, with or without adaptation."""

@@ -93,7 +93,7 @@ def drive_squares(
         ``reset(direction, index)`` puts the robot back at the start before
         each run (and returns once it is there).
     geometry : RobotGeometry
-        Nominal geometry (its wheelbase enters the formulas).
+        Nominal geometry (its wheel separation enters the formulas).
     params : KinematicParams, optional
         Parameters the squares are driven with: nominal by default; pass a
         correction to check it ("after").
@@ -138,7 +138,7 @@ def drive_squares(
                 progress()
     cw = [r.error for r in runs if r.direction == "cw"]
     ccw = [r.error for r in runs if r.direction == "ccw"]
-    first_order = umbmark_correction(cw, ccw, settings.side, geometry.wheelbase)
+    first_order = umbmark_correction(cw, ccw, settings.side, geometry.wheel_separation)
     result = first_order
     if settings.correction is Correction.EXACT:
         measured = [leg for r in runs for leg in r.legs]
@@ -146,7 +146,7 @@ def drive_squares(
             cw,
             ccw,
             settings.side,
-            geometry.wheelbase,
+            geometry.wheel_separation,
             leg_length=sum(measured) / len(measured),
             driven_with=params,
         )

@@ -1,50 +1,5 @@
-"""The run record: everything one navigation run commanded and measured.
-
-File format (JSON Lines, one JSON object per line, UTF-8)
----------------------------------------------------------
-Line 1, ``{"type": "header", "schema": 1, ...}``: method, path (name, waypoints
-in m, start heading in rad), geometry, experiment config, initial parameters,
-surface and seed (null on hardware), the floor's rolling resistance
-(``floor_resistance``: ``{"values": [c_rr, ...], "band_m": b}``, bands of
-width b across x, or one value with ``band_m`` null; null when unknown),
-start time (ISO 8601) and free metadata.
-
-Then, in time order:
-
-``{"type": "waypoint", "index": i, "time": t, "measured": P, "true": P|null}``
-    The pose at waypoint i (i = 0 is the start), P = ``{"x", "y", "theta"}``
-    in m, m, rad; ``true`` only where a truth source exists (simulation).
-``{"type": "segment", ...}``
-    One driven rotation or translation: ``index``, ``kind``, ``target``,
-    ``wanted`` (``linear`` m/s, ``angular`` rad/s, ``duration`` s),
-    ``command`` (``right``, ``left`` rad/s, ``duration`` s), ``t_start`` and
-    ``t_end`` (s, the runner's clock), ``before``/``after`` measured poses,
-    ``true_before``/``true_after`` (or null), ``measured_velocity``,
-    ``update`` (``"applied"``, ``"applied: change detected"``,
-    ``"rejected: <reason>"``, ``"skipped: <reason>"``, ``"none"``,
-    ``"joint"``, or one per channel, ``"linear applied; angular rejected:
-    outlier"``; read as an `UpdateOutcome`), ``estimate`` (alpha, beta,
-    gamma, psi after the update, or null), ``fallback`` (true when the navigator
-    refused implausible parameters and planned with the last good ones) and
-    ``true_params`` (the parameters the robot really had at the segment's
-    end, where a truth source knows them, else null).
-
-``{"type": "end", "reason": r}``
-    Last line, where present: how the run ended (``completed``, or the
-    error that stopped it).
-
-Floats are written with Python's shortest round-trip repr, so a record that is
-saved and loaded again compares equal to the original.
-
-A record is read strictly: every number must be a JSON number within a
-float's range (a bool, a string or an integer of 400 digits is refused by its
-field's name), a seed a whole number in [0, 2^63 - 1], and every waypoint line
-one of the header's path, recorded once; a segment's target is a waypoint of
-the path.
-
-This module is the format: each line type to and from its JSON object, a whole record's lines, and
-their parsing; the value types are `rlsdrive.run.record.types`.
-"""
+"""The record's file format, JSON Lines (described in `rlsdrive.run.record`): each line type to and
+from its JSON object, a whole record's lines, and their parsing; the values are `types`'."""
 
 from __future__ import annotations
 
@@ -218,6 +173,10 @@ def _params(p: KinematicParams | None) -> dict[str, float] | None:
     return None if p is None else p.to_dict()
 
 
+def _geometry(d: dict[str, Any]) -> RobotGeometry:  # "wheelbase" in records before issue 27
+    return RobotGeometry(**{"wheel_separation" if k == "wheelbase" else k: v for k, v in d.items()})
+
+
 def _load_params(d: object) -> KinematicParams | None:
     return None if d is None else KinematicParams.from_dict(d)
 
@@ -240,7 +199,7 @@ def _header_to_dict(h: RunHeader) -> dict[str, Any]:
         "geometry": {
             "wheel_radius_right": g.wheel_radius_right,
             "wheel_radius_left": g.wheel_radius_left,
-            "wheelbase": g.wheelbase,
+            "wheel_separation": g.wheel_separation,
             "max_wheel_speed": g.max_wheel_speed,
             "mass": g.mass,
         },
@@ -267,7 +226,7 @@ def _header_from_dict(d: dict[str, Any]) -> RunHeader:
     return RunHeader(
         method=Method(**d["composition"]) if "composition" in d else Method.parse(d["method"]),
         path=path,
-        geometry=RobotGeometry(**d["geometry"]),
+        geometry=_geometry(d["geometry"]),
         config=ExperimentConfig.from_dict(d["config"]),
         initial_params=initial,
         started_at=d["started_at"],
