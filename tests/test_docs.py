@@ -35,3 +35,18 @@ def test_simulation_doc_lists_every_preset() -> None:
 def test_readme_shows_the_two_commands() -> None:
     readme = (ROOT / "README.md").read_text()
     assert "make demo" in readme and "make test" in readme
+
+
+def test_the_readme_python_snippet_runs_and_writes_its_record(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    readme = (ROOT / "README.md").read_text()
+    snippet = readme.split("```python\n", 1)[1].split("```", 1)[0]
+    monkeypatch.chdir(tmp_path)
+    exec(compile(snippet, "README.md", "exec"), {"__name__": "readme"})
+    from rlsdrive import Method, RunRecord
+
+    record = RunRecord.load(tmp_path / "run.jsonl")
+    assert record.header.method == Method.RLS and record.end == "completed"
+    assert len(record.waypoints) == len(record.header.path.waypoints)
+    assert capsys.readouterr().out.count("\n") == 3  # the snippet's three prints
