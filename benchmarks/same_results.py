@@ -5,7 +5,14 @@ with the code of an earlier revision (checked out in a temporary git
 worktree) and once with the working tree, then compares what both printed
 (the tables), their results.json and every run record, line by line and key
 by key. Keys that only the newer code writes are listed, not counted as
-differences; the header's start time is ignored.
+differences; the header's start time is ignored. Every preset method is run
+(`rlsdrive.run.methods.PRESETS`, as the working tree names them).
+
+What a refactoring renamed on purpose is compared under its new name, and
+printed: `RENAMED_KEYS` (a record's ``geometry.wheelbase`` is
+``wheel_separation`` since issue 27), `NESTED` (the experiment settings,
+flat before issue 27, nested by component since: compared field by field)
+and `RENAMED_TEXT` (the printed tables' and report's words for the thesis).
 
     python benchmarks/same_results.py --before HEAD~3 --runs 3
     python benchmarks/same_results.py --before HEAD~3 --runs 100 --default-methods   # make demo's tables
@@ -16,6 +23,7 @@ Exit status 0 when everything the earlier revision wrote is the same.
 from __future__ import annotations
 
 import argparse
+import difflib
 import json
 import os
 import re
@@ -26,8 +34,58 @@ from pathlib import Path
 from typing import Any
 
 ROOT = Path(__file__).resolve().parent.parent
-ALL_METHODS = "open-loop,umbmark,feedback,rls,rls-robust,rls-increments"
 IGNORED = {"started_at"}
+
+RENAMED_KEYS = {"geometry": {"wheelbase": "wheel_separation"}}
+"""Per parent key, an earlier key and its name now."""
+
+NESTED = ("config", ("navigator", "estimator", "localizer", "tracker"))
+"""The settings: under this key, these components' fields are compared as one flat table."""
+
+RENAMED_TEXT = (
+    ("| seed |", "| thesis |"),
+    ("`rls` (the seed)", "`rls` (the thesis)"),
+    ("comparable with the seed", "comparable with the thesis"),
+    ("The seed's figures", "The thesis's figures"),
+)
+"""Words of the printed tables and report.md that issue 27 changed ("the thesis" for the thesis)."""
+
+RENAMED_COLUMN = ("true seed", "true thesis")
+"""The printed tables' column of the thesis's figures, renamed by issue 27: the printed lines are
+compared with their runs of spaces as one (the wider heading widens its column)."""
+
+
+def _printed(text: str, before: bool) -> str:
+    lines = [" ".join(line.split()) for line in text.splitlines()]
+    if before:
+        lines = [_renamed_text(line).replace(*RENAMED_COLUMN) for line in lines]
+    return "\n".join(lines)
+
+
+def _methods() -> str:
+    sys.path.insert(0, str(ROOT / "src"))
+    from rlsdrive.run.methods import PRESETS
+
+    return ",".join(PRESETS)
+
+
+def _renamed_text(text: str) -> str:
+    for old, new in RENAMED_TEXT:
+        text = text.replace(old, new)
+    return text
+
+
+def _renamed(old: dict[str, Any], new: dict[str, Any], key: str) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Return `old` with the keys renamed since under its parent `key`, and `new` with its settings flat."""
+    names = RENAMED_KEYS.get(key, {})
+    old = {names.get(k, k): v for k, v in old.items()}
+    parent, components = NESTED
+    if key == parent and all(isinstance(new.get(c), dict) for c in components):
+        flat = {k: v for k, v in new.items() if k not in components}
+        for component in components:
+            flat.update(new[component])
+        new = flat
+    return old, new
 
 
 def _run(source: Path, out: Path, args: list[str]) -> str:
@@ -40,6 +98,7 @@ def _run(source: Path, out: Path, args: list[str]) -> str:
 
 def _compare(old: Any, new: Any, where: str, added: set[str], diffs: list[str]) -> None:
     if isinstance(old, dict) and isinstance(new, dict):
+        old, new = _renamed(old, new, where.rsplit(".", 1)[-1])
         for key in new.keys() - old.keys():
             added.add(re.sub(r"^[^.]*\.jsonl:\d+|\[\d+\]", "", f"{where}.{key}").lstrip("."))
         for key in old.keys() - IGNORED:
@@ -93,7 +152,7 @@ def main() -> int:
     options = parser.parse_args()
     args = ["--runs", str(options.runs), "--surfaces", options.surfaces, "--jobs", "2"]
     if not options.default_methods:
-        args += ["--methods", ALL_METHODS]
+        args += ["--methods", _methods()]
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
         subprocess.run(
@@ -107,13 +166,21 @@ def main() -> int:
             printed_new = _run(ROOT, work / "out-after", args)
             diffs: list[str] = []
             added: set[str] = set()
-            if printed_old != printed_new:
-                diffs.append("the printed tables differ")
+            if _printed(printed_old, True) != _printed(printed_new, False):
+                changed = difflib.unified_diff(
+                    _printed(printed_old, True).splitlines(),
+                    _printed(printed_new, False).splitlines(),
+                    lineterm="",
+                    n=0,
+                )
+                shown = [line for line in changed if line[:1] in "+-" and line[:3] not in ("+++", "---")]
+                diffs.append("the printed tables differ:\n      " + "\n      ".join(shown[:12]))
             old = json.loads((work / "out-before" / "results.json").read_text())
             new = json.loads((work / "out-after" / "results.json").read_text())
             _compare(old, new, "results.json", added, diffs)
             for name in ("results.csv", "report.md"):
-                if (work / "out-before" / name).read_text() != (work / "out-after" / name).read_text():
+                before = _renamed_text((work / "out-before" / name).read_text())
+                if before != (work / "out-after" / name).read_text():
                     diffs.append(f"{name} differs")
             if _workbook(work / "out-before" / "results.xlsx") != _workbook(
                 work / "out-after" / "results.xlsx"
@@ -143,6 +210,13 @@ def main() -> int:
     )
     for key in sorted(added):
         print(f"  new key (not compared): {key}")
+    for parent, names in RENAMED_KEYS.items():
+        for was, now in names.items():
+            print(f"  renamed key (compared under its new name): {parent}.{was} -> {parent}.{now}")
+    print(f"  settings compared field by field: {NESTED[0]}.<{'|'.join(NESTED[1])}>.<field> as before, flat")
+    for was, now in (*RENAMED_TEXT, RENAMED_COLUMN):
+        print(f"  renamed text (compared as renamed): {was!r} -> {now!r}")
+    print("  printed lines compared with their runs of spaces as one (column widths aside)")
     for diff in diffs[:20]:
         print(f"  DIFFERENT {diff}")
     print("identical" if not diffs else f"{len(diffs)} differences")
