@@ -163,7 +163,7 @@ def test_settings_reach_the_record(tmp_path: Path) -> None:
 
 
 def test_a_diverged_run_is_reported_in_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    # Seed 0 on carpet diverges when every segment updates the estimator, as in the seed.
+    # Seed 0 on carpet diverges when every segment updates the estimator, as the thesis did.
     argv = [
         "run",
         "--surface",
@@ -298,3 +298,39 @@ def test_compare_over_several_localizations_reports_each_methods_best(
     assert "smooth error alone averages 0.0125 m" in table
     rows = json.loads((tmp_path / "results.json").read_text())["rows"]
     assert [r["method"] for r in rows] == ["feedback", "ekf-joint"]  # the files are the first localization's
+
+
+def test_a_composition_no_preset_names_runs_from_its_parts(tmp_path: Path) -> None:
+    argv = ["run", "--controller", "pursuit", "--estimator", "rls-increments", "--start", "umbmark-scaled"]
+    assert main([*argv, "--surface", "cement", "--out", str(tmp_path / "parts")]) == 0
+    record = RunRecord.load(tmp_path / "parts" / "record.jsonl")
+    assert str(record.header.method) == "pursuit+rls-increments+umbmark-scaled"
+    assert all(s.track for s in record.segments) and record.estimates  # it tracked, and it estimated
+    header = json.loads((tmp_path / "parts" / "record.jsonl").read_text().splitlines()[0])
+    assert header["composition"] == {
+        "controller": "pursuit",
+        "estimator": "rls-increments",
+        "start": "umbmark-scaled",
+        "localizer": "run",
+    }
+    # the same composition by its name: the same run, line for line but the start time
+    named = ["run", "--method", "pursuit+rls-increments+umbmark-scaled", "--surface", "cement"]
+    assert main([*named, "--out", str(tmp_path / "named")]) == 0
+    lines = [(tmp_path / d / "record.jsonl").read_text().splitlines() for d in ("parts", "named")]
+    assert [json.loads(line) for line in lines[0][1:]] == [json.loads(line) for line in lines[1][1:]]
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--controller", "open-loop", "--estimator", "rls"], "controller open-loop plays a series planned"),
+        (["--method", "rls", "--controller", "pursuit"], "--method or --controller: give the method one way"),
+        (["--estimator", "kalman"], "argument --estimator: invalid choice: 'kalman'"),
+    ],
+)
+def test_parts_that_do_not_compose_are_refused_in_one_line(
+    argv: list[str], message: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["run", *argv]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1

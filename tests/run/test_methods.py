@@ -230,3 +230,23 @@ def test_no_module_compares_a_method_with_its_name() -> None:
     assert found == {}
     # Negative control: the check finds the comparisons this refactoring removed.
     assert _method_literals(ast.parse('if method == "umbmark" or m in ("rls", "x"): pass')) == [1, 1]
+
+
+def test_each_part_of_a_composition_no_preset_names_does_its_share() -> None:
+    from rlsdrive.sim.sensor_models import SENSORS
+    from rlsdrive.studies.single_run import simulated_run
+    from rlsdrive.studies.umbmark import umbmark_calibration
+
+    def run(text: str) -> tuple[KinematicParams, KinematicParams, bool]:
+        record, _ = simulated_run(text, "cement", 2, None, ExperimentConfig(), SENSORS)
+        tracked = bool(record.segments) and all(s.track for s in record.segments)
+        return record.header.initial_params, record.estimates[-1][1], tracked
+
+    calibration = umbmark_calibration(get_surface("cement"), 2)  # the calibration, made apart
+    start, estimate, tracked = run("pursuit+rls-increments+umbmark-scaled")
+    assert start == calibration.scaled_params and tracked
+    # each part changed, the run changes where that part acts
+    assert run("pursuit+rls-increments+nominal")[0] == KinematicParams.nominal()
+    assert run("pursuit+rls+umbmark-scaled")[0] == start
+    assert run("pursuit+rls+umbmark-scaled")[1] != estimate
+    assert not run("feedback+rls-increments+umbmark-scaled")[2]

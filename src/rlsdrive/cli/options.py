@@ -17,7 +17,7 @@ from typing import Any
 
 from rlsdrive.cli import types
 from rlsdrive.settings import ExperimentConfig
-from rlsdrive.settings.declare import Declared, checked, declared
+from rlsdrive.settings.declare import Declared, checked, declared, shown
 
 __all__ = ["SettingOption", "add_fields", "add_settings", "config_from", "setting_options"]
 
@@ -54,36 +54,17 @@ def setting_options() -> Iterator[SettingOption]:
                 yield SettingOption(part.name, None, cls, item)
 
 
-def _interval(item: Declared) -> str:
-    spec = item.setting
-    if spec.positive:
-        return "> 0"
-    if spec.low is None and spec.high is None:
-        return ""
-    low = "-inf" if spec.low is None else f"{spec.low:g}"
-    high = "inf" if spec.high is None else f"{spec.high:g}"
-    return f"{'(' if spec.low_open else '['}{low}, {high}{')' if spec.high_open else ']'}"
-
-
-def _shown(value: Any) -> str:
-    if isinstance(value, enum.Enum):
-        return str(value.value)
-    if isinstance(value, float):
-        return f"{value:.6g}"
-    return str(value)
-
-
 def _help(option: SettingOption) -> str:
     item = option.item
     spec = item.setting
     if isinstance(item.default, bool):
         return spec.help
-    interval = _interval(item)
+    interval = item.setting.interval
     facts = [interval if interval.startswith(">") else f"in {interval}" if interval else "", spec.unit]
     choices = [str(m.value) for m in type(item.default)] if isinstance(item.default, enum.Enum) else []
     if choices or spec.choices:
         facts.append("choices: " + ",".join(choices or spec.choices))
-    facts.append(f"default: {_shown(item.default)}")
+    facts.append(f"default: {shown(item.default)}")
     return f"{spec.help} ({'; '.join(f for f in facts if f)})"
 
 

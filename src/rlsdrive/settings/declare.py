@@ -78,6 +78,26 @@ class Setting:
     several: bool = False
     choices: tuple[str, ...] = ()
 
+    @property
+    def interval(self) -> str:
+        """Its range as written: ``> 0``, ``[0, 1]``, ``(0, 3.14159)``; "" when unbounded."""
+        if self.positive:
+            return "> 0"
+        if self.low is None and self.high is None:
+            return ""
+        low = "-inf" if self.low is None else f"{self.low:g}"
+        high = "inf" if self.high is None else f"{self.high:g}"
+        return f"{'(' if self.low_open else '['}{low}, {high}{')' if self.high_open else ']'}"
+
+
+def shown(value: object) -> str:
+    """Return a setting's value as the help and the docs write it (a choice's name, 6 digits)."""
+    if isinstance(value, enum.Enum):
+        return str(value.value)
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return str(value).lower() if isinstance(value, bool) else str(value)
+
 
 def setting(
     default: Any,

@@ -6,7 +6,7 @@ import enum
 import sys
 from collections.abc import Iterator
 
-from rlsdrive.settings.declare import Declared, declared
+from rlsdrive.settings.declare import Declared, declared, shown
 from rlsdrive.settings.experiment import ExperimentConfig
 
 __all__ = ["markdown"]
@@ -28,21 +28,7 @@ def _range(item: Declared) -> str:
         return ", ".join(spec.choices)
     if isinstance(item.default, bool):
         return "flag"
-    if spec.positive:
-        return "> 0"
-    if spec.low is None and spec.high is None:
-        return "any"
-    low = "-inf" if spec.low is None else f"{spec.low:g}"
-    high = "inf" if spec.high is None else f"{spec.high:g}"
-    return f"{'(' if spec.low_open else '['}{low}, {high}{')' if spec.high_open else ']'}"
-
-
-def _default(value: object) -> str:
-    if isinstance(value, enum.Enum):
-        return str(value.value)
-    if isinstance(value, float):
-        return f"{value:.6g}"
-    return str(value).lower() if isinstance(value, bool) else str(value)
+    return spec.interval or "any"
 
 
 def _rows(cls: type, table: str | None) -> Iterator[str]:
@@ -51,7 +37,7 @@ def _rows(cls: type, table: str | None) -> Iterator[str]:
             continue
         text = item.setting.help.replace("|", "\\|")
         yield (
-            f"| `{item.name}` | `{item.option(table)}` | {_default(item.default)} | {item.setting.unit} "
+            f"| `{item.name}` | `{item.option(table)}` | {shown(item.default)} | {item.setting.unit} "
             f"| {_range(item)} | {text} |"
         )
 
