@@ -33,7 +33,8 @@ def _modules() -> list[Path]:
 
 
 def test_no_module_is_over_400_lines() -> None:
-    long = {p.relative_to(SRC).as_posix(): n for p in _modules() if (n := p.read_text().count("\n")) > MAX_FILE_LINES}
+    lengths = {p.relative_to(SRC).as_posix(): p.read_text().count("\n") for p in _modules()}
+    long = {name: n for name, n in lengths.items() if n > MAX_FILE_LINES}
     assert long == {}
 
 
