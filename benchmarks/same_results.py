@@ -44,9 +44,9 @@ NESTED = ("config", ("navigator", "estimator", "localizer", "tracker"))
 
 RENAMED_TEXT = (
     ("| seed |", "| thesis |"),
-    ("`rls` (the seed)", "`rls` (the thesis)"),
-    ("comparable with the seed", "comparable with the thesis"),
-    ("The seed's figures", "The thesis's figures"),
+    ("`rls` (the seed)", "`rls` (the thesis)"),  # quoted: the words before issue 27
+    ("comparable with the seed", "comparable with the thesis"),  # quoted: the words before issue 27
+    ("The seed's figures", "The thesis's figures"),  # quoted: the words before issue 27
 )
 """Words of the printed tables and report.md that issue 27 changed ("the thesis" for the thesis)."""
 

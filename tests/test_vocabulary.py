@@ -29,6 +29,10 @@ THESIS_AS_SEED = re.compile(
 RANDOM_SEED = re.compile(r"\bthe\s+seed\s+as\s+an\s+int\b", re.IGNORECASE)
 """Phrases the pattern above would catch that do mean a random seed (the allow-list)."""
 
+QUOTED = re.compile(r"^.*#\s*quoted: .*$", re.MULTILINE)
+"""A line that quotes the old words on purpose says so (``# quoted: why``), as
+benchmarks/same_results.py does for the output of the revisions before issue 27."""
+
 SUFFIXES = {".py", ".js", ".html", ".css", ".md", ".toml"}
 
 
@@ -40,7 +44,7 @@ def _texts() -> list[Path]:
 
 def thesis_as_seed(text: str) -> list[tuple[int, str]]:
     """Return (line, phrase and what follows) of every place in `text` that calls the thesis "the seed"."""
-    allowed = [m.span() for m in RANDOM_SEED.finditer(text)]
+    allowed = [m.span() for m in RANDOM_SEED.finditer(text)] + [m.span() for m in QUOTED.finditer(text)]
     return [
         (text.count("\n", 0, m.start()) + 1, " ".join(text[m.start() : m.end() + 30].split()))
         for m in THESIS_AS_SEED.finditer(text)
@@ -91,6 +95,7 @@ def test_a_phrase_that_calls_the_thesis_the_seed_is_found(text: str) -> None:
         "THESIS_FLOORS",
         "def check_seed_range(seed: int, runs: int)",
         "random.Random(seed)",
+        '("`rls` (the seed)", "`rls` (the thesis)"),  # quoted: the output before',
     ],
 )
 def test_a_random_seed_is_not_the_thesis(text: str) -> None:
