@@ -12,12 +12,14 @@ each on stderr.
 
 from __future__ import annotations
 
+import argparse
+import importlib
 import os
 import signal
 import sys
 import threading
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from types import FrameType
 from typing import Any, TextIO
 
@@ -104,15 +106,25 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _main(argv)
 
 
+def _handler(reference: str) -> Callable[[argparse.Namespace], int]:
+    """Import the command's function, ``"module:function"`` of `rlsdrive.cli.commands`."""
+    module, _, name = reference.partition(":")
+    handler: Callable[[argparse.Namespace], int] = getattr(
+        importlib.import_module(f"rlsdrive.cli.commands.{module}"), name
+    )
+    return handler
+
+
 def _main(argv: Sequence[str] | None) -> int:
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(argv)
     main_thread = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGTERM, _terminate) if main_thread else None
     stdout = sys.stdout
     sys.stdout = _Stdout(stdout)
     try:
         args = parser.parse_args(argv)
-        status: int = args.handler(args)
+        status = _handler(args.handler)(args)
         sys.stdout.flush()  # here, not at exit: a full standard output is said in one line
         return status
     except LostWorkError as error:

@@ -5,18 +5,14 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from rlsdrive.analysis.thesis_results import THESIS_FLOORS
-from rlsdrive.bench.runs import FAKE_BENCH_SQUARES
-from rlsdrive.calibration import MAX_UMBMARK_RUNS, UMBMARK_SIDES, UmbmarkSettings
 from rlsdrive.cli import options, types
-from rlsdrive.report.styles import description
-from rlsdrive.run.executors import DASK_TIMEOUT, ExecutorKind
-from rlsdrive.run.methods import CONTROLLERS, DEFAULT_METHODS, ESTIMATORS, PRESETS, Method, Start
-from rlsdrive.sim.settings import SimulatorSettings
+
+if TYPE_CHECKING:
+    from rlsdrive.run.methods import Method
 
 __all__ = [
-    "METHODS_HELP",
     "add_bench_file",
     "add_comparison_outputs",
     "add_executor",
@@ -27,6 +23,7 @@ __all__ = [
     "add_sensors",
     "add_umbmark_square_arguments",
     "listed",
+    "methods_help",
 ]
 
 
@@ -34,14 +31,23 @@ def listed(items: tuple[str, ...] | tuple[Method, ...]) -> str:
     return ",".join(str(i) for i in items)
 
 
-METHODS_HELP = (
-    "; ".join(f"{name}: {description(m)}" for name, m in PRESETS.items())
-    + ". Or compose controller+estimator+start, e.g. pursuit+rls-increments+umbmark-scaled "
-    f"(controllers: {','.join(CONTROLLERS)}; estimators: {','.join(ESTIMATORS)}; starts: {','.join(Start)})"
-)
+def methods_help() -> str:
+    """Return what ``--methods`` and ``--method`` take: the presets, and how to compose one."""
+    from rlsdrive.report.styles import description
+    from rlsdrive.run.methods import CONTROLLERS, ESTIMATORS, PRESETS, Start
+
+    return (
+        "; ".join(f"{name}: {description(m)}" for name, m in PRESETS.items())
+        + ". Or compose controller+estimator+start, e.g. pursuit+rls-increments+umbmark-scaled "
+        f"(controllers: {','.join(CONTROLLERS)}; estimators: {','.join(ESTIMATORS)}; "
+        f"starts: {','.join(Start)})"
+    )
 
 
 def add_floors_and_methods(parser: argparse.ArgumentParser) -> None:
+    from rlsdrive.analysis.thesis_results import THESIS_FLOORS
+    from rlsdrive.run.methods import DEFAULT_METHODS
+
     parser.add_argument(
         "--surfaces",
         type=types.surfaces,
@@ -52,7 +58,7 @@ def add_floors_and_methods(parser: argparse.ArgumentParser) -> None:
         "--methods",
         type=types.methods,
         default=list(DEFAULT_METHODS),
-        help=f"comma-separated methods (default: {listed(DEFAULT_METHODS)}). {METHODS_HELP}",
+        help=f"comma-separated methods (default: {listed(DEFAULT_METHODS)}). {methods_help()}",
     )
 
 
@@ -76,6 +82,9 @@ def add_comparison_outputs(parser: argparse.ArgumentParser) -> None:
 
 
 def add_umbmark_square_arguments(parser: argparse.ArgumentParser, fake: bool = False) -> None:
+    from rlsdrive.bench.runs import FAKE_BENCH_SQUARES
+    from rlsdrive.calibration.record import MAX_UMBMARK_RUNS, UMBMARK_SIDES, UmbmarkSettings
+
     squares = FAKE_BENCH_SQUARES if fake else UmbmarkSettings()
     side, runs = squares.side, squares.runs
     group = parser.add_argument_group("UMBmark squares on a bench")
@@ -101,10 +110,14 @@ def add_seed_and_path(parser: argparse.ArgumentParser, seed_help: str) -> None:
 
 
 def add_plant(parser: argparse.ArgumentParser) -> None:
+    from rlsdrive.sim.settings import SimulatorSettings
+
     options.add_fields(parser, SimulatorSettings, ("plant",))
 
 
 def add_sensors(parser: argparse.ArgumentParser) -> None:
+    from rlsdrive.sim.settings import SimulatorSettings
+
     options.add_fields(parser, SimulatorSettings, ("sensors",))
 
 
@@ -118,6 +131,8 @@ def add_bench_file(parser: argparse.ArgumentParser) -> None:
 
 
 def add_executor(parser: argparse.ArgumentParser) -> None:
+    from rlsdrive.run.executors import DASK_TIMEOUT, ExecutorKind
+
     parser.add_argument(
         "--executor",
         choices=[str(k) for k in ExecutorKind],

@@ -4,23 +4,12 @@ from __future__ import annotations
 
 import argparse
 import math
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import NoReturn
 
-from rlsdrive.analysis.thesis_results import THESIS_FLOORS
-from rlsdrive.bench.check import CHECK_DURATION
-from rlsdrive.bench.runs import BENCH_RUNS
-from rlsdrive.calibration import CORRECTIONS, MAX_UMBMARK_RUNS, UMBMARK_SIDES, Correction, UmbmarkSettings
 from rlsdrive.cli import arguments, options, types
-from rlsdrive.cli import commands as handlers
 from rlsdrive.cli.edge import UsageError
-from rlsdrive.dashboard.targets import MAX_SPEED
-from rlsdrive.datatypes import X80PRO
-from rlsdrive.run.methods import CONTROLLERS, ESTIMATORS, Start
-from rlsdrive.studies.comparison import DEFAULT_RUNS
-from rlsdrive.studies.floor_calibration import CALIBRATION_RUNS
-from rlsdrive.studies.paper import PAPER_RUNS
-from rlsdrive.studies.sweep import METRIC_COLUMNS, SWEEP_RUNS, Knob
 
 __all__ = ["build_parser"]
 
@@ -30,9 +19,12 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
-def _compare_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
-    compare = commands.add_parser("compare", help="the thesis's comparison on the simulated robot")
-    compare.set_defaults(handler=handlers.cmd_compare)
+def _compare(compare: _Parser) -> None:
+    from rlsdrive.bench.runs import BENCH_RUNS
+    from rlsdrive.calibration.record import CORRECTIONS, Correction
+    from rlsdrive.studies.comparison import DEFAULT_RUNS
+
+    compare.set_defaults(handler="comparison:cmd_compare")
     arguments.add_floors_and_methods(compare)
     compare.add_argument(
         "--runs",
@@ -64,11 +56,10 @@ def _compare_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     options.add_settings(compare)
 
 
-def _sweep_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
-    sweep = commands.add_parser(
-        "sweep", help="a grid over estimator and scenario knobs, seeded runs per cell (resumable)"
-    )
-    sweep.set_defaults(handler=handlers.cmd_sweep)
+def _sweep(sweep: _Parser) -> None:
+    from rlsdrive.studies.sweep import METRIC_COLUMNS, SWEEP_RUNS, Knob
+
+    sweep.set_defaults(handler="sweep:cmd_sweep")
     sweep.add_argument(
         "--grid",
         action="append",
@@ -100,14 +91,15 @@ def _sweep_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     arguments.add_executor(sweep)
 
 
-def _run_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
-    run = commands.add_parser("run", help="one run on the simulated robot")
-    run.set_defaults(handler=handlers.cmd_run)
+def _run(run: _Parser) -> None:
+    from rlsdrive.run.methods import CONTROLLERS, ESTIMATORS, Start
+
+    run.set_defaults(handler="run:cmd_run")
     run.add_argument(
         "--method",
         type=types.methods,
         default=None,
-        help=f"navigation method (default: rls). {arguments.METHODS_HELP}",
+        help=f"navigation method (default: rls). {arguments.methods_help()}",
     )
     parts = run.add_argument_group("or the method by its parts (instead of --method)")
     parts.add_argument(
@@ -133,11 +125,10 @@ def _run_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     options.add_settings(run)
 
 
-def _dashboard_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
-    dashboard = commands.add_parser(
-        "dashboard", help="the operator's screen in a browser: live pose, Start, Stop (docs/dashboard.md)"
-    )
-    dashboard.set_defaults(handler=handlers.cmd_dashboard)
+def _dashboard(dashboard: _Parser) -> None:
+    from rlsdrive.dashboard.targets import MAX_SPEED
+
+    dashboard.set_defaults(handler="dashboard:cmd_dashboard")
     dashboard.add_argument(
         "--host", default="127.0.0.1", help="address to listen on (default: 127.0.0.1, this machine only)"
     )
@@ -166,11 +157,11 @@ def _dashboard_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     options.add_settings(dashboard)
 
 
-def _bench_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
-    bench = commands.add_parser(
-        "bench", help="the comparison through the hardware drivers, on the fake bench"
-    )
-    bench.set_defaults(handler=handlers.cmd_bench)
+def _bench(bench: _Parser) -> None:
+    from rlsdrive.bench.check import CHECK_DURATION
+    from rlsdrive.bench.runs import BENCH_RUNS
+
+    bench.set_defaults(handler="comparison:cmd_bench")
     bench.add_argument("--fake", action="store_true", help="the loopback fakes around a simulated robot")
     arguments.add_floors_and_methods(bench)
     bench.add_argument(
@@ -185,7 +176,7 @@ def _bench_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     options.add_settings(bench)
     bench_commands = bench.add_subparsers(dest="bench_command", required=False, parser_class=_Parser)
     check = bench_commands.add_parser("check", help="talk to each device and say what it reads")
-    check.set_defaults(handler=handlers.cmd_bench_check)
+    check.set_defaults(handler="bench:cmd_bench_check")
     check_source = check.add_mutually_exclusive_group(required=True)
     check_source.add_argument("config", nargs="?", type=Path, default=None, help="the bench file")
     check_source.add_argument("--fake", dest="check_fake", action="store_true", help="check the fake bench")
@@ -196,12 +187,13 @@ def _bench_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
         help=f"seconds per device (default: {CHECK_DURATION:g})",
     )
 
-    compass = commands.add_parser("compass", help="the bench's compass")
+
+def _compass(compass: _Parser) -> None:
     compass_commands = compass.add_subparsers(dest="compass_command", required=True, parser_class=_Parser)
     calibrate = compass_commands.add_parser(
         "calibrate", help="turn once on the spot and write the hard-iron offsets"
     )
-    calibrate.set_defaults(handler=handlers.cmd_compass_calibrate)
+    calibrate.set_defaults(handler="bench:cmd_compass_calibrate")
     source = calibrate.add_mutually_exclusive_group(required=True)
     source.add_argument("--bench", type=Path, default=None, help="the bench file")
     source.add_argument("--fake", action="store_true", help="on the fake bench (raw M lines)")
@@ -210,13 +202,15 @@ def _bench_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
     )
 
 
-def _study_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
-    paper = commands.add_parser("paper", help="reproduce a paper appended to the thesis")
+def _paper(paper: _Parser) -> None:
+    from rlsdrive.analysis.thesis_results import THESIS_FLOORS
+    from rlsdrive.studies.paper import PAPER_RUNS
+
     paper_commands = paper.add_subparsers(dest="paper_command", required=True, parser_class=_Parser)
     kachour = paper_commands.add_parser(
         "kachour2017", help="Kachour et al., VPPC 2017: increment RLS and kinetic energy (its table II)"
     )
-    kachour.set_defaults(handler=handlers.cmd_paper)
+    kachour.set_defaults(handler="listing:cmd_paper")
     kachour.add_argument(
         "--runs", type=types.runs, default=PAPER_RUNS, help=f"runs each way (default: {PAPER_RUNS})"
     )
@@ -235,8 +229,18 @@ def _study_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
     )
     arguments.add_outputs(kachour)
 
-    umbmark = commands.add_parser("umbmark", help="UMBmark calibration on the simulated robot")
-    umbmark.set_defaults(handler=handlers.cmd_umbmark)
+
+def _umbmark(umbmark: _Parser) -> None:
+    from rlsdrive.calibration.record import (
+        CORRECTIONS,
+        MAX_UMBMARK_RUNS,
+        UMBMARK_SIDES,
+        Correction,
+        UmbmarkSettings,
+    )
+    from rlsdrive.datatypes import X80PRO
+
+    umbmark.set_defaults(handler="calibration:cmd_umbmark")
     umbmark.add_argument("--surface", type=types.surfaces, default=["carpet"], help="floor (default: carpet)")
     squares = UmbmarkSettings()
     umbmark.add_argument(
@@ -273,11 +277,10 @@ def _study_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
     arguments.add_outputs(umbmark, "also write the result here")
 
 
-def _tool_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
-    export = commands.add_parser("export", help="hand the calibration to other tools")
+def _export(export: _Parser) -> None:
     export_commands = export.add_subparsers(dest="export_command", required=True, parser_class=_Parser)
     ros2 = export_commands.add_parser("ros2-control", help="a diff_drive_controller parameter YAML")
-    ros2.set_defaults(handler=handlers.cmd_export)
+    ros2.set_defaults(handler="calibration:cmd_export")
     source = ros2.add_mutually_exclusive_group(required=True)
     source.add_argument("--umbmark", type=Path, help="a result written by `rlsdrive umbmark --json`")
     source.add_argument("--record", type=Path, help="a run record: its final RLS estimate")
@@ -289,25 +292,31 @@ def _tool_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
     ros2.add_argument("--controller", default="diff_drive_controller", help="controller name in the YAML")
     ros2.add_argument("--out", type=Path, default=None, help="write the YAML here (default: print it)")
 
-    convert = commands.add_parser("convert", help="a run record as an MCAP file for Foxglove")
-    convert.set_defaults(handler=handlers.cmd_convert)
+
+def _convert(convert: _Parser) -> None:
+    convert.set_defaults(handler="run:cmd_convert")
     convert.add_argument("record", type=Path, help="a record (record.jsonl) written by run, compare or bench")
     convert.add_argument("--mcap", type=Path, required=True, metavar="OUT", help="the MCAP file to write")
 
-    paths = commands.add_parser("paths", help="show paths")
+
+def _paths(paths: _Parser) -> None:
     paths_commands = paths.add_subparsers(dest="paths_command", required=True, parser_class=_Parser)
     show = paths_commands.add_parser("show", help="waypoints, reference poses and command series of a path")
-    show.set_defaults(handler=handlers.cmd_paths_show)
+    show.set_defaults(handler="listing:cmd_paths_show")
     show.add_argument("path", type=types.path_spec, help="built-in path name (thesis) or .csv/.toml file")
 
-    sim = commands.add_parser("sim", help="the simulated floors")
+
+def _sim(sim: _Parser) -> None:
+    from rlsdrive.analysis.thesis_results import THESIS_FLOORS
+    from rlsdrive.studies.floor_calibration import CALIBRATION_RUNS
+
     sim_commands = sim.add_subparsers(dest="sim_command", required=True, parser_class=_Parser)
     listing = sim_commands.add_parser("surfaces", help="list the floor presets and their parameters")
-    listing.set_defaults(handler=handlers.cmd_sim_surfaces)
+    listing.set_defaults(handler="listing:cmd_sim_surfaces")
     calibrate = sim_commands.add_parser(
         "calibrate", help="re-fit the floors to the thesis's open-loop errors"
     )
-    calibrate.set_defaults(handler=handlers.cmd_sim_calibrate)
+    calibrate.set_defaults(handler="calibration:cmd_sim_calibrate")
     calibrate.add_argument("--surfaces", type=types.surfaces, default=list(THESIS_FLOORS))
     calibrate.add_argument(
         "--seeds",
@@ -326,18 +335,93 @@ def _tool_parsers(commands: argparse._SubParsersAction[_Parser]) -> None:
     )
 
 
-def build_parser() -> _Parser:
-    """Build the whole command line; every leaf command sets ``handler`` to its function of `commands`."""
+_COMMANDS: dict[str, tuple[str, Callable[[_Parser], None], tuple[str, ...]]] = {
+    "compare": (
+        "the thesis's comparison on the simulated robot",
+        _compare,
+        ("rlsdrive compare --runs 25", "rlsdrive compare --surfaces cement --methods rls,pursuit+rls-robust"),
+    ),
+    "sweep": (
+        "a grid over estimator and scenario knobs, seeded runs per cell (resumable)",
+        _sweep,
+        ("rlsdrive sweep --grid lam=0.95,0.99 --runs 10 --out runs/sweep",),
+    ),
+    "run": (
+        "one run on the simulated robot",
+        _run,
+        ("rlsdrive run --method rls --surface carpet", "rlsdrive run --controller pursuit --estimator rls"),
+    ),
+    "bench": (
+        "the comparison through the hardware drivers, on the fake bench",
+        _bench,
+        ("rlsdrive bench --fake --runs 2", "rlsdrive bench check bench.toml"),
+    ),
+    "compass": (
+        "the bench's compass",
+        _compass,
+        ("rlsdrive compass calibrate --fake", "rlsdrive compass calibrate --bench bench.toml"),
+    ),
+    "dashboard": (
+        "the operator's screen in a browser: live pose, Start, Stop (docs/dashboard.md)",
+        _dashboard,
+        ("rlsdrive dashboard --speed 10", "rlsdrive dashboard --fake-bench"),
+    ),
+    "paper": (
+        "reproduce a paper appended to the thesis",
+        _paper,
+        ("rlsdrive paper kachour2017 --runs 20", "rlsdrive paper kachour2017 --floors cement --alpha 50"),
+    ),
+    "umbmark": (
+        "UMBmark calibration on the simulated robot",
+        _umbmark,
+        ("rlsdrive umbmark --surface cement", "rlsdrive umbmark --surface carpet --json umb.json"),
+    ),
+    "export": (
+        "hand the calibration to other tools",
+        _export,
+        ("rlsdrive export ros2-control --umbmark umb.json", "rlsdrive export ros2-control --record r.jsonl"),
+    ),
+    "convert": (
+        "a run record as an MCAP file for Foxglove",
+        _convert,
+        ("rlsdrive convert runs/one/record.jsonl --mcap one.mcap",),
+    ),
+    "paths": ("show paths", _paths, ("rlsdrive paths show thesis", "rlsdrive paths show my_path.csv")),
+    "sim": ("the simulated floors", _sim, ("rlsdrive sim surfaces", "rlsdrive sim calibrate --out cal.json")),
+}
+"""Every command: its one-line help, what adds its options, and examples for its ``--help``."""
+
+
+def _chosen(argv: Sequence[str] | None) -> str | None:
+    """Return the command named in `argv` ('' for none: the top level's help), None to build them all."""
+    if argv is None:
+        return None
+    return next((word for word in argv if not word.startswith("-")), "")
+
+
+def build_parser(argv: Sequence[str] | None = None) -> _Parser:
+    """Build the command line: every command, with the options of the one `argv` names (all: None).
+
+    Each leaf command sets ``handler`` to ``"module:function"`` of `rlsdrive.cli.commands`,
+    imported when it runs: ``rlsdrive --help`` imports no command and no algorithm.
+    """
+    from rlsdrive import __version__
+
     parser = _Parser(
         prog="rlsdrive",
         description="Adaptive motion control of a differential-drive robot (RLS on kinematic parameters).",
     )
+    parser.add_argument("--version", action="version", version=f"rlsdrive {__version__}")
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    _compare_parser(commands)
-    _sweep_parser(commands)
-    _run_parser(commands)
-    _bench_parser(commands)
-    _dashboard_parser(commands)
-    _study_parsers(commands)
-    _tool_parsers(commands)
+    chosen = _chosen(argv)
+    for name, (text, add, examples) in _COMMANDS.items():
+        command = commands.add_parser(
+            name,
+            help=text,
+            description=text[0].upper() + text[1:] + ".",
+            epilog="examples:\n" + "\n".join(f"  {example}" for example in examples),
+            formatter_class=argparse.RawDescriptionHelpFormatter,
+        )
+        if chosen is None or chosen == name:
+            add(command)
     return parser

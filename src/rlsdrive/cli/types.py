@@ -5,13 +5,14 @@ from __future__ import annotations
 import argparse
 import math
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 from rlsdrive.checks import MAX_SEED
-from rlsdrive.localization import Localization
-from rlsdrive.paths import PathFileError, WaypointPath, get_path
-from rlsdrive.run.methods import Method
-from rlsdrive.sim.surface_presets import get_surface, uniform_surface_names
-from rlsdrive.studies.sweep import Knob
+
+if TYPE_CHECKING:
+    from rlsdrive.paths import WaypointPath
+    from rlsdrive.run.methods import Method
+    from rlsdrive.studies.sweep import Knob
 
 __all__ = [
     "DEFAULT_SENSORS",
@@ -129,6 +130,8 @@ def _once(items: list[str], names: list[str], what: str) -> None:
 
 def surfaces(text: str) -> list[str]:
     """Comma-separated floors, each once."""
+    from rlsdrive.sim.surface_presets import get_surface
+
     names = _names(text, "surface")
     try:
         for name in names:
@@ -140,6 +143,8 @@ def surfaces(text: str) -> list[str]:
 
 
 def uniform_surfaces(text: str) -> list[str]:
+    from rlsdrive.sim.surface_presets import uniform_surface_names
+
     names = surfaces(text)
     banded = [name for name in names if name not in uniform_surface_names()]
     if banded:
@@ -158,6 +163,8 @@ def one_surface(text: str) -> str:
 
 def methods(text: str) -> list[Method]:
     """Comma-separated methods, each once."""
+    from rlsdrive.run.methods import Method
+
     names = _names(text, "method")
     try:
         chosen = [Method.parse(name) for name in names]
@@ -167,20 +174,9 @@ def methods(text: str) -> list[Method]:
     return chosen
 
 
-def localizations(text: str) -> list[Localization]:
-    """Comma-separated localizations, each once."""
-    names = _names(text, "localization")
-    unknown = [name for name in names if name not in set(Localization)]
-    if unknown:
-        raise argparse.ArgumentTypeError(
-            f"unknown localization {unknown[0]!r}; choose from {', '.join(Localization)}"
-        )
-    if len(set(names)) != len(names):
-        raise argparse.ArgumentTypeError(f"each localization once, got {text!r}")
-    return [Localization(name) for name in names]
-
-
 def path_spec(text: str) -> WaypointPath:
+    from rlsdrive.paths import PathFileError, get_path
+
     try:
         return get_path(text)
     except PathFileError as error:
@@ -189,6 +185,8 @@ def path_spec(text: str) -> WaypointPath:
 
 def knob_pair(text: str) -> tuple[Knob, Knob]:
     """``x,y``: the two knobs of a heat map."""
+    from rlsdrive.studies.sweep import Knob
+
     names = [n.strip() for n in text.split(",")]
     try:
         x, y = (Knob(n) for n in names)

@@ -7,21 +7,21 @@ filter's `EkfSettings`), `TrackerSettings` (with `PursuitSettings`);
 docs/settings.md are generated from these declarations.
 """
 
-from rlsdrive.settings.choices import Localization, SpeedMeasure
-from rlsdrive.settings.estimator import EstimatorSettings
-from rlsdrive.settings.experiment import ExperimentConfig
-from rlsdrive.settings.localizer import EkfSettings, LocalizerSettings
-from rlsdrive.settings.navigator import NavigatorSettings
-from rlsdrive.settings.tracker import PursuitSettings, TrackerSettings
+from __future__ import annotations
 
-__all__ = [
-    "EkfSettings",
-    "EstimatorSettings",
-    "ExperimentConfig",
-    "Localization",
-    "LocalizerSettings",
-    "NavigatorSettings",
-    "PursuitSettings",
-    "SpeedMeasure",
-    "TrackerSettings",
-]
+from typing import TYPE_CHECKING
+
+from rlsdrive.lazy import exports
+
+if TYPE_CHECKING:
+    from rlsdrive.settings.choices import Localization as Localization
+    from rlsdrive.settings.choices import SpeedMeasure as SpeedMeasure
+    from rlsdrive.settings.estimator import EstimatorSettings as EstimatorSettings
+    from rlsdrive.settings.experiment import ExperimentConfig as ExperimentConfig
+    from rlsdrive.settings.localizer import EkfSettings as EkfSettings
+    from rlsdrive.settings.localizer import LocalizerSettings as LocalizerSettings
+    from rlsdrive.settings.navigator import NavigatorSettings as NavigatorSettings
+    from rlsdrive.settings.tracker import PursuitSettings as PursuitSettings
+    from rlsdrive.settings.tracker import TrackerSettings as TrackerSettings
+
+__all__, __getattr__, __dir__ = exports(__name__, __file__)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from rlsdrive.paths import THESIS_ANGULAR_SPEED, THESIS_LINEAR_SPEED
+from rlsdrive.paths.series import THESIS_ANGULAR_SPEED, THESIS_LINEAR_SPEED
 from rlsdrive.settings.declare import setting, validate
 from rlsdrive.values import Frozen
 

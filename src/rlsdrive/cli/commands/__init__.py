@@ -7,27 +7,24 @@ command family; `common` holds what they share.
 
 from __future__ import annotations
 
-from rlsdrive.cli.commands.bench import cmd_bench_check, cmd_compass_calibrate
-from rlsdrive.cli.commands.calibration import cmd_export, cmd_sim_calibrate, cmd_umbmark
-from rlsdrive.cli.commands.comparison import cmd_bench, cmd_compare
-from rlsdrive.cli.commands.dashboard import cmd_dashboard
-from rlsdrive.cli.commands.listing import cmd_paper, cmd_paths_show, cmd_sim_surfaces
-from rlsdrive.cli.commands.run import cmd_convert, cmd_run
-from rlsdrive.cli.commands.sweep import cmd_sweep
+from typing import TYPE_CHECKING
 
-__all__ = [
-    "cmd_bench",
-    "cmd_bench_check",
-    "cmd_compare",
-    "cmd_compass_calibrate",
-    "cmd_convert",
-    "cmd_dashboard",
-    "cmd_export",
-    "cmd_paper",
-    "cmd_paths_show",
-    "cmd_run",
-    "cmd_sim_calibrate",
-    "cmd_sim_surfaces",
-    "cmd_sweep",
-    "cmd_umbmark",
-]
+from rlsdrive.lazy import exports
+
+if TYPE_CHECKING:
+    from rlsdrive.cli.commands.bench import cmd_bench_check as cmd_bench_check
+    from rlsdrive.cli.commands.bench import cmd_compass_calibrate as cmd_compass_calibrate
+    from rlsdrive.cli.commands.calibration import cmd_export as cmd_export
+    from rlsdrive.cli.commands.calibration import cmd_sim_calibrate as cmd_sim_calibrate
+    from rlsdrive.cli.commands.calibration import cmd_umbmark as cmd_umbmark
+    from rlsdrive.cli.commands.comparison import cmd_bench as cmd_bench
+    from rlsdrive.cli.commands.comparison import cmd_compare as cmd_compare
+    from rlsdrive.cli.commands.dashboard import cmd_dashboard as cmd_dashboard
+    from rlsdrive.cli.commands.listing import cmd_paper as cmd_paper
+    from rlsdrive.cli.commands.listing import cmd_paths_show as cmd_paths_show
+    from rlsdrive.cli.commands.listing import cmd_sim_surfaces as cmd_sim_surfaces
+    from rlsdrive.cli.commands.run import cmd_convert as cmd_convert
+    from rlsdrive.cli.commands.run import cmd_run as cmd_run
+    from rlsdrive.cli.commands.sweep import cmd_sweep as cmd_sweep
+
+__all__, __getattr__, __dir__ = exports(__name__, __file__)

@@ -49,31 +49,25 @@ one of the header's path, recorded once; a segment's target is a waypoint of
 the path.
 """
 
-from rlsdrive.run.record.codec import SCHEMA, as_line, pose_line
-from rlsdrive.run.record.journal import RecordJournal, ending
-from rlsdrive.run.record.run_record import RunRecord
-from rlsdrive.run.record.types import (
-    FloorResistance,
-    RecordFormatError,
-    RunHeader,
-    RunListener,
-    SegmentRecord,
-    TrackSample,
-    WaypointRecord,
-)
+from __future__ import annotations
 
-__all__ = [
-    "SCHEMA",
-    "FloorResistance",
-    "RecordFormatError",
-    "RecordJournal",
-    "RunHeader",
-    "RunListener",
-    "RunRecord",
-    "SegmentRecord",
-    "TrackSample",
-    "WaypointRecord",
-    "as_line",
-    "ending",
-    "pose_line",
-]
+from typing import TYPE_CHECKING
+
+from rlsdrive.lazy import exports
+
+if TYPE_CHECKING:
+    from rlsdrive.run.record.codec import SCHEMA as SCHEMA
+    from rlsdrive.run.record.codec import as_line as as_line
+    from rlsdrive.run.record.codec import pose_line as pose_line
+    from rlsdrive.run.record.journal import RecordJournal as RecordJournal
+    from rlsdrive.run.record.journal import ending as ending
+    from rlsdrive.run.record.run_record import RunRecord as RunRecord
+    from rlsdrive.run.record.types import FloorResistance as FloorResistance
+    from rlsdrive.run.record.types import RecordFormatError as RecordFormatError
+    from rlsdrive.run.record.types import RunHeader as RunHeader
+    from rlsdrive.run.record.types import RunListener as RunListener
+    from rlsdrive.run.record.types import SegmentRecord as SegmentRecord
+    from rlsdrive.run.record.types import TrackSample as TrackSample
+    from rlsdrive.run.record.types import WaypointRecord as WaypointRecord
+
+__all__, __getattr__, __dir__ = exports(__name__, __file__)
