@@ -20,12 +20,17 @@ with F = d s' / d s, G = d s' / d(dphi_R, dphi_L), Q_u = diag((k dphi_R)^2,
 (k dphi_L)^2) the wheel noise (slip the parameters do not explain) and Q_p a
 random walk of the parameters per metre driven (`JointEKF` only).
 
-Corrections, each a standard EKF update in Joseph form (filterpy)::
+Corrections, each a standard EKF update in Joseph form (`joseph_update`)::
 
     y = z - h(s)                 (angles wrapped)                     (E5)
     S = H P H^T + R                                                   (E6)
     d^2 = y^T S^-1 y  >  chi2_{dim z}(gate)  ->  rejected             (E7)
     K = P H^T S^-1,  s += K y,  P = (I - K H) P (I - K H)^T + K R K^T (E8)
+
+with the chi-square quantiles in closed form: chi2_1(p) = (Phi^-1((1 + p) / 2))^2
+and chi2_2(p) = -2 ln(1 - p). The Joseph form holds for any gain K, not only
+the optimal one, and keeps P symmetric and positive semi-definite under
+rounding better than the short form P = (I - K H) P.
 
 - a position z = (x, y), h(s) = (x, y), taken `position_latency` s before it
   is read: the filter keeps a history of its states, goes back to the one of
@@ -43,14 +48,14 @@ had lost them, after a long dropout say).
 from __future__ import annotations
 
 import math
+import statistics
 from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from filterpy.kalman import ExtendedKalmanFilter
 from numpy.typing import NDArray
-from scipy.stats import chi2
+from scipy import linalg
 
 from rlsdrive import checks
 from rlsdrive.angles import angle_diff, wrap_angle
@@ -59,7 +64,7 @@ from rlsdrive.localization.window import REST_POLL_PERIOD, REST_WINDOW, poll_win
 from rlsdrive.ports import Clock, WheelOdometry
 from rlsdrive.settings.localizer import EkfSettings
 
-__all__ = ["POSE_STATES", "PoseEKF"]
+__all__ = ["POSE_STATES", "PoseEKF", "chi2_quantile", "joseph_update"]
 
 Array = NDArray[np.float64]
 
@@ -80,6 +85,37 @@ class _Step:
 
 def _heading_residual(z: Array, h: Array) -> Array:
     return np.array([[angle_diff(float(z[0, 0]), float(h[0, 0]))]])
+
+
+def chi2_quantile(p: float, dof: int) -> float:
+    """Return the chi-square quantile of probability p for 1 or 2 degrees of freedom (E7), in closed form."""
+    checks.in_range("chi2_quantile", "p", p, 0.0, 1.0, high_open=True)
+    if dof == 1:
+        # chi2_1(p) = (Phi^-1((1 + p) / 2))^2, evaluated as (Phi^-1((1 - p) / 2))^2 (Phi^-1(1 - q) =
+        # -Phi^-1(q)): 1 - p is exact for p >= 1/2, 1 + p is rounded, which shows in the far tail.
+        return statistics.NormalDist().inv_cdf(0.5 * (1.0 - p)) ** 2
+    if dof == 2:
+        return -2.0 * math.log1p(-p)  # chi2_2(p) = -2 ln(1 - p): the exponential distribution of mean 2
+    raise ValueError(f"chi2_quantile: {dof} degrees of freedom, only 1 and 2 are in closed form")
+
+
+def joseph_update(x: Array, P: Array, y: Array, H: Array, R: Array) -> tuple[Array, Array, float]:
+    """Correct the state x and covariance P by the innovation y (E6-E8).
+
+    Returns the corrected state and covariance (the covariance in Joseph form)
+    and the squared Mahalanobis distance d^2 of the innovation (E7), which
+    the caller compares with its gate before it takes the correction.
+    """
+    PHt = P @ H.T
+    S = H @ PHt + R  # (E6) S = H P H^T + R
+    distance = float((y.T @ np.linalg.solve(S, y))[0, 0])  # (E7) d^2 = y^T S^-1 y
+    # scipy's inverse (LAPACK getri), the one filterpy's update took: numpy's (gesv) differs in the last
+    # bits for a 2 x 2 S, and a run's record by up to 5e-14.
+    K = PHt @ linalg.inv(S)  # (E8) K = P H^T S^-1
+    x = x + K @ y  # (E8) s += K y
+    I_KH = np.eye(len(x)) - K @ H
+    P = I_KH @ P @ I_KH.T + K @ R @ K.T  # (E8) P = (I - K H) P (I - K H)^T + K R K^T
+    return x, P, distance
 
 
 class PoseEKF:
@@ -129,10 +165,13 @@ class PoseEKF:
         self.settings = settings or EkfSettings()
         self._window = window
         self._period = period
-        self._filter = ExtendedKalmanFilter(dim_x=self.states, dim_z=2)
+        self._x: Array = np.zeros((self.states, 1))
+        """The state s, a column."""
+        self._P: Array = np.eye(self.states)
+        """Its covariance P."""
         self._R_position = np.eye(2) * self.settings.position_sigma**2
         self._R_heading = np.array([[self.settings.heading_sigma**2]])
-        self._thresholds = {dim: float(chi2.ppf(self.settings.gate, dim)) for dim in (1, 2)}
+        self._thresholds = {dim: chi2_quantile(self.settings.gate, dim) for dim in (1, 2)}
         self._history: deque[_Step] = deque()
         self._last_counts: tuple[float, float] | None = None
         self._last_position: tuple[float, float] | None = None
@@ -160,23 +199,23 @@ class PoseEKF:
     @property
     def pose(self) -> Pose:
         """The estimated pose."""
-        x = self._filter.x
+        x = self._x
         return Pose(float(x[0, 0]), float(x[1, 0]), wrap_angle(float(x[2, 0])))
 
     @property
     def compass_bias(self) -> float:
         """The estimated compass bias b, in rad."""
-        return float(self._filter.x[3, 0])
+        return float(self._x[3, 0])
 
     @property
     def covariance(self) -> Array:
         """The state covariance P (a copy)."""
-        return np.array(self._filter.P, dtype=float)
+        return np.array(self._P, dtype=float)
 
     @property
     def state(self) -> Array:
         """The state s as a flat array (a copy)."""
-        return np.array(self._filter.x[:, 0], dtype=float)
+        return np.array(self._x[:, 0], dtype=float)
 
     # -- one poll -------------------------------------------------------------------------
 
@@ -210,7 +249,7 @@ class PoseEKF:
         P[0, 0] = P[1, 1] = s.initial_position_sigma**2
         P[2, 2] = s.initial_heading_sigma**2
         P[3, 3] = s.compass_bias_sigma**2
-        self._filter.x, self._filter.P = self._initial_extra(x, P)
+        self._x, self._P = self._initial_extra(x, P)
         self._last_position = (reading.x, reading.y)
         self._last_heading = reading.theta
         self._remember(now, (0.0, 0.0), None)
@@ -228,7 +267,7 @@ class PoseEKF:
         g = self._geometry
         p = self._odometry_params()
         rr, rl, bw = g.wheel_radius_right, g.wheel_radius_left, g.wheel_separation
-        x = self._filter.x
+        x = self._x
         theta = float(x[2, 0])
         ds = 0.5 * (p.alpha * rr * d_right + p.beta * rl * d_left)  # (E1)
         dtheta = (p.gamma * rr * d_right - p.psi * rl * d_left) / bw  # (E2)
@@ -250,8 +289,8 @@ class PoseEKF:
         x[0, 0] += ds * c  # (E3)
         x[1, 0] += ds * s
         x[2, 0] += dtheta
-        P = F @ self._filter.P @ F.T + Q  # (E4)
-        self._filter.x, self._filter.P = x, 0.5 * (P + P.T)
+        P = F @ self._P @ F.T + Q  # (E4)
+        self._x, self._P = x, 0.5 * (P + P.T)
 
     def _extra_jacobian(self, F: Array, J: Array, d_right: float, d_left: float, ds: float) -> Array:
         """Fill the parameter columns of F (`JointEKF`); the parameters' process noise."""
@@ -259,15 +298,12 @@ class PoseEKF:
 
     def _update(self, z: Array, H: Array, R: Array, residual: Callable[[Array, Array], Array]) -> bool:
         """One gated Joseph-form update (E5-E8); False when the reading was rejected."""
-        f = self._filter
-        y = residual(z, H @ f.x)
-        S = H @ f.P @ H.T + R  # (E6)
-        distance = float((y.T @ np.linalg.solve(S, y))[0, 0])  # (E7)
-        if distance > self._thresholds[len(z)]:
+        y = residual(z, H @ self._x)  # (E5) y = z - h(s), h linear here: h(s) = H s
+        x, P, distance = joseph_update(self._x, self._P, y, H, R)
+        if distance > self._thresholds[len(z)]:  # (E7)
             self.rejected += 1
             return False
-        f.update(z, lambda _x: H, lambda state: H @ state, R=R, residual=residual)  # (E8)
-        f.P = 0.5 * (f.P + f.P.T)
+        self._x, self._P = x, 0.5 * (P + P.T)
         return True
 
     def _correct_heading(self, heading: float) -> None:
@@ -282,8 +318,7 @@ class PoseEKF:
         while index > 0 and history[index].time > when:
             index -= 1
         kept = history[index]
-        f = self._filter
-        f.x, f.P = kept.x.copy(), kept.P.copy()
+        self._x, self._P = kept.x.copy(), kept.P.copy()
         H = np.zeros((2, self.states))
         H[0, 0] = H[1, 1] = 1.0
         if self._update(z.reshape(2, 1), H, self._R_position, np.subtract):
@@ -292,25 +327,23 @@ class PoseEKF:
             self._rejected_in_row += 1
             if self._rejected_in_row >= self.settings.max_rejections:
                 self._restart_position(z)
-        kept.x, kept.P = f.x.copy(), f.P.copy()
+        kept.x, kept.P = self._x.copy(), self._P.copy()
         for step in list(history)[index + 1 :]:
             self._predict(step.increment)
             if step.heading is not None:
                 self._correct_heading(step.heading)
-            step.x, step.P = f.x.copy(), f.P.copy()
+            step.x, step.P = self._x.copy(), self._P.copy()
 
     def _restart_position(self, z: Array) -> None:
-        f = self._filter
-        x, P = f.x.copy(), f.P.copy()
+        x, P = self._x.copy(), self._P.copy()
         x[0, 0], x[1, 0] = float(z[0]), float(z[1])
         P[0, :] = P[:, 0] = P[1, :] = P[:, 1] = 0.0
         P[0, 0] = P[1, 1] = self.settings.initial_position_sigma**2
-        f.x, f.P = x, P
+        self._x, self._P = x, P
         self._rejected_in_row = 0
         self.restarts += 1
 
     def _remember(self, now: float, increment: tuple[float, float], heading: float | None) -> None:
-        f = self._filter
-        self._history.append(_Step(now, increment, heading, f.x.copy(), f.P.copy()))
+        self._history.append(_Step(now, increment, heading, self._x.copy(), self._P.copy()))
         while len(self._history) > 1 and now - self._history[1].time > self.settings.history:
             self._history.popleft()

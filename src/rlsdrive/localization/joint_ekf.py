@@ -77,7 +77,7 @@ class JointEKF(PoseEKF):
         if self._last_counts is None:
             return self._initial
         low, high = PLAUSIBLE_PARAMS
-        values = (min(max(float(v), low), high) for v in self._filter.x[POSE_STATES:, 0])
+        values = (min(max(float(v), low), high) for v in self._x[POSE_STATES:, 0])
         return KinematicParams(*values)
 
     def _odometry_params(self) -> KinematicParams:
