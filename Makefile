@@ -11,23 +11,28 @@ DEV_STAMP := $(VENV)/.installed-dev
 CHROMIUM := /usr/bin/chromium
 SUDO := $(if $(filter 0,$(shell id -u)),,sudo)
 
+PIP := $(BIN)/python -m pip --quiet --disable-pip-version-check
+
+# pip 25.1 reads the development dependencies as a PEP 735 dependency group (--group dev).
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
+	$(PIP) install 'pip>=25.1'
 
+# `all`: what every command uses; the core alone is `pip install rlsdrive` (numpy and scipy).
 $(STAMP): pyproject.toml | $(BIN)/python
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e .
+	$(PIP) install -e '.[all]'
 	touch $@
 
 $(DEV_STAMP): pyproject.toml | $(BIN)/python
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[dev]'
+	$(PIP) install -e '.[all,dask,parquet]' --group dev
 	touch $@ $(STAMP)
 
-## demo: install and run the seed's comparison on the simulated robot (25 runs per cell, to stay within a minute)
+## demo: install and run the thesis's comparison on the simulated robot (25 runs per cell, to stay within a minute)
 DEMO_RUNS ?= 25
 demo: $(STAMP)
 	$(BIN)/rlsdrive compare --runs $(DEMO_RUNS)
 
-## test: install the dev extras, then lint, type-check and run the whole suite
+## test: install every extra and the dev group, then lint, type-check and run the whole suite
 test: $(DEV_STAMP) lint typecheck pytest
 
 lint: $(DEV_STAMP)
@@ -48,14 +53,14 @@ $(CHROMIUM):
 	$(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -q chromium \
 	  || ($(SUDO) apt-get update -q && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -q chromium)
 
-## calibrate: re-fit the simulated floors to the seed's open-loop errors
+## calibrate: re-fit the simulated floors to the thesis's open-loop errors
 calibrate: $(STAMP)
 	$(BIN)/rlsdrive sim calibrate --into-package
 
 ## fuzz: the optional, longer fuzzing of the two stream parsers with atheris (FUZZ_RUNS inputs)
 FUZZ_RUNS ?= 1000000
 fuzz: $(DEV_STAMP)
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[fuzz]'
+	$(PIP) install -e '.[fuzz]'
 	$(BIN)/python fuzz/fuzz_parsers.py -atheris_runs=$(FUZZ_RUNS)
 
 clean:

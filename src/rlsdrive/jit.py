@@ -94,15 +94,25 @@ def _substitutes() -> None:
     register_jitable(wrap_finite)
 
 
+def _user_cache() -> str:
+    """Return this user's cache folder for rlsdrive: platformdirs' (``$XDG_CACHE_HOME/rlsdrive`` or
+    ``~/.cache/rlsdrive`` on Linux, ``~/Library/Caches/rlsdrive`` on macOS), the same path by hand
+    where platformdirs is absent."""
+    try:
+        from platformdirs import user_cache_dir
+    except ImportError:
+        home = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+        return os.path.join(home, "rlsdrive")
+    return user_cache_dir("rlsdrive", appauthor=False)
+
+
 def cache_directory(tag: str, modules: Iterable[ModuleType]) -> Path:
     """Where a kernel made of `modules` keeps its machine code: by `tag` and a digest of their source
     and of this module's and `rlsdrive.angles`' (the stand-ins every kernel is compiled with)."""
     digest = hashlib.sha256()
     for module in (sys.modules[__name__], angles, *modules):
         digest.update(Path(str(module.__file__)).read_bytes())
-    base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
-        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "rlsdrive"
-    )
+    base = os.environ.get("NUMBA_CACHE_DIR") or _user_cache()
     return Path(base) / f"{tag}-{digest.hexdigest()[:16]}"
 
 
@@ -111,7 +121,14 @@ def compile_kernel(function: Callable[..., Any], signature: Any, directory: Path
     cached where that directory cannot be written (numba would fall back to a cache beside the
     source, which does not see a change to the functions it calls). Damaged cache files are dropped
     and the kernel compiled again (the module docstring)."""
-    import numba
+    try:
+        import numba
+    except ModuleNotFoundError as error:
+        raise ModuleNotFoundError(
+            f"{function.__name__} is compiled by numba, which is not installed: pip install "
+            "'rlsdrive[sim]' (the simulator also runs without it: plant='reference')",
+            name=error.name,
+        ) from None
     from numba.core import config
     from numba.core.errors import NumbaIRAssumptionWarning
 

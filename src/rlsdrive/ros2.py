@@ -18,7 +18,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import yaml
 from scipy.optimize import least_squares
 
 from rlsdrive.datatypes import PLAUSIBLE_PARAMS, KinematicParams, RobotGeometry
@@ -87,7 +86,12 @@ def diff_drive_yaml(
     controller: str = "diff_drive_controller",
     source: str = "",
 ) -> str:
-    """Return a diff_drive_controller parameter file with the multipliers and the geometry they assume."""
+    """Return a diff_drive_controller parameter file with the multipliers and the geometry they assume.
+
+    Needs PyYAML (the ``ros2`` extra).
+    """
+    import yaml
+
     if geometry.wheel_radius_right != geometry.wheel_radius_left:
         raise ValueError("diff_drive_controller assumes one nominal wheel radius for both wheels")
     parameters = {

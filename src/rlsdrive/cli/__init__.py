@@ -24,7 +24,8 @@ from types import FrameType
 from typing import Any, TextIO
 
 from rlsdrive.cli.edge import UsageError
-from rlsdrive.cli.parser import build_parser
+from rlsdrive.cli.parser import build_parser, command_in, missing_libraries
+from rlsdrive.extras import EXTRAS, missing_extra
 from rlsdrive.report.files import OutputError
 from rlsdrive.run.pool import LostWorkError
 
@@ -124,9 +125,19 @@ def _main(argv: Sequence[str] | None) -> int:
     sys.stdout = _Stdout(stdout)
     try:
         args = parser.parse_args(argv)
+        missing = missing_libraries(args.command)
+        if missing:
+            extras = ",".join(sorted({EXTRAS[module] for module in missing}))
+            raise UsageError(f"{args.command} needs {', '.join(missing)}: pip install 'rlsdrive[{extras}]'")
         status = _handler(args.handler)(args)
         sys.stdout.flush()  # here, not at exit: a full standard output is said in one line
         return status
+    except ImportError as error:
+        line = missing_extra(error)
+        if line is None:
+            raise
+        print(f"rlsdrive: {command_in(argv) or 'rlsdrive'}: {line}", file=sys.stderr)
+        return 2
     except LostWorkError as error:
         print(f"rlsdrive: {error}", file=sys.stderr)
         return 1

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import math
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -11,7 +12,7 @@ from typing import NoReturn
 from rlsdrive.cli import arguments, options, types
 from rlsdrive.cli.edge import UsageError
 
-__all__ = ["build_parser"]
+__all__ = ["build_parser", "command_in", "missing_libraries"]
 
 
 class _Parser(argparse.ArgumentParser):
@@ -335,68 +336,90 @@ def _sim(sim: _Parser) -> None:
     )
 
 
-_COMMANDS: dict[str, tuple[str, Callable[[_Parser], None], tuple[str, ...]]] = {
+_COMMANDS: dict[str, tuple[str, Callable[[_Parser], None], tuple[str, ...], tuple[str, ...]]] = {
     "compare": (
         "the thesis's comparison on the simulated robot",
         _compare,
         ("rlsdrive compare --runs 25", "rlsdrive compare --surfaces cement --methods rls,pursuit+rls-robust"),
+        ("matplotlib", "rustpy_xlsxwriter", "tqdm"),
     ),
     "sweep": (
         "a grid over estimator and scenario knobs, seeded runs per cell (resumable)",
         _sweep,
         ("rlsdrive sweep --grid lam=0.95,0.99 --runs 10 --out runs/sweep",),
+        ("matplotlib", "tqdm"),
     ),
     "run": (
         "one run on the simulated robot",
         _run,
         ("rlsdrive run --method rls --surface carpet", "rlsdrive run --controller pursuit --estimator rls"),
+        ("matplotlib",),
     ),
     "bench": (
         "the comparison through the hardware drivers, on the fake bench",
         _bench,
         ("rlsdrive bench --fake --runs 2", "rlsdrive bench check bench.toml"),
+        ("matplotlib", "rustpy_xlsxwriter", "tqdm", "serial"),
     ),
     "compass": (
         "the bench's compass",
         _compass,
         ("rlsdrive compass calibrate --fake", "rlsdrive compass calibrate --bench bench.toml"),
+        ("serial",),
     ),
     "dashboard": (
         "the operator's screen in a browser: live pose, Start, Stop (docs/dashboard.md)",
         _dashboard,
         ("rlsdrive dashboard --speed 10", "rlsdrive dashboard --fake-bench"),
+        ("starlette", "uvicorn", "websockets", "matplotlib"),
     ),
     "paper": (
         "reproduce a paper appended to the thesis",
         _paper,
         ("rlsdrive paper kachour2017 --runs 20", "rlsdrive paper kachour2017 --floors cement --alpha 50"),
+        ("matplotlib",),
     ),
     "umbmark": (
         "UMBmark calibration on the simulated robot",
         _umbmark,
         ("rlsdrive umbmark --surface cement", "rlsdrive umbmark --surface carpet --json umb.json"),
+        ("matplotlib", "tqdm"),
     ),
     "export": (
         "hand the calibration to other tools",
         _export,
         ("rlsdrive export ros2-control --umbmark umb.json", "rlsdrive export ros2-control --record r.jsonl"),
+        ("yaml",),
     ),
     "convert": (
         "a run record as an MCAP file for Foxglove",
         _convert,
         ("rlsdrive convert runs/one/record.jsonl --mcap one.mcap",),
+        ("foxglove",),
     ),
-    "paths": ("show paths", _paths, ("rlsdrive paths show thesis", "rlsdrive paths show my_path.csv")),
-    "sim": ("the simulated floors", _sim, ("rlsdrive sim surfaces", "rlsdrive sim calibrate --out cal.json")),
+    "paths": ("show paths", _paths, ("rlsdrive paths show thesis", "rlsdrive paths show my_path.csv"), ()),
+    "sim": (
+        "the simulated floors",
+        _sim,
+        ("rlsdrive sim surfaces", "rlsdrive sim calibrate --out cal.json"),
+        (),
+    ),
 }
-"""Every command: its one-line help, what adds its options, and examples for its ``--help``."""
+"""Every command: its one-line help, what adds its options, examples for its ``--help``, and the
+optional libraries it needs (checked before any work, `rlsdrive.extras` names their extra)."""
 
 
-def _chosen(argv: Sequence[str] | None) -> str | None:
+def command_in(argv: Sequence[str] | None) -> str | None:
     """Return the command named in `argv` ('' for none: the top level's help), None to build them all."""
     if argv is None:
         return None
     return next((word for word in argv if not word.startswith("-")), "")
+
+
+def missing_libraries(command: str) -> list[str]:
+    """Return the optional libraries `command` needs that are not installed."""
+    needs = _COMMANDS[command][3] if command in _COMMANDS else ()
+    return [module for module in needs if importlib.util.find_spec(module) is None]
 
 
 def build_parser(argv: Sequence[str] | None = None) -> _Parser:
@@ -413,8 +436,8 @@ def build_parser(argv: Sequence[str] | None = None) -> _Parser:
     )
     parser.add_argument("--version", action="version", version=f"rlsdrive {__version__}")
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    chosen = _chosen(argv)
-    for name, (text, add, examples) in _COMMANDS.items():
+    chosen = command_in(argv)
+    for name, (text, add, examples, _) in _COMMANDS.items():
         command = commands.add_parser(
             name,
             help=text,

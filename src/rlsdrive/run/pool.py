@@ -61,8 +61,10 @@ def gc_paused() -> Iterator[None]:
 
 
 def default_jobs() -> int:
-    """Worker processes to use by default: the CPUs this process may run on."""
-    return max(1, len(os.sched_getaffinity(0)))
+    """Worker processes to use by default: the CPUs this process may run on (all, off Linux)."""
+    if hasattr(os, "sched_getaffinity"):  # Linux: the affinity a container or taskset gives
+        return max(1, len(os.sched_getaffinity(0)))
+    return max(1, os.cpu_count() or 1)
 
 
 def parallel_map(

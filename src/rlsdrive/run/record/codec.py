@@ -7,8 +7,6 @@ import json
 from collections.abc import Callable, Iterator
 from typing import Any
 
-import orjson
-
 from rlsdrive import checks
 from rlsdrive.datatypes import (
     BodyVelocity,
@@ -145,12 +143,27 @@ def _on_path(header: RunHeader | None, what: str, index: int) -> None:
         raise ValueError(f"the {what} {index} is past the path's last waypoint ({count - 1})")
 
 
+def _encoder() -> Callable[[dict[str, Any]], str]:
+    """Return orjson's encoder where the ``fast`` extra is installed, else the standard library's.
+
+    A campaign writes thousands of records, and the standard library's encoder takes 0.8 ms a
+    record where orjson takes 0.05 ms. Both write the same values (floats in their shortest
+    round-trip form; ``1e-05`` is orjson's ``1e-5``). Every float a record holds is checked finite
+    where it is made (orjson would write a NaN as null, the standard library refuses it).
+    """
+    try:
+        import orjson
+    except ImportError:
+        return lambda data: json.dumps(data, separators=(",", ":"), ensure_ascii=False, allow_nan=False)
+    return lambda data: orjson.dumps(data).decode()
+
+
+_ENCODE = _encoder()
+
+
 def dumps(data: dict[str, Any]) -> str:
     """One line's JSON object as its text (no newline)."""
-    # orjson: a campaign writes thousands of records, and the standard library's encoder takes
-    # 0.8 ms a record where orjson takes 0.05 ms (the same JSON, floats in their shortest form).
-    # Every float a record holds is checked finite where it is made (orjson would write a NaN as null).
-    return orjson.dumps(data).decode()
+    return _ENCODE(data)
 
 
 def pose_line(p: Pose | None) -> dict[str, float] | None:
