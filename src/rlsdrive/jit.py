@@ -23,9 +23,11 @@ module.
 from __future__ import annotations
 
 import hashlib
+import logging
 import math
 import os
 import sys
+import time
 import warnings
 from bisect import bisect_left
 from collections.abc import Callable, Iterable
@@ -38,6 +40,8 @@ from rlsdrive import angles
 from rlsdrive.angles import wrap_angle, wrap_finite
 
 __all__ = ["KernelCacheWarning", "cache_directory", "compile_kernel", "share"]
+
+_LOG = logging.getLogger(__name__)
 
 
 class KernelCacheWarning(UserWarning):
@@ -140,6 +144,13 @@ def compile_kernel(function: Callable[..., Any], signature: Any, directory: Path
     kept = config.CACHE_DIR  # type: ignore[attr-defined]
     config.CACHE_DIR = str(directory)  # type: ignore[attr-defined]
 
+    cold = not (cached and any(f.suffix == ".nbc" for f in _cache_files(function, directory)))
+    if cold:  # minutes on a slow machine: said before, and how long it took after
+        _LOG.info(
+            "compiling %s with numba (once: its machine code is kept in %s)", function.__name__, directory
+        )
+    started = time.perf_counter()
+
     def compiled() -> Any:
         with warnings.catch_warnings():
             # numba's inliner trips its own pedantic scope check on inlined functions (harmless)
@@ -148,7 +159,10 @@ def compile_kernel(function: Callable[..., Any], signature: Any, directory: Path
 
     try:
         try:
-            return compiled()
+            kernel = compiled()
+            if cold:
+                _LOG.info("compiled %s in %.0f s", function.__name__, time.perf_counter() - started)
+            return kernel
         except Exception as error:  # numba's own (EOFError, UnpicklingError, ...) on a damaged file
             damaged = _cache_files(function, directory) if cached else []
             if not damaged:

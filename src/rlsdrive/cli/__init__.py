@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import logging
 import os
 import signal
 import sys
@@ -107,6 +108,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _main(argv)
 
 
+def _log_to_stderr(verbosity: int) -> None:
+    """Send the library's log to stderr, one line a record: notes (INFO) by default, warnings only
+    with -q, everything with -v."""
+    level = {-1: logging.WARNING, 0: logging.INFO, 1: logging.DEBUG}[verbosity]
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter("rlsdrive: %(message)s"))
+    logger = logging.getLogger("rlsdrive")
+    logger.handlers[:] = [handler]
+    logger.setLevel(level)
+    logger.propagate = False
+
+
 def _handler(reference: str) -> Callable[[argparse.Namespace], int]:
     """Import the command's function, ``"module:function"`` of `rlsdrive.cli.commands`."""
     module, _, name = reference.partition(":")
@@ -125,6 +138,7 @@ def _main(argv: Sequence[str] | None) -> int:
     sys.stdout = _Stdout(stdout)
     try:
         args = parser.parse_args(argv)
+        _log_to_stderr(args.verbosity)
         missing = missing_libraries(args.command)
         if missing:
             extras = ",".join(sorted({EXTRAS[module] for module in missing}))

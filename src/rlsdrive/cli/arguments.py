@@ -13,6 +13,7 @@ if TYPE_CHECKING:
     from rlsdrive.run.methods import Method
 
 __all__ = [
+    "RUN_PLANT",
     "add_bench_file",
     "add_comparison_outputs",
     "add_executor",
@@ -25,6 +26,11 @@ __all__ = [
     "listed",
     "methods_help",
 ]
+
+
+RUN_PLANT = "reference"
+"""`run`'s plant: one run takes 3 s in Python, where compiling the plant first takes 30 s (the
+campaigns' default stays the compiled plant, whose compilation their runs share)."""
 
 
 def listed(items: tuple[str, ...] | tuple[Method, ...]) -> str:
@@ -109,10 +115,10 @@ def add_seed_and_path(parser: argparse.ArgumentParser, seed_help: str) -> None:
     )
 
 
-def add_plant(parser: argparse.ArgumentParser) -> None:
+def add_plant(parser: argparse.ArgumentParser, default: str | None = None) -> None:
     from rlsdrive.sim.settings import SimulatorSettings
 
-    options.add_fields(parser, SimulatorSettings, ("plant",))
+    options.add_fields(parser, SimulatorSettings, ("plant",), default)
 
 
 def add_sensors(parser: argparse.ArgumentParser) -> None:

@@ -149,14 +149,19 @@ def add_settings(parser: argparse.ArgumentParser) -> None:
             )
 
 
-def add_fields(parser: argparse.ArgumentParser, cls: type, names: tuple[str, ...]) -> None:
-    """Add the options of the named fields of the settings class `cls` (the simulator's)."""
+def add_fields(
+    parser: argparse.ArgumentParser, cls: type, names: tuple[str, ...], default: Any = None
+) -> None:
+    """Add the options of the named fields of the settings class `cls` (the simulator's); `default`,
+    where given, is this command's default instead of the field's (its help says so)."""
     for item in declared(cls):
         if item.name in names:
             option = SettingOption("", None, cls, item)
-            parser.add_argument(
-                option.flag, dest=option.dest, type=_parse(option), default=item.default, help=_help(option)
-            )
+            text = _help(option)
+            if default is not None:
+                text = text.replace(f"default: {shown(item.default)}", f"default here: {shown(default)}")
+            chosen = item.default if default is None else checked(cls.__name__, item, default)
+            parser.add_argument(option.flag, dest=option.dest, type=_parse(option), default=chosen, help=text)
 
 
 def config_from(args: argparse.Namespace, first: bool = True) -> ExperimentConfig:

@@ -122,7 +122,7 @@ def _run(run: _Parser) -> None:
     )
     arguments.add_bench_file(run)
     arguments.add_sensors(run)
-    arguments.add_plant(run)
+    arguments.add_plant(run, arguments.RUN_PLANT)
     options.add_settings(run)
 
 
@@ -211,7 +211,7 @@ def _paper(paper: _Parser) -> None:
     kachour = paper_commands.add_parser(
         "kachour2017", help="Kachour et al., VPPC 2017: increment RLS and kinetic energy (its table II)"
     )
-    kachour.set_defaults(handler="listing:cmd_paper")
+    kachour.set_defaults(handler="paper:cmd_paper")
     kachour.add_argument(
         "--runs", type=types.runs, default=PAPER_RUNS, help=f"runs each way (default: {PAPER_RUNS})"
     )
@@ -294,6 +294,10 @@ def _export(export: _Parser) -> None:
     ros2.add_argument("--out", type=Path, default=None, help="write the YAML here (default: print it)")
 
 
+def _methods(methods: _Parser) -> None:
+    methods.set_defaults(handler="listing:cmd_methods")
+
+
 def _convert(convert: _Parser) -> None:
     convert.set_defaults(handler="run:cmd_convert")
     convert.add_argument("record", type=Path, help="a record (record.jsonl) written by run, compare or bench")
@@ -304,6 +308,8 @@ def _paths(paths: _Parser) -> None:
     paths_commands = paths.add_subparsers(dest="paths_command", required=True, parser_class=_Parser)
     show = paths_commands.add_parser("show", help="waypoints, reference poses and command series of a path")
     show.set_defaults(handler="listing:cmd_paths_show")
+    listing = paths_commands.add_parser("list", help="the built-in paths: waypoints, length, start heading")
+    listing.set_defaults(handler="listing:cmd_paths_list")
     show.add_argument("path", type=types.path_spec, help="built-in path name (thesis) or .csv/.toml file")
 
 
@@ -397,7 +403,13 @@ _COMMANDS: dict[str, tuple[str, Callable[[_Parser], None], tuple[str, ...], tupl
         ("rlsdrive convert runs/one/record.jsonl --mcap one.mcap",),
         ("foxglove",),
     ),
-    "paths": ("show paths", _paths, ("rlsdrive paths show thesis", "rlsdrive paths show my_path.csv"), ()),
+    "methods": (
+        "the methods: the presets, their parts, and how to compose another",
+        _methods,
+        ("rlsdrive methods", "rlsdrive run --method pursuit+rls-increments+umbmark-scaled"),
+        (),
+    ),
+    "paths": ("list and show paths", _paths, ("rlsdrive paths list", "rlsdrive paths show thesis"), ()),
     "sim": (
         "the simulated floors",
         _sim,
@@ -414,6 +426,19 @@ def command_in(argv: Sequence[str] | None) -> str | None:
     if argv is None:
         return None
     return next((word for word in argv if not word.startswith("-")), "")
+
+
+def _add_verbosity(parser: argparse.ArgumentParser, default: object) -> None:
+    """Add -q and -v: less or more of what the library logs on stderr (default: its progress notes)."""
+    group = parser.add_argument_group("output")
+    group.add_argument(
+        "-q", "--quiet", dest="verbosity", action="store_const", const=-1, default=default,
+        help="only warnings and errors on stderr",
+    )  # fmt: skip
+    group.add_argument(
+        "-v", "--verbose", dest="verbosity", action="store_const", const=1, default=default,
+        help="also what each part does (drivers, watchdog, runner), for a log",
+    )  # fmt: skip
 
 
 def missing_libraries(command: str) -> list[str]:
@@ -435,6 +460,7 @@ def build_parser(argv: Sequence[str] | None = None) -> _Parser:
         description="Adaptive motion control of a differential-drive robot (RLS on kinematic parameters).",
     )
     parser.add_argument("--version", action="version", version=f"rlsdrive {__version__}")
+    _add_verbosity(parser, 0)
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     chosen = command_in(argv)
     for name, (text, add, examples, _) in _COMMANDS.items():
@@ -445,6 +471,7 @@ def build_parser(argv: Sequence[str] | None = None) -> _Parser:
             epilog="examples:\n" + "\n".join(f"  {example}" for example in examples),
             formatter_class=argparse.RawDescriptionHelpFormatter,
         )
+        _add_verbosity(command, argparse.SUPPRESS)  # after the command too: rlsdrive run -q
         if chosen is None or chosen == name:
             add(command)
     return parser

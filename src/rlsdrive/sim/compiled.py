@@ -25,7 +25,7 @@ import sys
 from collections.abc import Callable, Sequence
 from functools import cache
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import Any, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -249,15 +249,9 @@ def cache_directory() -> Path:
     return jit.cache_directory("plant", (*_SOURCES, sys.modules[__name__]))
 
 
-class _Kernels(NamedTuple):
-    drive: Callable[..., tuple[Array, int, float]]
-    hold_dithered: Callable[..., tuple[Array, int, float]]
-    settle: Callable[..., tuple[Array, int, float, bool]]
-
-
 @cache
-def _kernels() -> _Kernels:
-    """Compile (or load) the loops, once per process; numba is imported here, not with this module."""
+def _signatures() -> dict[str, tuple[Callable[..., Any], Any]]:
+    """Return each loop and its numba signature; numba is imported here, not with this module."""
     from numba import types as t
 
     # The step inlined into the loops: passing its state and constants through a call costs more
@@ -269,12 +263,38 @@ def _kernels() -> _Kernels:
     drive = driving(*floors, matrix, vector, t.float64, matrix, t.int64)
     dithered = driving(*floors, vector, t.int64, t.int64, vector, t.float64, matrix, t.int64)
     settle = t.Tuple((matrix, t.int64, t.float64, t.boolean))(*floors, t.float64, matrix, t.int64)  # type: ignore[no-untyped-call]
-    directory = cache_directory()
-    return _Kernels(
-        jit.compile_kernel(_drive, drive, directory),
-        jit.compile_kernel(_hold_dithered, dithered, directory),
-        jit.compile_kernel(_settle, settle, directory),
-    )
+    return {
+        "drive": (_drive, drive),
+        "hold_dithered": (_hold_dithered, dithered),
+        "settle": (_settle, settle),
+    }
+
+
+@cache
+def _kernel(name: str) -> Callable[..., Any]:
+    """Compile (or load) one loop, once per process, when a plant first needs it: a run that never
+    holds its wheels dithered (turn-and-go) never compiles that loop."""
+    function, signature = _signatures()[name]
+    return cast(Callable[..., Any], jit.compile_kernel(function, signature, cache_directory()))
+
+
+class _Kernels:
+    """The loops, each compiled on first use."""
+
+    @property
+    def drive(self) -> Callable[..., tuple[Array, int, float]]:
+        return _kernel("drive")
+
+    @property
+    def hold_dithered(self) -> Callable[..., tuple[Array, int, float]]:
+        return _kernel("hold_dithered")
+
+    @property
+    def settle(self) -> Callable[..., tuple[Array, int, float, bool]]:
+        return _kernel("settle")
+
+
+_KERNELS = _Kernels()
 
 
 class CompiledPlant(Plant):
@@ -297,7 +317,7 @@ class CompiledPlant(Plant):
         self._columns[:, 0] = (0.0, start.x, start.y, start.theta)
         self._count = 1
         super().__init__(physics, surface, floor, start, step)
-        self._kernels = _kernels()
+        self._kernels = _KERNELS
         self._chassis_values, self._ground_values, self._tables, self._board = packed_constants(
             physics, surface
         )
@@ -308,7 +328,8 @@ class CompiledPlant(Plant):
     def prepare(cls) -> None:
         """Compile or load the loops in this process now: worker processes forked after it share them
         instead of each loading them again (about a second each)."""
-        _kernels()
+        for name in _signatures():
+            _kernel(name)
 
     @property
     def _state(self) -> PlantState:

@@ -20,9 +20,11 @@ if TYPE_CHECKING:
     from rlsdrive.cli.commands.comparison import cmd_bench as cmd_bench
     from rlsdrive.cli.commands.comparison import cmd_compare as cmd_compare
     from rlsdrive.cli.commands.dashboard import cmd_dashboard as cmd_dashboard
-    from rlsdrive.cli.commands.listing import cmd_paper as cmd_paper
+    from rlsdrive.cli.commands.listing import cmd_methods as cmd_methods
+    from rlsdrive.cli.commands.listing import cmd_paths_list as cmd_paths_list
     from rlsdrive.cli.commands.listing import cmd_paths_show as cmd_paths_show
     from rlsdrive.cli.commands.listing import cmd_sim_surfaces as cmd_sim_surfaces
+    from rlsdrive.cli.commands.paper import cmd_paper as cmd_paper
     from rlsdrive.cli.commands.run import cmd_convert as cmd_convert
     from rlsdrive.cli.commands.run import cmd_run as cmd_run
     from rlsdrive.cli.commands.sweep import cmd_sweep as cmd_sweep

@@ -1,44 +1,36 @@
-"""What only shows or reproduces: ``rlsdrive paths show``, ``rlsdrive sim surfaces``, ``rlsdrive paper``."""
+"""What only shows: ``rlsdrive methods``, ``paths list``, ``paths show``, ``sim surfaces``."""
 
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from rlsdrive.cli.commands.common import print_lines
-from rlsdrive.cli.edge import check_seed_range, locked_folder, output_folder
-from rlsdrive.report import console
-from rlsdrive.report.export import paper_files, write_paper
-from rlsdrive.settings import ExperimentConfig
-from rlsdrive.sim.surface_presets import surfaces
-from rlsdrive.studies.paper import PaperSettings, reproduce
+from rlsdrive.report.catalogue import methods_lines, paths_lines
 
-__all__ = ["cmd_paper", "cmd_paths_show", "cmd_sim_surfaces"]
+__all__ = ["cmd_methods", "cmd_paths_list", "cmd_paths_show", "cmd_sim_surfaces"]
+
+
+def cmd_methods(_: argparse.Namespace) -> int:
+    print_lines(methods_lines())
+    return 0
+
+
+def cmd_paths_list(_: argparse.Namespace) -> int:
+    print_lines(paths_lines())
+    return 0
 
 
 def cmd_paths_show(args: argparse.Namespace) -> int:
-    print_lines(console.path_lines(args.path, ExperimentConfig()))
+    from rlsdrive.report.console import path_lines
+    from rlsdrive.settings import ExperimentConfig
+
+    print_lines(path_lines(args.path, ExperimentConfig()))
     return 0
 
 
 def cmd_sim_surfaces(_: argparse.Namespace) -> int:
-    print_lines(console.surfaces_lines(surfaces()))
-    return 0
+    from rlsdrive.report.console import surfaces_lines
+    from rlsdrive.sim.surface_presets import surfaces
 
-
-def cmd_paper(args: argparse.Namespace) -> int:
-    check_seed_range(args.seed, args.runs)
-    out = output_folder(args, files=paper_files(args.floors))
-    with locked_folder(out):
-        return _paper(args, out)
-
-
-def _paper(args: argparse.Namespace, out: Path) -> int:
-    results = {
-        floor: reproduce(PaperSettings(alpha=args.alpha, floor=floor), args.runs, args.seed)
-        for floor in args.floors
-    }
-    print_lines(console.paper_lines(results, args.runs, args.seed, args.alpha))
-    write_paper(results, args.runs, args.seed, args.alpha, out)
-    print(f"wrote {out}/: paper.json, paper-path-<floor>.png, paper-errors-<floor>.png")
+    print_lines(surfaces_lines(surfaces()))
     return 0

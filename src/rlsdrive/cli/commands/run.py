@@ -11,6 +11,7 @@ from rlsdrive.analysis.metrics import evaluate
 from rlsdrive.bench.config import BenchConfig
 from rlsdrive.bench.runs import bench_run
 from rlsdrive.bench.session import open_bench
+from rlsdrive.cli.arguments import RUN_PLANT
 from rlsdrive.cli.commands.common import (
     FAILURES,
     chosen_method,
@@ -44,7 +45,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.bench is not None and method.calibrated:
         raise UsageError(f"the {method} method needs a calibration: use compare --bench with it")
     if args.bench is not None and (
-        args.sensors != DEFAULT_SENSORS or PlantKind(args.plant) is not PlantKind.COMPILED
+        args.sensors != DEFAULT_SENSORS or PlantKind(args.plant) is not PlantKind(RUN_PLANT)
     ):
         raise UsageError("--sensors and --plant are for the simulator; a bench has its own")
     bench = None if args.bench is None else load_bench(args.bench)

@@ -1,0 +1,32 @@
+"""``rlsdrive paper kachour2017``: the appended paper's simulation and its table II."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from rlsdrive.cli.commands.common import print_lines
+from rlsdrive.cli.edge import check_seed_range, locked_folder, output_folder
+from rlsdrive.report import console
+from rlsdrive.report.export import paper_files, write_paper
+from rlsdrive.studies.paper import PaperSettings, reproduce
+
+__all__ = ["cmd_paper"]
+
+
+def cmd_paper(args: argparse.Namespace) -> int:
+    check_seed_range(args.seed, args.runs)
+    out = output_folder(args, files=paper_files(args.floors))
+    with locked_folder(out):
+        return _paper(args, out)
+
+
+def _paper(args: argparse.Namespace, out: Path) -> int:
+    results = {
+        floor: reproduce(PaperSettings(alpha=args.alpha, floor=floor), args.runs, args.seed)
+        for floor in args.floors
+    }
+    print_lines(console.paper_lines(results, args.runs, args.seed, args.alpha))
+    write_paper(results, args.runs, args.seed, args.alpha, out)
+    print(f"wrote {out}/: paper.json, paper-path-<floor>.png, paper-errors-<floor>.png")
+    return 0
