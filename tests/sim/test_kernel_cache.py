@@ -12,6 +12,7 @@ from __future__ import annotations
 import hashlib
 import os
 import random
+import re
 import shutil
 import subprocess
 import sys
@@ -132,3 +133,17 @@ def test_a_damaged_plant_cache_is_compiled_again_with_the_same_result(tmp_path: 
     assert line.startswith("rlsdrive: warning: the cached machine code of _settle in ")
     assert line.endswith("): dropped, and compiled again")
     assert _trace(tmp_path / "out") == _trace(tmp_path / "reference")
+
+
+def test_a_first_compilation_is_announced_and_timed_a_cached_one_is_silent(tmp_path: Path) -> None:
+    (tmp_path / "small_kernel.py").write_text(
+        _SMALL.replace(
+            "if __name__", "import logging\nlogging.basicConfig(level=logging.INFO)\n\nif __name__"
+        )
+    )
+    first, again = (_small(tmp_path, tmp_path / "cache") for _ in range(2))
+    assert first.stdout == again.stdout == "41.0\n"
+    notes = [line for line in first.stderr.splitlines() if line.startswith("INFO:rlsdrive.jit:")]
+    assert len(notes) == 2 and "compiling small with numba" in notes[0]
+    assert re.fullmatch(r"INFO:rlsdrive\.jit:compiled small in \d+ s", notes[1])
+    assert "rlsdrive.jit" not in again.stderr  # loaded from the cache: nothing to say
