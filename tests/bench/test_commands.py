@@ -38,10 +38,14 @@ def test_bench_fake_runs_the_comparison_through_the_drivers(
     assert set(rows) == {"open-loop", "rls"} and all(r["runs"] == 1 for r in rows.values())
     # The fake bench knows the truth: true errors are recorded beside the measured ones.
     assert rows["rls"]["true"]["final_position_error_m"]["mean"] < 0.1
-    assert sorted(p.name for p in (out / "records").iterdir()) == [
+    assert sorted(p.name for p in (out / "records").iterdir()) == [  # each record and its run's log
         "cement-open-loop-000.jsonl",
+        "cement-open-loop-000.log",
         "cement-rls-000.jsonl",
+        "cement-rls-000.log",
     ]
+    log = (out / "records" / "cement-rls-000.log").read_text()
+    assert "DEBUG rlsdrive.run.runner: run rls along leg" in log
 
 
 def test_umbmark_squares_through_the_drivers() -> None:
@@ -110,6 +114,8 @@ def test_run_and_compare_on_a_bench_file(
         assert "feedback on the bench" in capsys.readouterr().out
         assert (out / "record.jsonl").read_text().rstrip().endswith('{"type":"end","reason":"completed"}')
         assert (out / "trajectory.png").stat().st_size > 0
+        log = (out / "run.log").read_text()  # everything the library said during the run, -v or not
+        assert " DEBUG rlsdrive.run.runner: run feedback along " in log
         argv = ["compare", "--bench", str(file), "--surfaces", "carpet", "--methods", "open-loop"]
         assert main([*argv, "--path", str(leg), "--out", str(tmp_path / "cmp")]) == 0
         assert json.loads((tmp_path / "cmp" / "results.json").read_text())["rows"][0]["runs"] == 1

@@ -8,8 +8,9 @@ and latched, and `BenchHaltedError` carries what was done so far.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
-from contextlib import AbstractContextManager
+import logging
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import AbstractContextManager, contextmanager
 from pathlib import Path
 
 from rlsdrive.analysis.summary import Comparison, summarise
@@ -78,9 +79,46 @@ def bench_run(
     seed: int | None = None,
     journal: str | Path | None = None,
     listener: RunListener | None = None,
+    log_file: Path | None = None,
 ) -> RunRecord:
-    """One run from the start pose (the robot is put there first); `listener` is told as it goes."""
-    session.to_start(str(method), seed or 0)
+    """One run from the start pose (the robot is put there first); `listener` is told as it goes;
+    everything the library logs during it (drivers, watchdog, runner) goes to `log_file` too."""
+    with _logged_to(log_file):
+        session.to_start(str(method), seed or 0)
+        return _run(session, method, path, config, params, surface, seed, journal, listener)
+
+
+@contextmanager
+def _logged_to(file: Path | None) -> Iterator[None]:
+    """Copy the library's log, every level, into `file` while the block runs (nothing without one)."""
+    if file is None:
+        yield
+        return
+    logger = logging.getLogger("rlsdrive")
+    handler = logging.FileHandler(file, mode="w", encoding="utf-8")
+    handler.setFormatter(logging.Formatter("%(asctime)s %(levelname)s %(name)s: %(message)s"))
+    level = logger.level
+    logger.addHandler(handler)
+    logger.setLevel(logging.DEBUG)
+    try:
+        yield
+    finally:
+        logger.removeHandler(handler)
+        logger.setLevel(level)
+        handler.close()
+
+
+def _run(
+    session: BenchSession,
+    method: Method | str,
+    path: WaypointPath,
+    config: ExperimentConfig | None,
+    params: KinematicParams | None,
+    surface: str | None,
+    seed: int | None,
+    journal: str | Path | None,
+    listener: RunListener | None,
+) -> RunRecord:
     return run_experiment(
         method,
         session.drive,
@@ -155,6 +193,7 @@ def bench_compare(
                                 surface=surface,
                                 seed=k,
                                 journal=journal,
+                                log_file=None if journal is None else journal.with_suffix(".log"),
                             )
                         except (SegmentTooLongError, SingularKinematicsError, SensorError) as error:
                             outcomes.append(RunFailure(method, k, f"{type(error).__name__}: {error}"))

@@ -113,6 +113,7 @@ def _log_to_stderr(verbosity: int) -> None:
     with -q, everything with -v."""
     level = {-1: logging.WARNING, 0: logging.INFO, 1: logging.DEBUG}[verbosity]
     handler = logging.StreamHandler(sys.stderr)
+    handler.setLevel(level)  # a run's own log file may take more (bench.runs)
     handler.setFormatter(logging.Formatter("rlsdrive: %(message)s"))
     logger = logging.getLogger("rlsdrive")
     logger.handlers[:] = [handler]

@@ -10,6 +10,7 @@ reason. Its thread asks for real-time priority (`rlsdrive.realtime`).
 
 from __future__ import annotations
 
+import logging
 import signal
 import threading
 import time
@@ -21,6 +22,8 @@ from typing import Protocol
 from rlsdrive.realtime import raise_priority
 
 __all__ = ["LINK_TIMEOUT", "Watchdog"]
+
+_LOG = logging.getLogger(__name__)
 
 LINK_TIMEOUT = 1.0
 """s without a datagram from the robot before its link counts as lost (the watchdog's default window)."""
@@ -96,6 +99,7 @@ class Watchdog:
     def trip(self, reason: str) -> None:
         """Halt the base now, for `reason`."""
         self.trips.append((self._clock(), reason))
+        _LOG.warning("watchdog: the robot halted: %s", reason)
         self._base.halt(reason)
 
     def _check(self) -> str | None:

@@ -29,6 +29,7 @@ Two command modes (`X80Settings.command_mode`):
 
 from __future__ import annotations
 
+import logging
 import math
 import socket
 import threading
@@ -44,6 +45,8 @@ from rlsdrive.ports import HaltedError
 from rlsdrive.realtime import raise_priority
 
 __all__ = ["HaltedError", "LinkLostError", "X80DriveBase"]
+
+_LOG = logging.getLogger(__name__)
 
 
 class LinkLostError(RuntimeError):
@@ -117,6 +120,9 @@ class X80DriveBase:
                     f"no motor-sensor packet from {self._remote} within {self.settings.link_timeout} s"
                 )
             self._sleep(0.005)
+        _LOG.debug(
+            "X80 at %s: motor-sensor stream open (%s commands)", self._remote, self.settings.command_mode
+        )
         self.stop()
 
     def poll(self) -> None:
@@ -223,6 +229,9 @@ class X80DriveBase:
                 self.poll()
                 if now - self.last_heard > self.settings.link_timeout:
                     self.link_lost_at = now
+                    _LOG.warning(
+                        "X80 at %s: no datagram for %.2f s, link lost", self._remote, now - self.last_heard
+                    )
                     raise LinkLostError(f"no datagram from {self._remote} for {now - self.last_heard:.2f} s")
                 with self._lock:
                     # Checked under the lock: once halted, no motion command can follow the stops.
@@ -309,6 +318,8 @@ class X80DriveBase:
     def halt(self, reason: str) -> None:
         """Stop now and latch: every later `drive` raises `HaltedError` until `rearm`."""
         with self._lock:
+            if self.halted is None:
+                _LOG.warning("X80 at %s: halted (%s)", self._remote, reason)
             self.halted = self.halted or reason
             self.stop()
 

@@ -10,6 +10,7 @@ What the controller and the estimator are comes from the method's parts
 
 from __future__ import annotations
 
+import logging
 from datetime import UTC, datetime
 
 from rlsdrive.datatypes import KinematicParams, Pose
@@ -50,6 +51,8 @@ __all__ = [
     "as_pose",
     "run_experiment",
 ]
+
+_LOG = logging.getLogger(__name__)
 
 
 def run_experiment(
@@ -151,6 +154,10 @@ def run_experiment(
     )
     listeners: list[RunListener] = [RecordJournal(log.journal)] if log.journal is not None else []
     recorder = Recorder(header, [*listeners, *([log.listener] if log.listener else [])])
+    _LOG.debug(
+        "run %s along %s (%d waypoints), localized by %s, starting from %s",
+        method, path.name, len(path.waypoints), type(located).__name__, header.initial_params,
+    )  # fmt: skip
     if method.tracks:
         assert isinstance(drive, VelocityDrive)  # refused above
         tracking = TrackingLoop(

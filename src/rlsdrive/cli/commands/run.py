@@ -85,7 +85,15 @@ def _run(
         else:
             with open_bench(bench) as session:
                 path = args.path or thesis_path()
-                record = bench_run(session, method, path, config=experiment, surface=surface, journal=journal)
+                record = bench_run(
+                    session,
+                    method,
+                    path,
+                    config=experiment,
+                    surface=surface,
+                    journal=journal,
+                    log_file=out / "run.log",
+                )
             trajectory, where = None, f"the bench ({bench.source})"
     except FAILURES as error:
         if isinstance(error, OSError) and is_full(error):  # the journal's write, not a device
