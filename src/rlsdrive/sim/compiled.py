@@ -278,25 +278,6 @@ def _kernel(name: str) -> Callable[..., Any]:
     return cast(Callable[..., Any], jit.compile_kernel(function, signature, cache_directory()))
 
 
-class _Kernels:
-    """The loops, each compiled on first use."""
-
-    @property
-    def drive(self) -> Callable[..., tuple[Array, int, float]]:
-        return _kernel("drive")
-
-    @property
-    def hold_dithered(self) -> Callable[..., tuple[Array, int, float]]:
-        return _kernel("hold_dithered")
-
-    @property
-    def settle(self) -> Callable[..., tuple[Array, int, float, bool]]:
-        return _kernel("settle")
-
-
-_KERNELS = _Kernels()
-
-
 class CompiledPlant(Plant):
     """`Plant`, its integration loops compiled (module docstring); the same results within round-off.
 
@@ -317,7 +298,6 @@ class CompiledPlant(Plant):
         self._columns[:, 0] = (0.0, start.x, start.y, start.theta)
         self._count = 1
         super().__init__(physics, surface, floor, start, step)
-        self._kernels = _KERNELS
         self._chassis_values, self._ground_values, self._tables, self._board = packed_constants(
             physics, surface
         )
@@ -374,7 +354,7 @@ class CompiledPlant(Plant):
 
     def hold_dithered(self, dither: DitherState, tick_count: int, per_slice: int) -> None:
         """`Plant.hold_dithered`, the slices made and held in one compiled call."""
-        self._integrate(self._kernels.hold_dithered, dither, tick_count, per_slice)
+        self._integrate(_kernel("hold_dithered"), dither, tick_count, per_slice)
 
     def _constants(self) -> tuple[Any, ...]:
         """Return what each kernel call takes first: the state, the time, the robot's and floor's values."""
@@ -390,7 +370,7 @@ class CompiledPlant(Plant):
         )
 
     def _run(self, slices: Array) -> None:
-        self._integrate(self._kernels.drive, slices)
+        self._integrate(_kernel("drive"), slices)
 
     def _integrate(self, kernel: Callable[..., tuple[Array, int, float]], *arguments: Any) -> None:
         """Call a driving kernel with `arguments` between the constants and the board's and the log's."""
@@ -404,7 +384,7 @@ class CompiledPlant(Plant):
     def stop(self) -> None:
         """Command zero and integrate until both wheels are at rest."""
         self._unpacked = None
-        self._columns, self._count, time, settled = self._kernels.settle(
+        self._columns, self._count, time, settled = _kernel("settle")(
             *self._constants(), self._step, self._columns, self._count
         )
         self.time = time
