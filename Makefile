@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 DEV_STAMP := $(VENV)/.installed-dev
 
-.PHONY: demo test lint typecheck pytest browser calibrate fuzz clean
+.PHONY: demo test lint typecheck pytest browser calibrate fuzz docs clean
 
 # The browser tests drive Debian's Chromium (Playwright's own browser download cannot work on these machines).
 CHROMIUM := /usr/bin/chromium
@@ -52,6 +52,15 @@ browser: $(CHROMIUM)
 $(CHROMIUM):
 	$(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -q chromium \
 	  || ($(SUDO) apt-get update -q && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -q chromium)
+
+API_MODULES := rlsdrive.ports rlsdrive.datatypes rlsdrive.kinematics rlsdrive.estimation \
+  rlsdrive.localization rlsdrive.control rlsdrive.calibration rlsdrive.paths rlsdrive.settings \
+  rlsdrive.run rlsdrive.sim rlsdrive.analysis rlsdrive.studies rlsdrive.ros2
+
+## docs: the API reference, generated from the docstrings (pdoc), into build/api/index.html
+docs: $(DEV_STAMP)
+	$(BIN)/pdoc --docformat numpy --output-directory build/api rlsdrive $(API_MODULES)
+	@echo "wrote build/api/index.html"
 
 ## calibrate: re-fit the simulated floors to the thesis's open-loop errors
 calibrate: $(STAMP)

@@ -53,6 +53,12 @@ class Point(Frozen):
     ----------
     x, y : float
         Coordinates in m.
+
+    Examples
+    --------
+    >>> from rlsdrive import Point
+    >>> Point(3.0, 4.0)
+    Point(x=3.0, y=4.0)
     """
 
     x: float
@@ -80,6 +86,12 @@ class Pose(Frozen):
         Position in m.
     theta : float
         Heading in rad, counter-clockwise from +x; wrapped to (-pi, pi] on construction.
+
+    Examples
+    --------
+    >>> from rlsdrive import Pose
+    >>> Pose(1.0, 2.0, 0.5).distance_to(Pose(1.0, 0.0, 0.0))
+    2.0
     """
 
     x: float
@@ -108,6 +120,12 @@ class WheelSpeeds(Frozen):
     ----------
     right, left : float
         Angular speed of the right (R) and left (L) wheel, in rad/s.
+
+    Examples
+    --------
+    >>> from rlsdrive import WheelSpeeds
+    >>> WheelSpeeds(right=5.0, left=4.0)
+    WheelSpeeds(right=5.0, left=4.0)
     """
 
     right: float
@@ -132,6 +150,17 @@ class BodyVelocity(Frozen):
         Forward speed V, in m/s.
     angular : float
         Yaw rate thetadot, in rad/s, counter-clockwise positive.
+
+    Examples
+    --------
+    A value checks itself, naming the field and the unit:
+
+    >>> from rlsdrive import BodyVelocity
+    >>> BodyVelocity(0.5, 0.0).linear
+    0.5
+    >>> BodyVelocity(float("nan"), 0.0)
+    Traceback (most recent call last):
+    ValueError: BodyVelocity.linear must be finite, got nan m/s
     """
 
     linear: float
@@ -151,6 +180,12 @@ class DriveCommand(Frozen):
         Commanded wheel speeds, in rad/s.
     duration : float
         How long to hold them, in s (> 0).
+
+    Examples
+    --------
+    >>> from rlsdrive import DriveCommand, WheelSpeeds
+    >>> DriveCommand(WheelSpeeds(5.0, 5.0), 2.0).duration
+    2.0
     """
 
     wheels: WheelSpeeds
@@ -195,6 +230,14 @@ class RobotGeometry(Frozen):
         Largest wheel angular speed the motors accept, in rad/s.
     mass : float
         Robot mass, in kg (used for kinetic energy).
+
+    Examples
+    --------
+    The thesis's robot, `X80PRO`:
+
+    >>> from rlsdrive import X80PRO
+    >>> X80PRO.wheel_separation, X80PRO.max_linear_speed
+    (0.28, 0.75)
     """
 
     wheel_radius_right: float
@@ -247,6 +290,12 @@ class KinematicParams(Frozen):
 
     All equal to 1 is the classic model. alpha and beta scale the right and left
     wheel in the linear-speed equation, gamma and psi in the yaw-rate equation.
+
+    Examples
+    --------
+    >>> from rlsdrive import KinematicParams
+    >>> KinematicParams.nominal().as_tuple()
+    (1.0, 1.0, 1.0, 1.0)
     """
 
     alpha: float
@@ -300,6 +349,13 @@ class MotionSample(Frozen):
     before, after : Pose or None
         The measured poses at the segment's start and end, for the estimators
         that work on pose increments (SPEC §13); None when not given.
+
+    Examples
+    --------
+    >>> from rlsdrive import BodyVelocity, MotionSample, WheelSpeeds
+    >>> sample = MotionSample(WheelSpeeds(5.0, 5.0), 1.0, BodyVelocity(0.41, 0.0))
+    >>> sample.measured.linear
+    0.41
     """
 
     wheels: WheelSpeeds

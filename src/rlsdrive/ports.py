@@ -93,7 +93,19 @@ class PoseLike(Protocol):
 
 @runtime_checkable
 class DriveBase(Protocol):
-    """A robot base that plays wheel-speed commands."""
+    """A robot base that plays wheel-speed commands.
+
+    Examples
+    --------
+    Any object with these methods is one (a structural protocol):
+
+    >>> from rlsdrive.ports import DriveBase
+    >>> class Base:
+    ...     def drive(self, command): pass
+    ...     def stop(self): pass
+    >>> isinstance(Base(), DriveBase)
+    True
+    """
 
     def drive(self, command: DriveCommand) -> None:
         """Hold ``command.wheels`` (rad/s) for ``command.duration`` s, then stop; blocks."""
@@ -159,7 +171,15 @@ class VelocityDrive(Protocol):
 
 @runtime_checkable
 class Clock(Protocol):
-    """The time a run is measured and waited in: simulated, or the wall clock on a bench."""
+    """The time a run is measured and waited in: simulated, or the wall clock on a bench.
+
+    Examples
+    --------
+    >>> from rlsdrive.clock import WALL_CLOCK
+    >>> from rlsdrive.ports import Clock
+    >>> isinstance(WALL_CLOCK, Clock)
+    True
+    """
 
     def now(self) -> float:
         """Return the time now, in s (monotonic)."""
@@ -172,7 +192,17 @@ class Clock(Protocol):
 
 @runtime_checkable
 class PoseSensor(Protocol):
-    """A source of measured poses (positioning system plus compass, for instance)."""
+    """A source of measured poses (positioning system plus compass, for instance).
+
+    Examples
+    --------
+    >>> from rlsdrive import Pose
+    >>> from rlsdrive.ports import PoseSensor
+    >>> class Beacons:
+    ...     def read_pose(self): return Pose(0.1, 0.2, 0.0)
+    >>> isinstance(Beacons(), PoseSensor)
+    True
+    """
 
     def read_pose(self) -> PoseLike:
         """Return the latest measured pose, in the world frame."""
@@ -274,7 +304,18 @@ APPLIED = UpdateOutcome(OutcomeKind.APPLIED)
 
 @runtime_checkable
 class Estimator(Protocol):
-    """An online estimator of the kinematic parameters."""
+    """An online estimator of the kinematic parameters.
+
+    Examples
+    --------
+    The thesis's RLS is one:
+
+    >>> from rlsdrive import X80PRO
+    >>> from rlsdrive.estimation import KinematicRLS
+    >>> from rlsdrive.ports import Estimator
+    >>> isinstance(KinematicRLS(X80PRO), Estimator)
+    True
+    """
 
     @property
     def params(self) -> KinematicParams:

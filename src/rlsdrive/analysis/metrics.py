@@ -74,6 +74,16 @@ class ErrorMetrics:
     cross_track_rms_m, cross_track_max_m : float or None
         A continuously tracked run's distance from the path (`Path.distance_to`)
         at every control tick, RMS and largest, in m; None for turn-and-go.
+
+    Examples
+    --------
+    >>> from rlsdrive import evaluate, run_experiment
+    >>> from rlsdrive.run.options import RobotSetup
+    >>> from rlsdrive.sim import SimulatedRobot
+    >>> robot = SimulatedRobot("carpet", seed=2, plant="reference")
+    >>> errors = evaluate(run_experiment("rls", robot, robot, robot=RobotSetup.simulated(robot))).true
+    >>> errors.final_position_error_m <= max(errors.position_errors)
+    True
     """
 
     position_errors: tuple[float, ...]
@@ -105,7 +115,18 @@ class ErrorMetrics:
 
 @dataclass(frozen=True, slots=True)
 class RunMetrics:
-    """Measured and (simulation only) true metrics of one run."""
+    """Measured and (simulation only) true metrics of one run.
+
+    Examples
+    --------
+    >>> from rlsdrive import evaluate, run_experiment
+    >>> from rlsdrive.run.options import RobotSetup
+    >>> from rlsdrive.sim import SimulatedRobot
+    >>> robot = SimulatedRobot("plywood", seed=1, plant="reference")
+    >>> metrics = evaluate(run_experiment("open-loop", robot, robot, robot=RobotSetup.simulated(robot)))
+    >>> metrics.true.mean_position_error_m > metrics.measured.mean_position_error_m / 10  # both kept
+    True
+    """
 
     measured: ErrorMetrics
     true: ErrorMetrics | None
@@ -229,6 +250,16 @@ def evaluate(record: RunRecord) -> RunMetrics:
     ------
     ValueError
         If the record does not reach every waypoint of its path.
+
+    Examples
+    --------
+    >>> from rlsdrive import evaluate, run_experiment
+    >>> from rlsdrive.run.options import RobotSetup
+    >>> from rlsdrive.sim import SimulatedRobot
+    >>> robot = SimulatedRobot("cement", seed=0, plant="reference")
+    >>> metrics = evaluate(run_experiment("rls", robot, robot, robot=RobotSetup.simulated(robot)))
+    >>> metrics.measured.mean_position_error_m < 0.05, metrics.true is not None
+    (True, True)
     """
     references = reference_poses(record.header.path)[1:]
     reached = [w for w in record.waypoints if w.index >= 1]

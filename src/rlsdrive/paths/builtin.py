@@ -15,6 +15,13 @@ def thesis_path() -> WaypointPath:
     """Return the thesis's reference path (4.1.6): 15 waypoints 0.5 m apart, 7 m long.
 
     From pose ((0, 0), 0) to pose ((0, 3), 180 deg).
+
+    Examples
+    --------
+    >>> from rlsdrive import thesis_path
+    >>> path = thesis_path()
+    >>> len(path.waypoints), path.length
+    (15, 7.0)
     """
     coordinates = (
         [(0.5 * i, 0.0) for i in range(5)]

@@ -67,13 +67,22 @@ def get_path(spec: str) -> WaypointPath:
 
 
 def load_path(file: str | Path) -> WaypointPath:
-    """Read a path file (CSV or TOML, see the module docstring).
+    r"""Read a path file (CSV or TOML, see the module docstring).
 
     Raises
     ------
     PathFileError
         Naming the file and line: unreadable file, syntax error, fewer than two
         waypoints, repeated consecutive waypoints, non-finite coordinates.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from rlsdrive import load_path
+    >>> file = pathlib.Path(tempfile.mkdtemp()) / "leg.csv"
+    >>> _ = file.write_text("x,y\n0,0\n2,0\n")
+    >>> load_path(file).length
+    2.0
     """
     file = _named(file)
     try:

@@ -28,6 +28,12 @@ class WaypointPath(Frozen):
         At least two; consecutive waypoints are distinct. Coordinates in m.
     start_heading : float
         theta_0, heading of the robot at p_0, in rad.
+
+    Examples
+    --------
+    >>> from rlsdrive import Point, WaypointPath
+    >>> WaypointPath("leg", (Point(0.0, 0.0), Point(1.5, 0.0)), 0.0).length
+    1.5
     """
 
     name: str

@@ -202,6 +202,14 @@ class Method:
     (`Method.parse`: a preset's name or a composed one). Parts that do not go
     together raise `MethodError` naming why. Its `name` is its preset's, or
     the composed ``controller+estimator+start``.
+
+    Examples
+    --------
+    >>> from rlsdrive import Method
+    >>> str(Method(controller="feedback", estimator="rls"))  # a preset's parts: its name
+    'rls'
+    >>> Method.parse("pursuit+rls-increments+umbmark-scaled").tracks
+    True
     """
 
     controller: ControllerPart

@@ -111,6 +111,30 @@ def run_experiment(
     SegmentTooLongError
         The estimates diverged: the inverse kinematics asks for a segment
         longer than the navigator's ``max_segment_duration``.
+
+    Examples
+    --------
+    A robot of your own needs ``drive``, ``stop`` and ``read_pose`` (and, to be
+    simulated in its own time, ``now`` and ``sleep``):
+
+    >>> from rlsdrive import Method, Pose, X80PRO, run_experiment, thesis_path
+    >>> from rlsdrive.kinematics import body_velocity, integrate_pose
+    >>> from rlsdrive.run.options import RobotSetup
+    >>> class Robot:
+    ...     def __init__(self):
+    ...         self.pose, self.t = Pose(0.0, 0.0, 0.0), 0.0
+    ...     def drive(self, command):
+    ...         velocity = body_velocity(command.wheels, X80PRO)
+    ...         self.pose = integrate_pose(self.pose, velocity, command.duration)
+    ...         self.t += command.duration
+    ...     def stop(self): pass
+    ...     def read_pose(self): return self.pose
+    ...     def now(self): return self.t
+    ...     def sleep(self, seconds): self.t += seconds
+    >>> robot = Robot()
+    >>> record = run_experiment(Method.RLS, robot, robot, thesis_path(), robot=RobotSetup(clock=robot))
+    >>> record.end, len(record.waypoints)
+    ('completed', 15)
     """
     method = Method.parse(method)
     robot, parts, log = robot or RobotSetup(), parts or Parts(), log or RunLog()

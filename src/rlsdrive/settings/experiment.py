@@ -25,6 +25,15 @@ class ExperimentConfig(Frozen):
     Build it nested (``ExperimentConfig(estimator=EstimatorSettings(lam=0.95))``)
     or by the settings' names (``ExperimentConfig.of(lam=0.95, localization="ekf")``):
     each name belongs to one component.
+
+    Examples
+    --------
+    >>> from rlsdrive import ExperimentConfig
+    >>> ExperimentConfig.of(lam=0.95).estimator.lam
+    0.95
+    >>> ExperimentConfig.of(lam=2.0)
+    Traceback (most recent call last):
+    ValueError: EstimatorSettings.lam must be in [0.5, 1], got 2.0
     """
 
     navigator: NavigatorSettings = nested(NavigatorSettings, "turn-and-go navigation")

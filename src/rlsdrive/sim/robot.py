@@ -102,6 +102,15 @@ class SimulatedRobot:
         command re-send (1 / `command_rate` s), each rest and each stop's
         dwell. A dashboard paces the simulation to the wall clock here and
         samples the live pose; it must not drive the robot.
+
+    Examples
+    --------
+    >>> from rlsdrive import DriveCommand, WheelSpeeds
+    >>> from rlsdrive.sim import SimulatedRobot
+    >>> robot = SimulatedRobot("cement", seed=0, plant="reference")
+    >>> robot.drive(DriveCommand(WheelSpeeds(5.0, 5.0), 1.0))
+    >>> 0.3 < robot.true_pose().x < 0.5  # about r * phi * t forward, a little slip
+    True
     """
 
     def __init__(

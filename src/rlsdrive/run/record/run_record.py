@@ -18,7 +18,21 @@ __all__ = ["RunRecord"]
 
 @dataclass(frozen=True, slots=True)
 class RunRecord(Frozen):
-    """A whole run: header, waypoint poses (0 = start) and driven segments."""
+    """A whole run: header, waypoint poses (0 = start) and driven segments.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from rlsdrive import RunRecord, run_experiment
+    >>> from rlsdrive.run.options import RobotSetup
+    >>> from rlsdrive.sim import SimulatedRobot
+    >>> robot = SimulatedRobot("cement", seed=0, plant="reference")
+    >>> record = run_experiment("feedback", robot, robot, robot=RobotSetup.simulated(robot))
+    >>> file = pathlib.Path(tempfile.mkdtemp()) / "run.jsonl"
+    >>> record.save(file)
+    >>> RunRecord.load(file) == record
+    True
+    """
 
     header: RunHeader
     waypoints: tuple[WaypointRecord, ...]
