@@ -103,6 +103,22 @@ def test_the_comparison_can_fail() -> None:
     assert _gap(reference, broken) > TOLERANCE
 
 
+def test_a_plant_changed_in_place_leaves_the_next_plants_alone() -> None:
+    """The constants packed once per robot and floor are each plant's own copy: the broken plant above
+    (its robot made heavier in place) once made every later plant on cement in that process heavier
+    too, and a comparison run in the test process then differed from the same one on fresh workers."""
+    floor = get_surface("cement")
+
+    def constants(plant: CompiledPlant) -> list[np.ndarray]:
+        return [plant._chassis_values, plant._ground_values, plant._tables, plant._board]
+
+    kept = [values.copy() for values in constants(CompiledPlant(X80_PHYSICS, floor, None, Pose(0, 0, 0)))]
+    for values in constants(CompiledPlant(X80_PHYSICS, floor, None, Pose(0, 0, 0))):
+        values *= 1.0 + 1e-7  # as the negative control's broken plant
+    fresh = constants(CompiledPlant(X80_PHYSICS, floor, None, Pose(0, 0, 0)))
+    assert all(np.array_equal(got, expected) for got, expected in zip(fresh, kept, strict=True))
+
+
 @pytest.mark.parametrize(("method", "floor"), [("rls", "plywood"), ("feedback", "plywood"), ("rls", "sand")])
 def test_a_closed_loop_run_is_the_same_on_both_plants(method: str, floor: str) -> None:
     """A whole thesis run, the controller reacting to what the plant does: the same true path and the

@@ -93,11 +93,19 @@ def ground_from(scalars: Floats, tables: Rows) -> Ground:
     )
 
 
-@lru_cache(maxsize=32)
 def packed_constants(physics: RobotPhysics, surface: Floor) -> tuple[Array, Array, Array, Array]:
     """Return what the kernels read of `physics` on `surface`: the chassis, the grounds' scalars and tables
-    (one per band), the board (speed quantum, top speed, timer tick); the same for every plant of
-    that robot on that floor, so packed once (the kernels only read them)."""
+    (one per band), the board (speed quantum, top speed, timer tick). Packed once per robot and floor,
+    each caller given its own copy: an array changed in place (a test's deliberately broken plant)
+    must not change every later plant of that robot on that floor in this process (it once made a
+    comparison in the test process differ from the same one on fresh workers)."""
+    chassis, grounds, tables, board = _packed(physics, surface)
+    return chassis.copy(), grounds.copy(), tables.copy(), board.copy()
+
+
+@lru_cache(maxsize=32)
+def _packed(physics: RobotPhysics, surface: Floor) -> tuple[Array, Array, Array, Array]:
+    """`packed_constants`, the ones kept (read-only: copied before use)."""
     plant = Plant(physics, surface, None, Pose(0.0, 0.0, 0.0))
     rows = [(g.slips_right, g.forces_right, g.slips_left, g.forces_left) for g in plant._grounds]
     width = max(len(table) for four in rows for table in four)
@@ -105,9 +113,12 @@ def packed_constants(physics: RobotPhysics, surface: Floor) -> tuple[Array, Arra
     tables = np.array(
         [[np.pad(np.asarray(t, dtype=float), (0, width - len(t)), "edge") for t in four] for four in rows]
     )
-    return (
+    packed = (
         np.array(plant._chassis, dtype=float),
         np.array([g[:_GROUND_SCALARS] for g in plant._grounds], dtype=float),
         tables,
         np.array([plant._quantum, physics.geometry.max_wheel_speed, physics.timer_resolution]),
     )
+    for values in packed:
+        values.flags.writeable = False
+    return packed
