@@ -95,8 +95,9 @@ def test_an_undamaged_cache_is_loaded_silently(small_cache: tuple[Path, Path]) -
 
 def _run(cache_root: Path, out: Path) -> subprocess.CompletedProcess[str]:
     """`rlsdrive run` on the compiled plant, its kernels cached under `cache_root` (this test's own)."""
+    command = [sys.executable, "-m", "rlsdrive.cli", "run", "--plant", "compiled", "--method", "rls"]
     return subprocess.run(
-        [sys.executable, "-m", "rlsdrive.cli", "run", "--method", "rls", "--seed", "3", "--out", str(out)],
+        [*command, "--seed", "3", "--out", str(out)],
         env={**os.environ, "NUMBA_CACHE_DIR": str(cache_root)},
         capture_output=True,
         text=True,
