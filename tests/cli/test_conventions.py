@@ -58,5 +58,18 @@ def test_every_command_s_help_has_a_description_and_examples(capsys: pytest.Capt
     commands = parser._subparsers._group_actions[0].choices  # type: ignore[union-attr]
     for name, command in commands.items():
         text = command.format_help()
-        assert command.description and text.count("\n  rlsdrive ") >= 1, name
+        assert command.description and text.count("\n  rlsdrive ") >= 2, name
         assert "examples:" in text, name
+
+
+def test_sim_surfaces_gives_each_parameter_its_unit(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["sim", "surfaces"]) == 0
+    rows = {line.split()[0]: line.split()[1] for line in capsys.readouterr().out.splitlines()[1:12]}
+    # the units Surface's docstring gives; the rest are pure numbers ("1")
+    assert (rows["compression_stiffness"], rows["lateral_compliance"], rows["correlation_length"]) == (
+        "N/m",
+        "s",
+        "m",
+    )
+    assert {u for name, u in rows.items() if name not in ("compression_stiffness", "lateral_compliance",
+                                                          "correlation_length")} == {"1"}  # fmt: skip

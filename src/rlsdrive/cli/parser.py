@@ -28,7 +28,10 @@ _COMMANDS: dict[str, tuple[str, Callable[[_Parser], None], tuple[str, ...], tupl
     "sweep": (
         "a grid over estimator and scenario knobs, seeded runs per cell (resumable)",
         command_options.sweep,
-        ("rlsdrive sweep --grid lam=0.95,0.99 --runs 10 --out runs/sweep",),
+        (
+            "rlsdrive sweep --grid lam=0.95,0.99 --runs 10 --out runs/sweep",
+            "rlsdrive sweep --grid lam=0.9,0.99 --grid floor=cement,sand --out s --heatmap lam,floor",
+        ),
         ("matplotlib", "tqdm"),
     ),
     "run": (
@@ -76,7 +79,10 @@ _COMMANDS: dict[str, tuple[str, Callable[[_Parser], None], tuple[str, ...], tupl
     "convert": (
         "a run record as an MCAP file for Foxglove",
         command_options.convert,
-        ("rlsdrive convert runs/one/record.jsonl --mcap one.mcap",),
+        (
+            "rlsdrive convert runs/one/record.jsonl --mcap one.mcap",
+            "rlsdrive convert runs/cmp/records/cement_rls_seed3.jsonl --mcap cement-rls-3.mcap",
+        ),
         ("foxglove",),
     ),
     "methods": (

@@ -222,15 +222,15 @@ def path_lines(path: WaypointPath, config: ExperimentConfig) -> list[str]:
 
 
 def surfaces_lines(presets: Mapping[str, Floor]) -> list[str]:
-    """Format the uniform presets' numbers side by side, then a line on every preset, its soil and sources."""
+    """Format the uniform presets' numbers side by side with their units ("1": a pure number), then a
+    line on every preset, its soil and sources."""
     uniform = {n: f for n, f in presets.items() if isinstance(f, Surface)}
-    params = [f.name for f in fields(Surface) if f.type in ("float", float)]
+    params = {f.name: f.metadata.get("unit", "") for f in fields(Surface) if f.type in ("float", float)}
     width = max(len(p) for p in params)
-    lines = [f"{'':{width}}  " + "  ".join(f"{n:>10}" for n in uniform)]
-    for p in params:
-        lines.append(
-            f"{p:{width}}  " + "  ".join(f"{getattr(floor, p):>10.4g}" for floor in uniform.values())
-        )
+    lines = [f"{'':{width}}  {'unit':>5}  " + "  ".join(f"{n:>10}" for n in uniform)]
+    for p, unit in params.items():
+        values = "  ".join(f"{getattr(floor, p):>10.4g}" for floor in uniform.values())
+        lines.append(f"{p:{width}}  {unit:>5}  {values}")
     lines += [f"{n}: {floor.description}" for n, floor in presets.items()]
     for name, floor in uniform.items():
         soil = floor.soil

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 from rlsdrive import checks
 from rlsdrive.sim.soil import BekkerSoil
@@ -66,17 +66,17 @@ class Surface:
 
     name: str
     description: str
-    rolling_resistance: float
-    slip_stiffness: float
-    turn_resistance: float
-    tyre_asymmetry: float
-    compression_stiffness: float
-    contact_spread: float
-    lateral_compliance: float
-    irregularity: float
-    grip_irregularity: float
-    correlation_length: float
-    friction: float
+    rolling_resistance: float = field(metadata={"unit": "1"})
+    slip_stiffness: float = field(metadata={"unit": "1"})
+    turn_resistance: float = field(metadata={"unit": "1"})
+    tyre_asymmetry: float = field(metadata={"unit": "1"})
+    compression_stiffness: float = field(metadata={"unit": "N/m"})
+    contact_spread: float = field(metadata={"unit": "1"})
+    lateral_compliance: float = field(metadata={"unit": "s"})
+    irregularity: float = field(metadata={"unit": "1"})
+    grip_irregularity: float = field(metadata={"unit": "1"})
+    correlation_length: float = field(metadata={"unit": "m"})
+    friction: float = field(metadata={"unit": "1"})
     soil: BekkerSoil | None = None
     sources: str = ""
 

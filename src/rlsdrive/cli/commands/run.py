@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from rlsdrive.analysis.metrics import evaluate
@@ -19,16 +19,24 @@ from rlsdrive.cli.commands.common import (
     failed,
     load_bench,
     print_lines,
+    progress_bar,
 )
 from rlsdrive.cli.edge import UsageError, locked_folder, output_file, output_folder
 from rlsdrive.cli.types import DEFAULT_SENSORS
-from rlsdrive.paths import thesis_path
+from rlsdrive.paths import WaypointPath, thesis_path
 from rlsdrive.report import console
 from rlsdrive.report.export import RUN_FILES, write_mcap_file, write_run
 from rlsdrive.report.files import cannot_write, is_full
 from rlsdrive.report.mcap import McapRangeError
 from rlsdrive.run.methods import Method
-from rlsdrive.run.record import RecordFormatError, RunRecord
+from rlsdrive.run.record import (
+    RecordFormatError,
+    RunHeader,
+    RunListener,
+    RunRecord,
+    SegmentRecord,
+    WaypointRecord,
+)
 from rlsdrive.run.simulate import RobotOptions
 from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.robot import PlantKind
@@ -66,6 +74,42 @@ def _run(
     out: Path,
     mcap: Path | None,
 ) -> int:
+    path = args.path or thesis_path()
+    with progress_bar(len(path.waypoints) - 1, "waypoint") as advance:
+        return _drive(args, method, surface, experiment, bench, out, mcap, path, _Reached(advance))
+
+
+class _Reached:
+    """A run's listener that moves the progress bar at each waypoint reached (the start aside)."""
+
+    def __init__(self, advance: Callable[[], None]) -> None:
+        self._advance = advance
+
+    def header(self, header: RunHeader) -> None:
+        pass
+
+    def waypoint(self, waypoint: WaypointRecord) -> None:
+        if waypoint.index > 0:
+            self._advance()
+
+    def segment(self, segment: SegmentRecord) -> None:
+        pass
+
+    def close(self, reason: str) -> None:
+        pass
+
+
+def _drive(
+    args: argparse.Namespace,
+    method: Method,
+    surface: str,
+    experiment: ExperimentConfig,
+    bench: BenchConfig | None,
+    out: Path,
+    mcap: Path | None,
+    path: WaypointPath,
+    reached: RunListener,
+) -> int:
     journal = out / "record.jsonl"  # written line by line: a killed run leaves what it drove
     try:
         if bench is None:
@@ -74,17 +118,17 @@ def _run(
                 method,
                 surface,
                 args.seed,
-                args.path,
+                path,
                 experiment,
                 sensors,
                 journal=journal,
+                listener=reached,
                 robot_options=RobotOptions(plant=PlantKind(args.plant)),
             )
             trajectory: tuple[Sequence[float], Sequence[float]] | None = robot.trajectory[1:3]
             where = f"{surface}, seed {args.seed}"
         else:
             with open_bench(bench) as session:
-                path = args.path or thesis_path()
                 record = bench_run(
                     session,
                     method,
@@ -92,6 +136,7 @@ def _run(
                     config=experiment,
                     surface=surface,
                     journal=journal,
+                    listener=reached,
                     log_file=out / "run.log",
                 )
             trajectory, where = None, f"the bench ({bench.source})"
