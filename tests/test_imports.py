@@ -65,7 +65,9 @@ def test_the_package_the_record_and_the_command_line_help_load_no_heavy_library(
         code = f"from rlsdrive.cli import main\ntry:\n    main({argv!r})\nexcept SystemExit:\n    pass"
         assert _loaded(code).splitlines()[-1] == "[]", argv
     # Negative control: the probe sees what a command that simulates loads.
-    assert "numba" in _loaded("from rlsdrive.sim import SimulatedRobot; SimulatedRobot('cement', 0)")
+    drive = "from rlsdrive import DriveCommand, WheelSpeeds\nfrom rlsdrive.sim import SimulatedRobot\n"
+    drive += "SimulatedRobot('cement', 0).drive(DriveCommand(WheelSpeeds(1.0, 1.0), 0.1))"
+    assert "numba" in _loaded(drive)
 
 
 def test_every_lazily_exported_name_is_there_and_an_unknown_one_is_refused() -> None:

@@ -96,7 +96,7 @@ CASES: dict[str, list[list[str]]] = {
         ["--method", "rls,feedback"],
         ["--surface", "carpet,cement"],
         ["--plant", "fast"],
-        ["--bench", "{t}/defaults.toml", "--plant", "reference"],
+        ["--bench", "{t}/defaults.toml", "--plant", "compiled"],  # run's default is the reference
         ["--seed", "-1"],
         ["--out", "/proc/rlsdrive-out"],
         ["--out", "{t}/a-file"],
@@ -230,6 +230,11 @@ CASES: dict[str, list[list[str]]] = {
         ["show", "{t}/long.csv"],
         ["show", "nowhere"],
         ["show"],
+        ["list", "extra"],
+    ],
+    "methods": [
+        ["rls"],
+        ["--frobnicate"],
     ],
     "sim": [
         ["calibrate", "--surfaces", "ice"],
