@@ -61,22 +61,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     out = output_folder(args, files=RUN_FILES)
     if mcap is not None and mcap.resolve() in {(out / name).resolve() for name in RUN_FILES}:
         raise UsageError(f"--mcap {mcap}: is one of the run's own files in --out {out}")
-    with locked_folder(out):
-        return _run(args, method, surface, experiment, bench, out, mcap)
-
-
-def _run(
-    args: argparse.Namespace,
-    method: Method,
-    surface: str,
-    experiment: ExperimentConfig,
-    bench: BenchConfig | None,
-    out: Path,
-    mcap: Path | None,
-) -> int:
     path = args.path or thesis_path()
-    with progress_bar(len(path.waypoints) - 1, "waypoint") as advance:
-        return _drive(args, method, surface, experiment, bench, out, mcap, path, _Reached(advance))
+    with locked_folder(out), progress_bar(len(path.waypoints) - 1, "waypoint") as advance:
+        return _run(args, method, surface, experiment, bench, out, mcap, path, _Reached(advance))
 
 
 class _Reached:
@@ -99,7 +86,7 @@ class _Reached:
         pass
 
 
-def _drive(
+def _run(
     args: argparse.Namespace,
     method: Method,
     surface: str,
