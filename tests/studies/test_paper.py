@@ -107,3 +107,15 @@ def test_the_command_prints_table_ii_beside_the_papers(
     assert (tmp_path / "paper-path-plywood.png").stat().st_size > 0
     assert (tmp_path / "paper-errors-plywood.png").stat().st_size > 0
     assert math.isfinite(data["floors"]["plywood"]["with_j"]["mean"])
+
+
+def test_the_runs_give_the_same_result_in_any_number_of_processes_and_are_counted() -> None:
+    from rlsdrive.studies.paper import PaperSettings, reproduce
+
+    settings = PaperSettings(floor="cement")
+    calls: list[int] = []
+    here = reproduce(settings, runs=3, seed=4, jobs=1)
+    there = reproduce(settings, runs=3, seed=4, jobs=2, progress=lambda: calls.append(1))
+    assert there == here and len(calls) == 2 * 3
+    # the control: another seed is another result
+    assert reproduce(settings, runs=3, seed=5, jobs=2) != here

@@ -235,6 +235,7 @@ def paper(paper: argparse.ArgumentParser) -> None:
         default=math.inf,
         help="perturbation decay exp(-k/alpha) (default: inf)",
     )
+    kachour.add_argument("--jobs", type=types.jobs, default=None, help="worker processes (default: all CPUs)")
     arguments.add_outputs(kachour)
 
 

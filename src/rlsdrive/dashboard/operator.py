@@ -7,6 +7,7 @@ is shown is an event dict handed to `publish` (docs/dashboard.md lists them).
 
 from __future__ import annotations
 
+import logging
 import threading
 import time
 import traceback
@@ -26,6 +27,8 @@ from rlsdrive.report.export import write_run_files
 from rlsdrive.run.record import RunHeader, RunRecord, SegmentRecord, WaypointRecord, as_line, pose_line
 
 __all__ = ["HEARTBEAT_TIMEOUT", "STOP_REASON", "Operator", "RunFiles"]
+
+_LOG = logging.getLogger(__name__)
 
 HEARTBEAT_TIMEOUT = LINK_TIMEOUT
 """s: the page that started a run must be heard from this often, or the robot is halted (the
@@ -148,12 +151,14 @@ class Operator:
                 target=self._run, args=(number, request, folder), name=f"dashboard-run-{number}", daemon=True
             )
             self._thread.start()
+        _LOG.info("dashboard: run %d started by page %s, into %s", number, page, folder)
         self._publish(self.state())
         return number
 
     def stop(self, reason: str = STOP_REASON) -> None:
         """Halt the drive base (latched) now (whether or not a run goes); the dead-man has done its part."""
         self.target.halt(reason)
+        _LOG.warning("dashboard: the robot halted: %s", reason)
         self.deadman.disarm()
         self._publish(self.state())
 
@@ -162,6 +167,7 @@ class Operator:
         if self.running:
             raise RefusedError("the stopped run is still ending: re-arm once it has")
         self.target.rearm()
+        _LOG.info("dashboard: the robot re-armed")
         self._publish(self.state())
 
     def heartbeat(self, page: str) -> None:

@@ -35,6 +35,7 @@ How the paper's loose ends are resolved (docs/estimation.md):
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -45,6 +46,7 @@ from rlsdrive.angles import wrap_angle
 from rlsdrive.datatypes import BodyVelocity, KinematicParams, MotionSample, Pose, RobotGeometry
 from rlsdrive.estimation.increments import IncrementRLS, c1_c2
 from rlsdrive.kinematics import body_velocity, wheel_speeds
+from rlsdrive.run.pool import parallel_map
 from rlsdrive.sim.plant import Plant
 from rlsdrive.sim.robot_physics import X80_PHYSICS
 from rlsdrive.sim.surface_presets import get_uniform_surface
@@ -209,14 +211,29 @@ PAPER_RUNS = 1000
 """Runs each way (with and without adaptation), by default."""
 
 
-def reproduce(settings: PaperSettings | None = None, runs: int = PAPER_RUNS, seed: int = 0) -> PaperResult:
-    """Run the scenario `runs` times each way, seeds seed..seed+runs-1 (the same perturbations both ways)."""
+def _paper_task(task: tuple[PaperSettings, int, bool, tuple[KinematicParams, RobotGeometry]]) -> PaperRun:
+    settings, seed, adapt, robot = task
+    return paper_run(settings, seed, adapt, robot)
+
+
+def reproduce(
+    settings: PaperSettings | None = None,
+    runs: int = PAPER_RUNS,
+    seed: int = 0,
+    *,
+    jobs: int | None = 1,
+    progress: Callable[[], None] | None = None,
+) -> PaperResult:
+    """Run the scenario `runs` times each way, seeds seed..seed+runs-1 (the same perturbations both
+    ways), in `jobs` worker processes (the same result whatever their number: each run its own seed);
+    `progress` is called after each run."""
     if runs < 1:
         raise ValueError(f"runs must be >= 1, got {runs}")
     settings = settings or PaperSettings()
     robot = true_robot(settings)
-    without = tuple(paper_run(settings, seed + k, False, robot) for k in range(runs))
-    adapted = tuple(paper_run(settings, seed + k, True, robot) for k in range(runs))
+    tasks = [(settings, seed + k, adapt, robot) for adapt in (False, True) for k in range(runs)]
+    done = parallel_map(_paper_task, tasks, jobs, progress)
+    without, adapted = tuple(done[:runs]), tuple(done[runs:])
     desired = 0.5 * settings.mass * (settings.step / settings.dt) ** 2
     return PaperResult(
         settings,

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from rlsdrive.cli.commands.common import print_lines
+from rlsdrive.cli.commands.common import print_lines, progress_bar
 from rlsdrive.cli.edge import check_seed_range, locked_folder, output_folder
 from rlsdrive.report import console
 from rlsdrive.report.export import paper_files, write_paper
@@ -22,10 +22,17 @@ def cmd_paper(args: argparse.Namespace) -> int:
 
 
 def _paper(args: argparse.Namespace, out: Path) -> int:
-    results = {
-        floor: reproduce(PaperSettings(alpha=args.alpha, floor=floor), args.runs, args.seed)
-        for floor in args.floors
-    }
+    with progress_bar(2 * args.runs * len(args.floors), "run") as advance:
+        results = {
+            floor: reproduce(
+                PaperSettings(alpha=args.alpha, floor=floor),
+                args.runs,
+                args.seed,
+                jobs=args.jobs,
+                progress=advance,
+            )
+            for floor in args.floors
+        }
     print_lines(console.paper_lines(results, args.runs, args.seed, args.alpha))
     write_paper(results, args.runs, args.seed, args.alpha, out)
     print(f"wrote {out}/: paper.json, paper-path-<floor>.png, paper-errors-<floor>.png")
