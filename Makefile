@@ -18,9 +18,11 @@ $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
 	$(PIP) install 'pip>=25.1'
 
-# `all`: what every command uses; the core alone is `pip install rlsdrive` (numpy and scipy).
+# The demo installs what the comparison uses; `.[all]` is every command, the core alone
+# `pip install rlsdrive` (numpy and scipy).
+DEMO_EXTRAS := sim,plots,excel,progress,fast
 $(STAMP): pyproject.toml | $(BIN)/python
-	$(PIP) install -e '.[all]'
+	$(PIP) install -e '.[$(DEMO_EXTRAS)]'
 	touch $@
 
 $(DEV_STAMP): pyproject.toml | $(BIN)/python
