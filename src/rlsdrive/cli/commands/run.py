@@ -27,7 +27,6 @@ from rlsdrive.paths import WaypointPath, thesis_path
 from rlsdrive.report import console
 from rlsdrive.report.export import RUN_FILES, write_mcap_file, write_run
 from rlsdrive.report.files import cannot_write, is_full
-from rlsdrive.report.mcap import McapRangeError
 from rlsdrive.run.methods import Method
 from rlsdrive.run.record import (
     RecordFormatError,
@@ -141,6 +140,8 @@ def _run(
 
 
 def cmd_convert(args: argparse.Namespace) -> int:
+    from rlsdrive.report.mcap import McapRangeError  # the mcap extra: convert's, not run's
+
     target = output_file(args.mcap, "--mcap")
     assert target is not None  # a required option
     if target.exists() and args.record.exists() and os.path.samefile(args.record, target):  # links too

@@ -8,7 +8,6 @@ from pathlib import Path
 
 from rlsdrive.analysis.summary import Comparison
 from rlsdrive.report.files import OutputError, WriteFailures, replacing
-from rlsdrive.report.mcap import write_mcap
 from rlsdrive.run.batch import RunFailure
 from rlsdrive.run.forked import Alongside
 from rlsdrive.run.methods import Method
@@ -129,6 +128,8 @@ def write_mcap_folder(comparison: Comparison, folder: Path) -> list[Path]:
 
 def write_mcap_file(record: RunRecord, file: Path) -> None:
     """`record` as the MCAP file `file` (`write_mcap`), written whole or not at all."""
+    from rlsdrive.report.mcap import write_mcap  # foxglove-sdk (the mcap extra): only to write one
+
     with replacing(file) as temporary:
         try:
             write_mcap(record, temporary)
