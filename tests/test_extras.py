@@ -72,3 +72,11 @@ def test_with_the_extras_installed_no_command_misses_one(capsys: pytest.CaptureF
     # the control: here (make test installs every extra) the same command does not stop at the check
     assert main(["export", "ros2-control", "--record", "absent.jsonl"]) == 2
     assert "cannot read the calibration" in capsys.readouterr().err
+
+
+def test_run_needs_no_mcap_writer_unless_asked_for_one(tmp_path: Path) -> None:
+    code = "import sys; sys.modules['foxglove'] = None\nfrom rlsdrive.cli import main\n"
+    code += f"raise SystemExit(main(['run', '--out', {str(tmp_path / 'run')!r}]))"
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "run" / "record.jsonl").is_file()
