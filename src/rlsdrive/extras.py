@@ -6,7 +6,7 @@ pyproject.toml, named by what they are for (a test holds this table to that file
 
 from __future__ import annotations
 
-__all__ = ["EXTRAS", "missing_extra"]
+__all__ = ["EXTRAS", "install_line", "missing_extra"]
 
 EXTRAS = {
     "numba": "sim",
@@ -29,10 +29,14 @@ EXTRAS = {
 """Import name -> the extra whose install brings it."""
 
 
+def install_line(modules: list[str]) -> str:
+    """Return what to type to install the extras that bring `modules` (names of `EXTRAS`)."""
+    return f"pip install 'rlsdrive[{','.join(sorted({EXTRAS[module] for module in modules}))}]'"
+
+
 def missing_extra(error: ImportError) -> str | None:
     """Return the line that says which extra to install for `error`, or None if no extra has it."""
     module = (error.name or "").partition(".")[0]
-    extra = EXTRAS.get(module)
-    if extra is None:
+    if module not in EXTRAS:
         return None
-    return f"this needs {module}, which is not installed: pip install 'rlsdrive[{extra}]'"
+    return f"this needs {module}, which is not installed: {install_line([module])}"

@@ -85,7 +85,22 @@ def bench_run(
     everything the library logs during it (drivers, watchdog, runner) goes to `log_file` too."""
     with _logged_to(log_file):
         session.to_start(str(method), seed or 0)
-        return _run(session, method, path, config, params, surface, seed, journal, listener)
+        return run_experiment(
+            method,
+            session.drive,
+            session.sensor,
+            path,
+            config=config,
+            params=params,
+            robot=RobotSetup(geometry=session.geometry, truth=session.truth),
+            log=RunLog(
+                surface=surface,
+                seed=seed,
+                floor_resistance=session.floor_resistance,
+                journal=journal,
+                listener=listener,
+            ),
+        )
 
 
 @contextmanager
@@ -106,35 +121,6 @@ def _logged_to(file: Path | None) -> Iterator[None]:
         logger.removeHandler(handler)
         logger.setLevel(level)
         handler.close()
-
-
-def _run(
-    session: BenchSession,
-    method: Method | str,
-    path: WaypointPath,
-    config: ExperimentConfig | None,
-    params: KinematicParams | None,
-    surface: str | None,
-    seed: int | None,
-    journal: str | Path | None,
-    listener: RunListener | None,
-) -> RunRecord:
-    return run_experiment(
-        method,
-        session.drive,
-        session.sensor,
-        path,
-        config=config,
-        params=params,
-        robot=RobotSetup(geometry=session.geometry, truth=session.truth),
-        log=RunLog(
-            surface=surface,
-            seed=seed,
-            floor_resistance=session.floor_resistance,
-            journal=journal,
-            listener=listener,
-        ),
-    )
 
 
 def bench_umbmark(session: BenchSession, settings: UmbmarkSettings | None = None) -> UmbmarkRecord:

@@ -26,7 +26,7 @@ from typing import Any, TextIO
 
 from rlsdrive.cli.edge import UsageError
 from rlsdrive.cli.parser import build_parser, command_in, missing_libraries
-from rlsdrive.extras import EXTRAS, missing_extra
+from rlsdrive.extras import install_line, missing_extra
 from rlsdrive.report.files import OutputError
 from rlsdrive.run.pool import LostWorkError
 
@@ -142,8 +142,7 @@ def _main(argv: Sequence[str] | None) -> int:
         _log_to_stderr(args.verbosity)
         missing = missing_libraries(args.command)
         if missing:
-            extras = ",".join(sorted({EXTRAS[module] for module in missing}))
-            raise UsageError(f"{args.command} needs {', '.join(missing)}: pip install 'rlsdrive[{extras}]'")
+            raise UsageError(f"{args.command} needs {', '.join(missing)}: {install_line(missing)}")
         status = _handler(args.handler)(args)
         sys.stdout.flush()  # here, not at exit: a full standard output is said in one line
         return status

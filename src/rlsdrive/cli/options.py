@@ -10,6 +10,7 @@ Nothing here names a setting.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import enum
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
@@ -54,7 +55,8 @@ def setting_options() -> Iterator[SettingOption]:
                 yield SettingOption(part.name, None, cls, item)
 
 
-def _help(option: SettingOption) -> str:
+def _help(option: SettingOption, default: str = "default") -> str:
+    """Return the option's help: the field's, with its range, unit, choices and `default` (the label)."""
     item = option.item
     spec = item.setting
     if isinstance(item.default, bool):
@@ -64,7 +66,7 @@ def _help(option: SettingOption) -> str:
     choices = [str(m.value) for m in type(item.default)] if isinstance(item.default, enum.Enum) else []
     if choices or spec.choices:
         facts.append("choices: " + ",".join(choices or spec.choices))
-    facts.append(f"default: {shown(item.default)}")
+    facts.append(f"{default}: {shown(item.default)}")
     return f"{spec.help} ({'; '.join(f for f in facts if f)})"
 
 
@@ -156,12 +158,13 @@ def add_fields(
     where given, is this command's default instead of the field's (its help says so)."""
     for item in declared(cls):
         if item.name in names:
+            if default is not None:  # this command's own default, checked as the field's values are
+                item = dataclasses.replace(item, default=checked(cls.__name__, item, default))
             option = SettingOption("", None, cls, item)
-            text = _help(option)
-            if default is not None:
-                text = text.replace(f"default: {shown(item.default)}", f"default here: {shown(default)}")
-            chosen = item.default if default is None else checked(cls.__name__, item, default)
-            parser.add_argument(option.flag, dest=option.dest, type=_parse(option), default=chosen, help=text)
+            text = _help(option, "default" if default is None else "default here")
+            parser.add_argument(
+                option.flag, dest=option.dest, type=_parse(option), default=item.default, help=text
+            )
 
 
 def config_from(args: argparse.Namespace, first: bool = True) -> ExperimentConfig:
