@@ -17,6 +17,7 @@ from importlib import resources
 from types import MappingProxyType
 from typing import Any
 
+from rlsdrive.datatypes import X80PRO
 from rlsdrive.sim.soil import BekkerSoil
 from rlsdrive.sim.surface import Floor, Surface, ZonedSurface
 
@@ -25,6 +26,7 @@ __all__ = [
     "DRY_SAND",
     "GRAVEL_FRICTION",
     "ICE_FRICTION",
+    "TURN_SLIP_LENGTH",
     "get_surface",
     "get_uniform_surface",
     "load_calibration",
@@ -35,6 +37,12 @@ __all__ = [
 
 
 WONG = "J. Y. Wong, Theory of Ground Vehicles, 4th ed., Wiley, 2008"
+
+TURN_SLIP_LENGTH = X80PRO.wheel_radius
+"""Turn-slip length of every floor, in m: the X80Pro's wheel radius, the scale the Magic Formula
+gives turn slip (R0 phi, R0 the unloaded radius: H. B. Pacejka, Tire and Vehicle Dynamics, 3rd
+ed., 2012, ch. 4). With it an arc keeps about the yaw rate a turn on the spot keeps, as the
+MuJoCo plant and an independent plant say (docs/simulation.md, "The cause: yaw lost on arcs")."""
 
 PLYWOOD_FRICTION = 0.8
 """Assumed; chosen so that the calibrated open-loop row holds (docs/simulation.md)."""
@@ -76,6 +84,7 @@ _BASE_SURFACES = {
         grip_irregularity=0.025,
         correlation_length=0.4,
         friction=0.9,
+        turn_slip_length=TURN_SLIP_LENGTH,
         sources="mu assumed (a grippy pile; no rubber-on-carpet figure in Wong 2008)",
     ),
     "cement": Surface(
@@ -92,6 +101,7 @@ _BASE_SURFACES = {
         grip_irregularity=0.04,
         correlation_length=0.3,
         friction=0.85,
+        turn_slip_length=TURN_SLIP_LENGTH,
         sources=f"mu: dry concrete, peak 0.8 to 0.9 ({WONG}, table 1.3)",
     ),
     "plywood": Surface(
@@ -108,6 +118,7 @@ _BASE_SURFACES = {
         grip_irregularity=0.05,
         correlation_length=0.3,
         friction=PLYWOOD_FRICTION,
+        turn_slip_length=TURN_SLIP_LENGTH,
         sources="mu assumed (varnished wood: no figure in Wong 2008, whose dry concrete is 0.8 to 0.9)",
     ),
     "ice": Surface(
@@ -124,6 +135,7 @@ _BASE_SURFACES = {
         grip_irregularity=0.1,
         correlation_length=0.5,
         friction=ICE_FRICTION,
+        turn_slip_length=TURN_SLIP_LENGTH,
         sources=f"mu: ice, peak 0.1 (sliding 0.07) ({WONG}, table 1.3); "
         "slip stiffness: the tyre's own, as on plywood; turn scrub: at most mu (it is friction)",
     ),
@@ -141,6 +153,7 @@ _BASE_SURFACES = {
         grip_irregularity=0.1,
         correlation_length=0.1,
         friction=GRAVEL_FRICTION,
+        turn_slip_length=TURN_SLIP_LENGTH,
         sources=f"mu: gravel, peak 0.6 (sliding 0.55) ({WONG}, table 1.3); the rest assumed, as cement "
         "with a rougher, stonier field (loose gravel's ruts are not modelled)",
     ),
@@ -158,6 +171,7 @@ _BASE_SURFACES = {
         grip_irregularity=0.075,
         correlation_length=0.3,
         friction=math.tan(DRY_SAND.friction_angle),
+        turn_slip_length=TURN_SLIP_LENGTH,
         soil=DRY_SAND,
         sources=f"soil: {DRY_SAND.source}; rolling_resistance: the tyre's own losses, the soil's compaction "
         "resistance (Bekker) comes on top; turn scrub assumed, below the soil's shear strength",
