@@ -1,20 +1,21 @@
-"""This plant with turn slip: the arc's yaw loss, the floors recalibrated, and what it changes.
+"""This plant's turn slip: the arc's yaw loss with and without it, and what it changes.
 
-    PYTHONPATH=src .venv/bin/python benchmarks/turn_slip.py [--runs 30] [--calibration-runs 100]
+    PYTHONPATH=src .venv/bin/python benchmarks/turn_slip.py [--runs 30]
 
-The plant's turn scrub, c_turn tanh(w_kin / w_0), does not depend on the rolling
-speed, so an arc of large radius loses a large share of its yaw rate (0.70 of
-it kept on a 1.2 m arc of cement, against 0.95 on the spot; MuJoCo keeps
-0.95 on both). With a turn-slip length l (`Surface.turn_slip_length`) the
-scrub develops with w_kin / (w_0 + |V| / l): on the spot as before, on an arc
-of radius R with about l / R of its spot value (tyre theory's turn slip, the
-Magic Formula's R0 phi). With l the wheel radius, for each lab floor:
+Until 0b282f2 the plant's turn scrub, c_turn tanh(w_kin / w_0), did not depend
+on the rolling speed, so an arc of large radius lost a large share of its yaw
+rate (0.70 of it kept on a 1.2 m arc of cement, against 0.95 on the spot;
+MuJoCo keeps 0.95 on both). The presets now have a turn-slip length l
+(`Surface.turn_slip_length`, the wheel radius): the scrub develops with
+w_kin / (w_0 + |V| / l), on the spot as before, on an arc of radius R with
+about l / R of its spot value (tyre theory's turn slip, the Magic Formula's
+R0 phi). For each lab floor, the former law (no turn slip, the knobs it was
+calibrated with, `FORMER_KNOBS`) against the presets (`make calibrate`):
 
-1. the floor recalibrated to the thesis's open-loop row (`calibrate_floor` from
-   the preset with l set; `--calibration-runs` seeds per trial): the knobs and
-   the row reached;
+1. the knobs and the open-loop row on the calibration seeds (the thesis's /
+   the former law's / the presets');
 2. the mean of gamma and psi on the spot and on arcs, ideal floor
-   (`mujoco_effects.arc_gammas`), as calibrated today and with turn slip;
+   (`mujoco_effects.arc_gammas`);
 3. the figure eight with `ekf` localization, `pursuit` against `pursuit-rls`,
    `--runs` seeds: true cross-track RMS and the paired ratio with its 95 %
    bootstrap interval;
@@ -33,7 +34,6 @@ from mujoco_effects import arc_gammas
 
 from rlsdrive.analysis.metrics import evaluate
 from rlsdrive.analysis.stats import bootstrap_ci
-from rlsdrive.datatypes import X80PRO
 from rlsdrive.paths import figure_eight_path, thesis_path
 from rlsdrive.run.batch import RunFailure, RunSpec, run_batch
 from rlsdrive.run.methods import Method
@@ -41,10 +41,16 @@ from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.robot import PlantKind
 from rlsdrive.sim.surface import Surface
 from rlsdrive.sim.surface_presets import get_uniform_surface
-from rlsdrive.studies.floor_calibration import calibrate_floor
+from rlsdrive.studies.floor_calibration import CALIBRATION_RUNS, CALIBRATION_SEED, open_loop_errors
 
 FLOORS = ("carpet", "cement", "plywood")
-LENGTH = X80PRO.wheel_radius
+FORMER_KNOBS = {
+    "carpet": {"turn_resistance": 0.108341, "compression_stiffness": 15260.7},
+    "cement": {"turn_resistance": 0.325087, "compression_stiffness": 1e7},
+    "plywood": {"turn_resistance": 0.262451, "compression_stiffness": 1e7},
+}
+"""The calibrated knobs of the presets without turn slip (src/rlsdrive/sim/calibration.json at edeba69)."""
+LABELS = ("no turn slip", "turn slip")
 THESIS_METHODS = (Method.FEEDBACK, Method.RLS, Method.RLS_ROBUST)
 
 
@@ -70,41 +76,41 @@ def _ratio(nominal: dict[int, float], adapted: dict[int, float]) -> tuple[float,
     return ratio.mean, ratio.ci95[0], ratio.ci95[1]
 
 
-def _recalibrated(name: str, runs: int) -> Surface:
-    base = dataclasses.replace(get_uniform_surface(name), turn_slip_length=LENGTH)
-    _note(f"{name}: recalibrating with turn slip, {runs} runs per trial")
-    fit = calibrate_floor(name, seeds=runs, log=lambda line: _note(f"  {line}"), base=base)
-    print(
-        f"| {name} | {fit.parameters['turn_resistance']:.4g} "
-        f"(was {get_uniform_surface(name).turn_resistance:.4g}) | "
-        f"{fit.parameters['compression_stiffness']:.4g} "
-        f"(was {get_uniform_surface(name).compression_stiffness:.4g}) | "
-        f"{fit.target_position_m:.3f} / {fit.achieved_position_m:.4f} | "
-        f"{fit.target_orientation_deg:.2f} / {fit.achieved_orientation_deg:.3f} |",
-        flush=True,
+def _former(name: str) -> Surface:
+    return dataclasses.replace(get_uniform_surface(name), turn_slip_length=None, **FORMER_KNOBS[name])
+
+
+def _knobs(surface: Surface) -> str:
+    errors = open_loop_errors(surface, CALIBRATION_RUNS, CALIBRATION_SEED)
+    return (
+        f"{surface.turn_resistance:.4g} / {surface.compression_stiffness:.4g} | "
+        f"{errors[0]:.4f} / {errors[1]:.3f}"
     )
-    return dataclasses.replace(base, **fit.parameters)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=30, help="seeds per tracking and thesis cell")
-    parser.add_argument("--calibration-runs", type=int, default=100, help="seeds per calibration trial")
     args = parser.parse_args()
-    if args.runs < 2 or args.calibration_runs < 1:
-        parser.error("--runs needs at least 2 and --calibration-runs at least 1")
+    if args.runs < 2:
+        parser.error("--runs needs at least 2")
     PlantKind.COMPILED.prepare()
 
-    print(f"Floors recalibrated with turn slip, l = {LENGTH} m (knobs; open loop: thesis / reached)\n")
-    print("| floor | turn_resistance | compression_stiffness N/m | position m | orientation deg |")
-    print("|---|---|---|---|---|")
-    floors = {n: (get_uniform_surface(n), _recalibrated(n, args.calibration_runs)) for n in FLOORS}
+    floors = {n: (_former(n), get_uniform_surface(n)) for n in FLOORS}
+    print(f"Knobs (turn_resistance / compression_stiffness N/m) and open loop on the {CALIBRATION_RUNS} "
+          "calibration seeds (mean position m / orientation deg)\n")  # fmt: skip
+    print("| floor | scrub | knobs | open loop |")
+    print("|---|---|---|---|")
+    for name, variants in floors.items():
+        for label, surface in zip(LABELS, variants, strict=True):
+            _note(f"{name}, {label}: open loop")
+            print(f"| {name} | {label} | {_knobs(surface)} |", flush=True)
 
     print("\nMean of gamma and psi, ideal floor: on the spot, arcs 0.84 m and 0.31 m nominal\n")
     print("| floor | scrub | on the spot | arcs 0.84 m | arcs 0.31 m |")
     print("|---|---|---|---|---|")
     for name, variants in floors.items():
-        for label, surface in zip(("today", "turn slip"), variants, strict=True):
+        for label, surface in zip(LABELS, variants, strict=True):
             spot, wide, tight = arc_gammas(surface, PlantKind.COMPILED)
             print(f"| {name} | {label} | {spot:.3f} | {wide:.3f} | {tight:.3f} |")
 
@@ -114,7 +120,7 @@ def main() -> None:
     print("| floor | scrub | pursuit | pursuit-rls | ratio [95 % CI] |")
     print("|---|---|---|---|---|")
     for name, variants in floors.items():
-        for label, surface in zip(("today", "turn slip"), variants, strict=True):
+        for label, surface in zip(LABELS, variants, strict=True):
             _note(f"{name}, {label}: tracking")
             rms = {
                 m: _errors(
@@ -135,7 +141,7 @@ def main() -> None:
     print("| floor | scrub | " + " | ".join(str(m) for m in THESIS_METHODS) + " |")
     print("|---|---|" + "---|" * len(THESIS_METHODS))
     for name, variants in floors.items():
-        for label, surface in zip(("today", "turn slip"), variants, strict=True):
+        for label, surface in zip(LABELS, variants, strict=True):
             _note(f"{name}, {label}: thesis path")
             cells = []
             for m in THESIS_METHODS:
