@@ -28,6 +28,7 @@ from rlsdrive.paths import figure_eight_path, reference_poses
 from rlsdrive.report.styles import colour
 from rlsdrive.run.methods import Method
 from rlsdrive.settings import ExperimentConfig
+from rlsdrive.settings.tracker import PursuitSettings
 from rlsdrive.sim.sensor_models import DROPOUT_SENSORS
 from rlsdrive.studies.single_run import simulated_run
 
@@ -35,10 +36,10 @@ TRACKERS = (Method.PURSUIT, Method.PURSUIT_RLS, Method.PURSUIT_RLS_ROBUST, Metho
 PERIOD = 0.05
 
 
-def perfect() -> tuple[list[float], list[float]]:
+def perfect(settings: PursuitSettings | None = None) -> tuple[list[float], list[float]]:
     """Measure times and distances from the path of pure pursuit driving a perfect unicycle."""
     path = figure_eight_path()
-    tracker = RegulatedPurePursuit(path)
+    tracker = RegulatedPurePursuit(path, settings)
     pose = reference_poses(path)[0]
     times, errors = [], []
     t = 0.0
@@ -69,7 +70,7 @@ def main() -> None:
             [DROPOUT_SENSORS.sees(t.true.x, t.true.y) for t in ticks if t.true is not None],
         )
         print(
-            f"{method:20s} cross-track RMS {metrics.cross_track_rms_m:.4f} m, "
+            f"{method!s:20s} cross-track RMS {metrics.cross_track_rms_m:.4f} m, "
             f"largest {metrics.cross_track_max_m:.3f} m, {metrics.duration_s:.1f} s"
         )
     floor_t, floor_e = perfect()
