@@ -181,6 +181,18 @@ def test_a_diverged_run_is_reported_in_one_line(tmp_path: Path, capsys: pytest.C
     assert err.startswith("rlsdrive: the run was abandoned: refusing to drive") and err.count("\n") == 1
 
 
+def test_a_stalled_tracker_is_reported_in_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # Seed 0 of pursuit on sand stalls in a soft patch (docs/control.md, "On sand").
+    argv = ["run", "--method", "pursuit", "--path", "figure-eight", "--surface", "sand", "--seed", "0"]
+    assert main([*argv, "--out", str(tmp_path)]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("rlsdrive: the run was abandoned: stalled: the robot moved less than")
+    assert err.count("\n") == 1 and str(tmp_path / "record.jsonl") in err
+    assert (tmp_path / "record.jsonl").read_text().strip()  # the journal keeps what it drove
+
+
 def test_umbmark_then_ros2_export(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     import yaml
 

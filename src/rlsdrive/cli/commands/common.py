@@ -22,6 +22,7 @@ from rlsdrive.ports import HaltedError
 from rlsdrive.run.executors import DaskExecutor, Executor, ExecutorKind
 from rlsdrive.run.methods import Method, MethodError
 from rlsdrive.run.runner import SegmentTooLongError, SensorError
+from rlsdrive.run.tracking import TrackingTimeoutError
 from rlsdrive.settings import ExperimentConfig
 from rlsdrive.sim.robot import PlantKind
 
@@ -46,7 +47,7 @@ _HALTS = (HaltedError, LinkLostError, StaleSensorError, BenchHaltedError)
 _FAILURE_WORDS: tuple[tuple[tuple[type[BaseException], ...], str], ...] = (
     (_HALTS, "the robot was halted"),
     ((SensorError,), "the pose sensor failed"),
-    ((SegmentTooLongError,), "the run was abandoned"),
+    ((SegmentTooLongError, TrackingTimeoutError), "the run was abandoned"),
     ((OSError,), "cannot open the robot's devices"),
 )
 """How each way a robot, a bench or a run can fail is reported (exit status 1)."""
