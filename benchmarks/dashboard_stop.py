@@ -80,6 +80,8 @@ def _clicks(
 
 def _summary(name: str, delays: list[float]) -> str:
     ms = sorted(1e3 * d for d in delays)
+    if not ms:
+        return f"{name:34s} n=  0  (no clicks)"
     p90 = ms[min(len(ms) - 1, int(0.9 * len(ms)))]
     return (
         f"{name:34s} n={len(ms):3d}  median {statistics.median(ms):6.1f} ms  "
