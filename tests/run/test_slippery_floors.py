@@ -38,8 +38,8 @@ def _check_commands(record: RunRecord) -> None:
 @pytest.mark.parametrize("surface", ["ice", "sand"])
 @pytest.mark.parametrize("method", CHEAP, ids=str)
 def test_large_slip_gives_no_runaway(surface: str, method: Method, tmp_path: Path) -> None:
-    """Finished or stopped by name (the guard's refusal; a tracker stalled, which on sand every one
-    does: its wheels spin in place where a soft patch and the turn's scrub ask more than the sand
+    """Finished or stopped by name (the guard's refusal; a tracker stalled, which on sand most runs
+    do: the wheels spin in place where a soft patch and the turn's scrub ask more than the sand
     gives), the commands stayed within the wheels' limit and every number is finite."""
     checked = 0
     for seed in (0, 1):
