@@ -32,7 +32,7 @@ def _classes() -> list[type]:
 
 def test_every_setting_has_its_help_and_a_unit_where_it_is_a_quantity() -> None:
     classes = _classes()
-    assert len(classes) == 8  # the experiment, its four components, the filter, the pursuit, the simulator
+    assert len(classes) == 9  # the experiment, its four components, the filter, two trackers, the simulator
     for cls in classes:
         for item in declared(cls):
             assert item.setting.help.strip(), f"{cls.__name__}.{item.name} has no help"

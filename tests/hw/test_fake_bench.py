@@ -7,6 +7,8 @@ import math
 from collections.abc import Iterator
 from contextlib import contextmanager
 
+import pytest
+
 from rlsdrive import evaluate, run_experiment
 from rlsdrive.datatypes import Point, WheelSpeeds
 from rlsdrive.fakes.bench import FakeBench
@@ -74,13 +76,14 @@ def test_the_filter_and_steered_legs_run_through_the_real_drivers() -> None:
     assert math.hypot(final.x - 0.5, final.y - 0.5) < 0.03  # the true pose, within a few cm
 
 
-def test_continuous_tracking_runs_through_the_real_drivers() -> None:
-    """pursuit-rls-robust streams wheel speeds to the UDP driver at 20 Hz (its re-send thread keeps
+@pytest.mark.parametrize("method", ["pursuit-rls-robust", "mpc-rls-robust"])
+def test_continuous_tracking_runs_through_the_real_drivers(method: str) -> None:
+    """Each tracker streams wheel speeds to the UDP driver at 20 Hz (its re-send thread keeps
     them alive) from the filter on the encoders and serial sensors, in real time, to the path's end."""
     config = ExperimentConfig.of(localization="ekf")
     with FakeBench("cement", 0) as bench:
         with _drivers(bench) as (base, sensor, watchdog):
-            record = run_experiment("pursuit-rls-robust", base, sensor, PATH, config=config)
+            record = run_experiment(method, base, sensor, PATH, config=config)
         final = bench.pose()
         streamed = [f for _, f in bench.x80.frames(x80.DID_VELOCITY_ALL) if f.data[:4] != bytes(4)]
     assert record.end == "completed" and [w.index for w in record.waypoints] == [0, 1, 2]

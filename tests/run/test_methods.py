@@ -40,7 +40,7 @@ PRESET = list(PRESETS.values())
 
 
 def test_every_preset_is_a_distinct_composition_with_its_style() -> None:
-    assert len(set(PRESET)) == len(PRESET) == 15
+    assert len(set(PRESET)) == len(PRESET) == 19
     assert all(Method.parse(name) is m and m.name == name for name, m in PRESETS.items())
     assert set(PRESET_STYLES) == set(PRESETS)
     assert len({colour(m) for m in PRESET}) == len(PRESET)
@@ -59,25 +59,40 @@ def test_the_presets_say_what_the_thesis_says() -> None:
         Method.PURSUIT_RLS,
         Method.PURSUIT_RLS_ROBUST,
         Method.PURSUIT_EKF_JOINT,
+        Method.MPC_RLS,
+        Method.MPC_RLS_ROBUST,
+        Method.MPC_EKF_JOINT,
     ]
-    assert [m for m in PRESET if m.own_localizer] == [Method.EKF_JOINT, Method.PURSUIT_EKF_JOINT]
+    assert [m for m in PRESET if m.own_localizer] == [
+        Method.EKF_JOINT,
+        Method.PURSUIT_EKF_JOINT,
+        Method.MPC_EKF_JOINT,
+    ]
     assert [m for m in PRESET if m.gated] == [
         Method.RLS,
         Method.RLS_INCREMENTS,
         Method.RLS_UMBMARK,
         Method.PURSUIT_RLS,
+        Method.MPC_RLS,
     ]
     assert [m for m in PRESET if m.tracks] == [
         Method.PURSUIT,
         Method.PURSUIT_RLS,
         Method.PURSUIT_RLS_ROBUST,
         Method.PURSUIT_EKF_JOINT,
+        Method.MPC,
+        Method.MPC_RLS,
+        Method.MPC_RLS_ROBUST,
+        Method.MPC_EKF_JOINT,
     ]
-    # The four trackers differ only in the model: the same estimators as their turn-and-go twins.
+    # The trackers differ only in the model: the same estimators as their turn-and-go twins.
     for tracker, twin in (
         (Method.PURSUIT_RLS, Method.RLS),
         (Method.PURSUIT_RLS_ROBUST, Method.RLS_ROBUST),
         (Method.PURSUIT_EKF_JOINT, Method.EKF_JOINT),
+        (Method.MPC_RLS, Method.RLS),
+        (Method.MPC_RLS_ROBUST, Method.RLS_ROBUST),
+        (Method.MPC_EKF_JOINT, Method.EKF_JOINT),
     ):
         assert (tracker.estimator, tracker.localizer) == (twin.estimator, twin.localizer)
     assert {m: m.start for m in PRESET if m.calibrated} == {

@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from rlsdrive.analysis.stats import Estimate, bootstrap_ci, mean_ci
 from rlsdrive.analysis.summary import METRICS, Comparison
-from rlsdrive.run.methods import TRACKING_REFERENCE, Method
+from rlsdrive.run.methods import Method, tracking_reference
 
 __all__ = [
     "Kind",
@@ -229,15 +229,15 @@ def _per_seed(comparison: Comparison, surface: str, method: Method, metric: str)
 
 
 def against_nominal_tracker(comparison: Comparison, surface: str) -> list[Verdict]:
-    """Return each adapted tracker's true cross-track RMS against the nominal tracker's on the same
-    seeds: the ratio nominal / adapted of the means (> 1: adaptation helps), a paired bootstrap 95 % CI."""
-    if TRACKING_REFERENCE not in comparison.methods:
-        return []
-    nominal = _per_seed(comparison, surface, TRACKING_REFERENCE, CROSS_TRACK)
+    """Return each adapted tracker's true cross-track RMS against its controller's with the nominal model
+    (`tracking_reference`) on the same seeds: the ratio nominal / adapted of the means (> 1: adaptation
+    helps), a paired bootstrap 95 % CI."""
     verdicts = []
     for method in comparison.methods:
-        if not method.tracks or method == TRACKING_REFERENCE:
+        reference = tracking_reference(method)
+        if not method.tracks or method == reference or reference not in comparison.methods:
             continue
+        nominal = _per_seed(comparison, surface, reference, CROSS_TRACK)
         ours = _per_seed(comparison, surface, method, CROSS_TRACK)
         common = sorted(set(ours) & set(nominal))
         if not common:
@@ -255,7 +255,7 @@ def against_nominal_tracker(comparison: Comparison, surface: str) -> list[Verdic
                 surface,
                 Question.TRACKING,
                 method,
-                TRACKING_REFERENCE,
+                reference,
                 Kind.TRUE,
                 CROSS_TRACK,
                 mean_ci(mine.tolist()),

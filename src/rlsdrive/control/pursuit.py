@@ -38,11 +38,11 @@ tighter, since these runs are measured in centimetres.
 
 from __future__ import annotations
 
-import itertools
 import math
 
+from rlsdrive.control.progress import PathProgress
 from rlsdrive.datatypes import BodyVelocity, Point, Pose, RobotGeometry
-from rlsdrive.paths import WaypointPath, closest_on_segment
+from rlsdrive.paths import WaypointPath
 from rlsdrive.settings import ExperimentConfig, PursuitSettings
 
 __all__ = ["PursuitSettings", "RegulatedPurePursuit"]
@@ -71,13 +71,9 @@ class RegulatedPurePursuit:
     def __init__(self, path: WaypointPath, settings: PursuitSettings | None = None) -> None:
         self.path = path
         self.settings = settings or PursuitSettings()
-        points = path.waypoints
-        self._points = points
-        # Cumulative length at each vertex.
-        self._along = [0.0]
-        for a, b in itertools.pairwise(points):
-            self._along.append(self._along[-1] + a.distance_to(b))
-        self._progress = 0.0  # path length to the progress point, in m
+        self._path = PathProgress(path)
+        self._points = self._path.points
+        self._along = self._path.along
         self._last = BodyVelocity(0.0, 0.0)
         self.rotating = False
         self.finished = False
@@ -85,17 +81,17 @@ class RegulatedPurePursuit:
     @property
     def vertices(self) -> tuple[float, ...]:
         """Path length from the start to each waypoint, in m."""
-        return tuple(self._along)
+        return self._along
 
     @property
     def progress(self) -> float:
         """Path length up to the closest point found so far, in m."""
-        return self._progress
+        return self._path.progress
 
     @property
     def remaining(self) -> float:
         """Path length from the progress point to the end, in m."""
-        return self._along[-1] - self._progress
+        return self._path.remaining
 
     def command(self, pose: Pose, dt: float) -> BodyVelocity | None:
         """Return the body velocity to hold for the next `dt` s; None once the goal is reached."""
@@ -103,7 +99,7 @@ class RegulatedPurePursuit:
         if self.finished:
             return None
         end = self._points[-1]
-        self._advance(pose.point)
+        self._path.advance(pose.point, s.max_robot_pose_search_dist)
         if (
             self.remaining <= s.approach_velocity_scaling_dist
             and pose.point.distance_to(end) <= s.goal_tolerance
@@ -157,35 +153,15 @@ class RegulatedPurePursuit:
         step = s.max_angular_accel * dt
         return max(previous - step, min(previous + step, wanted))
 
-    def _advance(self, point: Point) -> None:
-        """Move the progress point to the closest point within the search distance ahead."""
-        limit = self._progress + self.settings.max_robot_pose_search_dist
-        best_distance, best_along = math.inf, self._progress
-        for i in range(len(self._points) - 1):
-            start, stop = self._along[i], self._along[i + 1]
-            if stop < self._progress:
-                continue
-            if start > limit:
-                break
-            a, b = self._points[i], self._points[i + 1]
-            distance, share = closest_on_segment(point, a, b)
-            along = max(start + share * (stop - start), self._progress)
-            if along > limit:  # beyond the search window: the window's end is as far as it goes
-                along = limit
-                cut = (limit - start) / (stop - start)
-                distance = point.distance_to(Point(a.x + cut * (b.x - a.x), a.y + cut * (b.y - a.y)))
-            if distance < best_distance - 1e-12:
-                best_distance, best_along = distance, along
-        self._progress = best_along
-
     def _carrot(self, point: Point, lookahead: float) -> Point:
         """Find the first point ahead of the progress point at `lookahead` from `point`, or the path's end."""
+        progress = self._path.progress
         for i in range(len(self._points) - 1):
-            if self._along[i + 1] < self._progress:
+            if self._along[i + 1] < progress:
                 continue
             a, b = self._points[i], self._points[i + 1]
-            if self._along[i] < self._progress:
-                share = (self._progress - self._along[i]) / (self._along[i + 1] - self._along[i])
+            if self._along[i] < progress:
+                share = (progress - self._along[i]) / (self._along[i + 1] - self._along[i])
                 a = Point(a.x + share * (b.x - a.x), a.y + share * (b.y - a.y))
             if b.distance_to(point) >= lookahead:
                 return _circle_exit(point, lookahead, a, b)

@@ -62,6 +62,16 @@ PRESET_STYLES: Mapping[str, tuple[str, str]] = MappingProxyType(
             "regulated pure pursuit, wheel speeds and pose from the joint Kalman filter",
             "darkgoldenrod",
         ),
+        "mpc": (
+            "continuous tracking: model-predictive control, its prediction through the nominal model",
+            "limegreen",
+        ),
+        "mpc-rls": ("model-predictive tracking through the thesis's RLS (updated per window)", "royalblue"),
+        "mpc-rls-robust": (
+            "model-predictive tracking through the robust RLS (updated per window)",
+            "darkviolet",
+        ),
+        "mpc-ekf-joint": ("model-predictive tracking, its model and pose from the joint filter", "peru"),
     }
 )
 """Each preset's description and matplotlib colour, by name."""

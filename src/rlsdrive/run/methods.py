@@ -29,13 +29,13 @@ __all__ = [
     "ESTIMATORS",
     "PRESETS",
     "REFERENCE_METHOD",
-    "TRACKING_REFERENCE",
     "ControllerPart",
     "EstimatorPart",
     "LocalizerSource",
     "Method",
     "MethodError",
     "Start",
+    "tracking_reference",
 ]
 
 
@@ -141,6 +141,13 @@ CONTROLLERS: Mapping[str, ControllerPart] = _table(
         "pursuit",
         "regulated pure pursuit at the control rate (Nav2's), wheel speeds through the current model",
         "rlsdrive.control.pursuit:RegulatedPurePursuit",
+        replans=True,
+        tracks=True,
+    ),
+    ControllerPart(
+        "mpc",
+        "model-predictive tracking at the control rate, the prediction through the current model",
+        "rlsdrive.control.mpc:ModelPredictiveTracker",
         replans=True,
         tracks=True,
     ),
@@ -365,6 +372,10 @@ PRESETS: Mapping[str, Method] = MappingProxyType(
         "pursuit-rls": Method("pursuit", "rls"),
         "pursuit-rls-robust": Method("pursuit", "rls-robust"),
         "pursuit-ekf-joint": Method("pursuit", "ekf-joint"),
+        "mpc": Method("mpc"),
+        "mpc-rls": Method("mpc", "rls"),
+        "mpc-rls-robust": Method("mpc", "rls-robust"),
+        "mpc-ekf-joint": Method("mpc", "ekf-joint"),
     }
 )
 """The methods compared so far, by the names records and results carry."""
@@ -387,5 +398,8 @@ DEFAULT_METHODS = (
 REFERENCE_METHOD = Method.OPEN_LOOP
 """The method convergence %C is measured against (eq. 4.2)."""
 
-TRACKING_REFERENCE = Method.PURSUIT
-"""The tracker the adapted trackers are measured against: the same pursuit with the nominal model."""
+
+def tracking_reference(method: Method) -> Method:
+    """Return the tracker an adapted (or calibrated) tracker is measured against: its controller with
+    the nominal model (`pursuit` for `pursuit-rls`, `mpc` for `mpc+rls-robust`)."""
+    return Method(method.controller.name)

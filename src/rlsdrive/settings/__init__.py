@@ -21,6 +21,7 @@ if TYPE_CHECKING:
     from rlsdrive.settings.localizer import EkfSettings as EkfSettings
     from rlsdrive.settings.localizer import LocalizerSettings as LocalizerSettings
     from rlsdrive.settings.navigator import NavigatorSettings as NavigatorSettings
+    from rlsdrive.settings.tracker import MpcSettings as MpcSettings
     from rlsdrive.settings.tracker import PursuitSettings as PursuitSettings
     from rlsdrive.settings.tracker import TrackerSettings as TrackerSettings
 
