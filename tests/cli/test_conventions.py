@@ -39,7 +39,8 @@ def test_quiet_and_verbose_set_what_the_library_logs(argv: list[str], level: int
 
 def test_methods_lists_every_preset_with_its_parts(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["methods"]) == 0
-    rows = {line.split()[0]: line.split()[1:4] for line in capsys.readouterr().out.splitlines()[1:16]}
+    lines = capsys.readouterr().out.splitlines()[1 : 1 + len(PRESETS)]
+    rows = {line.split()[0]: line.split()[1:4] for line in lines}
     assert rows == {name: [m.controller.name, m.estimator.name, str(m.start)] for name, m in PRESETS.items()}
 
 

@@ -1,17 +1,16 @@
 """A navigation method is a composition: controller x estimator x start x localizer.
 
-Each part is a row of its table (`CONTROLLERS`, `ESTIMATORS`): its name, what
-it needs, and the class that implements it, named as Nav2 names its plugins
-("package.module:Class") and imported only when a run builds it
-(`rlsdrive.run.build`). This module imports no algorithm, so a record names
-its method without loading any.
+Each part is a row of its table (`CONTROLLERS`, `ESTIMATORS`): its name, what it needs, and the
+class that implements it, named as Nav2 names its plugins ("package.module:Class") and imported only
+when a run builds it (`rlsdrive.run.build`). This module imports no algorithm, so a record names its
+method without loading any.
 
 Any valid composition runs; the names of the comparison so far (``rls``,
 ``pursuit-ekf-joint``, ...) are presets of it (`PRESETS`). A composition no
 preset names is written ``controller+estimator+start`` (``+localizer`` where
 it is not the estimator's default), e.g. ``pursuit+rls-increments+umbmark-scaled``.
 
-Adding an estimator is one row of `ESTIMATORS` and its class, with a
+Adding a controller or an estimator is one row of its table and its class, with a
 ``from_settings`` constructor (docs/architecture.md, "Where new code goes").
 """
 
@@ -368,14 +367,11 @@ PRESETS: Mapping[str, Method] = MappingProxyType(
         "rls-umbmark": Method("feedback", "rls", "umbmark-scaled"),
         "rls-robust-umbmark": Method("feedback", "rls-robust", "umbmark-scaled"),
         "ekf-joint": Method("feedback", "ekf-joint"),
-        "pursuit": Method("pursuit"),
-        "pursuit-rls": Method("pursuit", "rls"),
-        "pursuit-rls-robust": Method("pursuit", "rls-robust"),
-        "pursuit-ekf-joint": Method("pursuit", "ekf-joint"),
-        "mpc": Method("mpc"),
-        "mpc-rls": Method("mpc", "rls"),
-        "mpc-rls-robust": Method("mpc", "rls-robust"),
-        "mpc-ekf-joint": Method("mpc", "ekf-joint"),
+        **{  # each tracker, nominal and adapted
+            f"{tracker}-{estimator}".removesuffix("-none"): Method(tracker, estimator)
+            for tracker in ("pursuit", "mpc")
+            for estimator in ("none", "rls", "rls-robust", "ekf-joint")
+        },
     }
 )
 """The methods compared so far, by the names records and results carry."""
@@ -400,6 +396,5 @@ REFERENCE_METHOD = Method.OPEN_LOOP
 
 
 def tracking_reference(method: Method) -> Method:
-    """Return the tracker an adapted (or calibrated) tracker is measured against: its controller with
-    the nominal model (`pursuit` for `pursuit-rls`, `mpc` for `mpc+rls-robust`)."""
+    """Return the tracker an adapted one is measured against: its controller, the nominal model."""
     return Method(method.controller.name)
