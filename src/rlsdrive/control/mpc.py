@@ -58,7 +58,7 @@ from numpy.typing import NDArray
 from scipy.optimize import lsq_linear
 
 from rlsdrive.angles import wrap_angle
-from rlsdrive.control.progress import PathProgress
+from rlsdrive.control.progress import FollowsPath, PathProgress
 from rlsdrive.datatypes import BodyVelocity, Pose, RobotGeometry
 from rlsdrive.paths import WaypointPath
 from rlsdrive.settings import ExperimentConfig, MpcSettings
@@ -68,12 +68,13 @@ __all__ = ["ModelPredictiveTracker"]
 _RESOLUTION = 0.01  # m: the reference profile's spacing along the path
 _AT_CORNER = 0.015  # m: the robot has come to a corner within this of it, along the path
 _ALIGNED = 0.1  # rad: a turn on the spot ends within this of the path's direction
+_SEARCH = 1.5  # m: how far ahead the progress point is searched (pursuit's max_robot_pose_search_dist)
 _APPROACH = 0.6  # m: the goal counts only once the progress is on the path's last stretch
 _STEP = 1e-4  # the forward difference's step, in m/s and rad/s
 _DAMPING = 1e-3  # Levenberg-Marquardt damping of a Gauss-Newton step
 
 
-class ModelPredictiveTracker:
+class ModelPredictiveTracker(FollowsPath):
     """Follows a path's polyline by model-predictive control: `command(pose, dt)` each tick.
 
     Parameters
@@ -104,28 +105,13 @@ class ModelPredictiveTracker:
         self.rotating = False
         self.finished = False
 
-    @property
-    def vertices(self) -> tuple[float, ...]:
-        """Path length from the start to each waypoint, in m."""
-        return self._path.along
-
-    @property
-    def progress(self) -> float:
-        """Path length up to the closest point found so far, in m."""
-        return self._path.progress
-
-    @property
-    def remaining(self) -> float:
-        """Path length from the progress point to the end, in m."""
-        return self._path.remaining
-
     def command(self, pose: Pose, dt: float) -> BodyVelocity | None:
         """Return the body velocity to hold for the next `dt` s; None once the goal is reached."""
         s = self.settings
         if self.finished:
             return None
         path = self._path
-        path.advance(pose.point, 1.5)
+        path.advance(pose.point, _SEARCH)
         end = path.points[-1]
         if path.remaining <= _APPROACH and pose.point.distance_to(end) <= s.goal_tolerance:
             self.finished = True

@@ -9,7 +9,7 @@ import math
 from rlsdrive.datatypes import Point
 from rlsdrive.paths import WaypointPath, closest_on_segment
 
-__all__ = ["PathProgress"]
+__all__ = ["FollowsPath", "PathProgress"]
 
 
 class PathProgress:
@@ -62,3 +62,24 @@ class PathProgress:
             if distance < best_distance - 1e-12:
                 best_distance, best_along = distance, here
         self.progress = best_along
+
+
+class FollowsPath:
+    """What a tracker tells the tracking loop of its progress, from its `PathProgress` (`_path`)."""
+
+    _path: PathProgress
+
+    @property
+    def vertices(self) -> tuple[float, ...]:
+        """Path length from the start to each waypoint, in m."""
+        return self._path.along
+
+    @property
+    def progress(self) -> float:
+        """Path length up to the closest point found so far, in m."""
+        return self._path.progress
+
+    @property
+    def remaining(self) -> float:
+        """Path length from the progress point to the end, in m."""
+        return self._path.remaining

@@ -40,7 +40,7 @@ from __future__ import annotations
 
 import math
 
-from rlsdrive.control.progress import PathProgress
+from rlsdrive.control.progress import FollowsPath, PathProgress
 from rlsdrive.datatypes import BodyVelocity, Point, Pose, RobotGeometry
 from rlsdrive.paths import WaypointPath
 from rlsdrive.settings import ExperimentConfig, PursuitSettings
@@ -50,7 +50,7 @@ __all__ = ["PursuitSettings", "RegulatedPurePursuit"]
 _BEHIND = 0.2  # rad: a carrot within this of straight behind keeps the turn's direction
 
 
-class RegulatedPurePursuit:
+class RegulatedPurePursuit(FollowsPath):
     """Follows a path's polyline: `command(pose, dt)` each control tick, None once at the goal.
 
     Parameters
@@ -77,21 +77,6 @@ class RegulatedPurePursuit:
         self._last = BodyVelocity(0.0, 0.0)
         self.rotating = False
         self.finished = False
-
-    @property
-    def vertices(self) -> tuple[float, ...]:
-        """Path length from the start to each waypoint, in m."""
-        return self._along
-
-    @property
-    def progress(self) -> float:
-        """Path length up to the closest point found so far, in m."""
-        return self._path.progress
-
-    @property
-    def remaining(self) -> float:
-        """Path length from the progress point to the end, in m."""
-        return self._path.remaining
 
     def command(self, pose: Pose, dt: float) -> BodyVelocity | None:
         """Return the body velocity to hold for the next `dt` s; None once the goal is reached."""
