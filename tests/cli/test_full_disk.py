@@ -122,7 +122,8 @@ def test_export_out(tmp_path: Path, record: Path) -> None:
     assert not (tmp_path / "ddc.yaml").exists()
 
 
-@pytest.mark.parametrize(("limit", "file"), [(1000, "s/sweep.json"), (3000, "s/sweep.parquet")])
+# sweep.json is some 3.4 kB (every component's settings), sweep.parquet some 7.5 kB: each limit stops one
+@pytest.mark.parametrize(("limit", "file"), [(1000, "s/sweep.json"), (5000, "s/sweep.parquet")])
 def test_sweep(tmp_path: Path, limit: int, file: str) -> None:
     pytest.importorskip("pyarrow")
     result = _limited(limit, tmp_path, "sweep", "--grid", "lam=0.9,0.95", "--runs", "2", "--out", "s")
