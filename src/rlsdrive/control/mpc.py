@@ -74,6 +74,11 @@ _STEP = 1e-4  # the forward difference's step, in m/s and rad/s
 _DAMPING = 1e-3  # Levenberg-Marquardt damping of a Gauss-Newton step
 
 
+def _lag_decay(dt: float, tau: float) -> float:
+    """Return the share of the way to its command a first-order lag of constant `tau` goes in `dt` (M.1)."""
+    return 1.0 - math.exp(-dt / tau) if tau else 1.0
+
+
 class ModelPredictiveTracker(FollowsPath):
     """Follows a path's polyline by model-predictive control: `command(pose, dt)` each tick.
 
@@ -100,7 +105,7 @@ class ModelPredictiveTracker(FollowsPath):
         self._plan = np.zeros((s.control_blocks, 2))
         self._last = BodyVelocity(0.0, 0.0)
         self._velocity = np.zeros(2)  # the body velocity the lag has reached, by (M.1)
-        self._decay = 1.0 - math.exp(-s.model_dt / s.motor_time_constant) if s.motor_time_constant else 1.0
+        self._decay = _lag_decay(s.model_dt, s.motor_time_constant)
         self._passed = -math.inf  # the last corner turned, as path length
         self.rotating = False
         self.finished = False
@@ -112,8 +117,7 @@ class ModelPredictiveTracker(FollowsPath):
             return None
         path = self._path
         path.advance(pose.point, _SEARCH)
-        end = path.points[-1]
-        if path.remaining <= _APPROACH and pose.point.distance_to(end) <= s.goal_tolerance:
+        if path.at_goal(pose.point, _APPROACH, s.goal_tolerance):
             self.finished = True
             self._last = BodyVelocity(0.0, 0.0)
             self._velocity[:] = 0.0
@@ -308,8 +312,7 @@ class ModelPredictiveTracker(FollowsPath):
     def _hold(self, command: BodyVelocity, dt: float) -> BodyVelocity:
         """Apply `command`: remember it and advance the lag's state by (M.1)."""
         self._last = command
-        tau = self.settings.motor_time_constant
-        decay = 1.0 - math.exp(-dt / tau) if tau else 1.0
+        decay = _lag_decay(dt, self.settings.motor_time_constant)
         self._velocity += decay * (np.array([command.linear, command.angular]) - self._velocity)
         if self.rotating:
             self._plan[:] = [0.0, 0.0]

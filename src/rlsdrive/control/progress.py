@@ -41,6 +41,11 @@ class PathProgress:
         """Path length from the progress point to the end, in m."""
         return self.along[-1] - self.progress
 
+    def at_goal(self, point: Point, approach: float, tolerance: float) -> bool:
+        """Whether `point` is within `tolerance` m of the path's end, the progress point on its last
+        `approach` m (so that a path passing near its own end is not cut short)."""
+        return self.remaining <= approach and point.distance_to(self.points[-1]) <= tolerance
+
     def advance(self, point: Point, search: float) -> None:
         """Move the progress point to the closest point within `search` m ahead along the path."""
         limit = self.progress + search

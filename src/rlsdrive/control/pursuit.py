@@ -83,12 +83,8 @@ class RegulatedPurePursuit(FollowsPath):
         s = self.settings
         if self.finished:
             return None
-        end = self._points[-1]
         self._path.advance(pose.point, s.max_robot_pose_search_dist)
-        if (
-            self.remaining <= s.approach_velocity_scaling_dist
-            and pose.point.distance_to(end) <= s.goal_tolerance
-        ):
+        if self._path.at_goal(pose.point, s.approach_velocity_scaling_dist, s.goal_tolerance):
             self.finished = True
             self._last = BodyVelocity(0.0, 0.0)
             return None
