@@ -67,6 +67,10 @@ class Topic(StrEnum):
     TF_STATIC = "/tf_static"
     TRUTH_POSE = "/truth/pose"
     CLOCK = "/clock"
+    LOOKAHEAD_POINT = "/lookahead_point"
+    """The tracker's lookahead point (Nav2's regulated pure pursuit publishes its carrot by this name)."""
+    ROTATING = "/rotating"
+    """Whether the tracker turns on the spot (Nav2 publishes no such topic; its name here)."""
 
 
 _STAMP_LIMIT = 2.0**32

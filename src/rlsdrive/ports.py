@@ -12,7 +12,16 @@ from dataclasses import dataclass
 from enum import StrEnum
 from typing import Protocol, runtime_checkable
 
-from rlsdrive.datatypes import DriveCommand, EncoderReading, KinematicParams, MotionSample, Pose, WheelSpeeds
+from rlsdrive.datatypes import (
+    BodyVelocity,
+    DriveCommand,
+    EncoderReading,
+    KinematicParams,
+    MotionSample,
+    Point,
+    Pose,
+    WheelSpeeds,
+)
 from rlsdrive.paths import SegmentKind, SpeedCommand
 
 __all__ = [
@@ -26,6 +35,7 @@ __all__ = [
     "HaltedError",
     "Localizer",
     "OutcomeKind",
+    "PathTracker",
     "PlannedSegment",
     "PoseLike",
     "PoseSensor",
@@ -343,4 +353,32 @@ class Controller(Protocol):
 
     def next_segment(self, pose: Pose, params: KinematicParams) -> PlannedSegment | None:
         """Return the next segment from the measured `pose` with the parameters `params`; None when done."""
+        ...
+
+
+class PathTracker(Protocol):
+    """Follows a path continuously, one body velocity per control tick (regulated pure pursuit, the MPC)."""
+
+    lookahead: Point | None
+    """The point the last command steered towards (pursuit's carrot, Nav2's ``lookahead_point``), or None."""
+    rotating: bool
+    """Whether the last command turns on the spot (rotate to heading)."""
+
+    @property
+    def vertices(self) -> tuple[float, ...]:
+        """Path length from the start to each waypoint, in m."""
+        ...
+
+    @property
+    def progress(self) -> float:
+        """Path length up to the progress point, in m."""
+        ...
+
+    @property
+    def remaining(self) -> float:
+        """Path length from the progress point to the end, in m."""
+        ...
+
+    def command(self, pose: Pose, dt: float) -> BodyVelocity | None:
+        """Return the body velocity to hold for the next `dt` s from `pose`; None once at the goal."""
         ...

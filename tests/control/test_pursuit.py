@@ -26,6 +26,9 @@ def test_the_curvature_is_twice_the_carrots_offset_over_its_distance_squared() -
     assert command is not None
     assert command.linear == 0.5
     assert command.angular == pytest.approx(0.5 * 2.0 * 0.3 / 0.6**2, rel=1e-12)
+    carrot = tracker.lookahead  # what Nav2 publishes as lookahead_point
+    assert carrot is not None and not tracker.rotating
+    assert (carrot.x, carrot.y) == pytest.approx((math.sqrt(0.6**2 - 0.3**2), 0.3), abs=1e-12)
 
 
 def test_curvature_regulation_slows_on_tight_turns_to_its_floor() -> None:
@@ -68,6 +71,40 @@ def test_a_carrot_behind_makes_it_turn_on_the_spot_within_the_acceleration_limit
     assert max(abs(s) for s in steps) <= 3.2 * 0.05 + 1e-12  # max_angular_accel
     assert max(abs(r) for r in rates) == pytest.approx(1.8)  # rotate_to_heading_angular_vel
     assert abs(math.remainder(pose.theta, 2 * math.pi)) <= 0.785  # the carrot now within the threshold
+
+
+def _turn_errors(settings: PursuitSettings) -> list[float]:
+    """Facing along x with the path going up y (a quarter turn to make): the carrot's bearing at every
+    tick of the turn on the spot, a perfect unicycle turning."""
+    path = WaypointPath("up", (Point(0.0, 0.0), Point(0.0, 5.0)), 0.0)
+    tracker = RegulatedPurePursuit(path, settings)
+    pose, bearings = Pose(0.0, 0.0, 0.0), []
+    for _ in range(200):
+        command = tracker.command(pose, 0.05)
+        assert command is not None and tracker.lookahead is not None
+        bearings.append(math.remainder(pose.point.bearing_to(tracker.lookahead) - pose.theta, math.tau))
+        if not tracker.rotating:  # the turn is over: its last bearing is the one it ended on
+            break
+        pose = integrate_pose(pose, command, 0.05)
+    return bearings
+
+
+def test_rotate_to_heading_slows_down_so_as_not_to_pass_the_carrot(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Turning until nearly aligned (min angle 0.05 rad), the rate falls as sqrt(2 a |bearing|) (R.2):
+    the carrot stays on the side it started on. The negative control: the step without (R.2), as
+    pursuit had it, swings past the carrot (its bearing changes sign during the turn)."""
+    settings = PursuitSettings(rotate_to_heading_min_angle=0.05)
+    bearings = _turn_errors(settings)
+    assert len(bearings) > 10 and all(b > 0.0 for b in bearings)
+
+    def accelerating_only(
+        previous: float, error: float, rate: float, accel: float, dt: float, direction: float
+    ) -> float:
+        step = accel * dt
+        return max(previous - step, min(previous + step, math.copysign(rate, direction)))
+
+    monkeypatch.setattr("rlsdrive.control.pursuit.rotate_rate", accelerating_only)
+    assert any(b < 0.0 for b in _turn_errors(settings))
 
 
 def _follow(

@@ -54,6 +54,24 @@ def test_the_tracking_ticks_are_exported_one_message_each(tracked: RunRecord, tm
             assert _same(planar, getattr(tick, which))
 
 
+def test_the_lookahead_point_and_rotating_flag_are_exported_at_every_tick(
+    tracked: RunRecord, tmp_path: Path
+) -> None:
+    file = tmp_path / "run.mcap"
+    write_mcap(tracked, file)
+    topics = _read(file)
+    ticks = [k for s in tracked.segments for k in s.track]
+    start = topics["/scene"][0][0]
+    assert len(topics["/lookahead_point"]) == len(topics["/rotating"]) == len(ticks) > 100
+    for (log_time, schema, point), (_, _, flag), tick in zip(
+        topics["/lookahead_point"], topics["/rotating"], ticks, strict=True
+    ):
+        assert tick.lookahead is not None and log_time == start + round(tick.time * 1e9)
+        assert schema == "foxglove.Point3InFrame" and point.frame_id == frames.MAP
+        assert (point.point.x, point.point.y) == (tick.lookahead.x, tick.lookahead.y)
+        assert flag == {"rotating": tick.rotating}
+
+
 def test_the_tf_chain_composes_to_the_measured_pose_and_holds_the_truth(
     tracked: RunRecord, tmp_path: Path
 ) -> None:

@@ -77,6 +77,27 @@ def test_every_pose_reads_back_in_its_frame_at_its_time(
 
 
 @pytest.mark.parametrize(("storage", "suffix"), STORAGES)
+def test_the_trackers_lookahead_point_and_rotating_flag_come_at_every_tick(
+    tracked: RunRecord, tmp_path: Path, storage: str, suffix: str
+) -> None:
+    write_rosbag(tracked, tmp_path / "bag", storage)
+    topics, types, _ = read_bag(tmp_path / "bag")
+    assert types["/lookahead_point"] == "geometry_msgs/msg/PointStamped"
+    assert types["/rotating"] == "std_msgs/msg/Bool"
+    ticks = [t for s in tracked.segments for t in s.track]
+    start = _start_ns(tracked)
+    assert len(topics["/lookahead_point"]) == len(topics["/rotating"]) == len(ticks) > 100
+    for (log_time, point), (_, flag), tick in zip(
+        topics["/lookahead_point"], topics["/rotating"], ticks, strict=True
+    ):
+        assert tick.lookahead is not None
+        assert log_time == stamp_ns(point.header) == start + round(tick.time * 1e9)
+        assert point.header.frame_id == frames.MAP
+        assert (point.point.x, point.point.y, point.point.z) == (tick.lookahead.x, tick.lookahead.y, 0.0)
+        assert flag.data is tick.rotating
+
+
+@pytest.mark.parametrize(("storage", "suffix"), STORAGES)
 def test_the_tf_chain_composes_to_the_measured_pose(
     tracked: RunRecord, tmp_path: Path, storage: str, suffix: str
 ) -> None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
@@ -10,12 +11,12 @@ import pytest
 
 from rlsdrive import run_experiment
 from rlsdrive.analysis.metrics import evaluate
-from rlsdrive.datatypes import DriveCommand, KinematicParams, WheelSpeeds
+from rlsdrive.datatypes import DriveCommand, KinematicParams, Point, WheelSpeeds
 from rlsdrive.localization import EkfSettings
-from rlsdrive.paths import SegmentKind, figure_eight_path, reference_poses, thesis_path
+from rlsdrive.paths import SegmentKind, WaypointPath, figure_eight_path, reference_poses, thesis_path
 from rlsdrive.ports import HaltedError
 from rlsdrive.run.options import Parts, RobotSetup
-from rlsdrive.run.record import RunRecord
+from rlsdrive.run.record import RecordFormatError, RunRecord
 from rlsdrive.run.simulate import simulate
 from rlsdrive.run.tracking import PROGRESS_TIME, TrackingTimeoutError
 from rlsdrive.settings import ExperimentConfig
@@ -84,6 +85,74 @@ def test_the_record_holds_every_tick_and_waypoint_and_reads_back(tmp_path: Path)
     file = tmp_path / "record.jsonl"
     record.save(file)
     assert RunRecord.load(file) == record
+
+
+def _on_polyline(path: WaypointPath, points: list[Point]) -> np.ndarray:
+    return _cross_track_numpy(
+        np.array([[p.x, p.y] for p in path.waypoints]), np.array([[p.x, p.y] for p in points])
+    )
+
+
+def test_the_record_holds_the_trackers_lookahead_point_and_rotating_flag(tmp_path: Path) -> None:
+    """Pursuit starting a quarter turn off its path (heading along x, the path up y then along x): it
+    turns on the spot first, and only then (the plant's true pose: the heading turns, the robot stays);
+    every tick's carrot is on the path, `lookahead_dist` from the localizer's pose or the path's end."""
+    path = WaypointPath("hook", (Point(0.0, 0.0), Point(0.0, 2.0), Point(2.0, 2.0)), 0.0)
+    record, _ = simulate("pursuit", "cement", 0, path)
+    assert record.end == "completed"
+    ticks = [t for s in record.segments for t in s.track]
+    flags = [t.rotating for t in ticks]
+    turning = flags.index(False)
+    assert turning > 5 and not any(flags[turning:])  # one turn on the spot, at the start
+    first, last = ticks[0].true, ticks[turning - 1].true
+    assert first is not None and last is not None
+    assert first.point.distance_to(last.point) < 0.01
+    # The turn ends once the carrot is within rotate_to_heading_min_angle (0.785 rad) of the heading.
+    assert abs(math.remainder(last.theta - first.theta, math.tau)) > math.pi / 2 - 0.785 - 0.1
+    carrots = [t.lookahead for t in ticks if t.lookahead is not None]
+    assert len(carrots) == len(ticks)
+    assert _on_polyline(path, carrots).max() < 1e-9
+    reach = [
+        t.measured.point.distance_to(c)
+        for t, c in zip(ticks, carrots, strict=True)
+        if c != path.waypoints[-1]
+    ]
+    assert len(reach) > len(ticks) / 2 and np.allclose(reach, 0.6, atol=1e-9)
+    file = tmp_path / "record.jsonl"
+    record.save(file)
+    assert RunRecord.load(file) == record
+
+
+def test_the_mpc_records_its_turns_at_the_corners_and_no_lookahead_point() -> None:
+    record, _ = simulate("mpc", "cement", 0)
+    ticks = [t for s in record.segments for t in s.track]
+    assert all(t.lookahead is None for t in ticks)
+    turns = [t.measured.point for t in ticks if t.rotating]
+    corners = {min(thesis_path().waypoints[1:-1], key=p.distance_to) for p in turns}
+    assert corners == {Point(2.0, 0.0), Point(2.0, 3.0)}  # (0,0) -> (2,0) -> (2,3) -> (0,3)
+
+
+def test_a_record_from_before_the_trackers_state_loads_and_a_broken_one_is_refused_by_name() -> None:
+    record, _ = simulate("pursuit", "cement", 1)
+    lines = [json.loads(line) for line in record.to_lines()]
+    segment = next(k for k, line in enumerate(lines) if "track" in line)
+    old = [dict(line) for line in lines]
+    for line in old:
+        line.pop("rotating", None)
+        line.pop("lookahead", None)
+    loaded = RunRecord.from_lines([json.dumps(line) for line in old])
+    ticks = [t for s in loaded.segments for t in s.track]
+    assert ticks and all(t.lookahead is None and not t.rotating for t in ticks)
+    assert [t.measured for t in ticks] == [t.measured for s in record.segments for t in s.track]
+    for key, value, words in (
+        ("rotating", lines[segment]["rotating"][1:], "rotating must be a list of one entry per track tick"),
+        ("rotating", ["yes"] * len(lines[segment]["track"]), "rotating must be true or false"),
+        ("lookahead", [[1.0]] * len(lines[segment]["track"]), r"a lookahead point is \[x, y\] or null"),
+    ):
+        broken = [dict(line) for line in lines]
+        broken[segment][key] = value
+        with pytest.raises(RecordFormatError, match=words):
+            RunRecord.from_lines([json.dumps(line) for line in broken])
 
 
 def test_a_turn_and_go_record_has_no_cross_track() -> None:

@@ -43,9 +43,13 @@ Every control tick, from the localizer's pose and the path's polyline:
    within 1.5 cm (where the reference stops) the next piece's more than
    0.1 rad, the robot turns on the spot towards it until within 0.1 rad,
    at most `wz_max`, accelerating at `az_max`, and slowing to stop on the
-   heading: |w| <= sqrt(2 az_max |dtheta|) (Nav2's rotate-to-heading limit).
+   heading: Nav2's rotate-to-heading step (`rlsdrive.control.rotate`,
+   (R.1)-(R.2): |w| <= sqrt(2 az_max |dtheta|)).
 7. Done when the robot is within `goal_tolerance` of the path's end, the
    progress point on the path's last 0.6 m.
+
+`rotating` says whether the last command turns on the spot, as pursuit's
+does; `lookahead` is always None (the MPC has no carrot).
 """
 
 from __future__ import annotations
@@ -59,7 +63,8 @@ from scipy.optimize import lsq_linear
 
 from rlsdrive.angles import wrap_angle
 from rlsdrive.control.progress import FollowsPath, PathProgress
-from rlsdrive.datatypes import BodyVelocity, Pose, RobotGeometry
+from rlsdrive.control.rotate import rotate_rate
+from rlsdrive.datatypes import BodyVelocity, Point, Pose, RobotGeometry
 from rlsdrive.paths import WaypointPath
 from rlsdrive.settings import ExperimentConfig, MpcSettings
 
@@ -89,6 +94,9 @@ class ModelPredictiveTracker(FollowsPath):
     settings : MpcSettings
         The horizon, bounds, costs and solver.
     """
+
+    lookahead: Point | None = None
+    """No carrot: the MPC follows its whole reference."""
 
     @classmethod
     def from_settings(
@@ -302,12 +310,8 @@ class ModelPredictiveTracker(FollowsPath):
     # -- commands --------------------------------------------------------------------------------------
 
     def _turn(self, error: float, dt: float) -> float:
-        """Return the turn-on-the-spot rate towards `error`: wz_max, its change limited by az_max, slowed
-        to stop on the heading (|w| <= sqrt(2 az_max |error|))."""
-        st = self.settings
-        wanted = math.copysign(min(st.wz_max, math.sqrt(2.0 * st.az_max * abs(error))), error)
-        previous, step = self._last.angular, st.az_max * dt
-        return max(previous - step, min(previous + step, wanted))
+        """Return the turn-on-the-spot rate towards `error` by (R.1)-(R.2), with wz_max and az_max."""
+        return rotate_rate(self._last.angular, error, self.settings.wz_max, self.settings.az_max, dt)
 
     def _hold(self, command: BodyVelocity, dt: float) -> BodyVelocity:
         """Apply `command`: remember it and advance the lag's state by (M.1)."""

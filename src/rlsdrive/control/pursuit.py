@@ -18,7 +18,8 @@ polyline:
 4. Rotate to heading: if the carrot is more than `rotate_to_heading_min_angle`
    off the heading (at the start, and at corners sharper than that), turn on
    the spot towards it at `rotate_to_heading_angular_vel`, its change limited
-   by `max_angular_accel`.
+   by `max_angular_accel` and slowed so as to stop on the carrot's bearing
+   (`rlsdrive.control.rotate`, (R.1)-(R.2)).
 5. Otherwise the linear speed is `desired_linear_vel`, regulated:
    - by curvature (`use_regulated_linear_velocity_scaling`): on a turning
      radius R = 1 / |kappa| below `regulated_linear_scaling_min_radius`,
@@ -29,6 +30,10 @@ polyline:
    and w = v kappa.                                                   (P.4)
 6. Done when the robot is within `goal_tolerance` of the path's end, the
    progress point on the path's last `approach_velocity_scaling_dist`.
+
+After each command, `lookahead` is the carrot and `rotating` whether the
+robot turns on the spot, what Nav2 publishes (``lookahead_point``) and
+reports; the tracking loop records both at every tick.
 
 Nav2's collision and costmap heuristics have no place here (no map); the
 names and defaults of the rest are Nav2's (Jazzy configuration guide), and
@@ -41,6 +46,7 @@ from __future__ import annotations
 import math
 
 from rlsdrive.control.progress import FollowsPath, PathProgress
+from rlsdrive.control.rotate import rotate_rate
 from rlsdrive.datatypes import BodyVelocity, Point, Pose, RobotGeometry
 from rlsdrive.paths import WaypointPath
 from rlsdrive.settings import ExperimentConfig, PursuitSettings
@@ -72,10 +78,11 @@ class RegulatedPurePursuit(FollowsPath):
         self.path = path
         self.settings = settings or PursuitSettings()
         self._path = PathProgress(path)
-        self._points = self._path.points
-        self._along = self._path.along
         self._last = BodyVelocity(0.0, 0.0)
+        self.lookahead: Point | None = None
+        """The carrot of the last command, in the path's frame; None before the first and at the goal."""
         self.rotating = False
+        """Whether the last command turns on the spot (rotate to heading)."""
         self.finished = False
 
     def command(self, pose: Pose, dt: float) -> BodyVelocity | None:
@@ -85,15 +92,15 @@ class RegulatedPurePursuit(FollowsPath):
             return None
         self._path.advance(pose.point, s.max_robot_pose_search_dist)
         if self._path.at_goal(pose.point, s.approach_velocity_scaling_dist, s.goal_tolerance):
-            self.finished = True
+            self.finished, self.lookahead, self.rotating = True, None, False
             self._last = BodyVelocity(0.0, 0.0)
             return None
-        lookahead = s.lookahead_dist
+        reach = s.lookahead_dist
         if s.use_velocity_scaled_lookahead_dist:
-            lookahead = min(
+            reach = min(
                 max(abs(self._last.linear) * s.lookahead_time, s.min_lookahead_dist), s.max_lookahead_dist
             )
-        carrot = self._carrot(pose.point, lookahead)
+        self.lookahead = carrot = self._carrot(pose.point, reach)
         # The carrot in the robot's frame.
         dx, dy = carrot.x - pose.x, carrot.y - pose.y
         cos_t, sin_t = math.cos(pose.theta), math.sin(pose.theta)
@@ -125,28 +132,28 @@ class RegulatedPurePursuit(FollowsPath):
         return self._last
 
     def _rotate(self, bearing: float, dt: float) -> float:
-        """Return the turn-on-the-spot rate towards `bearing`, its change limited by max_angular_accel."""
+        """Return the turn-on-the-spot rate towards `bearing` by (R.1)-(R.2)."""
         s = self.settings
         previous = self._last.angular
         # A carrot nearly behind: keep turning the way the turn started (noise flips its side).
         direction = previous if previous != 0.0 and abs(bearing) > math.pi - _BEHIND else bearing
-        wanted = math.copysign(s.rotate_to_heading_angular_vel, direction)
-        step = s.max_angular_accel * dt
-        return max(previous - step, min(previous + step, wanted))
+        return rotate_rate(
+            previous, bearing, s.rotate_to_heading_angular_vel, s.max_angular_accel, dt, direction
+        )
 
-    def _carrot(self, point: Point, lookahead: float) -> Point:
-        """Find the first point ahead of the progress point at `lookahead` from `point`, or the path's end."""
-        progress = self._path.progress
-        for i in range(len(self._points) - 1):
-            if self._along[i + 1] < progress:
+    def _carrot(self, point: Point, reach: float) -> Point:
+        """Find the first point ahead of the progress point at `reach` m from `point`, or the path's end."""
+        progress, points, along = self._path.progress, self._path.points, self._path.along
+        for i in range(len(points) - 1):
+            if along[i + 1] < progress:
                 continue
-            a, b = self._points[i], self._points[i + 1]
-            if self._along[i] < progress:
-                share = (progress - self._along[i]) / (self._along[i + 1] - self._along[i])
+            a, b = points[i], points[i + 1]
+            if along[i] < progress:
+                share = (progress - along[i]) / (along[i + 1] - along[i])
                 a = Point(a.x + share * (b.x - a.x), a.y + share * (b.y - a.y))
-            if b.distance_to(point) >= lookahead:
-                return _circle_exit(point, lookahead, a, b)
-        return self._points[-1]
+            if b.distance_to(point) >= reach:
+                return _circle_exit(point, reach, a, b)
+        return points[-1]
 
 
 def _circle_exit(centre: Point, radius: float, a: Point, b: Point) -> Point:

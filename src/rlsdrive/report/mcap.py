@@ -29,6 +29,11 @@ topic                     schema                   one message
                                                    starts and ends, tracking ticks)
 ``/track/measured``       foxglove.PoseInFrame     every tracking tick (20 Hz): the localizer's pose
 ``/track/true``           foxglove.PoseInFrame     the same, true (simulation)
+``/lookahead_point``      foxglove.Point3InFrame   every tracking tick with one: the tracker's
+                                                   lookahead point (pursuit's carrot; Nav2's
+                                                   topic name)
+``/rotating``             JSON                     every tracking tick: whether the tracker
+                                                   turned on the spot
 ========================  =======================  ==============================================
 
 A record whose times fall outside what MCAP holds (ns since 1970, a stamp's
@@ -48,7 +53,13 @@ from pathlib import Path
 from typing import Any
 
 import foxglove
-from foxglove.channels import FrameTransformsChannel, LogChannel, PoseInFrameChannel, SceneUpdateChannel
+from foxglove.channels import (
+    FrameTransformsChannel,
+    LogChannel,
+    Point3InFrameChannel,
+    PoseInFrameChannel,
+    SceneUpdateChannel,
+)
 from foxglove.messages import (
     Color,
     FrameTransform,
@@ -57,6 +68,7 @@ from foxglove.messages import (
     Log,
     LogLevel,
     Point3,
+    Point3InFrame,
     PoseInFrame,
     Quaternion,
     SceneEntity,
@@ -100,6 +112,11 @@ JSON_SCHEMAS: dict[str, dict[str, Any]] = {
         "type": "object",
         "properties": {"alpha": _NUMBER, "beta": _NUMBER, "gamma": _NUMBER, "psi": _NUMBER},
     },
+    frames.Topic.ROTATING.value: {
+        "title": "rlsdrive.Rotating",
+        "type": "object",
+        "properties": {"rotating": {"type": "boolean"}},
+    },
     "/errors": {
         "title": "rlsdrive.WaypointErrors",
         "type": "object",
@@ -114,10 +131,18 @@ JSON_SCHEMAS: dict[str, dict[str, Any]] = {
 }
 """The JSON channels' schemas (units: rad/s, s, m, deg; the parameters have none)."""
 
-TRACK_TOPICS = ("/track/measured", "/track/true")
-"""The topics of the tracking ticks: none in a turn-and-go run's file."""
+TRACK_TOPICS = (
+    "/track/measured",
+    "/track/true",
+    frames.Topic.LOOKAHEAD_POINT.value,
+    frames.Topic.ROTATING.value,
+)
+"""The topics of the tracking ticks: none in a turn-and-go run's file (no ``/lookahead_point`` in an
+MPC's: it has no carrot)."""
 
-TOPICS = ("/pose/measured", "/pose/true", "/scene", "/log", "/tf", *TRACK_TOPICS, *JSON_SCHEMAS)
+TOPICS = tuple(
+    dict.fromkeys(("/pose/measured", "/pose/true", "/scene", "/log", "/tf", *TRACK_TOPICS, *JSON_SCHEMAS))
+)
 
 _PATH_COLOR = Color(r=0.5, g=0.5, b=0.5, a=1.0)
 _TRAJECTORY_COLORS = {
@@ -321,6 +346,11 @@ def _frames(record: RunRecord, start: int) -> Iterator[_Message]:
                 if pose is not None:
                     message = PoseInFrame(timestamp=_stamp(ns), frame_id=FRAME, pose=_pose(pose))
                     yield _Message(f"/track/{which}", ns, message)
+            if tick.lookahead is not None:
+                point = Point3(x=tick.lookahead.x, y=tick.lookahead.y, z=0.0)
+                carrot = Point3InFrame(timestamp=_stamp(ns), frame_id=FRAME, point=point)
+                yield _Message(frames.Topic.LOOKAHEAD_POINT, ns, carrot)
+            yield _Message(frames.Topic.ROTATING, ns, {"rotating": tick.rotating})
 
 
 def write_mcap(record: RunRecord, file: Path) -> None:
@@ -343,6 +373,7 @@ def write_mcap(record: RunRecord, file: Path) -> None:
             "/tf": FrameTransformsChannel("/tf", context=context),
             "/track/measured": PoseInFrameChannel("/track/measured", context=context),
             "/track/true": PoseInFrameChannel("/track/true", context=context),
+            frames.Topic.LOOKAHEAD_POINT: Point3InFrameChannel(frames.Topic.LOOKAHEAD_POINT, context=context),
         }
         channels |= {
             topic: foxglove.Channel(topic, schema=schema, context=context)

@@ -18,10 +18,12 @@ from rosbags.typesys import Stores, get_typestore
 from rlsdrive import frames
 
 __all__ = [
+    "BOOL",
     "FLOAT_ARRAY",
     "IMU",
     "JOINT_STATE",
     "ODOMETRY",
+    "POINT_STAMPED",
     "POSE_STAMPED",
     "POSE_WITH_COVARIANCE",
     "STORE",
@@ -43,6 +45,8 @@ TWIST_STAMPED = "geometry_msgs/msg/TwistStamped"
 POSE_WITH_COVARIANCE = "geometry_msgs/msg/PoseWithCovarianceStamped"
 POSE_STAMPED = "geometry_msgs/msg/PoseStamped"
 FLOAT_ARRAY = "std_msgs/msg/Float64MultiArray"
+POINT_STAMPED = "geometry_msgs/msg/PointStamped"
+BOOL = "std_msgs/msg/Bool"
 
 UNKNOWN = -1.0
 """A covariance's first element when the covariance is unknown (sensor_msgs/Imu's convention)."""
@@ -140,6 +144,15 @@ class Messages:
     def pose_stamped(self, ns: int, frame: str, pose: Planar) -> Any:
         """Return a geometry_msgs/PoseStamped."""
         return self._types[POSE_STAMPED](header=self.header(ns, frame), pose=self.pose(pose))
+
+    def point_stamped(self, ns: int, frame: str, x: float, y: float) -> Any:
+        """Return a geometry_msgs/PointStamped on the floor (z = 0)."""
+        point = self._types["geometry_msgs/msg/Point"](x=x, y=y, z=0.0)
+        return self._types[POINT_STAMPED](header=self.header(ns, frame), point=point)
+
+    def boolean(self, value: bool) -> Any:
+        """Return a std_msgs/Bool."""
+        return self._types[BOOL](data=value)
 
     def imu(self, ns: int, theta: float, variance: float | None) -> Any:
         """Return a sensor_msgs/Imu with an orientation alone (a compass's heading `theta`, rad).

@@ -27,6 +27,11 @@ topic                     type                                        when, what
                                                                       alpha, beta, gamma, psi
 ``/truth/pose``           geometry_msgs/PoseStamped                   simulation: every true pose, in ``map``
 ``/truth/params``         std_msgs/Float64MultiArray                  simulation: every segment end
+``/lookahead_point``      geometry_msgs/PointStamped                  every tracking tick with one: the
+                                                                      tracker's lookahead point, in ``map``
+                                                                      (pursuit's carrot; Nav2's name)
+``/rotating``             std_msgs/Bool                               every tracking tick: whether the
+                                                                      tracker turned on the spot
 ========================  ==========================================  ========================================
 
 Times: the record's ``started_at`` plus the record's time, as ROS stamps
@@ -45,9 +50,11 @@ from rlsdrive.frames import Topic
 from rlsdrive.report.timeline import commanded_twists, open_loop_odometry, poses_in_time
 from rlsdrive.ros2.bag_writer import BagMessage, BagStorage, write_bag
 from rlsdrive.ros2.messages import (
+    BOOL,
     FLOAT_ARRAY,
     IMU,
     ODOMETRY,
+    POINT_STAMPED,
     POSE_STAMPED,
     POSE_WITH_COVARIANCE,
     TF,
@@ -158,6 +165,17 @@ def _segment_messages(record: RunRecord, m: Messages, clock: RecordClock) -> Ite
             )
 
 
+def _tracker_messages(record: RunRecord, m: Messages, clock: RecordClock) -> Iterator[BagMessage]:
+    """Yield the tracking ticks' lookahead points and rotating flags."""
+    for s in record.segments:
+        for tick in s.track:
+            ns = clock.ns(tick.time, f"a tracking tick of segment {s.index}")
+            if tick.lookahead is not None:
+                point = m.point_stamped(ns, frames.MAP, tick.lookahead.x, tick.lookahead.y)
+                yield BagMessage(Topic.LOOKAHEAD_POINT, POINT_STAMPED, ns, point)
+            yield BagMessage(Topic.ROTATING, BOOL, ns, m.boolean(tick.rotating))
+
+
 def write_rosbag(
     record: RunRecord, folder: Path, storage: BagStorage | str = BagStorage.SQLITE3
 ) -> dict[str, int]:
@@ -178,5 +196,6 @@ def write_rosbag(
     out = [BagMessage(Topic.TF_STATIC, TF, first, static)]
     out += _pose_messages(record, m, clock)
     out += _segment_messages(record, m, clock)
+    out += _tracker_messages(record, m, clock)
     out.sort(key=lambda o: o.ns)
     return write_bag(folder, BagStorage(storage), out)

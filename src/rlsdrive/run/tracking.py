@@ -1,10 +1,10 @@
-"""Continuous path tracking: the control loop of the ``pursuit`` methods.
+"""Continuous path tracking: the control loop of the trackers' methods (``pursuit``, ``mpc``).
 
 Every control tick (`ExperimentConfig.control_rate`): the localizer's pose;
-the tracker's body velocity (`RegulatedPurePursuit`); the wheel speeds from
+the tracker's body velocity (`ports.PathTracker`); the wheel speeds from
 the *current* alpha..psi through the inverse kinematics (eq. 3.27-3.28),
 saturated; streamed to the drive base (`ports.VelocityDrive`) and held until
-one period has passed since the tick began. The four pursuit methods differ only in where
+one period has passed since the tick began. The methods of one tracker differ only in where
 alpha..psi come from.
 
 Every `ExperimentConfig.update_window` s the estimator gets one sample: the
@@ -19,7 +19,8 @@ s: a dropout keeps the last one readable), positions that jumped farther
 than the robot can drive, or wheel speeds changing by more than
 `STEADY_CHANGE` of the largest (a transient: the model has no dynamics).
 The window is recorded as a segment of kind ``tracking`` holding its ticks'
-poses (for the cross-track error). A waypoint is recorded when the tracker's progress passes it; the
+poses (for the cross-track error) and, after its command, the tracker's lookahead point and
+rotating flag. A waypoint is recorded when the tracker's progress passes it; the
 last one once the robot has come to rest at the goal.
 """
 
@@ -31,7 +32,6 @@ from dataclasses import dataclass, field
 from typing import Protocol
 
 from rlsdrive.angles import angle_diff
-from rlsdrive.control.pursuit import RegulatedPurePursuit
 from rlsdrive.control.turn_and_go import plausible
 from rlsdrive.datatypes import (
     BodyVelocity,
@@ -52,6 +52,7 @@ from rlsdrive.ports import (
     Estimator,
     Localizer,
     OutcomeKind,
+    PathTracker,
     TruthSource,
     UpdateOutcome,
     VelocityDrive,
@@ -159,7 +160,7 @@ class TrackingLoop:
     _readings: list[tuple[float, Pose]] = field(default_factory=list)
     _changed_at: float = 0.0
 
-    def run(self, tracker: RegulatedPurePursuit, recorder: _Recorder) -> RunRecord:
+    def run(self, tracker: PathTracker, recorder: _Recorder) -> RunRecord:
         """Track the path to its end; the record (the drive base stopped on any error)."""
         period = 1.0 / self.config.tracker.control_rate
         per_window = max(1, round(self.config.tracker.update_window * self.config.tracker.control_rate))
@@ -191,8 +192,9 @@ class TrackingLoop:
                         f"the tracker did not reach the goal of the {along[-1]:.1f} m path within "
                         f"{limit:.0f} s ({tracker.remaining:.2f} m left)"
                     )
-                sample = TrackSample(now, pose, self._true())
+                true = self._true()
                 velocity = tracker.command(pose, period)
+                sample = TrackSample(now, pose, true, tracker.lookahead, tracker.rotating)
                 # Waypoints 1..l-1 when the progress passes them; the last once at rest.
                 while passed < len(along) - 1 and tracker.progress >= along[passed]:
                     recorder.waypoint(WaypointRecord(passed, now, pose, sample.true))

@@ -34,6 +34,13 @@ Then, in time order:
     refused implausible parameters and planned with the last good ones) and
     ``true_params`` (the parameters the robot really had at the segment's
     end, where a truth source knows them, else null).
+    A tracking window's segment also holds its control ticks, one entry per
+    tick in each of: ``track``, ``[t, x, y, theta]`` (s, m, m, rad; the
+    localizer's pose) followed by the true pose's three numbers where a truth
+    source exists; ``rotating``, true where the tracker turned on the spot;
+    and, for a tracker with a lookahead point (pursuit's carrot),
+    ``lookahead``, ``[x, y]`` in m or null. Records written before the
+    trackers' state was recorded have ``track`` alone.
 
 ``{"type": "end", "reason": r}``
     Last line, where present: how the run ended (``completed``, or the

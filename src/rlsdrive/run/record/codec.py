@@ -294,8 +294,17 @@ def _segment_to_dict(s: SegmentRecord) -> dict[str, Any]:
         "estimate": _params(s.estimate),
         "fallback": s.fallback,
         "true_params": _params(s.true_params),
-        **({"track": [_track_line(t) for t in s.track]} if s.track else {}),
+        **(_track_fields(s.track) if s.track else {}),
     }
+
+
+def _track_fields(track: tuple[TrackSample, ...]) -> dict[str, Any]:
+    """A segment's ticks: ``track``, ``rotating`` and, for a tracker with one, ``lookahead``, per tick."""
+    fields: dict[str, Any] = {"track": [_track_line(t) for t in track]}
+    fields["rotating"] = [t.rotating for t in track]
+    if any(t.lookahead is not None for t in track):
+        fields["lookahead"] = [None if t.lookahead is None else [t.lookahead.x, t.lookahead.y] for t in track]
+    return fields
 
 
 def _track_line(t: TrackSample) -> list[float]:
@@ -306,11 +315,29 @@ def _track_line(t: TrackSample) -> list[float]:
     return line
 
 
-def _load_track(line: list[Any]) -> TrackSample:
+def _load_track(d: dict[str, Any]) -> tuple[TrackSample, ...]:
+    """Load a segment's ticks from its ``track``, ``rotating`` and ``lookahead`` (both later than
+    ``track``: a record without them has no lookahead point and turns on the spot nowhere)."""
+    lines = d.get("track", ())
+    count = len(lines)
+    rotating = d.get("rotating", [False] * count)
+    lookahead = d.get("lookahead", [None] * count)
+    for name, values in (("rotating", rotating), ("lookahead", lookahead)):
+        if not isinstance(values, list) or len(values) != count:
+            raise ValueError(f"{name} must be a list of one entry per track tick ({count})")
+    return tuple(_load_tick(*entries) for entries in zip(lines, rotating, lookahead, strict=True))
+
+
+def _load_tick(line: list[Any], rotating: object, lookahead: object) -> TrackSample:
     if len(line) not in (4, 7):
         raise ValueError(f"a track tick has 4 or 7 numbers, got {len(line)}")
+    if not isinstance(rotating, bool):
+        raise ValueError(f"rotating must be true or false, got {checks.shown(rotating)}")
+    if lookahead is not None and not (isinstance(lookahead, list) and len(lookahead) == 2):
+        raise ValueError(f"a lookahead point is [x, y] or null, got {checks.shown(lookahead)}")
     true = Pose(*line[4:7]) if len(line) == 7 else None
-    return TrackSample(line[0], Pose(*line[1:4]), true)
+    point = None if lookahead is None else Point(*lookahead)
+    return TrackSample(line[0], Pose(*line[1:4]), true, point, rotating)
 
 
 _KINDS = tuple(kind.value for kind in OutcomeKind)
@@ -361,7 +388,7 @@ def _segment_from_dict(d: dict[str, Any]) -> SegmentRecord:
         estimate=_load_params(d["estimate"]),
         fallback=fallback,
         true_params=_load_params(d.get("true_params")),
-        track=tuple(_load_track(t) for t in d.get("track", ())),
+        track=_load_track(d),
     )
 
 

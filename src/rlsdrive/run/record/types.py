@@ -16,6 +16,7 @@ from rlsdrive.datatypes import (
     BodyVelocity,
     DriveCommand,
     KinematicParams,
+    Point,
     Pose,
     RobotGeometry,
 )
@@ -138,14 +139,20 @@ class WaypointRecord(Frozen):
 
 @dataclass(frozen=True, slots=True)
 class TrackSample(Frozen):
-    """One control tick of a continuous run: when, the localizer's pose, and (simulation) the true one."""
+    """One control tick of a continuous run: when, the localizer's pose, (simulation) the true one, and
+    the tracker's state after its command: the point it steered towards (`PathTracker.lookahead`:
+    pursuit's carrot, None for a tracker without one) and whether it turned on the spot."""
 
     time: float
     measured: Pose
     true: Pose | None
+    lookahead: Point | None = None
+    rotating: bool = False
 
     def __post_init__(self) -> None:
         checks.reals(self, "TrackSample", ("time", "s"))
+        if not isinstance(self.rotating, bool):
+            raise TypeError(f"TrackSample.rotating must be true or false, got {checks.shown(self.rotating)}")
 
 
 @dataclass(frozen=True, slots=True)
