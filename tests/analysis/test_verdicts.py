@@ -19,6 +19,7 @@ from rlsdrive.analysis.verdicts import (
     comparison_verdicts,
 )
 from rlsdrive.paths import thesis_path
+from rlsdrive.report.tables import tracking_line
 from rlsdrive.run.methods import Method
 from rlsdrive.sim.robot import PlantKind
 
@@ -66,6 +67,24 @@ def test_a_paired_ratio_decides_instead_of_the_intervals() -> None:
     assert verdict.outcome is Outcome.BETTER
     assert Outcome.of_ratio(Estimate(0.9, (0.8, 0.95))) is Outcome.WORSE
     assert Outcome.of_ratio(Estimate(1.0, (0.9, 1.1))) is Outcome.TIED
+
+
+@pytest.mark.parametrize(
+    ("ratio", "words"),
+    [
+        (Estimate(1.2, (1.1, 1.3)), "1.20x [1.10, 1.30] (pursuit-rls's smaller; 3 paired seeds)"),
+        (Estimate(0.97, (0.96, 0.98)), "0.97x [0.96, 0.98] (pursuit-rls's larger; 3 paired seeds)"),
+        (Estimate(1.01, (0.9, 1.1)), "1.01x [0.90, 1.10] (pursuit-rls's not told apart; 3 paired seeds)"),
+    ],
+)
+def test_a_tracking_verdict_reads_as_the_ratio_it_is(ratio: Estimate, words: str) -> None:
+    """The ratio is the baseline's over the method's, so the sentence says so, whichever side it falls."""
+    verdict = Verdict(
+        "cement", Question.TRACKING, Method.PURSUIT_RLS, Method.PURSUIT, Kind.TRUE, "cross_track_rms_m",
+        _e(0.05), _e(0.06), ratio=ratio, paired=3,
+    )  # fmt: skip
+    line = tracking_line(verdict)
+    assert line == f"cement: true cross-track RMS, pursuit's over pursuit-rls's: {words}"
 
 
 @pytest.mark.parametrize(

@@ -151,7 +151,7 @@ def tracking_verdicts(comparison: Comparison, surface: str) -> list[str]:
     return [tracking_line(v) for v in against_nominal_tracker(comparison, surface)]
 
 
-_TRACKING_WORDS = {Outcome.BETTER: "smaller", Outcome.WORSE: "larger", Outcome.TIED: "not different"}
+_TRACKING_WORDS = {Outcome.BETTER: "smaller", Outcome.WORSE: "larger", Outcome.TIED: "not told apart"}
 
 
 def tracking_line(verdict: Verdict) -> str:
@@ -160,9 +160,9 @@ def tracking_line(verdict: Verdict) -> str:
     e = verdict.ratio
     lo, hi = e.ci95
     return (
-        f"{verdict.surface}: {verdict.method}'s true cross-track RMS is {e.mean:.2f}x [{lo:.2f}, {hi:.2f}] "
-        f"smaller than {verdict.baseline}'s ({_TRACKING_WORDS[verdict.outcome]}; {verdict.paired} paired "
-        "seeds)"
+        f"{verdict.surface}: true cross-track RMS, {verdict.baseline}'s over {verdict.method}'s: "
+        f"{e.mean:.2f}x [{lo:.2f}, {hi:.2f}] ({verdict.method}'s {_TRACKING_WORDS[verdict.outcome]}; "
+        f"{verdict.paired} paired seeds)"
     )
 
 
