@@ -8,7 +8,7 @@ import pytest
 from rlsdrive.sim.surface_presets import get_surface, load_calibration
 from rlsdrive.studies.floor_calibration import (
     CALIBRATION_SEED,
-    SEED_OPEN_LOOP,
+    THESIS_OPEN_LOOP,
     open_loop_errors,
 )
 
@@ -16,7 +16,7 @@ from rlsdrive.studies.floor_calibration import (
 @pytest.mark.parametrize("surface", ["carpet", "cement", "plywood"])
 def test_open_loop_errors_over_200_seeds_are_within_10_percent_of_the_seed(surface: str) -> None:
     position, orientation = open_loop_errors(get_surface(surface), 200, first_seed=0)
-    target_position, target_orientation = SEED_OPEN_LOOP[surface]
+    target_position, target_orientation = THESIS_OPEN_LOOP[surface]
     assert position == pytest.approx(target_position, rel=0.10)
     assert orientation == pytest.approx(target_orientation, rel=0.10)
 
@@ -26,7 +26,7 @@ def test_presets_use_the_stored_calibration() -> None:
     for surface, entry in stored.items():
         for field, value in entry["parameters"].items():
             assert getattr(get_surface(surface), field) == pytest.approx(value)
-    assert set(stored) == set(SEED_OPEN_LOOP)
+    assert set(stored) == set(THESIS_OPEN_LOOP)
 
 
 def test_stored_calibration_is_what_its_seeds_give() -> None:

@@ -18,7 +18,7 @@ pytest.importorskip("mujoco")
 from rlsdrive.sim.mujoco.floors import CALIBRATED_KNOBS, calibrated_knobs, mujoco_floor
 from rlsdrive.sim.robot import PlantKind
 from rlsdrive.sim.surface_presets import get_uniform_surface
-from rlsdrive.studies.floor_calibration import SEED_OPEN_LOOP, open_loop_errors
+from rlsdrive.studies.floor_calibration import THESIS_OPEN_LOOP, open_loop_errors
 
 ROOT = Path(__file__).parent.parent.parent
 DOC = (ROOT / "docs" / "simulation-mujoco.md").read_text(encoding="utf-8")
@@ -28,7 +28,7 @@ FLOORS = ("carpet", "cement", "plywood")
 @pytest.mark.parametrize("floor", FLOORS)
 def test_the_calibrated_floor_gives_the_thesis_open_loop_row(floor: str) -> None:
     position, orientation = open_loop_errors(get_uniform_surface(floor), 40, 0, plant=PlantKind.MUJOCO)
-    target_position, target_orientation = SEED_OPEN_LOOP[floor]
+    target_position, target_orientation = THESIS_OPEN_LOOP[floor]
     assert position == pytest.approx(target_position, rel=0.10)
     assert orientation == pytest.approx(target_orientation, rel=0.10)
 

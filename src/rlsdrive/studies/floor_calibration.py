@@ -44,7 +44,7 @@ from rlsdrive.sim.surface_presets import CALIBRATED_FIELDS, get_uniform_surface
 
 __all__ = [
     "CALIBRATION_SEED",
-    "SEED_OPEN_LOOP",
+    "THESIS_OPEN_LOOP",
     "FloorCalibration",
     "calibrate_floor",
     "open_loop_errors",
@@ -53,7 +53,7 @@ __all__ = [
 
 CALIBRATION_SEED = 1_000_000
 
-SEED_OPEN_LOOP = {
+THESIS_OPEN_LOOP = {
     surface: (rows[Method.OPEN_LOOP].mean_position_error_m, rows[Method.OPEN_LOOP].mean_orientation_error_deg)
     for surface, rows in THESIS_RESULTS.items()
 }
@@ -147,12 +147,12 @@ def calibrate_floor(
     (relative residuals) with a trust-region least-squares solver. `log` gets
     a line per trial of the knobs, `progress` a call per run.
     """
-    if name not in SEED_OPEN_LOOP:
-        raise ValueError(f"no thesis target for surface {name!r}; calibrated: {', '.join(SEED_OPEN_LOOP)}")
+    if name not in THESIS_OPEN_LOOP:
+        raise ValueError(f"no thesis target for surface {name!r}; calibrated: {', '.join(THESIS_OPEN_LOOP)}")
     if seeds < 1:
         raise ValueError(f"seeds must be >= 1, got {seeds!r}")
     base = get_uniform_surface(name) if base is None else base
-    target = np.array(SEED_OPEN_LOOP[name])
+    target = np.array(THESIS_OPEN_LOOP[name])
     cache: dict[tuple[float, ...], np.ndarray] = {}
     fields, bounds = _FITTED.get(plant, (CALIBRATED_FIELDS, _BOUNDS))
 
