@@ -299,7 +299,7 @@ def _segment_to_dict(s: SegmentRecord) -> dict[str, Any]:
 
 
 def _track_fields(track: tuple[TrackSample, ...]) -> dict[str, Any]:
-    """A segment's ticks: ``track``, ``rotating`` and, for a tracker with one, ``lookahead``, per tick."""
+    """Return a segment's ticks: ``track``, ``rotating``, and ``lookahead`` for a tracker with one."""
     fields: dict[str, Any] = {"track": [_track_line(t) for t in track]}
     fields["rotating"] = [t.rotating for t in track]
     if any(t.lookahead is not None for t in track):
