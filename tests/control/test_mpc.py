@@ -90,6 +90,24 @@ def test_corners_are_turned_on_the_spot_with_nav2s_rotate_to_heading_limit() -> 
     assert end.point.distance_to(path.waypoints[-1]) <= s.goal_tolerance + 0.005
 
 
+def test_a_robot_carried_past_the_end_turns_back_and_creeps_to_it() -> None:
+    """8 cm past the end of a 1 m line and 2 cm beside it, facing on (where a model far off left seed 130
+    of the figure eight's 10 %-off runs, stalled: the speed bound V >= 0 kept it there): it turns on the
+    spot towards the end, creeps back at 0.05 m/s and stops within the goal tolerance."""
+    path = WaypointPath("line", (Point(0.0, 0.0), Point(1.0, 0.0)), 0.0)
+    tracker, s = ModelPredictiveTracker(path), MpcSettings()
+    pose, t, commands = Pose(1.08, 0.02, 0.0), 0.0, []
+    while (command := tracker.command(pose, PERIOD)) is not None:
+        commands.append((command, tracker.rotating))
+        pose = integrate_pose(pose, command, PERIOD)
+        t += PERIOD
+        assert t < 15.0, "it did not come back to the end"
+    assert pose.point.distance_to(path.waypoints[-1]) <= s.goal_tolerance
+    assert commands[0][1] and all(c.linear == 0.0 for c, rotating in commands if rotating)
+    assert any(not rotating for _, rotating in commands)
+    assert all(0.0 <= c.linear <= 0.05 for c, _ in commands)
+
+
 def test_its_settings_check_themselves() -> None:
     with pytest.raises(ValueError, match=r"MpcSettings.time_steps \(31\) must be a multiple of control_"):
         MpcSettings(time_steps=31)

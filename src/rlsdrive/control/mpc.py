@@ -46,7 +46,12 @@ Every control tick, from the localizer's pose and the path's polyline:
    heading: Nav2's rotate-to-heading step (`rlsdrive.control.rotate`,
    (R.1)-(R.2): |w| <= sqrt(2 az_max |dtheta|)).
 7. Done when the robot is within `goal_tolerance` of the path's end, the
-   progress point on the path's last 0.6 m.
+   progress point on the path's last 0.6 m. A robot that has passed the end
+   outside that tolerance (the progress point at the end: a model far off
+   can carry it past, and the speed bound 0 <= V keeps it there) turns on the
+   spot towards the end and creeps to it at 0.05 m/s (pursuit's
+   `min_approach_linear_velocity`), steering by (P.1) of
+   `rlsdrive.control.pursuit`.
 
 `rotating` says whether the last command turns on the spot, as pursuit's
 does; `lookahead` is always None (the MPC has no carrot).
@@ -77,6 +82,7 @@ _SEARCH = 1.5  # m: how far ahead the progress point is searched (pursuit's max_
 _APPROACH = 0.6  # m: the goal counts only once the progress is on the path's last stretch
 _STEP = 1e-4  # the forward difference's step, in m/s and rad/s
 _DAMPING = 1e-3  # Levenberg-Marquardt damping of a Gauss-Newton step
+_CREEP = 0.05  # m/s: the speed back to a goal passed (pursuit's min_approach_linear_velocity)
 
 
 def _lag_decay(dt: float, tau: float) -> float:
@@ -130,6 +136,8 @@ class ModelPredictiveTracker(FollowsPath):
             self._last = BodyVelocity(0.0, 0.0)
             self._velocity[:] = 0.0
             return None
+        if path.remaining <= 0.0:  # past the end, off it: back to it (7)
+            return self._hold(self._to_end(pose, dt), dt)
         start = max(path.progress, self._passed + 1e-3)
         corner = self._corner_ahead(start)
         if corner is not None:  # come to a corner: turn on the spot to the next piece (6)
@@ -312,6 +320,17 @@ class ModelPredictiveTracker(FollowsPath):
     def _turn(self, error: float, dt: float) -> float:
         """Return the turn-on-the-spot rate towards `error` by (R.1)-(R.2), with wz_max and az_max."""
         return rotate_rate(self._last.angular, error, self.settings.wz_max, self.settings.az_max, dt)
+
+    def _to_end(self, pose: Pose, dt: float) -> BodyVelocity:
+        """Return the command back to a path's end passed: a turn on the spot towards it, then a creep."""
+        end = self._path.points[-1]
+        error = wrap_angle(pose.point.bearing_to(end) - pose.theta)
+        self.rotating = abs(error) > _ALIGNED
+        if self.rotating:
+            return BodyVelocity(0.0, self._turn(error, dt))
+        distance = pose.point.distance_to(end)
+        speed = min(_CREEP, distance / dt)
+        return BodyVelocity(speed, 2.0 * speed * math.sin(error) / distance)  # (P.1): kappa = 2 y_c / d^2
 
     def _hold(self, command: BodyVelocity, dt: float) -> BodyVelocity:
         """Apply `command`: remember it and advance the lag's state by (M.1)."""
