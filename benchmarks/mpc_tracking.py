@@ -3,6 +3,8 @@
     PYTHONPATH=src .venv/bin/python benchmarks/mpc_tracking.py [--runs 20] [--path figure-eight]
         [--plants own,mujoco] [--ticks 2000]
 
+(`--runs 0`: the compute alone.)
+
 For each plant and lab floor, `--path` with `ekf` localization, seeds
 0..runs-1: the true cross-track RMS (m) of `pursuit`, `mpc` (the nominal
 model), `mpc-rls-robust` (adapted), `mpc` driven with the floor's true
@@ -143,14 +145,14 @@ def compute(path_name: str, ticks: int) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--runs", type=int, default=20, help="seeds per case")
+    parser.add_argument("--runs", type=int, default=20, help="seeds per case (0: the compute alone)")
     parser.add_argument("--path", default="figure-eight")
     parser.add_argument("--plants", default="own,mujoco")
     parser.add_argument("--ticks", type=int, default=2000, help="control ticks timed")
     args = parser.parse_args()
     plants = [p.strip() for p in args.plants.split(",") if p.strip()]
-    if args.runs < 2 or args.ticks < 100 or any(p not in PLANTS for p in plants):
-        parser.error(f"--runs needs at least 2, --ticks 100, --plants names from {', '.join(PLANTS)}")
+    if args.runs == 1 or args.runs < 0 or args.ticks < 100 or any(p not in PLANTS for p in plants):
+        parser.error(f"--runs needs 0 or at least 2, --ticks 100, --plants names from {', '.join(PLANTS)}")
     get_path(args.path)  # an unknown path is refused before any run
     if args.runs:
         tracking(args.path, args.runs, plants)
