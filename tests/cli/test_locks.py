@@ -35,7 +35,7 @@ def dashboard(tmp_path: Path):  # type: ignore[no-untyped-def]
         pytest.fail(f"the dashboard did not start: {process.stderr.read() if process.stderr else ''}")
     yield out, process
     process.send_signal(signal.SIGINT)
-    process.communicate(timeout=60)
+    process.communicate(timeout=120)  # a guard against a hang, not a bound
 
 
 @pytest.mark.parametrize(

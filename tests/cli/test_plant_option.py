@@ -111,4 +111,4 @@ def test_the_dashboard_command_says_which_plant_it_drives(tmp_path: Path) -> Non
         assert first.startswith("rlsdrive dashboard driving simulator (reference plant, 1x real time)"), first
     finally:
         process.send_signal(signal.SIGINT)
-        assert process.wait(15) == 130
+        assert process.wait(60) == 130  # a guard against a hang, not a bound: a loaded machine is slow

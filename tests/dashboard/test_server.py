@@ -358,7 +358,7 @@ def test_the_command_prints_its_address_with_a_token_and_ends_on_ctrl_c(tmp_path
         assert "cannot serve the dashboard" in taken.stderr
     finally:
         process.send_signal(signal.SIGINT)
-        assert process.wait(15) == 130
+        assert process.wait(60) == 130  # a guard against a hang, not a bound: a loaded machine is slow
 
 
 _HOSTILE_UPLOADS = {
