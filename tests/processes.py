@@ -1,9 +1,29 @@
-"""Processes seen through /proc in tests: a process's children, and whether one is still alive."""
+"""Processes in tests: seen through /proc (a process's children, whether one is still alive), and
+started as from a terminal (`interruptible`)."""
 
 from __future__ import annotations
 
 import os
+import signal
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
+
+
+@contextmanager
+def interruptible() -> Iterator[None]:
+    """Start child processes within this as a terminal would: with SIGINT not ignored.
+
+    A suite run as a background job (``cmd &`` in a script) inherits SIGINT
+    ignored, its children too, and a Python started so never turns Ctrl-C
+    into KeyboardInterrupt: a test that ends a command with SIGINT would wait
+    for ever. A handler set here is reset to the default in the child at exec.
+    """
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, before)
 
 
 def _stat(pid: int | str) -> list[str]:

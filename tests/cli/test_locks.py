@@ -15,18 +15,20 @@ import pytest
 
 from rlsdrive.cli import edge, main
 from rlsdrive.cli.edge import LOCK_NAME, UsageError, locked_folder, output_folder
+from tests.processes import interruptible
 
 
 @pytest.fixture
 def dashboard(tmp_path: Path):  # type: ignore[no-untyped-def]
     """A real dashboard holding `tmp_path / "out"`, ready (it printed its address)."""
     out = tmp_path / "out"
-    process = subprocess.Popen(
-        [sys.executable, "-m", "rlsdrive.cli", "dashboard", "--port", "0", "--out", str(out)],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
+    with interruptible():
+        process = subprocess.Popen(
+            [sys.executable, "-m", "rlsdrive.cli", "dashboard", "--port", "0", "--out", str(out)],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
     assert process.stdout is not None
     for line in process.stdout:  # blocks until the line comes (or the process ends)
         if line.startswith("open "):
@@ -35,7 +37,7 @@ def dashboard(tmp_path: Path):  # type: ignore[no-untyped-def]
         pytest.fail(f"the dashboard did not start: {process.stderr.read() if process.stderr else ''}")
     yield out, process
     process.send_signal(signal.SIGINT)
-    process.communicate(timeout=120)  # a guard against a hang, not a bound
+    process.communicate(timeout=60)
 
 
 @pytest.mark.parametrize(

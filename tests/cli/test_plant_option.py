@@ -21,6 +21,7 @@ from rlsdrive.sim import robot
 from rlsdrive.sim.plant import Plant
 from rlsdrive.sim.robot import PlantKind
 from rlsdrive.sim.sensor_models import SENSORS
+from tests.processes import interruptible
 
 
 @pytest.fixture
@@ -102,13 +103,14 @@ def test_the_dashboards_simulator_drives_the_plant_given(monkeypatch: pytest.Mon
 
 def test_the_dashboard_command_says_which_plant_it_drives(tmp_path: Path) -> None:
     command = [sys.executable, "-m", "rlsdrive.cli", "dashboard", "--port", "0", "--out", str(tmp_path)]
-    process = subprocess.Popen(
-        [*command, "--plant", "reference"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
-    )
+    with interruptible():
+        process = subprocess.Popen(
+            [*command, "--plant", "reference"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+        )
     try:
         assert process.stdout is not None
         first = process.stdout.readline()
         assert first.startswith("rlsdrive dashboard driving simulator (reference plant, 1x real time)"), first
     finally:
         process.send_signal(signal.SIGINT)
-        assert process.wait(60) == 130  # a guard against a hang, not a bound: a loaded machine is slow
+        assert process.wait(15) == 130

@@ -27,6 +27,7 @@ from rlsdrive.dashboard.app import MAX_CONNECTIONS, Server
 from rlsdrive.dashboard.operator import HEARTBEAT_TIMEOUT
 from tests.cli.test_malformed_input import BAD_PATHS, CORPUS
 from tests.dashboard.browser import served, simulator
+from tests.processes import interruptible
 from tests.waiting import wait_for
 
 TOKEN = "test-token"
@@ -339,7 +340,8 @@ def test_the_command_prints_its_address_with_a_token_and_ends_on_ctrl_c(tmp_path
     """`rlsdrive dashboard` as a user starts it: the printed address works, the bare one is refused;
     Ctrl-C ends it with status 130; a second one on the same port says so in one line, status 1."""
     command = [sys.executable, "-m", "rlsdrive.cli", "dashboard", "--port", "0", "--out", str(tmp_path)]
-    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    with interruptible():
+        process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         assert process.stdout is not None
         lines = [process.stdout.readline() for _ in range(2)]
@@ -358,7 +360,7 @@ def test_the_command_prints_its_address_with_a_token_and_ends_on_ctrl_c(tmp_path
         assert "cannot serve the dashboard" in taken.stderr
     finally:
         process.send_signal(signal.SIGINT)
-        assert process.wait(60) == 130  # a guard against a hang, not a bound: a loaded machine is slow
+        assert process.wait(15) == 130
 
 
 _HOSTILE_UPLOADS = {
